@@ -1,0 +1,22 @@
+cmake_minimum_required(VERSION 3.25)
+project(Ridgeline VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Terrain-following quadrotor simulator and Monte-Carlo evaluation harness")
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(RidgelineWarnings)
+include(RidgelineDependencies)
+include(RidgelineVersion)
+
+option(RIDGELINE_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+# Module libraries, lowest layer first: world <- vehicle <- gnc <- results <- campaigns.
+add_subdirectory(world)
+add_subdirectory(vehicle)
+add_subdirectory(gnc)
+add_subdirectory(results)
+add_subdirectory(campaigns)
+
+if(RIDGELINE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,20 @@
+configure_file(version.h.in "${PROJECT_BINARY_DIR}/generated/campaigns/version.h" @ONLY)
+
+add_library(ridgeline_campaigns
+  atomic_file.cc
+  campaign_runner.cc
+  campaign_spec.cc
+  flight_simulation.cc
+  scenario_spec.cc
+  spec_json.cc)
+add_library(Ridgeline::campaigns ALIAS ridgeline_campaigns)
+ridgeline_configure_target(ridgeline_campaigns)
+target_include_directories(ridgeline_campaigns PUBLIC "${PROJECT_BINARY_DIR}/generated")
+target_link_libraries(ridgeline_campaigns
+  PUBLIC Ridgeline::gnc Ridgeline::results Ridgeline::world nlohmann_json::nlohmann_json
+  PRIVATE TBB::tbb)
+
+add_executable(ridgeline cli/ridgeline_main.cc cli/command_line.cc)
+ridgeline_configure_target(ridgeline)
+target_link_libraries(ridgeline PRIVATE Ridgeline::campaigns)
+set_target_properties(ridgeline PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")

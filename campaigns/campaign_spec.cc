@@ -1,0 +1,186 @@
+#include "campaigns/campaign_spec.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "campaigns/spec_json.h"
+
+namespace ridgeline::campaigns {
+namespace {
+
+bool IsSafeName(const std::string& name) {
+  if (name.empty() || name.size() > 64 || name == "." || name == "..") return false;
+  for (const char c : name) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-' || c == '.';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+/// Parses and validates a scenario object; problems go to `diagnostics` under `path`.
+ScenarioSpec ParseScenario(const nlohmann::json& node, const std::string& path,
+                           SpecDiagnostics* diagnostics) {
+  ScenarioSpec scenario;
+  const std::size_t problems_before = diagnostics->messages().size();
+  ReadJson(node, path, diagnostics, scenario);
+  // Range checks only make sense once every field parsed.
+  if (diagnostics->messages().size() == problems_before) diagnostics->AddAll(path, scenario.Validate());
+  return scenario;
+}
+
+bool SameJsonKind(const nlohmann::json& a, const nlohmann::json& b) {
+  if (a.is_number() && b.is_number()) return true;
+  return a.type() == b.type();
+}
+
+/// "gnc.height.controller" -> "/gnc/height/controller".
+nlohmann::json::json_pointer ToPointer(const std::string& dotted) {
+  std::string pointer;
+  std::stringstream stream(dotted);
+  std::string part;
+  while (std::getline(stream, part, '.')) pointer += "/" + part;
+  return nlohmann::json::json_pointer(pointer);
+}
+
+}  // namespace
+
+const VariantSpec* CampaignSpec::FindVariant(const std::string& variant_name) const {
+  for (const VariantSpec& variant : variants) {
+    if (variant.name == variant_name) return &variant;
+  }
+  return nullptr;
+}
+
+nlohmann::json CampaignSpec::ToResolvedJson() const {
+  nlohmann::json document;
+  document["name"] = name;
+  document["seed"] = seed;
+  document["flights"] = flights;
+  document["scenario"] = scenario_json;
+  nlohmann::json variant_json = nlohmann::json::object();
+  for (const VariantSpec& variant : variants) variant_json[variant.name] = variant.overrides;
+  document["variants"] = variant_json;
+  return document;
+}
+
+CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string& source) {
+  SpecDiagnostics diagnostics(source);
+  CampaignSpec spec;
+  spec.source = source;
+  if (!document.is_object()) {
+    diagnostics.Add("", "expected a JSON object, found " + DescribeJson(document));
+    ThrowIfAny(diagnostics);
+  }
+  static const std::set<std::string> kKnown = {"name", "seed", "flights", "scenario", "variants", "description"};
+  for (const auto& [key, unused] : document.items()) {
+    if (!kKnown.contains(key)) {
+      diagnostics.Add("/" + key, "unknown field (expected one of: description, flights, name, scenario, seed, variants)");
+    }
+  }
+  auto required = [&](const char* key) -> const nlohmann::json* {
+    const auto found = document.find(key);
+    if (found == document.end()) {
+      diagnostics.Add(std::string("/") + key, "missing required field");
+      return nullptr;
+    }
+    return &*found;
+  };
+  if (const auto* node = required("name")) {
+    ReadJson(*node, "/name", &diagnostics, spec.name);
+    if (node->is_string() && !IsSafeName(spec.name)) {
+      diagnostics.Add("/name", "expected 1-64 characters of [A-Za-z0-9_.-], found " + DescribeJson(*node));
+    }
+  }
+  if (const auto* node = required("seed")) ReadJson(*node, "/seed", &diagnostics, spec.seed);
+  if (const auto* node = required("flights")) {
+    if (!node->is_number_integer() || node->get<long long>() < 1 ||
+        node->get<long long>() > CampaignSpec::kMaxFlights) {
+      diagnostics.Add("/flights", "expected an integer in [1, " + std::to_string(CampaignSpec::kMaxFlights) +
+                                      "], found " + DescribeJson(*node));
+    } else {
+      spec.flights = node->get<int>();
+    }
+  }
+  if (const auto* description = document.contains("description") ? &document["description"] : nullptr) {
+    if (!description->is_string()) diagnostics.Add("/description", "expected a string, found " + DescribeJson(*description));
+  }
+  const nlohmann::json* scenario_node = required("scenario");
+  if (scenario_node == nullptr) ThrowIfAny(diagnostics);
+  const ScenarioSpec base = ParseScenario(*scenario_node, "/scenario", &diagnostics);
+  ThrowIfAny(diagnostics);
+  spec.scenario_json = ToJson(base);
+
+  nlohmann::json variants = nlohmann::json::object();
+  if (document.contains("variants")) {
+    variants = document["variants"];
+    if (!variants.is_object() || variants.empty()) {
+      diagnostics.Add("/variants", "expected a non-empty object of named overrides, found " + DescribeJson(variants));
+      ThrowIfAny(diagnostics);
+    }
+  } else {
+    variants["baseline"] = nlohmann::json::object();
+  }
+  for (const auto& [variant_name, overrides] : variants.items()) {
+    const std::string path = "/variants/" + variant_name;
+    if (!IsSafeName(variant_name)) {
+      diagnostics.Add(path, "variant names must be 1-64 characters of [A-Za-z0-9_.-]");
+      continue;
+    }
+    if (!overrides.is_object()) {
+      diagnostics.Add(path, "expected an object of \"dotted.path\": value overrides, found " + DescribeJson(overrides));
+      continue;
+    }
+    VariantSpec variant;
+    variant.name = variant_name;
+    variant.overrides = overrides;
+    variant.scenario_json = spec.scenario_json;
+    bool applied = true;
+    for (const auto& [dotted, value] : overrides.items()) {
+      const std::string override_path = path + "/" + dotted;
+      nlohmann::json::json_pointer pointer;
+      try {
+        pointer = ToPointer(dotted);
+      } catch (const nlohmann::json::exception&) {
+        diagnostics.Add(override_path, "not a valid dotted scenario path");
+        applied = false;
+        continue;
+      }
+      if (dotted.empty() || !variant.scenario_json.contains(pointer)) {
+        diagnostics.Add(override_path, "unknown scenario path (no field /scenario" + pointer.to_string() + ")");
+        applied = false;
+        continue;
+      }
+      const nlohmann::json& current = variant.scenario_json[pointer];
+      if (!SameJsonKind(current, value)) {
+        diagnostics.Add(override_path, "expected the type of " + DescribeJson(current) + ", found " + DescribeJson(value));
+        applied = false;
+        continue;
+      }
+      variant.scenario_json[pointer] = value;
+    }
+    if (!applied) continue;
+    SpecDiagnostics variant_diagnostics(source + " (variant \"" + variant_name + "\")");
+    variant.scenario = ParseScenario(variant.scenario_json, "/scenario", &variant_diagnostics);
+    for (const std::string& message : variant_diagnostics.messages()) {
+      diagnostics.Add(path, "makes the scenario invalid: " + message);
+    }
+    spec.variants.push_back(std::move(variant));
+  }
+  ThrowIfAny(diagnostics);
+  return spec;
+}
+
+CampaignSpec LoadCampaignSpec(const std::string& path) {
+  std::ifstream file(path);
+  if (!file) throw SpecError({path + ": cannot open the file for reading"});
+  nlohmann::json document;
+  try {
+    document = nlohmann::json::parse(file, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/false);
+  } catch (const nlohmann::json::parse_error& error) {
+    throw SpecError({path + ": invalid JSON: " + error.what()});
+  }
+  return ParseCampaignSpec(document, path);
+}
+
+}  // namespace ridgeline::campaigns

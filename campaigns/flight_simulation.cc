@@ -1,0 +1,194 @@
+#include "campaigns/flight_simulation.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "gnc/control_allocator.h"
+#include "gnc/gnc_config.h"
+#include "vehicle/quadrotor_dynamics.h"
+#include "world/collision_world.h"
+#include "world/occupancy_map.h"
+
+namespace ridgeline::campaigns {
+namespace {
+
+bool IsFinite(const vehicle::VehicleState& state) {
+  return state.position_m.allFinite() && state.velocity_m_s.allFinite() &&
+         state.attitude.coeffs().allFinite() && state.angular_velocity_rad_s.allFinite();
+}
+
+std::array<double, 3> ToArray(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
+                        results::FlightTrace* trace_out) {
+  const vehicle::VehicleModel& model = scenario.vehicle;
+  const MissionSpec& mission = scenario.mission;
+  const world::CollisionWorld collision(scenario.world);
+  const world::OccupancyMap map(scenario.world);
+
+  vehicle::Imu imu(scenario.sensors.imu,
+                   RandomStream(seed.campaign_seed, seed.flight_index, "sensors.imu"));
+  vehicle::Rangefinder rangefinder(
+      scenario.sensors.rangefinder,
+      RandomStream(seed.campaign_seed, seed.flight_index, "sensors.rangefinder"));
+  vehicle::Barometer barometer(
+      scenario.sensors.barometer,
+      RandomStream(seed.campaign_seed, seed.flight_index, "sensors.barometer"));
+
+  gnc::PaperVerticalVelocityEkf estimator(scenario.gnc.estimator.paper_ekf, model.gravity_m_s2);
+  gnc::ThrustLimits limits;
+  limits.hover_thrust_n = model.mass_kg * model.gravity_m_s2;
+  limits.min_thrust_n = 4.0 * model.thrust_coefficient * model.motor_speed_min_rad_s * model.motor_speed_min_rad_s;
+  limits.max_thrust_n = 4.0 * model.thrust_coefficient * model.motor_speed_max_rad_s * model.motor_speed_max_rad_s;
+  limits.thrust_gain_n = scenario.gnc.height.thrust_gain_n;
+  const std::unique_ptr<gnc::HeightController> height_controller =
+      gnc::MakeHeightController(scenario.gnc.height, limits);
+  gnc::AttitudeController attitude_controller(scenario.gnc.attitude);
+  const gnc::TrackController track_controller(scenario.gnc.track, model.gravity_m_s2);
+  const gnc::ControlAllocator allocator(model);
+
+  gnc::Track track;
+  track.heading_rad = mission.heading_deg * std::numbers::pi / 180.0;
+  track.speed_m_s = mission.speed_m_s;
+  const double start_surface = collision.SurfaceHeightAt(mission.start_xy_m.x(), mission.start_xy_m.y());
+  track.start_m = Eigen::Vector3d(mission.start_xy_m.x(), mission.start_xy_m.y(),
+                                  start_surface + mission.set_clearance_m);
+
+  // Start in trimmed level flight at the set clearance, already at speed.
+  vehicle::VehicleState state;
+  state.position_m = track.start_m;
+  state.velocity_m_s = Eigen::Vector3d(std::cos(track.heading_rad), std::sin(track.heading_rad), 0.0) * track.speed_m_s;
+  state.attitude = Eigen::Quaterniond(Eigen::AngleAxisd(track.heading_rad, Eigen::Vector3d::UnitZ()));
+  state.motor_speed_rad_s.fill(model.HoverMotorSpeed());
+  vehicle::VehicleInputs inputs;
+  inputs.motor_speed_command_rad_s = state.motor_speed_rad_s;
+
+  const Eigen::Vector3d collision_half_extents(model.collision_half_extents_m[0],
+                                               model.collision_half_extents_m[1],
+                                               model.collision_half_extents_m[2]);
+  const double dt = model.TimeStep();
+  const auto steps = static_cast<long>(std::llround(mission.duration_s / dt));
+
+  FlightSummary summary;
+  results::FlightTrace trace;
+  trace.reserve(static_cast<std::size_t>(steps) + 1);
+  vehicle::RangeSample last_range;
+  gnc::HeightCommand height_command =
+      gnc::MakeHeightCommand(limits, 0.0, false, std::nan(""));
+  bool allocation_saturated = false;
+  double last_imu_time = 0.0;
+  bool have_imu = false;
+
+  for (long k = 0; k <= steps; ++k) {
+    state.time_s = static_cast<double>(k) * dt;
+    const double time = state.time_s;
+    const Eigen::Matrix3d rotation = state.attitude.toRotationMatrix();
+    const double cos_tilt = rotation(2, 2);
+
+    const bool range_due = rangefinder.Due(time);
+    if (range_due) last_range = rangefinder.Sample(state, map);
+    if (barometer.Due(time)) barometer.Sample(state);  // simulated and seeded; not yet fused
+
+    if (imu.Due(time)) {
+      const vehicle::VehicleStateDerivative derivative = vehicle::ComputeDerivative(model, inputs, state);
+      const vehicle::ImuSample imu_sample = imu.Sample(model, state, derivative);
+      const double imu_dt = have_imu ? time - last_imu_time : imu.period_s();
+      estimator.Predict(imu_sample, rotation, imu_dt);
+      if (range_due) estimator.FuseRange(last_range, cos_tilt);
+
+      const Eigen::Quaterniond attitude_setpoint =
+          track_controller.Update(track, state.position_m, state.velocity_m_s);
+      const Eigen::Vector3d torque =
+          attitude_controller.Update(attitude_setpoint, state.attitude, imu_sample.angular_velocity_rad_s, imu_dt);
+      height_command = height_controller->Update(mission.set_clearance_m, estimator.estimate(), imu_dt);
+      const gnc::AllocationResult allocation = allocator.Allocate(height_command.collective_thrust_n, torque);
+      inputs.motor_speed_command_rad_s = allocation.motor_speed_command_rad_s;
+      allocation_saturated = allocation.saturated;
+      last_imu_time = time;
+      have_imu = true;
+    } else if (range_due) {
+      estimator.FuseRange(last_range, cos_tilt);
+    }
+
+    world::Ray down;
+    down.origin_m = state.position_m;
+    down.direction = -Eigen::Vector3d::UnitZ();
+    down.max_range_m = 1000.0;
+    const world::RayHit truth = collision.CastRay(down);
+    results::TraceSample sample;
+    sample.time_s = time;
+    sample.position_m = ToArray(state.position_m);
+    sample.euler_rad = ToArray(vehicle::EulerAngles(state.attitude));
+    sample.vertical_velocity_m_s = state.velocity_m_s.z();
+    sample.clearance_m = truth.hit ? truth.range_m : std::numeric_limits<double>::infinity();
+    sample.terrain_height_m = state.position_m.z() - sample.clearance_m;
+    sample.range_m = last_range.range_m;
+    sample.range_valid = last_range.valid;
+    const gnc::HeightEstimate& estimate = estimator.estimate();
+    sample.height_estimate_m = estimate.height_above_ground_m;
+    sample.vertical_velocity_estimate_m_s = estimate.vertical_velocity_m_s;
+    sample.height_setpoint_m = mission.set_clearance_m;
+    sample.vertical_velocity_setpoint_m_s = height_command.vertical_velocity_setpoint_m_s;
+    sample.thrust_command_n = height_command.collective_thrust_n;
+    sample.motor_speed_rad_s = state.motor_speed_rad_s;
+    sample.motor_saturated = allocation_saturated;
+    trace.push_back(sample);
+    summary.flown_s = time;
+
+    if (collision.Touches(state.position_m, rotation, collision_half_extents)) {
+      summary.outcome = "crashed";
+      summary.crash = CrashInfo{time, state.position_m};
+      break;
+    }
+    if (k == steps) break;
+    vehicle::Step(model, inputs, &state);
+    if (!IsFinite(state)) {
+      summary.outcome = "diverged";
+      break;
+    }
+  }
+
+  summary.metrics = results::ComputeFlightMetrics(trace, mission.set_clearance_m, scenario.metrics);
+  summary.range_samples_fused = estimator.range_status().fused_count;
+  summary.range_samples_rejected = estimator.range_status().rejected_count;
+  if (trace_out != nullptr) *trace_out = std::move(trace);
+  return summary;
+}
+
+nlohmann::json SummaryToJson(const FlightSummary& summary) {
+  nlohmann::json json;
+  json["outcome"] = summary.outcome;
+  json["crashed"] = summary.outcome == "crashed";
+  json["flown_s"] = summary.flown_s;
+  if (summary.crash) {
+    json["crash"] = {{"t_s", summary.crash->time_s},
+                     {"position_m", {summary.crash->position_m.x(), summary.crash->position_m.y(),
+                                     summary.crash->position_m.z()}}};
+  } else {
+    json["crash"] = nullptr;
+  }
+  nlohmann::json events = nlohmann::json::array();
+  for (const results::TerrainStepEvent& event : summary.metrics.events) {
+    nlohmann::json item;
+    item["kind"] = event.kind;
+    item["t_s"] = event.time_s;
+    item["x_m"] = event.x_m;
+    item["step_m"] = event.step_m;
+    item["settled"] = event.settled;
+    item["adjustment_time_s"] = event.adjustment_time_s ? nlohmann::json(*event.adjustment_time_s) : nlohmann::json(nullptr);
+    item["overshoot_m"] = event.overshoot_m;
+    events.push_back(item);
+  }
+  json["events"] = events;
+  json["min_clearance_m"] = summary.metrics.min_clearance_m;
+  json["rms_tracking_error_m"] = summary.metrics.rms_tracking_error_m;
+  json["max_tracking_error_m"] = summary.metrics.max_tracking_error_m;
+  json["motor_saturation_time_s"] = summary.metrics.motor_saturation_time_s;
+  json["estimator"] = {{"range_fused", summary.range_samples_fused},
+                       {"range_rejected", summary.range_samples_rejected}};
+  return json;
+}
+
+}  // namespace ridgeline::campaigns

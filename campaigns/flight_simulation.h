@@ -1,0 +1,62 @@
+#pragma once
+/// @file
+/// Flies one flight of a scenario: world, vehicle, sensors, estimator and
+/// controllers in one fixed-step loop.
+///
+/// Loop, per physics step k (t = k dt, dt = 1 / vehicle.integration_rate_hz):
+///   1. sensors due at t sample the true state (each from its own stream:
+///      "sensors.imu", "sensors.rangefinder", "sensors.barometer");
+///   2. on an IMU sample: estimator prediction, then range fusion if a range
+///      sample arrived, then the controllers (track -> attitude, height) and
+///      the allocator produce new rotor commands (held until the next IMU
+///      sample);
+///   3. the trace records the step; the crash check tests the vehicle's
+///      collision box against the exact world;
+///   4. RK4 advances the state.
+/// This version flies attitude and horizontal loops on the true attitude and
+/// position (gyro rates for the rate loop); the height loop uses only the
+/// rangefinder, accelerometer and the paper's EKF.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "campaigns/scenario_spec.h"
+#include "results/flight_metrics.h"
+#include "results/flight_trace.h"
+
+namespace ridgeline::campaigns {
+
+/// Where and when a flight ended by touching the world.
+struct CrashInfo {
+  double time_s = 0.0;                ///< Simulation time of first contact [s].
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  ///< Centre of mass then, world ENU [m].
+};
+
+/// Outcome and metrics of one flight (Ceres-Summary style).
+struct FlightSummary {
+  /// "completed" (flew its duration), "crashed" (touched the world) or
+  /// "diverged" (non-finite state).
+  std::string outcome = "completed";
+  double flown_s = 0.0;                  ///< Simulated time actually flown [s].
+  std::optional<CrashInfo> crash;        ///< Set when outcome == "crashed".
+  results::FlightMetrics metrics;        ///< Metrics of the flown trace.
+  long range_samples_fused = 0;          ///< Range differentials fused by the estimator.
+  long range_samples_rejected = 0;       ///< Range differentials gated out.
+};
+
+/// Identity of a flight's randomness.
+struct FlightSeed {
+  std::uint64_t campaign_seed = 0;  ///< The campaign's seed.
+  std::uint64_t flight_index = 0;   ///< Index of the flight in the campaign.
+};
+
+/// Flies `scenario` (which must be valid) with the random streams of `seed`.
+/// When `trace` is not null it receives the full-rate trace (moved out).
+FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
+                        results::FlightTrace* trace = nullptr);
+
+/// JSON form of a summary (the per-flight record body and `fly --json`).
+nlohmann::json SummaryToJson(const FlightSummary& summary);
+
+}  // namespace ridgeline::campaigns

@@ -1,0 +1,12 @@
+add_library(ridgeline_gnc
+  attitude_controller.cc
+  cascade_height_controller.cc
+  control_allocator.cc
+  gnc_config.cc
+  paper_vertical_velocity_ekf.cc
+  pid_controller.cc
+  single_loop_height_controller.cc
+  track_controller.cc)
+add_library(Ridgeline::gnc ALIAS ridgeline_gnc)
+ridgeline_configure_target(ridgeline_gnc)
+target_link_libraries(ridgeline_gnc PUBLIC Ridgeline::vehicle)

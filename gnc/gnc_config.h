@@ -1,0 +1,68 @@
+#pragma once
+/// @file
+/// Selection and configuration of the whole GNC stack of one flight.
+
+#include <memory>
+#include <string>
+
+#include "gnc/attitude_controller.h"
+#include "gnc/cascade_height_controller.h"
+#include "gnc/height_controller.h"
+#include "gnc/paper_vertical_velocity_ekf.h"
+#include "gnc/single_loop_height_controller.h"
+#include "gnc/track_controller.h"
+
+namespace ridgeline::gnc {
+
+/// Height controller selection; `controller` names one of the sections.
+struct HeightControlConfig {
+  std::string controller = "cascade";  ///< "pid" or "cascade".
+  double thrust_gain_n = 1542.0;       ///< K of G_v(s): thrust per unit u (paper Table 4) [N].
+  SingleLoopHeightConfig pid;          ///< Used when controller == "pid".
+  CascadeHeightConfig cascade;         ///< Used when controller == "cascade".
+
+  template <class Visitor>
+  void VisitFields(Visitor& visitor) {
+    visitor.Optional("controller", controller);
+    visitor.Optional("thrust_gain_n", thrust_gain_n);
+    visitor.Optional("pid", pid);
+    visitor.Optional("cascade", cascade);
+  }
+  FieldErrors Validate() const;
+};
+
+/// Estimator selection; `name` names one of the sections.
+struct EstimatorConfig {
+  std::string name = "paper_ekf";  ///< "paper_ekf".
+  PaperEkfConfig paper_ekf;        ///< Used when name == "paper_ekf".
+
+  template <class Visitor>
+  void VisitFields(Visitor& visitor) {
+    visitor.Optional("name", name);
+    visitor.Optional("paper_ekf", paper_ekf);
+  }
+  FieldErrors Validate() const;
+};
+
+struct GncConfig {
+  HeightControlConfig height;
+  EstimatorConfig estimator;
+  AttitudeControllerConfig attitude;
+  TrackControllerConfig track;
+
+  template <class Visitor>
+  void VisitFields(Visitor& visitor) {
+    visitor.Optional("height", height);
+    visitor.Optional("estimator", estimator);
+    visitor.Optional("attitude", attitude);
+    visitor.Optional("track", track);
+  }
+  FieldErrors Validate() const;
+};
+
+/// Builds the height controller `config.controller` names; the caller owns it.
+/// @throws std::invalid_argument for an unknown controller name.
+std::unique_ptr<HeightController> MakeHeightController(const HeightControlConfig& config,
+                                                       const ThrustLimits& limits);
+
+}  // namespace ridgeline::gnc

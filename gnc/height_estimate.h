@@ -1,0 +1,26 @@
+#pragma once
+/// @file
+/// What a height estimator publishes to the height controllers and the results.
+
+namespace ridgeline::gnc {
+
+/// Vertical-channel estimate, world ENU (up positive).
+struct HeightEstimate {
+  double height_above_ground_m = 0.0;      ///< Estimated clearance below the vehicle [m].
+  bool height_valid = false;               ///< False until the first valid range sample.
+  double vertical_velocity_m_s = 0.0;      ///< Estimated d(z)/dt, world up [m/s].
+  double vertical_acceleration_m_s2 = 0.0; ///< Low-passed d2(z)/dt2 from the accelerometer [m/s^2].
+  double vertical_velocity_variance = 0.0; ///< Filter variance of the velocity [m^2/s^2].
+};
+
+/// Per-aid-source fusion diagnostics (PX4 EKF2's estimator_aid_source style).
+struct AidSourceStatus {
+  double innovation = 0.0;            ///< Last measurement minus prediction.
+  double innovation_variance = 0.0;   ///< Its predicted variance.
+  double test_ratio = 0.0;            ///< innovation^2 / (gate^2 variance); > 1 rejects.
+  bool rejected = false;              ///< True when the last sample was gated out.
+  long fused_count = 0;               ///< Samples fused so far.
+  long rejected_count = 0;            ///< Samples rejected so far.
+};
+
+}  // namespace ridgeline::gnc

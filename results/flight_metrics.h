@@ -1,0 +1,61 @@
+#pragma once
+/// @file
+/// Per-flight terrain-following metrics (definitions in docs/metrics.md).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "results/flight_trace.h"
+#include "world/field_error.h"
+
+namespace ridgeline::results {
+
+/// Parameters of the metric definitions.
+struct FlightMetricsConfig {
+  /// A change of the true terrain height under the vehicle larger than this
+  /// between consecutive samples is a terrain-step event [m].
+  double step_threshold_m = 0.1;
+  /// Settled means |clearance - set clearance| <= this band [m] (about 10% of
+  /// the paper's 0.48 m carton, twice the Lidar-Lite's accuracy).
+  double settle_band_m = 0.05;
+  /// ... continuously for this long [s].
+  double settle_hold_s = 0.5;
+
+  template <class Visitor>
+  void VisitFields(Visitor& visitor) {
+    visitor.Optional("step_threshold_m", step_threshold_m);
+    visitor.Optional("settle_band_m", settle_band_m);
+    visitor.Optional("settle_hold_s", settle_hold_s);
+  }
+  FieldErrors Validate() const;
+};
+
+/// One terrain step under the track.
+struct TerrainStepEvent {
+  std::string kind;             ///< "step_up" (terrain rises) or "step_down".
+  double time_s = 0.0;          ///< When the true terrain under the vehicle stepped [s].
+  double x_m = 0.0;             ///< Vehicle x at that time, world [m].
+  double step_m = 0.0;          ///< Signed terrain change [m] (> 0 up).
+  bool settled = false;         ///< Settled before the next event or the end of the flight.
+  /// Adjustment time: from time_s to the start of the first settle_hold_s
+  /// window inside the band [s]; empty when not settled.
+  std::optional<double> adjustment_time_s;
+  double overshoot_m = 0.0;     ///< Largest excursion past the set clearance in the step's direction [m], >= 0.
+};
+
+/// Metrics of one flight.
+struct FlightMetrics {
+  std::vector<TerrainStepEvent> events;  ///< In time order.
+  double min_clearance_m = 0.0;          ///< Minimum true clearance [m].
+  double rms_tracking_error_m = 0.0;     ///< RMS of clearance - set clearance [m].
+  double max_tracking_error_m = 0.0;     ///< Max |clearance - set clearance| [m].
+  double motor_saturation_time_s = 0.0;  ///< Time with an allocation at a rotor limit [s].
+};
+
+/// Computes the metrics of `trace` flown at set clearance `set_clearance_m`.
+/// `trace` must be in time order with a fixed step; an empty trace gives zeros.
+FlightMetrics ComputeFlightMetrics(const FlightTrace& trace, double set_clearance_m,
+                                   const FlightMetricsConfig& config);
+
+}  // namespace ridgeline::results

@@ -1,0 +1,27 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable per module, mirrored after the module folders.
+function(ridgeline_add_test_suite name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  ridgeline_configure_target(${name})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBRARIES} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    RIDGELINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    RIDGELINE_BINARY="$<TARGET_FILE:ridgeline>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+file(GLOB world_tests CONFIGURE_DEPENDS world/*_test.cc)
+file(GLOB vehicle_tests CONFIGURE_DEPENDS vehicle/*_test.cc)
+file(GLOB gnc_tests CONFIGURE_DEPENDS gnc/*_test.cc)
+file(GLOB results_tests CONFIGURE_DEPENDS results/*_test.cc)
+file(GLOB campaigns_tests CONFIGURE_DEPENDS campaigns/*_test.cc)
+
+ridgeline_add_test_suite(world_tests SOURCES ${world_tests} LIBRARIES Ridgeline::world Ridgeline::Bullet Ridgeline::OctoMap)
+ridgeline_add_test_suite(vehicle_tests SOURCES ${vehicle_tests} LIBRARIES Ridgeline::vehicle)
+ridgeline_add_test_suite(gnc_tests SOURCES ${gnc_tests} LIBRARIES Ridgeline::gnc)
+ridgeline_add_test_suite(results_tests SOURCES ${results_tests} LIBRARIES Ridgeline::results)
+ridgeline_add_test_suite(campaigns_tests SOURCES ${campaigns_tests} LIBRARIES Ridgeline::campaigns)
+add_dependencies(campaigns_tests ridgeline)

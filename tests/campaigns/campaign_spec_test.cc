@@ -1,0 +1,116 @@
+#include "campaigns/campaign_spec.h"
+
+#include <gtest/gtest.h>
+
+#include "campaigns/spec_json.h"
+#include "test_paths.h"
+
+namespace ridgeline::campaigns {
+namespace {
+
+nlohmann::json MinimalSpec() {
+  return nlohmann::json::parse(R"({
+    "name": "t", "seed": 1, "flights": 2,
+    "scenario": {
+      "world": {"boxes": [{"center_xy_m": [4.6, 0.0], "size_m": [1.2, 0.8, 0.48]}]},
+      "mission": {"start_xy_m": [0, 0], "heading_deg": 0, "speed_m_s": 0.5, "set_clearance_m": 1.9, "duration_s": 5}
+    },
+    "variants": {"pid": {"gnc.height.controller": "pid"}, "cascade": {}}
+  })");
+}
+
+/// The single message of the SpecError `document` raises.
+std::vector<std::string> Problems(const nlohmann::json& document) {
+  try {
+    ParseCampaignSpec(document, "spec.json");
+  } catch (const SpecError& error) {
+    return error.messages();
+  }
+  return {};
+}
+
+TEST(CampaignSpecTest, ShippedCartonBoxSpecIsValidWithBothPaperControllers) {
+  const CampaignSpec spec = LoadCampaignSpec(test::SourcePath("campaigns/specs/carton_box.json"));
+  EXPECT_EQ(spec.name, "carton_box");
+  EXPECT_EQ(spec.flights, 10);
+  ASSERT_NE(spec.FindVariant("pid"), nullptr);
+  ASSERT_NE(spec.FindVariant("cascade"), nullptr);
+  EXPECT_EQ(spec.FindVariant("pid")->scenario.gnc.height.controller, "pid");
+  EXPECT_EQ(spec.FindVariant("cascade")->scenario.gnc.height.controller, "cascade");
+  EXPECT_DOUBLE_EQ(spec.FindVariant("pid")->scenario.vehicle.mass_kg, 1.12);
+}
+
+TEST(CampaignSpecTest, DefaultsAreFilledIntoTheResolvedScenario) {
+  const CampaignSpec spec = ParseCampaignSpec(MinimalSpec(), "spec.json");
+  EXPECT_DOUBLE_EQ(spec.scenario_json["vehicle"]["thrust_coefficient"].get<double>(), 1.394e-7);
+  EXPECT_DOUBLE_EQ(spec.scenario_json["gnc"]["height"]["cascade"]["inner"]["kp"].get<double>(), 0.037975);
+  EXPECT_EQ(spec.variants.size(), 2u);
+}
+
+TEST(CampaignSpecTest, GivenMissingFieldThenErrorNamesFileAndPath) {
+  nlohmann::json document = MinimalSpec();
+  document["scenario"]["mission"].erase("set_clearance_m");
+  const auto problems = Problems(document);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_EQ(problems[0], "spec.json: /scenario/mission/set_clearance_m: missing required field");
+}
+
+TEST(CampaignSpecTest, GivenMistypedFieldNameThenItIsRefusedAsUnknown) {
+  nlohmann::json document = MinimalSpec();
+  document["scenario"]["vehicle"] = {{"mass_kgg", 1.2}};
+  const auto problems = Problems(document);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("spec.json: /scenario/vehicle/mass_kgg: unknown field"), std::string::npos);
+}
+
+TEST(CampaignSpecTest, GivenWrongTypeThenErrorSaysWhatWasExpectedAndFound) {
+  nlohmann::json document = MinimalSpec();
+  document["scenario"]["mission"]["speed_m_s"] = "fast";
+  const auto problems = Problems(document);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_EQ(problems[0], "spec.json: /scenario/mission/speed_m_s: expected a number, found string \"fast\"");
+}
+
+TEST(CampaignSpecTest, GivenNegativeCountOrOutOfRangeValueThenRefusedWithPath) {
+  nlohmann::json document = MinimalSpec();
+  document["flights"] = -3;
+  document["scenario"]["world"]["octomap_resolution_m"] = -0.05;
+  const auto problems = Problems(document);
+  ASSERT_EQ(problems.size(), 2u);
+  EXPECT_NE(problems[0].find("/flights: expected an integer in [1, 10000000], found number -3"), std::string::npos);
+  EXPECT_NE(problems[1].find("/scenario/world/octomap_resolution_m: expected a number in [0.005, 1], found -0.05"),
+            std::string::npos);
+}
+
+TEST(CampaignSpecTest, GivenVariantWithUnknownPathOrWrongTypeThenRefused) {
+  nlohmann::json document = MinimalSpec();
+  document["variants"]["pid"] = {{"gnc.heigth.controller", "pid"}};
+  document["variants"]["cascade"] = {{"mission.speed_m_s", "slow"}};
+  const auto problems = Problems(document);
+  ASSERT_EQ(problems.size(), 2u);
+  EXPECT_NE(problems[0].find("/variants/cascade/mission.speed_m_s: expected the type of number"), std::string::npos);
+  EXPECT_NE(problems[1].find("/variants/pid/gnc.heigth.controller: unknown scenario path"), std::string::npos);
+}
+
+TEST(CampaignSpecTest, GivenVariantNamingUnknownControllerThenRefused) {
+  nlohmann::json document = MinimalSpec();
+  document["variants"]["pid"] = {{"gnc.height.controller", "pdi"}};
+  const auto problems = Problems(document);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("/variants/pid: makes the scenario invalid"), std::string::npos);
+  EXPECT_NE(problems[0].find("/scenario/gnc/height/controller: expected \"pid\" or \"cascade\", found \"pdi\""),
+            std::string::npos);
+}
+
+TEST(CampaignSpecTest, GivenUnreadableOrMalformedFileThenRefusedWithFileName) {
+  EXPECT_THROW(LoadCampaignSpec("/nonexistent/spec.json"), SpecError);
+  try {
+    LoadCampaignSpec(test::SourcePath("tests/campaigns/data/bad_json.json"));
+    FAIL() << "expected SpecError";
+  } catch (const SpecError& error) {
+    EXPECT_NE(std::string(error.what()).find("bad_json.json: invalid JSON"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace ridgeline::campaigns

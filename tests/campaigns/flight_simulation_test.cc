@@ -1,0 +1,102 @@
+#include "campaigns/flight_simulation.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "campaigns/campaign_spec.h"
+#include "test_paths.h"
+
+namespace ridgeline::campaigns {
+namespace {
+
+ScenarioSpec FlatHover(const std::string& controller) {
+  ScenarioSpec scenario;
+  scenario.world.x_range_m = Eigen::Vector2d(-5.0, 5.0);
+  scenario.mission.speed_m_s = 0.0;
+  scenario.mission.duration_s = 10.0;
+  scenario.sensors.rangefinder.noise_std_m = 0.0;
+  scenario.sensors.rangefinder.resolution_m = 0.0;
+  scenario.sensors.imu.accel_noise_density_m_s2_sqrt_hz = 0.0;
+  scenario.sensors.imu.gyro_noise_density_rad_s_sqrt_hz = 0.0;
+  scenario.sensors.barometer.noise_std_m = 0.0;
+  scenario.gnc.height.controller = controller;
+  return scenario;
+}
+
+TEST(FlightSimulationTest, GivenNoiseOffWhenHoveringTenSecondsUnderEitherControllerThenHeightHoldsWithinOneMillimetre) {
+  for (const std::string controller : {"pid", "cascade"}) {
+    const ScenarioSpec scenario = FlatHover(controller);
+    ASSERT_TRUE(scenario.Validate().empty());
+    results::FlightTrace trace;
+    const FlightSummary summary = FlyFlight(scenario, FlightSeed{1, 0}, &trace);
+    EXPECT_EQ(summary.outcome, "completed");
+    double worst = 0.0;
+    for (const auto& sample : trace) worst = std::max(worst, std::abs(sample.clearance_m - 1.9));
+    EXPECT_LT(worst, 1e-3) << controller;
+    EXPECT_NEAR(trace.back().time_s, 10.0, 1e-9);
+  }
+}
+
+TEST(FlightSimulationTest, SameSeedGivesIdenticalFlightsAndAnotherSeedDiffers) {
+  const CampaignSpec spec = LoadCampaignSpec(test::SourcePath("campaigns/specs/carton_box.json"));
+  const ScenarioSpec& scenario = spec.FindVariant("cascade")->scenario;
+  const nlohmann::json a = SummaryToJson(FlyFlight(scenario, FlightSeed{spec.seed, 3}));
+  const nlohmann::json b = SummaryToJson(FlyFlight(scenario, FlightSeed{spec.seed, 3}));
+  const nlohmann::json c = SummaryToJson(FlyFlight(scenario, FlightSeed{spec.seed, 4}));
+  EXPECT_EQ(a.dump(), b.dump());
+  EXPECT_NE(a.dump(), c.dump());
+}
+
+struct CartonResults {
+  std::vector<double> adjustment_times;
+  int unsettled = 0;
+  int events = 0;
+  int crashes = 0;
+  double min_clearance = 1e9;
+};
+
+CartonResults FlyCarton(const CampaignSpec& spec, const std::string& variant) {
+  CartonResults results;
+  for (int flight = 0; flight < spec.flights; ++flight) {
+    const FlightSummary summary =
+        FlyFlight(spec.FindVariant(variant)->scenario, FlightSeed{spec.seed, static_cast<std::uint64_t>(flight)});
+    results.crashes += summary.outcome == "crashed";
+    results.min_clearance = std::min(results.min_clearance, summary.metrics.min_clearance_m);
+    for (const auto& event : summary.metrics.events) {
+      ++results.events;
+      if (event.settled) {
+        results.adjustment_times.push_back(*event.adjustment_time_s);
+      } else {
+        ++results.unsettled;
+      }
+    }
+  }
+  return results;
+}
+
+TEST(FlightSimulationTest, GivenCartonBoxWithNoiseWhenBothControllersFlyTenPassesThenNoneTouchesAndCascadeAdjustsFaster) {
+  const CampaignSpec spec = LoadCampaignSpec(test::SourcePath("campaigns/specs/carton_box.json"));
+  const CartonResults pid = FlyCarton(spec, "pid");
+  const CartonResults cascade = FlyCarton(spec, "cascade");
+  // Each flight crosses the box once: a step up and a step down.
+  EXPECT_EQ(pid.events, 20);
+  EXPECT_EQ(cascade.events, 20);
+  EXPECT_EQ(pid.crashes + cascade.crashes, 0);
+  // Clearance stays well above the vehicle's half height (6 cm) over the box.
+  EXPECT_GT(pid.min_clearance, 1.0);
+  EXPECT_GT(cascade.min_clearance, 1.0);
+  // The cascade settles every event; an unsettled PID event counts as slower than any settled one.
+  EXPECT_EQ(cascade.unsettled, 0);
+  const double cascade_worst = *std::max_element(cascade.adjustment_times.begin(), cascade.adjustment_times.end());
+  for (double t : pid.adjustment_times) EXPECT_GT(t, cascade_worst);
+  double cascade_mean = 0.0;
+  for (double t : cascade.adjustment_times) cascade_mean += t / static_cast<double>(cascade.adjustment_times.size());
+  double pid_mean = 0.0;
+  for (double t : pid.adjustment_times) pid_mean += t / static_cast<double>(pid.adjustment_times.size());
+  EXPECT_LT(cascade_mean, pid_mean);
+}
+
+}  // namespace
+}  // namespace ridgeline::campaigns
