@@ -14,7 +14,12 @@ target_link_libraries(ridgeline_campaigns
   PUBLIC Ridgeline::gnc Ridgeline::results Ridgeline::world nlohmann_json::nlohmann_json
   PRIVATE TBB::tbb)
 
-add_executable(ridgeline cli/ridgeline_main.cc cli/command_line.cc)
+add_executable(ridgeline
+  cli/command_line.cc
+  cli/fly_command.cc
+  cli/ridgeline_main.cc
+  cli/run_command.cc
+  cli/validate_command.cc)
 ridgeline_configure_target(ridgeline)
 target_link_libraries(ridgeline PRIVATE Ridgeline::campaigns)
 set_target_properties(ridgeline PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")

@@ -1,5 +1,7 @@
 #include "campaigns/cli/command_line.h"
 
+#include "campaigns/cli/commands.h"
+
 #include <charconv>
 
 namespace ridgeline::cli {
@@ -56,6 +58,26 @@ long long CommandLine::Integer(const std::string& name, long long fallback, long
                      std::to_string(high) + "], found \"" + *text + "\"");
   }
   return value;
+}
+
+std::string RequireOneSpec(const std::vector<std::string>& positionals, const char* command) {
+  if (positionals.size() != 1) throw UsageError(std::string(command) + " takes exactly one SPEC file");
+  return positionals[0];
+}
+
+std::vector<std::string> SplitComma(const std::string& text) {
+  std::vector<std::string> parts;
+  std::string current;
+  for (const char c : text) {
+    if (c == ',') {
+      if (!current.empty()) parts.push_back(current);
+      current.clear();
+    } else {
+      current += c;
+    }
+  }
+  if (!current.empty()) parts.push_back(current);
+  return parts;
 }
 
 }  // namespace ridgeline::cli

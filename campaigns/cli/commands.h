@@ -1,0 +1,34 @@
+#pragma once
+/// @file
+/// The subcommands of the `ridgeline` tool. Each lives in its own
+/// <name>_command.cc and is listed in ridgeline_main.cc's command table.
+///
+/// Exit codes (sysexits-style so CI can tell them apart): 0 success,
+/// 1 a gate failed, 2 gates inconclusive, 64 usage error, 65 input refused
+/// (bad spec or data), 70 internal error, 73 output cannot be created.
+
+#include <string>
+#include <vector>
+
+namespace ridgeline::cli {
+
+inline constexpr int kExitUsage = 64;
+inline constexpr int kExitInput = 65;
+inline constexpr int kExitInternal = 70;
+inline constexpr int kExitCannotCreate = 73;
+
+/// A subcommand: receives the arguments after its name, returns the exit
+/// code. May throw UsageError (exit 64), campaigns::SpecError (exit 65) or
+/// any std::exception (exit 70); ridgeline_main.cc maps them.
+using Command = int (*)(const std::vector<std::string>& arguments);
+
+int FlyCommand(const std::vector<std::string>& arguments);
+int RunCommand(const std::vector<std::string>& arguments);
+int ValidateCommand(const std::vector<std::string>& arguments);
+
+/// The single SPEC positional of `command`. @throws UsageError otherwise.
+std::string RequireOneSpec(const std::vector<std::string>& positionals, const char* command);
+/// "a,b,,c" -> {"a", "b", "c"}.
+std::vector<std::string> SplitComma(const std::string& text);
+
+}  // namespace ridgeline::cli

@@ -1,0 +1,72 @@
+#include "campaigns/cli/commands.h"
+
+#include <fstream>
+#include <iostream>
+
+#include "campaigns/campaign_spec.h"
+#include "campaigns/cli/command_line.h"
+#include "campaigns/flight_simulation.h"
+
+namespace ridgeline::cli {
+namespace {
+
+void PrintHumanSummary(const nlohmann::json& summary, std::ostream& out) {
+  out << "outcome: " << summary["outcome"].get<std::string>() << "  flown: " << summary["flown_s"] << " s"
+      << "  min clearance: " << summary["min_clearance_m"] << " m\n";
+  for (const nlohmann::json& event : summary["events"]) {
+    out << "  " << event["kind"].get<std::string>() << " at t=" << event["t_s"] << " s, x=" << event["x_m"]
+        << " m: adjustment " << (event["settled"].get<bool>() ? event["adjustment_time_s"].dump() + " s" : "unsettled")
+        << ", overshoot " << event["overshoot_m"] << " m\n";
+  }
+}
+
+}  // namespace
+
+int FlyCommand(const std::vector<std::string>& arguments) {
+  const CommandLine line(arguments, {"variant", "seed", "flight", "trace"}, {"json"});
+  const std::string spec_path = RequireOneSpec(line.positionals(), "fly");
+  const auto variant_name = line.Value("variant");
+  const campaigns::CampaignSpec spec = campaigns::LoadCampaignSpec(spec_path);
+  std::string chosen;
+  if (variant_name) {
+    chosen = *variant_name;
+  } else if (spec.variants.size() == 1) {
+    chosen = spec.variants[0].name;
+  } else {
+    throw UsageError("fly needs --variant (one of the spec's variants)");
+  }
+  const campaigns::VariantSpec* variant = spec.FindVariant(chosen);
+  if (variant == nullptr) {
+    std::string names;
+    for (const auto& v : spec.variants) names += (names.empty() ? "" : ", ") + v.name;
+    throw UsageError("unknown variant \"" + chosen + "\" (the spec has: " + names + ")");
+  }
+  campaigns::FlightSeed seed;
+  seed.campaign_seed = line.Value("seed") ? static_cast<std::uint64_t>(line.Integer("seed", 0, 0, (1LL << 62))) : spec.seed;
+  seed.flight_index = static_cast<std::uint64_t>(line.Integer("flight", 0, 0, campaigns::CampaignSpec::kMaxFlights - 1));
+
+  results::FlightTrace trace;
+  const auto trace_path = line.Value("trace");
+  const campaigns::FlightSummary summary =
+      campaigns::FlyFlight(variant->scenario, seed, trace_path ? &trace : nullptr);
+  nlohmann::json json = campaigns::SummaryToJson(summary);
+  json["variant"] = variant->name;
+  json["seed"] = seed.campaign_seed;
+  json["flight"] = seed.flight_index;
+  if (trace_path) {
+    std::ofstream file(*trace_path);
+    if (!file) {
+      std::cerr << "ridgeline: " << *trace_path << ": cannot create trace file\n";
+      return kExitCannotCreate;
+    }
+    results::WriteTraceCsv(trace, file);
+  }
+  if (line.Has("json")) {
+    std::cout << json.dump(2) << "\n";
+  } else {
+    PrintHumanSummary(json, std::cout);
+  }
+  return 0;
+}
+
+}  // namespace ridgeline::cli
