@@ -4,6 +4,13 @@ add_library(ridgeline_campaigns
   atomic_file.cc
   campaign_runner.cc
   campaign_spec.cc
+  dispersion.cc
+  flight_deadline.cc
+  progress_reporter.cc
+  record_store.cc
+  shard_selection.cc
+  campaign_merge.cc
+  flight_replay.cc
   flight_simulation.cc
   scenario_spec.cc
   spec_json.cc)
@@ -17,6 +24,8 @@ target_link_libraries(ridgeline_campaigns
 add_executable(ridgeline
   cli/command_line.cc
   cli/fly_command.cc
+  cli/merge_command.cc
+  cli/replay_command.cc
   cli/ridgeline_main.cc
   cli/run_command.cc
   cli/validate_command.cc)

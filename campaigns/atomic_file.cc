@@ -42,4 +42,46 @@ void WriteFileAtomically(const std::string& path, const std::string& content) {
   }
 }
 
+AtomicFileWriter::AtomicFileWriter(std::string path)
+    : path_(std::move(path)), temporary_(path_ + ".tmp." + std::to_string(::getpid())) {
+  descriptor_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (descriptor_ < 0) throw std::runtime_error(path_ + ": cannot create file: " + std::strerror(errno));
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+  if (descriptor_ >= 0) {
+    ::close(descriptor_);
+    ::unlink(temporary_.c_str());
+  }
+}
+
+void AtomicFileWriter::Write(const std::string& text) {
+  const char* data = text.data();
+  std::size_t remaining = text.size();
+  while (remaining > 0) {
+    const ssize_t written = ::write(descriptor_, data, remaining);
+    if (written < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error(path_ + ": cannot write file: " + std::strerror(errno));
+    }
+    data += written;
+    remaining -= static_cast<std::size_t>(written);
+  }
+}
+
+void AtomicFileWriter::Commit() {
+  const int descriptor = descriptor_;
+  descriptor_ = -1;
+  if (::fsync(descriptor) != 0 || ::close(descriptor) != 0) {
+    const std::string reason = std::strerror(errno);
+    ::unlink(temporary_.c_str());
+    throw std::runtime_error(path_ + ": cannot flush file: " + reason);
+  }
+  if (::rename(temporary_.c_str(), path_.c_str()) != 0) {
+    const std::string reason = std::strerror(errno);
+    ::unlink(temporary_.c_str());
+    throw std::runtime_error(path_ + ": cannot rename into place: " + reason);
+  }
+}
+
 }  // namespace ridgeline::campaigns

@@ -1,84 +1,192 @@
 #include "campaigns/campaign_runner.h"
 
-#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
-#include <cstdio>
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <stdexcept>
 
 #include "campaigns/atomic_file.h"
+#include "campaigns/flight_deadline.h"
 #include "campaigns/flight_simulation.h"
+#include "campaigns/progress_reporter.h"
+#include "campaigns/record_store.h"
 #include "campaigns/version.h"
 
 namespace ridgeline::campaigns {
+namespace fs = std::filesystem;
 namespace {
 
-std::string RecordName(int index) {
-  char buffer[16];
-  std::snprintf(buffer, sizeof(buffer), "%06d.json", index);
-  return buffer;
+nlohmann::json ErrorResult(const std::string& message, int attempts) {
+  nlohmann::json result = SummaryToJson(FlightSummary{});
+  result["outcome"] = "infrastructure_error";
+  result["crashed"] = false;
+  result["error"] = message;
+  result["attempts"] = attempts;
+  return result;
 }
 
-nlohmann::json Range(const std::vector<double>& values) {
-  if (values.empty()) return {{"count", 0}, {"min", nullptr}, {"max", nullptr}, {"mean", nullptr}};
-  double sum = 0.0;
-  for (double v : values) sum += v;
-  return {{"count", values.size()},
-          {"min", *std::min_element(values.begin(), values.end())},
-          {"max", *std::max_element(values.begin(), values.end())},
-          {"mean", sum / static_cast<double>(values.size())}};
+/// Removes temporary files a killed run left behind in `directory`.
+void RemoveStaleTemporaries(const fs::path& directory) {
+  std::error_code error;
+  if (!fs::is_directory(directory, error)) return;
+  for (const fs::directory_entry& entry : fs::directory_iterator(directory, error)) {
+    if (entry.path().filename().string().find(".tmp.") != std::string::npos) fs::remove(entry.path(), error);
+  }
+}
+
+std::string FormatJsonCell(const nlohmann::json& value) {
+  if (value.is_string()) return value.dump();  // quoted; CSV-safe for names without quotes
+  return value.dump();
 }
 
 }  // namespace
 
-nlohmann::json FlightRecord(const CampaignSpec& spec, const VariantSpec& variant, int index) {
-  const FlightSummary summary =
-      FlyFlight(variant.scenario, FlightSeed{spec.seed, static_cast<std::uint64_t>(index)});
+nlohmann::json MakeManifest(const CampaignSpec& spec, int flights, const std::vector<std::string>& variants,
+                            const ShardSpec& shard, bool dry_run) {
+  nlohmann::json manifest;
+  const nlohmann::json resolved = spec.ToResolvedJson();
+  manifest["format"] = "ridgeline-campaign-1";
+  manifest["ridgeline_version"] = kVersion;
+  manifest["git_revision"] = kGitRevision;
+  manifest["campaign"] = spec.name;
+  manifest["seed"] = spec.seed;
+  manifest["spec_hash"] = ContentHash(resolved.dump());
+  manifest["flights_per_variant"] = flights;
+  manifest["variants"] = variants;
+  manifest["counts"] = {{"variants", variants.size()},
+                        {"flights_per_variant", flights},
+                        {"records", variants.size() * static_cast<std::size_t>(flights)},
+                        {"dispersions", spec.dispersions.size()}};
+  if (shard.count > 1) manifest["shard"] = {{"index", shard.index}, {"count", shard.count}};
+  if (dry_run) manifest["dry_run"] = true;
+  manifest["spec"] = resolved;
+  return manifest;
+}
+
+nlohmann::json FlyRecord(const CampaignSpec& spec, const VariantSpec& variant, int index, int max_attempts,
+                         double wall_time_limit_s, results::FlightTrace* trace) {
   nlohmann::json record;
   record["campaign"] = spec.name;
   record["variant"] = variant.name;
   record["flight"] = index;
   record["seed"] = spec.seed;
-  record["result"] = SummaryToJson(summary);
+  FlightSetup setup;
+  try {
+    setup = PrepareFlight(spec, variant, index, DrawParameters(spec, index));
+  } catch (const std::exception& error) {
+    record["parameters"] = nlohmann::json::object();
+    record["world_hash"] = nullptr;
+    record["result"] = ErrorResult(std::string("drawing the parameters failed: ") + error.what(), 1);
+    return record;
+  }
+  record["parameters"] = setup.parameters;
+  record["world_hash"] = ContentHash(setup.scenario_json["world"].dump());
+  if (!setup.problems.empty()) {
+    std::string message = "the drawn parameters make the scenario invalid:";
+    for (const std::string& problem : setup.problems) message += " " + problem + ";";
+    record["result"] = ErrorResult(message, 1);
+    return record;
+  }
+  std::string last_error;
+  const int attempts = std::max(1, max_attempts);
+  for (int attempt = 1; attempt <= attempts; ++attempt) {
+    try {
+      const ScopedFlightDeadline deadline(wall_time_limit_s);
+      const FlightSummary summary =
+          FlyFlight(setup.scenario, FlightSeed{spec.seed, static_cast<std::uint64_t>(index)}, trace);
+      record["result"] = SummaryToJson(summary);
+      return record;
+    } catch (const std::exception& error) {
+      last_error = error.what();
+    }
+  }
+  record["result"] = ErrorResult(last_error, attempts);
   return record;
 }
 
-nlohmann::json SummariseVariant(const std::vector<nlohmann::json>& records) {
-  std::vector<double> adjustment_all, adjustment_up, adjustment_down, min_clearance;
-  int completed = 0, crashed = 0, diverged = 0, unsettled = 0, events = 0;
-  for (const nlohmann::json& record : records) {
-    const nlohmann::json& result = record["result"];
-    const std::string outcome = result["outcome"];
-    completed += outcome == "completed";
-    crashed += outcome == "crashed";
-    diverged += outcome == "diverged";
-    min_clearance.push_back(result["min_clearance_m"].get<double>());
-    for (const nlohmann::json& event : result["events"]) {
-      ++events;
-      if (!event["settled"].get<bool>()) {
-        ++unsettled;
-        continue;
-      }
-      const double time = event["adjustment_time_s"].get<double>();
-      adjustment_all.push_back(time);
-      (event["kind"] == "step_up" ? adjustment_up : adjustment_down).push_back(time);
-    }
+nlohmann::json FlightRecord(const CampaignSpec& spec, const VariantSpec& variant, int index) {
+  return FlyRecord(spec, variant, index);
+}
+
+void VariantSummaryAccumulator::Range::Add(double value) {
+  if (count == 0) {
+    min = max = value;
+  } else {
+    min = std::min(min, value);
+    max = std::max(max, value);
   }
+  sum += value;
+  ++count;
+}
+
+nlohmann::json VariantSummaryAccumulator::Range::ToJson() const {
+  if (count == 0) return {{"count", 0}, {"min", nullptr}, {"max", nullptr}, {"mean", nullptr}};
+  return {{"count", count}, {"min", min}, {"max", max}, {"mean", sum / static_cast<double>(count)}};
+}
+
+void VariantSummaryAccumulator::Add(const nlohmann::json& record) {
+  const nlohmann::json& result = record["result"];
+  const std::string outcome = result["outcome"];
+  ++flights_;
+  completed_ += outcome == "completed";
+  crashed_ += outcome == "crashed";
+  diverged_ += outcome == "diverged";
+  errors_ += outcome == "infrastructure_error";
+  if (outcome == "infrastructure_error") return;
+  if (result["min_clearance_m"].is_number()) min_clearance_.Add(result["min_clearance_m"].get<double>());
+  for (const nlohmann::json& event : result["events"]) {
+    ++events_;
+    if (!event["settled"].get<bool>()) {
+      ++unsettled_;
+      continue;
+    }
+    const double time = event["adjustment_time_s"].get<double>();
+    adjustment_all_.Add(time);
+    (event["kind"] == "step_up" ? adjustment_up_ : adjustment_down_).Add(time);
+  }
+}
+
+nlohmann::json VariantSummaryAccumulator::ToJson() const {
   nlohmann::json summary;
-  summary["flights"] = records.size();
-  summary["completed"] = completed;
-  summary["crashed"] = crashed;
-  summary["diverged"] = diverged;
-  summary["events"] = events;
-  summary["unsettled_events"] = unsettled;
-  summary["adjustment_time_s"] = Range(adjustment_all);
-  summary["adjustment_time_step_up_s"] = Range(adjustment_up);
-  summary["adjustment_time_step_down_s"] = Range(adjustment_down);
-  summary["min_clearance_m"] = Range(min_clearance);
+  summary["flights"] = flights_;
+  summary["completed"] = completed_;
+  summary["crashed"] = crashed_;
+  summary["diverged"] = diverged_;
+  summary["infrastructure_errors"] = errors_;
+  summary["events"] = events_;
+  summary["unsettled_events"] = unsettled_;
+  summary["adjustment_time_s"] = adjustment_all_.ToJson();
+  summary["adjustment_time_step_up_s"] = adjustment_up_.ToJson();
+  summary["adjustment_time_step_down_s"] = adjustment_down_.ToJson();
+  summary["min_clearance_m"] = min_clearance_.ToJson();
+  return summary;
+}
+
+nlohmann::json SummariseVariant(const std::vector<nlohmann::json>& records) {
+  VariantSummaryAccumulator accumulator;
+  for (const nlohmann::json& record : records) accumulator.Add(record);
+  return accumulator.ToJson();
+}
+
+nlohmann::json SummariseDirectory(const std::string& directory) {
+  const RecordStore store(directory);
+  nlohmann::json summary;
+  summary["campaign"] = store.manifest()["campaign"];
+  summary["seed"] = store.manifest()["seed"];
+  summary["variants"] = nlohmann::json::object();
+  for (const std::string& variant : store.variants()) {
+    VariantSummaryAccumulator accumulator;
+    for (int flight = store.shard_index(); flight < store.flights_per_variant(); flight += store.shard_count()) {
+      if (const auto record = store.Read(variant, flight)) accumulator.Add(*record);
+    }
+    summary["variants"][variant] = accumulator.ToJson();
+  }
   return summary;
 }
 
@@ -90,70 +198,164 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
     for (const std::string& name : options.variants) {
       const VariantSpec* variant = spec.FindVariant(name);
       if (variant == nullptr) throw std::invalid_argument("unknown variant \"" + name + "\" in " + spec.source);
-      variants.push_back(variant);
+      if (std::find(variants.begin(), variants.end(), variant) == variants.end()) variants.push_back(variant);
     }
   }
   if (options.threads < 0) throw std::invalid_argument("--threads must be >= 0");
   if (options.flights < 0 || options.flights > CampaignSpec::kMaxFlights) {
     throw std::invalid_argument("--flights must be in [1, " + std::to_string(CampaignSpec::kMaxFlights) + "]");
   }
+  if (options.shard.count < 1 || options.shard.index < 0 || options.shard.index >= options.shard.count) {
+    throw std::invalid_argument("--shard I/N needs 0 <= I < N");
+  }
+  if (options.resume && options.force) throw std::invalid_argument("--resume and --force exclude each other");
   const int flights = options.flights > 0 ? options.flights : spec.flights;
+  std::vector<std::string> variant_names;
+  for (const VariantSpec* variant : variants) variant_names.push_back(variant->name);
+  const nlohmann::json manifest = MakeManifest(spec, flights, variant_names, options.shard, options.dry_run);
+  const std::string manifest_text = manifest.dump(2) + "\n";
 
-  namespace fs = std::filesystem;
   const fs::path root(options.output_directory);
   std::error_code error;
+  const bool has_manifest = fs::exists(root / "manifest.json", error);
   if (fs::exists(root, error)) {
     if (!fs::is_directory(root, error)) throw std::runtime_error(root.string() + ": exists and is not a directory");
-    if (!fs::is_empty(root, error) && !options.force) {
-      throw std::runtime_error(root.string() + ": output directory is not empty (use --force to overwrite)");
+    if (options.resume) {
+      if (!has_manifest) throw std::runtime_error(root.string() + ": nothing to resume (no manifest.json)");
+      const std::string existing = ReadWholeFile(root / "manifest.json");
+      if (existing != manifest_text) {
+        nlohmann::json old_manifest;
+        try {
+          old_manifest = nlohmann::json::parse(existing);
+        } catch (const nlohmann::json::exception&) {
+        }
+        std::string differing;
+        for (const auto& [key, value] : manifest.items()) {
+          if (!old_manifest.contains(key) || old_manifest[key] != value) differing += (differing.empty() ? "" : ", ") + key;
+        }
+        throw std::runtime_error(root.string() + ": cannot resume: its manifest.json differs from this run's in: " +
+                                 differing + " (same spec, --flights, --variants and --shard, and the same build, "
+                                 "are required; use --force to start over)");
+      }
+    } else if (!fs::is_empty(root, error)) {
+      if (!options.force) {
+        throw std::runtime_error(root.string() + ": output directory is not empty (use --resume to continue the "
+                                 "campaign in it or --force to start over)");
+      }
+      if (has_manifest) {
+        // Start over: remove what an earlier run wrote (only Ridgeline's own files).
+        fs::remove_all(root / "flights", error);
+        fs::remove(root / "summary.json", error);
+        fs::remove(root / "parameters.csv", error);
+        fs::remove(root / "manifest.json", error);
+      }
     }
   }
-  for (const VariantSpec* variant : variants) {
-    fs::create_directories(root / "flights" / variant->name, error);
-    if (error) throw std::runtime_error((root / "flights" / variant->name).string() + ": cannot create: " + error.message());
-  }
-
-  nlohmann::json manifest;
-  manifest["ridgeline_version"] = kVersion;
-  manifest["git_revision"] = kGitRevision;
-  manifest["campaign"] = spec.name;
-  manifest["seed"] = spec.seed;
-  manifest["flights_per_variant"] = flights;
-  nlohmann::json variant_names = nlohmann::json::array();
-  for (const VariantSpec* variant : variants) variant_names.push_back(variant->name);
-  manifest["variants"] = variant_names;
-  manifest["spec"] = spec.ToResolvedJson();
-  WriteFileAtomically((root / "manifest.json").string(), manifest.dump(2) + "\n");
-
-  const std::size_t total = variants.size() * static_cast<std::size_t>(flights);
-  std::vector<nlohmann::json> records(total);
-  const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
-  tbb::task_arena arena(threads);
-  arena.execute([&] {
-    tbb::parallel_for(std::size_t{0}, total, [&](std::size_t job) {
-      const VariantSpec& variant = *variants[job / static_cast<std::size_t>(flights)];
-      const int index = static_cast<int>(job % static_cast<std::size_t>(flights));
-      records[job] = FlightRecord(spec, variant, index);
-      WriteFileAtomically((root / "flights" / variant.name / RecordName(index)).string(),
-                          records[job].dump(2) + "\n");
-    });
-  });
+  fs::create_directories(root, error);
+  if (error) throw std::runtime_error(root.string() + ": cannot create: " + error.message());
+  if (!options.resume) WriteFileAtomically((root / "manifest.json").string(), manifest_text);
 
   CampaignRunSummary run;
   run.flights_per_variant = flights;
   run.variants = static_cast<int>(variants.size());
-  run.flights_flown = static_cast<int>(total);
-  run.summary["campaign"] = spec.name;
-  run.summary["seed"] = spec.seed;
-  for (std::size_t v = 0; v < variants.size(); ++v) {
-    const auto begin = records.begin() + static_cast<std::ptrdiff_t>(v * static_cast<std::size_t>(flights));
-    const std::vector<nlohmann::json> variant_records(begin, begin + flights);
-    nlohmann::json variant_summary = SummariseVariant(variant_records);
+  const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
+  tbb::task_arena arena(threads);
+  const ShardSpec shard = options.shard;
+  const long shard_flights = flights > shard.index ? (flights - shard.index + shard.count - 1) / shard.count : 0;
+
+  if (options.dry_run) {
+    AtomicFileWriter csv((root / "parameters.csv").string());
+    std::string header = "flight";
+    for (const DispersionSpec& dispersion : spec.dispersions) header += "," + dispersion.path;
+    csv.Write(header + ",invalid_variants\n");
+    for (long position = 0; position < shard_flights; ++position) {
+      const int flight = shard.index + static_cast<int>(position) * shard.count;
+      std::string row = std::to_string(flight);
+      nlohmann::json parameters;
+      std::string invalid;
+      try {
+        parameters = DrawParameters(spec, flight);
+        for (const DispersionSpec& dispersion : spec.dispersions) row += "," + FormatJsonCell(parameters[dispersion.path]);
+        for (const VariantSpec* variant : variants) {
+          if (!PrepareFlight(spec, *variant, flight, parameters).problems.empty()) {
+            invalid += (invalid.empty() ? "" : ";") + variant->name;
+            ++run.invalid_parameter_sets;
+          }
+        }
+      } catch (const std::exception& draw_error) {
+        for (std::size_t i = 0; i < spec.dispersions.size(); ++i) row += ",";
+        invalid = "draw failed";
+        run.invalid_parameter_sets += static_cast<int>(variants.size());
+      }
+      csv.Write(row + "," + invalid + "\n");
+    }
+    csv.Commit();
+    return run;
+  }
+
+  for (const VariantSpec* variant : variants) {
+    fs::create_directories(root / "flights" / variant->name, error);
+    if (error) throw std::runtime_error((root / "flights" / variant->name).string() + ": cannot create: " + error.message());
+    RemoveStaleTemporaries(root / "flights" / variant->name);
+  }
+
+  // Jobs: all variants of one flight next to each other, flights of this shard ascending.
+  const std::size_t variant_count = variants.size();
+  const std::size_t total = variant_count * static_cast<std::size_t>(shard_flights);
+  auto job_flight = [&](std::size_t job) {
+    return shard.index + static_cast<int>(job / variant_count) * shard.count;
+  };
+  // Resume: keep every record that exists and verifies; anything else is flown again.
+  std::vector<unsigned char> stored(total, 0);
+  long already = 0;
+  if (options.resume) {
+    for (std::size_t job = 0; job < total; ++job) {
+      const fs::path path = root / RecordRelativePath(variants[job % variant_count]->name, job_flight(job));
+      if (!fs::exists(path, error)) continue;
+      try {
+        ParseRecord(ReadWholeFile(path), path.string());
+        stored[job] = 1;
+        ++already;
+      } catch (const RecordError&) {
+        fs::remove(path, error);  // corrupt: fly again
+      }
+    }
+  }
+  run.flights_resumed = static_cast<int>(already);
+
+  std::atomic<long> flown{0};
+  {
+    ProgressReporter progress(static_cast<long>(total), already, options.progress);
+    arena.execute([&] {
+      tbb::parallel_for(
+          tbb::blocked_range<std::size_t>(0, total, 1),
+          [&](const tbb::blocked_range<std::size_t>& range) {
+            for (std::size_t job = range.begin(); job != range.end(); ++job) {
+              if (stored[job] != 0) continue;
+              if (options.stop != nullptr && options.stop->load()) return;
+              const VariantSpec& variant = *variants[job % variant_count];
+              const int flight = job_flight(job);
+              const nlohmann::json record =
+                  SealRecord(FlyRecord(spec, variant, flight, options.max_attempts, options.flight_wall_time_limit_s));
+              WriteFileAtomically((root / RecordRelativePath(variant.name, flight)).string(), RecordFileText(record));
+              flown.fetch_add(1);
+              progress.FlightDone(record["result"]["outcome"] != "completed");
+            }
+          },
+          tbb::simple_partitioner());
+    });
+    progress.Finish();
+  }
+  run.flights_flown = static_cast<int>(flown.load());
+  run.interrupted = already + flown.load() < static_cast<long>(total);
+
+  run.summary = SummariseDirectory(root.string());
+  for (const auto& [name, variant_summary] : run.summary["variants"].items()) {
     run.crashed += variant_summary["crashed"].get<int>();
     run.diverged += variant_summary["diverged"].get<int>();
-    run.summary["variants"][variants[v]->name] = variant_summary;
+    run.infrastructure_errors += variant_summary["infrastructure_errors"].get<int>();
   }
-  WriteFileAtomically((root / "summary.json").string(), run.summary.dump(2) + "\n");
+  if (!run.interrupted) WriteFileAtomically((root / "summary.json").string(), run.summary.dump(2) + "\n");
   return run;
 }
 

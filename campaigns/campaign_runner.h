@@ -1,50 +1,107 @@
 #pragma once
 /// @file
-/// Flies every (variant, flight) of a campaign in parallel on TBB.
+/// Flies every (variant, flight) of a campaign in parallel on TBB, storing
+/// one sealed record per flight (campaigns/record_store.h).
 ///
-/// Output directory layout:
-///   manifest.json                  resolved spec, seed, counts, version, git revision
+/// Output directory layout (docs/campaigns.md):
+///   manifest.json                  resolved spec, spec hash, seed, counts, version, git revision
 ///   flights/<variant>/<index>.json one record per flight (index zero-padded to 6)
-///   summary.json                   per-variant aggregates
-/// Every file is written atomically (campaigns/atomic_file.h). Flight k of
-/// every variant uses the streams of (campaign seed, k), so variants fly the
-/// same noise (common random numbers) and no result depends on the thread
-/// count or completion order.
+///   summary.json                   per-variant aggregates, written once every flight is stored
+///   parameters.csv                 --dry-run only: every flight's drawn parameters
+/// Flight k of every variant uses the streams of (campaign seed, k), so
+/// variants fly the same dispersed scenarios and noise (common random
+/// numbers) and no file depends on the thread count, completion order,
+/// shard split or interruptions (--resume).
 
+#include <atomic>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "campaigns/campaign_spec.h"
+#include "results/flight_trace.h"
 
 namespace ridgeline::campaigns {
 
+/// A deterministic subset of flights: those with flight mod count == index.
+struct ShardSpec {
+  int index = 0;  ///< This shard, 0..count-1.
+  int count = 1;  ///< Number of shards (1 = unsharded).
+  bool Contains(int flight) const { return flight % count == index; }
+};
+
 struct RunOptions {
-  std::string output_directory;        ///< Created if missing; must be empty unless `force`.
+  std::string output_directory;        ///< Created if missing.
   int threads = 0;                     ///< Worker threads; 0 = all cores.
   int flights = 0;                     ///< Flights per variant; 0 = the spec's count.
   std::vector<std::string> variants;   ///< Variants to fly; empty = all.
-  bool force = false;                  ///< Allow a non-empty output directory.
+  bool force = false;                  ///< Start over in a directory that holds files.
+  bool resume = false;                 ///< Continue the campaign already in the directory.
+  bool dry_run = false;                ///< Write manifest.json and parameters.csv only; fly nothing.
+  ShardSpec shard;                     ///< Which flights this process flies.
+  int max_attempts = 3;                ///< Attempts per flight before an infrastructure error is recorded.
+  double flight_wall_time_limit_s = 0.0;  ///< Per-attempt wall-clock limit [s]; 0 = none.
+  const std::atomic<bool>* stop = nullptr;  ///< When set true, no new flight starts (Ctrl-C).
+  bool progress = false;               ///< Report progress on stderr (bar on a terminal, lines otherwise).
 };
 
 struct CampaignRunSummary {
   int flights_per_variant = 0;
   int variants = 0;
-  int flights_flown = 0;   ///< Records written.
-  int crashed = 0;
+  int flights_flown = 0;     ///< Records written by this run.
+  int flights_resumed = 0;   ///< Records already present (--resume) and kept.
+  int crashed = 0;           ///< Over every stored record of this shard.
   int diverged = 0;
-  nlohmann::json summary;  ///< Content of summary.json.
+  int infrastructure_errors = 0;
+  int invalid_parameter_sets = 0;  ///< --dry-run: (flight, variant) pairs whose drawn scenario is invalid.
+  bool interrupted = false;  ///< Stopped by `stop`; summary.json not written.
+  nlohmann::json summary;    ///< Content of summary.json.
 };
 
 /// Runs the campaign.
 /// @throws std::invalid_argument for an unknown variant or a bad option;
-///         std::runtime_error when the output directory is unusable. Both are
-///         raised before any file is written.
+///         std::runtime_error when the output directory is unusable or holds
+///         a different campaign. Both are raised before any file is written.
 CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& options);
 
-/// Record JSON of flight `index` of `variant` (what flights/<variant>/<index>.json holds).
+/// The manifest.json content of a run of `spec` with `flights` flights per
+/// variant of `variants`, for `shard` ("shard" key only when count > 1).
+nlohmann::json MakeManifest(const CampaignSpec& spec, int flights, const std::vector<std::string>& variants,
+                            const ShardSpec& shard, bool dry_run);
+
+/// Flies flight `index` of `variant` and returns its unsealed record:
+/// campaign, variant, flight, seed, parameters, world_hash, result. An
+/// exception in the flight is retried up to `max_attempts` times, then
+/// recorded as outcome "infrastructure_error"; an invalid drawn scenario is
+/// recorded the same way without retry. `trace` (optional) receives the
+/// full-rate trace of the last attempt.
+nlohmann::json FlyRecord(const CampaignSpec& spec, const VariantSpec& variant, int index, int max_attempts = 3,
+                         double wall_time_limit_s = 0.0, results::FlightTrace* trace = nullptr);
+
+/// Record JSON of flight `index` of `variant` (unsealed; FlyRecord with defaults).
 nlohmann::json FlightRecord(const CampaignSpec& spec, const VariantSpec& variant, int index);
+
+/// Streaming aggregate of one variant's records for summary.json.
+class VariantSummaryAccumulator {
+ public:
+  void Add(const nlohmann::json& record);
+  nlohmann::json ToJson() const;
+
+ private:
+  struct Range {
+    long count = 0;
+    double min = 0.0, max = 0.0, sum = 0.0;
+    void Add(double value);
+    nlohmann::json ToJson() const;
+  };
+  long flights_ = 0, completed_ = 0, crashed_ = 0, diverged_ = 0, errors_ = 0, events_ = 0, unsettled_ = 0;
+  Range adjustment_all_, adjustment_up_, adjustment_down_, min_clearance_;
+};
 
 /// Aggregates the records of one variant (in flight order) for summary.json.
 nlohmann::json SummariseVariant(const std::vector<nlohmann::json>& records);
+
+/// summary.json of the campaign directory `directory`, streaming its records.
+nlohmann::json SummariseDirectory(const std::string& directory);
 
 }  // namespace ridgeline::campaigns

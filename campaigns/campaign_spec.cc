@@ -1,5 +1,6 @@
 #include "campaigns/campaign_spec.h"
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -61,6 +62,10 @@ nlohmann::json CampaignSpec::ToResolvedJson() const {
   nlohmann::json variant_json = nlohmann::json::object();
   for (const VariantSpec& variant : variants) variant_json[variant.name] = variant.overrides;
   document["variants"] = variant_json;
+  nlohmann::json dispersion_json = nlohmann::json::object();
+  for (const DispersionSpec& dispersion : dispersions) dispersion_json[dispersion.path] = DispersionToJson(dispersion);
+  document["dispersions"] = dispersion_json;
+  if (!gates.is_null()) document["gates"] = gates;
   return document;
 }
 
@@ -72,10 +77,12 @@ CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string
     diagnostics.Add("", "expected a JSON object, found " + DescribeJson(document));
     ThrowIfAny(diagnostics);
   }
-  static const std::set<std::string> kKnown = {"name", "seed", "flights", "scenario", "variants", "description"};
+  static const std::set<std::string> kKnown = {"name", "seed", "flights", "scenario", "variants",
+                                                 "description", "dispersions", "gates"};
   for (const auto& [key, unused] : document.items()) {
     if (!kKnown.contains(key)) {
-      diagnostics.Add("/" + key, "unknown field (expected one of: description, flights, name, scenario, seed, variants)");
+      diagnostics.Add("/" + key, "unknown field (expected one of: description, dispersions, flights, gates, name, scenario, seed, "
+                                     "variants)");
     }
   }
   auto required = [&](const char* key) -> const nlohmann::json* {
@@ -110,6 +117,12 @@ CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string
   const ScenarioSpec base = ParseScenario(*scenario_node, "/scenario", &diagnostics);
   ThrowIfAny(diagnostics);
   spec.scenario_json = ToJson(base);
+  if (document.contains("gates")) spec.gates = document["gates"];
+  if (document.contains("dispersions")) {
+    const std::string base_directory = std::filesystem::path(source).parent_path().string();
+    spec.dispersions = ParseDispersions(document["dispersions"], spec.scenario_json,
+                                        base_directory.empty() ? "." : base_directory, &diagnostics);
+  }
 
   nlohmann::json variants = nlohmann::json::object();
   if (document.contains("variants")) {
@@ -146,6 +159,14 @@ CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string
         applied = false;
         continue;
       }
+      bool dispersed = false;
+      for (const DispersionSpec& dispersion : spec.dispersions) dispersed |= dispersion.path == dotted;
+      if (dispersed) {
+        diagnostics.Add(override_path, "this path is also dispersed (/dispersions/" + dotted +
+                                           "); a variant may not override a dispersed value");
+        applied = false;
+        continue;
+      }
       if (dotted.empty() || !variant.scenario_json.contains(pointer)) {
         diagnostics.Add(override_path, "unknown scenario path (no field /scenario" + pointer.to_string() + ")");
         applied = false;
@@ -169,6 +190,31 @@ CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string
   }
   ThrowIfAny(diagnostics);
   return spec;
+}
+
+nlohmann::json DrawParameters(const CampaignSpec& spec, int index) {
+  nlohmann::json parameters = nlohmann::json::object();
+  for (const DispersionSpec& dispersion : spec.dispersions) {
+    parameters[dispersion.path] = DrawDispersion(dispersion, spec.seed, static_cast<std::uint64_t>(index));
+  }
+  return parameters;
+}
+
+FlightSetup PrepareFlight(const CampaignSpec& spec, const VariantSpec& variant, int index,
+                          const nlohmann::json& parameters) {
+  FlightSetup setup;
+  setup.parameters = parameters;
+  if (parameters.empty()) {
+    setup.scenario_json = variant.scenario_json;
+    setup.scenario = variant.scenario;
+    return setup;
+  }
+  setup.scenario_json = variant.scenario_json;
+  for (const auto& [dotted, value] : parameters.items()) setup.scenario_json[ToPointer(dotted)] = value;
+  SpecDiagnostics diagnostics(spec.source + " (variant \"" + variant.name + "\", flight " + std::to_string(index) + ")");
+  setup.scenario = ParseScenario(setup.scenario_json, "/scenario", &diagnostics);
+  setup.problems = diagnostics.messages();
+  return setup;
 }
 
 CampaignSpec LoadCampaignSpec(const std::string& path) {

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "campaigns/dispersion.h"
 #include "campaigns/scenario_spec.h"
 
 namespace ridgeline::campaigns {
@@ -35,6 +36,8 @@ struct CampaignSpec {
   int flights = 0;               ///< Flights per variant, 1..kMaxFlights.
   nlohmann::json scenario_json;  ///< Resolved base scenario (all defaults filled in).
   std::vector<VariantSpec> variants;  ///< In name order.
+  std::vector<DispersionSpec> dispersions;  ///< In path order; drawn per flight.
+  nlohmann::json gates;          ///< "gates" as written (null if absent); read by the results code.
 
   static constexpr int kMaxFlights = 10'000'000;
 
@@ -43,6 +46,24 @@ struct CampaignSpec {
   /// The resolved spec as JSON (what a manifest records).
   nlohmann::json ToResolvedJson() const;
 };
+
+/// What one flight of one variant flies.
+struct FlightSetup {
+  nlohmann::json parameters = nlohmann::json::object();  ///< Drawn value per dispersion path.
+  nlohmann::json scenario_json;  ///< The variant's scenario with the drawn values applied.
+  ScenarioSpec scenario;         ///< Parsed scenario_json (valid only if `problems` is empty).
+  std::vector<std::string> problems;  ///< Why the drawn scenario is invalid (empty = valid).
+};
+
+/// Draws every dispersion of flight `index` (the same for every variant).
+/// @throws std::runtime_error if a draw fails (see DrawDispersion).
+nlohmann::json DrawParameters(const CampaignSpec& spec, int index);
+
+/// The scenario flight `index` of `variant` flies: `parameters` (from
+/// DrawParameters) applied to the variant's resolved scenario, then parsed
+/// and validated.
+FlightSetup PrepareFlight(const CampaignSpec& spec, const VariantSpec& variant, int index,
+                          const nlohmann::json& parameters);
 
 /// Reads and validates the spec file at `path`.
 /// @throws SpecError listing every problem (unreadable file, bad JSON, missing

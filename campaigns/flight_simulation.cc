@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "campaigns/flight_deadline.h"
 #include "gnc/control_allocator.h"
 #include "gnc/gnc_config.h"
 #include "vehicle/quadrotor_dynamics.h"
@@ -82,6 +83,7 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
   bool have_imu = false;
 
   for (long k = 0; k <= steps; ++k) {
+    if ((k & 1023) == 0) CheckFlightDeadline();  // wall-time limit of campaign runs (flight_deadline.h)
     state.time_s = static_cast<double>(k) * dt;
     const double time = state.time_s;
     const Eigen::Matrix3d rotation = state.attitude.toRotationMatrix();

@@ -16,6 +16,8 @@ inline constexpr int kExitUsage = 64;
 inline constexpr int kExitInput = 65;
 inline constexpr int kExitInternal = 70;
 inline constexpr int kExitCannotCreate = 73;
+inline constexpr int kExitGateFailed = 1;      ///< Also: a replay that differs from its record.
+inline constexpr int kExitInterrupted = 130;   ///< Run stopped by Ctrl-C / SIGTERM; --resume continues.
 
 /// A subcommand: receives the arguments after its name, returns the exit
 /// code. May throw UsageError (exit 64), campaigns::SpecError (exit 65) or
@@ -25,6 +27,8 @@ using Command = int (*)(const std::vector<std::string>& arguments);
 int FlyCommand(const std::vector<std::string>& arguments);
 int RunCommand(const std::vector<std::string>& arguments);
 int ValidateCommand(const std::vector<std::string>& arguments);
+int ReplayCommand(const std::vector<std::string>& arguments);
+int MergeCommand(const std::vector<std::string>& arguments);
 
 /// The single SPEC positional of `command`. @throws UsageError otherwise.
 std::string RequireOneSpec(const std::vector<std::string>& positionals, const char* command);

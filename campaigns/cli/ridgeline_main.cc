@@ -23,6 +23,12 @@ const char* const kUsage =
     "      fly one flight of a campaign spec and print its summary\n"
     "  run SPEC --out DIR [--threads N] [--flights N] [--variants A,B] [--force]\n"
     "      fly every flight of every variant in parallel; write records and summary.json\n"
+    "      [--resume] [--dry-run] [--shard I/N | --shard-count N] [--max-attempts N]\n"
+    "      [--flight-time-limit S] [--no-progress]   (docs/campaigns.md)\n"
+    "  replay DIR --flight K --variant V [--trace FILE.csv] [--json]\n"
+    "      re-fly one recorded flight and check it reproduces its record exactly\n"
+    "  merge DIR... --out DIR [--force]\n"
+    "      merge the directories of a sharded run into one equal to an unsharded run\n"
     "  validate SPEC\n"
     "      check a spec without flying; print the resolved variants\n"
     "  version\n"
@@ -33,6 +39,8 @@ const std::pair<const char*, Command> kCommands[] = {
     {"fly", FlyCommand},
     {"run", RunCommand},
     {"validate", ValidateCommand},
+    {"replay", ReplayCommand},
+    {"merge", MergeCommand},
 };
 
 int Main(int argc, char** argv) {

@@ -1,16 +1,34 @@
 #include "campaigns/cli/commands.h"
 
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
 #include <iostream>
 #include <stdexcept>
 
 #include "campaigns/campaign_runner.h"
 #include "campaigns/campaign_spec.h"
 #include "campaigns/cli/command_line.h"
+#include "campaigns/shard_selection.h"
 
 namespace ridgeline::cli {
+namespace {
+
+std::atomic<bool> stop_requested{false};
+
+extern "C" void RequestStop(int signal_number) {
+  stop_requested.store(true);
+  std::signal(signal_number, SIG_DFL);  // a second Ctrl-C kills at once
+}
+
+}  // namespace
 
 int RunCommand(const std::vector<std::string>& arguments) {
-  const CommandLine line(arguments, {"out", "threads", "flights", "variants"}, {"force"});
+  const CommandLine line(arguments,
+                         {"out", "threads", "flights", "variants", "shard", "shard-count", "max-attempts",
+                          "flight-time-limit"},
+                         {"force", "resume", "dry-run", "no-progress"});
   const std::string spec_path = RequireOneSpec(line.positionals(), "run");
   const auto out = line.Value("out");
   if (!out) throw UsageError("run needs --out DIR");
@@ -20,7 +38,21 @@ int RunCommand(const std::vector<std::string>& arguments) {
   options.flights = static_cast<int>(line.Integer("flights", 0, 1, campaigns::CampaignSpec::kMaxFlights));
   if (const auto variants = line.Value("variants")) options.variants = SplitComma(*variants);
   options.force = line.Has("force");
+  options.resume = line.Has("resume");
+  options.dry_run = line.Has("dry-run");
+  options.max_attempts = static_cast<int>(line.Integer("max-attempts", 3, 1, 100));
+  options.flight_wall_time_limit_s = static_cast<double>(line.Integer("flight-time-limit", 0, 0, 1'000'000));
+  options.progress = !line.Has("no-progress");
+  try {
+    options.shard = campaigns::SelectShard(line.Value("shard"), static_cast<int>(line.Integer("shard-count", 0, 1, 1'000'000)),
+                                           campaigns::ProcessEnvironment);
+  } catch (const std::invalid_argument& error) {
+    throw UsageError(error.what());
+  }
   const campaigns::CampaignSpec spec = campaigns::LoadCampaignSpec(spec_path);
+  options.stop = &stop_requested;
+  std::signal(SIGINT, RequestStop);
+  std::signal(SIGTERM, RequestStop);
   campaigns::CampaignRunSummary run;
   try {
     run = campaigns::RunCampaign(spec, options);
@@ -30,9 +62,25 @@ int RunCommand(const std::vector<std::string>& arguments) {
     std::cerr << "ridgeline: " << error.what() << "\n";
     return kExitCannotCreate;
   }
-  std::cout << "campaign " << spec.name << ": " << run.flights_flown << " flights (" << run.variants
-            << " variants x " << run.flights_per_variant << "), " << run.crashed << " crashed, " << run.diverged
-            << " diverged\n";
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (options.dry_run) {
+    std::cout << "campaign " << spec.name << ": dry run, drawn parameters of " << run.flights_per_variant
+              << " flights in " << *out << "/parameters.csv (" << run.invalid_parameter_sets
+              << " flight/variant pairs with an invalid drawn scenario)\n";
+    return 0;
+  }
+  std::cout << "campaign " << spec.name << ": " << run.flights_flown << " flights flown";
+  if (run.flights_resumed > 0) std::cout << ", " << run.flights_resumed << " kept from before";
+  std::cout << " (" << run.variants << " variants x " << run.flights_per_variant << " flights";
+  if (options.shard.count > 1) std::cout << ", shard " << options.shard.index << "/" << options.shard.count;
+  std::cout << "), " << run.crashed << " crashed, " << run.diverged << " diverged, " << run.infrastructure_errors
+            << " infrastructure errors\n";
+  if (run.interrupted) {
+    std::cout << "interrupted: finished flights are kept; continue with: ridgeline run " << spec_path << " --out "
+              << *out << " --resume\n";
+    return kExitInterrupted;
+  }
   for (const auto& [name, variant] : run.summary["variants"].items()) {
     const nlohmann::json& adjustment = variant["adjustment_time_s"];
     std::cout << "  " << name << ": adjustment time " << adjustment["min"] << " .. " << adjustment["max"]

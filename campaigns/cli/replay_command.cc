@@ -1,0 +1,46 @@
+#include "campaigns/cli/commands.h"
+
+#include <fstream>
+#include <iostream>
+
+#include "campaigns/cli/command_line.h"
+#include "campaigns/flight_replay.h"
+
+namespace ridgeline::cli {
+
+int ReplayCommand(const std::vector<std::string>& arguments) {
+  const CommandLine line(arguments, {"flight", "variant", "trace"}, {"json"});
+  if (line.positionals().size() != 1) throw UsageError("replay takes exactly one campaign DIR");
+  const auto variant = line.Value("variant");
+  if (!variant) throw UsageError("replay needs --variant V");
+  if (!line.Value("flight")) throw UsageError("replay needs --flight K");
+  const int flight = static_cast<int>(line.Integer("flight", 0, 0, 1'000'000'000));
+  const auto trace_path = line.Value("trace");
+  results::FlightTrace trace;
+  campaigns::ReplayResult result;
+  try {
+    result = campaigns::ReplayFlight(line.positionals()[0], *variant, flight, trace_path ? &trace : nullptr);
+  } catch (const std::invalid_argument& error) {
+    throw UsageError(error.what());
+  }
+  if (trace_path) {
+    std::ofstream file(*trace_path);
+    if (!file) {
+      std::cerr << "ridgeline: " << *trace_path << ": cannot create trace file\n";
+      return kExitCannotCreate;
+    }
+    results::WriteTraceCsv(trace, file);
+  }
+  if (line.Has("json")) std::cout << result.replayed.dump(2) << "\n";
+  if (result.identical) {
+    std::cout << "replay of " << *variant << " flight " << flight << ": identical to the record ("
+              << result.recorded["record_checksum"].get<std::string>() << ")\n";
+    return 0;
+  }
+  std::cout << "replay of " << *variant << " flight " << flight << ": DIFFERS from the record at:";
+  for (const std::string& path : result.differences) std::cout << " " << path;
+  std::cout << "\n";
+  return kExitGateFailed;
+}
+
+}  // namespace ridgeline::cli

@@ -1,0 +1,65 @@
+#pragma once
+/// @file
+/// Dispersions: random values drawn per flight at dotted paths of the
+/// resolved scenario.
+///
+/// Spec form (docs/campaign-spec.md), keyed by the dotted scenario path:
+///   "dispersions": {
+///     "mission.speed_m_s":       {"kind": "uniform", "low": 0.4, "high": 0.6},
+///     "vehicle.mass_kg":         {"kind": "truncated_normal", "mean": 1.12,
+///                                 "standard_deviation": 0.05, "low": 1.0, "high": 1.3},
+///     "world.boxes.0.size_m.2":  {"kind": "choice", "values": [0.3, 0.48], "weights": [1, 3]},
+///     "mission.heading_deg":     {"kind": "csv", "file": "headings.csv", "column": "deg"}
+///   }
+/// Every dispersion of flight k draws from its own stream
+/// RandomStream(campaign seed, k, "dispersion.<path>"), so adding, removing
+/// or reordering a dispersion changes no other value, and every variant flies
+/// the same drawn values (common random numbers).
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "campaigns/spec_json.h"
+
+namespace ridgeline::campaigns {
+
+/// One dispersion, validated.
+struct DispersionSpec {
+  std::string path;   ///< Dotted scenario path, e.g. "mission.speed_m_s".
+  std::string kind;   ///< uniform | normal | truncated_normal | log_uniform | integer_uniform | choice | csv.
+  double low = 0.0;   ///< Lower bound (uniform, truncated_normal, log_uniform, integer_uniform) [field unit].
+  double high = 0.0;  ///< Upper bound, inclusive for integer_uniform [field unit].
+  double mean = 0.0;  ///< Mean (normal, truncated_normal) [field unit].
+  double standard_deviation = 0.0;   ///< Standard deviation (normal, truncated_normal) [field unit].
+  std::vector<nlohmann::json> values;  ///< Candidates (choice) or the column's rows (csv).
+  std::vector<double> weights;         ///< Relative weights of `values` (choice); empty = equal.
+  std::string file;                    ///< CSV file as written in the spec (csv).
+  std::string column;                  ///< CSV column name (csv).
+  std::string pick = "flight";         ///< csv: "flight" (row = flight mod rows) or "random".
+};
+
+/// Name of the random stream of the dispersion at `path`: "dispersion.<path>".
+std::string DispersionStreamName(const std::string& path);
+
+/// Reads the "dispersions" object against the resolved scenario
+/// `scenario_json`; CSV files are read relative to `base_directory`.
+/// Problems go to `diagnostics` under "/dispersions/<path>".
+std::vector<DispersionSpec> ParseDispersions(const nlohmann::json& node, const nlohmann::json& scenario_json,
+                                             const std::string& base_directory, SpecDiagnostics* diagnostics);
+
+/// Resolved JSON of one dispersion (CSV rows inlined as "values", so a
+/// manifest replays without the CSV file).
+nlohmann::json DispersionToJson(const DispersionSpec& dispersion);
+
+/// Draws the value of `dispersion` for flight `flight_index`.
+/// @throws std::runtime_error when a truncated normal finds no value in 10^6 tries.
+nlohmann::json DrawDispersion(const DispersionSpec& dispersion, std::uint64_t campaign_seed,
+                              std::uint64_t flight_index);
+
+/// "gnc.height.controller" -> JSON pointer "/gnc/height/controller".
+/// @throws nlohmann::json::parse_error for a path that is no valid pointer.
+nlohmann::json::json_pointer DottedToPointer(const std::string& dotted);
+
+}  // namespace ridgeline::campaigns

@@ -1,0 +1,37 @@
+#include "campaigns/flight_replay.h"
+
+#include <filesystem>
+#include <stdexcept>
+
+#include "campaigns/campaign_runner.h"
+#include "campaigns/campaign_spec.h"
+#include "campaigns/record_store.h"
+
+namespace ridgeline::campaigns {
+
+ReplayResult ReplayFlight(const std::string& directory, const std::string& variant_name, int flight,
+                          results::FlightTrace* trace) {
+  const RecordStore store(directory);
+  const std::string source = (std::filesystem::path(directory) / "manifest.json").string();
+  const CampaignSpec spec = ParseCampaignSpec(store.manifest().at("spec"), source);
+  const VariantSpec* variant = spec.FindVariant(variant_name);
+  if (variant == nullptr) throw std::invalid_argument(source + ": no variant \"" + variant_name + "\"");
+  if (flight < 0 || flight >= store.flights_per_variant()) {
+    throw std::invalid_argument(source + ": flight " + std::to_string(flight) + " outside [0, " +
+                                std::to_string(store.flights_per_variant()) + ")");
+  }
+  const auto recorded = store.Read(variant_name, flight);
+  if (!recorded) {
+    throw RecordError((store.directory() / RecordRelativePath(variant_name, flight)).string() + ": no such record");
+  }
+  ReplayResult result;
+  result.recorded = *recorded;
+  result.replayed = SealRecord(FlyRecord(spec, *variant, flight, 1, 0.0, trace));
+  result.identical = RecordFileText(result.replayed) == RecordFileText(result.recorded);
+  for (const nlohmann::json& operation : nlohmann::json::diff(result.recorded, result.replayed)) {
+    result.differences.push_back(operation["path"].get<std::string>());
+  }
+  return result;
+}
+
+}  // namespace ridgeline::campaigns

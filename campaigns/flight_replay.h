@@ -1,0 +1,30 @@
+#pragma once
+/// @file
+/// Re-flying one recorded flight of a campaign directory and comparing the
+/// new record with the stored one.
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "results/flight_trace.h"
+
+namespace ridgeline::campaigns {
+
+struct ReplayResult {
+  nlohmann::json recorded;              ///< The stored record (verified).
+  nlohmann::json replayed;              ///< The record of the re-flown flight (sealed).
+  bool identical = false;               ///< replayed == recorded, every byte of the file text.
+  std::vector<std::string> differences; ///< JSON pointers where they differ.
+};
+
+/// Re-flies flight `flight` of `variant` from `directory`'s manifest (the
+/// resolved spec: scenario, dispersions, variant overrides) with the same
+/// streams, and compares. `trace` (optional) receives the full-rate trace.
+/// @throws RecordError (record_store.h) if the manifest or record is missing
+///         or corrupt; SpecError if the stored spec no longer parses;
+///         std::invalid_argument for an unknown variant or flight.
+ReplayResult ReplayFlight(const std::string& directory, const std::string& variant, int flight,
+                          results::FlightTrace* trace = nullptr);
+
+}  // namespace ridgeline::campaigns

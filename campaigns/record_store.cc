@@ -1,0 +1,105 @@
+#include "campaigns/record_store.h"
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "world/random_stream.h"
+
+namespace ridgeline::campaigns {
+
+std::string ContentHash(const std::string& text) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "fnv1a64:%016llx", static_cast<unsigned long long>(HashName(text)));
+  return buffer;
+}
+
+std::filesystem::path RecordRelativePath(const std::string& variant, int flight) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "%06d.json", flight);
+  return std::filesystem::path("flights") / variant / name;
+}
+
+nlohmann::json SealRecord(nlohmann::json record) {
+  record.erase("record_checksum");
+  record["record_checksum"] = ContentHash(record.dump());
+  return record;
+}
+
+std::string RecordFileText(const nlohmann::json& sealed_record) { return sealed_record.dump(2) + "\n"; }
+
+nlohmann::json ParseRecord(const std::string& text, const std::string& path) {
+  nlohmann::json record;
+  try {
+    record = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& error) {
+    throw RecordError(path + ": not valid JSON: " + error.what());
+  }
+  if (!record.is_object() || !record.contains("record_checksum") || !record["record_checksum"].is_string()) {
+    throw RecordError(path + ": not a flight record (no record_checksum)");
+  }
+  const std::string stored = record["record_checksum"].get<std::string>();
+  nlohmann::json body = record;
+  body.erase("record_checksum");
+  const std::string computed = ContentHash(body.dump());
+  if (stored != computed) throw RecordError(path + ": checksum mismatch (stored " + stored + ", computed " + computed + ")");
+  return record;
+}
+
+std::string ReadWholeFile(const std::filesystem::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw RecordError(path.string() + ": cannot open for reading");
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+RecordStore::RecordStore(std::filesystem::path directory) : directory_(std::move(directory)) {
+  const std::filesystem::path path = directory_ / "manifest.json";
+  try {
+    manifest_ = nlohmann::json::parse(ReadWholeFile(path));
+    for (const nlohmann::json& name : manifest_.at("variants")) variants_.push_back(name.get<std::string>());
+    flights_per_variant_ = manifest_.at("flights_per_variant").get<int>();
+    if (manifest_.contains("shard")) {
+      shard_index_ = manifest_["shard"].at("index").get<int>();
+      shard_count_ = manifest_["shard"].at("count").get<int>();
+      if (shard_count_ < 1 || shard_index_ < 0 || shard_index_ >= shard_count_) {
+        throw RecordError(path.string() + ": invalid shard " + manifest_["shard"].dump());
+      }
+    }
+  } catch (const nlohmann::json::exception& error) {
+    throw RecordError(path.string() + ": not a campaign manifest: " + error.what());
+  }
+}
+
+bool RecordStore::Has(const std::string& variant, int flight) const {
+  std::error_code error;
+  return std::filesystem::exists(directory_ / RecordRelativePath(variant, flight), error);
+}
+
+std::optional<nlohmann::json> RecordStore::Read(const std::string& variant, int flight) const {
+  const std::filesystem::path path = directory_ / RecordRelativePath(variant, flight);
+  std::error_code error;
+  if (!std::filesystem::exists(path, error)) return std::nullopt;
+  return ParseRecord(ReadWholeFile(path), path.string());
+}
+
+void RecordStore::ForEach(const std::function<void(const nlohmann::json& record)>& visit) const {
+  for (const std::string& variant : variants_) {
+    for (int flight = shard_index_; flight < flights_per_variant_; flight += shard_count_) {
+      if (const auto record = Read(variant, flight)) visit(*record);
+    }
+  }
+}
+
+std::vector<std::pair<std::string, int>> RecordStore::Missing() const {
+  std::vector<std::pair<std::string, int>> missing;
+  for (const std::string& variant : variants_) {
+    for (int flight = shard_index_; flight < flights_per_variant_; flight += shard_count_) {
+      if (!Has(variant, flight)) missing.emplace_back(variant, flight);
+    }
+  }
+  return missing;
+}
+
+}  // namespace ridgeline::campaigns
