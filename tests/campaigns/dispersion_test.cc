@@ -1,0 +1,234 @@
+#include "campaigns/dispersion.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "campaigns/campaign_runner.h"
+#include "campaigns/campaign_spec.h"
+#include "campaigns/record_store.h"
+#include "campaigns/shard_selection.h"
+#include "campaign_test_support.h"
+
+namespace ridgeline::campaigns {
+namespace {
+
+nlohmann::json SmallSpecJson() { return nlohmann::json::parse(test::ReadFile(test::SmallCampaign())); }
+
+CampaignSpec SmallSpec(const nlohmann::json& document) { return ParseCampaignSpec(document, test::SmallCampaign()); }
+
+/// The dispersion `body` at `path` of the small campaign, parsed.
+DispersionSpec Dispersion(const std::string& path, const nlohmann::json& body) {
+  nlohmann::json document = SmallSpecJson();
+  document["dispersions"] = {{path, body}};
+  const CampaignSpec spec = SmallSpec(document);
+  return spec.dispersions.at(0);
+}
+
+std::vector<double> Draws(const DispersionSpec& dispersion, int count) {
+  std::vector<double> values;
+  for (int flight = 0; flight < count; ++flight) values.push_back(DrawDispersion(dispersion, 7, static_cast<std::uint64_t>(flight)).get<double>());
+  return values;
+}
+
+double Mean(const std::vector<double>& values) {
+  double sum = 0.0;
+  for (const double v : values) sum += v;
+  return sum / static_cast<double>(values.size());
+}
+
+double Variance(const std::vector<double>& values) {
+  const double mean = Mean(values);
+  double sum = 0.0;
+  for (const double v : values) sum += (v - mean) * (v - mean);
+  return sum / static_cast<double>(values.size() - 1);
+}
+
+constexpr int kDraws = 20000;
+
+TEST(DispersionTest, UniformStaysInBoundsWithMeanAndVarianceOfTheUniformLaw) {
+  const auto values = Draws(Dispersion("mission.speed_m_s", {{"kind", "uniform"}, {"low", 1.0}, {"high", 3.0}}), kDraws);
+  for (const double v : values) ASSERT_TRUE(v >= 1.0 && v < 3.0) << v;
+  // U(a, b): mean (a+b)/2 = 2, variance (b-a)^2/12 = 1/3; 5-sigma tolerances for n = 20000.
+  EXPECT_NEAR(Mean(values), 2.0, 5 * std::sqrt(1.0 / 3.0 / kDraws));
+  EXPECT_NEAR(Variance(values), 1.0 / 3.0, 0.02);
+}
+
+TEST(DispersionTest, NormalHasTheGivenMeanAndStandardDeviation) {
+  const auto values = Draws(Dispersion("vehicle.mass_kg", {{"kind", "normal"}, {"mean", 1.1}, {"standard_deviation", 0.05}}), kDraws);
+  EXPECT_NEAR(Mean(values), 1.1, 5 * 0.05 / std::sqrt(kDraws));
+  EXPECT_NEAR(std::sqrt(Variance(values)), 0.05, 0.002);
+}
+
+TEST(DispersionTest, TruncatedNormalStaysInsideAndMatchesTheHalfNormalMean) {
+  // Truncated to [mean, +inf) in effect: the half-normal's mean is mean + sigma * sqrt(2/pi).
+  const auto values = Draws(Dispersion("vehicle.mass_kg", {{"kind", "truncated_normal"}, {"mean", 1.0}, {"standard_deviation", 0.1},
+                                                          {"low", 1.0}, {"high", 2.0}}), kDraws);
+  for (const double v : values) ASSERT_TRUE(v >= 1.0 && v <= 2.0) << v;
+  EXPECT_NEAR(Mean(values), 1.0 + 0.1 * std::sqrt(2.0 / M_PI), 0.002);
+}
+
+TEST(DispersionTest, LogUniformHasAUniformLogarithm) {
+  const auto values = Draws(Dispersion("vehicle.mass_kg", {{"kind", "log_uniform"}, {"low", 0.1}, {"high", 10.0}}), kDraws);
+  int below_one = 0;
+  for (const double v : values) {
+    ASSERT_TRUE(v >= 0.1 && v <= 10.0) << v;
+    below_one += v < 1.0;
+  }
+  // log10 uniform on [-1, 1]: half the mass below 1 (a plain uniform would give 0.9/9.9 = 9 %).
+  EXPECT_NEAR(static_cast<double>(below_one) / kDraws, 0.5, 0.02);
+}
+
+TEST(DispersionTest, IntegerUniformHitsEveryIntegerOfTheClosedRangeEquallyAndNothingElse) {
+  const DispersionSpec dispersion =
+      Dispersion("sensors.rangefinder.rate_hz", {{"kind", "integer_uniform"}, {"low", 398}, {"high", 402}});
+  std::map<long long, int> counts;
+  for (int flight = 0; flight < kDraws; ++flight) {
+    const nlohmann::json value = DrawDispersion(dispersion, 7, static_cast<std::uint64_t>(flight));
+    ASSERT_TRUE(value.is_number_integer());
+    ++counts[value.get<long long>()];
+  }
+  ASSERT_EQ(counts.size(), 5u);
+  EXPECT_EQ(counts.begin()->first, 398);
+  EXPECT_EQ(counts.rbegin()->first, 402);
+  for (const auto& [value, count] : counts) EXPECT_NEAR(count, kDraws / 5, 5 * std::sqrt(kDraws * 0.2 * 0.8)) << value;
+}
+
+TEST(DispersionTest, WeightedChoiceFollowsTheWeights) {
+  const DispersionSpec dispersion =
+      Dispersion("world.boxes.0.size_m.2", {{"kind", "choice"}, {"values", {0.3, 0.4, 0.5}}, {"weights", {1, 2, 1}}});
+  std::map<double, int> counts;
+  for (const double v : Draws(dispersion, kDraws)) ++counts[v];
+  ASSERT_EQ(counts.size(), 3u);
+  EXPECT_NEAR(counts[0.4] / static_cast<double>(kDraws), 0.5, 0.02);
+  EXPECT_NEAR(counts[0.3] / static_cast<double>(kDraws), 0.25, 0.02);
+}
+
+TEST(DispersionTest, CsvColumnGivesRowFlightModRowsOrARandomRow) {
+  const DispersionSpec by_flight = Dispersion("mission.heading_deg", {{"kind", "csv"}, {"file", "headings.csv"}, {"column", "heading_deg"}});
+  ASSERT_EQ(by_flight.values.size(), 3u);
+  EXPECT_EQ(DrawDispersion(by_flight, 7, 0).get<double>(), 0.0);
+  EXPECT_EQ(DrawDispersion(by_flight, 7, 1).get<double>(), 2.5);
+  EXPECT_EQ(DrawDispersion(by_flight, 7, 5).get<double>(), -2.5);
+  const DispersionSpec random = Dispersion(
+      "mission.heading_deg", {{"kind", "csv"}, {"file", "headings.csv"}, {"column", "heading_deg"}, {"pick", "random"}});
+  std::map<double, int> counts;
+  for (const double v : Draws(random, 3000)) ++counts[v];
+  EXPECT_EQ(counts.size(), 3u);
+}
+
+TEST(DispersionTest, GivenCsvProblemsThenErrorsNameFileColumnAndLine) {
+  nlohmann::json document = SmallSpecJson();
+  document["dispersions"] = {{"mission.heading_deg", {{"kind", "csv"}, {"file", "headings.csv"}, {"column", "nope"}}}};
+  try {
+    SmallSpec(document);
+    FAIL() << "accepted a missing column";
+  } catch (const SpecError& error) {
+    EXPECT_NE(std::string(error.what()).find("/dispersions/mission.heading_deg/column: "), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("headings.csv: no column \"nope\""), std::string::npos) << error.what();
+  }
+}
+
+TEST(DispersionTest, AddingADispersionLeavesEveryOtherParameterOfEveryFlightUnchanged) {
+  const CampaignSpec before = SmallSpec(SmallSpecJson());
+  nlohmann::json document = SmallSpecJson();
+  document["dispersions"]["mission.duration_s"] = {{"kind", "uniform"}, {"low", 3.5}, {"high", 4.5}};
+  document["dispersions"]["world.boxes.0.center_xy_m.0"] = {{"kind", "normal"}, {"mean", 3.0}, {"standard_deviation", 0.2}};
+  const CampaignSpec after = SmallSpec(document);
+  ASSERT_EQ(after.dispersions.size(), before.dispersions.size() + 2);
+  for (int flight = 0; flight < 200; ++flight) {
+    const nlohmann::json old_parameters = DrawParameters(before, flight);
+    nlohmann::json new_parameters = DrawParameters(after, flight);
+    EXPECT_TRUE(new_parameters.contains("mission.duration_s"));
+    new_parameters.erase("mission.duration_s");
+    new_parameters.erase("world.boxes.0.center_xy_m.0");
+    ASSERT_EQ(new_parameters, old_parameters) << "flight " << flight;
+  }
+}
+
+TEST(DispersionTest, EveryVariantFliesTheSameDrawnScenario) {
+  const CampaignSpec spec = SmallSpec(SmallSpecJson());
+  const nlohmann::json parameters = DrawParameters(spec, 3);
+  const FlightSetup pid = PrepareFlight(spec, *spec.FindVariant("pid"), 3, parameters);
+  const FlightSetup cascade = PrepareFlight(spec, *spec.FindVariant("cascade"), 3, parameters);
+  ASSERT_TRUE(pid.problems.empty());
+  EXPECT_EQ(pid.scenario.mission.speed_m_s, parameters["mission.speed_m_s"].get<double>());
+  EXPECT_EQ(pid.scenario.mission.speed_m_s, cascade.scenario.mission.speed_m_s);
+  EXPECT_EQ(pid.scenario.world.boxes[0].size_m[2], cascade.scenario.world.boxes[0].size_m[2]);
+  EXPECT_NE(pid.scenario.gnc.height.controller, cascade.scenario.gnc.height.controller);
+}
+
+TEST(DispersionTest, ResolvedSpecRoundTripsWithoutTheCsvFile) {
+  const CampaignSpec spec = SmallSpec(SmallSpecJson());
+  const CampaignSpec again = ParseCampaignSpec(spec.ToResolvedJson(), "/nonexistent/manifest.json");
+  EXPECT_EQ(again.ToResolvedJson(), spec.ToResolvedJson());
+  for (int flight = 0; flight < 10; ++flight) EXPECT_EQ(DrawParameters(again, flight), DrawParameters(spec, flight));
+}
+
+TEST(FlightRecordTest, ExceptionsAndWallTimeLimitsBecomeInfrastructureErrorsAfterTheRetries) {
+  const CampaignSpec spec = SmallSpec(SmallSpecJson());
+  const nlohmann::json record = FlyRecord(spec, *spec.FindVariant("pid"), 0, /*max_attempts=*/2, /*wall_time_limit_s=*/1e-9);
+  EXPECT_EQ(record["result"]["outcome"], "infrastructure_error");
+  EXPECT_EQ(record["result"]["attempts"], 2);
+  EXPECT_NE(record["result"]["error"].get<std::string>().find("wall-time limit"), std::string::npos);
+  EXPECT_TRUE(record["result"].contains("events"));  // the results code reads every record the same way
+}
+
+TEST(FlightRecordTest, InvalidDrawnScenarioIsRecordedNotThrown) {
+  nlohmann::json document = SmallSpecJson();
+  document["dispersions"]["mission.speed_m_s"] = {{"kind", "uniform"}, {"low", -2.0}, {"high", -1.0}};
+  const CampaignSpec spec = SmallSpec(document);
+  const nlohmann::json record = FlyRecord(spec, *spec.FindVariant("pid"), 0);
+  EXPECT_EQ(record["result"]["outcome"], "infrastructure_error");
+  EXPECT_NE(record["result"]["error"].get<std::string>().find("/scenario/mission/speed_m_s"), std::string::npos)
+      << record["result"]["error"];
+}
+
+TEST(RecordStoreTest, CorruptRecordFailsItsChecksum) {
+  const nlohmann::json sealed = SealRecord({{"flight", 1}, {"result", {{"outcome", "completed"}}}});
+  EXPECT_EQ(ParseRecord(RecordFileText(sealed), "r.json"), sealed);
+  std::string text = RecordFileText(sealed);
+  text.replace(text.find("completed"), 9, "crashed!!");
+  EXPECT_THROW(ParseRecord(text, "r.json"), RecordError);
+  EXPECT_THROW(ParseRecord(text.substr(0, text.size() / 2), "r.json"), RecordError);
+}
+
+TEST(RecordStoreTest, ReaderIteratesRecordsInVariantThenFlightOrder) {
+  const test::TempPath out("store_order");
+  ASSERT_EQ(test::Ridgeline("run " + test::SmallCampaign() + " --out " + out.str() + " --flights 3 --variants pid,cascade").exit_code, 0);
+  const RecordStore store(out.path());
+  std::vector<std::string> order;
+  store.ForEach([&](const nlohmann::json& record) {
+    order.push_back(record["variant"].get<std::string>() + std::to_string(record["flight"].get<int>()));
+    EXPECT_EQ(record["world_hash"].get<std::string>().rfind("fnv1a64:", 0), 0u);
+  });
+  EXPECT_EQ(order, (std::vector<std::string>{"pid0", "pid1", "pid2", "cascade0", "cascade1", "cascade2"}));
+  EXPECT_TRUE(store.Missing().empty());
+}
+
+TEST(ShardSelectionTest, FlagThenSlurmThenIndexedJobsThenAwsBatch) {
+  std::map<std::string, std::string> environment;
+  auto lookup = [&](const std::string& name) -> std::optional<std::string> {
+    const auto found = environment.find(name);
+    return found == environment.end() ? std::nullopt : std::optional<std::string>(found->second);
+  };
+  EXPECT_EQ(SelectShard(std::nullopt, 0, lookup).count, 1);
+  EXPECT_EQ(SelectShard(std::string("2/5"), 0, lookup).index, 2);
+  EXPECT_THROW(SelectShard(std::string("5/5"), 0, lookup), std::invalid_argument);
+  EXPECT_THROW(SelectShard(std::string("x"), 0, lookup), std::invalid_argument);
+  environment["AWS_BATCH_JOB_ARRAY_INDEX"] = "3";
+  EXPECT_THROW(SelectShard(std::nullopt, 0, lookup), std::invalid_argument);  // count needed
+  EXPECT_EQ(SelectShard(std::nullopt, 4, lookup).index, 3);
+  environment["JOB_COMPLETION_INDEX"] = "1";
+  EXPECT_EQ(SelectShard(std::nullopt, 4, lookup).index, 1);
+  environment["SLURM_ARRAY_TASK_ID"] = "7";
+  environment["SLURM_ARRAY_TASK_MIN"] = "5";
+  environment["SLURM_ARRAY_TASK_COUNT"] = "3";
+  const ShardSpec slurm = SelectShard(std::nullopt, 0, lookup);
+  EXPECT_EQ(slurm.index, 2);
+  EXPECT_EQ(slurm.count, 3);
+}
+
+}  // namespace
+}  // namespace ridgeline::campaigns
