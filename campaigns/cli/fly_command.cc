@@ -47,12 +47,17 @@ int FlyCommand(const std::vector<std::string>& arguments) {
 
   results::FlightTrace trace;
   const auto trace_path = line.Value("trace");
+  // Flight K flies its drawn dispersions (of the spec's seed), as in `run`.
+  const campaigns::FlightSetup setup = campaigns::PrepareFlight(
+      spec, *variant, static_cast<int>(seed.flight_index), campaigns::DrawParameters(spec, static_cast<int>(seed.flight_index)));
+  if (!setup.problems.empty()) throw campaigns::SpecError(setup.problems);
   const campaigns::FlightSummary summary =
-      campaigns::FlyFlight(variant->scenario, seed, trace_path ? &trace : nullptr);
+      campaigns::FlyFlight(setup.scenario, seed, trace_path ? &trace : nullptr);
   nlohmann::json json = campaigns::SummaryToJson(summary);
   json["variant"] = variant->name;
   json["seed"] = seed.campaign_seed;
   json["flight"] = seed.flight_index;
+  if (!setup.parameters.empty()) json["parameters"] = setup.parameters;
   if (trace_path) {
     std::ofstream file(*trace_path);
     if (!file) {
