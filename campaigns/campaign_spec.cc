@@ -65,6 +65,11 @@ nlohmann::json CampaignSpec::ToResolvedJson() const {
   nlohmann::json dispersion_json = nlohmann::json::object();
   for (const DispersionSpec& dispersion : dispersions) dispersion_json[dispersion.path] = DispersionToJson(dispersion);
   document["dispersions"] = dispersion_json;
+  if (!correlations.empty()) {
+    nlohmann::json groups = nlohmann::json::array();
+    for (const CorrelationGroup& group : correlations) groups.push_back(CorrelationToJson(group));
+    document["correlations"] = groups;
+  }
   if (!gates.is_null()) document["gates"] = gates;
   return document;
 }
@@ -78,11 +83,11 @@ CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string
     ThrowIfAny(diagnostics);
   }
   static const std::set<std::string> kKnown = {"name", "seed", "flights", "scenario", "variants",
-                                                 "description", "dispersions", "gates"};
+                                                 "description", "dispersions", "gates", "correlations"};
   for (const auto& [key, unused] : document.items()) {
     if (!kKnown.contains(key)) {
-      diagnostics.Add("/" + key, "unknown field (expected one of: description, dispersions, flights, gates, name, scenario, seed, "
-                                     "variants)");
+      diagnostics.Add("/" + key, "unknown field (expected one of: correlations, description, dispersions, flights, gates, name, "
+                                     "scenario, seed, variants)");
     }
   }
   auto required = [&](const char* key) -> const nlohmann::json* {
@@ -122,6 +127,9 @@ CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string
     const std::string base_directory = std::filesystem::path(source).parent_path().string();
     spec.dispersions = ParseDispersions(document["dispersions"], spec.scenario_json,
                                         base_directory.empty() ? "." : base_directory, &diagnostics);
+  }
+  if (document.contains("correlations")) {
+    spec.correlations = ParseCorrelations(document["correlations"], spec.dispersions, &diagnostics);
   }
 
   nlohmann::json variants = nlohmann::json::object();
@@ -193,11 +201,7 @@ CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string
 }
 
 nlohmann::json DrawParameters(const CampaignSpec& spec, int index) {
-  nlohmann::json parameters = nlohmann::json::object();
-  for (const DispersionSpec& dispersion : spec.dispersions) {
-    parameters[dispersion.path] = DrawDispersion(dispersion, spec.seed, static_cast<std::uint64_t>(index));
-  }
-  return parameters;
+  return DrawAllDispersions(spec.dispersions, spec.correlations, spec.seed, static_cast<std::uint64_t>(index));
 }
 
 FlightSetup PrepareFlight(const CampaignSpec& spec, const VariantSpec& variant, int index,

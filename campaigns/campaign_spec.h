@@ -37,6 +37,7 @@ struct CampaignSpec {
   nlohmann::json scenario_json;  ///< Resolved base scenario (all defaults filled in).
   std::vector<VariantSpec> variants;  ///< In name order.
   std::vector<DispersionSpec> dispersions;  ///< In path order; drawn per flight.
+  std::vector<CorrelationGroup> correlations;  ///< Jointly drawn groups of dispersions (optional).
   nlohmann::json gates;          ///< "gates" as written (null if absent); read by the results code.
 
   static constexpr int kMaxFlights = 10'000'000;

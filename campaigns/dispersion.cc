@@ -1,5 +1,8 @@
 #include "campaigns/dispersion.h"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -355,6 +358,198 @@ nlohmann::json DrawDispersion(const DispersionSpec& dispersion, std::uint64_t ca
     return dispersion.values[row];
   }
   throw std::logic_error("unknown dispersion kind " + kind);
+}
+
+double InverseNormalCdf(double p) {
+  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
+                                 1.383577518672690e+02, -3.066479806614716e+01, 2.506628277459239e+00};
+  static constexpr double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
+                                 6.680131188771972e+01, -1.328068155288572e+01};
+  static constexpr double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
+                                 -2.549732539343734e+00, 4.374664141464968e+00, 2.938163982698783e+00};
+  static constexpr double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
+                                 3.754408661907416e+00};
+  if (!(p > 0.0)) return -std::numeric_limits<double>::infinity();
+  if (!(p < 1.0)) return std::numeric_limits<double>::infinity();
+  constexpr double kLow = 0.02425;
+  double x = 0.0;
+  if (p < kLow) {
+    const double q = std::sqrt(-2.0 * std::log(p));
+    x = (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
+        ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0);
+  } else if (p <= 1.0 - kLow) {
+    const double q = p - 0.5;
+    const double r = q * q;
+    x = (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
+        (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1.0);
+  } else {
+    const double q = std::sqrt(-2.0 * std::log1p(-p));
+    x = -(((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
+        ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0);
+  }
+  // One Halley step on Phi(x) - p.
+  const double e = 0.5 * std::erfc(-x / std::sqrt(2.0)) - p;
+  const double u = e * std::sqrt(2.0 * M_PI) * std::exp(x * x / 2.0);
+  return x - u / (1.0 + x * u / 2.0);
+}
+
+nlohmann::json DispersionQuantile(const DispersionSpec& dispersion, double u, double z, std::uint64_t flight_index) {
+  const std::string& kind = dispersion.kind;
+  if (kind == "uniform") return dispersion.low + (dispersion.high - dispersion.low) * u;
+  if (kind == "normal") return dispersion.mean + dispersion.standard_deviation * z;
+  if (kind == "truncated_normal") {
+    if (dispersion.standard_deviation == 0.0) return dispersion.mean;
+    auto phi = [](double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); };
+    const double p_low = phi((dispersion.low - dispersion.mean) / dispersion.standard_deviation);
+    const double p_high = phi((dispersion.high - dispersion.mean) / dispersion.standard_deviation);
+    const double value = dispersion.mean + dispersion.standard_deviation * InverseNormalCdf(p_low + u * (p_high - p_low));
+    return std::clamp(value, dispersion.low, dispersion.high);
+  }
+  if (kind == "log_uniform") {
+    const double log_low = std::log(dispersion.low), log_high = std::log(dispersion.high);
+    return std::exp(log_low + (log_high - log_low) * u);
+  }
+  if (kind == "integer_uniform") {
+    const auto low = static_cast<long long>(dispersion.low);
+    const auto count = static_cast<long long>(dispersion.high) - low + 1;
+    return low + std::min(count - 1, static_cast<long long>(std::floor(u * static_cast<double>(count))));
+  }
+  if (kind == "choice") {
+    std::vector<double> weights = dispersion.weights;
+    if (weights.empty()) weights.assign(dispersion.values.size(), 1.0);
+    double total = 0.0;
+    for (const double weight : weights) total += weight;
+    double cumulative = 0.0;
+    for (std::size_t i = 0; i < weights.size(); ++i) {
+      cumulative += weights[i];
+      if (u * total < cumulative) return dispersion.values[i];
+    }
+    for (std::size_t i = weights.size(); i-- > 0;) {
+      if (weights[i] > 0.0) return dispersion.values[i];
+    }
+  }
+  if (kind == "csv") {
+    const std::size_t rows = dispersion.values.size();
+    if (dispersion.pick != "random") return dispersion.values[static_cast<std::size_t>(flight_index % rows)];
+    return dispersion.values[std::min(rows - 1, static_cast<std::size_t>(std::floor(u * static_cast<double>(rows))))];
+  }
+  throw std::logic_error("unknown dispersion kind " + kind);
+}
+
+std::vector<CorrelationGroup> ParseCorrelations(const nlohmann::json& node,
+                                                const std::vector<DispersionSpec>& dispersions,
+                                                SpecDiagnostics* diagnostics) {
+  std::vector<CorrelationGroup> groups;
+  if (!node.is_array()) {
+    diagnostics->Add("/correlations", "expected an array of {\"paths\": [...], \"matrix\": [[...]]}, found " + DescribeJson(node));
+    return groups;
+  }
+  std::set<std::string> used;
+  for (std::size_t g = 0; g < node.size(); ++g) {
+    const std::string path = "/correlations/" + std::to_string(g);
+    const nlohmann::json& item = node[g];
+    const std::size_t problems_before = diagnostics->messages().size();
+    if (!item.is_object()) {
+      diagnostics->Add(path, "expected an object {\"paths\": [...], \"matrix\": [[...]]}, found " + DescribeJson(item));
+      continue;
+    }
+    for (const auto& [key, unused] : item.items()) {
+      if (key != "paths" && key != "matrix") diagnostics->Add(path + "/" + key, "unknown field (expected one of: matrix, paths)");
+    }
+    CorrelationGroup group;
+    if (!item.contains("paths")) {
+      diagnostics->Add(path + "/paths", "missing required field");
+      continue;
+    }
+    ReadJson(item["paths"], path + "/paths", diagnostics, group.paths);
+    if (diagnostics->messages().size() != problems_before) continue;
+    if (group.paths.size() < 2) diagnostics->Add(path + "/paths", "expected at least two dispersion paths");
+    for (std::size_t i = 0; i < group.paths.size(); ++i) {
+      const std::string member_path = path + "/paths/" + std::to_string(i);
+      const auto found = std::find_if(dispersions.begin(), dispersions.end(),
+                                      [&](const DispersionSpec& d) { return d.path == group.paths[i]; });
+      if (found == dispersions.end()) {
+        diagnostics->Add(member_path, "expected the path of a dispersion, found \"" + group.paths[i] + "\"");
+      } else if (found->kind == "csv" && found->pick != "random") {
+        diagnostics->Add(member_path, "a csv dispersion with pick \"flight\" is not random and cannot be correlated");
+      }
+      if (!used.insert(group.paths[i]).second) diagnostics->Add(member_path, "\"" + group.paths[i] + "\" is already in a correlation group");
+    }
+    if (!item.contains("matrix")) {
+      diagnostics->Add(path + "/matrix", "missing required field");
+      continue;
+    }
+    ReadJson(item["matrix"], path + "/matrix", diagnostics, group.correlation);
+    if (diagnostics->messages().size() != problems_before) continue;
+    const std::size_t n = group.paths.size();
+    bool shape_ok = group.correlation.size() == n;
+    for (const auto& row : group.correlation) shape_ok = shape_ok && row.size() == n;
+    if (!shape_ok) {
+      diagnostics->Add(path + "/matrix", "expected a " + std::to_string(n) + " x " + std::to_string(n) + " matrix (one row per path)");
+      continue;
+    }
+    Eigen::MatrixXd matrix(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = 0; j < n; ++j) {
+        const double value = group.correlation[i][j];
+        matrix(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = value;
+        if (i == j && value != 1.0) {
+          diagnostics->Add(path + "/matrix/" + std::to_string(i) + "/" + std::to_string(j), "expected 1 on the diagonal, found " + FormatValue(value));
+        }
+        if (value != group.correlation[j][i] || !(std::fabs(value) <= 1.0)) {
+          diagnostics->Add(path + "/matrix/" + std::to_string(i) + "/" + std::to_string(j),
+                           "expected a symmetric matrix of correlations in [-1, 1], found " + FormatValue(value));
+        }
+      }
+    }
+    if (diagnostics->messages().size() != problems_before) continue;
+    const Eigen::LLT<Eigen::MatrixXd> llt(matrix);
+    if (llt.info() != Eigen::Success) {
+      diagnostics->Add(path + "/matrix", "expected a positive-definite correlation matrix");
+      continue;
+    }
+    const Eigen::MatrixXd lower = llt.matrixL();
+    group.cholesky.assign(n, std::vector<double>(n, 0.0));
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = 0; j <= i; ++j) group.cholesky[i][j] = lower(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+    }
+    groups.push_back(std::move(group));
+  }
+  return groups;
+}
+
+nlohmann::json CorrelationToJson(const CorrelationGroup& group) {
+  return {{"paths", group.paths}, {"matrix", group.correlation}};
+}
+
+nlohmann::json DrawAllDispersions(const std::vector<DispersionSpec>& dispersions,
+                                  const std::vector<CorrelationGroup>& correlations, std::uint64_t campaign_seed,
+                                  std::uint64_t flight_index) {
+  nlohmann::json parameters = nlohmann::json::object();
+  std::set<std::string> grouped;
+  for (const CorrelationGroup& group : correlations) {
+    std::string name = "correlation.";
+    for (std::size_t i = 0; i < group.paths.size(); ++i) name += (i ? "+" : "") + group.paths[i];
+    RandomStream stream(campaign_seed, flight_index, name);
+    const std::size_t n = group.paths.size();
+    std::vector<double> z(n);
+    for (double& value : z) value = stream.Normal();
+    for (std::size_t i = 0; i < n; ++i) {
+      double x = 0.0;
+      for (std::size_t j = 0; j <= i; ++j) x += group.cholesky[i][j] * z[j];
+      const double u = 0.5 * std::erfc(-x / std::sqrt(2.0));
+      const auto member = std::find_if(dispersions.begin(), dispersions.end(),
+                                       [&](const DispersionSpec& d) { return d.path == group.paths[i]; });
+      parameters[group.paths[i]] = DispersionQuantile(*member, u, x, flight_index);
+      grouped.insert(group.paths[i]);
+    }
+  }
+  for (const DispersionSpec& dispersion : dispersions) {
+    if (!grouped.contains(dispersion.path)) {
+      parameters[dispersion.path] = DrawDispersion(dispersion, campaign_seed, flight_index);
+    }
+  }
+  return parameters;
 }
 
 }  // namespace ridgeline::campaigns

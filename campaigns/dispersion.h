@@ -40,6 +40,41 @@ struct DispersionSpec {
   std::string pick = "flight";         ///< csv: "flight" (row = flight mod rows) or "random".
 };
 
+/// Dispersions drawn jointly through a Gaussian copula: the standard normals
+/// z ~ N(0, I) of the group's stream "correlation.<path1>+<path2>+..." become
+/// x = L z (L L^T = `correlation`), and member i takes its own marginal's
+/// quantile at Phi(x_i) (normal members: mean + sd x_i exactly). Members
+/// keep their marginal laws; their normal scores have correlation matrix
+/// `correlation`. Members do not use their own streams.
+struct CorrelationGroup {
+  std::vector<std::string> paths;               ///< Member dispersion paths, as written.
+  std::vector<std::vector<double>> correlation;  ///< Symmetric positive-definite, unit diagonal.
+  std::vector<std::vector<double>> cholesky;     ///< Lower-triangular L of `correlation`.
+};
+
+/// Reads the "correlations" array (each {"paths": [...], "matrix": [[...]]})
+/// against the parsed `dispersions`; problems under "/correlations/<i>".
+std::vector<CorrelationGroup> ParseCorrelations(const nlohmann::json& node,
+                                                const std::vector<DispersionSpec>& dispersions,
+                                                SpecDiagnostics* diagnostics);
+
+/// Resolved JSON of one group: {"paths": [...], "matrix": [[...]]}.
+nlohmann::json CorrelationToJson(const CorrelationGroup& group);
+
+/// Value of `dispersion` at probability `u` in (0, 1) with normal score `z`
+/// (Phi(z) = u): the marginal's quantile function.
+nlohmann::json DispersionQuantile(const DispersionSpec& dispersion, double u, double z, std::uint64_t flight_index);
+
+/// Draws every dispersion of flight `flight_index`: members of a group
+/// jointly (CorrelationGroup), the others each from its own stream.
+nlohmann::json DrawAllDispersions(const std::vector<DispersionSpec>& dispersions,
+                                  const std::vector<CorrelationGroup>& correlations, std::uint64_t campaign_seed,
+                                  std::uint64_t flight_index);
+
+/// Inverse of the standard normal CDF, for p in (0, 1) (Acklam's rational
+/// approximation refined by one Halley step; |error| ~ 1e-15).
+double InverseNormalCdf(double p);
+
 /// Name of the random stream of the dispersion at `path`: "dispersion.<path>".
 std::string DispersionStreamName(const std::string& path);
 

@@ -166,6 +166,85 @@ TEST(DispersionTest, ResolvedSpecRoundTripsWithoutTheCsvFile) {
   for (int flight = 0; flight < 10; ++flight) EXPECT_EQ(DrawParameters(again, flight), DrawParameters(spec, flight));
 }
 
+TEST(InverseNormalCdfTest, InvertsTheNormalCdfAtTabulatedQuantiles) {
+  // Standard normal table: z_0.975 = 1.959963984540054, z_0.999 = 3.090232306167814.
+  EXPECT_NEAR(InverseNormalCdf(0.975), 1.959963984540054, 1e-13);
+  EXPECT_NEAR(InverseNormalCdf(0.001), -3.090232306167814, 1e-13);
+  EXPECT_NEAR(InverseNormalCdf(0.5), 0.0, 1e-15);
+  for (double p = 1e-10; p < 1.0; p = p < 0.5 ? p * 3 : p + (1 - p) * 0.5) {
+    EXPECT_NEAR(0.5 * std::erfc(-InverseNormalCdf(p) / std::sqrt(2.0)), p, 1e-14 * std::max(1.0, p / 1e-3)) << p;
+    if (1 - p < 1e-9) break;
+  }
+}
+
+TEST(CorrelationTest, GroupedNormalsHaveTheGivenCorrelationAndUniformMarginalsStayUniform) {
+  nlohmann::json document = SmallSpecJson();
+  document["dispersions"] = {
+      {"vehicle.mass_kg", {{"kind", "normal"}, {"mean", 1.1}, {"standard_deviation", 0.05}}},
+      {"mission.set_clearance_m", {{"kind", "normal"}, {"mean", 1.5}, {"standard_deviation", 0.1}}},
+      {"mission.speed_m_s", {{"kind", "uniform"}, {"low", 1.0}, {"high", 2.0}}}};
+  document["correlations"] = {{{"paths", {"vehicle.mass_kg", "mission.set_clearance_m", "mission.speed_m_s"}},
+                               {"matrix", {{1.0, 0.8, 0.0}, {0.8, 1.0, -0.5}, {0.0, -0.5, 1.0}}}}};
+  const CampaignSpec spec = SmallSpec(document);
+  std::vector<double> mass, clearance, speed;
+  for (int flight = 0; flight < kDraws; ++flight) {
+    const nlohmann::json parameters = DrawParameters(spec, flight);
+    mass.push_back(parameters["vehicle.mass_kg"].get<double>());
+    clearance.push_back(parameters["mission.set_clearance_m"].get<double>());
+    speed.push_back(parameters["mission.speed_m_s"].get<double>());
+  }
+  auto correlation = [](const std::vector<double>& a, const std::vector<double>& b) {
+    const double mean_a = Mean(a), mean_b = Mean(b);
+    double ab = 0, aa = 0, bb = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ab += (a[i] - mean_a) * (b[i] - mean_b);
+      aa += (a[i] - mean_a) * (a[i] - mean_a);
+      bb += (b[i] - mean_b) * (b[i] - mean_b);
+    }
+    return ab / std::sqrt(aa * bb);
+  };
+  EXPECT_NEAR(correlation(mass, clearance), 0.8, 0.01);
+  EXPECT_NEAR(correlation(mass, speed), 0.0, 0.03);
+  // Normal scores correlated -0.5 -> Pearson of a normal and a uniform: -0.5 * sqrt(3/pi) (Gaussian copula).
+  EXPECT_NEAR(correlation(clearance, speed), -0.5 * std::sqrt(3.0 / M_PI), 0.015);
+  EXPECT_NEAR(Mean(mass), 1.1, 5 * 0.05 / std::sqrt(kDraws));
+  EXPECT_NEAR(Mean(speed), 1.5, 5 * std::sqrt(1.0 / 12.0 / kDraws));
+  EXPECT_NEAR(Variance(speed), 1.0 / 12.0, 0.003);
+  for (const double v : speed) ASSERT_TRUE(v >= 1.0 && v <= 2.0);
+}
+
+TEST(CorrelationTest, GivenBadGroupsThenErrorsNameThePath) {
+  nlohmann::json document = SmallSpecJson();
+  document["correlations"] = {{{"paths", {"mission.speed_m_s", "vehicle.mas_kg"}}, {"matrix", {{1.0, 0.5}, {0.5, 1.0}}}},
+                              {{"paths", {"mission.set_clearance_m", "vehicle.mass_kg"}}, {"matrix", {{1.0, 1.5}, {1.5, 1.0}}}},
+                              {{"paths", {"vehicle.thrust_coefficient", "world.boxes.0.size_m.2"}}, {"matrix", {{1.0, 0.99}, {0.9, 1.0}}}}};
+  try {
+    SmallSpec(document);
+    FAIL() << "accepted bad correlation groups";
+  } catch (const SpecError& error) {
+    const std::string text = error.what();
+    EXPECT_NE(text.find("/correlations/0/paths/1: expected the path of a dispersion, found \"vehicle.mas_kg\""), std::string::npos) << text;
+    EXPECT_NE(text.find("/correlations/1/matrix/0/1: expected a symmetric matrix of correlations in [-1, 1], found 1.5"), std::string::npos) << text;
+    EXPECT_NE(text.find("/correlations/2/matrix/0/1: expected a symmetric matrix"), std::string::npos) << text;
+  }
+}
+
+TEST(CorrelationTest, AGroupChangesOnlyItsMembers) {
+  const CampaignSpec before = SmallSpec(SmallSpecJson());
+  nlohmann::json document = SmallSpecJson();
+  document["correlations"] = {{{"paths", {"mission.speed_m_s", "vehicle.mass_kg"}}, {"matrix", {{1.0, 0.3}, {0.3, 1.0}}}}};
+  const CampaignSpec after = SmallSpec(document);
+  for (int flight = 0; flight < 100; ++flight) {
+    nlohmann::json old_parameters = DrawParameters(before, flight), new_parameters = DrawParameters(after, flight);
+    for (const char* member : {"mission.speed_m_s", "vehicle.mass_kg"}) {
+      old_parameters.erase(member);
+      new_parameters.erase(member);
+    }
+    ASSERT_EQ(new_parameters, old_parameters) << flight;
+  }
+  EXPECT_EQ(ParseCampaignSpec(after.ToResolvedJson(), "m.json").ToResolvedJson(), after.ToResolvedJson());
+}
+
 TEST(FlightRecordTest, ExceptionsAndWallTimeLimitsBecomeInfrastructureErrorsAfterTheRetries) {
   const CampaignSpec spec = SmallSpec(SmallSpecJson());
   const nlohmann::json record = FlyRecord(spec, *spec.FindVariant("pid"), 0, /*max_attempts=*/2, /*wall_time_limit_s=*/1e-9);
