@@ -16,10 +16,14 @@ target_link_libraries(ridgeline_campaigns
 
 add_executable(ridgeline
   cli/command_line.cc
+  cli/compare_command.cc
   cli/fly_command.cc
+  cli/gate_command.cc
+  cli/report_command.cc
   cli/ridgeline_main.cc
   cli/run_command.cc
   cli/validate_command.cc)
 ridgeline_configure_target(ridgeline)
 target_link_libraries(ridgeline PRIVATE Ridgeline::campaigns)
+target_compile_definitions(ridgeline PRIVATE RIDGELINE_REPORT_ASSETS_DIR="${PROJECT_SOURCE_DIR}/results/report/node_modules")
 set_target_properties(ridgeline PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")

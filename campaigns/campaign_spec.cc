@@ -61,6 +61,7 @@ nlohmann::json CampaignSpec::ToResolvedJson() const {
   nlohmann::json variant_json = nlohmann::json::object();
   for (const VariantSpec& variant : variants) variant_json[variant.name] = variant.overrides;
   document["variants"] = variant_json;
+  if (!gates.is_null()) document["gates"] = gates;
   return document;
 }
 
@@ -72,10 +73,10 @@ CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string
     diagnostics.Add("", "expected a JSON object, found " + DescribeJson(document));
     ThrowIfAny(diagnostics);
   }
-  static const std::set<std::string> kKnown = {"name", "seed", "flights", "scenario", "variants", "description"};
+  static const std::set<std::string> kKnown = {"name", "seed", "flights", "scenario", "variants", "description", "gates"};
   for (const auto& [key, unused] : document.items()) {
     if (!kKnown.contains(key)) {
-      diagnostics.Add("/" + key, "unknown field (expected one of: description, flights, name, scenario, seed, variants)");
+      diagnostics.Add("/" + key, "unknown field (expected one of: description, flights, gates, name, scenario, seed, variants)");
     }
   }
   auto required = [&](const char* key) -> const nlohmann::json* {
@@ -105,6 +106,8 @@ CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string
   if (const auto* description = document.contains("description") ? &document["description"] : nullptr) {
     if (!description->is_string()) diagnostics.Add("/description", "expected a string, found " + DescribeJson(*description));
   }
+  // Gates are kept raw here and parsed and validated by results/gates.h.
+  if (document.contains("gates")) spec.gates = document["gates"];
   const nlohmann::json* scenario_node = required("scenario");
   if (scenario_node == nullptr) ThrowIfAny(diagnostics);
   const ScenarioSpec base = ParseScenario(*scenario_node, "/scenario", &diagnostics);

@@ -35,6 +35,7 @@ struct CampaignSpec {
   int flights = 0;               ///< Flights per variant, 1..kMaxFlights.
   nlohmann::json scenario_json;  ///< Resolved base scenario (all defaults filled in).
   std::vector<VariantSpec> variants;  ///< In name order.
+  nlohmann::json gates;          ///< Raw "gates" (format: docs/statistics.md#gates), null when absent.
 
   static constexpr int kMaxFlights = 10'000'000;
 

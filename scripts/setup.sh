@@ -4,7 +4,11 @@
 set -euo pipefail
 packages=(cmake ninja-build g++ git
           libbullet-dev liboctomap-dev libtbb-dev nlohmann-json3-dev libeigen3-dev
-          libgtest-dev libgmock-dev libbenchmark-dev)
+          libgtest-dev libgmock-dev libbenchmark-dev
+          libboost-math-dev chromium)
+# The report's charting libraries and browser-test driver come from npm;
+# Debian's nodejs/npm only when no node is installed (nodesource's conflicts).
+command -v npm > /dev/null 2>&1 || packages+=(nodejs npm)
 missing=()
 for package in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed"; then
@@ -13,11 +17,21 @@ for package in "${packages[@]}"; do
 done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#packages[@]} packages already installed"
-  exit 0
+else
+  echo "setup: installing ${missing[*]}"
+  sudo_cmd=()
+  [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -qq
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
-echo "setup: installing ${missing[*]}"
-sudo_cmd=()
-[ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
-export DEBIAN_FRONTEND=noninteractive
-"${sudo_cmd[@]}" apt-get update -qq
-"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# npm packages pinned by results/report/package-lock.json (vega, vega-lite,
+# vega-embed inlined into report.html; playwright-core drives Debian's chromium).
+report_dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/results/report"
+if [ ! -f "$report_dir/node_modules/.package-lock.json" ] || \
+   [ "$report_dir/package-lock.json" -nt "$report_dir/node_modules/.package-lock.json" ]; then
+  echo "setup: npm ci in results/report"
+  npm ci --prefix "$report_dir" --no-audit --no-fund --loglevel=error
+else
+  echo "setup: results/report npm packages already installed"
+fi

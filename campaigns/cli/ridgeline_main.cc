@@ -25,6 +25,12 @@ const char* const kUsage =
     "      fly every flight of every variant in parallel; write records and summary.json\n"
     "  validate SPEC\n"
     "      check a spec without flying; print the resolved variants\n"
+    "  gate DIR [--gates FILE] [--junit FILE] [--markdown FILE] [--floor M] [--json]\n"
+    "      judge a campaign's gates on their confidence bounds; exit 0 pass, 1 fail, 2 inconclusive\n"
+    "  compare DIR [--baseline V] | DIR_A DIR_B  [--json FILE] [--markdown FILE] [--resamples N]\n"
+    "      paired comparison of variants (or of two runs of one spec) on common random numbers\n"
+    "  report DIR [--out DIR] [--gates FILE] [--worst N] [--assets DIR]\n"
+    "      write summary.json, flights.csv and a self-contained report.html\n"
     "  version\n"
     "      print the version and git revision\n";
 
@@ -33,6 +39,9 @@ const std::pair<const char*, Command> kCommands[] = {
     {"fly", FlyCommand},
     {"run", RunCommand},
     {"validate", ValidateCommand},
+    {"gate", GateCommand},
+    {"compare", CompareCommand},
+    {"report", ReportCommand},
 };
 
 int Main(int argc, char** argv) {

@@ -1,0 +1,58 @@
+#include <iostream>
+
+#include "campaigns/atomic_file.h"
+#include "campaigns/cli/command_line.h"
+#include "campaigns/cli/commands.h"
+#include "results/flight_table_loader.h"
+#include "results/paired_comparison.h"
+
+namespace ridgeline::cli {
+
+int CompareCommand(const std::vector<std::string>& arguments) {
+  const CommandLine line(arguments, {"baseline", "json", "markdown", "resamples", "confidence"}, {});
+  const auto& positionals = line.positionals();
+  if (positionals.empty() || positionals.size() > 2) {
+    throw UsageError("compare needs DIR (variants against a baseline variant) or DIR_A DIR_B (same spec)");
+  }
+  results::ComparisonOptions options;
+  options.resamples = static_cast<int>(line.Integer("resamples", 2000, 100, 1'000'000));
+  if (const auto confidence = line.Value("confidence")) {
+    try {
+      options.confidence = std::stod(*confidence);
+    } catch (const std::exception&) {
+      options.confidence = -1.0;
+    }
+    if (!(options.confidence > 0.0 && options.confidence < 1.0)) {
+      throw UsageError("--confidence expects a number in (0, 1), got \"" + *confidence + "\"");
+    }
+  }
+  try {
+    const results::FlightTable a = results::LoadFlightTable(positionals[0]);
+    std::vector<results::ComparisonReport> reports;
+    if (positionals.size() == 2) {
+      if (line.Has("baseline")) throw UsageError("--baseline applies to one DIR only");
+      reports = results::CompareCampaigns(a, results::LoadFlightTable(positionals[1]), options);
+    } else {
+      const std::string baseline = line.Value("baseline").value_or(a.variants.front());
+      reports = results::CompareVariants(a, baseline, options);
+      if (reports.empty()) throw results::InputError(positionals[0] + ": only one variant, nothing to compare");
+    }
+    const std::string markdown = results::ToMarkdown(reports);
+    const std::string json_path = line.Value("json").value_or(positionals.back() + "/comparison.json");
+    const std::string markdown_path = line.Value("markdown").value_or(positionals.back() + "/comparison.md");
+    try {
+      campaigns::WriteFileAtomically(json_path, results::ToJson(reports).dump(2) + "\n");
+      campaigns::WriteFileAtomically(markdown_path, markdown);
+    } catch (const std::runtime_error& error) {
+      std::cerr << "ridgeline: " << error.what() << "\n";
+      return kExitCannotCreate;
+    }
+    std::cout << markdown << "json: " << json_path << "\nmarkdown: " << markdown_path << "\n";
+  } catch (const results::InputError& error) {
+    std::cerr << "ridgeline: input refused:\n" << error.what() << "\n";
+    return kExitInput;
+  }
+  return 0;
+}
+
+}  // namespace ridgeline::cli

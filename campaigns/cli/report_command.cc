@@ -1,0 +1,128 @@
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include "campaigns/atomic_file.h"
+#include "campaigns/campaign_spec.h"
+#include "campaigns/cli/command_line.h"
+#include "campaigns/cli/commands.h"
+#include "campaigns/flight_simulation.h"
+#include "results/campaign_statistics.h"
+#include "results/flight_table_loader.h"
+#include "results/gates.h"
+#include "results/paired_comparison.h"
+#include "results/report_html.h"
+
+#ifndef RIDGELINE_REPORT_ASSETS_DIR
+#define RIDGELINE_REPORT_ASSETS_DIR ""
+#endif
+
+namespace ridgeline::cli {
+namespace {
+
+/// The `count` worst flights of `variant`: crashed or diverged first, then by
+/// lowest minimum clearance.
+std::vector<const results::FlightRow*> WorstFlights(const results::FlightTable& table, const std::string& variant,
+                                                    std::size_t count) {
+  std::vector<const results::FlightRow*> rows = table.RowsOf(variant);
+  auto clearance = [](const results::FlightRow* row) {
+    const auto found = row->metrics.find("min_clearance_m");
+    return found == row->metrics.end() || !std::isfinite(found->second) ? -1e300 : found->second;
+  };
+  std::stable_sort(rows.begin(), rows.end(), [&](const results::FlightRow* a, const results::FlightRow* b) {
+    const bool a_failed = a->outcome != "completed";
+    const bool b_failed = b->outcome != "completed";
+    if (a_failed != b_failed) return a_failed;
+    return clearance(a) < clearance(b);
+  });
+  rows.resize(std::min(count, rows.size()));
+  return rows;
+}
+
+}  // namespace
+
+int ReportCommand(const std::vector<std::string>& arguments) {
+  const CommandLine line(arguments, {"out", "gates", "worst", "assets", "floor", "points"}, {});
+  if (line.positionals().size() != 1) throw UsageError("report needs exactly one campaign DIR");
+  const std::string directory = line.positionals()[0];
+  const std::string out = line.Value("out").value_or(directory + "/report");
+  const auto worst = static_cast<std::size_t>(line.Integer("worst", 2, 0, 50));
+  const auto points = static_cast<std::size_t>(line.Integer("points", 600, 10, 100000));
+  std::string assets_directory = RIDGELINE_REPORT_ASSETS_DIR;
+  if (const char* environment = std::getenv("RIDGELINE_REPORT_ASSETS")) assets_directory = environment;
+  if (const auto assets = line.Value("assets")) assets_directory = *assets;
+  try {
+    results::FlightTableOptions options;
+    if (const auto floor = line.Value("floor")) {
+      try {
+        options.floor_clearance_m = std::stod(*floor);
+      } catch (const std::exception&) {
+        throw UsageError("--floor expects a number of metres, got \"" + *floor + "\"");
+      }
+    }
+    const results::ReportAssets assets = results::LoadReportAssets(assets_directory);
+    const results::FlightTable table = results::LoadFlightTable(directory, options);
+    const results::CampaignStatistics statistics = results::ComputeCampaignStatistics(table);
+
+    nlohmann::json gates_json = line.Value("gates") ? results::ReadJsonFile(*line.Value("gates"))
+                                                    : results::LoadCampaignGates(directory);
+    nlohmann::json gate_results;
+    if (!gates_json.is_null()) {
+      const std::string source = line.Value("gates").value_or(directory + "/manifest.json /spec/gates");
+      gate_results = results::ToJson(results::EvaluateGates(table, results::ParseGates(gates_json, source)));
+    }
+    nlohmann::json comparisons;
+    if (table.variants.size() > 1) {
+      comparisons = results::ToJson(results::CompareVariants(table, table.variants.front()));
+    }
+
+    // Re-fly the worst flights for their traces (streams of (seed, flight)).
+    nlohmann::json traces = nlohmann::json::array();
+    if (worst > 0) {
+      const nlohmann::json manifest = results::ReadJsonFile(directory + "/manifest.json");
+      const campaigns::CampaignSpec spec =
+          campaigns::ParseCampaignSpec(manifest.at("spec"), directory + "/manifest.json /spec");
+      for (const std::string& variant_name : table.variants) {
+        const campaigns::VariantSpec* variant = spec.FindVariant(variant_name);
+        if (variant == nullptr) throw results::InputError(directory + ": variant " + variant_name + " not in the spec");
+        for (const results::FlightRow* row : WorstFlights(table, variant_name, worst)) {
+          results::FlightTrace trace;
+          campaigns::FlyFlight(variant->scenario, {table.seed, static_cast<std::uint64_t>(row->flight)}, &trace);
+          const auto clearance = row->metrics.find("min_clearance_m");
+          std::string reason = row->outcome;
+          if (clearance != row->metrics.end() && std::isfinite(clearance->second)) {
+            reason += ", minimum clearance " + std::to_string(clearance->second) + " m";
+          }
+          traces.push_back({{"variant", variant_name},
+                            {"flight", row->flight},
+                            {"reason", reason},
+                            {"samples", results::TraceForReport(trace, points)}});
+        }
+      }
+    }
+
+    nlohmann::json summary = results::ToJson(statistics);
+    summary["gates"] = gate_results;
+    summary["comparisons"] = comparisons;
+    const nlohmann::json data = results::ReportData(table, statistics, gate_results, comparisons, traces);
+    try {
+      std::filesystem::create_directories(out);
+      campaigns::WriteFileAtomically(out + "/summary.json", summary.dump(2) + "\n");
+      campaigns::WriteFileAtomically(out + "/flights.csv", results::FlightsCsv(table));
+      campaigns::WriteFileAtomically(out + "/report.html", results::BuildReportHtml(data, assets));
+    } catch (const std::exception& error) {
+      std::cerr << "ridgeline: " << error.what() << "\n";
+      return kExitCannotCreate;
+    }
+    std::cout << "report of " << table.campaign << " (" << table.rows.size() << " flights, " << traces.size()
+              << " traces): " << out << "/report.html, flights.csv, summary.json\n";
+  } catch (const results::InputError& error) {
+    std::cerr << "ridgeline: input refused:\n" << error.what() << "\n";
+    return kExitInput;
+  }
+  return 0;
+}
+
+}  // namespace ridgeline::cli

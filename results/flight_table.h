@@ -1,0 +1,53 @@
+#pragma once
+/// @file
+/// In-memory table of a campaign's flights: what every statistic, comparison,
+/// gate and report reads. Independent of the file layout: a loader
+/// (flight_table_loader.h) fills it from a campaign directory.
+
+#include <cstdint>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace ridgeline::results {
+
+/// Bad or missing campaign data (maps to exit code 65).
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// One flight of one variant.
+struct FlightRow {
+  std::string variant;                       ///< Variant name.
+  long flight = 0;                           ///< Flight index k (streams of (seed, k)).
+  std::uint64_t seed = 0;                    ///< Campaign seed.
+  std::map<std::string, double> parameters;  ///< Drawn dispersion values by dotted path (may be empty).
+  std::string world_hash;                    ///< Hash of the flown world (empty when not recorded).
+  std::string outcome;                       ///< "completed", "crashed" or "diverged".
+  std::map<std::string, double> metrics;     ///< Metric name -> value; NaN when undefined for the flight.
+  std::map<std::string, bool> failures;      ///< Failure mode -> occurred ("crash", "floor_breach", ...).
+};
+
+/// All flights of a campaign.
+struct FlightTable {
+  std::string campaign;               ///< Campaign name.
+  std::uint64_t seed = 0;             ///< Campaign seed.
+  std::string spec_json;              ///< Resolved spec, canonical JSON text (for same-spec checks).
+  std::vector<std::string> variants;  ///< Variant names in campaign order.
+  std::vector<FlightRow> rows;        ///< Every flight of every variant.
+
+  /// Rows of `variant` in flight order.
+  std::vector<const FlightRow*> RowsOf(const std::string& variant) const;
+  /// `metric` of every flight of `variant` in flight order (NaN where missing).
+  std::vector<double> Values(const std::string& variant, const std::string& metric) const;
+  /// Union of metric names over all rows, sorted.
+  std::vector<std::string> MetricNames() const;
+  /// Union of parameter paths over all rows, sorted.
+  std::vector<std::string> ParameterNames() const;
+  /// Union of failure modes over all rows, sorted.
+  std::vector<std::string> FailureNames() const;
+};
+
+}  // namespace ridgeline::results

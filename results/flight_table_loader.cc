@@ -1,0 +1,171 @@
+#include "results/flight_table_loader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+namespace ridgeline::results {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+nlohmann::json ReadJson(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string() + ": cannot be read");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& error) {
+    throw InputError(path.string() + ": not valid JSON (" + error.what() + ")");
+  }
+}
+
+const nlohmann::json& Field(const nlohmann::json& node, const std::string& key, const std::string& source,
+                            const std::string& path) {
+  if (!node.is_object() || !node.contains(key)) {
+    throw InputError(source + ": " + path + "/" + key + ": missing (expected in a flight record)");
+  }
+  return node.at(key);
+}
+
+double NumberOrNaN(const nlohmann::json& value) { return value.is_number() ? value.get<double>() : kNaN; }
+
+}  // namespace
+
+FlightRow FlightRowFromRecord(const nlohmann::json& record, const std::string& source,
+                              const FlightTableOptions& options) {
+  FlightRow row;
+  try {
+    row.variant = Field(record, "variant", source, "").get<std::string>();
+    row.flight = Field(record, "flight", source, "").get<long>();
+    row.seed = Field(record, "seed", source, "").get<std::uint64_t>();
+    const nlohmann::json& result = Field(record, "result", source, "");
+    row.outcome = Field(result, "outcome", source, "/result").get<std::string>();
+    if (record.contains("world_hash") && record["world_hash"].is_string()) {
+      row.world_hash = record["world_hash"].get<std::string>();
+    }
+    if (record.contains("parameters") && record["parameters"].is_object()) {
+      for (const auto& [path, value] : record["parameters"].items()) {
+        if (value.is_number()) row.parameters[path] = value.get<double>();
+      }
+    }
+    for (const auto& [key, value] : result.items()) {
+      if (value.is_number() || (value.is_null() && key != "crash")) row.metrics[key] = NumberOrNaN(value);
+    }
+    if (result.contains("estimator") && result["estimator"].is_object()) {
+      for (const auto& [key, value] : result["estimator"].items()) {
+        if (value.is_number()) row.metrics["estimator." + key] = value.get<double>();
+      }
+    }
+    long unsettled = 0;
+    long events = 0;
+    double adjustment_max = kNaN;
+    double overshoot_max = 0.0;
+    double rise_max = kNaN;
+    double first_up = kNaN;
+    double first_down = kNaN;
+    bool seen_up = false;
+    bool seen_down = false;
+    if (result.contains("events")) {
+      if (!result["events"].is_array()) throw InputError(source + ": /result/events: expected an array of events");
+      for (const nlohmann::json& event : result["events"]) {
+        if (!event.is_object()) throw InputError(source + ": /result/events/" + std::to_string(events) + ": expected an object");
+        ++events;
+        const bool settled = event.value("settled", false);
+        const double adjustment =
+            event.contains("adjustment_time_s") ? NumberOrNaN(event["adjustment_time_s"]) : kNaN;
+        if (!settled) ++unsettled;
+        if (std::isfinite(adjustment)) {
+          adjustment_max = std::isfinite(adjustment_max) ? std::max(adjustment_max, adjustment) : adjustment;
+        }
+        overshoot_max = std::max(overshoot_max, event.contains("overshoot_m") ? NumberOrNaN(event["overshoot_m"]) : 0.0);
+        if (event.contains("rise_time_s") && event["rise_time_s"].is_number()) {
+          const double rise = event["rise_time_s"].get<double>();
+          rise_max = std::isfinite(rise_max) ? std::max(rise_max, rise) : rise;
+        }
+        const std::string kind = event.value("kind", "");
+        if (kind == "step_up" && !seen_up) {
+          seen_up = true;
+          first_up = adjustment;
+        } else if (kind == "step_down" && !seen_down) {
+          seen_down = true;
+          first_down = adjustment;
+        }
+      }
+    }
+    row.metrics["events"] = static_cast<double>(events);
+    row.metrics["unsettled_events"] = static_cast<double>(unsettled);
+    // An unsettled event never settled: its adjustment time is +inf, not missing.
+    constexpr double kNever = std::numeric_limits<double>::infinity();
+    row.metrics["adjustment_time_max_s"] = unsettled > 0 ? kNever : adjustment_max;
+    if (seen_up && std::isnan(first_up)) first_up = kNever;
+    if (seen_down && std::isnan(first_down)) first_down = kNever;
+    row.metrics["adjustment_time_step_up_s"] = first_up;
+    row.metrics["adjustment_time_step_down_s"] = first_down;
+    row.metrics["overshoot_max_m"] = overshoot_max;
+    if (std::isfinite(rise_max)) row.metrics["rise_time_max_s"] = rise_max;
+    row.failures["crash"] = row.outcome == "crashed";
+    row.failures["diverged"] = row.outcome == "diverged";
+    const auto min_clearance = row.metrics.find("min_clearance_m");
+    row.failures["floor_breach"] = min_clearance != row.metrics.end() && std::isfinite(min_clearance->second) &&
+                                   min_clearance->second < options.floor_clearance_m;
+    row.failures["unsettled"] = unsettled > 0;
+  } catch (const nlohmann::json::exception& error) {
+    throw InputError(source + ": malformed flight record (" + error.what() + ")");
+  }
+  return row;
+}
+
+FlightTable LoadFlightTable(const std::string& directory, const FlightTableOptions& options) {
+  namespace fs = std::filesystem;
+  const fs::path root(directory);
+  const fs::path manifest_path = root / "manifest.json";
+  if (!fs::exists(manifest_path)) {
+    throw InputError(manifest_path.string() + ": missing (is " + directory + " a campaign directory written by `ridgeline run`?)");
+  }
+  const nlohmann::json manifest = ReadJson(manifest_path);
+  FlightTable table;
+  try {
+    table.campaign = Field(manifest, "campaign", manifest_path.string(), "").get<std::string>();
+    table.seed = Field(manifest, "seed", manifest_path.string(), "").get<std::uint64_t>();
+    nlohmann::json spec = Field(manifest, "spec", manifest_path.string(), "");
+    if (spec.is_object()) spec.erase("gates");  // gates may differ between runs of one spec
+    table.spec_json = spec.dump();
+    table.variants = Field(manifest, "variants", manifest_path.string(), "").get<std::vector<std::string>>();
+  } catch (const nlohmann::json::exception& error) {
+    throw InputError(manifest_path.string() + ": malformed manifest (" + error.what() + ")");
+  }
+  for (const std::string& variant : table.variants) {
+    const fs::path folder = root / "flights" / variant;
+    std::vector<fs::path> files;
+    if (fs::is_directory(folder)) {
+      for (const auto& entry : fs::directory_iterator(folder)) {
+        if (entry.path().extension() == ".json") files.push_back(entry.path());
+      }
+    }
+    if (files.empty()) throw InputError(folder.string() + ": no flight records for variant \"" + variant + "\"");
+    std::sort(files.begin(), files.end());
+    for (const fs::path& file : files) {
+      FlightRow row = FlightRowFromRecord(ReadJson(file), file.string(), options);
+      if (row.variant != variant) {
+        throw InputError(file.string() + ": /variant: \"" + row.variant + "\" in the folder of \"" + variant + "\"");
+      }
+      table.rows.push_back(std::move(row));
+    }
+  }
+  return table;
+}
+
+nlohmann::json LoadCampaignGates(const std::string& directory) {
+  const std::filesystem::path manifest_path = std::filesystem::path(directory) / "manifest.json";
+  const nlohmann::json manifest = ReadJson(manifest_path);
+  if (manifest.contains("spec") && manifest["spec"].is_object() && manifest["spec"].contains("gates")) {
+    return manifest["spec"]["gates"];
+  }
+  return nullptr;
+}
+
+nlohmann::json ReadJsonFile(const std::string& path) { return ReadJson(path); }
+
+}  // namespace ridgeline::results

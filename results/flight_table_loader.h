@@ -1,0 +1,44 @@
+#pragma once
+/// @file
+/// Loads a FlightTable from a campaign directory as campaigns/campaign_runner.cc
+/// writes it today (manifest.json + flights/<variant>/<index>.json). This is
+/// the only code that knows the layout; swap it for the campaign engine's
+/// record reader without touching the statistics.
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "results/flight_table.h"
+
+namespace ridgeline::results {
+
+struct FlightTableOptions {
+  /// A flight breaches the floor when its minimum clearance is below this [m]
+  /// (about half the paper's 1.9 m set clearance, twice the 0.48 m carton).
+  double floor_clearance_m = 1.0;
+};
+
+/// Row of one flight record (the JSON of flights/<variant>/<index>.json).
+/// Metrics: every number (or null -> NaN) at the top of "result" (except
+/// booleans), "estimator.<key>" for the estimator's counters, and the event
+/// aggregates events, unsettled_events, adjustment_time_max_s,
+/// adjustment_time_step_up_s / _step_down_s (first such event; +inf when
+/// that event is unsettled, NaN when absent), overshoot_max_m, plus any "rise_time_s" as
+/// rise_time_max_s. Failures: crash (outcome "crashed"), diverged,
+/// floor_breach (min_clearance_m < floor), unsettled (any unsettled event).
+/// @throws InputError naming `source` and the JSON path of a missing field.
+FlightRow FlightRowFromRecord(const nlohmann::json& record, const std::string& source,
+                              const FlightTableOptions& options);
+
+/// Reads `directory`. @throws InputError for a missing manifest, unreadable
+/// or malformed record (naming the file and JSON path), or a variant without records.
+FlightTable LoadFlightTable(const std::string& directory, const FlightTableOptions& options = {});
+
+/// The gates recorded with the campaign's spec (manifest.json /spec/gates),
+/// null when none. @throws InputError as LoadFlightTable.
+nlohmann::json LoadCampaignGates(const std::string& directory);
+
+/// Reads a JSON file. @throws InputError naming it when unreadable or malformed.
+nlohmann::json ReadJsonFile(const std::string& path);
+
+}  // namespace ridgeline::results

@@ -1,0 +1,113 @@
+#include "results/gates.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace ridgeline::results {
+namespace {
+
+/// `n` flights of variant "v": metric error_m = (k + 0.5) / n * scale (evenly
+/// spread in [0, scale)), the first `crashes` of them crashed.
+FlightTable Table(long n, long crashes, double scale = 1.0) {
+  FlightTable table;
+  table.campaign = "synthetic";
+  table.seed = 42;
+  table.variants = {"v"};
+  for (long k = 0; k < n; ++k) {
+    FlightRow row;
+    row.variant = "v";
+    row.flight = k;
+    row.metrics["error_m"] = (static_cast<double>(k) + 0.5) / static_cast<double>(n) * scale;
+    row.failures["crash"] = k < crashes;
+    table.rows.push_back(row);
+  }
+  return table;
+}
+
+std::vector<GateSpec> Gates(const std::string& text) {
+  return ParseGates(nlohmann::json::parse(text), "test.json");
+}
+
+TEST(GatesTest, GivenZeroCrashesIn59FlightsWhenGatingAt5PercentThenPass) {
+  const auto results = EvaluateGates(Table(59, 0), Gates(R"([
+      {"metric": "crash", "statistic": "rate", "comparison": "<=", "threshold": 0.05, "confidence": 0.95},
+      {"metric": "error_m", "statistic": "p95", "comparison": "<=", "threshold": 1.0}])"));
+  ASSERT_EQ(results.size(), 2u);
+  EXPECT_EQ(results[0].verdict, Verdict::kPass);
+  EXPECT_NEAR(results[0].bound, 1.0 - std::pow(0.05, 1.0 / 59.0), 1e-12);  // 0.0495
+  // Wilks: with 59 flights the worst bounds the 95th percentile at 95%.
+  EXPECT_EQ(results[1].verdict, Verdict::kPass);
+  EXPECT_NEAR(results[1].bound, 58.5 / 59.0, 1e-12);
+  EXPECT_EQ(GateExitCode(results), 0);
+}
+
+TEST(GatesTest, GivenFiveCrashesWhenGatingAt1PercentThenFail) {
+  const auto results = EvaluateGates(Table(59, 5), Gates(R"({"gates": [
+      {"name": "crash", "metric": "crash", "statistic": "rate", "comparison": "<=", "threshold": 0.01}]})"));
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_EQ(results[0].verdict, Verdict::kFail);
+  EXPECT_NEAR(results[0].estimate, 5.0 / 59.0, 1e-12);
+  EXPECT_EQ(GateExitCode(results), 1);
+  EXPECT_NE(GatesJUnitXml(results, "s").find("<failure"), std::string::npos);
+}
+
+TEST(GatesTest, GivenTooFewCleanFlightsThenInconclusiveWithTheFlightsNeeded) {
+  const auto results = EvaluateGates(Table(20, 0), Gates(R"([
+      {"metric": "crash", "statistic": "rate", "comparison": "<=", "threshold": 0.05},
+      {"metric": "error_m", "statistic": "p95", "comparison": "<=", "threshold": 1.0},
+      {"metric": "error_m", "statistic": "p99", "comparison": "<=", "threshold": 1.0}])"));
+  ASSERT_EQ(results.size(), 3u);
+  for (const GateResult& result : results) EXPECT_EQ(result.verdict, Verdict::kInconclusive) << result.gate.name;
+  // Zero failures: n >= ln(0.05) / ln(0.95) = 58.4 -> 59; Wilks 95/95 -> 59; 99/95 -> 299.
+  EXPECT_EQ(results[0].flights_needed, 59);
+  EXPECT_EQ(results[1].flights_needed, 59);
+  EXPECT_TRUE(std::isinf(results[1].bound));
+  EXPECT_EQ(results[2].flights_needed, 299);
+  EXPECT_EQ(GateExitCode(results), 2);
+  const std::string xml = GatesJUnitXml(results, "s");
+  EXPECT_NE(xml.find("<skipped"), std::string::npos);
+  EXPECT_EQ(xml.find("<failure"), std::string::npos);
+}
+
+TEST(GatesTest, QuantileAndMeanGatesUseTheBoundNotTheEstimate) {
+  // 100 flights spread over [0, 1): p50 estimate 0.5; its 95% upper bound is order
+  // statistic 59 (P(Bin(100, .5) <= 58) = 0.956) = 0.585.
+  const FlightTable table = Table(100, 0);
+  const auto results = EvaluateGates(table, Gates(R"([
+      {"metric": "error_m", "statistic": "p50", "comparison": "<=", "threshold": 0.55},
+      {"metric": "error_m", "statistic": "p50", "comparison": "<=", "threshold": 0.6},
+      {"metric": "error_m", "statistic": "p50", "comparison": ">=", "threshold": 0.40},
+      {"metric": "error_m", "statistic": "mean", "comparison": "<=", "threshold": 0.6},
+      {"metric": "error_m", "statistic": "mean", "comparison": "<=", "threshold": 0.45}])"));
+  EXPECT_EQ(results[0].verdict, Verdict::kInconclusive);
+  EXPECT_NEAR(results[0].bound, 58.5 / 100.0, 1e-12);
+  EXPECT_GT(results[0].flights_needed, 100);
+  EXPECT_EQ(results[1].verdict, Verdict::kPass);
+  EXPECT_EQ(results[2].verdict, Verdict::kPass);
+  EXPECT_NEAR(results[2].bound, 41.5 / 100.0, 1e-12);  // order statistic 42 from below
+  EXPECT_EQ(results[3].verdict, Verdict::kPass);       // mean 0.5, sd 0.29: bound about 0.55
+  EXPECT_LT(results[3].bound, 0.6);
+  EXPECT_GT(results[3].bound, 0.5);
+  EXPECT_EQ(results[4].verdict, Verdict::kFail);
+}
+
+TEST(GatesTest, BadGatesAreRefusedWithTheirJsonPath) {
+  try {
+    Gates(R"([{"metric": "x", "statistic": "p100", "comparison": "<", "threshold": "a", "colour": 1}])");
+    FAIL() << "expected InputError";
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("/0/statistic"), std::string::npos) << message;
+    EXPECT_NE(message.find("/0/comparison"), std::string::npos) << message;
+    EXPECT_NE(message.find("/0/threshold"), std::string::npos) << message;
+    EXPECT_NE(message.find("/0/colour: unknown field"), std::string::npos) << message;
+  }
+  EXPECT_THROW(EvaluateGates(Table(5, 0), Gates(R"([{"metric": "nope", "statistic": "mean", "comparison": "<=", "threshold": 1}])")),
+               InputError);
+  EXPECT_THROW(EvaluateGates(Table(5, 0), Gates(R"([{"variant": "w", "metric": "error_m", "statistic": "mean", "comparison": "<=", "threshold": 1}])")),
+               InputError);
+}
+
+}  // namespace
+}  // namespace ridgeline::results
