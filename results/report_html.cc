@@ -1,5 +1,6 @@
 #include "results/report_html.h"
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -20,12 +21,24 @@ std::string ReadText(const std::filesystem::path& path) {
   return text.str();
 }
 
-/// Makes `text` safe inside <script>...</script>.
-std::string ScriptSafe(std::string text) {
+/// Makes JSON text safe inside <script>...</script>: "</" only occurs in
+/// JSON strings, where "<\/" is the same string.
+std::string JsonScriptSafe(std::string text) {
   for (std::size_t at = text.find("</"); at != std::string::npos; at = text.find("</", at + 3)) {
     text.replace(at, 2, "<\\/");
   }
   return text;
+}
+
+/// Library code goes in verbatim (rewriting "</" would break its regular
+/// expressions); refuse code that would end the script element early.
+const std::string& LibrarySafe(const std::string& code, const char* name) {
+  std::string lower = code;
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (lower.find("</script") != std::string::npos) {
+    throw InputError(std::string(name) + " contains \"</script\" and cannot be inlined");
+  }
+  return code;
 }
 
 std::string CsvField(const std::string& text) {
@@ -332,9 +345,9 @@ nlohmann::json ReportData(const FlightTable& table, const CampaignStatistics& st
 std::string BuildReportHtml(const nlohmann::json& data, const ReportAssets& assets) {
   std::ostringstream page;
   page << kPageHead;
-  page << "<script>" << ScriptSafe(assets.vega) << "</script>\n";
-  page << "<script>" << ScriptSafe(assets.vega_lite) << "</script>\n";
-  page << "<script>" << ScriptSafe(assets.vega_embed) << "</script>\n";
+  page << "<script>" << LibrarySafe(assets.vega, "vega.min.js") << "</script>\n";
+  page << "<script>" << LibrarySafe(assets.vega_lite, "vega-lite.min.js") << "</script>\n";
+  page << "<script>" << LibrarySafe(assets.vega_embed, "vega-embed.min.js") << "</script>\n";
   page << "</head>\n<body>\n<h1 id=\"title\"></h1>\n<p id=\"subtitle\" class=\"note\"></p>\n"
        << "<h2>Gates</h2>\n<div id=\"gates\"></div>\n"
        << "<h2>Statistics</h2>\n<p class=\"note\">Quantiles with distribution-free (order-statistic) confidence intervals; "
@@ -343,7 +356,7 @@ std::string BuildReportHtml(const nlohmann::json& data, const ReportAssets& asse
        << "<h2>Distributions</h2>\n<div id=\"distributions\"></div>\n"
        << "<h2>Metrics against dispersed parameters</h2>\n<div id=\"scatter\"></div>\n"
        << "<h2>Worst flights</h2>\n<div id=\"traces\"></div>\n";
-  page << "<script type=\"application/json\" id=\"report-data\">" << ScriptSafe(data.dump()) << "</script>\n";
+  page << "<script type=\"application/json\" id=\"report-data\">" << JsonScriptSafe(data.dump()) << "</script>\n";
   page << "<script>" << kPageScript << "</script>\n</body>\n</html>\n";
   return page.str();
 }

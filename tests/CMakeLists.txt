@@ -26,3 +26,12 @@ ridgeline_add_test_suite(results_tests SOURCES ${results_tests} LIBRARIES Ridgel
 ridgeline_add_test_suite(campaigns_tests SOURCES ${campaigns_tests} LIBRARIES Ridgeline::campaigns)
 add_dependencies(campaigns_tests ridgeline)
 add_dependencies(results_tests ridgeline)
+
+# The report in headless Chromium (Debian chromium + playwright-core from
+# results/report/node_modules, both installed by scripts/setup.sh); the
+# screenshot stays in report_browser_test/report_screenshot.png.
+find_program(RIDGELINE_NODE node)
+add_test(NAME results.report_browser
+  COMMAND ${RIDGELINE_NODE} ${PROJECT_SOURCE_DIR}/tests/results/report_browser_test.mjs
+          $<TARGET_FILE:ridgeline> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_browser_test)
+set_tests_properties(results.report_browser PROPERTIES TIMEOUT 180)

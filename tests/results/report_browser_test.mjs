@@ -1,0 +1,117 @@
+// Headless-Chromium test of `ridgeline report` (ctest: results.report_browser).
+//
+// Given a tiny real campaign (3 flights x 2 variants of the carton-box spec)
+// whose records are given drawn "parameters" and a "world_hash" the way the
+// campaign engine will record them, when `ridgeline report` writes report.html
+// and Debian's chromium opens it offline, then there are no console errors,
+// no request leaves file://, and every expected chart is drawn with its marks.
+// The screenshot stays in WORK_DIR/report_screenshot.png as a test artefact.
+//
+// usage: node report_browser_test.mjs RIDGELINE_BINARY SOURCE_DIR WORK_DIR
+import {execFileSync} from 'node:child_process';
+import fs from 'node:fs';
+import {createRequire} from 'node:module';
+import path from 'node:path';
+
+const [ridgeline, sourceDir, workDir] = process.argv.slice(2);
+if (!ridgeline || !sourceDir || !workDir) {
+  console.error('usage: node report_browser_test.mjs RIDGELINE_BINARY SOURCE_DIR WORK_DIR');
+  process.exit(64);
+}
+const require = createRequire(path.join(sourceDir, 'results', 'report', 'package.json'));
+const {chromium} = require('playwright-core');
+const chromiumPath = '/usr/bin/chromium';
+const failures = [];
+const check = (condition, message) => { if (!condition) failures.push(message); };
+
+fs.rmSync(workDir, {recursive: true, force: true});
+fs.mkdirSync(workDir, {recursive: true});
+const campaign = path.join(workDir, 'campaign');
+const reportDir = path.join(workDir, 'report');
+execFileSync(ridgeline, ['run', path.join(sourceDir, 'campaigns/specs/carton_box.json'), '--out', campaign,
+                         '--flights', '3', '--force'], {stdio: 'inherit'});
+// Records as the campaign engine (issue 6) will write them: drawn dispersions and a world hash.
+for (const variant of fs.readdirSync(path.join(campaign, 'flights'))) {
+  for (const file of fs.readdirSync(path.join(campaign, 'flights', variant))) {
+    const recordPath = path.join(campaign, 'flights', variant, file);
+    const record = JSON.parse(fs.readFileSync(recordPath, 'utf8'));
+    record.parameters = {'world.boxes.0.size_m.2': 0.4 + 0.05 * record.flight};
+    record.world_hash = 'test-' + record.flight;
+    fs.writeFileSync(recordPath, JSON.stringify(record));
+  }
+}
+const gatesPath = path.join(workDir, 'gates.json');
+fs.writeFileSync(gatesPath, JSON.stringify({gates: [
+  {name: 'crash rate', metric: 'crash', statistic: 'rate', comparison: '<=', threshold: 0.5},
+  {name: 'clearance p50', metric: 'min_clearance_m', statistic: 'p50', comparison: '>=', threshold: 1.0}]}));
+execFileSync(ridgeline, ['report', campaign, '--gates', gatesPath, '--out', reportDir, '--worst', '1'], {stdio: 'inherit'});
+
+// Expected charts, from flights.csv (not from the page's own data).
+const csv = fs.readFileSync(path.join(reportDir, 'flights.csv'), 'utf8').trim().split('\n').map((l) => l.split(','));
+const header = csv[0];
+const rows = csv.slice(1);
+check(rows.length === 6, 'flights.csv has ' + rows.length + ' rows, expected 6');
+check(header.includes('parameter:world.boxes.0.size_m.2'), 'flights.csv lacks the parameter column');
+check(rows.every((r) => r[header.indexOf('world_hash')].startsWith('test-')), 'flights.csv lacks world hashes');
+const safe = (name) => name.replace(/[^A-Za-z0-9_-]/g, '_');
+const firstMetric = header.indexOf('outcome') + 2;  // after the one parameter column
+const metrics = header.slice(firstMetric).filter((h) => !h.startsWith('failure:') && !h.startsWith('estimator.') &&
+    h !== 'events' && rows.some((r) => r[header.indexOf(h)] !== ''));
+const expected = [];
+metrics.forEach((m) => expected.push({id: 'cdf-' + safe(m), mark: '.mark-line path'}, {id: 'box-' + safe(m), mark: '.mark-rect path, .mark-rule line'}));
+['adjustment_time_max_s', 'min_clearance_m', 'rms_tracking_error_m', 'overshoot_max_m']
+    .filter((m) => metrics.includes(m))
+    .forEach((m) => expected.push({id: 'scatter-world_boxes_0_size_m_2-' + safe(m), mark: '.mark-symbol.role-mark path', count: rows.filter((r) => r[header.indexOf(m)] !== '').length}));
+for (const variant of ['cascade', 'pid']) expected.push({id: 'trace-' + variant + '-', mark: '.mark-line path', prefix: true});
+check(metrics.includes('min_clearance_m'), 'min_clearance_m not charted');
+
+const userDataDir = fs.mkdtempSync(path.join(workDir, 'chromium-profile-'));
+const context = await chromium.launchPersistentContext(userDataDir, {
+  executablePath: chromiumPath, headless: true,
+  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
+         '--disable-sync', '--no-first-run'],
+  viewport: {width: 1300, height: 900}});
+const consoleErrors = [];
+const external = [];
+try {
+  await context.route('**/*', (route) => {
+    const url = route.request().url();
+    if (url.startsWith('file:') || url.startsWith('data:')) return route.continue();
+    external.push(url);
+    return route.abort();
+  });
+  const page = await context.newPage();
+  page.on('console', (message) => { if (message.type() === 'error') consoleErrors.push(message.text()); });
+  page.on('pageerror', (error) => consoleErrors.push(String(error)));
+  await page.goto('file://' + path.resolve(reportDir, 'report.html'));
+  await page.waitForSelector('body[data-rendered]', {state: 'attached', timeout: 30000}).catch((error) => failures.push('report never finished rendering: ' + error.message.split('\n')[0]));
+  check(await page.getAttribute('body', 'data-rendered') === 'true', 'charts did not all render');
+  for (const chart of expected) {
+    const selector = chart.prefix ? `[data-chart^="${chart.id}"]` : `[data-chart="${chart.id}"]`;
+    const found = await page.$$(selector);
+    if (found.length === 0) { failures.push('chart ' + chart.id + ' missing'); continue; }
+    const div = found[0];
+    check(await div.getAttribute('data-rendered') === 'true', 'chart ' + chart.id + ' not rendered');
+    const box = await div.$eval('svg', (svg) => { const r = svg.getBoundingClientRect(); return [r.width, r.height]; }).catch(() => [0, 0]);
+    check(box[0] > 100 && box[1] > 100, 'chart ' + chart.id + ' has no sized svg: ' + box);
+    const marks = (await div.$$(chart.mark)).length;
+    if (chart.count !== undefined) check(marks === chart.count, `chart ${chart.id}: ${marks} points, expected ${chart.count}`);
+    else check(marks > 0, 'chart ' + chart.id + ' draws no ' + chart.mark);
+  }
+  const gateRows = await page.$$eval('#gates tr', (trs) => trs.slice(1).map((tr) => tr.cells[0].textContent));
+  check(gateRows.length === 4, 'gate table has ' + gateRows.length + ' rows, expected 4 (2 gates x 2 variants)');
+  check(gateRows.every((v) => ['PASS', 'FAIL', 'INCONCLUSIVE'].includes(v)), 'bad gate verdicts: ' + gateRows);
+  const statisticsTables = (await page.$$('#statistics table')).length;
+  check(statisticsTables === 4, 'statistics tables: ' + statisticsTables + ', expected 4 (metrics + rates per variant)');
+  await page.screenshot({path: path.join(workDir, 'report_screenshot.png'), fullPage: true});
+} finally {
+  await context.close();
+  fs.rmSync(userDataDir, {recursive: true, force: true});
+}
+check(consoleErrors.length === 0, 'console errors: ' + consoleErrors.join(' | '));
+check(external.length === 0, 'requests outside file://: ' + external.join(' '));
+if (failures.length) {
+  console.error('report browser test FAILED:\n  ' + failures.join('\n  '));
+  process.exit(1);
+}
+console.log(`report browser test passed: ${expected.length} charts drawn, no console errors; screenshot ${path.join(workDir, 'report_screenshot.png')}`);
