@@ -179,6 +179,7 @@ nlohmann::json SummaryToJson(const FlightSummary& summary) {
     item["settled"] = event.settled;
     item["adjustment_time_s"] = event.adjustment_time_s ? nlohmann::json(*event.adjustment_time_s) : nlohmann::json(nullptr);
     item["overshoot_m"] = event.overshoot_m;
+    item["rise_time_s"] = event.rise_time_s ? nlohmann::json(*event.rise_time_s) : nlohmann::json(nullptr);
     events.push_back(item);
   }
   json["events"] = events;
@@ -186,6 +187,10 @@ nlohmann::json SummaryToJson(const FlightSummary& summary) {
   json["rms_tracking_error_m"] = summary.metrics.rms_tracking_error_m;
   json["max_tracking_error_m"] = summary.metrics.max_tracking_error_m;
   json["motor_saturation_time_s"] = summary.metrics.motor_saturation_time_s;
+  json["p95_tracking_error_m"] = summary.metrics.p95_tracking_error_m;
+  json["time_below_floor_s"] = summary.metrics.time_below_floor_s;
+  json["height_estimate_error_rms_m"] = summary.metrics.height_estimate_error_rms_m;
+  json["height_estimate_error_max_m"] = summary.metrics.height_estimate_error_max_m;
   json["estimator"] = {{"range_fused", summary.range_samples_fused},
                        {"range_rejected", summary.range_samples_rejected}};
   return json;

@@ -11,6 +11,7 @@ FieldErrors FlightMetricsConfig::Validate() const {
   RequirePositive("step_threshold_m", step_threshold_m, &errors);
   RequirePositive("settle_band_m", settle_band_m, &errors);
   RequireNonNegative("settle_hold_s", settle_hold_s, &errors);
+  RequireNonNegative("floor_clearance_m", floor_clearance_m, &errors);
   return errors;
 }
 
@@ -27,6 +28,20 @@ void AnalyseEvent(const FlightTrace& trace, std::size_t begin, std::size_t end, 
     overshoot = std::max(overshoot, direction * (trace[i].clearance_m - set_clearance_m));
   }
   event->overshoot_m = overshoot;
+
+  // Rise time: 10% -> 90% recovery of the error present at the event.
+  const double initial_error = trace[begin].clearance_m - set_clearance_m;
+  if (std::abs(initial_error) > config.settle_band_m) {
+    std::optional<double> t10;
+    for (std::size_t i = begin; i < end; ++i) {
+      const double recovered = 1.0 - (trace[i].clearance_m - set_clearance_m) / initial_error;
+      if (!t10 && recovered >= 0.1) t10 = trace[i].time_s;
+      if (t10 && recovered >= 0.9) {
+        event->rise_time_s = trace[i].time_s - *t10;
+        break;
+      }
+    }
+  }
 
   std::size_t window_start = end;  // start of the current in-band run, end = none
   for (std::size_t i = begin; i < end; ++i) {
@@ -76,6 +91,35 @@ FlightMetrics ComputeFlightMetrics(const FlightTrace& trace, double set_clearanc
     }
   }
   metrics.rms_tracking_error_m = std::sqrt(squared_error / static_cast<double>(trace.size()));
+
+  std::vector<double> absolute_errors;
+  absolute_errors.reserve(trace.size());
+  double estimate_squared = 0.0;
+  std::size_t estimate_samples = 0;
+  bool estimator_running = false;
+  for (std::size_t i = 0; i < trace.size(); ++i) {
+    const TraceSample& sample = trace[i];
+    absolute_errors.push_back(std::abs(sample.clearance_m - set_clearance_m));
+    if (i > 0 && sample.clearance_m < config.floor_clearance_m) {
+      metrics.time_below_floor_s += sample.time_s - trace[i - 1].time_s;
+    }
+    estimator_running = estimator_running || sample.range_valid;
+    if (estimator_running && std::isfinite(sample.clearance_m)) {
+      const double error = sample.height_estimate_m - sample.clearance_m;
+      estimate_squared += error * error;
+      ++estimate_samples;
+      metrics.height_estimate_error_max_m = std::max(metrics.height_estimate_error_max_m, std::abs(error));
+    }
+  }
+  if (estimate_samples > 0) {
+    metrics.height_estimate_error_rms_m = std::sqrt(estimate_squared / static_cast<double>(estimate_samples));
+  }
+  std::sort(absolute_errors.begin(), absolute_errors.end());
+  const double h = 0.95 * static_cast<double>(absolute_errors.size() - 1);  // type 7, as results/statistics.h
+  const auto below = static_cast<std::size_t>(h);
+  const std::size_t above = std::min(below + 1, absolute_errors.size() - 1);
+  metrics.p95_tracking_error_m =
+      absolute_errors[below] + (h - static_cast<double>(below)) * (absolute_errors[above] - absolute_errors[below]);
   for (std::size_t e = 0; e < metrics.events.size(); ++e) {
     const std::size_t end = e + 1 < starts.size() ? starts[e + 1] : trace.size();
     AnalyseEvent(trace, starts[e], end, set_clearance_m, config, &metrics.events[e]);

@@ -21,12 +21,16 @@ struct FlightMetricsConfig {
   double settle_band_m = 0.05;
   /// ... continuously for this long [s].
   double settle_hold_s = 0.5;
+  /// Clearance floor: time below it is time_below_floor_s [m] (about half the
+  /// paper's 1.9 m set clearance; the same default as results::FlightTableOptions).
+  double floor_clearance_m = 1.0;
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
     visitor.Optional("step_threshold_m", step_threshold_m);
     visitor.Optional("settle_band_m", settle_band_m);
     visitor.Optional("settle_hold_s", settle_hold_s);
+    visitor.Optional("floor_clearance_m", floor_clearance_m);
   }
   FieldErrors Validate() const;
 };
@@ -42,6 +46,10 @@ struct TerrainStepEvent {
   /// window inside the band [s]; empty when not settled.
   std::optional<double> adjustment_time_s;
   double overshoot_m = 0.0;     ///< Largest excursion past the set clearance in the step's direction [m], >= 0.
+  /// Rise time: from 10% to 90% recovery of the tracking error at time_s
+  /// (recovery r = 1 - error / error at time_s) [s]; empty when 90% is not
+  /// reached before the next event or the error at time_s is inside the band.
+  std::optional<double> rise_time_s;
 };
 
 /// Metrics of one flight.
@@ -51,6 +59,12 @@ struct FlightMetrics {
   double rms_tracking_error_m = 0.0;     ///< RMS of clearance - set clearance [m].
   double max_tracking_error_m = 0.0;     ///< Max |clearance - set clearance| [m].
   double motor_saturation_time_s = 0.0;  ///< Time with an allocation at a rotor limit [s].
+  double p95_tracking_error_m = 0.0;     ///< 95th percentile (type 7) of |clearance - set clearance| over samples [m].
+  double time_below_floor_s = 0.0;       ///< Time with clearance < floor_clearance_m [s].
+  /// Estimated minus true height above ground, from the first valid range
+  /// sample on: RMS and max of the absolute value [m] (0 when never valid).
+  double height_estimate_error_rms_m = 0.0;
+  double height_estimate_error_max_m = 0.0;
 };
 
 /// Computes the metrics of `trace` flown at set clearance `set_clearance_m`.

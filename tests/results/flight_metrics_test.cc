@@ -73,5 +73,65 @@ TEST(FlightMetricsTest, GivenOvershootingRecoveryThenOvershootIsThePeakPastTheSe
   EXPECT_NEAR(*metrics.events[0].adjustment_time_s, 0.2 * std::log(0.48 / 0.05), 1e-3);
 }
 
+TEST(FlightMetricsTest, GivenExponentialRecoveryThenRiseTimeIsTauLogNine) {
+  // e(t) = -step exp(-t / tau): 10% recovered at tau ln(1/0.9), 90% at tau ln 10.
+  const FlightTrace trace = ExponentialRecovery(1.9, 0.48, 2.0, 0.3, 6.0);
+  const FlightMetrics metrics = ComputeFlightMetrics(trace, 1.9, FlightMetricsConfig{});
+  ASSERT_EQ(metrics.events.size(), 1u);
+  ASSERT_TRUE(metrics.events[0].rise_time_s.has_value());
+  EXPECT_NEAR(*metrics.events[0].rise_time_s, 0.3 * std::log(9.0), 2e-3);  // 0.659 s, to 1 ms samples
+}
+
+TEST(FlightMetricsTest, GivenAnEventCutShortThenItHasNoRiseTime) {
+  // tau = 2 s, next event after 0.8 s: only 1 - e^-0.4 = 33% recovered.
+  FlightTrace trace = ExponentialRecovery(1.9, 0.48, 2.0, 2.0, 4.0);
+  for (TraceSample& sample : trace) {
+    if (sample.time_s >= 2.8 - 1e-12) {
+      sample.terrain_height_m = 0.0;
+      sample.clearance_m = 1.9;
+    }
+  }
+  const FlightMetrics metrics = ComputeFlightMetrics(trace, 1.9, FlightMetricsConfig{});
+  ASSERT_EQ(metrics.events.size(), 2u);
+  EXPECT_FALSE(metrics.events[0].rise_time_s.has_value());
+  EXPECT_FALSE(metrics.events[1].rise_time_s.has_value());  // no error to recover from
+}
+
+TEST(FlightMetricsTest, GivenADescentIntoTheGroundThenFloorTimeMinimumAndErrorsAreKnown) {
+  // Given a vehicle at the set clearance 1.9 m for 1 s that then sinks at 1 m/s into
+  // flat ground (a crash at t = 2.9 s), when the metrics are computed with a 1 m floor,
+  // then it spent 1.0 s below the floor (t = 1.9 .. 2.9 s) and its minimum clearance is 0.
+  FlightTrace trace;
+  for (int k = 0; k <= 2900; ++k) {
+    TraceSample sample;
+    sample.time_s = k * 0.001;
+    sample.clearance_m = sample.time_s <= 1.0 ? 1.9 : 1.9 - (sample.time_s - 1.0);
+    sample.position_m = {0.5 * sample.time_s, 0.0, sample.clearance_m};
+    trace.push_back(sample);
+  }
+  FlightMetricsConfig config;
+  config.floor_clearance_m = 1.0;
+  const FlightMetrics metrics = ComputeFlightMetrics(trace, 1.9, config);
+  EXPECT_TRUE(metrics.events.empty());
+  EXPECT_NEAR(metrics.min_clearance_m, 0.0, 1e-9);
+  EXPECT_NEAR(metrics.time_below_floor_s, 1.0, 1.5e-3);
+  EXPECT_NEAR(metrics.max_tracking_error_m, 1.9, 1e-9);
+  // |error| is 0 for 1001 samples, then 0.001, 0.002, ... 1.9 m (1900 samples): the
+  // 95th percentile (type 7, h = 0.95 * 2900 = 2755) is sorted[2755] = 1.755 m.
+  EXPECT_NEAR(metrics.p95_tracking_error_m, 1.755, 1e-9);
+}
+
+TEST(FlightMetricsTest, HeightEstimateErrorCountsFromTheFirstValidRange) {
+  FlightTrace trace = ExponentialRecovery(1.9, 0.48, 2.0, 0.3, 4.0);
+  for (TraceSample& sample : trace) {
+    sample.range_valid = sample.time_s >= 0.5;
+    // Before the first range the estimate is meaningless (here 0); after it reads 10 cm high.
+    sample.height_estimate_m = sample.range_valid ? sample.clearance_m + 0.1 : 0.0;
+  }
+  const FlightMetrics metrics = ComputeFlightMetrics(trace, 1.9, FlightMetricsConfig{});
+  EXPECT_NEAR(metrics.height_estimate_error_rms_m, 0.1, 1e-12);
+  EXPECT_NEAR(metrics.height_estimate_error_max_m, 0.1, 1e-12);
+}
+
 }  // namespace
 }  // namespace ridgeline::results
