@@ -117,12 +117,13 @@ CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string
   if (const auto* description = document.contains("description") ? &document["description"] : nullptr) {
     if (!description->is_string()) diagnostics.Add("/description", "expected a string, found " + DescribeJson(*description));
   }
+  // Gates are kept raw here and parsed and validated by results/gates.h.
+  if (document.contains("gates")) spec.gates = document["gates"];
   const nlohmann::json* scenario_node = required("scenario");
   if (scenario_node == nullptr) ThrowIfAny(diagnostics);
   const ScenarioSpec base = ParseScenario(*scenario_node, "/scenario", &diagnostics);
   ThrowIfAny(diagnostics);
   spec.scenario_json = ToJson(base);
-  if (document.contains("gates")) spec.gates = document["gates"];
   if (document.contains("dispersions")) {
     const std::string base_directory = std::filesystem::path(source).parent_path().string();
     spec.dispersions = ParseDispersions(document["dispersions"], spec.scenario_json,
