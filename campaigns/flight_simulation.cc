@@ -25,8 +25,10 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
                         results::FlightTrace* trace_out) {
   const vehicle::VehicleModel& model = scenario.vehicle;
   const MissionSpec& mission = scenario.mission;
-  const world::CollisionWorld collision(scenario.world);
-  const world::OccupancyMap map(scenario.world);
+  const std::shared_ptr<const world::WorldGeometry> world_geometry = world::BuildWorldGeometry(
+      scenario.world, world::WorldKey(scenario.world, seed.campaign_seed, seed.flight_index));
+  const world::CollisionWorld collision(world_geometry);
+  const world::OccupancyMap map(world_geometry);
 
   vehicle::Imu imu(scenario.sensors.imu,
                    RandomStream(seed.campaign_seed, seed.flight_index, "sensors.imu"));

@@ -21,3 +21,7 @@ target_compile_definitions(Ridgeline::Bullet INTERFACE BT_USE_DOUBLE_PRECISION)
 # OctoMap's exported targets carry no namespace; wrap them so includes are SYSTEM.
 add_library(Ridgeline::OctoMap INTERFACE IMPORTED)
 target_link_libraries(Ridgeline::OctoMap INTERFACE octomap octomath)
+
+# World: real terrain (DEM rasters) through GDAL; PNG previews through libpng.
+find_package(GDAL REQUIRED)
+find_package(PNG REQUIRED)

@@ -4,7 +4,8 @@
 set -euo pipefail
 packages=(cmake ninja-build g++ git
           libbullet-dev liboctomap-dev libtbb-dev nlohmann-json3-dev libeigen3-dev
-          libgtest-dev libgmock-dev libbenchmark-dev)
+          libgtest-dev libgmock-dev libbenchmark-dev
+          libgdal-dev libpng-dev)
 missing=()
 for package in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed"; then

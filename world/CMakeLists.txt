@@ -1,12 +1,15 @@
 add_library(ridgeline_world
   collision_world.cc
+  dem_raster.cc
   field_error.cc
   occupancy_map.cc
   random_stream.cc
+  ray_sweep.cc
+  world_geometry.cc
   world_spec.cc)
 add_library(Ridgeline::world ALIAS ridgeline_world)
 ridgeline_configure_target(ridgeline_world)
 target_include_directories(ridgeline_world PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(ridgeline_world
   PUBLIC Eigen3::Eigen
-  PRIVATE Ridgeline::Bullet Ridgeline::OctoMap)
+  PRIVATE Ridgeline::Bullet Ridgeline::OctoMap GDAL::GDAL)

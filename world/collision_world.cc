@@ -1,6 +1,12 @@
 #include "world/collision_world.h"
 
 #include <btBulletCollisionCommon.h>
+#include <BulletCollision/CollisionShapes/btHeightfieldTerrainShape.h>
+#include <BulletCollision/CollisionShapes/btTriangleShape.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkPairDetector.h>
+#include <BulletCollision/NarrowPhaseCollision/btPointCollector.h>
+#include <BulletCollision/NarrowPhaseCollision/btVoronoiSimplexSolver.h>
 
 #include <algorithm>
 #include <cmath>
@@ -21,9 +27,37 @@ struct TouchCallback : btCollisionWorld::ContactResultCallback {
   }
 };
 
+/// GJK distance from a box to every triangle handed to it.
+struct DistanceCallback : btTriangleCallback {
+  const btBoxShape* box = nullptr;
+  btTransform box_transform;
+  btTransform triangle_transform;  // shape-local -> world
+  double best = 0.0;
+  void processTriangle(btVector3* triangle, int, int) override {
+    btTriangleShape shape(triangle_transform(triangle[0]), triangle_transform(triangle[1]),
+                          triangle_transform(triangle[2]));
+    shape.setMargin(0.0);
+    btVoronoiSimplexSolver simplex;
+    btGjkEpaPenetrationDepthSolver penetration;
+    btGjkPairDetector detector(box, &shape, &simplex, &penetration);
+    btGjkPairDetector::ClosestPointInput input;
+    input.m_transformA = box_transform;
+    input.m_transformB.setIdentity();
+    input.m_maximumDistanceSquared = best * best * 1.0001 + 1e-12;
+    btPointCollector result;
+    detector.getClosestPoints(input, result, nullptr);
+    if (result.m_hasResult) best = std::min(best, std::max(0.0, static_cast<double>(result.m_distance)));
+  }
+};
+
 }  // namespace
 
-CollisionWorld::CollisionWorld(const WorldSpec& spec) : spec_(spec) {
+CollisionWorld::CollisionWorld(const WorldSpec& spec)
+    : CollisionWorld(BuildWorldGeometry(spec, WorldKey(spec, 0, 0))) {}
+
+CollisionWorld::CollisionWorld(std::shared_ptr<const WorldGeometry> geometry)
+    : geometry_(std::move(geometry)) {
+  const WorldGeometry& world = *geometry_;
   configuration_ = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher_ = std::make_unique<btCollisionDispatcher>(configuration_.get());
   broadphase_ = std::make_unique<btDbvtBroadphase>();
@@ -37,29 +71,73 @@ CollisionWorld::CollisionWorld(const WorldSpec& spec) : spec_(spec) {
     world_->addCollisionObject(object.get());
     shapes_.push_back(std::move(shape));
     objects_.push_back(std::move(object));
+    return objects_.back().get();
   };
 
-  add(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), spec.ground_height_m),
-      btTransform::getIdentity());
-  // Boxes are triangle meshes: Bullet's ray test against a triangle is
-  // analytic, whereas its GJK ray cast against a btBoxShape misses grazing
-  // rays by centimetres (seen: a ray 2.3 cm clear of a box edge reported as
-  // hitting its top).
-  for (const BoxObstacle& box : spec.boxes) {
-    const Eigen::Vector3d center(box.center_xy_m.x(), box.center_xy_m.y(),
-                                 spec.ground_height_m + 0.5 * box.size_m.z());
-    const Eigen::Vector3d half = 0.5 * box.size_m;
-    auto corner = [&](int index) {
-      return ToBullet(center + Eigen::Vector3d((index & 1) ? half.x() : -half.x(),
-                                               (index & 2) ? half.y() : -half.y(),
-                                               (index & 4) ? half.z() : -half.z()));
+  if (world.flat) {
+    terrain_object_ = add(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), world.spec.ground_height_m),
+                          btTransform::getIdentity());
+  } else {
+    // Bullet centres the heightfield on its local origin: x, y on the grid's
+    // middle, z halfway between the height bounds. The heights array is owned
+    // by the shared geometry, which outlives the shape.
+    const HeightGrid& grid = world.terrain;
+    const double low = grid.min_height_m();
+    const double high = grid.max_height_m();
+    auto shape = std::make_unique<btHeightfieldTerrainShape>(grid.nx(), grid.ny(), grid.heights().data(),
+                                                             low, high, /*upAxis=*/2, /*flipQuadEdges=*/false);
+    shape->setLocalScaling(btVector3(grid.resolution_m(), grid.resolution_m(), 1.0));
+    shape->setMargin(0.0);
+    const Eigen::Vector2d middle = 0.5 * (grid.origin_xy_m() + grid.max_xy_m());
+    btTransform transform = btTransform::getIdentity();
+    transform.setOrigin(btVector3(middle.x(), middle.y(), 0.5 * (low + high)));
+    terrain_object_ = add(std::move(shape), transform);
+  }
+  // Obstacles are triangle meshes: Bullet's ray test against a triangle is
+  // analytic, whereas its GJK ray cast against a btBoxShape or
+  // btCylinderShape misses grazing rays by centimetres (seen: a ray 2.3 cm
+  // clear of a box edge reported as hitting its top).
+  //
+  // Bullet's triangle ray test also accepts hits up to 1e-4 |N| / |edge|
+  // outside a triangle's edges (btTriangleRaycastCallback's edge
+  // tolerance), about 1e-4 of the triangle's size. Faces are therefore split
+  // into triangles no longer than kMaxTriangleEdge, which bounds that slack
+  // to ~5e-6 m.
+  constexpr double kMaxTriangleEdge = 0.05;
+  auto add_quad = [](btTriangleMesh* mesh, const btVector3& a, const btVector3& b, const btVector3& c,
+                     const btVector3& d) {
+    // Bilinear patch a-b-c-d (planar here) in n x m sub-quads.
+    const int n = std::max(1, static_cast<int>(std::ceil(std::max((b - a).length(), (c - d).length()) / kMaxTriangleEdge)));
+    const int m = std::max(1, static_cast<int>(std::ceil(std::max((d - a).length(), (c - b).length()) / kMaxTriangleEdge)));
+    auto point = [&](int i, int j) {
+      const double s = static_cast<double>(i) / n;
+      const double t = static_cast<double>(j) / m;
+      return (a * (1.0 - s) + b * s) * (1.0 - t) + (d * (1.0 - s) + c * s) * t;
     };
-    static constexpr int kFaces[6][4] = {{0, 1, 3, 2}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                                         {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 3, 7, 5}};
+    for (int j = 0; j < m; ++j) {
+      for (int i = 0; i < n; ++i) {
+        mesh->addTriangle(point(i, j), point(i + 1, j), point(i + 1, j + 1));
+        mesh->addTriangle(point(i, j), point(i + 1, j + 1), point(i, j + 1));
+      }
+    }
+  };
+  for (const Prism& prism : world.obstacles) {
     auto mesh = std::make_unique<btTriangleMesh>();
-    for (const auto& face : kFaces) {
-      mesh->addTriangle(corner(face[0]), corner(face[1]), corner(face[2]));
-      mesh->addTriangle(corner(face[0]), corner(face[2]), corner(face[3]));
+    const auto& polygon = prism.polygon_xy_m;
+    const std::size_t n = polygon.size();
+    auto top = [&](std::size_t k) { return btVector3(polygon[k % n].x(), polygon[k % n].y(), prism.top_z_m); };
+    auto bottom = [&](std::size_t k) { return btVector3(polygon[k % n].x(), polygon[k % n].y(), prism.base_z_m); };
+    for (std::size_t k = 0; k < n; ++k) add_quad(mesh.get(), bottom(k), bottom(k + 1), top(k + 1), top(k));
+    if (n == 4) {
+      add_quad(mesh.get(), top(0), top(1), top(2), top(3));
+      add_quad(mesh.get(), bottom(0), bottom(3), bottom(2), bottom(1));
+    } else {
+      const btVector3 top_center(prism.center_xy_m.x(), prism.center_xy_m.y(), prism.top_z_m);
+      const btVector3 bottom_center(prism.center_xy_m.x(), prism.center_xy_m.y(), prism.base_z_m);
+      for (std::size_t k = 0; k < n; ++k) {
+        mesh->addTriangle(top_center, top(k), top(k + 1));
+        mesh->addTriangle(bottom_center, bottom(k + 1), bottom(k));
+      }
     }
     auto shape = std::make_unique<btBvhTriangleMeshShape>(mesh.get(), /*useQuantizedAabbCompression=*/true);
     meshes_.push_back(std::move(mesh));
@@ -82,14 +160,7 @@ RayHit CollisionWorld::CastRay(const Ray& ray) const {
 }
 
 double CollisionWorld::SurfaceHeightAt(double x_m, double y_m) const {
-  double height = spec_.ground_height_m;
-  for (const BoxObstacle& box : spec_.boxes) {
-    const Eigen::Vector2d offset = (Eigen::Vector2d(x_m, y_m) - box.center_xy_m).cwiseAbs();
-    if (offset.x() <= 0.5 * box.size_m.x() && offset.y() <= 0.5 * box.size_m.y()) {
-      height = std::max(height, spec_.ground_height_m + box.size_m.z());
-    }
-  }
-  return height;
+  return geometry_->SurfaceHeightAt(x_m, y_m);
 }
 
 bool CollisionWorld::Touches(const Eigen::Vector3d& center_m, const Eigen::Matrix3d& rotation,
@@ -105,6 +176,47 @@ bool CollisionWorld::Touches(const Eigen::Vector3d& center_m, const Eigen::Matri
   TouchCallback callback;
   world_->contactTest(&probe, callback);
   return callback.touched;
+}
+
+double CollisionWorld::ClosestDistance(const Eigen::Vector3d& center_m, const Eigen::Matrix3d& rotation,
+                                       const Eigen::Vector3d& half_extents_m, double max_distance_m) const {
+  btBoxShape box(ToBullet(half_extents_m));
+  box.setMargin(0.0);
+  const btMatrix3x3 basis(rotation(0, 0), rotation(0, 1), rotation(0, 2), rotation(1, 0),
+                          rotation(1, 1), rotation(1, 2), rotation(2, 0), rotation(2, 1),
+                          rotation(2, 2));
+  DistanceCallback callback;
+  callback.box = &box;
+  callback.box_transform = btTransform(basis, ToBullet(center_m));
+  callback.best = max_distance_m;
+  btVector3 box_min;
+  btVector3 box_max;
+  box.getAabb(callback.box_transform, box_min, box_max);
+  const btVector3 pad(max_distance_m, max_distance_m, max_distance_m);
+  const btVector3 query_min = box_min - pad;
+  const btVector3 query_max = box_max + pad;
+  for (const auto& object : objects_) {
+    const btCollisionShape* shape = object->getCollisionShape();
+    if (shape->getShapeType() == STATIC_PLANE_PROXYTYPE) {
+      // Lowest corner of the box above the plane z = ground.
+      double lowest = center_m.z();
+      for (int k = 0; k < 3; ++k) lowest -= std::abs(rotation(2, k)) * half_extents_m[k];
+      callback.best = std::min(callback.best, std::max(0.0, lowest - geometry_->spec.ground_height_m));
+      continue;
+    }
+    const btTransform& transform = object->getWorldTransform();
+    btVector3 object_min;
+    btVector3 object_max;
+    shape->getAabb(transform, object_min, object_max);
+    if (!TestAabbAgainstAabb2(query_min, query_max, object_min, object_max)) continue;
+    callback.triangle_transform = transform;
+    const btTransform inverse = transform.inverse();
+    // Shapes here carry only translations, so the AABB maps by its corners.
+    const btVector3 local_min = inverse(query_min);
+    const btVector3 local_max = inverse(query_max);
+    static_cast<const btConcaveShape*>(shape)->processAllTriangles(&callback, local_min, local_max);
+  }
+  return callback.best;
 }
 
 }  // namespace ridgeline::world

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "world/ray.h"
+#include "world/world_geometry.h"
 #include "world/world_spec.h"
 
 class btCollisionWorld;
@@ -24,8 +25,13 @@ namespace ridgeline::world {
 /// are: each flight owns its own CollisionWorld, so they are never shared.
 class CollisionWorld {
  public:
-  /// Builds the Bullet world for `spec`. `spec` must be valid (Validate() empty).
+  /// Builds the Bullet world for `spec` with the seed of WorldKey(spec, 0, 0).
+  /// `spec` must be valid (Validate() empty).
   explicit CollisionWorld(const WorldSpec& spec);
+  /// Builds the Bullet world for a resolved world: the terrain as a
+  /// btHeightfieldTerrainShape over the corridor (a btStaticPlaneShape when
+  /// flat), each obstacle prism as a triangle mesh.
+  explicit CollisionWorld(std::shared_ptr<const WorldGeometry> geometry);
   ~CollisionWorld();
   CollisionWorld(const CollisionWorld&) = delete;
   CollisionWorld& operator=(const CollisionWorld&) = delete;
@@ -33,8 +39,9 @@ class CollisionWorld {
   /// Exact first intersection of `ray` with the ground or an obstacle.
   RayHit CastRay(const Ray& ray) const;
 
-  /// Height of the top surface under (x, y): the highest of the ground and any
-  /// box covering the point, world z [m].
+  /// Height of the top surface under (x, y): the highest of the terrain and
+  /// any obstacle covering the point, world z [m] (exact: the terrain is
+  /// evaluated on the heightfield's own triangles).
   double SurfaceHeightAt(double x_m, double y_m) const;
 
   /// True when an axis-aligned box centred at `center_m` with half extents
@@ -43,10 +50,20 @@ class CollisionWorld {
   bool Touches(const Eigen::Vector3d& center_m, const Eigen::Matrix3d& rotation,
                const Eigen::Vector3d& half_extents_m) const;
 
-  const WorldSpec& spec() const { return spec_; }
+  /// Closest distance [m] from the box (centre, rotation body->world, half
+  /// extents) to any surface: 0 when touching or penetrating, `max_distance_m`
+  /// when nothing is closer than that. Computed with Bullet's GJK against the
+  /// terrain and obstacle triangles near the box (relative error ~1e-6).
+  double ClosestDistance(const Eigen::Vector3d& center_m, const Eigen::Matrix3d& rotation,
+                         const Eigen::Vector3d& half_extents_m, double max_distance_m) const;
+
+  const WorldSpec& spec() const { return geometry_->spec; }
+  const WorldGeometry& geometry() const { return *geometry_; }
+  const std::shared_ptr<const WorldGeometry>& shared_geometry() const { return geometry_; }
 
  private:
-  WorldSpec spec_;
+  std::shared_ptr<const WorldGeometry> geometry_;
+  const btCollisionObject* terrain_object_ = nullptr;
   std::unique_ptr<btCollisionConfiguration> configuration_;
   std::unique_ptr<btDispatcher> dispatcher_;
   std::unique_ptr<btBroadphaseInterface> broadphase_;

@@ -5,6 +5,30 @@
 #include <utility>
 
 namespace ridgeline::world {
+namespace {
+
+void RequireIntInRange(const std::string& path, int value, int low, int high, FieldErrors* errors) {
+  if (value < low || value > high) {
+    errors->push_back({path, "expected an integer in [" + std::to_string(low) + ", " +
+                                 std::to_string(high) + "], found " + std::to_string(value)});
+  }
+}
+
+void RequireInterval(const std::string& path, const Eigen::Vector2d& range, FieldErrors* errors) {
+  if (!(range.allFinite() && range[1] >= range[0])) {
+    errors->push_back({path, "expected [min, max] with max >= min, found [" + FormatValue(range[0]) +
+                                 ", " + FormatValue(range[1]) + "]"});
+  }
+}
+
+template <class T>
+void ValidateEach(const std::string& name, const std::vector<T>& items, FieldErrors* errors) {
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    AppendNested(name + "/" + std::to_string(i), items[i].Validate(), errors);
+  }
+}
+
+}  // namespace
 
 FieldErrors BoxObstacle::Validate() const {
   FieldErrors errors;
@@ -13,6 +37,128 @@ FieldErrors BoxObstacle::Validate() const {
   for (int axis = 0; axis < 3; ++axis) {
     RequirePositive("size_m/" + std::to_string(axis), size_m[axis], &errors);
   }
+  RequireFinite("yaw_deg", yaw_deg, &errors);
+  return errors;
+}
+
+FieldErrors WallObstacle::Validate() const {
+  FieldErrors errors;
+  for (int axis = 0; axis < 2; ++axis) {
+    RequireFinite("start_xy_m/" + std::to_string(axis), start_xy_m[axis], &errors);
+    RequireFinite("end_xy_m/" + std::to_string(axis), end_xy_m[axis], &errors);
+  }
+  if (errors.empty() && (end_xy_m - start_xy_m).norm() <= 0.0) {
+    errors.push_back({"end_xy_m", "expected a point different from start_xy_m"});
+  }
+  RequirePositive("thickness_m", thickness_m, &errors);
+  RequirePositive("height_m", height_m, &errors);
+  return errors;
+}
+
+FieldErrors CylinderObstacle::Validate() const {
+  FieldErrors errors;
+  RequireFinite("center_xy_m/0", center_xy_m.x(), &errors);
+  RequireFinite("center_xy_m/1", center_xy_m.y(), &errors);
+  RequirePositive("radius_m", radius_m, &errors);
+  RequirePositive("height_m", height_m, &errors);
+  RequireIntInRange("sides", sides, 6, 256, &errors);
+  return errors;
+}
+
+FieldErrors RandomObstacles::Validate() const {
+  FieldErrors errors;
+  if (kind != "box" && kind != "cylinder" && kind != "wall") {
+    errors.push_back({"kind", "expected one of \"box\", \"cylinder\", \"wall\", found \"" + kind + "\""});
+  }
+  RequireInRange("per_100m", per_100m, 0.0, 1000.0, &errors);
+  RequireInterval("along_range_m", along_range_m, &errors);
+  RequireInterval("across_range_m", across_range_m, &errors);
+  for (int axis = 0; axis < 3; ++axis) {
+    const std::string index = std::to_string(axis);
+    if (kind == "cylinder" && axis == 1) continue;
+    RequirePositive("size_min_m/" + index, size_min_m[axis], &errors);
+    if (!(std::isfinite(size_max_m[axis]) && size_max_m[axis] >= size_min_m[axis])) {
+      errors.push_back({"size_max_m/" + index, "expected a number >= size_min_m/" + index + " (" +
+                                                   FormatValue(size_min_m[axis]) + "), found " +
+                                                   FormatValue(size_max_m[axis])});
+    }
+  }
+  RequireInRange("max_yaw_deg", max_yaw_deg, 0.0, 180.0, &errors);
+  RequireNonNegative("min_gap_m", min_gap_m, &errors);
+  return errors;
+}
+
+FieldErrors NoiseLayer::Validate() const {
+  FieldErrors errors;
+  RequireInRange("amplitude_m", amplitude_m, -1000.0, 1000.0, &errors);
+  RequireInRange("base_wavelength_m", base_wavelength_m, 0.01, 1.0e5, &errors);
+  RequireIntInRange("octaves", octaves, 1, 16, &errors);
+  if (!(std::isfinite(persistence) && persistence > 0.0 && persistence <= 1.0)) {
+    errors.push_back({"persistence", "expected a number in (0, 1], found " + FormatValue(persistence)});
+  }
+  RequireInRange("lacunarity", lacunarity, 1.0, 4.0, &errors);
+  return errors;
+}
+
+FieldErrors SinusoidLayer::Validate() const {
+  FieldErrors errors;
+  RequireInRange("amplitude_m", amplitude_m, -1000.0, 1000.0, &errors);
+  RequireInRange("wavelength_m", wavelength_m, 0.01, 1.0e6, &errors);
+  RequireFinite("direction_deg", direction_deg, &errors);
+  RequireFinite("phase_deg", phase_deg, &errors);
+  return errors;
+}
+
+FieldErrors SlopeLayer::Validate() const {
+  FieldErrors errors;
+  RequireInRange("grade", grade, -10.0, 10.0, &errors);
+  RequireFinite("direction_deg", direction_deg, &errors);
+  RequireFinite("origin_xy_m/0", origin_xy_m.x(), &errors);
+  RequireFinite("origin_xy_m/1", origin_xy_m.y(), &errors);
+  RequireInterval("extent_m", extent_m, &errors);
+  return errors;
+}
+
+FieldErrors StepLayer::Validate() const {
+  FieldErrors errors;
+  RequireFinite("position_m", position_m, &errors);
+  RequireInRange("rise_m", rise_m, -1000.0, 1000.0, &errors);
+  RequireNonNegative("transition_m", transition_m, &errors);
+  RequireFinite("direction_deg", direction_deg, &errors);
+  return errors;
+}
+
+FieldErrors DitchLayer::Validate() const {
+  FieldErrors errors;
+  RequireFinite("center_xy_m/0", center_xy_m.x(), &errors);
+  RequireFinite("center_xy_m/1", center_xy_m.y(), &errors);
+  RequireFinite("direction_deg", direction_deg, &errors);
+  RequireInRange("depth_m", depth_m, 1e-6, 1000.0, &errors);
+  RequireNonNegative("bottom_width_m", bottom_width_m, &errors);
+  RequireNonNegative("wall_width_m", wall_width_m, &errors);
+  return errors;
+}
+
+bool TerrainSpec::IsFlat() const {
+  return fbm.empty() && ridged.empty() && sinusoids.empty() && slopes.empty() && steps.empty() &&
+         ditches.empty() && dem_file.empty();
+}
+
+FieldErrors TerrainSpec::Validate() const {
+  FieldErrors errors;
+  RequireInRange("resolution_m", resolution_m, 0.01, 10.0, &errors);
+  ValidateEach("fbm", fbm, &errors);
+  ValidateEach("ridged", ridged, &errors);
+  ValidateEach("sinusoids", sinusoids, &errors);
+  ValidateEach("slopes", slopes, &errors);
+  ValidateEach("steps", steps, &errors);
+  ValidateEach("ditches", ditches, &errors);
+  if (!(std::isfinite(dem_vertical_scale) && dem_vertical_scale != 0.0)) {
+    errors.push_back({"dem_vertical_scale", "expected a finite non-zero number, found " + FormatValue(dem_vertical_scale)});
+  }
+  RequireFinite("dem_vertical_offset_m", dem_vertical_offset_m, &errors);
+  RequireFinite("dem_origin_xy/0", dem_origin_xy.x(), &errors);
+  RequireFinite("dem_origin_xy/1", dem_origin_xy.y(), &errors);
   return errors;
 }
 
@@ -31,6 +177,7 @@ FieldErrors WorldSpec::Validate() const {
                                        FormatValue(ground_height_m) + "), found " +
                                        FormatValue(ceiling_m)});
   }
+  AppendNested("terrain", terrain.Validate(), &errors);
   if (errors.empty()) {
     const double columns = (x_range_m[1] - x_range_m[0]) * (y_range_m[1] - y_range_m[0]) /
                            (octomap_resolution_m * octomap_resolution_m);
@@ -40,10 +187,33 @@ FieldErrors WorldSpec::Validate() const {
                             " voxel columns at this resolution; the limit is " +
                             FormatValue(kMaxVoxelColumns) + " (coarsen the map or shrink the extent)"});
     }
+    const double nodes = ((x_range_m[1] - x_range_m[0]) / terrain.resolution_m + 2.0) *
+                         ((y_range_m[1] - y_range_m[0]) / terrain.resolution_m + 2.0);
+    if (nodes > kMaxTerrainNodes) {
+      errors.push_back({"terrain/resolution_m",
+                        "the corridor needs " + FormatValue(nodes) +
+                            " heightfield nodes at this resolution; the limit is " +
+                            FormatValue(kMaxTerrainNodes) + " (128 MiB of heights; coarsen or shrink)"});
+    }
+    const double reach = kMaxVoxelsFromOrigin * octomap_resolution_m;
+    for (const auto& [name, value] : {std::pair{"x_range_m", x_range_m.cwiseAbs().maxCoeff()},
+                                      std::pair{"y_range_m", y_range_m.cwiseAbs().maxCoeff()},
+                                      std::pair{"ceiling_m", std::abs(ceiling_m)},
+                                      std::pair{"ground_height_m", std::abs(ground_height_m)}}) {
+      if (value > reach) {
+        errors.push_back({name, "expected |value| <= " + FormatValue(reach) +
+                                    " m (the OctoMap's key range at this resolution), found " +
+                                    FormatValue(value)});
+      }
+    }
   }
-  for (std::size_t i = 0; i < boxes.size(); ++i) {
-    AppendNested("boxes/" + std::to_string(i), boxes[i].Validate(), &errors);
-  }
+  RequireNonNegative("start_pad_radius_m", start_pad_radius_m, &errors);
+  RequireFinite("start_pad_xy_m/0", start_pad_xy_m.x(), &errors);
+  RequireFinite("start_pad_xy_m/1", start_pad_xy_m.y(), &errors);
+  ValidateEach("boxes", boxes, &errors);
+  ValidateEach("walls", walls, &errors);
+  ValidateEach("cylinders", cylinders, &errors);
+  ValidateEach("random_obstacles", random_obstacles, &errors);
   return errors;
 }
 

@@ -6,58 +6,19 @@
 #include <numbers>
 
 #include "world/collision_world.h"
+#include "world/ray_sweep.h"
 #include "world/random_stream.h"
 
 namespace ridgeline::world {
 namespace {
 
-struct SweepResult {
-  int rays = 0;
-  int exact_hits = 0;
-  int leaks = 0;             // exact geometry hit, voxel map missed or was behind the surface
-  int within_one_voxel = 0;  // |range_map - range_exact| <= resolution
-};
-
-/// Random rays downward and tilted up to 45 degrees, aimed so a third land
-/// near a box edge. Every ray that reaches a surface exactly must reach a
-/// voxel no later than the surface.
-SweepResult Sweep(const WorldSpec& spec, int rays, std::uint64_t seed) {
-  const CollisionWorld exact(spec);
-  const OccupancyMap map(spec);
-  RandomStream random(seed, 0, "sweep");
-  SweepResult result;
-  for (int i = 0; i < rays; ++i) {
-    const auto& box = spec.boxes[static_cast<std::size_t>(i) % spec.boxes.size()];
-    Eigen::Vector3d target;
-    if (i % 3 == 0) {  // near an edge of the box footprint
-      const double edge_x = box.center_xy_m.x() + (random.Uniform() < 0.5 ? -0.5 : 0.5) * box.size_m.x();
-      target = Eigen::Vector3d(edge_x + random.Uniform(-0.1, 0.1), box.center_xy_m.y() + random.Uniform(-0.5, 0.5), 0.0);
-    } else {
-      target = Eigen::Vector3d(random.Uniform(spec.x_range_m[0] + 3, spec.x_range_m[1] - 3),
-                               random.Uniform(spec.y_range_m[0] + 3, spec.y_range_m[1] - 3), 0.0);
-    }
-    const double tilt = random.Uniform(0.0, std::numbers::pi / 4.0);
-    const double azimuth = random.Uniform(0.0, 2.0 * std::numbers::pi);
-    const Eigen::Vector3d direction(std::sin(tilt) * std::cos(azimuth), std::sin(tilt) * std::sin(azimuth), -std::cos(tilt));
-    Ray ray;
-    ray.origin_m = target - direction * (random.Uniform(0.5, 3.0) / std::cos(tilt));
-    ray.direction = direction;
-    ray.max_range_m = 10.0;
-    ++result.rays;
-    const RayHit truth = exact.CastRay(ray);
-    if (!truth.hit) continue;
-    ++result.exact_hits;
-    const RayHit voxel = map.CastRay(ray);
-    // A ray through a gap would miss entirely or reach the ground behind a box
-    // (>= 0.4 m late). 1 cm absorbs OctoMap's single-precision traversal and
-    // Bullet's GJK ray cast, which both err by millimetres at box edges.
-    if (!voxel.hit || voxel.range_m > truth.range_m + 0.01) {
-      ++result.leaks;
-      continue;
-    }
-    if (std::abs(voxel.range_m - truth.range_m) <= spec.octomap_resolution_m) ++result.within_one_voxel;
-  }
-  return result;
+/// Compares the map with Bullet over `rays` random rays (MakeSweepRays: down
+/// and tilted up to 45 degrees, a third aimed at obstacle edges).
+SweepSummary Sweep(const WorldSpec& spec, std::size_t rays, std::uint64_t seed, bool with_stock = false) {
+  const auto geometry = BuildWorldGeometry(spec, WorldKey(spec, 0, 0));
+  const CollisionWorld exact(geometry);
+  const OccupancyMap map(geometry);
+  return CompareRays(exact, map, MakeSweepRays(*geometry, rays, seed), with_stock);
 }
 
 WorldSpec GridAlignedCartonWorld() {
@@ -70,13 +31,14 @@ WorldSpec GridAlignedCartonWorld() {
 
 TEST(OccupancyMapTest, GivenCartonWorldWhenSweepingRaysThenNoneLeaksAndAlmostAllAreWithinOneVoxel) {
   const WorldSpec spec = GridAlignedCartonWorld();
-  const SweepResult result = Sweep(spec, 20000, 1);
-  EXPECT_GT(result.exact_hits, 19000);
-  EXPECT_EQ(result.leaks, 0);
-  // The 0.48 m top is voxelised up to 0.50 m, so rays grazing the top edge
-  // hit the voxel instead of the ground beyond: about 1% of this sweep, which
-  // aims a third of its rays at the edges.
-  EXPECT_GT(result.within_one_voxel, 0.98 * result.exact_hits);
+  const SweepSummary result = Sweep(spec, 20000, 1);
+  EXPECT_GT(result.exact_hits, 19000u);
+  EXPECT_EQ(result.ours.leaks, 0u);
+  EXPECT_LT(result.grazing, 10u);
+  // The 0.48 m top is voxelised up to 0.50 m, but hits are refined against
+  // the exact box, so rays grazing the top edge still read the ground beyond.
+  EXPECT_EQ(result.ours.over_one_voxel, 0u);
+  EXPECT_LT(result.ours.max_m, 1e-5);
 }
 
 TEST(OccupancyMapTest, GivenOffGridBoxWhenSweepingRaysThenNoneLeaks) {
@@ -84,7 +46,58 @@ TEST(OccupancyMapTest, GivenOffGridBoxWhenSweepingRaysThenNoneLeaks) {
   spec.boxes[0].center_xy_m = Eigen::Vector2d(4.613, 0.021);
   spec.boxes[0].size_m = Eigen::Vector3d(1.187, 0.793, 0.4711);
   spec.ground_height_m = 0.0123;
-  EXPECT_EQ(Sweep(spec, 20000, 2).leaks, 0);
+  const SweepSummary result = Sweep(spec, 20000, 2, /*with_stock=*/true);
+  EXPECT_EQ(result.ours.leaks, 0u);
+  EXPECT_EQ(result.ours.over_one_voxel, 0u);
+  EXPECT_EQ(result.stock.leaks, 0u);
+}
+
+/// Steep generated terrain: fBm with 1.5 m relief over 6 m wavelengths,
+/// ridges, a 0.6 m cliff, a trench, plus random boxes, walls and poles.
+WorldSpec SteepWorld() {
+  WorldSpec spec;
+  spec.x_range_m = Eigen::Vector2d(-2.0, 38.0);
+  spec.y_range_m = Eigen::Vector2d(-5.0, 5.0);
+  spec.seed = 5;
+  spec.terrain.resolution_m = 0.1;
+  spec.terrain.fbm.push_back({1.5, 6.0, 5, 0.5, 2.0});
+  spec.terrain.ridged.push_back({0.3, 3.0, 3, 0.5, 2.0});
+  spec.terrain.steps.push_back({15.0, 0.6, 0.0, 0.0});
+  spec.terrain.ditches.push_back({Eigen::Vector2d(25.0, 0.0), 80.0, 0.4, 0.4, 0.05});
+  for (const char* kind : {"box", "wall", "cylinder"}) {
+    RandomObstacles set;
+    set.kind = kind;
+    set.per_100m = 20.0;
+    set.max_yaw_deg = 30.0;
+    if (set.kind == "wall") set.size_min_m = Eigen::Vector3d(0.1, 1.0, 0.5), set.size_max_m = Eigen::Vector3d(0.3, 3.0, 1.5);
+    if (set.kind == "cylinder") set.size_min_m = Eigen::Vector3d(0.05, 0.0, 0.5), set.size_max_m = Eigen::Vector3d(0.3, 0.0, 3.0);
+    spec.random_obstacles.push_back(set);
+  }
+  return spec;
+}
+
+TEST(OccupancyMapTest, GivenSteepTerrainAndObstaclesWhenSweepingThenEveryRayIsWithinOneVoxelAndNoneLeaks) {
+  const SweepSummary result = Sweep(SteepWorld(), 30000, 3, /*with_stock=*/true);
+  EXPECT_GT(result.exact_hits, 29000u);
+  EXPECT_EQ(result.ours.leaks, 0u);
+  EXPECT_EQ(result.ours.over_one_voxel, 0u);
+  // Bullet's own triangle edge tolerance puts its answers up to a few um off
+  // the exact planes near cell edges.
+  EXPECT_LT(result.ours.max_m, 1e-5);
+  EXPECT_LT(result.grazing, 10u);
+  // The stock single-precision OcTree::castRay over the same voxels reads
+  // early almost always; it is the comparison, not the rangefinder.
+  EXPECT_LT(result.stock.leaks, 10u);
+}
+
+TEST(OccupancyMapTest, GivenFlightLoopRaysThenOursMatchesBulletExactly) {
+  const WorldSpec spec = SteepWorld();
+  const auto geometry = BuildWorldGeometry(spec, WorldKey(spec, 0, 0));
+  const SweepSummary result = CompareRays(CollisionWorld(geometry), OccupancyMap(geometry),
+                                          MakeFlightLoopRays(*geometry, 20000, 4), false);
+  EXPECT_EQ(result.exact_hits, 20000u);
+  EXPECT_EQ(result.ours.over_one_voxel, 0u);
+  EXPECT_LT(result.ours.max_m, 1e-5);
 }
 
 TEST(OccupancyMapTest, GivenFlatGroundWhenRayPointsDownThenRangeIsExact) {
@@ -96,14 +109,15 @@ TEST(OccupancyMapTest, GivenFlatGroundWhenRayPointsDownThenRangeIsExact) {
   EXPECT_NEAR(hit.range_m, 1.9, 1e-6);
 }
 
-TEST(OccupancyMapTest, GivenBoxTopOffTheGridThenRangeEndsAtTheVoxelTopWithinOneVoxel) {
+TEST(OccupancyMapTest, GivenBoxTopOffTheGridThenRangeEndsOnTheExactTopNotTheVoxelTop) {
   const OccupancyMap map(GridAlignedCartonWorld());
   Ray ray;
   ray.origin_m = Eigen::Vector3d(4.6, 0.0, 1.9);
   const RayHit hit = map.CastRay(ray);
   ASSERT_TRUE(hit.hit);
-  // 0.48 m box: its top voxel spans [0.45, 0.50], so the map reads 1.40 m.
-  EXPECT_NEAR(hit.range_m, 1.40, 1e-6);
+  // 0.48 m box: its top voxel spans [0.45, 0.50]; the refined hit is on the
+  // box top itself, 1.42 m down.
+  EXPECT_NEAR(hit.range_m, 1.42, 1e-9);
 }
 
 TEST(OccupancyMapTest, GivenRayPointingUpThenNoHit) {

@@ -1,0 +1,121 @@
+#include "world/dem_raster.h"
+
+#include <gdal.h>
+#include <ogr_srs_api.h>
+#include <cpl_conv.h>
+#include <cpl_error.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace ridgeline::world {
+namespace {
+
+[[noreturn]] void Fail(const std::string& path, const std::string& message) {
+  throw std::runtime_error("DEM " + path + ": " + message);
+}
+
+struct DatasetCloser {
+  void operator()(void* dataset) const { GDALClose(static_cast<GDALDatasetH>(dataset)); }
+};
+
+}  // namespace
+
+void AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid) {
+  const std::string& path = terrain.dem_file;
+  static std::once_flag registered;
+  std::call_once(registered, [] { GDALAllRegister(); });
+  if (!std::filesystem::exists(path)) Fail(path, "no such file");
+  CPLPushErrorHandler(CPLQuietErrorHandler);
+  GDALDatasetH raw = GDALOpen(path.c_str(), GA_ReadOnly);
+  const std::string gdal_message = CPLGetLastErrorMsg();
+  CPLPopErrorHandler();
+  if (raw == nullptr) {
+    Fail(path, "not a raster GDAL can read (GeoTIFF, ESRI ASCII grid, DTED, SRTM HGT, ...)" +
+                   (gdal_message.empty() ? std::string() : ": " + gdal_message));
+  }
+  const std::unique_ptr<void, DatasetCloser> dataset(raw);
+  if (GDALGetRasterCount(raw) < 1) Fail(path, "has no raster band");
+  double transform[6];
+  if (GDALGetGeoTransform(raw, transform) != CE_None) Fail(path, "has no georeferencing (geotransform)");
+  if (transform[2] != 0.0 || transform[4] != 0.0) Fail(path, "is rotated; only north-up rasters are supported");
+
+  // Horizontal units: a projected CRS in metres (or feet, converted); a
+  // geographic CRS (degrees) is refused, since the world grid is metric.
+  double horizontal_to_m = 1.0;
+  const char* wkt = GDALGetProjectionRef(raw);
+  if (wkt != nullptr && wkt[0] != '\0') {
+    OGRSpatialReferenceH srs = OSRNewSpatialReference(wkt);
+    if (srs != nullptr) {
+      const bool geographic = OSRIsGeographic(srs) != 0;
+      if (!geographic && OSRIsProjected(srs)) horizontal_to_m = OSRGetLinearUnits(srs, nullptr);
+      OSRDestroySpatialReference(srs);
+      if (geographic) Fail(path, "is in a geographic CRS (degrees); reproject it to a metric CRS (e.g. UTM) first");
+    }
+  }
+  GDALRasterBandH band = GDALGetRasterBand(raw, 1);
+  double vertical_to_m = 1.0;
+  const std::string unit = GDALGetRasterUnitType(band);
+  if (unit == "ft" || unit == "foot" || unit == "feet") vertical_to_m = 0.3048;
+  if (unit == "US survey foot") vertical_to_m = 1200.0 / 3937.0;
+  int has_nodata = 0;
+  const double nodata = GDALGetRasterNoDataValue(band, &has_nodata);
+
+  const int columns = GDALGetRasterXSize(raw);
+  const int rows = GDALGetRasterYSize(raw);
+  std::vector<double> values(static_cast<std::size_t>(columns) * static_cast<std::size_t>(rows));
+  if (GDALRasterIO(band, GF_Read, 0, 0, columns, rows, values.data(), columns, rows, GDT_Float64, 0, 0) != CE_None) {
+    Fail(path, "could not read band 1: " + std::string(CPLGetLastErrorMsg()));
+  }
+  auto value = [&](int c, int r) {
+    const double v = values[static_cast<std::size_t>(r) * static_cast<std::size_t>(columns) + static_cast<std::size_t>(c)];
+    if ((has_nodata != 0 && v == nodata) || !std::isfinite(v)) {
+      Fail(path, "has a no-data cell at column " + std::to_string(c) + ", row " + std::to_string(r) + " inside the corridor");
+    }
+    return v;
+  };
+
+  std::vector<double> sampled(grid->heights().size());
+  double lowest = std::numeric_limits<double>::infinity();
+  const double h = grid->resolution_m();
+  for (int j = 0; j < grid->ny(); ++j) {
+    for (int i = 0; i < grid->nx(); ++i) {
+      const double x = (terrain.dem_origin_xy.x() + grid->origin_xy_m().x() + i * h) / horizontal_to_m;
+      const double y = (terrain.dem_origin_xy.y() + grid->origin_xy_m().y() + j * h) / horizontal_to_m;
+      // Continuous pixel coordinates of the point, relative to pixel centres.
+      const double pc = (x - transform[0]) / transform[1] - 0.5;
+      const double pr = (y - transform[3]) / transform[5] - 0.5;
+      constexpr double kSlack = 1e-9;
+      if (pc < -kSlack || pr < -kSlack || pc > columns - 1 + kSlack || pr > rows - 1 + kSlack) {
+        Fail(path, "does not cover the corridor: world point (" + FormatValue(grid->origin_xy_m().x() + i * h) +
+                       ", " + FormatValue(grid->origin_xy_m().y() + j * h) + ") is outside the raster's cell centres");
+      }
+      const int c0 = std::clamp(static_cast<int>(std::floor(pc)), 0, std::max(0, columns - 2));
+      const int r0 = std::clamp(static_cast<int>(std::floor(pr)), 0, std::max(0, rows - 2));
+      const int c1 = std::min(c0 + 1, columns - 1);
+      const int r1 = std::min(r0 + 1, rows - 1);
+      const double fc = std::clamp(pc - c0, 0.0, 1.0);
+      const double fr = std::clamp(pr - r0, 0.0, 1.0);
+      const double top = value(c0, r0) + fc * (value(c1, r0) - value(c0, r0));
+      const double bottom = value(c0, r1) + fc * (value(c1, r1) - value(c0, r1));
+      const double metres = (top + fr * (bottom - top)) * vertical_to_m * terrain.dem_vertical_scale +
+                            terrain.dem_vertical_offset_m;
+      sampled[static_cast<std::size_t>(j) * static_cast<std::size_t>(grid->nx()) + static_cast<std::size_t>(i)] = metres;
+      lowest = std::min(lowest, metres);
+    }
+  }
+  const double shift = terrain.dem_subtract_minimum ? lowest : 0.0;
+  for (int j = 0; j < grid->ny(); ++j) {
+    for (int i = 0; i < grid->nx(); ++i) {
+      grid->Node(i, j) += sampled[static_cast<std::size_t>(j) * static_cast<std::size_t>(grid->nx()) + static_cast<std::size_t>(i)] - shift;
+    }
+  }
+}
+
+}  // namespace ridgeline::world

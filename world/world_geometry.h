@@ -1,0 +1,100 @@
+#pragma once
+/// @file
+/// A world resolved from its spec and seed: the terrain heightfield and the
+/// placed obstacles, shared by the exact (Bullet) and voxel (OctoMap) views.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "world/world_spec.h"
+
+namespace ridgeline::world {
+
+/// A regular grid of terrain heights, triangulated exactly as Bullet's
+/// btHeightfieldTerrainShape does by default: cell (i, j) with local
+/// coordinates u, v in [0, 1] is split along u + v = 1 into the triangles
+/// (00, 01, 10) and (10, 01, 11).
+class HeightGrid {
+ public:
+  HeightGrid() = default;
+  /// Grid of `nx` x `ny` nodes at origin + (i, j) * resolution, all at `height`.
+  HeightGrid(const Eigen::Vector2d& origin_xy_m, double resolution_m, int nx, int ny, double height_m);
+
+  /// Height of the triangulated surface at (x, y) [m]; points outside the
+  /// grid take the height of the nearest edge cell's plane.
+  double HeightAt(double x_m, double y_m) const;
+  double Node(int i, int j) const { return heights_[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i)]; }
+  double& Node(int i, int j) { return heights_[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i)]; }
+  int nx() const { return nx_; }
+  int ny() const { return ny_; }
+  double resolution_m() const { return resolution_m_; }
+  const Eigen::Vector2d& origin_xy_m() const { return origin_xy_m_; }
+  Eigen::Vector2d max_xy_m() const {
+    return origin_xy_m_ + resolution_m_ * Eigen::Vector2d(nx_ - 1, ny_ - 1);
+  }
+  const std::vector<double>& heights() const { return heights_; }
+  double min_height_m() const;
+  double max_height_m() const;
+
+ private:
+  Eigen::Vector2d origin_xy_m_ = Eigen::Vector2d::Zero();
+  double resolution_m_ = 1.0;
+  int nx_ = 0;
+  int ny_ = 0;
+  std::vector<double> heights_;  // row-major, x fastest (Bullet's layout)
+};
+
+/// An obstacle as a convex vertical prism: a counter-clockwise polygon in
+/// x/y extruded from base_z_m to top_z_m. Boxes and walls have 4 sides,
+/// cylinders `sides` sides.
+struct Prism {
+  std::string kind;                        ///< "box", "wall" or "cylinder".
+  std::vector<Eigen::Vector2d> polygon_xy_m;  ///< Footprint vertices, CCW, world x/y [m].
+  double base_z_m = 0.0;                   ///< Bottom, at the lowest terrain under the footprint, world z [m].
+  double top_z_m = 0.0;                    ///< Top face, world z [m].
+  Eigen::Vector2d center_xy_m = Eigen::Vector2d::Zero();  ///< Footprint centroid [m].
+  double bounding_radius_m = 0.0;          ///< Radius of a circle about center holding the footprint [m].
+
+  /// True when (x, y) lies inside or on the footprint.
+  bool Contains(double x_m, double y_m) const;
+};
+
+/// Counts from building a world.
+struct WorldGeometrySummary {
+  std::size_t random_obstacles_requested = 0;  ///< Sum of the random sets' counts.
+  std::size_t random_obstacles_placed = 0;     ///< Placed without overlap (<= requested).
+  std::uint64_t content_hash = 0;              ///< FNV-1a over grid, heights and obstacles.
+};
+
+/// The resolved world. Immutable once built; shared by CollisionWorld and OccupancyMap.
+struct WorldGeometry {
+  WorldSpec spec;                  ///< The spec it was built from.
+  std::uint64_t world_key = 0;     ///< RandomStream key the layers and placements drew from.
+  bool flat = true;                ///< True when the terrain is the plane z = ground_height_m.
+  HeightGrid terrain;              ///< Heightfield over the corridor (constant when flat).
+  std::vector<Prism> obstacles;    ///< Explicit then random obstacles.
+  WorldGeometrySummary summary;
+
+  /// Highest of the terrain and any obstacle top at (x, y), world z [m].
+  double SurfaceHeightAt(double x_m, double y_m) const;
+};
+
+/// The key a world's random draws use: StreamKey(spec.seed, 0, "world"), or
+/// StreamKey(campaign_seed, flight_index, "world") when spec.seed_per_flight.
+std::uint64_t WorldKey(const WorldSpec& spec, std::uint64_t campaign_seed, std::uint64_t flight_index);
+
+/// Builds the world of `spec` (which must be valid) with the random draws of `world_key`.
+/// @throws std::runtime_error when terrain.dem_file cannot be read or does not cover the corridor.
+std::shared_ptr<const WorldGeometry> BuildWorldGeometry(const WorldSpec& spec, std::uint64_t world_key);
+
+/// The content hash as 16 lower-case hex digits.
+std::string FormatContentHash(std::uint64_t hash);
+
+/// 2-D gradient (Perlin) noise in about [-1, 1], 0 on integer lattice points,
+/// seeded by `seed`.
+double GradientNoise(double x, double y, std::uint64_t seed);
+
+}  // namespace ridgeline::world
