@@ -8,6 +8,7 @@ include(RidgelineDependencies)
 include(RidgelineVersion)
 
 option(RIDGELINE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(RIDGELINE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 # Module libraries, lowest layer first: world <- vehicle <- gnc <- results <- campaigns.
 add_subdirectory(world)
@@ -15,6 +16,10 @@ add_subdirectory(vehicle)
 add_subdirectory(gnc)
 add_subdirectory(results)
 add_subdirectory(campaigns)
+
+if(RIDGELINE_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
 
 if(RIDGELINE_BUILD_TESTS)
   enable_testing()

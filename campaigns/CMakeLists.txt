@@ -19,7 +19,8 @@ add_executable(ridgeline
   cli/fly_command.cc
   cli/ridgeline_main.cc
   cli/run_command.cc
-  cli/validate_command.cc)
+  cli/validate_command.cc
+  cli/world_command.cc)
 ridgeline_configure_target(ridgeline)
 target_link_libraries(ridgeline PRIVATE Ridgeline::campaigns)
 set_target_properties(ridgeline PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")

@@ -5,6 +5,7 @@ add_library(ridgeline_world
   occupancy_map.cc
   random_stream.cc
   ray_sweep.cc
+  world_export.cc
   world_geometry.cc
   world_spec.cc)
 add_library(Ridgeline::world ALIAS ridgeline_world)
@@ -12,4 +13,4 @@ ridgeline_configure_target(ridgeline_world)
 target_include_directories(ridgeline_world PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(ridgeline_world
   PUBLIC Eigen3::Eigen
-  PRIVATE Ridgeline::Bullet Ridgeline::OctoMap GDAL::GDAL)
+  PRIVATE Ridgeline::Bullet Ridgeline::OctoMap GDAL::GDAL PNG::PNG)

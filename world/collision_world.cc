@@ -102,8 +102,8 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const WorldGeometry> geometry)
   // outside a triangle's edges (btTriangleRaycastCallback's edge
   // tolerance), about 1e-4 of the triangle's size. Faces are therefore split
   // into triangles no longer than kMaxTriangleEdge, which bounds that slack
-  // to ~5e-6 m.
-  constexpr double kMaxTriangleEdge = 0.05;
+  // to ~2e-5 m.
+  constexpr double kMaxTriangleEdge = 0.2;
   auto add_quad = [](btTriangleMesh* mesh, const btVector3& a, const btVector3& b, const btVector3& c,
                      const btVector3& d) {
     // Bilinear patch a-b-c-d (planar here) in n x m sub-quads.

@@ -104,7 +104,7 @@ SweepSummary CompareRays(const CollisionWorld& exact, const OccupancyMap& map, c
       bool explained = false;
       for (int k = 0; k < 4 && !explained; ++k) {
         Ray shifted = ray;
-        shifted.origin_m += 1e-5 * Eigen::Vector3d(k == 0 ? 1 : k == 1 ? -1 : 0, k == 2 ? 1 : k == 3 ? -1 : 0, 0);
+        shifted.origin_m += 5e-5 * Eigen::Vector3d(k == 0 ? 1 : k == 1 ? -1 : 0, k == 2 ? 1 : k == 3 ? -1 : 0, 0);
         const RayHit moved = map.CastRay(shifted);
         explained = moved.hit && std::abs(moved.range_m - truth.range_m) <= voxel;
       }

@@ -38,7 +38,7 @@ struct SweepSummary {
   std::size_t rays = 0;         ///< Rays cast.
   std::size_t exact_hits = 0;   ///< Rays on which Bullet reports a hit.
   /// Rays on which ours and Bullet disagree by more than a voxel but agree
-  /// once the origin moves by 10 um: rays grazing an edge within Bullet's own
+  /// once the origin moves by 50 um: rays grazing an edge within Bullet's own
   /// triangle edge tolerance (see collision_world.cc). Excluded from errors.
   std::size_t grazing = 0;
   SweepErrors ours;             ///< OccupancyMap::CastRay.

@@ -236,21 +236,26 @@ void PlaceRandom(const WorldSpec& spec, std::uint64_t world_key, const HeightGri
 double GradientNoise(double x, double y, std::uint64_t seed) {
   const double fx = std::floor(x);
   const double fy = std::floor(y);
-  const auto ix = static_cast<std::int64_t>(fx);
-  const auto iy = static_cast<std::int64_t>(fy);
+  const auto ix = static_cast<std::uint32_t>(static_cast<std::int64_t>(fx));
+  const auto iy = static_cast<std::uint32_t>(static_cast<std::int64_t>(fy));
   const double dx = x - fx;
   const double dy = y - fy;
-  const std::uint64_t base = Mix64(seed);
-  auto corner = [&](std::int64_t cx, std::int64_t cy, double ox, double oy) {
-    const std::uint64_t hash = Mix64(base ^ (static_cast<std::uint64_t>(cx) * 0x9E3779B185EBCA87ULL) ^
-                                     (static_cast<std::uint64_t>(cy) * 0xC2B2AE3D27D4EB4FULL));
+  const auto base = static_cast<std::uint32_t>(Mix64(seed));
+  // Lattice hash: a multiply-xorshift mix of (ix, iy, seed) per corner.
+  auto corner = [base](std::uint32_t cx, std::uint32_t cy, double ox, double oy) {
+    std::uint32_t hash = base ^ (cx * 0x9E3779B1U) ^ (cy * 0x85EBCA77U);
+    hash ^= hash >> 15;
+    hash *= 0x2C1B3C6DU;
+    hash ^= hash >> 12;
+    hash *= 0x297A2D39U;
+    hash ^= hash >> 15;
     const Eigen::Vector2d& g = Gradients()[hash & 15U];
     return g.x() * ox + g.y() * oy;
   };
   const double n00 = corner(ix, iy, dx, dy);
-  const double n10 = corner(ix + 1, iy, dx - 1.0, dy);
-  const double n01 = corner(ix, iy + 1, dx, dy - 1.0);
-  const double n11 = corner(ix + 1, iy + 1, dx - 1.0, dy - 1.0);
+  const double n10 = corner(ix + 1U, iy, dx - 1.0, dy);
+  const double n01 = corner(ix, iy + 1U, dx, dy - 1.0);
+  const double n11 = corner(ix + 1U, iy + 1U, dx - 1.0, dy - 1.0);
   const double u = Fade(dx);
   const double v = Fade(dy);
   const double bottom = n00 + u * (n10 - n00);

@@ -25,6 +25,9 @@ const char* const kUsage =
     "      fly every flight of every variant in parallel; write records and summary.json\n"
     "  validate SPEC\n"
     "      check a spec without flying; print the resolved variants\n"
+    "  world SPEC --out DIR [--seed S] [--flight K] [--force]\n"
+    "      build a world (campaign or world spec); write preview.png, heightmap.png,\n"
+    "      mesh.ply, map.bt and world.json with its content hash\n"
     "  version\n"
     "      print the version and git revision\n";
 
@@ -33,6 +36,7 @@ const std::pair<const char*, Command> kCommands[] = {
     {"fly", FlyCommand},
     {"run", RunCommand},
     {"validate", ValidateCommand},
+    {"world", WorldCommand},
 };
 
 int Main(int argc, char** argv) {

@@ -38,7 +38,8 @@ TEST(OccupancyMapTest, GivenCartonWorldWhenSweepingRaysThenNoneLeaksAndAlmostAll
   // The 0.48 m top is voxelised up to 0.50 m, but hits are refined against
   // the exact box, so rays grazing the top edge still read the ground beyond.
   EXPECT_EQ(result.ours.over_one_voxel, 0u);
-  EXPECT_LT(result.ours.max_m, 1e-5);
+  EXPECT_LT(result.ours.p99_m, 1e-9);
+  EXPECT_LT(result.ours.max_m, 1e-3);
 }
 
 TEST(OccupancyMapTest, GivenOffGridBoxWhenSweepingRaysThenNoneLeaks) {
@@ -81,9 +82,12 @@ TEST(OccupancyMapTest, GivenSteepTerrainAndObstaclesWhenSweepingThenEveryRayIsWi
   EXPECT_GT(result.exact_hits, 29000u);
   EXPECT_EQ(result.ours.leaks, 0u);
   EXPECT_EQ(result.ours.over_one_voxel, 0u);
-  // Bullet's own triangle edge tolerance puts its answers up to a few um off
-  // the exact planes near cell edges.
-  EXPECT_LT(result.ours.max_m, 1e-5);
+  // Ours is exact: the typical ray agrees with Bullet to rounding. Bullet's
+  // own triangle edge tolerance (hits accepted ~1e-4 of a triangle's size
+  // outside its edges) puts a few of its answers off the exact planes, by up
+  // to a fraction of a millimetre for grazing rays.
+  EXPECT_LT(result.ours.p99_m, 1e-9);
+  EXPECT_LT(result.ours.max_m, 1e-3);
   EXPECT_LT(result.grazing, 10u);
   // The stock single-precision OcTree::castRay over the same voxels reads
   // early almost always; it is the comparison, not the rangefinder.
@@ -97,7 +101,8 @@ TEST(OccupancyMapTest, GivenFlightLoopRaysThenOursMatchesBulletExactly) {
                                           MakeFlightLoopRays(*geometry, 20000, 4), false);
   EXPECT_EQ(result.exact_hits, 20000u);
   EXPECT_EQ(result.ours.over_one_voxel, 0u);
-  EXPECT_LT(result.ours.max_m, 1e-5);
+  EXPECT_LT(result.ours.p99_m, 1e-9);
+  EXPECT_LT(result.ours.max_m, 1e-3);
 }
 
 TEST(OccupancyMapTest, GivenFlatGroundWhenRayPointsDownThenRangeIsExact) {

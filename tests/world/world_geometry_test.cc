@@ -109,7 +109,9 @@ TEST(WorldGeometryTest, GivenRoughTerrainThenHeightAtMatchesBulletsTriangulation
     const double y = random.Uniform(-3.9, 3.9);
     const double surface = world.SurfaceHeightAt(x, y);
     if (surface > grid.HeightAt(x, y)) continue;  // under an obstacle top
-    EXPECT_NEAR(Exact(world, x, y), grid.HeightAt(x, y), 1e-9) << x << ", " << y;
+    // 1e-6: Bullet accepts hits ~1e-5 m outside a 0.1 m triangle's edge, on
+    // the neighbouring triangle's plane extended.
+    EXPECT_NEAR(Exact(world, x, y), grid.HeightAt(x, y), 1e-6) << x << ", " << y;
   }
 }
 

@@ -1,0 +1,113 @@
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "campaigns/atomic_file.h"
+#include "campaigns/campaign_spec.h"
+#include "campaigns/cli/command_line.h"
+#include "campaigns/cli/commands.h"
+#include "campaigns/spec_json.h"
+#include "world/collision_world.h"
+#include "world/occupancy_map.h"
+#include "world/world_export.h"
+#include "world/world_geometry.h"
+
+namespace ridgeline::cli {
+namespace {
+
+/// The world of SPEC: a campaign spec's scenario.world, or a bare world spec.
+world::WorldSpec LoadWorld(const std::string& path, std::uint64_t* campaign_seed) {
+  std::ifstream in(path);
+  if (!in) throw campaigns::SpecError({path + ": cannot open file"});
+  nlohmann::json document;
+  try {
+    document = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& error) {
+    throw campaigns::SpecError({path + ": not valid JSON: " + error.what()});
+  }
+  if (document.is_object() && document.contains("scenario")) {
+    const campaigns::CampaignSpec spec = campaigns::ParseCampaignSpec(document, path);
+    *campaign_seed = spec.seed;
+    return spec.variants.front().scenario.world;
+  }
+  world::WorldSpec world;
+  campaigns::SpecDiagnostics diagnostics(path);
+  campaigns::ReadJson(document, "", &diagnostics, world);
+  if (diagnostics.empty()) diagnostics.AddAll("", world.Validate());
+  if (!diagnostics.empty()) throw campaigns::SpecError(diagnostics.messages());
+  return world;
+}
+
+}  // namespace
+
+int WorldCommand(const std::vector<std::string>& arguments) {
+  const CommandLine line(arguments, {"seed", "flight", "out"}, {"force"});
+  const std::string spec_path = RequireOneSpec(line.positionals(), "world");
+  const std::optional<std::string> out = line.Value("out");
+  if (!out) throw UsageError("world: --out DIR is required");
+  std::uint64_t campaign_seed = 0;
+  world::WorldSpec spec = LoadWorld(spec_path, &campaign_seed);
+  if (line.Has("seed")) {
+    spec.seed = static_cast<std::uint64_t>(line.Integer("seed", 0, 0, std::numeric_limits<long long>::max()));
+    spec.seed_per_flight = false;
+  }
+  const auto flight = static_cast<std::uint64_t>(line.Integer("flight", 0, 0, 1'000'000'000));
+  const std::filesystem::path directory(*out);
+  if (std::filesystem::exists(directory) && !std::filesystem::is_empty(directory) && !line.Has("force")) {
+    std::cerr << "ridgeline: world: " << directory.string() << " is not empty (use --force to overwrite)\n";
+    return kExitCannotCreate;
+  }
+  std::error_code error;
+  std::filesystem::create_directories(directory, error);
+  if (error) {
+    std::cerr << "ridgeline: world: cannot create " << directory.string() << ": " << error.message() << "\n";
+    return kExitCannotCreate;
+  }
+  std::shared_ptr<const world::WorldGeometry> geometry;
+  try {
+    geometry = world::BuildWorldGeometry(spec, world::WorldKey(spec, campaign_seed, flight));
+  } catch (const std::runtime_error& failure) {
+    throw campaigns::SpecError({spec_path + ": terrain/dem_file: " + failure.what()});
+  }
+  const world::OccupancyMap map(geometry);
+  world::WriteShadedReliefPng(*geometry, (directory / "preview.png").string());
+  double min_height = 0.0;
+  double max_height = 0.0;
+  world::WriteHeightmapPng(*geometry, (directory / "heightmap.png").string(), &min_height, &max_height);
+  world::WriteMeshPly(*geometry, (directory / "mesh.ply").string());
+  world::WriteOctomapBt(map, (directory / "map.bt").string());
+
+  nlohmann::json record;
+  record["content_hash"] = world::FormatContentHash(geometry->summary.content_hash);
+  record["world_key"] = geometry->world_key;
+  record["spec"] = campaigns::ToJson(spec);
+  record["heightfield"] = {{"nx", geometry->terrain.nx()},
+                           {"ny", geometry->terrain.ny()},
+                           {"resolution_m", geometry->terrain.resolution_m()},
+                           {"origin_xy_m", {geometry->terrain.origin_xy_m().x(), geometry->terrain.origin_xy_m().y()}},
+                           {"min_height_m", geometry->terrain.min_height_m()},
+                           {"max_height_m", geometry->terrain.max_height_m()}};
+  record["heightmap_png"] = {{"file", "heightmap.png"}, {"min_height_m", min_height}, {"max_height_m", max_height},
+                             {"meaning", "z = min_height_m + value * (max_height_m - min_height_m) / 65535; row 0 is north (y max)"}};
+  nlohmann::json obstacles = nlohmann::json::array();
+  for (const world::Prism& prism : geometry->obstacles) {
+    nlohmann::json polygon = nlohmann::json::array();
+    for (const auto& p : prism.polygon_xy_m) polygon.push_back({p.x(), p.y()});
+    obstacles.push_back({{"kind", prism.kind}, {"base_z_m", prism.base_z_m}, {"top_z_m", prism.top_z_m},
+                         {"footprint_xy_m", polygon}});
+  }
+  record["obstacles"] = obstacles;
+  record["random_obstacles"] = {{"requested", geometry->summary.random_obstacles_requested},
+                                {"placed", geometry->summary.random_obstacles_placed}};
+  record["octomap"] = {{"file", "map.bt"}, {"resolution_m", map.summary().resolution_m},
+                       {"occupied_voxels", map.summary().occupied_voxels}};
+  record["files"] = {"preview.png", "heightmap.png", "mesh.ply", "map.bt", "world.json"};
+  campaigns::WriteFileAtomically((directory / "world.json").string(), record.dump(2) + "\n");
+  std::cout << "world " << record["content_hash"].get<std::string>() << ": " << geometry->terrain.nx() << " x "
+            << geometry->terrain.ny() << " heightfield, " << geometry->obstacles.size() << " obstacles, "
+            << map.summary().occupied_voxels << " voxels -> " << directory.string() << "\n";
+  return 0;
+}
+
+}  // namespace ridgeline::cli

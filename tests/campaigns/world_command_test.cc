@@ -1,0 +1,114 @@
+// End-to-end tests of `ridgeline world`.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "test_paths.h"
+#include "world/occupancy_map.h"
+
+namespace ridgeline {
+namespace {
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+CommandResult RunRidgeline(const std::string& arguments) {
+  const std::string command = test::RidgelineBinary() + " " + arguments + " 2>&1";
+  CommandResult result;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) return result;
+  std::array<char, 4096> buffer;
+  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) result.output += buffer.data();
+  const int status = ::pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+std::filesystem::path TempDir(const std::string& name) {
+  const auto path = std::filesystem::temp_directory_path() / ("ridgeline_world_test_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(path);
+  return path;
+}
+
+nlohmann::json ReadJsonFile(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+const std::string kRough = test::SourcePath("tests/world/data/rough_corridor.json");
+
+TEST(WorldCommandTest, GivenWorldSpecThenWritesEveryFileAndTheSameHashTwice) {
+  const auto first = TempDir("first");
+  const auto second = TempDir("second");
+  const CommandResult a = RunRidgeline("world " + kRough + " --out " + first.string());
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  ASSERT_EQ(RunRidgeline("world " + kRough + " --out " + second.string()).exit_code, 0);
+  for (const char* file : {"preview.png", "heightmap.png", "mesh.ply", "map.bt", "world.json"}) {
+    EXPECT_GT(std::filesystem::file_size(first / file), 100u) << file;
+  }
+  const nlohmann::json record = ReadJsonFile(first / "world.json");
+  EXPECT_EQ(record["content_hash"], ReadJsonFile(second / "world.json")["content_hash"]);
+  EXPECT_EQ(record["heightfield"]["nx"], 601);
+  EXPECT_EQ(record["heightfield"]["ny"], 101);
+  // 3 explicit obstacles plus 15 + 15 per 100 m over 60 m requested.
+  EXPECT_EQ(record["random_obstacles"]["requested"], 18);
+  // The .bt loads back as a voxel world with the map's resolution.
+  const auto map = world::OccupancyMap::FromFile((first / "map.bt").string());
+  EXPECT_DOUBLE_EQ(map->summary().resolution_m, 0.05);
+  EXPECT_EQ(map->summary().occupied_voxels, record["octomap"]["occupied_voxels"].get<std::size_t>());
+  std::ifstream png(first / "heightmap.png", std::ios::binary);
+  std::array<unsigned char, 26> header{};
+  png.read(reinterpret_cast<char*>(header.data()), header.size());
+  EXPECT_EQ(header[24], 16);  // bit depth
+  EXPECT_EQ(header[25], 0);   // grayscale
+  std::filesystem::remove_all(first);
+  std::filesystem::remove_all(second);
+}
+
+TEST(WorldCommandTest, GivenAnotherSeedThenTheHashDiffers) {
+  const auto first = TempDir("seed7");
+  const auto second = TempDir("seed8");
+  ASSERT_EQ(RunRidgeline("world " + kRough + " --out " + first.string()).exit_code, 0);
+  ASSERT_EQ(RunRidgeline("world " + kRough + " --seed 8 --out " + second.string()).exit_code, 0);
+  EXPECT_NE(ReadJsonFile(first / "world.json")["content_hash"], ReadJsonFile(second / "world.json")["content_hash"]);
+  std::filesystem::remove_all(first);
+  std::filesystem::remove_all(second);
+}
+
+TEST(WorldCommandTest, GivenCampaignSpecThenItsWorldIsBuilt) {
+  const auto out = TempDir("carton");
+  const CommandResult result = RunRidgeline("world " + test::SourcePath("campaigns/specs/carton_box.json") + " --out " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const nlohmann::json record = ReadJsonFile(out / "world.json");
+  ASSERT_EQ(record["obstacles"].size(), 1u);
+  EXPECT_DOUBLE_EQ(record["obstacles"][0]["top_z_m"].get<double>(), 0.48);
+  std::filesystem::remove_all(out);
+}
+
+TEST(WorldCommandTest, GivenBadWorldThenRefusedWithPathAndRange) {
+  const auto dir = TempDir("bad");
+  std::filesystem::create_directories(dir);
+  const auto spec = dir / "bad.json";
+  std::ofstream(spec) << R"({"terrain": {"resolution_m": -1, "fbm": [{"amplitude_m": 1, "base_wavelength_m": 5, "octaves": 0}]}})";
+  const CommandResult result = RunRidgeline("world " + spec.string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(result.exit_code, 65);
+  EXPECT_NE(result.output.find("/terrain/resolution_m: expected a number in [0.01, 10], found -1"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("/terrain/fbm/0/octaves: expected an integer in [1, 16], found 0"), std::string::npos) << result.output;
+  std::ofstream(spec) << R"({"terrain": {"dem_file": "/nonexistent/dem.tif"}})";
+  const CommandResult missing = RunRidgeline("world " + spec.string() + " --out " + (dir / "out2").string());
+  EXPECT_EQ(missing.exit_code, 65);
+  EXPECT_NE(missing.output.find("DEM /nonexistent/dem.tif: no such file"), std::string::npos) << missing.output;
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace ridgeline

@@ -1,0 +1,135 @@
+#include "world/dem_raster.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include "world/collision_world.h"
+#include "world/occupancy_map.h"
+#include "world/world_export.h"
+
+namespace ridgeline::world {
+namespace {
+
+std::filesystem::path TempDir(const std::string& name) {
+  const auto path = std::filesystem::temp_directory_path() / ("ridgeline_dem_test_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(path);
+  std::filesystem::create_directories(path);
+  return path;
+}
+
+/// An ESRI ASCII grid of 21 x 11 cells of 1 m whose lower-left corner is at
+/// (1000, 5000); the cell in column c, row r from the bottom holds
+/// 100 + 0.5 c + 0.25 r (a plane), so bilinear resampling is exact.
+std::filesystem::path WritePlaneGrid(const std::filesystem::path& dir) {
+  const auto path = dir / "plane.asc";
+  std::ofstream out(path);
+  out << "ncols 21\nnrows 11\nxllcorner 1000\nyllcorner 5000\ncellsize 1\nNODATA_value -9999\n";
+  for (int row_from_top = 0; row_from_top < 11; ++row_from_top) {
+    const int r = 10 - row_from_top;
+    for (int c = 0; c < 21; ++c) out << (100.0 + 0.5 * c + 0.25 * r) << (c + 1 < 21 ? " " : "\n");
+  }
+  return path;
+}
+
+WorldSpec DemWorld(const std::string& file) {
+  WorldSpec spec;
+  spec.x_range_m = Eigen::Vector2d(0.0, 19.0);
+  spec.y_range_m = Eigen::Vector2d(0.0, 9.0);
+  spec.ceiling_m = 50.0;
+  spec.terrain.resolution_m = 0.25;
+  spec.terrain.dem_file = file;
+  spec.terrain.dem_origin_xy = Eigen::Vector2d(1000.5, 5000.5);  // world (0, 0) on the centre of cell (0, 0)
+  spec.terrain.dem_subtract_minimum = false;
+  spec.terrain.dem_vertical_offset_m = -100.0;                   // datum shift to world z
+  return spec;
+}
+
+TEST(DemRasterTest, GivenAsciiGridThenExtentAndHeightsAreResampledExactly) {
+  const auto dir = TempDir("plane");
+  const WorldSpec spec = DemWorld(WritePlaneGrid(dir).string());
+  ASSERT_TRUE(spec.Validate().empty());
+  const auto world = BuildWorldGeometry(spec, WorldKey(spec, 0, 0));
+  EXPECT_EQ(world->terrain.nx(), 77);
+  EXPECT_EQ(world->terrain.ny(), 37);
+  // World (x, y) is DEM cell (x, y) from the bottom-left: z = 0.5 x + 0.25 y.
+  for (const auto& [x, y] : {std::pair{0.0, 0.0}, std::pair{19.0, 9.0}, std::pair{7.25, 3.5}, std::pair{12.6, 8.1}}) {
+    EXPECT_NEAR(world->SurfaceHeightAt(x, y), 0.5 * x + 0.25 * y, 1e-9) << x << ", " << y;
+  }
+  const CollisionWorld exact(world);
+  Ray ray;
+  ray.origin_m = Eigen::Vector3d(7.3, 4.1, 30.0);
+  const RayHit hit = exact.CastRay(ray);
+  ASSERT_TRUE(hit.hit);
+  EXPECT_NEAR(30.0 - hit.range_m, 0.5 * 7.3 + 0.25 * 4.1, 1e-6);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(DemRasterTest, GivenFeetAndMinimumSubtractionThenUnitsAndDatumApply) {
+  const auto dir = TempDir("feet");
+  WorldSpec spec = DemWorld(WritePlaneGrid(dir).string());
+  spec.terrain.dem_vertical_scale = 0.3048;
+  spec.terrain.dem_vertical_offset_m = 0.0;
+  spec.terrain.dem_subtract_minimum = true;
+  const auto world = BuildWorldGeometry(spec, WorldKey(spec, 0, 0));
+  EXPECT_NEAR(world->SurfaceHeightAt(0.0, 0.0), 0.0, 1e-9);
+  EXPECT_NEAR(world->SurfaceHeightAt(10.0, 4.0), 0.3048 * (0.5 * 10.0 + 0.25 * 4.0), 1e-9);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(DemRasterTest, GivenMissingCorruptUnsupportedOrTooSmallFilesThenRefusedClearly) {
+  const auto dir = TempDir("bad");
+  auto message = [](const WorldSpec& spec) {
+    try {
+      BuildWorldGeometry(spec, 0);
+    } catch (const std::runtime_error& error) {
+      return std::string(error.what());
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_EQ(message(DemWorld((dir / "none.tif").string())), "DEM " + (dir / "none.tif").string() + ": no such file");
+  std::ofstream(dir / "corrupt.tif") << "II*\0 this is not a tiff";
+  EXPECT_NE(message(DemWorld((dir / "corrupt.tif").string())).find("not a raster GDAL can read"), std::string::npos);
+  std::ofstream(dir / "notes.txt") << "hello\n";
+  EXPECT_NE(message(DemWorld((dir / "notes.txt").string())).find("not a raster GDAL can read"), std::string::npos);
+  WorldSpec wide = DemWorld(WritePlaneGrid(dir).string());
+  wide.x_range_m = Eigen::Vector2d(0.0, 40.0);
+  EXPECT_NE(message(wide).find("does not cover the corridor"), std::string::npos) << message(wide);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(OctomapFileTest, GivenExportedMapThenItLoadsAndRaysHitTheSameVoxels) {
+  const auto dir = TempDir("bt");
+  WorldSpec spec;
+  spec.x_range_m = Eigen::Vector2d(-2.0, 8.0);
+  spec.y_range_m = Eigen::Vector2d(-2.0, 2.0);
+  spec.boxes.push_back({Eigen::Vector2d(3.0, 0.0), Eigen::Vector3d(1.0, 1.0, 0.5), 0.0});
+  const OccupancyMap map(spec);
+  WriteOctomapBt(map, (dir / "map.bt").string());
+  const auto loaded = OccupancyMap::FromFile((dir / "map.bt").string());
+  EXPECT_EQ(loaded->geometry(), nullptr);
+  Ray ray;
+  ray.origin_m = Eigen::Vector3d(3.01, 0.02, 2.0);
+  const RayHit hit = loaded->CastRay(ray);
+  ASSERT_TRUE(hit.hit);
+  EXPECT_NEAR(hit.range_m, 1.5, 1e-6);  // the box top is on the voxel grid
+  EXPECT_NEAR(hit.range_m, map.CastRayStock(ray).range_m, 1e-9);
+  EXPECT_THROW(OccupancyMap::FromFile((dir / "missing.bt").string()), std::runtime_error);
+  std::ofstream(dir / "junk.bt") << "not an octomap";
+  EXPECT_THROW(OccupancyMap::FromFile((dir / "junk.bt").string()), std::runtime_error);
+  std::ofstream(dir / "map.ot") << "x";
+  try {
+    OccupancyMap::FromFile((dir / "map.ot").string());
+    ADD_FAILURE() << "accepted .ot";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("unsupported format"), std::string::npos);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace ridgeline::world
