@@ -86,8 +86,8 @@ void AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid) {
   const double h = grid->resolution_m();
   for (int j = 0; j < grid->ny(); ++j) {
     for (int i = 0; i < grid->nx(); ++i) {
-      const double x = (terrain.dem_origin_xy.x() + grid->origin_xy_m().x() + i * h) / horizontal_to_m;
-      const double y = (terrain.dem_origin_xy.y() + grid->origin_xy_m().y() + j * h) / horizontal_to_m;
+      const double x = terrain.dem_origin_xy.x() + (grid->origin_xy_m().x() + i * h) / horizontal_to_m;
+      const double y = terrain.dem_origin_xy.y() + (grid->origin_xy_m().y() + j * h) / horizontal_to_m;
       // Continuous pixel coordinates of the point, relative to pixel centres.
       const double pc = (x - transform[0]) / transform[1] - 0.5;
       const double pr = (y - transform[3]) / transform[5] - 0.5;
