@@ -102,6 +102,40 @@ TEST(DemRasterTest, GivenMissingCorruptUnsupportedOrTooSmallFilesThenRefusedClea
   std::filesystem::remove_all(dir);
 }
 
+TEST(DemRasterTest, GivenGeographicCrsThenRefusedAsDegrees) {
+  const auto dir = TempDir("geographic");
+  const auto grid = WritePlaneGrid(dir);
+  std::ofstream(dir / "plane.prj")
+      << R"(GEOGCS["GCS_WGS_1984",DATUM["D_WGS_1984",SPHEROID["WGS_1984",6378137.0,298.257223563]],)"
+      << R"(PRIMEM["Greenwich",0.0],UNIT["Degree",0.0174532925199433]])";
+  try {
+    BuildWorldGeometry(DemWorld(grid.string()), 0);
+    ADD_FAILURE() << "accepted a DEM in degrees";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("geographic CRS (degrees)"), std::string::npos) << error.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(DemRasterTest, GivenProjectedCrsInFeetThenWorldMetresAreConvertedToFeet) {
+  const auto dir = TempDir("feet_crs");
+  const auto grid = WritePlaneGrid(dir);
+  // A local transverse Mercator in international feet: 1 world metre is
+  // 1 / 0.3048 DEM units, so world x = 0.3048 m reads DEM cell 1.
+  std::ofstream(dir / "plane.prj")
+      << R"(PROJCS["local_ft",GEOGCS["GCS_WGS_1984",DATUM["D_WGS_1984",SPHEROID["WGS_1984",6378137.0,298.257223563]],)"
+      << R"(PRIMEM["Greenwich",0.0],UNIT["Degree",0.0174532925199433]],PROJECTION["Transverse_Mercator"],)"
+      << R"(PARAMETER["False_Easting",0.0],PARAMETER["False_Northing",0.0],PARAMETER["Central_Meridian",0.0],)"
+      << R"(PARAMETER["Scale_Factor",1.0],PARAMETER["Latitude_Of_Origin",0.0],UNIT["Foot",0.3048]])";
+  WorldSpec spec = DemWorld(grid.string());
+  spec.x_range_m = Eigen::Vector2d(0.0, 19.0 * 0.3048);
+  spec.y_range_m = Eigen::Vector2d(0.0, 9.0 * 0.3048);
+  spec.terrain.resolution_m = 0.3048 / 4.0;
+  const auto world = BuildWorldGeometry(spec, 0);
+  EXPECT_NEAR(world->SurfaceHeightAt(0.3048 * 6.0, 0.3048 * 2.0), 0.5 * 6.0 + 0.25 * 2.0, 1e-9);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(OctomapFileTest, GivenExportedMapThenItLoadsAndRaysHitTheSameVoxels) {
   const auto dir = TempDir("bt");
   WorldSpec spec;
