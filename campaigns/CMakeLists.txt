@@ -31,7 +31,8 @@ add_executable(ridgeline
   cli/report_command.cc
   cli/ridgeline_main.cc
   cli/run_command.cc
-  cli/validate_command.cc)
+  cli/validate_command.cc
+  cli/world_command.cc)
 ridgeline_configure_target(ridgeline)
 target_link_libraries(ridgeline PRIVATE Ridgeline::campaigns)
 target_compile_definitions(ridgeline PRIVATE RIDGELINE_REPORT_ASSETS_DIR="${PROJECT_SOURCE_DIR}/results/report/node_modules")

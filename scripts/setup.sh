@@ -5,7 +5,8 @@ set -euo pipefail
 packages=(cmake ninja-build g++ git
           libbullet-dev liboctomap-dev libtbb-dev nlohmann-json3-dev libeigen3-dev
           libgtest-dev libgmock-dev libbenchmark-dev
-          python3-jsonschema libboost-math-dev chromium)
+          python3-jsonschema libboost-math-dev chromium
+          libgdal-dev libpng-dev)
 # The report's charting libraries and browser-test driver come from npm;
 # Debian's nodejs/npm only when no node is installed (nodesource's conflicts).
 command -v npm > /dev/null 2>&1 || packages+=(nodejs npm)

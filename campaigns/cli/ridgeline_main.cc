@@ -37,6 +37,9 @@ const char* const kUsage =
     "      paired comparison of variants (or of two runs of one spec) on common random numbers\n"
     "  report DIR [--out DIR] [--gates FILE] [--worst N] [--assets DIR]\n"
     "      write summary.json, flights.csv and a self-contained report.html\n"
+    "  world SPEC --out DIR [--seed S] [--flight K] [--force]\n"
+    "      build a world (campaign or world spec); write preview.png, heightmap.png,\n"
+    "      mesh.ply, map.bt and world.json with its content hash\n"
     "  version\n"
     "      print the version and git revision\n";
 
@@ -50,6 +53,7 @@ const std::pair<const char*, Command> kCommands[] = {
     {"gate", GateCommand},
     {"compare", CompareCommand},
     {"report", ReportCommand},
+    {"world", WorldCommand},
 };
 
 int Main(int argc, char** argv) {
