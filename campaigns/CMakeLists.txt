@@ -17,8 +17,10 @@ target_link_libraries(ridgeline_campaigns
 add_executable(ridgeline
   cli/command_line.cc
   cli/fly_command.cc
+  cli/paper_command.cc
   cli/ridgeline_main.cc
   cli/run_command.cc
+  cli/tune_command.cc
   cli/validate_command.cc)
 ridgeline_configure_target(ridgeline)
 target_link_libraries(ridgeline PRIVATE Ridgeline::campaigns)

@@ -44,10 +44,11 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
   limits.max_thrust_n = 4.0 * model.thrust_coefficient * model.motor_speed_max_rad_s * model.motor_speed_max_rad_s;
   limits.thrust_gain_n = scenario.gnc.height.thrust_gain_n;
   const std::unique_ptr<gnc::HeightController> height_controller =
-      gnc::MakeHeightController(scenario.gnc.height, limits);
+      gnc::MakeHeightController(scenario.gnc.height, limits, model.gravity_m_s2);
+  gnc::HeightSetpointGenerator setpoint_generator(scenario.gnc.height.setpoint, mission.set_clearance_m);
   gnc::AttitudeController attitude_controller(scenario.gnc.attitude);
   const gnc::TrackController track_controller(scenario.gnc.track, model.gravity_m_s2);
-  const gnc::ControlAllocator allocator(model);
+  const gnc::ControlAllocator allocator(model, scenario.gnc.mixer.Priority());
 
   gnc::Track track;
   track.heading_rad = mission.heading_deg * std::numbers::pi / 180.0;
@@ -78,6 +79,7 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
   gnc::HeightCommand height_command =
       gnc::MakeHeightCommand(limits, 0.0, false, std::nan(""));
   bool allocation_saturated = false;
+  double height_setpoint = mission.set_clearance_m;
   double last_imu_time = 0.0;
   bool have_imu = false;
 
@@ -102,7 +104,11 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
           track_controller.Update(track, state.position_m, state.velocity_m_s);
       const Eigen::Vector3d torque =
           attitude_controller.Update(attitude_setpoint, state.attitude, imu_sample.angular_velocity_rad_s, imu_dt);
-      height_command = height_controller->Update(mission.set_clearance_m, estimator.estimate(), imu_dt);
+      gnc::HeightEstimate controller_estimate = estimator.estimate();
+      controller_estimate.cos_tilt = cos_tilt;
+      // Altitude for the setpoint modes: the true altitude (no altitude estimator yet).
+      height_setpoint = setpoint_generator.Update(state.position_m.z(), controller_estimate.height_above_ground_m, imu_dt);
+      height_command = height_controller->Update(height_setpoint, controller_estimate, imu_dt);
       const gnc::AllocationResult allocation = allocator.Allocate(height_command.collective_thrust_n, torque);
       inputs.motor_speed_command_rad_s = allocation.motor_speed_command_rad_s;
       allocation_saturated = allocation.saturated;
@@ -129,7 +135,7 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
     const gnc::HeightEstimate& estimate = estimator.estimate();
     sample.height_estimate_m = estimate.height_above_ground_m;
     sample.vertical_velocity_estimate_m_s = estimate.vertical_velocity_m_s;
-    sample.height_setpoint_m = mission.set_clearance_m;
+    sample.height_setpoint_m = height_setpoint;
     sample.vertical_velocity_setpoint_m_s = height_command.vertical_velocity_setpoint_m_s;
     sample.thrust_command_n = height_command.collective_thrust_n;
     sample.motor_speed_rad_s = state.motor_speed_rad_s;

@@ -6,12 +6,14 @@ namespace ridgeline::gnc {
 
 FieldErrors HeightControlConfig::Validate() const {
   FieldErrors errors;
-  if (controller != "pid" && controller != "cascade") {
-    errors.push_back({"controller", "expected \"pid\" or \"cascade\", found \"" + controller + "\""});
+  if (controller != "pid" && controller != "cascade" && controller != "autopilot") {
+    errors.push_back({"controller", "expected \"pid\", \"cascade\" or \"autopilot\", found \"" + controller + "\""});
   }
   RequirePositive("thrust_gain_n", thrust_gain_n, &errors);
   AppendNested("pid", pid.Validate(), &errors);
   AppendNested("cascade", cascade.Validate(), &errors);
+  AppendNested("autopilot", autopilot.Validate(), &errors);
+  AppendNested("setpoint", setpoint.Validate(), &errors);
   return errors;
 }
 
@@ -30,13 +32,18 @@ FieldErrors GncConfig::Validate() const {
   AppendNested("estimator", estimator.Validate(), &errors);
   AppendNested("attitude", attitude.Validate(), &errors);
   AppendNested("track", track.Validate(), &errors);
+  AppendNested("mixer", mixer.Validate(), &errors);
   return errors;
 }
 
 std::unique_ptr<HeightController> MakeHeightController(const HeightControlConfig& config,
-                                                       const ThrustLimits& limits) {
+                                                       const ThrustLimits& limits,
+                                                       double gravity_m_s2) {
   if (config.controller == "pid") return std::make_unique<SingleLoopHeightController>(config.pid, limits);
   if (config.controller == "cascade") return std::make_unique<CascadeHeightController>(config.cascade, limits);
+  if (config.controller == "autopilot") {
+    return std::make_unique<AutopilotHeightController>(config.autopilot, limits, gravity_m_s2);
+  }
   throw std::invalid_argument("unknown height controller \"" + config.controller + "\"");
 }
 

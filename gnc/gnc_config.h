@@ -6,8 +6,11 @@
 #include <string>
 
 #include "gnc/attitude_controller.h"
+#include "gnc/autopilot_height_controller.h"
 #include "gnc/cascade_height_controller.h"
+#include "gnc/control_allocator.h"
 #include "gnc/height_controller.h"
+#include "gnc/height_setpoint_generator.h"
 #include "gnc/paper_vertical_velocity_ekf.h"
 #include "gnc/single_loop_height_controller.h"
 #include "gnc/track_controller.h"
@@ -16,10 +19,12 @@ namespace ridgeline::gnc {
 
 /// Height controller selection; `controller` names one of the sections.
 struct HeightControlConfig {
-  std::string controller = "cascade";  ///< "pid" or "cascade".
+  std::string controller = "cascade";  ///< "pid", "cascade" or "autopilot".
   double thrust_gain_n = 1542.0;       ///< K of G_v(s): thrust per unit u (paper Table 4) [N].
   SingleLoopHeightConfig pid;          ///< Used when controller == "pid".
   CascadeHeightConfig cascade;         ///< Used when controller == "cascade".
+  AutopilotHeightConfig autopilot;     ///< Used when controller == "autopilot".
+  HeightSetpointConfig setpoint;       ///< Terrain-following setpoint mode and climb-rate limit.
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
@@ -27,6 +32,8 @@ struct HeightControlConfig {
     visitor.Optional("thrust_gain_n", thrust_gain_n);
     visitor.Optional("pid", pid);
     visitor.Optional("cascade", cascade);
+    visitor.Optional("autopilot", autopilot);
+    visitor.Optional("setpoint", setpoint);
   }
   FieldErrors Validate() const;
 };
@@ -49,6 +56,7 @@ struct GncConfig {
   EstimatorConfig estimator;
   AttitudeControllerConfig attitude;
   TrackControllerConfig track;
+  MixerConfig mixer;
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
@@ -56,6 +64,7 @@ struct GncConfig {
     visitor.Optional("estimator", estimator);
     visitor.Optional("attitude", attitude);
     visitor.Optional("track", track);
+    visitor.Optional("mixer", mixer);
   }
   FieldErrors Validate() const;
 };
@@ -63,6 +72,7 @@ struct GncConfig {
 /// Builds the height controller `config.controller` names; the caller owns it.
 /// @throws std::invalid_argument for an unknown controller name.
 std::unique_ptr<HeightController> MakeHeightController(const HeightControlConfig& config,
-                                                       const ThrustLimits& limits);
+                                                       const ThrustLimits& limits,
+                                                       double gravity_m_s2 = 9.81);
 
 }  // namespace ridgeline::gnc

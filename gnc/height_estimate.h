@@ -11,6 +11,8 @@ struct HeightEstimate {
   double vertical_velocity_m_s = 0.0;      ///< Estimated d(z)/dt, world up [m/s].
   double vertical_acceleration_m_s2 = 0.0; ///< Low-passed d2(z)/dt2 from the accelerometer [m/s^2].
   double vertical_velocity_variance = 0.0; ///< Filter variance of the velocity [m^2/s^2].
+  /// cos(tilt) = body z . world z at the estimate (for tilt compensation) [-].
+  double cos_tilt = 1.0;
 };
 
 /// Per-aid-source fusion diagnostics (PX4 EKF2's estimator_aid_source style).

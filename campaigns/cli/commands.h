@@ -25,6 +25,8 @@ using Command = int (*)(const std::vector<std::string>& arguments);
 int FlyCommand(const std::vector<std::string>& arguments);
 int RunCommand(const std::vector<std::string>& arguments);
 int ValidateCommand(const std::vector<std::string>& arguments);
+int TuneCommand(const std::vector<std::string>& arguments);
+int PaperCommand(const std::vector<std::string>& arguments);
 
 /// The single SPEC positional of `command`. @throws UsageError otherwise.
 std::string RequireOneSpec(const std::vector<std::string>& positionals, const char* command);

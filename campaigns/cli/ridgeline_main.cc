@@ -25,6 +25,12 @@ const char* const kUsage =
     "      fly every flight of every variant in parallel; write records and summary.json\n"
     "  validate SPEC\n"
     "      check a spec without flying; print the resolved variants\n"
+    "  tune [--method attenuation|ziegler-nichols] [--loop single|inner|outer] [--controller p|pi|pid]\n"
+    "       [--decay-ratio 0.25] [--time-base period|rise] [--derivative measurement|error]\n"
+    "       [--inner-kp K --inner-ti-s T --inner-td-s T] [--thrust-gain-n K --mass-kg M --motor-time-constant-s T]\n"
+    "      tune a height loop on the linear model; print the gains as JSON for a spec\n"
+    "  paper [--json] [--spec FILE] [--flights N] [--no-flights]\n"
+    "      the paper's Table 3 and carton-box experiment recomputed beside its values\n"
     "  version\n"
     "      print the version and git revision\n";
 
@@ -33,6 +39,8 @@ const std::pair<const char*, Command> kCommands[] = {
     {"fly", FlyCommand},
     {"run", RunCommand},
     {"validate", ValidateCommand},
+    {"tune", TuneCommand},
+    {"paper", PaperCommand},
 };
 
 int Main(int argc, char** argv) {

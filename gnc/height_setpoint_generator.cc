@@ -1,0 +1,47 @@
+#include "gnc/height_setpoint_generator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace ridgeline::gnc {
+
+FieldErrors HeightSetpointConfig::Validate() const {
+  FieldErrors errors;
+  if (mode != "constant_clearance" && mode != "altitude_hold" && mode != "terrain_hold") {
+    errors.push_back({"mode", "expected \"constant_clearance\", \"altitude_hold\" or \"terrain_hold\", found \"" +
+                                  mode + "\""});
+  }
+  RequirePositive("smoothing_time_constant_s", smoothing_time_constant_s, &errors);
+  RequireNonNegative("max_climb_rate_m_s", max_climb_rate_m_s, &errors);
+  RequireNonNegative("max_descent_rate_m_s", max_descent_rate_m_s, &errors);
+  return errors;
+}
+
+HeightSetpointGenerator::HeightSetpointGenerator(const HeightSetpointConfig& config, double set_clearance_m)
+    : config_(config), set_clearance_m_(set_clearance_m) {}
+
+double HeightSetpointGenerator::Update(double altitude_m, double clearance_m, double dt_s) {
+  const double terrain = altitude_m - clearance_m;
+  if (!started_) {
+    started_ = true;
+    hold_altitude_m_ = altitude_m;
+    smoothed_terrain_m_ = terrain;
+    altitude_setpoint_m_ = config_.mode == "altitude_hold" ? altitude_m : terrain + set_clearance_m_;
+  }
+  double target = terrain + set_clearance_m_;
+  if (config_.mode == "altitude_hold") {
+    target = hold_altitude_m_;
+  } else if (config_.mode == "terrain_hold") {
+    smoothed_terrain_m_ += (1.0 - std::exp(-dt_s / config_.smoothing_time_constant_s)) * (terrain - smoothed_terrain_m_);
+    target = smoothed_terrain_m_ + set_clearance_m_;
+  }
+  const double up = config_.max_climb_rate_m_s > 0.0 ? config_.max_climb_rate_m_s * dt_s : std::numeric_limits<double>::infinity();
+  const double down = config_.max_descent_rate_m_s > 0.0 ? config_.max_descent_rate_m_s * dt_s : std::numeric_limits<double>::infinity();
+  altitude_setpoint_m_ = std::clamp(target, altitude_setpoint_m_ - down, altitude_setpoint_m_ + up);
+  // Exactly c when nothing limits it (no rounding through z_sp - z + h).
+  if (altitude_setpoint_m_ == target && config_.mode == "constant_clearance") return set_clearance_m_;
+  return altitude_setpoint_m_ - altitude_m + clearance_m;
+}
+
+}  // namespace ridgeline::gnc

@@ -1,0 +1,72 @@
+#include "gnc/autopilot_height_controller.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace ridgeline::gnc {
+namespace {
+
+ThrustLimits Limits(double nominal_mass_kg) {
+  ThrustLimits limits;
+  limits.hover_thrust_n = nominal_mass_kg * 9.81;
+  limits.min_thrust_n = 0.1 * limits.hover_thrust_n;
+  limits.max_thrust_n = 2.5 * limits.hover_thrust_n;
+  return limits;
+}
+
+/// Point mass z'' = T cos / m - g without motor lag; returns final height.
+struct Flight {
+  double height = 1.0, velocity = 0.0, acceleration = 0.0;
+};
+
+void Fly(AutopilotHeightController* controller, double true_mass_kg, double setpoint_m, double seconds, Flight* flight,
+         double* max_velocity_setpoint = nullptr) {
+  const double dt = 1e-3;
+  for (int k = 0; k < static_cast<int>(seconds / dt); ++k) {
+    HeightEstimate estimate;
+    estimate.height_above_ground_m = flight->height;
+    estimate.vertical_velocity_m_s = flight->velocity;
+    estimate.vertical_acceleration_m_s2 = flight->acceleration;
+    const HeightCommand command = controller->Update(setpoint_m, estimate, dt);
+    if (max_velocity_setpoint) *max_velocity_setpoint = std::max(*max_velocity_setpoint, command.vertical_velocity_setpoint_m_s);
+    flight->acceleration = command.collective_thrust_n / true_mass_kg - 9.81;
+    flight->velocity += flight->acceleration * dt;
+    flight->height += flight->velocity * dt;
+  }
+}
+
+TEST(AutopilotHeightControllerTest, GivenHeavierVehicleWhenHoveringThenHoverThrustEstimateConvergesToTrueWeight) {
+  const double nominal = 1.12, actual = 1.25;
+  AutopilotHeightController controller(AutopilotHeightConfig{}, Limits(nominal));
+  Flight flight;
+  Fly(&controller, actual, 1.0, 30.0, &flight);
+  EXPECT_NEAR(controller.hover_thrust_n(), actual * 9.81, 0.02 * actual * 9.81);
+  EXPECT_NEAR(flight.height, 1.0, 0.01);
+}
+
+TEST(AutopilotHeightControllerTest, GivenLargeStepThenVelocitySetpointRespectsClimbLimit) {
+  AutopilotHeightConfig config;
+  AutopilotHeightController controller(config, Limits(1.12));
+  Flight flight;
+  double max_setpoint = 0.0;
+  Fly(&controller, 1.12, 10.0, 2.0, &flight, &max_setpoint);
+  EXPECT_DOUBLE_EQ(max_setpoint, config.max_climb_rate_m_s);
+  EXPECT_LE(flight.velocity, config.max_climb_rate_m_s * 1.2);
+}
+
+TEST(AutopilotHeightControllerTest, GivenTiltThenThrustIsDividedByCosTilt) {
+  AutopilotHeightConfig config;
+  config.estimate_hover_thrust = false;
+  AutopilotHeightController level(config, Limits(1.12)), tilted(config, Limits(1.12));
+  HeightEstimate estimate;
+  estimate.height_above_ground_m = 1.0;
+  const double level_thrust = level.Update(1.0, estimate, 1e-3).collective_thrust_n;
+  estimate.cos_tilt = std::cos(0.3);
+  const double tilted_thrust = tilted.Update(1.0, estimate, 1e-3).collective_thrust_n;
+  EXPECT_NEAR(level_thrust, 1.12 * 9.81, 1e-9);
+  EXPECT_NEAR(tilted_thrust, level_thrust / std::cos(0.3), 1e-9);
+}
+
+}  // namespace
+}  // namespace ridgeline::gnc
