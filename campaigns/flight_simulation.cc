@@ -37,7 +37,9 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
       scenario.sensors.barometer,
       RandomStream(seed.campaign_seed, seed.flight_index, "sensors.barometer"));
 
-  gnc::PaperVerticalVelocityEkf estimator(scenario.gnc.estimator.paper_ekf, model.gravity_m_s2);
+  const std::unique_ptr<gnc::HeightEstimator> estimator_owner =
+      gnc::MakeHeightEstimator(scenario.gnc.estimator, model.gravity_m_s2);
+  gnc::HeightEstimator& estimator = *estimator_owner;
   gnc::ThrustLimits limits;
   limits.hover_thrust_n = model.mass_kg * model.gravity_m_s2;
   limits.min_thrust_n = 4.0 * model.thrust_coefficient * model.motor_speed_min_rad_s * model.motor_speed_min_rad_s;
@@ -91,13 +93,16 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
 
     const bool range_due = rangefinder.Due(time);
     if (range_due) last_range = rangefinder.Sample(state, map);
-    if (barometer.Due(time)) barometer.Sample(state);  // simulated and seeded; not yet fused
+    const bool barometer_due = barometer.Due(time);
+    vehicle::BarometerSample barometer_sample;
+    if (barometer_due) barometer_sample = barometer.Sample(state);
 
     if (imu.Due(time)) {
       const vehicle::VehicleStateDerivative derivative = vehicle::ComputeDerivative(model, inputs, state);
       const vehicle::ImuSample imu_sample = imu.Sample(model, state, derivative);
       const double imu_dt = have_imu ? time - last_imu_time : imu.period_s();
       estimator.Predict(imu_sample, rotation, imu_dt);
+      if (barometer_due) estimator.FuseBarometer(barometer_sample);
       if (range_due) estimator.FuseRange(last_range, cos_tilt);
 
       const Eigen::Quaterniond attitude_setpoint =
@@ -114,8 +119,9 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
       allocation_saturated = allocation.saturated;
       last_imu_time = time;
       have_imu = true;
-    } else if (range_due) {
-      estimator.FuseRange(last_range, cos_tilt);
+    } else {
+      if (barometer_due) estimator.FuseBarometer(barometer_sample);
+      if (range_due) estimator.FuseRange(last_range, cos_tilt);
     }
 
     world::Ray down;
@@ -157,8 +163,12 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
   }
 
   summary.metrics = results::ComputeFlightMetrics(trace, mission.set_clearance_m, scenario.metrics);
-  summary.range_samples_fused = estimator.range_status().fused_count;
-  summary.range_samples_rejected = estimator.range_status().rejected_count;
+  summary.range_samples_fused = estimator.status().range.fused_count;
+  summary.range_samples_rejected = estimator.status().range.rejected_count;
+  summary.estimator_name = estimator.name();
+  summary.barometer_samples_fused = estimator.status().barometer.fused_count;
+  summary.barometer_samples_rejected = estimator.status().barometer.rejected_count;
+  summary.terrain_resets = estimator.status().terrain_resets;
   if (trace_out != nullptr) *trace_out = std::move(trace);
   return summary;
 }
@@ -193,7 +203,11 @@ nlohmann::json SummaryToJson(const FlightSummary& summary) {
   json["max_tracking_error_m"] = summary.metrics.max_tracking_error_m;
   json["motor_saturation_time_s"] = summary.metrics.motor_saturation_time_s;
   json["estimator"] = {{"range_fused", summary.range_samples_fused},
-                       {"range_rejected", summary.range_samples_rejected}};
+                       {"range_rejected", summary.range_samples_rejected},
+                       {"name", summary.estimator_name},
+                       {"barometer_fused", summary.barometer_samples_fused},
+                       {"barometer_rejected", summary.barometer_samples_rejected},
+                       {"terrain_resets", summary.terrain_resets}};
   return json;
 }
 

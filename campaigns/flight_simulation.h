@@ -43,6 +43,10 @@ struct FlightSummary {
   results::FlightMetrics metrics;        ///< Metrics of the flown trace.
   long range_samples_fused = 0;          ///< Range differentials fused by the estimator.
   long range_samples_rejected = 0;       ///< Range differentials gated out.
+  std::string estimator_name;            ///< Estimator flown ("paper_ekf", "raw_range", "nav_ekf").
+  long barometer_samples_fused = 0;      ///< Barometer samples fused by the estimator.
+  long barometer_samples_rejected = 0;   ///< Barometer samples gated out.
+  long terrain_resets = 0;               ///< Terrain-state resets (nav_ekf's accepted terrain steps).
 };
 
 /// Identity of a flight's randomness.

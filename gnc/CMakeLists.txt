@@ -7,8 +7,10 @@ add_library(ridgeline_gnc
   height_loop_analysis.cc
   height_setpoint_generator.cc
   hover_thrust_estimator.cc
+  navigation_ekf.cc
   paper_vertical_velocity_ekf.cc
   pid_controller.cc
+  raw_range_estimator.cc
   single_loop_height_controller.cc
   track_controller.cc
   transfer_function.cc)

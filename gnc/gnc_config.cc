@@ -19,10 +19,12 @@ FieldErrors HeightControlConfig::Validate() const {
 
 FieldErrors EstimatorConfig::Validate() const {
   FieldErrors errors;
-  if (name != "paper_ekf") {
-    errors.push_back({"name", "expected \"paper_ekf\", found \"" + name + "\""});
+  if (name != "paper_ekf" && name != "raw_range" && name != "nav_ekf") {
+    errors.push_back({"name", "expected \"paper_ekf\", \"raw_range\" or \"nav_ekf\", found \"" + name + "\""});
   }
   AppendNested("paper_ekf", paper_ekf.Validate(), &errors);
+  AppendNested("raw_range", raw_range.Validate(), &errors);
+  AppendNested("nav_ekf", nav_ekf.Validate(), &errors);
   return errors;
 }
 
@@ -45,6 +47,13 @@ std::unique_ptr<HeightController> MakeHeightController(const HeightControlConfig
     return std::make_unique<AutopilotHeightController>(config.autopilot, limits, gravity_m_s2);
   }
   throw std::invalid_argument("unknown height controller \"" + config.controller + "\"");
+}
+
+std::unique_ptr<HeightEstimator> MakeHeightEstimator(const EstimatorConfig& config, double gravity_m_s2) {
+  if (config.name == "paper_ekf") return std::make_unique<PaperVerticalVelocityEkf>(config.paper_ekf, gravity_m_s2);
+  if (config.name == "raw_range") return std::make_unique<RawRangeEstimator>(config.raw_range);
+  if (config.name == "nav_ekf") return std::make_unique<NavigationEkf>(config.nav_ekf, gravity_m_s2);
+  throw std::invalid_argument("unknown estimator \"" + config.name + "\"");
 }
 
 }  // namespace ridgeline::gnc

@@ -10,7 +10,10 @@
 #include "gnc/cascade_height_controller.h"
 #include "gnc/control_allocator.h"
 #include "gnc/height_controller.h"
+#include "gnc/height_estimator.h"
 #include "gnc/height_setpoint_generator.h"
+#include "gnc/navigation_ekf.h"
+#include "gnc/raw_range_estimator.h"
 #include "gnc/paper_vertical_velocity_ekf.h"
 #include "gnc/single_loop_height_controller.h"
 #include "gnc/track_controller.h"
@@ -40,13 +43,17 @@ struct HeightControlConfig {
 
 /// Estimator selection; `name` names one of the sections.
 struct EstimatorConfig {
-  std::string name = "paper_ekf";  ///< "paper_ekf".
+  std::string name = "paper_ekf";  ///< "paper_ekf", "raw_range" or "nav_ekf".
   PaperEkfConfig paper_ekf;        ///< Used when name == "paper_ekf".
+  RawRangeConfig raw_range;        ///< Used when name == "raw_range".
+  NavigationEkfConfig nav_ekf;     ///< Used when name == "nav_ekf".
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
     visitor.Optional("name", name);
     visitor.Optional("paper_ekf", paper_ekf);
+    visitor.Optional("raw_range", raw_range);
+    visitor.Optional("nav_ekf", nav_ekf);
   }
   FieldErrors Validate() const;
 };
@@ -74,5 +81,9 @@ struct GncConfig {
 std::unique_ptr<HeightController> MakeHeightController(const HeightControlConfig& config,
                                                        const ThrustLimits& limits,
                                                        double gravity_m_s2 = 9.81);
+
+/// Builds the estimator `config.name` names; the caller owns it.
+/// @throws std::invalid_argument for an unknown estimator name.
+std::unique_ptr<HeightEstimator> MakeHeightEstimator(const EstimatorConfig& config, double gravity_m_s2);
 
 }  // namespace ridgeline::gnc

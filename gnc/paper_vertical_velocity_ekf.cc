@@ -9,6 +9,7 @@ FieldErrors PaperEkfConfig::Validate() const {
   FieldErrors errors;
   RequirePositive("velocity_process_noise_m_s2_sqrt_hz", velocity_process_noise_m_s2_sqrt_hz, &errors);
   RequirePositive("range_noise_std_m", range_noise_std_m, &errors);
+  RequirePositive("barometer_noise_std_m", barometer_noise_std_m, &errors);
   RequireNonNegative("range_resolution_m", range_resolution_m, &errors);
   RequireInRange("innovation_gate_sigma", innovation_gate_sigma, 1.0, 100.0, &errors);
   RequirePositive("initial_velocity_std_m_s", initial_velocity_std_m_s, &errors);
@@ -53,26 +54,48 @@ void PaperVerticalVelocityEkf::FuseRange(const vehicle::RangeSample& range, doub
     const double sigma2 = config_.range_noise_std_m * config_.range_noise_std_m +
                           config_.range_resolution_m * config_.range_resolution_m / 12.0;
     const double measurement_variance = 2.0 * sigma2 / (interval * interval);
-    const double innovation = differential - estimate_.vertical_velocity_m_s;
-    const double innovation_variance = variance_ + measurement_variance;
-    const double gate = config_.innovation_gate_sigma;
-    range_status_.innovation = innovation;
-    range_status_.innovation_variance = innovation_variance;
-    range_status_.test_ratio = innovation * innovation / (gate * gate * innovation_variance);
-    range_status_.rejected = range_status_.test_ratio > 1.0;
-    if (range_status_.rejected) {
-      ++range_status_.rejected_count;
-    } else {
-      const double gain = variance_ / innovation_variance;
-      estimate_.vertical_velocity_m_s += gain * innovation;
-      variance_ *= (1.0 - gain);
-      estimate_.vertical_velocity_variance = variance_;
-      ++range_status_.fused_count;
-    }
+    FuseVelocity(differential, measurement_variance, &status_.range);
   }
   has_previous_range_ = true;
   previous_height_m_ = height;
   previous_time_s_ = range.time_s;
+}
+
+void PaperVerticalVelocityEkf::FuseVelocity(double z, double r, AidSourceStatus* status) {
+  const double innovation = z - estimate_.vertical_velocity_m_s;
+  const double innovation_variance = variance_ + r;
+  const double gate = config_.innovation_gate_sigma;
+  status->innovation = innovation;
+  status->innovation_variance = innovation_variance;
+  status->test_ratio = innovation * innovation / (gate * gate * innovation_variance);
+  status->rejected = status->test_ratio > 1.0;
+  if (status->rejected) {
+    ++status->rejected_count;
+    return;
+  }
+  const double gain = variance_ / innovation_variance;
+  estimate_.vertical_velocity_m_s += gain * innovation;
+  variance_ *= (1.0 - gain);
+  estimate_.vertical_velocity_variance = variance_;
+  ++status->fused_count;
+}
+
+void PaperVerticalVelocityEkf::FuseBarometer(const vehicle::BarometerSample& sample) {
+  if (!config_.use_barometer) return;
+  if (has_previous_baro_ && sample.time_s > previous_baro_time_s_) {
+    const double interval = sample.time_s - previous_baro_time_s_;
+    const double sigma = config_.barometer_noise_std_m;
+    FuseVelocity((sample.altitude_m - previous_baro_altitude_m_) / interval, 2.0 * sigma * sigma / (interval * interval),
+                 &status_.barometer);
+  }
+  has_previous_baro_ = true;
+  previous_baro_altitude_m_ = sample.altitude_m;
+  previous_baro_time_s_ = sample.time_s;
+}
+
+void PaperVerticalVelocityEkf::FuseGnss(const vehicle::GnssSample& sample) {
+  if (!sample.valid) return;
+  FuseVelocity(sample.velocity_m_s.z(), sample.speed_accuracy_m_s * sample.speed_accuracy_m_s, &status_.gnss);
 }
 
 }  // namespace ridgeline::gnc

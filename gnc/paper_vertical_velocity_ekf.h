@@ -21,6 +21,7 @@
 #include <Eigen/Core>
 
 #include "gnc/height_estimate.h"
+#include "gnc/height_estimator.h"
 #include "vehicle/imu.h"
 #include "vehicle/rangefinder.h"
 #include "world/field_error.h"
@@ -33,6 +34,10 @@ struct PaperEkfConfig {
   double range_noise_std_m = 0.025;        ///< Assumed range noise sigma_r [m].
   double range_resolution_m = 0.01;        ///< Assumed range quantisation [m].
   double innovation_gate_sigma = 5.0;      ///< Gate on |innovation| / sqrt(S).
+  double barometer_noise_std_m = 0.08;     ///< Assumed baro altitude noise sigma_b [m] (field notes).
+  /// Fuse barometer differentials (off by default: the paper's flight code
+  /// used range and accelerometer only; GNSS is fused whenever samples come).
+  bool use_barometer = false;
   double initial_velocity_std_m_s = 0.1;   ///< Initial sqrt(P) [m/s].
   /// Cut-off of the first-order low-pass on the vertical acceleration used by
   /// the cascade's inner derivative term [Hz].
@@ -44,13 +49,15 @@ struct PaperEkfConfig {
     visitor.Optional("range_noise_std_m", range_noise_std_m);
     visitor.Optional("range_resolution_m", range_resolution_m);
     visitor.Optional("innovation_gate_sigma", innovation_gate_sigma);
+    visitor.Optional("barometer_noise_std_m", barometer_noise_std_m);
+    visitor.Optional("use_barometer", use_barometer);
     visitor.Optional("initial_velocity_std_m_s", initial_velocity_std_m_s);
     visitor.Optional("acceleration_filter_cutoff_hz", acceleration_filter_cutoff_hz);
   }
   FieldErrors Validate() const;
 };
 
-class PaperVerticalVelocityEkf {
+class PaperVerticalVelocityEkf final : public HeightEstimator {
  public:
   PaperVerticalVelocityEkf(const PaperEkfConfig& config, double gravity_m_s2);
 
@@ -59,20 +66,33 @@ class PaperVerticalVelocityEkf {
 
   /// Prediction step with one IMU sample; `body_to_world` is the attitude
   /// used to rotate the specific force; `dt_s` the time since the last one.
-  void Predict(const vehicle::ImuSample& imu, const Eigen::Matrix3d& body_to_world, double dt_s);
+  void Predict(const vehicle::ImuSample& imu, const Eigen::Matrix3d& body_to_world, double dt_s) override;
 
   /// Range aid: height reference and differential-velocity update.
   /// `cos_tilt` = body z . world z at the sample.
-  void FuseRange(const vehicle::RangeSample& range, double cos_tilt);
+  void FuseRange(const vehicle::RangeSample& range, double cos_tilt) override;
 
-  const HeightEstimate& estimate() const { return estimate_; }
-  const AidSourceStatus& range_status() const { return range_status_; }
+  /// Barometer aid: the altitude differential over one sample,
+  /// Z = (z_k - z_{k-1}) / dt, R = 2 sigma_b^2 / dt^2, same gate.
+  void FuseBarometer(const vehicle::BarometerSample& sample) override;
+  /// GNSS aid: the vertical velocity, R = speed accuracy^2, same gate.
+  void FuseGnss(const vehicle::GnssSample& sample) override;
+
+  const HeightEstimate& estimate() const override { return estimate_; }
+  const EstimatorStatus& status() const override { return status_; }
+  const AidSourceStatus& range_status() const { return status_.range; }
+  std::string name() const override { return "paper_ekf"; }
 
  private:
   PaperEkfConfig config_;
   double gravity_m_s2_;
   HeightEstimate estimate_;
-  AidSourceStatus range_status_;
+  EstimatorStatus status_;
+  /// Scalar update of the velocity with measurement `z`, variance `r`.
+  void FuseVelocity(double z, double r, AidSourceStatus* status);
+  bool has_previous_baro_ = false;
+  double previous_baro_altitude_m_ = 0.0;
+  double previous_baro_time_s_ = 0.0;
   double variance_ = 0.0;
   bool has_previous_range_ = false;
   double previous_height_m_ = 0.0;
