@@ -55,3 +55,38 @@ TEST(PaperEkfTest, PredictionIntegratesTheAccelerometerExactly) {
 
 }  // namespace
 }  // namespace ridgeline::gnc
+
+namespace ridgeline::gnc {
+namespace {
+
+TEST(PaperEkfAidSourcesTest, GivenSteadyClimbWhenOnlyBaroAndGnssIncrementsThenVelocityConverges) {
+  PaperEkfConfig config;
+  config.use_barometer = true;
+  config.initial_velocity_std_m_s = 2.0;  // the start is unknown to the filter
+  PaperVerticalVelocityEkf filter(config, 9.81);
+  filter.Reset(0.0);
+  vehicle::ImuSample imu;
+  imu.specific_force_m_s2 = Eigen::Vector3d(0.0, 0.0, 9.81);  // climbing at constant 1 m/s
+  for (int k = 1; k <= 20000; ++k) {
+    const double t = k * 1e-3;
+    filter.Predict(imu, Eigen::Matrix3d::Identity(), 1e-3);
+    if (k % 20 == 0) {
+      vehicle::BarometerSample baro;
+      baro.time_s = t;
+      baro.altitude_m = 1.0 * t;
+      filter.FuseBarometer(baro);
+    }
+  }
+  EXPECT_NEAR(filter.estimate().vertical_velocity_m_s, 1.0, 0.05);
+  EXPECT_GT(filter.status().barometer.fused_count, 900);
+  vehicle::GnssSample gnss;
+  gnss.valid = true;
+  gnss.velocity_m_s = Eigen::Vector3d(0.0, 0.0, 1.0);
+  gnss.speed_accuracy_m_s = 0.001;
+  filter.FuseGnss(gnss);
+  EXPECT_NEAR(filter.estimate().vertical_velocity_m_s, 1.0, 0.002);
+  EXPECT_EQ(filter.status().gnss.fused_count, 1);
+}
+
+}  // namespace
+}  // namespace ridgeline::gnc
