@@ -25,12 +25,15 @@ add_executable(ridgeline
   cli/command_line.cc
   cli/compare_command.cc
   cli/fly_command.cc
-  cli/merge_command.cc
-  cli/replay_command.cc
   cli/gate_command.cc
+  cli/merge_command.cc
+  cli/paper_command.cc
+  cli/replay_command.cc
   cli/report_command.cc
   cli/ridgeline_main.cc
   cli/run_command.cc
+  cli/tune_command.cc
+  cli/validate_command.cc
   cli/validate_command.cc
   cli/world_command.cc)
 ridgeline_configure_target(ridgeline)

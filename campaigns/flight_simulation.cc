@@ -40,17 +40,20 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
       scenario.sensors.barometer,
       RandomStream(seed.campaign_seed, seed.flight_index, "sensors.barometer"));
 
-  gnc::PaperVerticalVelocityEkf estimator(scenario.gnc.estimator.paper_ekf, model.gravity_m_s2);
+  const std::unique_ptr<gnc::HeightEstimator> estimator_owner =
+      gnc::MakeHeightEstimator(scenario.gnc.estimator, model.gravity_m_s2);
+  gnc::HeightEstimator& estimator = *estimator_owner;
   gnc::ThrustLimits limits;
   limits.hover_thrust_n = model.mass_kg * model.gravity_m_s2;
   limits.min_thrust_n = 4.0 * model.thrust_coefficient * model.motor_speed_min_rad_s * model.motor_speed_min_rad_s;
   limits.max_thrust_n = 4.0 * model.thrust_coefficient * model.motor_speed_max_rad_s * model.motor_speed_max_rad_s;
   limits.thrust_gain_n = scenario.gnc.height.thrust_gain_n;
   const std::unique_ptr<gnc::HeightController> height_controller =
-      gnc::MakeHeightController(scenario.gnc.height, limits);
+      gnc::MakeHeightController(scenario.gnc.height, limits, model.gravity_m_s2);
+  gnc::HeightSetpointGenerator setpoint_generator(scenario.gnc.height.setpoint, mission.set_clearance_m);
   gnc::AttitudeController attitude_controller(scenario.gnc.attitude);
   const gnc::TrackController track_controller(scenario.gnc.track, model.gravity_m_s2);
-  const gnc::ControlAllocator allocator(model);
+  const gnc::ControlAllocator allocator(model, scenario.gnc.mixer.Priority());
 
   gnc::Track track;
   track.heading_rad = mission.heading_deg * std::numbers::pi / 180.0;
@@ -81,6 +84,7 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
   gnc::HeightCommand height_command =
       gnc::MakeHeightCommand(limits, 0.0, false, std::nan(""));
   bool allocation_saturated = false;
+  double height_setpoint = mission.set_clearance_m;
   double last_imu_time = 0.0;
   bool have_imu = false;
 
@@ -93,27 +97,35 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
 
     const bool range_due = rangefinder.Due(time);
     if (range_due) last_range = rangefinder.Sample(state, map);
-    if (barometer.Due(time)) barometer.Sample(state);  // simulated and seeded; not yet fused
+    const bool barometer_due = barometer.Due(time);
+    vehicle::BarometerSample barometer_sample;
+    if (barometer_due) barometer_sample = barometer.Sample(state);
 
     if (imu.Due(time)) {
       const vehicle::VehicleStateDerivative derivative = vehicle::ComputeDerivative(model, inputs, state);
       const vehicle::ImuSample imu_sample = imu.Sample(model, state, derivative);
       const double imu_dt = have_imu ? time - last_imu_time : imu.period_s();
       estimator.Predict(imu_sample, rotation, imu_dt);
+      if (barometer_due) estimator.FuseBarometer(barometer_sample);
       if (range_due) estimator.FuseRange(last_range, cos_tilt);
 
       const Eigen::Quaterniond attitude_setpoint =
           track_controller.Update(track, state.position_m, state.velocity_m_s);
       const Eigen::Vector3d torque =
           attitude_controller.Update(attitude_setpoint, state.attitude, imu_sample.angular_velocity_rad_s, imu_dt);
-      height_command = height_controller->Update(mission.set_clearance_m, estimator.estimate(), imu_dt);
+      gnc::HeightEstimate controller_estimate = estimator.estimate();
+      controller_estimate.cos_tilt = cos_tilt;
+      // Altitude for the setpoint modes: the true altitude (no altitude estimator yet).
+      height_setpoint = setpoint_generator.Update(state.position_m.z(), controller_estimate.height_above_ground_m, imu_dt);
+      height_command = height_controller->Update(height_setpoint, controller_estimate, imu_dt);
       const gnc::AllocationResult allocation = allocator.Allocate(height_command.collective_thrust_n, torque);
       inputs.motor_speed_command_rad_s = allocation.motor_speed_command_rad_s;
       allocation_saturated = allocation.saturated;
       last_imu_time = time;
       have_imu = true;
-    } else if (range_due) {
-      estimator.FuseRange(last_range, cos_tilt);
+    } else {
+      if (barometer_due) estimator.FuseBarometer(barometer_sample);
+      if (range_due) estimator.FuseRange(last_range, cos_tilt);
     }
 
     world::Ray down;
@@ -133,7 +145,7 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
     const gnc::HeightEstimate& estimate = estimator.estimate();
     sample.height_estimate_m = estimate.height_above_ground_m;
     sample.vertical_velocity_estimate_m_s = estimate.vertical_velocity_m_s;
-    sample.height_setpoint_m = mission.set_clearance_m;
+    sample.height_setpoint_m = height_setpoint;
     sample.vertical_velocity_setpoint_m_s = height_command.vertical_velocity_setpoint_m_s;
     sample.thrust_command_n = height_command.collective_thrust_n;
     sample.motor_speed_rad_s = state.motor_speed_rad_s;
@@ -155,8 +167,12 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
   }
 
   summary.metrics = results::ComputeFlightMetrics(trace, mission.set_clearance_m, scenario.metrics);
-  summary.range_samples_fused = estimator.range_status().fused_count;
-  summary.range_samples_rejected = estimator.range_status().rejected_count;
+  summary.range_samples_fused = estimator.status().range.fused_count;
+  summary.range_samples_rejected = estimator.status().range.rejected_count;
+  summary.estimator_name = estimator.name();
+  summary.barometer_samples_fused = estimator.status().barometer.fused_count;
+  summary.barometer_samples_rejected = estimator.status().barometer.rejected_count;
+  summary.terrain_resets = estimator.status().terrain_resets;
   if (trace_out != nullptr) *trace_out = std::move(trace);
   return summary;
 }
@@ -196,7 +212,11 @@ nlohmann::json SummaryToJson(const FlightSummary& summary) {
   json["height_estimate_error_rms_m"] = summary.metrics.height_estimate_error_rms_m;
   json["height_estimate_error_max_m"] = summary.metrics.height_estimate_error_max_m;
   json["estimator"] = {{"range_fused", summary.range_samples_fused},
-                       {"range_rejected", summary.range_samples_rejected}};
+                       {"range_rejected", summary.range_samples_rejected},
+                       {"name", summary.estimator_name},
+                       {"barometer_fused", summary.barometer_samples_fused},
+                       {"barometer_rejected", summary.barometer_samples_rejected},
+                       {"terrain_resets", summary.terrain_resets}};
   return json;
 }
 

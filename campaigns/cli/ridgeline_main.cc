@@ -40,6 +40,12 @@ const char* const kUsage =
     "  world SPEC --out DIR [--seed S] [--flight K] [--force]\n"
     "      build a world (campaign or world spec); write preview.png, heightmap.png,\n"
     "      mesh.ply, map.bt and world.json with its content hash\n"
+    "  tune [--method attenuation|ziegler-nichols] [--loop single|inner|outer] [--controller p|pi|pid]\n"
+    "       [--decay-ratio 0.25] [--time-base period|rise] [--derivative measurement|error]\n"
+    "       [--inner-kp K --inner-ti-s T --inner-td-s T] [--thrust-gain-n K --mass-kg M --motor-time-constant-s T]\n"
+    "      tune a height loop on the linear model; print the gains as JSON for a spec\n"
+    "  paper [--json] [--spec FILE] [--flights N] [--no-flights]\n"
+    "      the paper's Table 3 and carton-box experiment recomputed beside its values\n"
     "  version\n"
     "      print the version and git revision\n";
 
@@ -54,6 +60,8 @@ const std::pair<const char*, Command> kCommands[] = {
     {"compare", CompareCommand},
     {"report", ReportCommand},
     {"world", WorldCommand},
+    {"tune", TuneCommand},
+    {"paper", PaperCommand},
 };
 
 int Main(int argc, char** argv) {
