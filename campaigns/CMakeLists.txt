@@ -34,7 +34,6 @@ add_executable(ridgeline
   cli/run_command.cc
   cli/tune_command.cc
   cli/validate_command.cc
-  cli/validate_command.cc
   cli/world_command.cc)
 ridgeline_configure_target(ridgeline)
 target_link_libraries(ridgeline PRIVATE Ridgeline::campaigns)
