@@ -150,6 +150,44 @@ TEST(CampaignEngineTest, GivenRunKilledThenInterruptedWhenResumedThenFilesEqualA
   EXPECT_EQ(TreeDifference(reference.path(), resumed.path()), "");
 }
 
+TEST(CampaignEngineTest, GivenACorruptRecordWhenResumedThenItIsFlownAgainAndTheRunEqualsTheReference) {
+  const TempPath reference("corrupt_reference"), damaged("corrupt_damaged");
+  ASSERT_EQ(RunSmall(reference.str(), "--flights 3"), "");
+  ASSERT_EQ(RunSmall(damaged.str(), "--flights 3"), "");
+  const auto record = damaged.path() / "flights/pid/000001.json";
+  std::string text = test::ReadFile(record);
+  text.replace(text.find("\"completed\""), 11, "\"crashed\"  ");
+  std::ofstream(record, std::ios::trunc) << text;
+  std::filesystem::remove(damaged.path() / "summary.json");
+  const auto result = Ridgeline("run " + SmallCampaign() + " --out " + damaged.str() + " --flights 3 --resume");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("1 flights flown, 5 kept from before"), std::string::npos) << result.output;
+  EXPECT_EQ(TreeDifference(reference.path(), damaged.path()), "");
+}
+
+TEST(CampaignEngineTest, InvalidDrawnScenariosAreRecordedAsInfrastructureErrorsAndTheCampaignCompletes) {
+  const TempPath specs("infra_spec"), out("infra_out");
+  std::filesystem::create_directories(specs.path());
+  nlohmann::json spec = nlohmann::json::parse(test::ReadFile(SmallCampaign()));
+  spec["dispersions"].erase("mission.heading_deg");
+  spec["dispersions"]["mission.speed_m_s"] = {{"kind", "uniform"}, {"low", -1.0}, {"high", 2.0}};  // a third are negative
+  const std::string path = (specs.path() / "spec.json").string();
+  std::ofstream(path) << spec.dump(2);
+  const auto validate = Ridgeline("validate " + path);
+  EXPECT_EQ(validate.exit_code, 0) << validate.output;
+  EXPECT_NE(validate.output.find("warning: "), std::string::npos) << validate.output;
+  const auto result = Ridgeline("run " + path + " --out " + out.str() + " --flights 12 --variants pid");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const nlohmann::json summary = nlohmann::json::parse(test::ReadFile(out.path() / "summary.json"));
+  const nlohmann::json& pid = summary["variants"]["pid"];
+  EXPECT_EQ(pid["flights"], 12);
+  EXPECT_GT(pid["infrastructure_errors"].get<int>(), 0);
+  EXPECT_EQ(pid["infrastructure_errors"].get<int>() + pid["completed"].get<int>() + pid["crashed"].get<int>() +
+                pid["diverged"].get<int>(),
+            12);
+  EXPECT_NE(result.output.find("progress: 12/12 flights"), std::string::npos) << result.output;  // plain lines off a terminal
+}
+
 TEST(CampaignEngineTest, ResumeRefusesADirectoryOfADifferentRun) {
   const TempPath out("resume_other");
   ASSERT_EQ(RunSmall(out.str(), "--flights 2"), "");
