@@ -134,6 +134,7 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
     sample.thrust_command_n = height_command.collective_thrust_n;
     sample.motor_speed_rad_s = state.motor_speed_rad_s;
     sample.motor_saturated = allocation_saturated;
+    sample.clearance_3d_m = collision.ClosestDistance(state.position_m, rotation, collision_half_extents);
     trace.push_back(sample);
     summary.flown_s = time;
 
@@ -191,6 +192,9 @@ nlohmann::json SummaryToJson(const FlightSummary& summary) {
   json["time_below_floor_s"] = summary.metrics.time_below_floor_s;
   json["height_estimate_error_rms_m"] = summary.metrics.height_estimate_error_rms_m;
   json["height_estimate_error_max_m"] = summary.metrics.height_estimate_error_max_m;
+  json["min_clearance_3d_m"] = std::isnan(summary.metrics.min_clearance_3d_m)
+                                   ? nlohmann::json(nullptr)
+                                   : nlohmann::json(summary.metrics.min_clearance_3d_m);
   json["estimator"] = {{"range_fused", summary.range_samples_fused},
                        {"range_rejected", summary.range_samples_rejected}};
   return json;

@@ -103,6 +103,11 @@ FlightMetrics ComputeFlightMetrics(const FlightTrace& trace, double set_clearanc
     if (i > 0 && sample.clearance_m < config.floor_clearance_m) {
       metrics.time_below_floor_s += sample.time_s - trace[i - 1].time_s;
     }
+    if (!std::isnan(sample.clearance_3d_m)) {
+      metrics.min_clearance_3d_m = std::isnan(metrics.min_clearance_3d_m)
+                                       ? sample.clearance_3d_m
+                                       : std::min(metrics.min_clearance_3d_m, sample.clearance_3d_m);
+    }
     estimator_running = estimator_running || sample.range_valid;
     if (estimator_running && std::isfinite(sample.clearance_m)) {
       const double error = sample.height_estimate_m - sample.clearance_m;

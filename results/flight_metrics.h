@@ -2,6 +2,7 @@
 /// @file
 /// Per-flight terrain-following metrics (definitions in docs/metrics.md).
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -65,6 +66,8 @@ struct FlightMetrics {
   /// sample on: RMS and max of the absolute value [m] (0 when never valid).
   double height_estimate_error_rms_m = 0.0;
   double height_estimate_error_max_m = 0.0;
+  /// Minimum 3D clearance (TraceSample::clearance_3d_m) [m]; NaN when no sample has one.
+  double min_clearance_3d_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Computes the metrics of `trace` flown at set clearance `set_clearance_m`.

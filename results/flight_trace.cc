@@ -8,7 +8,7 @@ void WriteTraceCsv(const FlightTrace& trace, std::ostream& out) {
   out << "time_s,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad,vertical_velocity_m_s,clearance_true_m,"
          "terrain_height_m,range_measured_m,range_valid,height_estimate_m,"
          "vertical_velocity_estimate_m_s,height_setpoint_m,vertical_velocity_setpoint_m_s,"
-         "thrust_command_n,motor_1_rad_s,motor_2_rad_s,motor_3_rad_s,motor_4_rad_s,motor_saturated\n";
+         "thrust_command_n,motor_1_rad_s,motor_2_rad_s,motor_3_rad_s,motor_4_rad_s,motor_saturated,clearance_3d_m\n";
   out << std::setprecision(10);
   for (const TraceSample& s : trace) {
     out << s.time_s;
@@ -19,7 +19,7 @@ void WriteTraceCsv(const FlightTrace& trace, std::ostream& out) {
         << s.vertical_velocity_estimate_m_s << ',' << s.height_setpoint_m << ','
         << s.vertical_velocity_setpoint_m_s << ',' << s.thrust_command_n;
     for (double v : s.motor_speed_rad_s) out << ',' << v;
-    out << ',' << (s.motor_saturated ? 1 : 0) << '\n';
+    out << ',' << (s.motor_saturated ? 1 : 0) << ',' << s.clearance_3d_m << '\n';
   }
 }
 

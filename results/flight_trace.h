@@ -4,6 +4,7 @@
 /// the per-flight metrics are computed from.
 
 #include <array>
+#include <limits>
 #include <ostream>
 #include <vector>
 
@@ -26,6 +27,9 @@ struct TraceSample {
   double thrust_command_n = 0.0;          ///< Commanded collective thrust [N].
   std::array<double, 4> motor_speed_rad_s{};  ///< Rotor speeds [rad/s].
   bool motor_saturated = false;           ///< Allocation hit a rotor limit.
+  /// 3D clearance: closest distance from the vehicle's collision box to any
+  /// surface (0 when touching) [m]; NaN when the flight loop did not compute it.
+  double clearance_3d_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 using FlightTrace = std::vector<TraceSample>;

@@ -1,6 +1,10 @@
 #include "world/collision_world.h"
 
 #include <btBulletCollisionCommon.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkPairDetector.h>
+#include <BulletCollision/NarrowPhaseCollision/btPointCollector.h>
+#include <BulletCollision/NarrowPhaseCollision/btVoronoiSimplexSolver.h>
 
 #include <algorithm>
 #include <cmath>
@@ -105,6 +109,37 @@ bool CollisionWorld::Touches(const Eigen::Vector3d& center_m, const Eigen::Matri
   TouchCallback callback;
   world_->contactTest(&probe, callback);
   return callback.touched;
+}
+
+double CollisionWorld::ClosestDistance(const Eigen::Vector3d& center_m, const Eigen::Matrix3d& rotation,
+                                       const Eigen::Vector3d& half_extents_m) const {
+  // Ground: the lowest corner is sum_j |R(2, j)| h_j below the centre.
+  const double reach = std::abs(rotation(2, 0)) * half_extents_m.x() + std::abs(rotation(2, 1)) * half_extents_m.y() +
+                       std::abs(rotation(2, 2)) * half_extents_m.z();
+  double distance = std::max(0.0, center_m.z() - reach - spec_.ground_height_m);
+  btBoxShape probe(ToBullet(half_extents_m));
+  probe.setMargin(0.0);
+  const btMatrix3x3 basis(rotation(0, 0), rotation(0, 1), rotation(0, 2), rotation(1, 0), rotation(1, 1),
+                          rotation(1, 2), rotation(2, 0), rotation(2, 1), rotation(2, 2));
+  const btTransform probe_transform(basis, ToBullet(center_m));
+  for (const BoxObstacle& box : spec_.boxes) {
+    btBoxShape obstacle(btVector3(box.size_m.x() / 2.0, box.size_m.y() / 2.0, box.size_m.z() / 2.0));
+    obstacle.setMargin(0.0);
+    btTransform obstacle_transform;
+    obstacle_transform.setIdentity();
+    obstacle_transform.setOrigin(
+        btVector3(box.center_xy_m.x(), box.center_xy_m.y(), spec_.ground_height_m + box.size_m.z() / 2.0));
+    btVoronoiSimplexSolver simplex;
+    btGjkEpaPenetrationDepthSolver penetration;
+    btGjkPairDetector detector(&probe, &obstacle, &simplex, &penetration);
+    btGjkPairDetector::ClosestPointInput input;
+    input.m_transformA = probe_transform;
+    input.m_transformB = obstacle_transform;
+    btPointCollector output;
+    detector.getClosestPoints(input, output, nullptr);
+    if (output.m_hasResult) distance = std::min(distance, std::max(0.0, static_cast<double>(output.m_distance)));
+  }
+  return distance;
 }
 
 }  // namespace ridgeline::world

@@ -43,6 +43,13 @@ class CollisionWorld {
   bool Touches(const Eigen::Vector3d& center_m, const Eigen::Matrix3d& rotation,
                const Eigen::Vector3d& half_extents_m) const;
 
+  /// Closest distance between that box (as in Touches) and the ground or any
+  /// obstacle [m]; 0 when touching or penetrating. The ground part is exact
+  /// (lowest corner above the plane); obstacles use Bullet's GJK on the two
+  /// convex boxes (double precision, zero margins).
+  double ClosestDistance(const Eigen::Vector3d& center_m, const Eigen::Matrix3d& rotation,
+                         const Eigen::Vector3d& half_extents_m) const;
+
   const WorldSpec& spec() const { return spec_; }
 
  private:

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace ridgeline::results {
@@ -107,6 +108,7 @@ TEST(FlightMetricsTest, GivenADescentIntoTheGroundThenFloorTimeMinimumAndErrorsA
     sample.time_s = k * 0.001;
     sample.clearance_m = sample.time_s <= 1.0 ? 1.9 : 1.9 - (sample.time_s - 1.0);
     sample.position_m = {0.5 * sample.time_s, 0.0, sample.clearance_m};
+    sample.clearance_3d_m = std::max(0.0, sample.clearance_m - 0.06);  // a box 6 cm below the centre
     trace.push_back(sample);
   }
   FlightMetricsConfig config;
@@ -116,6 +118,7 @@ TEST(FlightMetricsTest, GivenADescentIntoTheGroundThenFloorTimeMinimumAndErrorsA
   EXPECT_NEAR(metrics.min_clearance_m, 0.0, 1e-9);
   EXPECT_NEAR(metrics.time_below_floor_s, 1.0, 1.5e-3);
   EXPECT_NEAR(metrics.max_tracking_error_m, 1.9, 1e-9);
+  EXPECT_EQ(metrics.min_clearance_3d_m, 0.0);
   // |error| is 0 for 1001 samples, then 0.001, 0.002, ... 1.9 m (1900 samples): the
   // 95th percentile (type 7, h = 0.95 * 2900 = 2755) is sorted[2755] = 1.755 m.
   EXPECT_NEAR(metrics.p95_tracking_error_m, 1.755, 1e-9);
@@ -131,6 +134,7 @@ TEST(FlightMetricsTest, HeightEstimateErrorCountsFromTheFirstValidRange) {
   const FlightMetrics metrics = ComputeFlightMetrics(trace, 1.9, FlightMetricsConfig{});
   EXPECT_NEAR(metrics.height_estimate_error_rms_m, 0.1, 1e-12);
   EXPECT_NEAR(metrics.height_estimate_error_max_m, 0.1, 1e-12);
+  EXPECT_TRUE(std::isnan(metrics.min_clearance_3d_m));  // the trace carries no 3D clearance
 }
 
 }  // namespace
