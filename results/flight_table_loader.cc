@@ -108,8 +108,13 @@ FlightRow FlightRowFromRecord(const nlohmann::json& record, const std::string& s
     row.failures["crash"] = row.outcome == "crashed";
     row.failures["diverged"] = row.outcome == "diverged";
     const auto min_clearance = row.metrics.find("min_clearance_m");
-    row.failures["floor_breach"] = min_clearance != row.metrics.end() && std::isfinite(min_clearance->second) &&
-                                   min_clearance->second < options.floor_clearance_m;
+    const auto below_floor = row.metrics.find("time_below_floor_s");
+    if (!options.floor_given && below_floor != row.metrics.end() && !std::isnan(below_floor->second)) {
+      row.failures["floor_breach"] = below_floor->second > 0.0;
+    } else {
+      row.failures["floor_breach"] = min_clearance != row.metrics.end() && !std::isnan(min_clearance->second) &&
+                                     min_clearance->second < options.floor_clearance_m;
+    }
     row.failures["unsettled"] = unsettled > 0;
   } catch (const nlohmann::json::exception& error) {
     throw InputError(source + ": malformed flight record (" + error.what() + ")");

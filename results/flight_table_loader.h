@@ -16,6 +16,9 @@ struct FlightTableOptions {
   /// A flight breaches the floor when its minimum clearance is below this [m]
   /// (about half the paper's 1.9 m set clearance, twice the 0.48 m carton).
   double floor_clearance_m = 1.0;
+  /// When false and a record has time_below_floor_s (computed in flight
+  /// against the spec's metrics.floor_clearance_m), that decides instead.
+  bool floor_given = false;
 };
 
 /// Row of one flight record (the JSON of flights/<variant>/<index>.json).
@@ -25,7 +28,8 @@ struct FlightTableOptions {
 /// adjustment_time_step_up_s / _step_down_s (first such event; +inf when
 /// that event is unsettled, NaN when absent), overshoot_max_m, plus any "rise_time_s" as
 /// rise_time_max_s. Failures: crash (outcome "crashed"), diverged,
-/// floor_breach (min_clearance_m < floor), unsettled (any unsettled event).
+/// floor_breach (time_below_floor_s > 0 when recorded and no floor given,
+/// else min_clearance_m < floor), unsettled (any unsettled event).
 /// @throws InputError naming `source` and the JSON path of a missing field.
 FlightRow FlightRowFromRecord(const nlohmann::json& record, const std::string& source,
                               const FlightTableOptions& options);

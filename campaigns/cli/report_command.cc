@@ -58,6 +58,7 @@ int ReportCommand(const std::vector<std::string>& arguments) {
     if (const auto floor = line.Value("floor")) {
       try {
         options.floor_clearance_m = std::stod(*floor);
+        options.floor_given = true;
       } catch (const std::exception&) {
         throw UsageError("--floor expects a number of metres, got \"" + *floor + "\"");
       }

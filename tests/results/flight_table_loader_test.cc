@@ -42,6 +42,16 @@ TEST(FlightTableLoaderTest, GivenRecordsWhenLoadedThenRowsCarryMetricsEventsAndF
   EXPECT_TRUE(std::isnan(rows[2]->metrics.at("adjustment_time_step_up_s")));  // no such event
 }
 
+TEST(FlightTableLoaderTest, RecordedTimeBelowFloorDecidesUnlessAFloorIsGiven) {
+  nlohmann::json record = {{"variant", "a"}, {"flight", 0}, {"seed", 1}, {"result", Result(1.2, "completed", nlohmann::json::array())}};
+  record["result"]["time_below_floor_s"] = 0.25;  // the spec's floor was above 1.2 m
+  EXPECT_TRUE(FlightRowFromRecord(record, "r.json", {}).failures.at("floor_breach"));
+  FlightTableOptions options;
+  options.floor_clearance_m = 1.0;
+  options.floor_given = true;
+  EXPECT_FALSE(FlightRowFromRecord(record, "r.json", options).failures.at("floor_breach"));
+}
+
 TEST(FlightTableLoaderTest, ParametersAndWorldHashOfNewerRecordsAreRead) {
   nlohmann::json record = {{"variant", "a"}, {"flight", 4}, {"seed", 1}, {"world_hash", "abc"},
                            {"parameters", {{"world.boxes.0.size_m.2", 0.5}}}, {"result", Result(1.2, "completed", nlohmann::json::array())}};
