@@ -1,0 +1,77 @@
+#include "results/report_html.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace ridgeline::results {
+namespace {
+
+FlightTable TwoFlights() {
+  FlightTable table;
+  table.campaign = "c";
+  table.seed = 7;
+  table.variants = {"v"};
+  for (int k = 0; k < 2; ++k) {
+    FlightRow row;
+    row.variant = "v";
+    row.flight = k;
+    row.seed = 7;
+    row.world_hash = k == 0 ? "h,0" : "h1";
+    row.outcome = "completed";
+    row.parameters["wind.speed_m_s"] = 1.5 * k;
+    row.metrics["min_clearance_m"] = 1.25 + k;
+    row.metrics["adjustment_time_max_s"] = k == 0 ? 0.5 : std::numeric_limits<double>::infinity();
+    row.failures["crash"] = k == 1;
+    table.rows.push_back(row);
+  }
+  return table;
+}
+
+TEST(ReportHtmlTest, FlightsCsvHasOneRowPerFlightWithParametersMetricsAndFailures) {
+  EXPECT_EQ(FlightsCsv(TwoFlights()),
+            "variant,flight,seed,world_hash,outcome,parameter:wind.speed_m_s,adjustment_time_max_s,min_clearance_m,"
+            "failure:crash\n"
+            "v,0,7,\"h,0\",completed,0,0.5,1.25,0\n"
+            "v,1,7,h1,completed,1.5,,2.25,1\n");
+}
+
+TEST(ReportHtmlTest, TraceIsDecimatedWithAlongTrackDistanceAndSensedSurface) {
+  FlightTrace trace;
+  for (int k = 0; k <= 1000; ++k) {
+    TraceSample sample;
+    sample.time_s = k * 0.001;
+    sample.position_m = {0.3 * sample.time_s, 0.4 * sample.time_s, 2.0};  // 0.5 m/s diagonally
+    sample.clearance_m = 2.0;
+    sample.height_setpoint_m = 1.9;
+    sample.range_valid = k >= 500;
+    sample.range_m = 1.98;
+    trace.push_back(sample);
+  }
+  const nlohmann::json samples = TraceForReport(trace, 100);
+  // 1001 samples, at most 100: stride ceil(1001 / 100) = 11 -> samples 0, 11, ..., 990 and the last.
+  ASSERT_EQ(samples.size(), 92u);
+  EXPECT_NEAR(samples.back()["s"].get<double>(), 0.5, 1e-9);
+  EXPECT_NEAR(samples.back()["set"].get<double>(), 1.9, 1e-12);
+  EXPECT_NEAR(samples.back()["sensed"].get<double>(), 0.02, 1e-12);
+  EXPECT_TRUE(samples.front()["range"].is_null());
+}
+
+TEST(ReportHtmlTest, PageInlinesLibrariesAndKeepsDataInsideItsScript) {
+  FlightTable table = TwoFlights();
+  table.campaign = "</script><b>";
+  const CampaignStatistics statistics = ComputeCampaignStatistics(table);
+  const nlohmann::json data = ReportData(table, statistics, nullptr, nullptr, nullptr);
+  const std::string page = BuildReportHtml(data, {"var vega=1;", "var vegaLite=2;", "var vegaEmbed=3;"});
+  EXPECT_NE(page.find("<script>var vega=1;</script>"), std::string::npos);
+  EXPECT_NE(page.find("<script>var vegaEmbed=3;</script>"), std::string::npos);
+  EXPECT_EQ(page.find("</script><b>"), std::string::npos);   // escaped as <\/script>
+  EXPECT_NE(page.find("<\\/script><b>"), std::string::npos);
+  EXPECT_EQ(page.find("http"), page.find("https://vega.github.io/schema"));  // no URL but the schema id
+  EXPECT_THROW(BuildReportHtml(data, {"x='</script>'", "", ""}), InputError);
+  EXPECT_THROW(LoadReportAssets("/nonexistent"), InputError);
+}
+
+}  // namespace
+}  // namespace ridgeline::results
