@@ -218,7 +218,9 @@ std::string ToMarkdown(const std::vector<ComparisonReport>& reports) {
           << Format(m.candidate_mean) << " | " << Format(m.mean_difference) << " | [" << Format(m.mean_interval.lower)
           << ", " << Format(m.mean_interval.upper) << "] | " << Format(m.median_difference) << " | ["
           << Format(m.median_interval.lower) << ", " << Format(m.median_interval.upper) << "] | "
-          << Format(m.wilcoxon.p_value) << (m.wilcoxon.exact ? "" : " (normal)") << " |\n";
+          << (m.wilcoxon.n == 0 ? std::string("- (all equal)")
+                                : Format(m.wilcoxon.p_value) + (m.wilcoxon.exact ? "" : " (normal)"))
+          << " |\n";
     }
     out << "\n| failure | both pass | baseline only | candidate only | both fail | McNemar p |\n";
     out << "|---|---|---|---|---|---|\n";
