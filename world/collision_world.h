@@ -55,7 +55,7 @@ class CollisionWorld {
   /// when nothing is closer than that. Computed with Bullet's GJK against the
   /// terrain and obstacle triangles near the box (relative error ~1e-6).
   double ClosestDistance(const Eigen::Vector3d& center_m, const Eigen::Matrix3d& rotation,
-                         const Eigen::Vector3d& half_extents_m, double max_distance_m) const;
+                         const Eigen::Vector3d& half_extents_m, double max_distance_m = 100.0) const;
 
   const WorldSpec& spec() const { return geometry_->spec; }
   const WorldGeometry& geometry() const { return *geometry_; }
