@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "world/dem_raster.h"
+#include "world/octomap_terrain.h"
 #include "world/random_stream.h"
 
 namespace ridgeline::world {
@@ -334,6 +335,7 @@ std::shared_ptr<const WorldGeometry> BuildWorldGeometry(const WorldSpec& spec, s
       }
     }
     if (!spec.terrain.dem_file.empty()) AddDemLayer(spec.terrain, &grid);
+    if (!spec.terrain.octomap_file.empty()) AddOctomapLayer(spec.terrain, &grid);
   }
 
   for (const BoxObstacle& box : spec.boxes) {

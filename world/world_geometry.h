@@ -87,7 +87,8 @@ struct WorldGeometry {
 std::uint64_t WorldKey(const WorldSpec& spec, std::uint64_t campaign_seed, std::uint64_t flight_index);
 
 /// Builds the world of `spec` (which must be valid) with the random draws of `world_key`.
-/// @throws std::runtime_error when terrain.dem_file cannot be read or does not cover the corridor.
+/// @throws std::runtime_error when terrain.dem_file or terrain.octomap_file cannot be read or
+/// does not cover the corridor.
 std::shared_ptr<const WorldGeometry> BuildWorldGeometry(const WorldSpec& spec, std::uint64_t world_key);
 
 /// The content hash as 16 lower-case hex digits.

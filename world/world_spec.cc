@@ -141,7 +141,7 @@ FieldErrors DitchLayer::Validate() const {
 
 bool TerrainSpec::IsFlat() const {
   return fbm.empty() && ridged.empty() && sinusoids.empty() && slopes.empty() && steps.empty() &&
-         ditches.empty() && dem_file.empty();
+         ditches.empty() && dem_file.empty() && octomap_file.empty();
 }
 
 FieldErrors TerrainSpec::Validate() const {

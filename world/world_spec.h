@@ -210,6 +210,7 @@ struct TerrainSpec {
   double dem_vertical_offset_m = 0.0;  ///< Added after scaling: datum shift to the world's z = 0 [m].
   bool dem_subtract_minimum = true;    ///< Shift the cropped DEM so its lowest point is at 0 [-].
   Eigen::Vector2d dem_origin_xy = {0.0, 0.0};  ///< DEM coordinate placed at world x/y = 0 (DEM CRS units).
+  std::string octomap_file;            ///< A scanned OctoMap (.bt) whose top surface is added as a layer; empty: none.
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
@@ -225,6 +226,7 @@ struct TerrainSpec {
     visitor.Optional("dem_vertical_offset_m", dem_vertical_offset_m);
     visitor.Optional("dem_subtract_minimum", dem_subtract_minimum);
     visitor.Optional("dem_origin_xy", dem_origin_xy);
+    visitor.Optional("octomap_file", octomap_file);
   }
   /// True when no layer changes the ground (the world is the flat plane).
   bool IsFlat() const;

@@ -68,7 +68,7 @@ int WorldCommand(const std::vector<std::string>& arguments) {
   try {
     geometry = world::BuildWorldGeometry(spec, world::WorldKey(spec, campaign_seed, flight));
   } catch (const std::runtime_error& failure) {
-    throw campaigns::SpecError({spec_path + ": terrain/dem_file: " + failure.what()});
+    throw campaigns::SpecError({spec_path + ": /terrain: " + failure.what()});
   }
   const world::OccupancyMap map(geometry);
   world::WriteShadedReliefPng(*geometry, (directory / "preview.png").string());

@@ -165,5 +165,41 @@ TEST(OctomapFileTest, GivenExportedMapThenItLoadsAndRaysHitTheSameVoxels) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(OctomapFileTest, GivenBtFileAsTerrainThenTheWorldIsItsTopSurfaceAndFlies) {
+  const auto dir = TempDir("bt_terrain");
+  WorldSpec scanned;
+  scanned.x_range_m = Eigen::Vector2d(-2.0, 8.0);
+  scanned.y_range_m = Eigen::Vector2d(-2.0, 2.0);
+  scanned.boxes.push_back({Eigen::Vector2d(3.0, 0.0), Eigen::Vector3d(1.0, 1.0, 0.5), 0.0});
+  WriteOctomapBt(OccupancyMap(scanned), (dir / "scan.bt").string());
+
+  WorldSpec spec;
+  spec.x_range_m = Eigen::Vector2d(-1.5, 7.5);
+  spec.y_range_m = Eigen::Vector2d(-1.5, 1.5);
+  spec.terrain.resolution_m = 0.05;
+  spec.terrain.octomap_file = (dir / "scan.bt").string();
+  const auto world = BuildWorldGeometry(spec, 0);
+  EXPECT_FALSE(world->flat);
+  // Ground voxels end at z = 0, the box's at 0.5; nodes inside the footprint
+  // (x in [2.5, 3.5)) read the box top.
+  EXPECT_NEAR(world->terrain.HeightAt(0.0, 0.0), 0.0, 1e-6);
+  EXPECT_NEAR(world->terrain.HeightAt(3.0, 0.2), 0.5, 1e-6);
+  const CollisionWorld exact(world);
+  Ray ray;
+  ray.origin_m = Eigen::Vector3d(3.0, 0.2, 2.0);
+  ASSERT_TRUE(exact.CastRay(ray).hit);
+  EXPECT_NEAR(exact.CastRay(ray).range_m, 1.5, 1e-6);
+  EXPECT_NEAR(OccupancyMap(world).CastRay(ray).range_m, 1.5, 1e-6);
+
+  spec.x_range_m = Eigen::Vector2d(-1.5, 20.0);
+  try {
+    BuildWorldGeometry(spec, 0);
+    ADD_FAILURE() << "accepted a corridor beyond the scan";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("the scan does not cover the corridor"), std::string::npos);
+  }
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace ridgeline::world
