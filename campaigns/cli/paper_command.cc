@@ -62,6 +62,41 @@ AdjustmentRange FlyVariant(const campaigns::CampaignSpec& spec, const std::strin
   return range;
 }
 
+/// Table 3 on the nonlinear simulation: the variant's scenario flown off a
+/// 3 m high platform (edge 1 s after the start, set clearance 3 m), so the
+/// full model (sensors, estimator, controllers, motors) answers a 3 m
+/// clearance step; y = (c + H - clearance) / H from the edge on, y_f = 1.
+constexpr double kStepHeightM = 3.0;
+
+gnc::StepResponseMetrics NonlinearStep(const campaigns::CampaignSpec& spec, const std::string& variant_name) {
+  const campaigns::VariantSpec* variant = spec.FindVariant(variant_name);
+  if (variant == nullptr) throw UsageError("the spec has no variant \"" + variant_name + "\"");
+  campaigns::ScenarioSpec scenario = variant->scenario;
+  world::BoxObstacle platform;
+  platform.center_xy_m = Eigen::Vector2d(-1.0, 0.0);
+  platform.size_m = Eigen::Vector3d(3.0, 4.0, kStepHeightM);
+  scenario.world.boxes = {platform};
+  scenario.world.x_range_m = Eigen::Vector2d(-3.0, 25.0);
+  scenario.world.ceiling_m = 10.0;
+  scenario.mission.start_xy_m = Eigen::Vector2d(0.0, 0.0);
+  scenario.mission.set_clearance_m = 3.0;
+  scenario.mission.duration_s = 41.0;
+  results::FlightTrace trace;
+  campaigns::FlyFlight(scenario, {spec.seed, 0}, &trace);
+  gnc::StepResponse response;
+  response.stable = true;
+  response.final_value = 1.0;
+  response.time_step_s = trace.size() > 1 ? trace[1].time_s - trace[0].time_s : 1e-3;
+  bool after_edge = false;
+  for (const results::TraceSample& sample : trace) {
+    if (!after_edge && sample.terrain_height_m < 0.5 * kStepHeightM) after_edge = true;
+    if (after_edge) {
+      response.output.push_back((scenario.mission.set_clearance_m + kStepHeightM - sample.clearance_m) / kStepHeightM);
+    }
+  }
+  return gnc::ComputeStepMetrics(response);
+}
+
 nlohmann::json Number(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr); }
 
 std::string Cell(double value) {
@@ -102,10 +137,13 @@ int PaperCommand(const std::vector<std::string>& arguments) {
 
   const bool fly = !line.Has("no-flights");
   AdjustmentRange pid_range, cascade_range;
+  gnc::StepResponseMetrics pid_nonlinear, cascade_nonlinear;
   int flights = 0;
   const std::string spec_path = line.Value("spec").value_or("campaigns/specs/carton_box.json");
   if (fly) {
     const campaigns::CampaignSpec spec = campaigns::LoadCampaignSpec(spec_path);
+    pid_nonlinear = NonlinearStep(spec, "pid");
+    cascade_nonlinear = NonlinearStep(spec, "cascade");
     flights = static_cast<int>(line.Integer("flights", spec.flights, 1, 10000));
     pid_range = FlyVariant(spec, "pid", flights);
     cascade_range = FlyVariant(spec, "cascade", flights);
@@ -139,6 +177,10 @@ int PaperCommand(const std::vector<std::string>& arguments) {
                               {"adjustment_mean_s", Number(r.mean_s)}, {"min_clearance_m", Number(r.min_clearance_m)},
                               {"paper_min_s", paper_min}, {"paper_max_s", paper_max}};
       };
+      out["table3_nonlinear"] = {
+          {"definitions", "full simulation flown off a 3 m platform at 3 m set clearance; y = (c + 3 - clearance) / 3, y_f = 1"},
+          {"pid", StepMetricsJson(pid_nonlinear)},
+          {"cascade", StepMetricsJson(cascade_nonlinear)}};
       out["carton_box"] = {{"spec", spec_path}, {"flights_per_controller", flights},
                            {"pid", range_json(pid_range, 1.13, 1.66)},
                            {"cascade", range_json(cascade_range, 0.43, 0.75)}};
@@ -177,6 +219,26 @@ int PaperCommand(const std::vector<std::string>& arguments) {
     std::cout << "\n";
   }
   if (fly) {
+    std::cout << "\nTable 3 on the nonlinear simulation (flown off a 3 m platform at 3 m set clearance,\n"
+                 "seed flight 0, true clearance; same definitions)\n";
+    std::printf("%-22s %9s %11s %9s %11s\n", "index", "paper PID", "PID", "paper cas", "cascade");
+    const auto nonlinear_row = [&](const char* label, double paper_pid, double paper_cascade, auto pick) {
+      std::printf("%-22s %9s %11s %9s %11s\n", label, Cell(paper_pid).c_str(), Cell(pick(pid_nonlinear)).c_str(),
+                  Cell(paper_cascade).c_str(), Cell(pick(cascade_nonlinear)).c_str());
+    };
+    using M = gnc::StepResponseMetrics;
+    nonlinear_row("overshoot Mp [%]", kPaperPid.overshoot_percent, kPaperCascade.overshoot_percent,
+                  [](const M& m) { return m.overshoot_percent; });
+    nonlinear_row("rise tr 10-90 [s]", kPaperPid.rise_time_s, kPaperCascade.rise_time_s,
+                  [](const M& m) { return m.rise_time_10_90_s; });
+    nonlinear_row("rise tr 0-100 [s]", kPaperPid.rise_time_s, kPaperCascade.rise_time_s,
+                  [](const M& m) { return m.rise_time_0_100_s; });
+    nonlinear_row("peak tp [s]", kPaperPid.peak_time_s, kPaperCascade.peak_time_s,
+                  [](const M& m) { return m.peak_time_s; });
+    nonlinear_row("settling ts 2% [s]", kPaperPid.settling_time_s, kPaperCascade.settling_time_s,
+                  [](const M& m) { return m.settling_time_2_percent_s; });
+    nonlinear_row("settling ts 5% [s]", kPaperPid.settling_time_s, kPaperCascade.settling_time_s,
+                  [](const M& m) { return m.settling_time_5_percent_s; });
     std::cout << "\nCarton box (" << spec_path << ", " << flights << " flights per controller, one crossing each)\n";
     std::printf("%-9s %7s %8s %18s %8s %18s %8s\n", "control", "events", "settled", "adjustment [s]", "mean", "paper [s]",
                 "crashed");
