@@ -111,8 +111,10 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
           attitude_controller.Update(attitude_setpoint, state.attitude, imu_sample.angular_velocity_rad_s, imu_dt);
       gnc::HeightEstimate controller_estimate = estimator.estimate();
       controller_estimate.cos_tilt = cos_tilt;
-      // Altitude for the setpoint modes: the true altitude (no altitude estimator yet).
-      height_setpoint = setpoint_generator.Update(state.position_m.z(), controller_estimate.height_above_ground_m, imu_dt);
+      // Altitude for the setpoint modes: the estimator's (nav_ekf), else the true altitude.
+      const double altitude =
+          controller_estimate.altitude_valid ? controller_estimate.altitude_m : state.position_m.z();
+      height_setpoint = setpoint_generator.Update(altitude, controller_estimate.height_above_ground_m, imu_dt);
       height_command = height_controller->Update(height_setpoint, controller_estimate, imu_dt);
       const gnc::AllocationResult allocation = allocator.Allocate(height_command.collective_thrust_n, torque);
       inputs.motor_speed_command_rad_s = allocation.motor_speed_command_rad_s;

@@ -13,6 +13,9 @@ struct HeightEstimate {
   double vertical_velocity_variance = 0.0; ///< Filter variance of the velocity [m^2/s^2].
   /// cos(tilt) = body z . world z at the estimate (for tilt compensation) [-].
   double cos_tilt = 1.0;
+  /// Estimated altitude, world z [m], when the estimator has one (nav_ekf).
+  double altitude_m = 0.0;
+  bool altitude_valid = false;  ///< True when altitude_m is an estimate.
 };
 
 /// Per-aid-source fusion diagnostics (PX4 EKF2's estimator_aid_source style).

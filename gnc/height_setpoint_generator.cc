@@ -19,7 +19,11 @@ FieldErrors HeightSetpointConfig::Validate() const {
 }
 
 HeightSetpointGenerator::HeightSetpointGenerator(const HeightSetpointConfig& config, double set_clearance_m)
-    : config_(config), set_clearance_m_(set_clearance_m) {}
+    : config_(config),
+      mode_(config.mode == "altitude_hold"  ? Mode::kAltitudeHold
+            : config.mode == "terrain_hold" ? Mode::kTerrainHold
+                                            : Mode::kConstantClearance),
+      set_clearance_m_(set_clearance_m) {}
 
 double HeightSetpointGenerator::Update(double altitude_m, double clearance_m, double dt_s) {
   const double terrain = altitude_m - clearance_m;
@@ -27,12 +31,12 @@ double HeightSetpointGenerator::Update(double altitude_m, double clearance_m, do
     started_ = true;
     hold_altitude_m_ = altitude_m;
     smoothed_terrain_m_ = terrain;
-    altitude_setpoint_m_ = config_.mode == "altitude_hold" ? altitude_m : terrain + set_clearance_m_;
+    altitude_setpoint_m_ = mode_ == Mode::kAltitudeHold ? altitude_m : terrain + set_clearance_m_;
   }
   double target = terrain + set_clearance_m_;
-  if (config_.mode == "altitude_hold") {
+  if (mode_ == Mode::kAltitudeHold) {
     target = hold_altitude_m_;
-  } else if (config_.mode == "terrain_hold") {
+  } else if (mode_ == Mode::kTerrainHold) {
     smoothed_terrain_m_ += (1.0 - std::exp(-dt_s / config_.smoothing_time_constant_s)) * (terrain - smoothed_terrain_m_);
     target = smoothed_terrain_m_ + set_clearance_m_;
   }
@@ -40,7 +44,7 @@ double HeightSetpointGenerator::Update(double altitude_m, double clearance_m, do
   const double down = config_.max_descent_rate_m_s > 0.0 ? config_.max_descent_rate_m_s * dt_s : std::numeric_limits<double>::infinity();
   altitude_setpoint_m_ = std::clamp(target, altitude_setpoint_m_ - down, altitude_setpoint_m_ + up);
   // Exactly c when nothing limits it (no rounding through z_sp - z + h).
-  if (altitude_setpoint_m_ == target && config_.mode == "constant_clearance") return set_clearance_m_;
+  if (altitude_setpoint_m_ == target && mode_ == Mode::kConstantClearance) return set_clearance_m_;
   return altitude_setpoint_m_ - altitude_m + clearance_m;
 }
 

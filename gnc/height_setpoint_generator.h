@@ -43,7 +43,9 @@ class HeightSetpointGenerator {
   double altitude_setpoint_m() const { return altitude_setpoint_m_; }
 
  private:
+  enum class Mode { kConstantClearance, kAltitudeHold, kTerrainHold };
   HeightSetpointConfig config_;
+  Mode mode_;  ///< config_.mode parsed once (no string compare per step).
   double set_clearance_m_;
   bool started_ = false;
   double hold_altitude_m_ = 0.0;     ///< z_0 of altitude_hold [m].

@@ -208,6 +208,8 @@ void NavigationEkf::Publish() {
   estimate_.vertical_velocity_m_s = x_[kVelocity];
   estimate_.vertical_velocity_variance = P_(kVelocity, kVelocity);
   estimate_.vertical_acceleration_m_s2 = last_acceleration_m_s2_;
+  estimate_.altitude_m = x_[kAltitude];
+  estimate_.altitude_valid = altitude_aided_;
 }
 
 }  // namespace ridgeline::gnc
