@@ -18,6 +18,7 @@ struct CascadeHeightConfig {
   PidGains inner{0.037975, 0.117, 0.039};    ///< Velocity loop: Kp1 [s/m], Ti1 [s], Td1 [s].
   double max_climb_rate_m_s = 3.0;    ///< Upper limit on w_set [m/s] (PX4's default climb limit).
   double max_descent_rate_m_s = 3.0;  ///< Lower limit on w_set is minus this [m/s].
+  double max_thrust_rate_n_s = 0.0;   ///< Slew limit of the thrust command; 0 = none [N/s].
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
@@ -25,6 +26,7 @@ struct CascadeHeightConfig {
     visitor.Optional("inner", inner);
     visitor.Optional("max_climb_rate_m_s", max_climb_rate_m_s);
     visitor.Optional("max_descent_rate_m_s", max_descent_rate_m_s);
+    visitor.Optional("max_thrust_rate_n_s", max_thrust_rate_n_s);
   }
   FieldErrors Validate() const;
 };
@@ -36,7 +38,11 @@ class CascadeHeightController final : public HeightController {
   std::string name() const override { return "cascade"; }
 
  private:
+  /// u limited to max_increment_rate_1_s_ from the previous command.
+  double SlewLimit(double u, double dt_s);
   ThrustLimits limits_;
+  double max_increment_rate_1_s_;  ///< max_thrust_rate_n_s / K; 0 = none [1/s].
+  double last_increment_ = 0.0;    ///< Previous u (slew limit).
   PidController outer_;
   PidController inner_;
 };

@@ -19,12 +19,19 @@ namespace ridgeline::gnc {
 /// Defaults: the paper's published gains (section 4.1).
 struct SingleLoopHeightConfig {
   PidGains gains{0.009267, 12.5, 2.7398};  ///< Kp [1/m], Ti [s], Td [s].
+  double max_thrust_rate_n_s = 0.0;        ///< Slew limit of the thrust command; 0 = none [N/s].
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
     visitor.Optional("gains", gains);
+    visitor.Optional("max_thrust_rate_n_s", max_thrust_rate_n_s);
   }
-  FieldErrors Validate() const { return gains.Validate(); }
+  FieldErrors Validate() const {
+    FieldErrors errors;
+    AppendNested("gains", gains.Validate(), &errors);
+    RequireNonNegative("max_thrust_rate_n_s", max_thrust_rate_n_s, &errors);
+    return errors;
+  }
 };
 
 class SingleLoopHeightController final : public HeightController {
@@ -34,7 +41,11 @@ class SingleLoopHeightController final : public HeightController {
   std::string name() const override { return "pid"; }
 
  private:
+  /// u limited to max_increment_rate_1_s_ from the previous command.
+  double SlewLimit(double u, double dt_s);
   ThrustLimits limits_;
+  double max_increment_rate_1_s_;  ///< max_thrust_rate_n_s / K; 0 = none [1/s].
+  double last_increment_ = 0.0;    ///< Previous u (slew limit).
   PidController pid_;
 };
 

@@ -70,3 +70,35 @@ TEST(AutopilotHeightControllerTest, GivenTiltThenThrustIsDividedByCosTilt) {
 
 }  // namespace
 }  // namespace ridgeline::gnc
+
+#include "gnc/cascade_height_controller.h"
+#include "gnc/single_loop_height_controller.h"
+
+namespace ridgeline::gnc {
+namespace {
+
+TEST(HeightControllerRateLimitTest, GivenThrustRateLimitWhenSetpointStepsThenThrustSlewsAtTheLimit) {
+  const ThrustLimits limits = Limits(1.12);
+  CascadeHeightConfig cascade_config;
+  cascade_config.max_thrust_rate_n_s = 20.0;
+  SingleLoopHeightConfig pid_config;
+  pid_config.max_thrust_rate_n_s = 20.0;
+  CascadeHeightController cascade(cascade_config, limits);
+  SingleLoopHeightController pid(pid_config, limits);
+  HeightEstimate estimate;
+  estimate.height_above_ground_m = 1.0;
+  double last_cascade = limits.hover_thrust_n, last_pid = limits.hover_thrust_n;
+  for (int k = 0; k < 100; ++k) {
+    const double c = cascade.Update(3.0, estimate, 1e-3).collective_thrust_n;
+    const double p = pid.Update(3.0, estimate, 1e-3).collective_thrust_n;
+    EXPECT_LE(std::abs(c - last_cascade), 20.0 * 1e-3 + 1e-9);
+    EXPECT_LE(std::abs(p - last_pid), 20.0 * 1e-3 + 1e-9);
+    last_cascade = c;
+    last_pid = p;
+  }
+  // The cascade asks for far more than 2 N in 0.1 s, so it slewed all the way.
+  EXPECT_NEAR(last_cascade - limits.hover_thrust_n, 2.0, 1e-6);
+}
+
+}  // namespace
+}  // namespace ridgeline::gnc
