@@ -152,7 +152,10 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
     sample.thrust_command_n = height_command.collective_thrust_n;
     sample.motor_speed_rad_s = state.motor_speed_rad_s;
     sample.motor_saturated = allocation_saturated;
-    sample.clearance_3d_m = collision.ClosestDistance(state.position_m, rotation, collision_half_extents);
+    if (sample.clearance_m < scenario.metrics.clearance_3d_range_m) {
+      sample.clearance_3d_m = collision.ClosestDistance(state.position_m, rotation, collision_half_extents,
+                                                        scenario.metrics.clearance_3d_range_m);
+    }
     trace.push_back(sample);
     summary.flown_s = time;
 

@@ -12,6 +12,7 @@ FieldErrors FlightMetricsConfig::Validate() const {
   RequirePositive("settle_band_m", settle_band_m, &errors);
   RequireNonNegative("settle_hold_s", settle_hold_s, &errors);
   RequireNonNegative("floor_clearance_m", floor_clearance_m, &errors);
+  RequirePositive("clearance_3d_range_m", clearance_3d_range_m, &errors);
   return errors;
 }
 

@@ -25,6 +25,11 @@ struct FlightMetricsConfig {
   /// Clearance floor: time below it is time_below_floor_s [m] (about half the
   /// paper's 1.9 m set clearance; the same default as results::FlightTableOptions).
   double floor_clearance_m = 1.0;
+  /// The 3D clearance (closest distance from the vehicle's box to any
+  /// surface) is computed only while the vertical clearance is below this,
+  /// and searched only this far [m]: it is a near-miss metric, and the query
+  /// over a fine heightfield costs ~1 ms.
+  double clearance_3d_range_m = 1.0;
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
@@ -32,6 +37,7 @@ struct FlightMetricsConfig {
     visitor.Optional("settle_band_m", settle_band_m);
     visitor.Optional("settle_hold_s", settle_hold_s);
     visitor.Optional("floor_clearance_m", floor_clearance_m);
+    visitor.Optional("clearance_3d_range_m", clearance_3d_range_m);
   }
   FieldErrors Validate() const;
 };
