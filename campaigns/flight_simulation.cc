@@ -6,6 +6,7 @@
 #include "gnc/control_allocator.h"
 #include "gnc/gnc_config.h"
 #include "vehicle/quadrotor_dynamics.h"
+#include "vehicle/sample_delay.h"
 #include "world/collision_world.h"
 #include "world/occupancy_map.h"
 
@@ -36,6 +37,29 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
   vehicle::Barometer barometer(
       scenario.sensors.barometer,
       RandomStream(seed.campaign_seed, seed.flight_index, "sensors.barometer"));
+  vehicle::Magnetometer magnetometer(
+      scenario.sensors.magnetometer,
+      RandomStream(seed.campaign_seed, seed.flight_index, "sensors.magnetometer"));
+  vehicle::Gnss gnss(scenario.sensors.gnss,
+                     RandomStream(seed.campaign_seed, seed.flight_index, "sensors.gnss"));
+  // Each sensor's samples wait in a delay line for their latency (exact to one step).
+  const SensorsSpec& sensors = scenario.sensors;
+  using vehicle::SampleDelay;
+  SampleDelay<vehicle::ImuSample> imu_delay(SampleDelay<vehicle::ImuSample>::CapacityFor(sensors.imu.rate_hz, sensors.imu.latency_s));
+  SampleDelay<vehicle::RangeSample> range_delay(
+      SampleDelay<vehicle::RangeSample>::CapacityFor(sensors.rangefinder.rate_hz, sensors.rangefinder.latency_s));
+  SampleDelay<vehicle::BarometerSample> barometer_delay(
+      SampleDelay<vehicle::BarometerSample>::CapacityFor(sensors.barometer.rate_hz, sensors.barometer.latency_s));
+  SampleDelay<vehicle::MagnetometerSample> magnetometer_delay(
+      SampleDelay<vehicle::MagnetometerSample>::CapacityFor(sensors.magnetometer.rate_hz, sensors.magnetometer.latency_s));
+  SampleDelay<vehicle::GnssSample> gnss_delay(SampleDelay<vehicle::GnssSample>::CapacityFor(sensors.gnss.rate_hz, sensors.gnss.latency_s));
+  // Latest delivered samples of the sensors the GNC does not fuse yet.
+  vehicle::BarometerSample last_barometer;
+  vehicle::MagnetometerSample last_magnetometer;
+  vehicle::GnssSample last_gnss;
+  vehicle::WindModel wind(scenario.wind, model.TimeStep(),
+                          RandomStream(seed.campaign_seed, seed.flight_index, "wind"));
+  const std::array<Eigen::Vector3d, 4> rotor_positions_body = vehicle::RotorPositionsBody(model);
 
   gnc::PaperVerticalVelocityEkf estimator(scenario.gnc.estimator.paper_ekf, model.gravity_m_s2);
   gnc::ThrustLimits limits;
@@ -87,13 +111,28 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
     const Eigen::Matrix3d rotation = state.attitude.toRotationMatrix();
     const double cos_tilt = rotation(2, 2);
 
-    const bool range_due = rangefinder.Due(time);
-    if (range_due) last_range = rangefinder.Sample(state, map);
-    if (barometer.Due(time)) barometer.Sample(state);  // simulated and seeded; not yet fused
+    if (rangefinder.Due(time)) range_delay.Push(rangefinder.Sample(state, map), time + sensors.rangefinder.latency_s);
+    const bool range_due = range_delay.Pop(time, &last_range);
+    if (barometer.Due(time)) {
+      const double height_above_ground =
+          state.position_m.z() - collision.SurfaceHeightAt(state.position_m.x(), state.position_m.y());
+      barometer_delay.Push(barometer.Sample(state, height_above_ground), time + sensors.barometer.latency_s);
+    }
+    while (barometer_delay.Pop(time, &last_barometer)) {}  // simulated and seeded; not yet fused
+    if (magnetometer.Due(time)) magnetometer_delay.Push(magnetometer.Sample(state), time + sensors.magnetometer.latency_s);
+    while (magnetometer_delay.Pop(time, &last_magnetometer)) {}  // not yet fused
+    if (gnss.Due(time)) {
+      const vehicle::GnssSample fix = gnss.Measure(state);
+      gnss_delay.Push(fix, fix.time_s);
+    }
+    while (gnss_delay.Pop(time, &last_gnss)) {}  // not yet fused
 
     if (imu.Due(time)) {
       const vehicle::VehicleStateDerivative derivative = vehicle::ComputeDerivative(model, inputs, state);
-      const vehicle::ImuSample imu_sample = imu.Sample(model, state, derivative);
+      imu_delay.Push(imu.Sample(model, state, derivative), time + sensors.imu.latency_s);
+    }
+    vehicle::ImuSample imu_sample;
+    if (imu_delay.Pop(time, &imu_sample)) {
       const double imu_dt = have_imu ? time - last_imu_time : imu.period_s();
       estimator.Predict(imu_sample, rotation, imu_dt);
       if (range_due) estimator.FuseRange(last_range, cos_tilt);
@@ -143,6 +182,15 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
       break;
     }
     if (k == steps) break;
+    if (model.ground_effect) {
+      for (std::size_t i = 0; i < 4; ++i) {
+        const Eigen::Vector3d rotor = state.position_m + rotation * rotor_positions_body[i];
+        inputs.rotor_height_above_surface_m[i] = rotor.z() - collision.SurfaceHeightAt(rotor.x(), rotor.y());
+      }
+    }
+    if (!scenario.wind.Calm()) {
+      inputs.wind_velocity_m_s = wind.Update(time, state.position_m.z() - sample.terrain_height_m, state.velocity_m_s);
+    }
     vehicle::Step(model, inputs, &state);
     if (!IsFinite(state)) {
       summary.outcome = "diverged";

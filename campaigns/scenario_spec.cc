@@ -1,5 +1,7 @@
 #include "campaigns/scenario_spec.h"
 
+#include "vehicle/quadrotor_dynamics.h"
+
 namespace ridgeline::campaigns {
 
 FieldErrors MissionSpec::Validate() const {
@@ -21,14 +23,21 @@ FieldErrors ScenarioSpec::Validate() const {
   AppendNested("sensors/rangefinder", sensors.rangefinder.Validate(physics_rate), &errors);
   AppendNested("sensors/imu", sensors.imu.Validate(physics_rate), &errors);
   AppendNested("sensors/barometer", sensors.barometer.Validate(physics_rate), &errors);
+  AppendNested("sensors/magnetometer", sensors.magnetometer.Validate(physics_rate), &errors);
+  AppendNested("sensors/gnss", sensors.gnss.Validate(physics_rate), &errors);
   AppendNested("mission", mission.Validate(), &errors);
   AppendNested("gnc", gnc.Validate(), &errors);
   AppendNested("metrics", metrics.Validate(), &errors);
+  AppendNested("wind", wind.Validate(physics_rate), &errors);
   if (errors.empty()) {
     const Eigen::Vector2d& start = mission.start_xy_m;
     if (start.x() < world.x_range_m[0] || start.x() > world.x_range_m[1] ||
         start.y() < world.y_range_m[0] || start.y() > world.y_range_m[1]) {
       errors.push_back({"mission/start_xy_m", "expected a point inside the world's x_range_m and y_range_m"});
+    }
+    if (!wind.Calm() && !vehicle::HasAirframeDrag(vehicle)) {
+      errors.push_back({"wind", "expected vehicle drag (vehicle/drag_linear_n_s_m, drag_quadratic_n_s2_m2 or "
+                                "rotor_drag_coefficient) for the wind to act on, found all zero"});
     }
     if (mission.set_clearance_m >= sensors.rangefinder.max_range_m) {
       errors.push_back({"mission/set_clearance_m", "expected less than the rangefinder's max_range_m (" +

@@ -8,9 +8,12 @@
 #include "gnc/gnc_config.h"
 #include "results/flight_metrics.h"
 #include "vehicle/barometer.h"
+#include "vehicle/gnss.h"
 #include "vehicle/imu.h"
+#include "vehicle/magnetometer.h"
 #include "vehicle/rangefinder.h"
 #include "vehicle/vehicle_model.h"
+#include "vehicle/wind_model.h"
 #include "world/world_spec.h"
 
 namespace ridgeline::campaigns {
@@ -39,12 +42,16 @@ struct SensorsSpec {
   vehicle::RangefinderConfig rangefinder;
   vehicle::ImuConfig imu;
   vehicle::BarometerConfig barometer;
+  vehicle::MagnetometerConfig magnetometer;
+  vehicle::GnssConfig gnss;
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
     visitor.Optional("rangefinder", rangefinder);
     visitor.Optional("imu", imu);
     visitor.Optional("barometer", barometer);
+    visitor.Optional("magnetometer", magnetometer);
+    visitor.Optional("gnss", gnss);
   }
 };
 
@@ -58,6 +65,7 @@ struct ScenarioSpec {
   MissionSpec mission;
   gnc::GncConfig gnc;
   results::FlightMetricsConfig metrics;
+  vehicle::WindConfig wind;  ///< Mean wind, turbulence, gusts (aero coefficients live in `vehicle`).
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
@@ -67,6 +75,7 @@ struct ScenarioSpec {
     visitor.Required("mission", mission);
     visitor.Optional("gnc", gnc);
     visitor.Optional("metrics", metrics);
+    visitor.Optional("wind", wind);
   }
   /// Every section's Validate() plus cross-section checks (sensor rates
   /// against the physics rate, the start inside the world).

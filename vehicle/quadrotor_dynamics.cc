@@ -30,9 +30,10 @@ void Unflatten(const FlatState& flat, VehicleState* state) {
 }
 
 FlatState FlatDerivative(const VehicleModel& model, const VehicleInputs& inputs,
-                         const FlatState& flat) {
+                         const FlatState& flat, double time_s) {
   VehicleState state;
   Unflatten(flat, &state);
+  state.time_s = time_s;
   // RK4 stages see an unnormalised quaternion; R(q) must use the unit one.
   const VehicleStateDerivative derivative = ComputeDerivative(model, inputs, state);
   FlatState result;
@@ -65,17 +66,71 @@ Eigen::Vector4d RotorWrench(const VehicleModel& model,
   return AllocationMatrix(model) * squared;
 }
 
+double GroundEffectFactor(const VehicleModel& model, double rotor_height_m) {
+  if (!model.ground_effect) return 1.0;
+  const double ratio = std::max(rotor_height_m / model.rotor_radius_m, model.ground_effect_min_height_ratio);
+  const double term = 1.0 / (4.0 * ratio);
+  return 1.0 / (1.0 - term * term);
+}
+
+bool HasAirframeDrag(const VehicleModel& model) {
+  for (int axis = 0; axis < 3; ++axis) {
+    if (model.drag_linear_n_s_m[axis] != 0.0 || model.drag_quadratic_n_s2_m2[axis] != 0.0) return true;
+  }
+  return model.rotor_drag_coefficient != 0.0;
+}
+
+Eigen::Vector3d AirframeDragBody(const VehicleModel& model, const VehicleInputs& inputs,
+                                 const VehicleState& state, const Eigen::Matrix3d& rotation) {
+  const Eigen::Vector3d air_body = rotation.transpose() * (state.velocity_m_s - inputs.wind_velocity_m_s);
+  Eigen::Vector3d force;
+  for (int axis = 0; axis < 3; ++axis) {
+    force[axis] = -model.drag_linear_n_s_m[axis] * air_body[axis] -
+                  model.drag_quadratic_n_s2_m2[axis] * std::abs(air_body[axis]) * air_body[axis];
+  }
+  if (model.rotor_drag_coefficient != 0.0) {
+    double speed_sum = 0.0;
+    for (const double speed : state.motor_speed_rad_s) speed_sum += speed;
+    force.x() -= model.rotor_drag_coefficient * speed_sum * air_body.x();
+    force.y() -= model.rotor_drag_coefficient * speed_sum * air_body.y();
+  }
+  return force;
+}
+
+Eigen::Vector4d RotorWrenchWithEffects(const VehicleModel& model, const VehicleInputs& inputs,
+                                       const VehicleState& state) {
+  Eigen::Vector4d thrust_squared;
+  Eigen::Vector4d torque_squared;
+  const bool failed = model.failed_motor > 0 && state.time_s >= model.motor_failure_time_s;
+  for (int i = 0; i < 4; ++i) {
+    const double squared = state.motor_speed_rad_s[i] * state.motor_speed_rad_s[i];
+    const double health = failed && model.failed_motor == i + 1 ? model.failed_motor_thrust_scale : 1.0;
+    torque_squared[i] = squared * health;
+    thrust_squared[i] = squared * health * GroundEffectFactor(model, inputs.rotor_height_above_surface_m[i]);
+  }
+  const Eigen::Matrix4d allocation = AllocationMatrix(model);
+  Eigen::Vector4d wrench = allocation * thrust_squared;
+  wrench[3] = (allocation * torque_squared)[3];
+  return wrench;
+}
+
+std::array<Eigen::Vector3d, 4> RotorPositionsBody(const VehicleModel& model) {
+  const double a = model.arm_length_m * std::numbers::sqrt2 / 2.0;
+  return {Eigen::Vector3d(a, -a, 0.0), Eigen::Vector3d(-a, a, 0.0), Eigen::Vector3d(a, a, 0.0),
+          Eigen::Vector3d(-a, -a, 0.0)};
+}
+
 VehicleStateDerivative ComputeDerivative(const VehicleModel& model, const VehicleInputs& inputs,
                                          const VehicleState& state) {
   VehicleStateDerivative derivative;
   const Eigen::Quaterniond unit = state.attitude.normalized();
   const Eigen::Matrix3d rotation = unit.toRotationMatrix();
-  const Eigen::Vector4d wrench = RotorWrench(model, state.motor_speed_rad_s);
+  const Eigen::Vector4d wrench = RotorWrenchWithEffects(model, inputs, state);
 
   derivative.velocity_m_s = state.velocity_m_s;
-  derivative.acceleration_m_s2 =
-      (rotation.col(2) * wrench[0] + inputs.external_force_n) / model.mass_kg -
-      Eigen::Vector3d(0.0, 0.0, model.gravity_m_s2);
+  Eigen::Vector3d force = rotation.col(2) * wrench[0] + inputs.external_force_n;
+  if (HasAirframeDrag(model)) force += rotation * AirframeDragBody(model, inputs, state, rotation);
+  derivative.acceleration_m_s2 = force / model.mass_kg - Eigen::Vector3d(0.0, 0.0, model.gravity_m_s2);
 
   const Eigen::Vector3d& omega = state.angular_velocity_rad_s;
   const Eigen::Quaterniond omega_quaternion(0.0, omega.x(), omega.y(), omega.z());
@@ -91,8 +146,9 @@ VehicleStateDerivative ComputeDerivative(const VehicleModel& model, const Vehicl
   for (int i = 0; i < 4; ++i) {
     const double command = std::clamp(inputs.motor_speed_command_rad_s[i],
                                       model.motor_speed_min_rad_s, model.motor_speed_max_rad_s);
-    derivative.motor_acceleration_rad_s2[i] =
-        (command - state.motor_speed_rad_s[i]) / model.motor_time_constant_s;
+    const bool slowing = command < state.motor_speed_rad_s[i] && model.motor_spin_down_time_constant_s > 0.0;
+    const double time_constant = slowing ? model.motor_spin_down_time_constant_s : model.motor_time_constant_s;
+    derivative.motor_acceleration_rad_s2[i] = (command - state.motor_speed_rad_s[i]) / time_constant;
   }
   return derivative;
 }
@@ -100,10 +156,11 @@ VehicleStateDerivative ComputeDerivative(const VehicleModel& model, const Vehicl
 void StepWithTimeStep(const VehicleModel& model, const VehicleInputs& inputs, double dt_s,
                       VehicleState* state) {
   const FlatState x = Flatten(*state);
-  const FlatState k1 = FlatDerivative(model, inputs, x);
-  const FlatState k2 = FlatDerivative(model, inputs, x + 0.5 * dt_s * k1);
-  const FlatState k3 = FlatDerivative(model, inputs, x + 0.5 * dt_s * k2);
-  const FlatState k4 = FlatDerivative(model, inputs, x + dt_s * k3);
+  const double t = state->time_s;
+  const FlatState k1 = FlatDerivative(model, inputs, x, t);
+  const FlatState k2 = FlatDerivative(model, inputs, x + 0.5 * dt_s * k1, t + 0.5 * dt_s);
+  const FlatState k3 = FlatDerivative(model, inputs, x + 0.5 * dt_s * k2, t + 0.5 * dt_s);
+  const FlatState k4 = FlatDerivative(model, inputs, x + dt_s * k3, t + dt_s);
   const FlatState next = x + (dt_s / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   const double time = state->time_s + dt_s;
   Unflatten(next, state);

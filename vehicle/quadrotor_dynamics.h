@@ -8,6 +8,9 @@
 ///   q' = 1/2 q (x) [0, omega]
 ///   I omega' = tau - omega x (I omega) + tau_ext,  I = diag(Ixx, Iyy, Izz)
 ///   Omega_i' = (clamp(Omega_cmd_i, Omega_min, Omega_max) - Omega_i) / Tm
+/// (Tm the spin-down constant when slowing and one is set), and
+/// f_ext also holding the body/rotor drag from the airspeed v - wind, rotor
+/// thrusts scaled by ground effect and by the failed motor's health.
 /// with [f_t, tau_x, tau_y, tau_z]^T = A [Omega_1^2 .. Omega_4^2]^T (see
 /// AllocationMatrix).
 
@@ -29,7 +32,29 @@ Eigen::Matrix4d AllocationMatrix(const VehicleModel& model);
 /// the rotors at `motor_speed_rad_s`.
 Eigen::Vector4d RotorWrench(const VehicleModel& model, const std::array<double, 4>& motor_speed_rad_s);
 
-/// Time derivative of `state` under `inputs`.
+/// Cheeseman-Bennett ground-effect thrust ratio of a rotor at `rotor_height_m`
+/// [m] above the surface: 1 / (1 - (R / (4 z))^2) with z / R clamped below at
+/// model.ground_effect_min_height_ratio; 1 when model.ground_effect is off.
+double GroundEffectFactor(const VehicleModel& model, double rotor_height_m);
+
+/// True when the model has any body or rotor drag term.
+bool HasAirframeDrag(const VehicleModel& model);
+
+/// Body-frame drag force [N] from the air-relative velocity v_air = R^T (v - wind):
+/// f_i = -D1_i v_i - D2_i |v_i| v_i, plus rotor drag -k (sum Omega) (v_x, v_y, 0).
+Eigen::Vector3d AirframeDragBody(const VehicleModel& model, const VehicleInputs& inputs,
+                                 const VehicleState& state, const Eigen::Matrix3d& rotation);
+
+/// Rotor wrench with the failed motor's scale and each rotor's ground effect
+/// (thrust only; drag torque scales with the failure, not with ground effect).
+Eigen::Vector4d RotorWrenchWithEffects(const VehicleModel& model, const VehicleInputs& inputs,
+                                       const VehicleState& state);
+
+/// Rotor hub positions in the body frame, motors 1..4 (layout in vehicle_model.h) [m].
+std::array<Eigen::Vector3d, 4> RotorPositionsBody(const VehicleModel& model);
+
+/// Time derivative of `state` under `inputs` (wind enters through the drag
+/// terms, terrain through inputs.rotor_height_above_surface_m).
 VehicleStateDerivative ComputeDerivative(const VehicleModel& model, const VehicleInputs& inputs,
                                          const VehicleState& state);
 

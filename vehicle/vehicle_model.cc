@@ -27,6 +27,19 @@ FieldErrors VehicleModel::Validate() const {
     RequirePositive("collision_half_extents_m/" + std::to_string(axis),
                     collision_half_extents_m[axis], &errors);
   }
+  RequireNonNegative("motor_spin_down_time_constant_s", motor_spin_down_time_constant_s, &errors);
+  if (failed_motor < 0 || failed_motor > 4) {
+    errors.push_back({"failed_motor", "expected 0 (none) or a motor 1..4, found " + std::to_string(failed_motor)});
+  }
+  RequireNonNegative("motor_failure_time_s", motor_failure_time_s, &errors);
+  RequireInRange("failed_motor_thrust_scale", failed_motor_thrust_scale, 0.0, 1.0, &errors);
+  for (int axis = 0; axis < 3; ++axis) {
+    RequireNonNegative("drag_linear_n_s_m/" + std::to_string(axis), drag_linear_n_s_m[axis], &errors);
+    RequireNonNegative("drag_quadratic_n_s2_m2/" + std::to_string(axis), drag_quadratic_n_s2_m2[axis], &errors);
+  }
+  RequireNonNegative("rotor_drag_coefficient", rotor_drag_coefficient, &errors);
+  RequirePositive("rotor_radius_m", rotor_radius_m, &errors);
+  RequireInRange("ground_effect_min_height_ratio", ground_effect_min_height_ratio, 0.3, 100.0, &errors);
   if (errors.empty()) {
     if (motor_speed_max_rad_s <= motor_speed_min_rad_s) {
       errors.push_back({"motor_speed_max_rad_s", "expected more than motor_speed_min_rad_s (" +

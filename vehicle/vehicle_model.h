@@ -46,6 +46,26 @@ struct VehicleModel {
   /// tall body.
   std::array<double, 3> collision_half_extents_m{0.352, 0.352, 0.06};
   double integration_rate_hz = 1000.0;      ///< Fixed RK4 step rate [Hz].
+  /// Motor lag when slowing down [s]; 0 = motor_time_constant_s for both
+  /// directions (small-quad simulators use 0.0125 s up, 0.025 s down).
+  double motor_spin_down_time_constant_s = 0.0;
+  int failed_motor = 0;                     ///< Motor (1..4) that fails; 0 = none.
+  double motor_failure_time_s = 0.0;        ///< Flight time from which the failed motor is weak [s].
+  /// Thrust (and drag torque) of the failed motor as a fraction of nominal [-].
+  double failed_motor_thrust_scale = 0.0;
+  /// Body drag, linear term per body axis FLU: f = -D1 v_air [N s/m]; 0 = off (the paper gives none).
+  std::array<double, 3> drag_linear_n_s_m{0.0, 0.0, 0.0};
+  /// Body drag, quadratic term per body axis: f = -D2 |v| v [N s^2/m^2]; 0 = off
+  /// (the paper gives none; 0.5 rho Cd A with Cd 1 and A 0.05 m^2 side-on,
+  /// 0.1 m^2 from above gives {0.03, 0.03, 0.06}). Wind acts only through drag.
+  std::array<double, 3> drag_quadratic_n_s2_m2{0.0, 0.0, 0.0};
+  /// Rotor (induced) drag: f = -k (sum Omega_i) v_air,xy (body x, y) [N s/m per rad/s]; 0 = off.
+  double rotor_drag_coefficient = 0.0;
+  /// Cheeseman-Bennett ground effect on each rotor: T / T_inf = 1 / (1 - (R / (4 z))^2).
+  bool ground_effect = true;
+  double rotor_radius_m = 0.127;            ///< Propeller radius R (10-inch props) [m].
+  /// Lowest z / R used in the ground-effect factor (the form is singular at 1/4) [-].
+  double ground_effect_min_height_ratio = 0.5;
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
@@ -62,6 +82,16 @@ struct VehicleModel {
     visitor.Optional("motor_speed_max_rad_s", motor_speed_max_rad_s);
     visitor.Optional("collision_half_extents_m", collision_half_extents_m);
     visitor.Optional("integration_rate_hz", integration_rate_hz);
+    visitor.Optional("motor_spin_down_time_constant_s", motor_spin_down_time_constant_s);
+    visitor.Optional("failed_motor", failed_motor);
+    visitor.Optional("motor_failure_time_s", motor_failure_time_s);
+    visitor.Optional("failed_motor_thrust_scale", failed_motor_thrust_scale);
+    visitor.Optional("drag_linear_n_s_m", drag_linear_n_s_m);
+    visitor.Optional("drag_quadratic_n_s2_m2", drag_quadratic_n_s2_m2);
+    visitor.Optional("rotor_drag_coefficient", rotor_drag_coefficient);
+    visitor.Optional("ground_effect", ground_effect);
+    visitor.Optional("rotor_radius_m", rotor_radius_m);
+    visitor.Optional("ground_effect_min_height_ratio", ground_effect_min_height_ratio);
   }
   /// Range checks; also refuses a model whose maximum thrust cannot hover it.
   FieldErrors Validate() const;

@@ -24,6 +24,12 @@ struct VehicleInputs {
   std::array<double, 4> motor_speed_command_rad_s{};         ///< Commanded rotor speeds [rad/s].
   Eigen::Vector3d external_force_n = Eigen::Vector3d::Zero();    ///< Extra force, world ENU [N] (wind, drag).
   Eigen::Vector3d external_torque_n_m = Eigen::Vector3d::Zero(); ///< Extra torque, body FLU [N m].
+  Eigen::Vector3d wind_velocity_m_s = Eigen::Vector3d::Zero();   ///< Air velocity at the vehicle, world ENU [m/s].
+  /// Height of each rotor hub above the surface under it, world z [m]
+  /// (ground effect); infinity = far from any surface.
+  std::array<double, 4> rotor_height_above_surface_m{kFarFromSurface, kFarFromSurface, kFarFromSurface,
+                                                     kFarFromSurface};
+  static constexpr double kFarFromSurface = 1e9;
 };
 
 /// Time derivative of VehicleState (and the accelerations the IMU needs).
