@@ -66,6 +66,8 @@ Rangefinder::Rangefinder(const RangefinderConfig& config, RandomStream noise)
          std::sin(half_angle) * (std::cos(phi) * across_1 + std::sin(phi) * across_2)).normalized();
   }
   ray_count_ = 1 + ring;
+  if (config.out_of_range_report == "zero") out_of_range_ = OutOfRange::kZero;
+  if (config.out_of_range_report == "max") out_of_range_ = OutOfRange::kMax;
 }
 
 world::Ray Rangefinder::BeamRay(const VehicleState& state) const {
@@ -80,10 +82,10 @@ world::Ray Rangefinder::BeamRay(const VehicleState& state) const {
 
 RangeSample Rangefinder::Report(RangeSample sample) const {
   if (sample.valid) return sample;
-  if (config_.out_of_range_report == "zero") {
+  if (out_of_range_ == OutOfRange::kZero) {
     sample.valid = true;
     sample.range_m = 0.0;
-  } else if (config_.out_of_range_report == "max") {
+  } else if (out_of_range_ == OutOfRange::kMax) {
     sample.valid = true;
     sample.range_m = config_.max_range_m;
   } else {

@@ -108,6 +108,7 @@ class Rangefinder {
  private:
   static constexpr int kMaxRingRays = 16;
   RangeSample Report(RangeSample sample) const;
+  enum class OutOfRange { kInvalid, kZero, kMax };
 
   RangefinderConfig config_;
   RandomStream noise_;
@@ -125,6 +126,7 @@ class Rangefinder {
   RangeSample stuck_sample_;
   RangeSample last_sample_;
   FaultCounts counts_;
+  OutOfRange out_of_range_ = OutOfRange::kInvalid;
 };
 
 }  // namespace ridgeline::vehicle
