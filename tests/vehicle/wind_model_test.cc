@@ -73,10 +73,12 @@ TEST(DrydenTest, GivenLowAltitudeFormThenIntensitiesAndScalesMatchHandValuesAt50
 // Given W20 = 10 m/s at 5 m height and 10 m/s airspeed (L_u / V = 3.7 s,
 // L_w / V = 0.5 s), 32 segments of 65.5 s at 1 kHz: in octave bands from
 // 0.125 Hz to 32 Hz the Welch PSD of each channel matches the Dryden form.
-// Tolerance 15 % per band: the lowest band averages ~6 bins x 32 segments
-// (sampling sigma ~ 1/sqrt(100) = 10 % with the Hann window's bin
-// correlation); higher bands average far more. A missing sqrt(3) term, a
-// wrong L / V or a wrong sigma each moves some band by more than 30 %.
+// Tolerance per band: 4 sigma of the Welch estimate, sigma = sqrt(1.5 /
+// (bins x segments)) (1.5 for the Hann window's bin correlation), plus 2 %
+// for the discretisation (order dt / tau = 0.2 %): 32 % in the lowest band,
+// 4 % at 16-32 Hz. Over seeds 21..25 the worst deviation was 18 % in the
+// lowest band and 7 % from 0.5 Hz up (docs/vehicle.md). A missing
+// sqrt(3) term, a wrong L / V or a wrong sigma moves some band by more than 30 %.
 TEST(DrydenTest, GivenTurbulenceThenEachChannelsPowerSpectrumMatchesTheDrydenModel) {
   WindConfig config;
   config.turbulence_w20_m_s = 10.0;
@@ -96,15 +98,17 @@ TEST(DrydenTest, GivenTurbulenceThenEachChannelsPowerSpectrumMatchesTheDrydenMod
   for (int c = 0; c < 3; ++c) {
     const std::vector<double> psd = WelchPsd(channels[static_cast<std::size_t>(c)], segment, rate);
     for (double low = 0.125; low < 32.0; low *= 2.0) {
-      double measured = 0.0, model = 0.0;
+      double measured = 0.0, model = 0.0, bins = 0.0;
       for (std::size_t k = 0; k < psd.size(); ++k) {
         const double f = static_cast<double>(k) * bin_hz;
         if (f < low || f >= 2.0 * low) continue;
         measured += psd[k];
+        bins += 1.0;
         // One-sided in Hz: P(f) = 2 pi Phi(omega = 2 pi f).
         model += 2.0 * std::numbers::pi * DrydenSpectrum(parameters, c, airspeed, 2.0 * std::numbers::pi * f);
       }
-      EXPECT_NEAR(measured / model, 1.0, 0.15) << "channel " << c << " band " << low << " Hz";
+      const double tolerance = 4.0 * std::sqrt(1.5 / (bins * static_cast<double>(segments))) + 0.02;
+      EXPECT_NEAR(measured / model, 1.0, tolerance) << "channel " << c << " band " << low << " Hz";
     }
   }
 }
