@@ -6,6 +6,7 @@
 #include "gnc/control_allocator.h"
 #include "gnc/gnc_config.h"
 #include "vehicle/quadrotor_dynamics.h"
+#include "vehicle/rotor_terrain.h"
 #include "vehicle/sample_delay.h"
 #include "world/collision_world.h"
 #include "world/occupancy_map.h"
@@ -59,7 +60,6 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
   vehicle::GnssSample last_gnss;
   vehicle::WindModel wind(scenario.wind, model.TimeStep(),
                           RandomStream(seed.campaign_seed, seed.flight_index, "wind"));
-  const std::array<Eigen::Vector3d, 4> rotor_positions_body = vehicle::RotorPositionsBody(model);
 
   gnc::PaperVerticalVelocityEkf estimator(scenario.gnc.estimator.paper_ekf, model.gravity_m_s2);
   gnc::ThrustLimits limits;
@@ -182,12 +182,7 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
       break;
     }
     if (k == steps) break;
-    if (model.ground_effect) {
-      for (std::size_t i = 0; i < 4; ++i) {
-        const Eigen::Vector3d rotor = state.position_m + rotation * rotor_positions_body[i];
-        inputs.rotor_height_above_surface_m[i] = rotor.z() - collision.SurfaceHeightAt(rotor.x(), rotor.y());
-      }
-    }
+    if (model.ground_effect) inputs.rotor_height_above_surface_m = vehicle::RotorHeightsAboveSurface(model, state, collision);
     if (!scenario.wind.Calm()) {
       inputs.wind_velocity_m_s = wind.Update(time, state.position_m.z() - sample.terrain_height_m, state.velocity_m_s);
     }

@@ -6,6 +6,7 @@ add_library(ridgeline_vehicle
   imu.cc
   quadrotor_dynamics.cc
   rangefinder.cc
+  rotor_terrain.cc
   sensor_fault.cc
   vehicle_model.cc
   vehicle_state.cc

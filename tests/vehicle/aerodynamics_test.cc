@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "vehicle/quadrotor_dynamics.h"
+#include "vehicle/rotor_terrain.h"
 
 namespace ridgeline::vehicle {
 namespace {
@@ -139,6 +140,45 @@ TEST(VehicleModelTest, RefusesOutOfRangeAerodynamicParametersByPath) {
   EXPECT_EQ(errors[1].path, "failed_motor");
   EXPECT_EQ(errors[2].path, "failed_motor_thrust_scale");
   EXPECT_EQ(errors[3].path, "drag_quadratic_n_s2_m2/1");
+}
+
+}  // namespace
+}  // namespace ridgeline::vehicle
+
+namespace ridgeline::vehicle {
+namespace {
+
+TEST(GroundEffectTest, GivenBoxUnderTheFrontRotorsThenOnlyTheyAreLowAndGetMoreThrust) {
+  world::WorldSpec spec;
+  spec.x_range_m = Eigen::Vector2d(-5.0, 5.0);
+  spec.y_range_m = Eigen::Vector2d(-5.0, 5.0);
+  // A 0.48 m carton whose rear edge lies between the front and rear rotors (x = +-0.159 m).
+  world::BoxObstacle box;
+  box.center_xy_m = Eigen::Vector2d(0.6, 0.0);
+  box.size_m = Eigen::Vector3d(1.2, 1.0, 0.48);
+  spec.boxes.push_back(box);
+  const world::CollisionWorld world(spec);
+  const VehicleModel model;
+  VehicleState state;
+  state.position_m = Eigen::Vector3d(0.0, 0.0, 0.68);
+  state.motor_speed_rad_s.fill(model.HoverMotorSpeed());
+  const std::array<double, 4> heights = RotorHeightsAboveSurface(model, state, world);
+  // Motors 1 and 3 are at the front (+x), 2 and 4 at the rear.
+  EXPECT_NEAR(heights[0], 0.20, 1e-12);
+  EXPECT_NEAR(heights[2], 0.20, 1e-12);
+  EXPECT_NEAR(heights[1], 0.68, 1e-12);
+  EXPECT_NEAR(heights[3], 0.68, 1e-12);
+  VehicleInputs inputs;
+  inputs.motor_speed_command_rad_s = state.motor_speed_rad_s;
+  inputs.rotor_height_above_surface_m = heights;
+  const Eigen::Vector4d wrench = RotorWrenchWithEffects(model, inputs, state);
+  const double quarter = model.mass_kg * model.gravity_m_s2 / 4.0;
+  const double front = quarter * GroundEffectFactor(model, 0.20);
+  const double rear = quarter * GroundEffectFactor(model, 0.68);
+  EXPECT_NEAR(wrench[0], 2.0 * front + 2.0 * rear, 1e-9);
+  // Extra front thrust pitches the nose up: negative pitch torque about body y.
+  EXPECT_NEAR(wrench[2], -2.0 * model.arm_length_m * std::sqrt(0.5) * (front - rear), 1e-9);
+  EXPECT_LT(wrench[2], -0.01);
 }
 
 }  // namespace
