@@ -7,6 +7,8 @@
 #include "gnc/control_allocator.h"
 #include "gnc/gnc_config.h"
 #include "vehicle/quadrotor_dynamics.h"
+#include "vehicle/rotor_terrain.h"
+#include "vehicle/sample_delay.h"
 #include "world/collision_world.h"
 #include "world/occupancy_map.h"
 
@@ -39,6 +41,28 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
   vehicle::Barometer barometer(
       scenario.sensors.barometer,
       RandomStream(seed.campaign_seed, seed.flight_index, "sensors.barometer"));
+  vehicle::Magnetometer magnetometer(
+      scenario.sensors.magnetometer,
+      RandomStream(seed.campaign_seed, seed.flight_index, "sensors.magnetometer"));
+  vehicle::Gnss gnss(scenario.sensors.gnss,
+                     RandomStream(seed.campaign_seed, seed.flight_index, "sensors.gnss"));
+  // Each sensor's samples wait in a delay line for their latency (exact to one step).
+  const SensorsSpec& sensors = scenario.sensors;
+  using vehicle::SampleDelay;
+  SampleDelay<vehicle::ImuSample> imu_delay(SampleDelay<vehicle::ImuSample>::CapacityFor(sensors.imu.rate_hz, sensors.imu.latency_s));
+  SampleDelay<vehicle::RangeSample> range_delay(
+      SampleDelay<vehicle::RangeSample>::CapacityFor(sensors.rangefinder.rate_hz, sensors.rangefinder.latency_s));
+  SampleDelay<vehicle::BarometerSample> barometer_delay(
+      SampleDelay<vehicle::BarometerSample>::CapacityFor(sensors.barometer.rate_hz, sensors.barometer.latency_s));
+  SampleDelay<vehicle::MagnetometerSample> magnetometer_delay(
+      SampleDelay<vehicle::MagnetometerSample>::CapacityFor(sensors.magnetometer.rate_hz, sensors.magnetometer.latency_s));
+  SampleDelay<vehicle::GnssSample> gnss_delay(SampleDelay<vehicle::GnssSample>::CapacityFor(sensors.gnss.rate_hz, sensors.gnss.latency_s));
+  // Latest delivered samples of the sensors the GNC does not fuse yet.
+  vehicle::BarometerSample last_barometer;
+  vehicle::MagnetometerSample last_magnetometer;
+  vehicle::GnssSample last_gnss;
+  vehicle::WindModel wind(scenario.wind, model.TimeStep(),
+                          RandomStream(seed.campaign_seed, seed.flight_index, "wind"));
 
   const std::unique_ptr<gnc::HeightEstimator> estimator_owner =
       gnc::MakeHeightEstimator(scenario.gnc.estimator, model.gravity_m_s2);
@@ -95,19 +119,42 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
     const Eigen::Matrix3d rotation = state.attitude.toRotationMatrix();
     const double cos_tilt = rotation(2, 2);
 
-    const bool range_due = rangefinder.Due(time);
-    if (range_due) last_range = rangefinder.Sample(state, map);
-    const bool barometer_due = barometer.Due(time);
-    vehicle::BarometerSample barometer_sample;
-    if (barometer_due) barometer_sample = barometer.Sample(state);
+    if (rangefinder.Due(time)) range_delay.Push(rangefinder.Sample(state, map), time + sensors.rangefinder.latency_s);
+    const bool range_due = range_delay.Pop(time, &last_range);
+    if (barometer.Due(time)) {
+      const double height_above_ground =
+          state.position_m.z() - collision.SurfaceHeightAt(state.position_m.x(), state.position_m.y());
+      barometer_delay.Push(barometer.Sample(state, height_above_ground), time + sensors.barometer.latency_s);
+    }
+    bool barometer_due = false;
+    while (barometer_delay.Pop(time, &last_barometer)) barometer_due = true;
+    const vehicle::BarometerSample& barometer_sample = last_barometer;
+    if (magnetometer.Due(time)) magnetometer_delay.Push(magnetometer.Sample(state), time + sensors.magnetometer.latency_s);
+    bool magnetometer_due = false;
+    while (magnetometer_delay.Pop(time, &last_magnetometer)) magnetometer_due = true;
+    if (gnss.Due(time)) {
+      const vehicle::GnssSample fix = gnss.Measure(state);
+      gnss_delay.Push(fix, fix.time_s);
+    }
+    bool gnss_due = false;
+    while (gnss_delay.Pop(time, &last_gnss)) gnss_due = true;
+    // Aid sources delivered this step, fused after the IMU prediction when one arrives.
+    auto fuse_aids = [&] {
+      if (barometer_due) estimator.FuseBarometer(barometer_sample);
+      if (gnss_due && last_gnss.valid) estimator.FuseGnss(last_gnss);
+      if (magnetometer_due) estimator.FuseMagnetometer(last_magnetometer);
+      if (range_due) estimator.FuseRange(last_range, cos_tilt);
+    };
 
     if (imu.Due(time)) {
       const vehicle::VehicleStateDerivative derivative = vehicle::ComputeDerivative(model, inputs, state);
-      const vehicle::ImuSample imu_sample = imu.Sample(model, state, derivative);
+      imu_delay.Push(imu.Sample(model, state, derivative), time + sensors.imu.latency_s);
+    }
+    vehicle::ImuSample imu_sample;
+    if (imu_delay.Pop(time, &imu_sample)) {
       const double imu_dt = have_imu ? time - last_imu_time : imu.period_s();
       estimator.Predict(imu_sample, rotation, imu_dt);
-      if (barometer_due) estimator.FuseBarometer(barometer_sample);
-      if (range_due) estimator.FuseRange(last_range, cos_tilt);
+      fuse_aids();
 
       const Eigen::Quaterniond attitude_setpoint =
           track_controller.Update(track, state.position_m, state.velocity_m_s);
@@ -126,8 +173,7 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
       last_imu_time = time;
       have_imu = true;
     } else {
-      if (barometer_due) estimator.FuseBarometer(barometer_sample);
-      if (range_due) estimator.FuseRange(last_range, cos_tilt);
+      fuse_aids();
     }
 
     world::Ray down;
@@ -165,6 +211,10 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
       break;
     }
     if (k == steps) break;
+    if (model.ground_effect) inputs.rotor_height_above_surface_m = vehicle::RotorHeightsAboveSurface(model, state, collision);
+    if (!scenario.wind.Calm()) {
+      inputs.wind_velocity_m_s = wind.Update(time, state.position_m.z() - sample.terrain_height_m, state.velocity_m_s);
+    }
     vehicle::Step(model, inputs, &state);
     if (!IsFinite(state)) {
       summary.outcome = "diverged";
