@@ -21,6 +21,11 @@ ScenarioSpec FlatHover(const std::string& controller) {
   scenario.sensors.imu.accel_noise_density_m_s2_sqrt_hz = 0.0;
   scenario.sensors.imu.gyro_noise_density_rad_s_sqrt_hz = 0.0;
   scenario.sensors.barometer.noise_std_m = 0.0;
+  scenario.sensors.gnss.horizontal_noise_std_m = 0.0;
+  scenario.sensors.gnss.vertical_noise_std_m = 0.0;
+  scenario.sensors.gnss.horizontal_bias_std_m = 0.0;
+  scenario.sensors.gnss.vertical_bias_std_m = 0.0;
+  scenario.sensors.gnss.velocity_noise_std_m_s = 0.0;
   scenario.gnc.height.controller = controller;
   return scenario;
 }

@@ -29,7 +29,7 @@ fs.mkdirSync(workDir, {recursive: true});
 const campaign = path.join(workDir, 'campaign');
 const reportDir = path.join(workDir, 'report');
 execFileSync(ridgeline, ['run', path.join(sourceDir, 'campaigns/specs/carton_box.json'), '--out', campaign,
-                         '--flights', '3', '--force'], {stdio: 'inherit'});
+                         '--flights', '3', '--variants', 'pid,cascade', '--force'], {stdio: 'inherit'});
 // Records as the campaign engine (issue 6) will write them: drawn dispersions and a world hash.
 for (const variant of fs.readdirSync(path.join(campaign, 'flights'))) {
   for (const file of fs.readdirSync(path.join(campaign, 'flights', variant))) {
