@@ -26,13 +26,16 @@ else
   "${sudo_cmd[@]}" apt-get update -qq
   "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
-# npm packages pinned by results/report/package-lock.json (vega, vega-lite,
-# vega-embed inlined into report.html; playwright-core drives Debian's chromium).
-report_dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/results/report"
-if [ ! -f "$report_dir/node_modules/.package-lock.json" ] || \
-   [ "$report_dir/package-lock.json" -nt "$report_dir/node_modules/.package-lock.json" ]; then
-  echo "setup: npm ci in results/report"
-  npm ci --prefix "$report_dir" --no-audit --no-fund --loglevel=error
-else
-  echo "setup: results/report npm packages already installed"
-fi
+# npm packages pinned by lock files: results/report (vega, vega-lite,
+# vega-embed inlined into report.html; playwright-core drives Debian's
+# chromium) and deploy/kubernetes (the Kubernetes schema validator).
+root_dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+for npm_dir in results/report deploy/kubernetes; do
+  if [ ! -f "$root_dir/$npm_dir/node_modules/.package-lock.json" ] || \
+     [ "$root_dir/$npm_dir/package-lock.json" -nt "$root_dir/$npm_dir/node_modules/.package-lock.json" ]; then
+    echo "setup: npm ci in $npm_dir"
+    npm ci --prefix "$root_dir/$npm_dir" --no-audit --no-fund --loglevel=error
+  else
+    echo "setup: $npm_dir npm packages already installed"
+  fi
+done

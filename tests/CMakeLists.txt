@@ -35,3 +35,8 @@ add_test(NAME results.report_browser
   COMMAND ${RIDGELINE_NODE} ${PROJECT_SOURCE_DIR}/tests/results/report_browser_test.mjs
           $<TARGET_FILE:ridgeline> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_browser_test)
 set_tests_properties(results.report_browser PROPERTIES TIMEOUT 180)
+
+# The Kubernetes manifests of deploy/kubernetes against the Kubernetes API
+# schema (kubernetes-models, pinned; installed by scripts/setup.sh).
+add_test(NAME deploy.kubernetes_manifests
+  COMMAND ${RIDGELINE_NODE} ${PROJECT_SOURCE_DIR}/deploy/kubernetes/validate.mjs)

@@ -24,7 +24,9 @@ spec:
           args:
             - >-
               ridgeline merge /data/shards/* --out /data/merged --force &&
-              ridgeline gate /data/merged
+              mkdir -p /data/gates &&
+              ridgeline gate /data/merged --junit /data/gates/junit.xml
+              --markdown /data/gates/summary.md
           resources:
             requests:
               cpu: "1"

@@ -12,6 +12,8 @@ shopt -s nullglob
 shards=("$RIDGELINE_OUT"/shards/*)
 [ ${#shards[@]} -gt 0 ] || { echo "campaign-merge: no shards under $RIDGELINE_OUT/shards" >&2; exit 65; }
 "$RIDGELINE" merge "${shards[@]}" --out "$RIDGELINE_OUT/merged" --force
-if [ "${RIDGELINE_GATES:-1}" = 1 ] && "$RIDGELINE" help 2>/dev/null | grep -q '^  gate '; then
-  "$RIDGELINE" gate "$RIDGELINE_OUT/merged"
+if [ "${RIDGELINE_GATES:-1}" = 1 ]; then
+  mkdir -p "$RIDGELINE_OUT/gates"
+  "$RIDGELINE" gate "$RIDGELINE_OUT/merged" --junit "$RIDGELINE_OUT/gates/junit.xml" \
+    --markdown "$RIDGELINE_OUT/gates/summary.md"
 fi
