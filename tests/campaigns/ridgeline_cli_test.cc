@@ -9,27 +9,13 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "campaign_test_support.h"
 #include "test_paths.h"
 
 namespace ridgeline {
 namespace {
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-CommandResult RunRidgeline(const std::string& arguments) {
-  const std::string command = test::RidgelineBinary() + " " + arguments + " 2>&1";
-  CommandResult result;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  std::array<char, 4096> buffer;
-  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) result.output += buffer.data();
-  const int status = ::pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+test::CommandResult RunRidgeline(const std::string& arguments) { return test::Ridgeline(arguments); }
 
 std::filesystem::path TempDir(const std::string& name) {
   const auto path = std::filesystem::temp_directory_path() / ("ridgeline_cli_test_" + name + "_" + std::to_string(::getpid()));
@@ -40,7 +26,7 @@ std::filesystem::path TempDir(const std::string& name) {
 const std::string kCarton = test::SourcePath("campaigns/specs/carton_box.json");
 
 TEST(RidgelineCliTest, FlyJsonPrintsEventsWithAdjustmentTimesAndNoCrash) {
-  const CommandResult result = RunRidgeline("fly " + kCarton + " --variant cascade --seed 7 --json");
+  const test::CommandResult result = RunRidgeline("fly " + kCarton + " --variant cascade --seed 7 --json");
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const nlohmann::json summary = nlohmann::json::parse(result.output);
   EXPECT_FALSE(summary["crashed"].get<bool>());
@@ -55,7 +41,7 @@ TEST(RidgelineCliTest, FlyTraceHoldsOneRowPerPhysicsStep) {
   const auto dir = TempDir("trace");
   std::filesystem::create_directories(dir);
   const std::string trace = (dir / "trace.csv").string();
-  const CommandResult result = RunRidgeline("fly " + kCarton + " --variant pid --trace " + trace);
+  const test::CommandResult result = RunRidgeline("fly " + kCarton + " --variant pid --trace " + trace);
   ASSERT_EQ(result.exit_code, 0) << result.output;
   std::ifstream file(trace);
   std::string header;
@@ -97,7 +83,7 @@ TEST(RidgelineCliTest, GivenBadSpecWhenRunningThenRefusedWithPathAndNothingIsWri
   spec["scenario"]["mission"]["speed_m_s"] = "fast";
   const std::string spec_path = (spec_dir / "spec.json").string();
   std::ofstream(spec_path) << spec.dump();
-  const CommandResult result = RunRidgeline("run " + spec_path + " --out " + dir.string());
+  const test::CommandResult result = RunRidgeline("run " + spec_path + " --out " + dir.string());
   EXPECT_EQ(result.exit_code, 65);
   EXPECT_NE(result.output.find(spec_path + ": /scenario/mission/speed_m_s: expected a number, found string \"fast\""),
             std::string::npos)
@@ -110,7 +96,7 @@ TEST(RidgelineCliTest, GivenNonEmptyOutputDirectoryThenRunRefusesWithoutForce) {
   const auto dir = TempDir("nonempty");
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "keep.txt") << "precious";
-  const CommandResult result = RunRidgeline("run " + kCarton + " --out " + dir.string() + " --flights 1");
+  const test::CommandResult result = RunRidgeline("run " + kCarton + " --out " + dir.string() + " --flights 1");
   EXPECT_EQ(result.exit_code, 73);
   EXPECT_NE(result.output.find("not empty"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(dir / "flights"));

@@ -10,28 +10,14 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "campaign_test_support.h"
 #include "test_paths.h"
 #include "world/occupancy_map.h"
 
 namespace ridgeline {
 namespace {
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-CommandResult RunRidgeline(const std::string& arguments) {
-  const std::string command = test::RidgelineBinary() + " " + arguments + " 2>&1";
-  CommandResult result;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  std::array<char, 4096> buffer;
-  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) result.output += buffer.data();
-  const int status = ::pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+test::CommandResult RunRidgeline(const std::string& arguments) { return test::Ridgeline(arguments); }
 
 std::filesystem::path TempDir(const std::string& name) {
   const auto path = std::filesystem::temp_directory_path() / ("ridgeline_world_test_" + name + "_" + std::to_string(::getpid()));
@@ -49,7 +35,7 @@ const std::string kRough = test::SourcePath("tests/world/data/rough_corridor.jso
 TEST(WorldCommandTest, GivenWorldSpecThenWritesEveryFileAndTheSameHashTwice) {
   const auto first = TempDir("first");
   const auto second = TempDir("second");
-  const CommandResult a = RunRidgeline("world " + kRough + " --out " + first.string());
+  const test::CommandResult a = RunRidgeline("world " + kRough + " --out " + first.string());
   ASSERT_EQ(a.exit_code, 0) << a.output;
   ASSERT_EQ(RunRidgeline("world " + kRough + " --out " + second.string()).exit_code, 0);
   for (const char* file : {"preview.png", "heightmap.png", "mesh.ply", "map.bt", "world.json"}) {
@@ -86,7 +72,7 @@ TEST(WorldCommandTest, GivenAnotherSeedThenTheHashDiffers) {
 
 TEST(WorldCommandTest, GivenCampaignSpecThenItsWorldIsBuilt) {
   const auto out = TempDir("carton");
-  const CommandResult result = RunRidgeline("world " + test::SourcePath("campaigns/specs/carton_box.json") + " --out " + out.string());
+  const test::CommandResult result = RunRidgeline("world " + test::SourcePath("campaigns/specs/carton_box.json") + " --out " + out.string());
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const nlohmann::json record = ReadJsonFile(out / "world.json");
   ASSERT_EQ(record["obstacles"].size(), 1u);
@@ -99,12 +85,12 @@ TEST(WorldCommandTest, GivenBadWorldThenRefusedWithPathAndRange) {
   std::filesystem::create_directories(dir);
   const auto spec = dir / "bad.json";
   std::ofstream(spec) << R"({"terrain": {"resolution_m": -1, "fbm": [{"amplitude_m": 1, "base_wavelength_m": 5, "octaves": 0}]}})";
-  const CommandResult result = RunRidgeline("world " + spec.string() + " --out " + (dir / "out").string());
+  const test::CommandResult result = RunRidgeline("world " + spec.string() + " --out " + (dir / "out").string());
   EXPECT_EQ(result.exit_code, 65);
   EXPECT_NE(result.output.find("/terrain/resolution_m: expected a number in [0.01, 10], found -1"), std::string::npos) << result.output;
   EXPECT_NE(result.output.find("/terrain/fbm/0/octaves: expected an integer in [1, 16], found 0"), std::string::npos) << result.output;
   std::ofstream(spec) << R"({"terrain": {"dem_file": "/nonexistent/dem.tif"}})";
-  const CommandResult missing = RunRidgeline("world " + spec.string() + " --out " + (dir / "out2").string());
+  const test::CommandResult missing = RunRidgeline("world " + spec.string() + " --out " + (dir / "out2").string());
   EXPECT_EQ(missing.exit_code, 65);
   EXPECT_NE(missing.output.find("DEM /nonexistent/dem.tif: no such file"), std::string::npos) << missing.output;
   std::filesystem::remove_all(dir);
