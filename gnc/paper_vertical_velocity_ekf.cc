@@ -94,7 +94,7 @@ void PaperVerticalVelocityEkf::FuseBarometer(const vehicle::BarometerSample& sam
 }
 
 void PaperVerticalVelocityEkf::FuseGnss(const vehicle::GnssSample& sample) {
-  if (!sample.valid) return;
+  if (!config_.use_gnss || !sample.valid) return;
   FuseVelocity(sample.velocity_m_s.z(), sample.speed_accuracy_m_s * sample.speed_accuracy_m_s, &status_.gnss);
 }
 

@@ -36,8 +36,13 @@ struct PaperEkfConfig {
   double innovation_gate_sigma = 5.0;      ///< Gate on |innovation| / sqrt(S).
   double barometer_noise_std_m = 0.08;     ///< Assumed baro altitude noise sigma_b [m] (field notes).
   /// Fuse barometer differentials (off by default: the paper's flight code
-  /// used range and accelerometer only; GNSS is fused whenever samples come).
+  /// used range and accelerometer only).
   bool use_barometer = false;
+  /// Fuse GNSS vertical velocity (off by default: the paper's flight fused
+  /// range and accelerometer, and the fix arrives 120 ms late while this
+  /// filter has no delay compensation, so during a climb it pulls the
+  /// velocity toward a stale value).
+  bool use_gnss = false;
   double initial_velocity_std_m_s = 0.1;   ///< Initial sqrt(P) [m/s].
   /// Cut-off of the first-order low-pass on the vertical acceleration used by
   /// the cascade's inner derivative term [Hz].
@@ -51,6 +56,7 @@ struct PaperEkfConfig {
     visitor.Optional("innovation_gate_sigma", innovation_gate_sigma);
     visitor.Optional("barometer_noise_std_m", barometer_noise_std_m);
     visitor.Optional("use_barometer", use_barometer);
+    visitor.Optional("use_gnss", use_gnss);
     visitor.Optional("initial_velocity_std_m_s", initial_velocity_std_m_s);
     visitor.Optional("acceleration_filter_cutoff_hz", acceleration_filter_cutoff_hz);
   }

@@ -62,6 +62,7 @@ namespace {
 TEST(PaperEkfAidSourcesTest, GivenSteadyClimbWhenOnlyBaroAndGnssIncrementsThenVelocityConverges) {
   PaperEkfConfig config;
   config.use_barometer = true;
+  config.use_gnss = true;
   config.initial_velocity_std_m_s = 2.0;  // the start is unknown to the filter
   PaperVerticalVelocityEkf filter(config, 9.81);
   filter.Reset(0.0);
@@ -86,6 +87,16 @@ TEST(PaperEkfAidSourcesTest, GivenSteadyClimbWhenOnlyBaroAndGnssIncrementsThenVe
   filter.FuseGnss(gnss);
   EXPECT_NEAR(filter.estimate().vertical_velocity_m_s, 1.0, 0.002);
   EXPECT_EQ(filter.status().gnss.fused_count, 1);
+}
+
+TEST(PaperEkfAidSourcesTest, GivenDefaultConfigThenGnssIsNotFused) {
+  PaperVerticalVelocityEkf filter(PaperEkfConfig{}, 9.81);
+  vehicle::GnssSample gnss;
+  gnss.valid = true;
+  gnss.velocity_m_s = Eigen::Vector3d(0.0, 0.0, 1.0);
+  filter.FuseGnss(gnss);
+  EXPECT_EQ(filter.status().gnss.fused_count, 0);
+  EXPECT_DOUBLE_EQ(filter.estimate().vertical_velocity_m_s, 0.0);
 }
 
 }  // namespace
