@@ -89,8 +89,13 @@ int ReportCommand(const std::vector<std::string>& arguments) {
         const campaigns::VariantSpec* variant = spec.FindVariant(variant_name);
         if (variant == nullptr) throw results::InputError(directory + ": variant " + variant_name + " not in the spec");
         for (const results::FlightRow* row : WorstFlights(table, variant_name, worst)) {
+          // The flight's own drawn dispersions, as `run` flew it.
+          const int index = static_cast<int>(row->flight);  // < CampaignSpec::kMaxFlights
+          const campaigns::FlightSetup setup =
+              campaigns::PrepareFlight(spec, *variant, index, campaigns::DrawParameters(spec, index));
+          if (!setup.problems.empty()) continue;  // recorded as an infrastructure error: nothing to trace
           results::FlightTrace trace;
-          campaigns::FlyFlight(variant->scenario, {table.seed, static_cast<std::uint64_t>(row->flight)}, &trace);
+          campaigns::FlyFlight(setup.scenario, {table.seed, static_cast<std::uint64_t>(row->flight)}, &trace);
           const auto clearance = row->metrics.find("min_clearance_m");
           std::string reason = row->outcome;
           if (clearance != row->metrics.end() && std::isfinite(clearance->second)) {
