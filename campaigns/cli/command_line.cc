@@ -3,6 +3,7 @@
 #include "campaigns/cli/commands.h"
 
 #include <charconv>
+#include <cmath>
 
 namespace ridgeline::cli {
 
@@ -56,6 +57,17 @@ long long CommandLine::Integer(const std::string& name, long long fallback, long
   if (result.ec != std::errc() || result.ptr != text->data() + text->size() || value < low || value > high) {
     throw UsageError("--" + name + " expects an integer in [" + std::to_string(low) + ", " +
                      std::to_string(high) + "], found \"" + *text + "\"");
+  }
+  return value;
+}
+
+std::optional<double> CommandLine::Real(const std::string& name) const {
+  const auto text = Value(name);
+  if (!text) return std::nullopt;
+  double value = 0.0;
+  const auto result = std::from_chars(text->data(), text->data() + text->size(), value);
+  if (result.ec != std::errc() || result.ptr != text->data() + text->size() || !std::isfinite(value)) {
+    throw UsageError("--" + name + " expects a number, found \"" + *text + "\"");
   }
   return value;
 }

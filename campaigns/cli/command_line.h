@@ -32,6 +32,9 @@ class CommandLine {
   /// Integer value of option `name` in [low, high], or `fallback` if absent.
   /// @throws UsageError naming the option for a malformed or out-of-range value.
   long long Integer(const std::string& name, long long fallback, long long low, long long high) const;
+  /// Finite number given to option `name`, or nullopt if absent.
+  /// @throws UsageError naming the option for a malformed value.
+  std::optional<double> Real(const std::string& name) const;
 
  private:
   std::vector<std::string> positionals_;

@@ -3,6 +3,7 @@
 
 #include "campaigns/atomic_file.h"
 #include "campaigns/cli/command_line.h"
+#include "campaigns/cli/table_options.h"
 #include "campaigns/cli/commands.h"
 #include "results/flight_table_loader.h"
 #include "results/gates.h"
@@ -15,15 +16,7 @@ int GateCommand(const std::vector<std::string>& arguments) {
   const std::string directory = line.positionals()[0];
   std::vector<results::GateResult> evaluated;
   try {
-    results::FlightTableOptions options;
-    if (const auto floor = line.Value("floor")) {
-      try {
-        options.floor_clearance_m = std::stod(*floor);
-        options.floor_given = true;
-      } catch (const std::exception&) {
-        throw UsageError("--floor expects a number of metres, got \"" + *floor + "\"");
-      }
-    }
+    const results::FlightTableOptions options = TableOptions(line);
     const results::FlightTable table = results::LoadFlightTable(directory, options);
     nlohmann::json gates_json;
     std::string source;

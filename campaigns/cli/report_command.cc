@@ -7,6 +7,7 @@
 #include "campaigns/atomic_file.h"
 #include "campaigns/campaign_spec.h"
 #include "campaigns/cli/command_line.h"
+#include "campaigns/cli/table_options.h"
 #include "campaigns/cli/commands.h"
 #include "campaigns/flight_simulation.h"
 #include "results/campaign_statistics.h"
@@ -54,15 +55,7 @@ int ReportCommand(const std::vector<std::string>& arguments) {
   if (const char* environment = std::getenv("RIDGELINE_REPORT_ASSETS")) assets_directory = environment;
   if (const auto assets = line.Value("assets")) assets_directory = *assets;
   try {
-    results::FlightTableOptions options;
-    if (const auto floor = line.Value("floor")) {
-      try {
-        options.floor_clearance_m = std::stod(*floor);
-        options.floor_given = true;
-      } catch (const std::exception&) {
-        throw UsageError("--floor expects a number of metres, got \"" + *floor + "\"");
-      }
-    }
+    const results::FlightTableOptions options = TableOptions(line);
     const results::ReportAssets assets = results::LoadReportAssets(assets_directory);
     const results::FlightTable table = results::LoadFlightTable(directory, options);
     const results::CampaignStatistics statistics = results::ComputeCampaignStatistics(table);
