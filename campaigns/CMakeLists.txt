@@ -10,6 +10,7 @@ add_library(ridgeline_campaigns
   record_store.cc
   shard_selection.cc
   campaign_merge.cc
+  nonlinear_loop_tuning.cc
   flight_replay.cc
   flight_simulation.cc
   scenario_spec.cc

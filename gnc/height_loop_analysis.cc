@@ -216,17 +216,7 @@ AttenuationTuning TuneByAttenuation(const TransferFunction& plant, double target
                     FormatValue(target_decay_ratio) + " within 5%";
     return tuning;
   }
-  tuning.found = true;
-  tuning.proportional_gain = ks;
-  tuning.decay_ratio = m.decay_ratio;
-  tuning.period_s = m.period_s;
-  tuning.first_peak_time_s = m.first_peak_time_s;
-  // Table 2 (delta = 1/K): P delta_s; PI 1.2 delta_s; PID 0.8 delta_s.
-  tuning.p = Gains(ks, 0.0, 0.0);
-  tuning.pi = Gains(ks / 1.2, 0.5 * m.period_s, 0.0);
-  tuning.pid = Gains(ks / 0.8, 0.3 * m.period_s, 0.1 * m.period_s);
-  tuning.pi_from_rise = Gains(ks / 1.2, 2.0 * m.first_peak_time_s, 0.0);
-  tuning.pid_from_rise = Gains(ks / 0.8, 1.2 * m.first_peak_time_s, 0.4 * m.first_peak_time_s);
+  ApplyAttenuationRules(ks, m.decay_ratio, m.period_s, m.first_peak_time_s, &tuning);
   return tuning;
 }
 
@@ -271,14 +261,34 @@ ZieglerNicholsTuning TuneByZieglerNichols(const TransferFunction& plant) {
     tuning.reason = "the loop loses stability through a real pole: no oscillation period";
     return tuning;
   }
-  const double tu = 2.0 * kPi / omega;
-  tuning.found = true;
-  tuning.ultimate_gain = ku;
-  tuning.ultimate_period_s = tu;
-  tuning.p = Gains(0.5 * ku, 0.0, 0.0);
-  tuning.pi = Gains(0.45 * ku, tu / 1.2, 0.0);
-  tuning.pid = Gains(0.6 * ku, 0.5 * tu, 0.125 * tu);
+  ApplyZieglerNicholsRules(ku, 2.0 * kPi / omega, &tuning);
   return tuning;
+}
+
+void ApplyAttenuationRules(double proportional_gain, double decay_ratio, double period_s,
+                           double first_peak_time_s, AttenuationTuning* tuning) {
+  const double ks = proportional_gain;
+  tuning->found = true;
+  tuning->proportional_gain = ks;
+  tuning->decay_ratio = decay_ratio;
+  tuning->period_s = period_s;
+  tuning->first_peak_time_s = first_peak_time_s;
+  // Table 2 (delta = 1/K): P delta_s; PI 1.2 delta_s; PID 0.8 delta_s.
+  tuning->p = Gains(ks, 0.0, 0.0);
+  tuning->pi = Gains(ks / 1.2, 0.5 * period_s, 0.0);
+  tuning->pid = Gains(ks / 0.8, 0.3 * period_s, 0.1 * period_s);
+  tuning->pi_from_rise = Gains(ks / 1.2, 2.0 * first_peak_time_s, 0.0);
+  tuning->pid_from_rise = Gains(ks / 0.8, 1.2 * first_peak_time_s, 0.4 * first_peak_time_s);
+}
+
+void ApplyZieglerNicholsRules(double ultimate_gain, double ultimate_period_s, ZieglerNicholsTuning* tuning) {
+  const double ku = ultimate_gain, tu = ultimate_period_s;
+  tuning->found = true;
+  tuning->ultimate_gain = ku;
+  tuning->ultimate_period_s = tu;
+  tuning->p = Gains(0.5 * ku, 0.0, 0.0);
+  tuning->pi = Gains(0.45 * ku, tu / 1.2, 0.0);
+  tuning->pid = Gains(0.6 * ku, 0.5 * tu, 0.125 * tu);
 }
 
 }  // namespace ridgeline::gnc

@@ -101,6 +101,12 @@ struct AttenuationTuning {
 /// Table 2.
 AttenuationTuning TuneByAttenuation(const TransferFunction& plant, double target_decay_ratio = 0.25);
 
+/// Fills `tuning`'s K_s, T_s, t_r and the Table 2 gains from a measured P-only
+/// experiment (delta = 1/K): P delta_s; PI 1.2 delta_s, Ti 0.5 T_s (or 2 t_r);
+/// PID 0.8 delta_s, Ti 0.3 T_s (or 1.2 t_r), Td 0.1 T_s (or 0.4 t_r). Sets found.
+void ApplyAttenuationRules(double proportional_gain, double decay_ratio, double period_s,
+                           double first_peak_time_s, AttenuationTuning* tuning);
+
 /// Result of the Ziegler-Nichols ultimate-sensitivity method.
 struct ZieglerNicholsTuning {
   bool found = false;
@@ -115,5 +121,9 @@ struct ZieglerNicholsTuning {
 /// Finds K_u by bisection on the largest real part of the P-only
 /// closed-loop poles, then applies the classic Ziegler-Nichols table.
 ZieglerNicholsTuning TuneByZieglerNichols(const TransferFunction& plant);
+
+/// Fills `tuning` from K_u and T_u [s] with the classic Ziegler-Nichols table
+/// (P 0.5 K_u; PI 0.45 K_u, Ti T_u / 1.2; PID 0.6 K_u, Ti T_u / 2, Td T_u / 8). Sets found.
+void ApplyZieglerNicholsRules(double ultimate_gain, double ultimate_period_s, ZieglerNicholsTuning* tuning);
 
 }  // namespace ridgeline::gnc
