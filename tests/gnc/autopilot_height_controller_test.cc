@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace ridgeline::gnc {
@@ -43,6 +44,43 @@ TEST(AutopilotHeightControllerTest, GivenHeavierVehicleWhenHoveringThenHoverThru
   Fly(&controller, actual, 1.0, 30.0, &flight);
   EXPECT_NEAR(controller.hover_thrust_n(), actual * 9.81, 0.02 * actual * 9.81);
   EXPECT_NEAR(flight.height, 1.0, 0.01);
+}
+
+/// Largest |T_h - m g| / (m g) while the vehicle answers a 0.48 m step
+/// after 8 s of hover (the estimator settled, as over the carton box).
+/// The rotors lag as in the vehicle model: Omega' = (Omega_cmd - Omega) / Tm,
+/// Tm = 0.153 s, thrust 4 cT Omega^2 (a first-order thrust lag only for small steps).
+double HoverThrustExcursion(const AutopilotHeightConfig& config) {
+  const double mass = 1.12, lag = 0.153, dt = 1e-3, ct = 1.394e-7;
+  AutopilotHeightController controller(config, Limits(mass));
+  Flight flight;
+  double omega = std::sqrt(mass * 9.81 / (4.0 * ct)), worst = 0.0;
+  for (int k = 0; k < 11000; ++k) {
+    HeightEstimate estimate;
+    estimate.height_above_ground_m = flight.height;
+    estimate.vertical_velocity_m_s = flight.velocity;
+    estimate.vertical_acceleration_m_s2 = flight.acceleration;
+    const bool stepped = k >= 8000;
+    const HeightCommand command = controller.Update(stepped ? 1.48 : 1.0, estimate, dt);
+    const double omega_command = std::sqrt(command.collective_thrust_n / (4.0 * ct));
+    omega += (omega_command - omega) * (1.0 - std::exp(-dt / lag));
+    flight.acceleration = 4.0 * ct * omega * omega / mass - 9.81;
+    flight.velocity += flight.acceleration * dt;
+    flight.height += flight.velocity * dt;
+    if (stepped) worst = std::max(worst, std::abs(controller.hover_thrust_n() / (mass * 9.81) - 1.0));
+  }
+  return worst;
+}
+
+TEST(AutopilotHeightControllerTest, GivenMotorLagWhenStepInHeightThenHoverThrustEstimateStaysAtTheWeight) {
+  // Given the true mass (nothing to learn) and a thrust lagging its command by 0.153 s,
+  AutopilotHeightConfig config;
+  // when the estimator models the lag (default), the estimate stays within 0.2% of m g;
+  EXPECT_LT(HoverThrustExcursion(config), 0.002);
+  // comparing the raw command with the acceleration instead (PX4's model, for
+  // fast motors) reads the lag as a hover-thrust change of over 1%.
+  config.hover_thrust.thrust_time_constant_s = 0.0;
+  EXPECT_GT(HoverThrustExcursion(config), 0.01);
 }
 
 TEST(AutopilotHeightControllerTest, GivenLargeStepThenVelocitySetpointRespectsClimbLimit) {
