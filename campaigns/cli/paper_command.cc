@@ -14,6 +14,7 @@
 #include "campaigns/cli/command_line.h"
 #include "campaigns/cli/commands.h"
 #include "campaigns/flight_simulation.h"
+#include "campaigns/nonlinear_loop_tuning.h"
 #include "gnc/cascade_height_controller.h"
 #include "gnc/height_loop_analysis.h"
 #include "gnc/single_loop_height_controller.h"
@@ -99,10 +100,34 @@ gnc::StepResponseMetrics NonlinearStep(const campaigns::CampaignSpec& spec, cons
 
 nlohmann::json Number(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr); }
 
-std::string Cell(double value) {
+/// The attenuation method on the cascade's inner loop and Ziegler-Nichols on
+/// its outer loop, flown on the variant's vehicle (campaigns/nonlinear_loop_tuning.h)
+/// beside the linear model of the same vehicle.
+struct VehicleTuning {
+  campaigns::NonlinearAttenuationResult inner;
+  campaigns::NonlinearZieglerNicholsResult outer;
+};
+
+VehicleTuning TuneVehicle(const campaigns::ScenarioSpec& scenario) {
+  campaigns::NonlinearTuningPlant plant;
+  plant.vehicle = scenario.vehicle;
+  plant.attitude = scenario.gnc.attitude;
+  plant.mixer = scenario.gnc.mixer.Priority();
+  plant.thrust_gain_n = scenario.gnc.height.thrust_gain_n;
+  plant.cascade = scenario.gnc.height.cascade;
+  const campaigns::NonlinearTuningConfig config;
+  VehicleTuning tuning;
+  plant.loop = gnc::TuningLoop::kInner;
+  tuning.inner = campaigns::TuneByAttenuationOnVehicle(plant, config, 0.25);
+  plant.loop = gnc::TuningLoop::kOuter;
+  tuning.outer = campaigns::TuneByZieglerNicholsOnVehicle(plant, config);
+  return tuning;
+}
+
+std::string Cell(double value, int decimals = 3) {
   if (!std::isfinite(value)) return "-";
   char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.3f", value);
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
   return buffer;
 }
 
@@ -139,9 +164,13 @@ int PaperCommand(const std::vector<std::string>& arguments) {
   AdjustmentRange pid_range, cascade_range;
   gnc::StepResponseMetrics pid_nonlinear, cascade_nonlinear;
   int flights = 0;
+  VehicleTuning vehicle_tuning;
   const std::string spec_path = line.Value("spec").value_or("campaigns/specs/carton_box.json");
   if (fly) {
     const campaigns::CampaignSpec spec = campaigns::LoadCampaignSpec(spec_path);
+    const campaigns::VariantSpec* cascade_variant = spec.FindVariant("cascade");
+    if (cascade_variant == nullptr) throw UsageError("the spec has no variant \"cascade\"");
+    vehicle_tuning = TuneVehicle(cascade_variant->scenario);
     pid_nonlinear = NonlinearStep(spec, "pid");
     cascade_nonlinear = NonlinearStep(spec, "cascade");
     flights = static_cast<int>(line.Integer("flights", spec.flights, 1, 10000));
@@ -181,6 +210,26 @@ int PaperCommand(const std::vector<std::string>& arguments) {
           {"definitions", "full simulation flown off a 3 m platform at 3 m set clearance; y = (c + 3 - clearance) / 3, y_f = 1"},
           {"pid", StepMetricsJson(pid_nonlinear)},
           {"cascade", StepMetricsJson(cascade_nonlinear)}};
+      const auto& inner = vehicle_tuning.inner;
+      const auto& outer = vehicle_tuning.outer;
+      out["tuning_on_vehicle"] = {
+          {"definitions", "P-only experiments on the 6-DOF vehicle of the cascade variant (true feedback, 1 kHz, "
+                          "step with a 2% thrust kick); linear = G_v, G_h with the vehicle's m, Tm and K"},
+          {"inner_attenuation", {{"found", inner.tuning.found},
+                                 {"reason", inner.tuning.reason},
+                                 {"proportional_gain", inner.tuning.proportional_gain},
+                                 {"decay_ratio", Number(inner.tuning.decay_ratio)},
+                                 {"period_s", inner.tuning.period_s},
+                                 {"pid", {{"kp", inner.tuning.pid.kp}, {"ti_s", inner.tuning.pid.ti_s}, {"td_s", inner.tuning.pid.td_s}}},
+                                 {"linear_proportional_gain", inner.linear.proportional_gain},
+                                 {"linear_period_s", inner.linear.period_s}}},
+          {"outer_ziegler_nichols", {{"found", outer.tuning.found},
+                                     {"reason", outer.tuning.reason},
+                                     {"ultimate_gain", outer.tuning.ultimate_gain},
+                                     {"ultimate_period_s", outer.tuning.ultimate_period_s},
+                                     {"pid", {{"kp", outer.tuning.pid.kp}, {"ti_s", outer.tuning.pid.ti_s}, {"td_s", outer.tuning.pid.td_s}}},
+                                     {"linear_ultimate_gain", outer.linear.ultimate_gain},
+                                     {"linear_ultimate_period_s", outer.linear.ultimate_period_s}}}};
       out["carton_box"] = {{"spec", spec_path}, {"flights_per_controller", flights},
                            {"pid", range_json(pid_range, 1.13, 1.66)},
                            {"cascade", range_json(cascade_range, 0.43, 0.75)}};
@@ -239,6 +288,21 @@ int PaperCommand(const std::vector<std::string>& arguments) {
                   [](const M& m) { return m.settling_time_2_percent_s; });
     nonlinear_row("settling ts 5% [s]", kPaperPid.settling_time_s, kPaperCascade.settling_time_s,
                   [](const M& m) { return m.settling_time_5_percent_s; });
+    const auto& inner = vehicle_tuning.inner;
+    const auto& outer = vehicle_tuning.outer;
+    std::cout << "\nTuning on the vehicle (P-only experiments on the 6-DOF model, 1 kHz, true feedback) beside\n"
+                 "the linear model of the same vehicle (m 1.12 kg)\n";
+    std::printf("%-34s %11s %11s %11s\n", "", "vehicle", "linear", "paper");
+    std::printf("%-34s %11s %11s %11s\n", "inner 4:1 gain K_s", Cell(inner.tuning.proportional_gain, 5).c_str(),
+                Cell(inner.linear.proportional_gain, 5).c_str(), "-");
+    std::printf("%-34s %11s %11s %11s\n", "inner 4:1 period T_s [s]", Cell(inner.tuning.period_s).c_str(),
+                Cell(inner.linear.period_s).c_str(), "-");
+    std::printf("%-34s %11s %11s %11s\n", "inner PID Kp (Table 2)", Cell(inner.tuning.pid.kp, 5).c_str(),
+                Cell(inner.linear.pid.kp, 5).c_str(), "0.037975");
+    std::printf("%-34s %11s %11s %11s\n", "outer ultimate gain K_u", Cell(outer.tuning.ultimate_gain).c_str(),
+                Cell(outer.linear.ultimate_gain).c_str(), "-");
+    std::printf("%-34s %11s %11s %11s\n", "outer ultimate period T_u [s]", Cell(outer.tuning.ultimate_period_s).c_str(),
+                Cell(outer.linear.ultimate_period_s).c_str(), "-");
     std::cout << "\nCarton box (" << spec_path << ", " << flights << " flights per controller, one crossing each)\n";
     std::printf("%-9s %7s %8s %18s %8s %18s %8s\n", "control", "events", "settled", "adjustment [s]", "mean", "paper [s]",
                 "crashed");

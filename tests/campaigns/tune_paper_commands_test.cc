@@ -42,6 +42,28 @@ TEST(TunePaperCommandsTest, TuneSingleLoopExplainsWhyNoGainExists) {
   EXPECT_EQ(RunTool("tune --loop sideways").exit_code, 64);
 }
 
+TEST(TunePaperCommandsTest, TuneOnTheVehiclePrintsItsGainsBesideTheLinearModel) {
+  const Result result = RunTool("tune --plant nonlinear --loop inner");
+  ASSERT_EQ(result.exit_code, 0) << result.out;
+  const nlohmann::json json = nlohmann::json::parse(result.out);
+  EXPECT_EQ(json["plant"]["model"], "nonlinear");
+  EXPECT_NEAR(json["p_only"]["decay_ratio"].get<double>(), 0.25, 0.0125);
+  EXPECT_TRUE(json["linear"]["p_only"]["found"].get<bool>());
+  EXPECT_DOUBLE_EQ(json["spec_override"]["gnc.height.cascade.inner"]["kp"].get<double>(),
+                   json["gains"]["kp"].get<double>());
+}
+
+TEST(TunePaperCommandsTest, TuneOnTheVehicleRefusesLinearOnlyOptionsAndUnknownVariants) {
+  EXPECT_EQ(RunTool("tune --plant nonlinear --mass-kg 1.2").exit_code, 64);
+  EXPECT_EQ(RunTool("tune --plant nonlinear --derivative error").exit_code, 64);
+  EXPECT_EQ(RunTool("tune --plant sideways").exit_code, 64);
+  EXPECT_EQ(RunTool("tune --spec x.json").exit_code, 64);
+  const Result unknown = RunTool("tune --plant nonlinear --spec " RIDGELINE_SOURCE_DIR
+                                 "/campaigns/specs/carton_box.json --variant nope", true);
+  EXPECT_EQ(unknown.exit_code, 64);
+  EXPECT_NE(unknown.out.find("unknown variant \"nope\""), std::string::npos) << unknown.out;
+}
+
 TEST(TunePaperCommandsTest, PaperJsonWithoutFlightsHasTable3BesideThePaper) {
   const Result result = RunTool("paper --json --no-flights");
   ASSERT_EQ(result.exit_code, 0) << result.out;
