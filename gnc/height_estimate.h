@@ -2,6 +2,9 @@
 /// @file
 /// What a height estimator publishes to the height controllers and the results.
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
 namespace ridgeline::gnc {
 
 /// Vertical-channel estimate, world ENU (up positive).
@@ -16,6 +19,16 @@ struct HeightEstimate {
   /// Estimated altitude, world z [m], when the estimator has one (nav_ekf).
   double altitude_m = 0.0;
   bool altitude_valid = false;  ///< True when altitude_m is an estimate.
+};
+
+/// Full navigation estimate of an estimator with attitude, velocity and
+/// position states (nav_ekf); the attitude and track loops fly on it.
+struct NavigationEstimate {
+  Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();  ///< Body FLU -> world ENU.
+  Eigen::Vector3d velocity_m_s = Eigen::Vector3d::Zero();        ///< World ENU [m/s].
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();          ///< World ENU [m].
+  /// Gyro rate minus the estimated gyro bias, body FLU [rad/s].
+  Eigen::Vector3d angular_velocity_rad_s = Eigen::Vector3d::Zero();
 };
 
 /// Per-aid-source fusion diagnostics (PX4 EKF2's estimator_aid_source style).

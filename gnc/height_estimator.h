@@ -10,6 +10,7 @@
 /// published in the source's AidSourceStatus.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <string>
 
 #include "gnc/height_estimate.h"
@@ -28,6 +29,7 @@ struct EstimatorStatus {
   AidSourceStatus gnss;
   AidSourceStatus magnetometer;
   long terrain_resets = 0;      ///< Terrain-state resets (accepted terrain steps).
+  long range_stuck_rejections = 0;  ///< Range samples rejected as stuck (unchanged while moving).
   /// Kinematic consistency of range rate against the vertical velocity
   /// (low-passed test ratio, 1 s time constant); > 1 flags inconsistency.
   double range_kinematic_test_ratio = 0.0;
@@ -36,13 +38,24 @@ struct EstimatorStatus {
 class HeightEstimator {
  public:
   virtual ~HeightEstimator() = default;
-  /// Prediction from one IMU sample; `body_to_world` rotates the specific force.
+  /// Prediction from one IMU sample; `body_to_world` rotates the specific
+  /// force of estimators without an attitude state (nav_ekf uses its own).
   virtual void Predict(const vehicle::ImuSample& imu, const Eigen::Matrix3d& body_to_world, double dt_s) = 0;
-  /// Range aid; `cos_tilt` = body z . world z at the sample.
+  /// Range aid; `cos_tilt` = body z . world z at the sample (the caller
+  /// passes the estimator's own tilt when it has a navigation estimate).
   virtual void FuseRange(const vehicle::RangeSample& range, double cos_tilt) = 0;
   virtual void FuseBarometer(const vehicle::BarometerSample& /*sample*/) {}
   virtual void FuseGnss(const vehicle::GnssSample& /*sample*/) {}
   virtual void FuseMagnetometer(const vehicle::MagnetometerSample& /*sample*/) {}
+  /// Hands over the launch state of a flight (position and velocity world
+  /// ENU [m], [m/s], attitude body -> world) to an estimator with navigation
+  /// states, with the uncertainty of its configuration; others ignore it.
+  virtual void InitialiseNavigation(const Eigen::Vector3d& /*position_m*/, const Eigen::Vector3d& /*velocity_m_s*/,
+                                    const Eigen::Quaterniond& /*attitude*/) {}
+  /// Navigation estimate (attitude, velocity, position, rate), or nullptr for
+  /// estimators of the vertical channel only (paper_ekf, raw_range). The
+  /// pointer stays valid for the estimator's life and follows every update.
+  virtual const NavigationEstimate* navigation() const { return nullptr; }
   virtual const HeightEstimate& estimate() const = 0;
   virtual const EstimatorStatus& status() const = 0;
   virtual std::string name() const = 0;
