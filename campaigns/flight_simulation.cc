@@ -94,6 +94,14 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
   state.motor_speed_rad_s.fill(model.HoverMotorSpeed());
   vehicle::VehicleInputs inputs;
   inputs.motor_speed_command_rad_s = state.motor_speed_rad_s;
+  // An estimator with navigation states (nav_ekf) gets the launch state from
+  // the mission (track start, speed, heading) and from then on only sensors;
+  // the attitude and track loops fly on its estimate. The others keep the
+  // true attitude and position there (the paper's ideal flight controller).
+  estimator.InitialiseNavigation(
+      track.start_m, Eigen::Vector3d(std::cos(track.heading_rad), std::sin(track.heading_rad), 0.0) * track.speed_m_s,
+      Eigen::Quaterniond(Eigen::AngleAxisd(track.heading_rad, Eigen::Vector3d::UnitZ())));
+  const gnc::NavigationEstimate* const navigation = estimator.navigation();
 
   const Eigen::Vector3d collision_half_extents(model.collision_half_extents_m[0],
                                                model.collision_half_extents_m[1],
@@ -117,7 +125,9 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
     state.time_s = static_cast<double>(k) * dt;
     const double time = state.time_s;
     const Eigen::Matrix3d rotation = state.attitude.toRotationMatrix();
-    const double cos_tilt = rotation(2, 2);
+    // Tilt for the estimator and the height loop: its own estimate when it has one.
+    const double cos_tilt =
+        navigation != nullptr ? navigation->attitude.toRotationMatrix()(2, 2) : rotation(2, 2);
 
     if (rangefinder.Due(time)) range_delay.Push(rangefinder.Sample(state, map), time + sensors.rangefinder.latency_s);
     const bool range_due = range_delay.Pop(time, &last_range);
@@ -153,13 +163,16 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
     vehicle::ImuSample imu_sample;
     if (imu_delay.Pop(time, &imu_sample)) {
       const double imu_dt = have_imu ? time - last_imu_time : imu.period_s();
-      estimator.Predict(imu_sample, rotation, imu_dt);
+      estimator.Predict(imu_sample, navigation != nullptr ? navigation->attitude.toRotationMatrix() : rotation, imu_dt);
       fuse_aids();
 
       const Eigen::Quaterniond attitude_setpoint =
-          track_controller.Update(track, state.position_m, state.velocity_m_s);
+          navigation != nullptr ? track_controller.Update(track, navigation->position_m, navigation->velocity_m_s)
+                                : track_controller.Update(track, state.position_m, state.velocity_m_s);
       const Eigen::Vector3d torque =
-          attitude_controller.Update(attitude_setpoint, state.attitude, imu_sample.angular_velocity_rad_s, imu_dt);
+          navigation != nullptr
+              ? attitude_controller.Update(attitude_setpoint, navigation->attitude, navigation->angular_velocity_rad_s, imu_dt)
+              : attitude_controller.Update(attitude_setpoint, state.attitude, imu_sample.angular_velocity_rad_s, imu_dt);
       gnc::HeightEstimate controller_estimate = estimator.estimate();
       controller_estimate.cos_tilt = cos_tilt;
       // Altitude for the setpoint modes: the estimator's (nav_ekf), else the true altitude.
