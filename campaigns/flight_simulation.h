@@ -13,9 +13,12 @@
 ///   3. the trace records the step; the crash check tests the vehicle's
 ///      collision box against the exact world;
 ///   4. RK4 advances the state.
-/// This version flies attitude and horizontal loops on the true attitude and
-/// position (gyro rates for the rate loop); the height loop uses only the
-/// rangefinder, accelerometer and the paper's EKF.
+/// With an estimator that has a navigation estimate (nav_ekf) the attitude
+/// and track loops fly on it and the estimator sees only sensors (plus the
+/// mission's launch state once); with paper_ekf and raw_range they fly on
+/// the true attitude and position (gyro rates for the rate loop), the
+/// paper's ideal flight controller. The height loop always uses the
+/// estimator's HeightEstimate.
 
 #include <cstdint>
 #include <optional>
