@@ -5,6 +5,7 @@ add_library(ridgeline_campaigns
   campaign_runner.cc
   campaign_spec.cc
   dispersion.cc
+  divergence_monitor.cc
   flight_deadline.cc
   progress_reporter.cc
   record_store.cc
@@ -27,6 +28,7 @@ add_executable(ridgeline
   cli/fly_command.cc
   cli/gate_command.cc
   cli/merge_command.cc
+  cli/output_guard.cc
   cli/paper_command.cc
   cli/replay_command.cc
   cli/report_command.cc

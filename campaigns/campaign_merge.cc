@@ -28,6 +28,7 @@ MergeSummary MergeShards(const std::vector<std::string>& shards, const std::stri
   }
   auto unsharded = [](nlohmann::json manifest) {
     manifest.erase("shard");
+    manifest.erase(results::kManifestChecksumKey);
     return manifest;
   };
   const nlohmann::json reference = unsharded(stores[0].manifest());
@@ -110,7 +111,7 @@ MergeSummary MergeShards(const std::vector<std::string>& shards, const std::stri
     fs::create_directories(root / "flights" / variant, error);
     if (error) throw MergeError((root / "flights" / variant).string() + ": cannot create: " + error.message());
   }
-  WriteFileAtomically((root / "manifest.json").string(), reference.dump(2) + "\n");
+  WriteFileAtomically((root / "manifest.json").string(), SealManifest(reference).dump(2) + "\n");
   MergeSummary summary;
   summary.directories = static_cast<int>(stores.size());
   for (std::size_t v = 0; v < stores[0].variants().size(); ++v) {

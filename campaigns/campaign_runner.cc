@@ -66,7 +66,7 @@ nlohmann::json MakeManifest(const CampaignSpec& spec, int flights, const std::ve
   if (shard.count > 1) manifest["shard"] = {{"index", shard.index}, {"count", shard.count}};
   if (dry_run) manifest["dry_run"] = true;
   manifest["spec"] = resolved;
-  return manifest;
+  return SealManifest(std::move(manifest));
 }
 
 nlohmann::json FlyRecord(const CampaignSpec& spec, const VariantSpec& variant, int index, int max_attempts,
@@ -138,7 +138,9 @@ void VariantSummaryAccumulator::Add(const nlohmann::json& record) {
   crashed_ += outcome == "crashed";
   diverged_ += outcome == "diverged";
   errors_ += outcome == "infrastructure_error";
-  if (outcome == "infrastructure_error") return;
+  if (outcome == "diverged") ++divergence_reasons_[result.value("divergence", std::string("non_finite"))];
+  // Counted above; a diverged or unflown flight's numbers are no statistic.
+  if (outcome == "infrastructure_error" || outcome == "diverged") return;
   if (result["min_clearance_m"].is_number()) min_clearance_.Add(result["min_clearance_m"].get<double>());
   for (const nlohmann::json& event : result["events"]) {
     ++events_;
@@ -159,6 +161,8 @@ nlohmann::json VariantSummaryAccumulator::ToJson() const {
   summary["crashed"] = crashed_;
   summary["diverged"] = diverged_;
   summary["infrastructure_errors"] = errors_;
+  summary["divergence_reasons"] = nlohmann::json::object();
+  for (const auto& [reason, count] : divergence_reasons_) summary["divergence_reasons"][reason] = count;
   summary["events"] = events_;
   summary["unsettled_events"] = unsettled_;
   summary["adjustment_time_s"] = adjustment_all_.ToJson();
@@ -218,9 +222,12 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
   const fs::path root(options.output_directory);
   std::error_code error;
   const bool has_manifest = fs::exists(root / "manifest.json", error);
+  // A run killed before its manifest was written left nothing to keep:
+  // --resume of an absent or empty directory is a fresh start.
+  const bool resume = options.resume && !(!has_manifest && (!fs::exists(root, error) || fs::is_empty(root, error)));
   if (fs::exists(root, error)) {
     if (!fs::is_directory(root, error)) throw std::runtime_error(root.string() + ": exists and is not a directory");
-    if (options.resume) {
+    if (resume) {
       if (!has_manifest) throw std::runtime_error(root.string() + ": nothing to resume (no manifest.json)");
       const std::string existing = ReadWholeFile(root / "manifest.json");
       if (existing != manifest_text) {
@@ -231,6 +238,7 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
         }
         std::string differing;
         for (const auto& [key, value] : manifest.items()) {
+          if (key == results::kManifestChecksumKey) continue;
           if (!old_manifest.contains(key) || old_manifest[key] != value) differing += (differing.empty() ? "" : ", ") + key;
         }
         throw std::runtime_error(root.string() + ": cannot resume: its manifest.json differs from this run's in: " +
@@ -248,12 +256,20 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
         fs::remove(root / "summary.json", error);
         fs::remove(root / "parameters.csv", error);
         fs::remove(root / "manifest.json", error);
+        // And what gate, compare and report derived from it (stale now).
+        for (const char* derived : {"gates.md", "gates.junit.xml", "comparison.json", "comparison.md"}) {
+          fs::remove(root / derived, error);
+        }
+        for (const char* report_file : {"summary.json", "flights.csv", "report.html"}) {
+          fs::remove(root / "report" / report_file, error);
+        }
+        fs::remove(root / "report", error);  // only if nothing else is in it
       }
     }
   }
   fs::create_directories(root, error);
   if (error) throw std::runtime_error(root.string() + ": cannot create: " + error.message());
-  if (!options.resume) WriteFileAtomically((root / "manifest.json").string(), manifest_text);
+  if (!resume) WriteFileAtomically((root / "manifest.json").string(), manifest_text);
 
   CampaignRunSummary run;
   run.flights_per_variant = flights;
@@ -308,7 +324,7 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
   // Resume: keep every record that exists and verifies; anything else is flown again.
   std::vector<unsigned char> stored(total, 0);
   long already = 0;
-  if (options.resume) {
+  if (resume) {
     for (std::size_t job = 0; job < total; ++job) {
       const fs::path path = root / RecordRelativePath(variants[job % variant_count]->name, job_flight(job));
       if (!fs::exists(path, error)) continue;

@@ -14,6 +14,7 @@
 /// shard split or interruptions (--resume).
 
 #include <atomic>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -81,7 +82,9 @@ nlohmann::json FlyRecord(const CampaignSpec& spec, const VariantSpec& variant, i
 /// Record JSON of flight `index` of `variant` (unsealed; FlyRecord with defaults).
 nlohmann::json FlightRecord(const CampaignSpec& spec, const VariantSpec& variant, int index);
 
-/// Streaming aggregate of one variant's records for summary.json.
+/// Streaming aggregate of one variant's records for summary.json: outcome
+/// counts over every flight (diverged ones also by reason); clearance and
+/// adjustment-time ranges over flights that completed or crashed only.
 class VariantSummaryAccumulator {
  public:
   void Add(const nlohmann::json& record);
@@ -96,6 +99,7 @@ class VariantSummaryAccumulator {
   };
   long flights_ = 0, completed_ = 0, crashed_ = 0, diverged_ = 0, errors_ = 0, events_ = 0, unsettled_ = 0;
   Range adjustment_all_, adjustment_up_, adjustment_down_, min_clearance_;
+  std::map<std::string, long> divergence_reasons_;  ///< Diverged flights by reason (divergence_monitor.h).
 };
 
 /// Aggregates the records of one variant (in flight order) for summary.json.

@@ -5,18 +5,17 @@
 #include <sstream>
 
 #include "campaigns/spec_json.h"
+#include "results/safe_name.h"
 
 namespace ridgeline::campaigns {
 namespace {
 
-bool IsSafeName(const std::string& name) {
-  if (name.empty() || name.size() > 64 || name == "." || name == "..") return false;
-  for (const char c : name) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                    c == '_' || c == '-' || c == '.';
-    if (!ok) return false;
-  }
-  return true;
+/// "" or why `name` is no safe file name, for a message at a JSON path.
+std::string NameProblem(const std::string& name) {
+  const std::string problem = results::UnsafeNameProblem(name);
+  return problem.empty() ? "" : "expected a name of 1-64 characters of [A-Za-z0-9_.-] (it names a directory), found " +
+                                    nlohmann::json(name).dump(-1, ' ', true, nlohmann::json::error_handler_t::replace) +
+                                    ", which " + problem;
 }
 
 /// Parses and validates a scenario object; problems go to `diagnostics` under `path`.
@@ -100,9 +99,7 @@ CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string
   };
   if (const auto* node = required("name")) {
     ReadJson(*node, "/name", &diagnostics, spec.name);
-    if (node->is_string() && !IsSafeName(spec.name)) {
-      diagnostics.Add("/name", "expected 1-64 characters of [A-Za-z0-9_.-], found " + DescribeJson(*node));
-    }
+    if (node->is_string() && !NameProblem(spec.name).empty()) diagnostics.Add("/name", NameProblem(spec.name));
   }
   if (const auto* node = required("seed")) ReadJson(*node, "/seed", &diagnostics, spec.seed);
   if (const auto* node = required("flights")) {
@@ -143,10 +140,21 @@ CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string
   } else {
     variants["baseline"] = nlohmann::json::object();
   }
+  if (variants.size() > static_cast<std::size_t>(limits::kMaxVariants)) {
+    diagnostics.Add("/variants", std::to_string(variants.size()) + " variants; the limit is " +
+                                     std::to_string(limits::kMaxVariants) +
+                                     " (limits::kMaxVariants, docs/campaign-spec.md#limits)");
+    ThrowIfAny(diagnostics);
+  }
   for (const auto& [variant_name, overrides] : variants.items()) {
     const std::string path = "/variants/" + variant_name;
-    if (!IsSafeName(variant_name)) {
-      diagnostics.Add(path, "variant names must be 1-64 characters of [A-Za-z0-9_.-]");
+    if (!NameProblem(variant_name).empty()) {
+      std::string pointer = "/variants/";  // JSON-pointer escaped; control bytes shown as '?'
+      for (const char c : variant_name) {
+        pointer += c == '~' ? std::string("~0") : c == '/' ? std::string("~1")
+                 : static_cast<unsigned char>(c) < 0x20 ? std::string("?") : std::string(1, c);
+      }
+      diagnostics.Add(pointer, NameProblem(variant_name));
       continue;
     }
     if (!overrides.is_object()) {
@@ -225,6 +233,13 @@ FlightSetup PrepareFlight(const CampaignSpec& spec, const VariantSpec& variant, 
 CampaignSpec LoadCampaignSpec(const std::string& path) {
   std::ifstream file(path);
   if (!file) throw SpecError({path + ": cannot open the file for reading"});
+  std::error_code size_error;
+  const auto bytes = std::filesystem::file_size(path, size_error);
+  if (!size_error && bytes > static_cast<std::uintmax_t>(limits::kMaxSpecFileBytes)) {
+    throw SpecError({path + ": size " + std::to_string(bytes) + " bytes; the limit is " +
+                     std::to_string(limits::kMaxSpecFileBytes) +
+                     " (limits::kMaxSpecFileBytes, docs/campaign-spec.md#limits)"});
+  }
   nlohmann::json document;
   try {
     document = nlohmann::json::parse(file, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/false);

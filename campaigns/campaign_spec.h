@@ -18,6 +18,7 @@
 
 #include "campaigns/dispersion.h"
 #include "campaigns/scenario_spec.h"
+#include "world/spec_limits.h"
 
 namespace ridgeline::campaigns {
 
@@ -40,7 +41,7 @@ struct CampaignSpec {
   std::vector<CorrelationGroup> correlations;  ///< Jointly drawn groups of dispersions (optional).
   nlohmann::json gates;          ///< "gates" as written (null if absent); read by the results code.
 
-  static constexpr int kMaxFlights = 10'000'000;
+  static constexpr int kMaxFlights = limits::kMaxFlights;  ///< world/spec_limits.h
 
   /// Variant called `name`, or nullptr.
   const VariantSpec* FindVariant(const std::string& name) const;

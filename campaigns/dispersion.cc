@@ -49,6 +49,14 @@ std::vector<nlohmann::json> ReadCsvColumn(const std::string& path, const std::st
     diagnostics->Add(json_path + "/file", "cannot open CSV file " + path);
     return {};
   }
+  std::error_code size_error;
+  const auto bytes = std::filesystem::file_size(path, size_error);
+  if (!size_error && bytes > static_cast<std::uintmax_t>(limits::kMaxDispersionCsvBytes)) {
+    diagnostics->Add(json_path + "/file", path + ": size " + std::to_string(bytes) + " bytes; the limit is " +
+                                              std::to_string(limits::kMaxDispersionCsvBytes) +
+                                              " (limits::kMaxDispersionCsvBytes, docs/campaign-spec.md#limits)");
+    return {};
+  }
   auto split = [](const std::string& line) {
     std::vector<std::string> cells;
     std::string cell;
@@ -90,6 +98,12 @@ std::vector<nlohmann::json> ReadCsvColumn(const std::string& path, const std::st
       return {};
     }
     values.emplace_back(value);
+    if (static_cast<long long>(values.size()) > limits::kMaxDispersionValues) {
+      diagnostics->Add(json_path + "/file", path + ": more than " + std::to_string(limits::kMaxDispersionValues) +
+                                                " rows; the limit is " + std::to_string(limits::kMaxDispersionValues) +
+                                                " (limits::kMaxDispersionValues, docs/campaign-spec.md#limits)");
+      return {};
+    }
   }
   if (values.empty()) diagnostics->Add(json_path + "/file", path + ": column \"" + column + "\" has no rows");
   return values;
@@ -212,6 +226,12 @@ std::vector<DispersionSpec> ParseDispersions(const nlohmann::json& node, const n
       if (!body.contains("values") || !body["values"].is_array() || body["values"].empty()) {
         diagnostics->Add(path + "/values", "expected a non-empty array of candidate values, found " +
                                                (body.contains("values") ? DescribeJson(body["values"]) : std::string("nothing")));
+        continue;
+      }
+      if (static_cast<long long>(body["values"].size()) > limits::kMaxDispersionValues) {
+        diagnostics->Add(path + "/values", std::to_string(body["values"].size()) + " values; the limit is " +
+                                               std::to_string(limits::kMaxDispersionValues) +
+                                               " (limits::kMaxDispersionValues, docs/campaign-spec.md#limits)");
         continue;
       }
       for (std::size_t i = 0; i < body["values"].size(); ++i) {

@@ -15,11 +15,6 @@
 namespace ridgeline::campaigns {
 namespace {
 
-bool IsFinite(const vehicle::VehicleState& state) {
-  return state.position_m.allFinite() && state.velocity_m_s.allFinite() &&
-         state.attitude.coeffs().allFinite() && state.angular_velocity_rad_s.allFinite();
-}
-
 std::array<double, 3> ToArray(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 }  // namespace
@@ -100,6 +95,7 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
                                                model.collision_half_extents_m[2]);
   const double dt = model.TimeStep();
   const auto steps = static_cast<long>(std::llround(mission.duration_s / dt));
+  DivergenceMonitor divergence(scenario.divergence, model);
 
   FlightSummary summary;
   results::FlightTrace trace;
@@ -216,7 +212,8 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
       inputs.wind_velocity_m_s = wind.Update(time, state.position_m.z() - sample.terrain_height_m, state.velocity_m_s);
     }
     vehicle::Step(model, inputs, &state);
-    if (!IsFinite(state)) {
+    summary.divergence = divergence.Check(state, inputs.motor_speed_command_rad_s);
+    if (!summary.divergence.empty()) {
       summary.outcome = "diverged";
       break;
     }
@@ -238,6 +235,7 @@ nlohmann::json SummaryToJson(const FlightSummary& summary) {
   json["outcome"] = summary.outcome;
   json["crashed"] = summary.outcome == "crashed";
   json["flown_s"] = summary.flown_s;
+  if (summary.outcome == "diverged") json["divergence"] = summary.divergence;
   if (summary.crash) {
     json["crash"] = {{"t_s", summary.crash->time_s},
                      {"position_m", {summary.crash->position_m.x(), summary.crash->position_m.y(),

@@ -36,8 +36,9 @@ struct CrashInfo {
 /// Outcome and metrics of one flight (Ceres-Summary style).
 struct FlightSummary {
   /// "completed" (flew its duration), "crashed" (touched the world) or
-  /// "diverged" (non-finite state).
+  /// "diverged" (campaigns/divergence_monitor.h; reason in `divergence`).
   std::string outcome = "completed";
+  std::string divergence;                ///< Why it diverged: non_finite | motor_runaway | angular_rate | tilt; "" otherwise.
   double flown_s = 0.0;                  ///< Simulated time actually flown [s].
   std::optional<CrashInfo> crash;        ///< Set when outcome == "crashed".
   results::FlightMetrics metrics;        ///< Metrics of the flown trace.

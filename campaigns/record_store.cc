@@ -4,15 +4,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "world/random_stream.h"
+#include "results/safe_name.h"
 
 namespace ridgeline::campaigns {
 
-std::string ContentHash(const std::string& text) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "fnv1a64:%016llx", static_cast<unsigned long long>(HashName(text)));
-  return buffer;
-}
 
 std::filesystem::path RecordRelativePath(const std::string& variant, int flight) {
   char name[32];
@@ -20,10 +15,22 @@ std::filesystem::path RecordRelativePath(const std::string& variant, int flight)
   return std::filesystem::path("flights") / variant / name;
 }
 
-nlohmann::json SealRecord(nlohmann::json record) {
-  record.erase("record_checksum");
-  record["record_checksum"] = ContentHash(record.dump());
-  return record;
+nlohmann::json SealRecord(nlohmann::json record) { return results::Seal(std::move(record), results::kRecordChecksumKey); }
+
+nlohmann::json SealManifest(nlohmann::json manifest) {
+  return results::Seal(std::move(manifest), results::kManifestChecksumKey);
+}
+
+nlohmann::json ParseManifest(const std::string& text, const std::string& path) {
+  nlohmann::json manifest;
+  try {
+    manifest = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& error) {
+    throw RecordError(path + ": not valid JSON: " + error.what());
+  }
+  const std::string problem = results::ChecksumProblem(manifest, results::kManifestChecksumKey);
+  if (!problem.empty()) throw RecordError(path + ": manifest refused: " + problem);
+  return manifest;
 }
 
 std::string RecordFileText(const nlohmann::json& sealed_record) { return sealed_record.dump(2) + "\n"; }
@@ -35,14 +42,8 @@ nlohmann::json ParseRecord(const std::string& text, const std::string& path) {
   } catch (const nlohmann::json::parse_error& error) {
     throw RecordError(path + ": not valid JSON: " + error.what());
   }
-  if (!record.is_object() || !record.contains("record_checksum") || !record["record_checksum"].is_string()) {
-    throw RecordError(path + ": not a flight record (no record_checksum)");
-  }
-  const std::string stored = record["record_checksum"].get<std::string>();
-  nlohmann::json body = record;
-  body.erase("record_checksum");
-  const std::string computed = ContentHash(body.dump());
-  if (stored != computed) throw RecordError(path + ": checksum mismatch (stored " + stored + ", computed " + computed + ")");
+  const std::string problem = results::ChecksumProblem(record, results::kRecordChecksumKey);
+  if (!problem.empty()) throw RecordError(path + ": flight record refused: " + problem);
   return record;
 }
 
@@ -57,8 +58,12 @@ std::string ReadWholeFile(const std::filesystem::path& path) {
 RecordStore::RecordStore(std::filesystem::path directory) : directory_(std::move(directory)) {
   const std::filesystem::path path = directory_ / "manifest.json";
   try {
-    manifest_ = nlohmann::json::parse(ReadWholeFile(path));
-    for (const nlohmann::json& name : manifest_.at("variants")) variants_.push_back(name.get<std::string>());
+    manifest_ = ParseManifest(ReadWholeFile(path), path.string());
+    for (const nlohmann::json& name : manifest_.at("variants")) {
+      variants_.push_back(name.get<std::string>());
+      const std::string problem = results::UnsafeNameProblem(variants_.back());
+      if (!problem.empty()) throw RecordError(path.string() + ": /variants: variant name " + name.dump() + " " + problem);
+    }
     flights_per_variant_ = manifest_.at("flights_per_variant").get<int>();
     if (manifest_.contains("shard")) {
       shard_index_ = manifest_["shard"].at("index").get<int>();

@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include "results/record_checksum.h"
+
 namespace ridgeline::campaigns {
 
 /// A record or manifest that is unreadable, malformed or fails its checksum.
@@ -28,7 +30,7 @@ class RecordError : public std::runtime_error {
 };
 
 /// "fnv1a64:<16 lowercase hex digits>" of `text` (not cryptographic; detects corruption).
-std::string ContentHash(const std::string& text);
+using results::ContentHash;
 
 /// Relative path of a record: flights/<variant>/<index>.json.
 std::filesystem::path RecordRelativePath(const std::string& variant, int flight);
@@ -42,6 +44,13 @@ std::string RecordFileText(const nlohmann::json& sealed_record);
 /// Parses a record file's text and verifies its checksum.
 /// @throws RecordError naming `path` on bad JSON or a checksum mismatch.
 nlohmann::json ParseRecord(const std::string& text, const std::string& path);
+
+/// `manifest` with "manifest_checksum" set over the rest of it (results/record_checksum.h).
+nlohmann::json SealManifest(nlohmann::json manifest);
+
+/// Parses a manifest file's text and verifies its checksum.
+/// @throws RecordError naming `path` on bad JSON, no checksum or a mismatch.
+nlohmann::json ParseManifest(const std::string& text, const std::string& path);
 
 /// Reads a whole file. @throws RecordError naming `path` if unreadable.
 std::string ReadWholeFile(const std::filesystem::path& path);

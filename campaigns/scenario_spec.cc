@@ -11,7 +11,7 @@ FieldErrors MissionSpec::Validate() const {
   RequireInRange("heading_deg", heading_deg, -360.0, 360.0, &errors);
   RequireInRange("speed_m_s", speed_m_s, 0.0, 30.0, &errors);
   RequireInRange("set_clearance_m", set_clearance_m, 0.2, 30.0, &errors);
-  RequireInRange("duration_s", duration_s, 0.01, 3600.0, &errors);
+  RequireInRange("duration_s", duration_s, 0.01, limits::kMaxDurationS, &errors);
   return errors;
 }
 
@@ -29,7 +29,13 @@ FieldErrors ScenarioSpec::Validate() const {
   AppendNested("gnc", gnc.Validate(), &errors);
   AppendNested("metrics", metrics.Validate(), &errors);
   AppendNested("wind", wind.Validate(physics_rate), &errors);
+  AppendNested("divergence", divergence.Validate(), &errors);
   if (errors.empty()) {
+    RequireWithinLimit("mission/duration_s",
+                       FormatValue(mission.duration_s) + " s at vehicle/integration_rate_hz " +
+                           FormatValue(vehicle.integration_rate_hz) + " gives physics steps:",
+                       mission.duration_s * vehicle.integration_rate_hz, limits::kMaxStepsPerFlight,
+                       "kMaxStepsPerFlight", &errors);
     const Eigen::Vector2d& start = mission.start_xy_m;
     if (start.x() < world.x_range_m[0] || start.x() > world.x_range_m[1] ||
         start.y() < world.y_range_m[0] || start.y() > world.y_range_m[1]) {

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "campaigns/divergence_monitor.h"
 #include "gnc/gnc_config.h"
 #include "results/flight_metrics.h"
 #include "vehicle/barometer.h"
@@ -66,6 +67,7 @@ struct ScenarioSpec {
   gnc::GncConfig gnc;
   results::FlightMetricsConfig metrics;
   vehicle::WindConfig wind;  ///< Mean wind, turbulence, gusts (aero coefficients live in `vehicle`).
+  DivergenceLimits divergence;  ///< When the flight counts as diverged (campaigns/divergence_monitor.h).
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
@@ -76,6 +78,7 @@ struct ScenarioSpec {
     visitor.Optional("gnc", gnc);
     visitor.Optional("metrics", metrics);
     visitor.Optional("wind", wind);
+    visitor.Optional("divergence", divergence);
   }
   /// Every section's Validate() plus cross-section checks (sensor rates
   /// against the physics rate, the start inside the world).

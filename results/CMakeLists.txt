@@ -8,6 +8,8 @@ add_library(ridgeline_results
   flight_trace.cc
   gates.cc
   paired_comparison.cc
+  record_checksum.cc
+  safe_name.cc
   report_html.cc
   statistics.cc)
 add_library(Ridgeline::results ALIAS ridgeline_results)

@@ -25,7 +25,8 @@ struct FlightRow {
   std::uint64_t seed = 0;                    ///< Campaign seed.
   std::map<std::string, double> parameters;  ///< Drawn dispersion values by dotted path (may be empty).
   std::string world_hash;                    ///< Hash of the flown world (empty when not recorded).
-  std::string outcome;                       ///< "completed", "crashed" or "diverged".
+  std::string outcome;                       ///< "completed", "crashed", "diverged" or "infrastructure_error".
+  std::string divergence;                    ///< Reason of a "diverged" outcome (tilt, angular_rate, ...); else "".
   std::map<std::string, double> metrics;     ///< Metric name -> value; NaN when undefined for the flight.
   std::map<std::string, bool> failures;      ///< Failure mode -> occurred ("crash", "floor_breach", ...).
 };

@@ -4,7 +4,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <cstdio>
 #include <limits>
+
+#include "results/record_checksum.h"
+#include "results/safe_name.h"
 
 namespace ridgeline::results {
 namespace {
@@ -19,6 +23,23 @@ nlohmann::json ReadJson(const std::filesystem::path& path) {
   } catch (const nlohmann::json::exception& error) {
     throw InputError(path.string() + ": not valid JSON (" + error.what() + ")");
   }
+}
+
+/// ReadJson plus the checksum of results/record_checksum.h under `key`.
+nlohmann::json ReadSealedJson(const std::filesystem::path& path, const char* key, const char* what) {
+  nlohmann::json document = ReadJson(path);
+  const std::string problem = ChecksumProblem(document, key);
+  if (!problem.empty()) throw InputError(path.string() + ": " + what + " refused: " + problem);
+  return document;
+}
+
+nlohmann::json ReadManifest(const std::filesystem::path& directory) {
+  const std::filesystem::path manifest_path = directory / "manifest.json";
+  if (!std::filesystem::exists(manifest_path)) {
+    throw InputError(manifest_path.string() + ": missing (is " + directory.string() +
+                     " a campaign directory written by `ridgeline run`?)");
+  }
+  return ReadSealedJson(manifest_path, kManifestChecksumKey, "manifest");
 }
 
 const nlohmann::json& Field(const nlohmann::json& node, const std::string& key, const std::string& source,
@@ -116,6 +137,14 @@ FlightRow FlightRowFromRecord(const nlohmann::json& record, const std::string& s
                                      min_clearance->second < options.floor_clearance_m;
     }
     row.failures["unsettled"] = unsettled > 0;
+    // A diverged flight (its state left the physical envelope) or a flight
+    // that never flew (infrastructure error) has no metrics worth a
+    // statistic: it counts in the outcome rates above, not in the
+    // clearance, tracking or adjustment-time distributions.
+    if (row.outcome == "diverged" || row.outcome == "infrastructure_error") {
+      for (auto& [name, value] : row.metrics) value = kNaN;
+    }
+    if (row.outcome == "diverged") row.divergence = result.value("divergence", std::string("non_finite"));
   } catch (const nlohmann::json::exception& error) {
     throw InputError(source + ": malformed flight record (" + error.what() + ")");
   }
@@ -126,10 +155,7 @@ FlightTable LoadFlightTable(const std::string& directory, const FlightTableOptio
   namespace fs = std::filesystem;
   const fs::path root(directory);
   const fs::path manifest_path = root / "manifest.json";
-  if (!fs::exists(manifest_path)) {
-    throw InputError(manifest_path.string() + ": missing (is " + directory + " a campaign directory written by `ridgeline run`?)");
-  }
-  const nlohmann::json manifest = ReadJson(manifest_path);
+  const nlohmann::json manifest = ReadManifest(root);
   FlightTable table;
   try {
     table.campaign = Field(manifest, "campaign", manifest_path.string(), "").get<std::string>();
@@ -142,6 +168,10 @@ FlightTable LoadFlightTable(const std::string& directory, const FlightTableOptio
     throw InputError(manifest_path.string() + ": malformed manifest (" + error.what() + ")");
   }
   for (const std::string& variant : table.variants) {
+    const std::string problem = UnsafeNameProblem(variant);
+    if (!problem.empty()) {
+      throw InputError(manifest_path.string() + ": /variants: variant name " + nlohmann::json(variant).dump() + " " + problem);
+    }
     const fs::path folder = root / "flights" / variant;
     std::vector<fs::path> files;
     if (fs::is_directory(folder)) {
@@ -152,9 +182,16 @@ FlightTable LoadFlightTable(const std::string& directory, const FlightTableOptio
     if (files.empty()) throw InputError(folder.string() + ": no flight records for variant \"" + variant + "\"");
     std::sort(files.begin(), files.end());
     for (const fs::path& file : files) {
-      FlightRow row = FlightRowFromRecord(ReadJson(file), file.string(), options);
+      FlightRow row =
+          FlightRowFromRecord(ReadSealedJson(file, kRecordChecksumKey, "flight record"), file.string(), options);
       if (row.variant != variant) {
         throw InputError(file.string() + ": /variant: \"" + row.variant + "\" in the folder of \"" + variant + "\"");
+      }
+      char expected_name[32];
+      std::snprintf(expected_name, sizeof(expected_name), "%06ld.json", row.flight);
+      if (file.filename().string() != expected_name) {
+        throw InputError(file.string() + ": /flight: " + std::to_string(row.flight) + " in a file not named " +
+                         expected_name + " (a copied or renamed record)");
       }
       table.rows.push_back(std::move(row));
     }
@@ -163,8 +200,7 @@ FlightTable LoadFlightTable(const std::string& directory, const FlightTableOptio
 }
 
 nlohmann::json LoadCampaignGates(const std::string& directory) {
-  const std::filesystem::path manifest_path = std::filesystem::path(directory) / "manifest.json";
-  const nlohmann::json manifest = ReadJson(manifest_path);
+  const nlohmann::json manifest = ReadManifest(directory);
   if (manifest.contains("spec") && manifest["spec"].is_object() && manifest["spec"].contains("gates")) {
     return manifest["spec"]["gates"];
   }
@@ -172,5 +208,7 @@ nlohmann::json LoadCampaignGates(const std::string& directory) {
 }
 
 nlohmann::json ReadJsonFile(const std::string& path) { return ReadJson(path); }
+
+nlohmann::json LoadCampaignManifest(const std::string& directory) { return ReadManifest(directory); }
 
 }  // namespace ridgeline::results

@@ -29,18 +29,28 @@ struct FlightTableOptions {
 /// that event is unsettled, NaN when absent), overshoot_max_m, plus any "rise_time_s" as
 /// rise_time_max_s. Failures: crash (outcome "crashed"), diverged,
 /// floor_breach (time_below_floor_s > 0 when recorded and no floor given,
-/// else min_clearance_m < floor), unsettled (any unsettled event).
+/// else min_clearance_m < floor), unsettled (any unsettled event). A
+/// diverged or infrastructure_error flight keeps its outcome and failures
+/// (counted in the rates) but every metric is NaN (left out of the
+/// distributions); `divergence` holds the reason of a diverged one.
 /// @throws InputError naming `source` and the JSON path of a missing field.
 FlightRow FlightRowFromRecord(const nlohmann::json& record, const std::string& source,
                               const FlightTableOptions& options);
 
-/// Reads `directory`. @throws InputError for a missing manifest, unreadable
-/// or malformed record (naming the file and JSON path), or a variant without records.
+/// Reads `directory`, verifying the manifest's and every record's checksum
+/// (results/record_checksum.h). @throws InputError for a missing manifest,
+/// an unreadable, malformed or tampered record or manifest (naming the file
+/// and JSON path), a record whose flight index is not its file name, or a
+/// variant without records.
 FlightTable LoadFlightTable(const std::string& directory, const FlightTableOptions& options = {});
 
 /// The gates recorded with the campaign's spec (manifest.json /spec/gates),
 /// null when none. @throws InputError as LoadFlightTable.
 nlohmann::json LoadCampaignGates(const std::string& directory);
+
+/// The verified manifest.json of `directory` (its "manifest_checksum").
+/// @throws InputError naming the file when missing, malformed or failing the checksum.
+nlohmann::json LoadCampaignManifest(const std::string& directory);
 
 /// Reads a JSON file. @throws InputError naming it when unreadable or malformed.
 nlohmann::json ReadJsonFile(const std::string& path);

@@ -40,3 +40,17 @@ set_tests_properties(results.report_browser PROPERTIES TIMEOUT 180)
 # schema (kubernetes-models, pinned; installed by scripts/setup.sh).
 add_test(NAME deploy.kubernetes_manifests
   COMMAND ${RIDGELINE_NODE} ${PROJECT_SOURCE_DIR}/deploy/kubernetes/validate.mjs)
+
+# Reliability (docs/reliability.md): SIGKILL at 20 seeded moments + --resume,
+# and disk full / read-only output during a run. The first is also part of the
+# determinism suite (its resumed run equals an uninterrupted one byte for byte).
+add_test(NAME campaigns.kill_resume
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/campaigns/kill_resume_test.sh
+          $<TARGET_FILE:ridgeline> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/kill_resume_test)
+add_test(NAME campaigns.disk_full_and_permissions
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/campaigns/disk_full_test.sh
+          $<TARGET_FILE:ridgeline> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/disk_full_test)
+set_tests_properties(campaigns.kill_resume PROPERTIES TIMEOUT 120 LABELS "determinism;faults")
+set_tests_properties(campaigns.disk_full_and_permissions PROPERTIES TIMEOUT 120 LABELS faults)
+# The determinism label of the discovered GoogleTest tests (after their include files).
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${PROJECT_SOURCE_DIR}/tests/campaigns/determinism_labels.cmake)

@@ -25,9 +25,11 @@ FieldErrors RangefinderConfig::Validate(double physics_rate_hz) const {
   RequireInRange("latency_s", latency_s, 0.0, 1.0, &errors);
   RequireNonNegative("noise_std_per_m", noise_std_per_m, &errors);
   RequireInRange("beam_divergence_rad", beam_divergence_rad, 0.0, 0.5, &errors);
-  if (beam_ring_rays < 0 || beam_ring_rays > 16) {
-    errors.push_back({"beam_ring_rays", "expected an integer in [0, 16], found " + std::to_string(beam_ring_rays)});
+  if (beam_ring_rays < 0) {
+    errors.push_back({"beam_ring_rays", "expected an integer >= 0, found " + std::to_string(beam_ring_rays)});
   }
+  RequireWithinLimit("beam_ring_rays", "rays per sample on the cone:", beam_ring_rays, limits::kMaxRingRays,
+                     "kMaxRingRays", &errors);
   RequireInRange("mount_pitch_deg", mount_pitch_deg, -90.0, 90.0, &errors);
   if (out_of_range_report != "invalid" && out_of_range_report != "zero" && out_of_range_report != "max") {
     errors.push_back({"out_of_range_report",

@@ -106,7 +106,7 @@ class Rangefinder {
   const FaultCounts& fault_counts() const { return counts_; }
 
  private:
-  static constexpr int kMaxRingRays = 16;
+  static constexpr int kMaxRingRays = limits::kMaxRingRays;
   RangeSample Report(RangeSample sample) const;
   enum class OutOfRange { kInvalid, kZero, kMax };
 

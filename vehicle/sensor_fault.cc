@@ -6,6 +6,9 @@ FieldErrors FaultSchedule::Validate(double sample_rate_hz) const {
   FieldErrors errors;
   RequireInRange("rate_per_s", rate_per_s, 0.0, sample_rate_hz, &errors);
   RequireNonNegative("duration_s", duration_s, &errors);
+  RequireWithinLimit("windows_s", "gives windows:", static_cast<double>(windows_s.size()), limits::kMaxFaultWindows,
+                     "kMaxFaultWindows", &errors);
+  if (windows_s.size() > static_cast<std::size_t>(limits::kMaxFaultWindows)) return errors;
   for (std::size_t i = 0; i < windows_s.size(); ++i) {
     const std::string path = "windows_s/" + std::to_string(i);
     RequireNonNegative(path + "/0", windows_s[i][0], &errors);

@@ -22,7 +22,7 @@ FieldErrors VehicleModel::Validate() const {
   RequirePositive("motor_time_constant_s", motor_time_constant_s, &errors);
   RequireNonNegative("motor_speed_min_rad_s", motor_speed_min_rad_s, &errors);
   RequirePositive("motor_speed_max_rad_s", motor_speed_max_rad_s, &errors);
-  RequireInRange("integration_rate_hz", integration_rate_hz, 50.0, 100000.0, &errors);
+  RequireInRange("integration_rate_hz", integration_rate_hz, 50.0, limits::kMaxIntegrationRateHz, &errors);
   for (int axis = 0; axis < 3; ++axis) {
     RequirePositive("collision_half_extents_m/" + std::to_string(axis),
                     collision_half_extents_m[axis], &errors);

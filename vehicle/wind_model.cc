@@ -29,6 +29,8 @@ FieldErrors WindConfig::Validate(double physics_rate_hz) const {
   RequireInRange("turbulence_w20_m_s", turbulence_w20_m_s, 0.0, 50.0, &errors);
   RequireInRange("turbulence_min_height_m", turbulence_min_height_m, 0.1, 300.0, &errors);
   RequirePositive("turbulence_min_airspeed_m_s", turbulence_min_airspeed_m_s, &errors);
+  RequireWithinLimit("gusts", "gives gusts:", static_cast<double>(gusts.size()), limits::kMaxGusts, "kMaxGusts", &errors);
+  if (gusts.size() > static_cast<std::size_t>(limits::kMaxGusts)) return errors;
   for (std::size_t i = 0; i < gusts.size(); ++i) AppendNested("gusts/" + std::to_string(i), gusts[i].Validate(), &errors);
   RequireInRange("random_gust_rate_per_s", random_gust_rate_per_s, 0.0, physics_rate_hz, &errors);
   RequireInRange("random_gust_max_speed_m_s", random_gust_max_speed_m_s, 0.0, 50.0, &errors);

@@ -45,4 +45,22 @@ void RequireFinite(const std::string& path, double value, FieldErrors* errors) {
   }
 }
 
+namespace {
+
+/// Counts and sizes as whole numbers ("72000000", not "7.2e+07") below 1e15.
+std::string FormatAmount(double value) {
+  if (!std::isfinite(value) || std::abs(value) < 1000.0 || std::abs(value) >= 1e15) return FormatValue(value);
+  return std::to_string(std::llround(value));
+}
+
+}  // namespace
+
+void RequireWithinLimit(const std::string& path, const std::string& what, double amount, double limit,
+                        const char* limit_name, FieldErrors* errors) {
+  if (!(amount <= limit)) {
+    errors->push_back({path, what + " " + FormatAmount(amount) + "; the limit is " + FormatAmount(limit) +
+                                 " (limits::" + limit_name + ", docs/campaign-spec.md#limits)"});
+  }
+}
+
 }  // namespace ridgeline

@@ -92,7 +92,7 @@ FieldErrors NoiseLayer::Validate() const {
   FieldErrors errors;
   RequireInRange("amplitude_m", amplitude_m, -1000.0, 1000.0, &errors);
   RequireInRange("base_wavelength_m", base_wavelength_m, 0.01, 1.0e5, &errors);
-  RequireIntInRange("octaves", octaves, 1, 16, &errors);
+  RequireIntInRange("octaves", octaves, 1, limits::kMaxNoiseOctaves, &errors);
   if (!(std::isfinite(persistence) && persistence > 0.0 && persistence <= 1.0)) {
     errors.push_back({"persistence", "expected a number in (0, 1], found " + FormatValue(persistence)});
   }
@@ -147,6 +147,19 @@ bool TerrainSpec::IsFlat() const {
 FieldErrors TerrainSpec::Validate() const {
   FieldErrors errors;
   RequireInRange("resolution_m", resolution_m, 0.01, 10.0, &errors);
+  const std::size_t layers =
+      fbm.size() + ridged.size() + sinusoids.size() + slopes.size() + steps.size() + ditches.size();
+  if (layers > static_cast<std::size_t>(limits::kMaxTerrainLayers)) {
+    std::pair<std::size_t, const char*> longest{fbm.size(), "fbm"};
+    for (const auto& list : {std::pair{ridged.size(), "ridged"}, std::pair{sinusoids.size(), "sinusoids"},
+                             std::pair{slopes.size(), "slopes"}, std::pair{steps.size(), "steps"},
+                             std::pair{ditches.size(), "ditches"}}) {
+      if (list.first > longest.first) longest = list;
+    }
+    RequireWithinLimit(longest.second, "fbm + ridged + sinusoids + slopes + steps + ditches give layers:",
+                       static_cast<double>(layers), limits::kMaxTerrainLayers, "kMaxTerrainLayers", &errors);
+    return errors;  // do not validate (or build) an unbounded list
+  }
   ValidateEach("fbm", fbm, &errors);
   ValidateEach("ridged", ridged, &errors);
   ValidateEach("sinusoids", sinusoids, &errors);
@@ -179,22 +192,20 @@ FieldErrors WorldSpec::Validate() const {
   }
   AppendNested("terrain", terrain.Validate(), &errors);
   if (errors.empty()) {
+    RequireWithinLimit("x_range_m", "[" + FormatValue(x_range_m[0]) + ", " + FormatValue(x_range_m[1]) + "] gives an extent [m]:",
+                       x_range_m[1] - x_range_m[0], limits::kMaxWorldExtentM, "kMaxWorldExtentM", &errors);
+    RequireWithinLimit("y_range_m", "[" + FormatValue(y_range_m[0]) + ", " + FormatValue(y_range_m[1]) + "] gives an extent [m]:",
+                       y_range_m[1] - y_range_m[0], limits::kMaxWorldExtentM, "kMaxWorldExtentM", &errors);
     const double columns = (x_range_m[1] - x_range_m[0]) * (y_range_m[1] - y_range_m[0]) /
                            (octomap_resolution_m * octomap_resolution_m);
-    if (columns > kMaxVoxelColumns) {
-      errors.push_back({"octomap_resolution_m",
-                        "the corridor needs " + FormatValue(columns) +
-                            " voxel columns at this resolution; the limit is " +
-                            FormatValue(kMaxVoxelColumns) + " (coarsen the map or shrink the extent)"});
-    }
+    RequireWithinLimit("octomap_resolution_m",
+                       FormatValue(octomap_resolution_m) + " over the corridor gives voxel columns (coarsen the map "
+                       "or shrink the extent):", columns, kMaxVoxelColumns, "kMaxVoxelColumns", &errors);
     const double nodes = ((x_range_m[1] - x_range_m[0]) / terrain.resolution_m + 2.0) *
                          ((y_range_m[1] - y_range_m[0]) / terrain.resolution_m + 2.0);
-    if (nodes > kMaxTerrainNodes) {
-      errors.push_back({"terrain/resolution_m",
-                        "the corridor needs " + FormatValue(nodes) +
-                            " heightfield nodes at this resolution; the limit is " +
-                            FormatValue(kMaxTerrainNodes) + " (128 MiB of heights; coarsen or shrink)"});
-    }
+    RequireWithinLimit("terrain/resolution_m",
+                       FormatValue(terrain.resolution_m) + " over the corridor gives heightfield nodes (coarsen or "
+                       "shrink):", nodes, kMaxTerrainNodes, "kMaxTerrainNodes", &errors);
     const double reach = kMaxVoxelsFromOrigin * octomap_resolution_m;
     for (const auto& [name, value] : {std::pair{"x_range_m", x_range_m.cwiseAbs().maxCoeff()},
                                       std::pair{"y_range_m", y_range_m.cwiseAbs().maxCoeff()},
@@ -210,10 +221,29 @@ FieldErrors WorldSpec::Validate() const {
   RequireNonNegative("start_pad_radius_m", start_pad_radius_m, &errors);
   RequireFinite("start_pad_xy_m/0", start_pad_xy_m.x(), &errors);
   RequireFinite("start_pad_xy_m/1", start_pad_xy_m.y(), &errors);
+  const std::size_t listed = boxes.size() + walls.size() + cylinders.size();
+  if (listed > static_cast<std::size_t>(limits::kMaxListedObstacles)) {
+    RequireWithinLimit("boxes", "boxes + walls + cylinders give obstacles:", static_cast<double>(listed),
+                       limits::kMaxListedObstacles, "kMaxListedObstacles", &errors);
+    return errors;  // do not validate an unbounded list
+  }
+  if (random_obstacles.size() > static_cast<std::size_t>(limits::kMaxRandomObstacleSets)) {
+    RequireWithinLimit("random_obstacles", "gives sets:", static_cast<double>(random_obstacles.size()),
+                       limits::kMaxRandomObstacleSets, "kMaxRandomObstacleSets", &errors);
+    return errors;
+  }
   ValidateEach("boxes", boxes, &errors);
   ValidateEach("walls", walls, &errors);
   ValidateEach("cylinders", cylinders, &errors);
   ValidateEach("random_obstacles", random_obstacles, &errors);
+  double expected_random = 0.0;
+  for (const RandomObstacles& set : random_obstacles) {
+    const bool whole = set.along_range_m[0] == 0.0 && set.along_range_m[1] == 0.0;
+    const double along = whole ? x_range_m[1] - x_range_m[0] : set.along_range_m[1] - set.along_range_m[0];
+    if (std::isfinite(along) && std::isfinite(set.per_100m)) expected_random += set.per_100m * std::abs(along) / 100.0;
+  }
+  RequireWithinLimit("random_obstacles", "per_100m over the along ranges gives expected obstacles:", expected_random,
+                     limits::kMaxRandomObstacles, "kMaxRandomObstacles", &errors);
   return errors;
 }
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "world/field_error.h"
+#include "world/spec_limits.h"
 
 namespace ridgeline::world {
 
@@ -272,18 +273,18 @@ struct WorldSpec {
     visitor.Optional("start_pad_xy_m", start_pad_xy_m);
     visitor.Optional("start_pad_radius_m", start_pad_radius_m);
   }
-  /// Checks ranges; also refuses maps above kMaxVoxelColumns columns and
-  /// terrain grids above kMaxTerrainNodes nodes.
+  /// Checks ranges; also refuses what world/spec_limits.h bounds (extent,
+  /// voxel columns, heightfield nodes, layers, obstacle counts).
   FieldErrors Validate() const;
 
   /// Upper bound on (extent / resolution)^2 accepted, to bound memory and build time.
-  static constexpr double kMaxVoxelColumns = 4.0e7;
+  static constexpr double kMaxVoxelColumns = limits::kMaxVoxelColumns;
   /// Upper bound on heightfield nodes: 1.6e7 nodes are 128 MiB of heights
   /// plus 64 MiB of per-cell bounds.
-  static constexpr double kMaxTerrainNodes = 1.6e7;
+  static constexpr double kMaxTerrainNodes = limits::kMaxTerrainNodes;
   /// OctoMap keys reach +-32768 voxels from the origin; the corridor and
   /// ceiling must stay inside this many voxels.
-  static constexpr double kMaxVoxelsFromOrigin = 32000.0;
+  static constexpr double kMaxVoxelsFromOrigin = limits::kMaxVoxelsFromOrigin;
 };
 
 }  // namespace ridgeline::world

@@ -2,6 +2,7 @@
 
 #include "campaigns/atomic_file.h"
 #include "campaigns/cli/command_line.h"
+#include "campaigns/cli/output_guard.h"
 #include "campaigns/cli/commands.h"
 #include "results/flight_table_loader.h"
 #include "results/paired_comparison.h"
@@ -9,7 +10,7 @@
 namespace ridgeline::cli {
 
 int CompareCommand(const std::vector<std::string>& arguments) {
-  const CommandLine line(arguments, {"baseline", "json", "markdown", "resamples", "confidence"}, {});
+  const CommandLine line(arguments, {"baseline", "json", "markdown", "resamples", "confidence"}, {"force"});
   const auto& positionals = line.positionals();
   if (positionals.empty() || positionals.size() > 2) {
     throw UsageError("compare needs DIR (variants against a baseline variant) or DIR_A DIR_B (same spec)");
@@ -40,13 +41,20 @@ int CompareCommand(const std::vector<std::string>& arguments) {
     const std::string markdown = results::ToMarkdown(reports);
     const std::string json_path = line.Value("json").value_or(positionals.back() + "/comparison.json");
     const std::string markdown_path = line.Value("markdown").value_or(positionals.back() + "/comparison.md");
-    try {
-      campaigns::WriteFileAtomically(json_path, results::ToJson(reports).dump(2) + "\n");
-      campaigns::WriteFileAtomically(markdown_path, markdown);
-    } catch (const std::runtime_error& error) {
-      std::cerr << "ridgeline: " << error.what() << "\n";
-      return kExitCannotCreate;
+    // Defaults in DIR are compare's own files; given paths need --force to be overwritten.
+    const bool json_force = line.Has("force") || !line.Value("json");
+    const bool markdown_force = line.Has("force") || !line.Value("markdown");
+    for (const auto& [path, force] : {std::pair{json_path, json_force}, std::pair{markdown_path, markdown_force}}) {
+      const std::string problem = ExistingFileProblem(path, force);
+      if (!problem.empty()) {
+        std::cerr << "ridgeline: " << problem << "\n";
+        return kExitCannotCreate;
+      }
     }
+    if (const int status = WriteOutputFile(json_path, results::ToJson(reports).dump(2) + "\n", json_force); status != 0) {
+      return status;
+    }
+    if (const int status = WriteOutputFile(markdown_path, markdown, markdown_force); status != 0) return status;
     std::cout << markdown << "json: " << json_path << "\nmarkdown: " << markdown_path << "\n";
   } catch (const results::InputError& error) {
     std::cerr << "ridgeline: input refused:\n" << error.what() << "\n";

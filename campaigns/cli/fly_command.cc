@@ -1,10 +1,12 @@
 #include "campaigns/cli/commands.h"
 
 #include <fstream>
+#include <sstream>
 #include <iostream>
 
 #include "campaigns/campaign_spec.h"
 #include "campaigns/cli/command_line.h"
+#include "campaigns/cli/output_guard.h"
 #include "campaigns/flight_simulation.h"
 
 namespace ridgeline::cli {
@@ -23,7 +25,7 @@ void PrintHumanSummary(const nlohmann::json& summary, std::ostream& out) {
 }  // namespace
 
 int FlyCommand(const std::vector<std::string>& arguments) {
-  const CommandLine line(arguments, {"variant", "seed", "flight", "trace"}, {"json"});
+  const CommandLine line(arguments, {"variant", "seed", "flight", "trace"}, {"json", "force"});
   const std::string spec_path = RequireOneSpec(line.positionals(), "fly");
   const auto variant_name = line.Value("variant");
   const campaigns::CampaignSpec spec = campaigns::LoadCampaignSpec(spec_path);
@@ -47,6 +49,13 @@ int FlyCommand(const std::vector<std::string>& arguments) {
 
   results::FlightTrace trace;
   const auto trace_path = line.Value("trace");
+  if (trace_path) {
+    const std::string problem = ExistingFileProblem(*trace_path, line.Has("force"));
+    if (!problem.empty()) {
+      std::cerr << "ridgeline: " << problem << "\n";
+      return kExitCannotCreate;
+    }
+  }
   // Flight K flies its drawn dispersions (of the spec's seed), as in `run`.
   const campaigns::FlightSetup setup = campaigns::PrepareFlight(
       spec, *variant, static_cast<int>(seed.flight_index), campaigns::DrawParameters(spec, static_cast<int>(seed.flight_index)));
@@ -59,12 +68,9 @@ int FlyCommand(const std::vector<std::string>& arguments) {
   json["flight"] = seed.flight_index;
   if (!setup.parameters.empty()) json["parameters"] = setup.parameters;
   if (trace_path) {
-    std::ofstream file(*trace_path);
-    if (!file) {
-      std::cerr << "ridgeline: " << *trace_path << ": cannot create trace file\n";
-      return kExitCannotCreate;
-    }
-    results::WriteTraceCsv(trace, file);
+    std::ostringstream csv;
+    results::WriteTraceCsv(trace, csv);
+    if (const int status = WriteOutputFile(*trace_path, csv.str(), line.Has("force")); status != 0) return status;
   }
   if (line.Has("json")) {
     std::cout << json.dump(2) << "\n";

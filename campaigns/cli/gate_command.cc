@@ -3,6 +3,7 @@
 
 #include "campaigns/atomic_file.h"
 #include "campaigns/cli/command_line.h"
+#include "campaigns/cli/output_guard.h"
 #include "campaigns/cli/table_options.h"
 #include "campaigns/cli/commands.h"
 #include "results/flight_table_loader.h"
@@ -11,7 +12,7 @@
 namespace ridgeline::cli {
 
 int GateCommand(const std::vector<std::string>& arguments) {
-  const CommandLine line(arguments, {"gates", "junit", "markdown", "floor"}, {"json"});
+  const CommandLine line(arguments, {"gates", "junit", "markdown", "floor"}, {"json", "force"});
   if (line.positionals().size() != 1) throw UsageError("gate needs exactly one campaign DIR");
   const std::string directory = line.positionals()[0];
   std::vector<results::GateResult> evaluated;
@@ -32,14 +33,25 @@ int GateCommand(const std::vector<std::string>& arguments) {
     }
     evaluated = results::EvaluateGates(table, results::ParseGates(gates_json, source));
     if (evaluated.empty()) throw results::InputError(source + ": no gates to evaluate");
+    // The default files in DIR are gate's own and rewritten on every call; a
+    // path given with --junit / --markdown is not overwritten without --force.
     const std::string junit = line.Value("junit").value_or(directory + "/gates.junit.xml");
     const std::string markdown = line.Value("markdown").value_or(directory + "/gates.md");
-    try {
-      campaigns::WriteFileAtomically(junit, results::GatesJUnitXml(evaluated, "ridgeline." + table.campaign));
-      campaigns::WriteFileAtomically(markdown, results::GatesMarkdown(evaluated));
-    } catch (const std::runtime_error& error) {
-      std::cerr << "ridgeline: " << error.what() << "\n";
-      return kExitCannotCreate;
+    const bool junit_force = line.Has("force") || !line.Value("junit");
+    const bool markdown_force = line.Has("force") || !line.Value("markdown");
+    for (const auto& [path, force] : {std::pair{junit, junit_force}, std::pair{markdown, markdown_force}}) {
+      const std::string problem = ExistingFileProblem(path, force);
+      if (!problem.empty()) {
+        std::cerr << "ridgeline: " << problem << "\n";
+        return kExitCannotCreate;
+      }
+    }
+    if (const int status = WriteOutputFile(junit, results::GatesJUnitXml(evaluated, "ridgeline." + table.campaign), junit_force);
+        status != 0) {
+      return status;
+    }
+    if (const int status = WriteOutputFile(markdown, results::GatesMarkdown(evaluated), markdown_force); status != 0) {
+      return status;
     }
     if (line.Has("json")) {
       std::cout << results::ToJson(evaluated).dump(2) << "\n";

@@ -4,6 +4,8 @@
 
 #include "campaigns/campaign_merge.h"
 #include "campaigns/cli/command_line.h"
+#include "campaigns/cli/output_guard.h"
+#include "campaigns/record_store.h"
 
 namespace ridgeline::cli {
 
@@ -12,12 +14,22 @@ int MergeCommand(const std::vector<std::string>& arguments) {
   const auto out = line.Value("out");
   if (!out) throw UsageError("merge needs --out DIR");
   if (line.positionals().empty()) throw UsageError("merge needs the shard directories DIR...");
+  if (const std::string problem = ExistingDirectoryProblem(*out, line.Has("force")); !problem.empty()) {
+    std::cerr << "ridgeline: " << problem << "\n";
+    return kExitCannotCreate;
+  }
   campaigns::MergeSummary summary;
   try {
     summary = campaigns::MergeShards(line.positionals(), *out, line.Has("force"));
   } catch (const campaigns::MergeError& error) {
     std::cerr << "ridgeline: merge refused:\n" << error.what();
     return kExitInput;
+  } catch (const campaigns::RecordError& error) {  // a shard record that fails while copying
+    std::cerr << "ridgeline: merge refused:\n" << error.what() << "\n";
+    return kExitInput;
+  } catch (const std::runtime_error& error) {  // disk full, permission denied
+    std::cerr << "ridgeline: " << error.what() << "\n";
+    return kExitCannotCreate;
   }
   std::cout << "merged " << summary.records << " records from " << summary.directories << " shard directories into "
             << *out << "\n";

@@ -1,35 +1,45 @@
 #include "campaigns/cli/commands.h"
 
 #include <fstream>
+#include <sstream>
 #include <iostream>
 
 #include "campaigns/cli/command_line.h"
+#include "campaigns/cli/output_guard.h"
 #include "campaigns/flight_replay.h"
+#include "campaigns/record_store.h"
 
 namespace ridgeline::cli {
 
 int ReplayCommand(const std::vector<std::string>& arguments) {
-  const CommandLine line(arguments, {"flight", "variant", "trace"}, {"json"});
+  const CommandLine line(arguments, {"flight", "variant", "trace"}, {"json", "force"});
   if (line.positionals().size() != 1) throw UsageError("replay takes exactly one campaign DIR");
   const auto variant = line.Value("variant");
   if (!variant) throw UsageError("replay needs --variant V");
   if (!line.Value("flight")) throw UsageError("replay needs --flight K");
   const int flight = static_cast<int>(line.Integer("flight", 0, 0, 1'000'000'000));
   const auto trace_path = line.Value("trace");
+  if (trace_path) {
+    const std::string problem = ExistingFileProblem(*trace_path, line.Has("force"));
+    if (!problem.empty()) {
+      std::cerr << "ridgeline: " << problem << "\n";
+      return kExitCannotCreate;
+    }
+  }
   results::FlightTrace trace;
   campaigns::ReplayResult result;
   try {
     result = campaigns::ReplayFlight(line.positionals()[0], *variant, flight, trace_path ? &trace : nullptr);
   } catch (const std::invalid_argument& error) {
     throw UsageError(error.what());
+  } catch (const campaigns::RecordError& error) {
+    std::cerr << "ridgeline: input refused:\n" << error.what() << "\n";
+    return kExitInput;
   }
   if (trace_path) {
-    std::ofstream file(*trace_path);
-    if (!file) {
-      std::cerr << "ridgeline: " << *trace_path << ": cannot create trace file\n";
-      return kExitCannotCreate;
-    }
-    results::WriteTraceCsv(trace, file);
+    std::ostringstream csv;
+    results::WriteTraceCsv(trace, csv);
+    if (const int status = WriteOutputFile(*trace_path, csv.str(), line.Has("force")); status != 0) return status;
   }
   if (line.Has("json")) std::cout << result.replayed.dump(2) << "\n";
   if (result.identical) {

@@ -7,6 +7,7 @@
 #include "campaigns/atomic_file.h"
 #include "campaigns/campaign_spec.h"
 #include "campaigns/cli/command_line.h"
+#include "campaigns/cli/output_guard.h"
 #include "campaigns/cli/table_options.h"
 #include "campaigns/cli/commands.h"
 #include "campaigns/flight_simulation.h"
@@ -45,7 +46,7 @@ std::vector<const results::FlightRow*> WorstFlights(const results::FlightTable& 
 }  // namespace
 
 int ReportCommand(const std::vector<std::string>& arguments) {
-  const CommandLine line(arguments, {"out", "gates", "worst", "assets", "floor", "points"}, {});
+  const CommandLine line(arguments, {"out", "gates", "worst", "assets", "floor", "points"}, {"force"});
   if (line.positionals().size() != 1) throw UsageError("report needs exactly one campaign DIR");
   const std::string directory = line.positionals()[0];
   const std::string out = line.Value("out").value_or(directory + "/report");
@@ -54,6 +55,10 @@ int ReportCommand(const std::vector<std::string>& arguments) {
   std::string assets_directory = RIDGELINE_REPORT_ASSETS_DIR;
   if (const char* environment = std::getenv("RIDGELINE_REPORT_ASSETS")) assets_directory = environment;
   if (const auto assets = line.Value("assets")) assets_directory = *assets;
+  if (const std::string problem = ExistingDirectoryProblem(out, line.Has("force")); !problem.empty()) {
+    std::cerr << "ridgeline: " << problem << "\n";
+    return kExitCannotCreate;
+  }
   try {
     const results::FlightTableOptions options = TableOptions(line);
     const results::ReportAssets assets = results::LoadReportAssets(assets_directory);
@@ -75,7 +80,7 @@ int ReportCommand(const std::vector<std::string>& arguments) {
     // Re-fly the worst flights for their traces (streams of (seed, flight)).
     nlohmann::json traces = nlohmann::json::array();
     if (worst > 0) {
-      const nlohmann::json manifest = results::ReadJsonFile(directory + "/manifest.json");
+      const nlohmann::json manifest = results::LoadCampaignManifest(directory);
       const campaigns::CampaignSpec spec =
           campaigns::ParseCampaignSpec(manifest.at("spec"), directory + "/manifest.json /spec");
       for (const std::string& variant_name : table.variants) {

@@ -2,6 +2,7 @@
 /// The `ridgeline` command-line tool: dispatch to the subcommands of
 /// commands.h and the mapping of errors to exit codes.
 
+#include <csignal>
 #include <iostream>
 #include <string>
 #include <utility>
@@ -19,23 +20,24 @@ const char* const kUsage =
     "usage: ridgeline <command> [options]\n"
     "\n"
     "commands:\n"
-    "  fly SPEC --variant V [--seed S] [--flight K] [--trace FILE.csv] [--json]\n"
+    "  fly SPEC --variant V [--seed S] [--flight K] [--trace FILE.csv [--force]] [--json]\n"
     "      fly one flight of a campaign spec and print its summary\n"
     "  run SPEC --out DIR [--threads N] [--flights N] [--variants A,B] [--force]\n"
     "      fly every flight of every variant in parallel; write records and summary.json\n"
+    "      (an existing file or non-empty output directory is never overwritten without --force)\n"
     "      [--resume] [--dry-run] [--shard I/N | --shard-count N] [--max-attempts N]\n"
     "      [--flight-time-limit S] [--no-progress]   (docs/campaigns.md)\n"
-    "  replay DIR --flight K --variant V [--trace FILE.csv] [--json]\n"
+    "  replay DIR --flight K --variant V [--trace FILE.csv [--force]] [--json]\n"
     "      re-fly one recorded flight and check it reproduces its record exactly\n"
     "  merge DIR... --out DIR [--force]\n"
     "      merge the directories of a sharded run into one equal to an unsharded run\n"
     "  validate SPEC\n"
     "      check a spec without flying; print the resolved variants\n"
-    "  gate DIR [--gates FILE] [--junit FILE] [--markdown FILE] [--floor M] [--json]\n"
+    "  gate DIR [--gates FILE] [--junit FILE] [--markdown FILE] [--floor M] [--json] [--force]\n"
     "      judge a campaign's gates on their confidence bounds; exit 0 pass, 1 fail, 2 inconclusive\n"
-    "  compare DIR [--baseline V] | DIR_A DIR_B  [--json FILE] [--markdown FILE] [--resamples N]\n"
+    "  compare DIR [--baseline V] | DIR_A DIR_B  [--json FILE] [--markdown FILE] [--resamples N] [--force]\n"
     "      paired comparison of variants (or of two runs of one spec) on common random numbers\n"
-    "  report DIR [--out DIR] [--gates FILE] [--worst N] [--assets DIR]\n"
+    "  report DIR [--out DIR] [--gates FILE] [--worst N] [--assets DIR] [--force]\n"
     "      write summary.json, flights.csv and a self-contained report.html\n"
     "  world SPEC --out DIR [--seed S] [--flight K] [--force]\n"
     "      build a world (campaign or world spec); write preview.png, heightmap.png,\n"
@@ -96,4 +98,9 @@ int Main(int argc, char** argv) {
 }  // namespace
 }  // namespace ridgeline::cli
 
-int main(int argc, char** argv) { return ridgeline::cli::Main(argc, argv); }
+int main(int argc, char** argv) {
+  // A file-size limit (RLIMIT_FSIZE) must fail the write (EFBIG, exit 73 with
+  // the file named), not kill the process half-way.
+  std::signal(SIGXFSZ, SIG_IGN);
+  return ridgeline::cli::Main(argc, argv);
+}

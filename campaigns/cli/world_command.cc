@@ -20,6 +20,13 @@ namespace {
 world::WorldSpec LoadWorld(const std::string& path, std::uint64_t* campaign_seed) {
   std::ifstream in(path);
   if (!in) throw campaigns::SpecError({path + ": cannot open file"});
+  std::error_code size_error;
+  const auto bytes = std::filesystem::file_size(path, size_error);
+  if (!size_error && bytes > static_cast<std::uintmax_t>(limits::kMaxSpecFileBytes)) {
+    throw campaigns::SpecError({path + ": size " + std::to_string(bytes) + " bytes; the limit is " +
+                                std::to_string(limits::kMaxSpecFileBytes) +
+                                " (limits::kMaxSpecFileBytes, docs/campaign-spec.md#limits)"});
+  }
   nlohmann::json document;
   try {
     document = nlohmann::json::parse(in);
@@ -71,42 +78,47 @@ int WorldCommand(const std::vector<std::string>& arguments) {
     throw campaigns::SpecError({spec_path + ": /terrain: " + failure.what()});
   }
   const world::OccupancyMap map(geometry);
-  world::WriteShadedReliefPng(*geometry, (directory / "preview.png").string());
-  double min_height = 0.0;
-  double max_height = 0.0;
-  world::WriteHeightmapPng(*geometry, (directory / "heightmap.png").string(), &min_height, &max_height);
-  world::WriteMeshPly(*geometry, (directory / "mesh.ply").string());
-  world::WriteOctomapBt(map, (directory / "map.bt").string());
+  try {  // a write that fails (disk full, permission) is exit 73, not an internal error
+    world::WriteShadedReliefPng(*geometry, (directory / "preview.png").string());
+    double min_height = 0.0;
+    double max_height = 0.0;
+    world::WriteHeightmapPng(*geometry, (directory / "heightmap.png").string(), &min_height, &max_height);
+    world::WriteMeshPly(*geometry, (directory / "mesh.ply").string());
+    world::WriteOctomapBt(map, (directory / "map.bt").string());
 
-  nlohmann::json record;
-  record["content_hash"] = world::FormatContentHash(geometry->summary.content_hash);
-  record["world_key"] = geometry->world_key;
-  record["spec"] = campaigns::ToJson(spec);
-  record["heightfield"] = {{"nx", geometry->terrain.nx()},
-                           {"ny", geometry->terrain.ny()},
-                           {"resolution_m", geometry->terrain.resolution_m()},
-                           {"origin_xy_m", {geometry->terrain.origin_xy_m().x(), geometry->terrain.origin_xy_m().y()}},
-                           {"min_height_m", geometry->terrain.min_height_m()},
-                           {"max_height_m", geometry->terrain.max_height_m()}};
-  record["heightmap_png"] = {{"file", "heightmap.png"}, {"min_height_m", min_height}, {"max_height_m", max_height},
-                             {"meaning", "z = min_height_m + value * (max_height_m - min_height_m) / 65535; row 0 is north (y max)"}};
-  nlohmann::json obstacles = nlohmann::json::array();
-  for (const world::Prism& prism : geometry->obstacles) {
-    nlohmann::json polygon = nlohmann::json::array();
-    for (const auto& p : prism.polygon_xy_m) polygon.push_back({p.x(), p.y()});
-    obstacles.push_back({{"kind", prism.kind}, {"base_z_m", prism.base_z_m}, {"top_z_m", prism.top_z_m},
-                         {"footprint_xy_m", polygon}});
+    nlohmann::json record;
+    record["content_hash"] = world::FormatContentHash(geometry->summary.content_hash);
+    record["world_key"] = geometry->world_key;
+    record["spec"] = campaigns::ToJson(spec);
+    record["heightfield"] = {{"nx", geometry->terrain.nx()},
+                             {"ny", geometry->terrain.ny()},
+                             {"resolution_m", geometry->terrain.resolution_m()},
+                             {"origin_xy_m", {geometry->terrain.origin_xy_m().x(), geometry->terrain.origin_xy_m().y()}},
+                             {"min_height_m", geometry->terrain.min_height_m()},
+                             {"max_height_m", geometry->terrain.max_height_m()}};
+    record["heightmap_png"] = {{"file", "heightmap.png"}, {"min_height_m", min_height}, {"max_height_m", max_height},
+                               {"meaning", "z = min_height_m + value * (max_height_m - min_height_m) / 65535; row 0 is north (y max)"}};
+    nlohmann::json obstacles = nlohmann::json::array();
+    for (const world::Prism& prism : geometry->obstacles) {
+      nlohmann::json polygon = nlohmann::json::array();
+      for (const auto& p : prism.polygon_xy_m) polygon.push_back({p.x(), p.y()});
+      obstacles.push_back({{"kind", prism.kind}, {"base_z_m", prism.base_z_m}, {"top_z_m", prism.top_z_m},
+                           {"footprint_xy_m", polygon}});
+    }
+    record["obstacles"] = obstacles;
+    record["random_obstacles"] = {{"requested", geometry->summary.random_obstacles_requested},
+                                  {"placed", geometry->summary.random_obstacles_placed}};
+    record["octomap"] = {{"file", "map.bt"}, {"resolution_m", map.summary().resolution_m},
+                         {"occupied_voxels", map.summary().occupied_voxels}};
+    record["files"] = {"preview.png", "heightmap.png", "mesh.ply", "map.bt", "world.json"};
+    campaigns::WriteFileAtomically((directory / "world.json").string(), record.dump(2) + "\n");
+    std::cout << "world " << record["content_hash"].get<std::string>() << ": " << geometry->terrain.nx() << " x "
+              << geometry->terrain.ny() << " heightfield, " << geometry->obstacles.size() << " obstacles, "
+              << map.summary().occupied_voxels << " voxels -> " << directory.string() << "\n";
+  } catch (const std::runtime_error& error) {
+    std::cerr << "ridgeline: world: " << error.what() << "\n";
+    return kExitCannotCreate;
   }
-  record["obstacles"] = obstacles;
-  record["random_obstacles"] = {{"requested", geometry->summary.random_obstacles_requested},
-                                {"placed", geometry->summary.random_obstacles_placed}};
-  record["octomap"] = {{"file", "map.bt"}, {"resolution_m", map.summary().resolution_m},
-                       {"occupied_voxels", map.summary().occupied_voxels}};
-  record["files"] = {"preview.png", "heightmap.png", "mesh.ply", "map.bt", "world.json"};
-  campaigns::WriteFileAtomically((directory / "world.json").string(), record.dump(2) + "\n");
-  std::cout << "world " << record["content_hash"].get<std::string>() << ": " << geometry->terrain.nx() << " x "
-            << geometry->terrain.ny() << " heightfield, " << geometry->obstacles.size() << " obstacles, "
-            << map.summary().occupied_voxels << " voxels -> " << directory.string() << "\n";
   return 0;
 }
 

@@ -25,7 +25,7 @@ spec:
             - >-
               ridgeline merge /data/shards/* --out /data/merged --force &&
               mkdir -p /data/gates &&
-              ridgeline gate /data/merged --junit /data/gates/junit.xml
+              ridgeline gate /data/merged --force --junit /data/gates/junit.xml
               --markdown /data/gates/summary.md
           resources:
             requests:

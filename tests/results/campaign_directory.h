@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "results/record_checksum.h"
+
 namespace ridgeline::results::testing {
 
 /// A fresh empty directory under the system temp directory.
@@ -41,19 +43,22 @@ inline nlohmann::json Result(double min_clearance_m, const std::string& outcome,
 }
 
 /// Writes a campaign of `flights` flights per variant; `result(variant, k)` gives each result.
+/// Manifest and records are sealed with their checksums, as `ridgeline run` writes them.
 inline void WriteCampaign(const std::string& directory, const std::vector<std::string>& variants, int flights,
                           std::uint64_t seed, const std::function<nlohmann::json(const std::string&, int)>& result,
                           const nlohmann::json& spec = {{"name", "synthetic"}}) {
   WriteJson(std::filesystem::path(directory) / "manifest.json",
-            {{"campaign", "synthetic"}, {"seed", seed}, {"flights_per_variant", flights}, {"variants", variants},
-             {"spec", spec}});
+            Seal({{"campaign", "synthetic"}, {"seed", seed}, {"flights_per_variant", flights}, {"variants", variants},
+                  {"spec", spec}},
+                 kManifestChecksumKey));
   for (const std::string& variant : variants) {
     for (int k = 0; k < flights; ++k) {
       char name[32];
       std::snprintf(name, sizeof(name), "%06d.json", k);
       WriteJson(std::filesystem::path(directory) / "flights" / variant / name,
-                {{"campaign", "synthetic"}, {"variant", variant}, {"flight", k}, {"seed", seed},
-                 {"result", result(variant, k)}});
+                Seal({{"campaign", "synthetic"}, {"variant", variant}, {"flight", k}, {"seed", seed},
+                      {"result", result(variant, k)}},
+                     kRecordChecksumKey));
     }
   }
 }

@@ -65,7 +65,7 @@ TEST(FlightTableLoaderTest, BadInputIsRefusedNamingFileAndPath) {
   EXPECT_THROW(LoadFlightTable(directory), InputError);  // no manifest
   WriteCampaign(directory, {"a"}, 1, 1, [](const std::string&, int) { return Result(1.0, "completed", nlohmann::json::array()); });
   nlohmann::json broken = {{"variant", "a"}, {"flight", 0}, {"seed", 1}, {"result", {{"min_clearance_m", 1.0}}}};
-  testing::WriteJson(std::filesystem::path(directory) / "flights/a/000000.json", broken);
+  testing::WriteJson(std::filesystem::path(directory) / "flights/a/000000.json", Seal(broken, kRecordChecksumKey));
   try {
     LoadFlightTable(directory);
     FAIL() << "expected InputError";
@@ -74,6 +74,74 @@ TEST(FlightTableLoaderTest, BadInputIsRefusedNamingFileAndPath) {
     EXPECT_NE(message.find("000000.json"), std::string::npos) << message;
     EXPECT_NE(message.find("/result/outcome"), std::string::npos) << message;
   }
+}
+
+/// The message of the InputError LoadFlightTable(directory) throws ("" if none).
+std::string LoadError(const std::string& directory) {
+  try {
+    LoadFlightTable(directory);
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+nlohmann::json ReadBack(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+TEST(FlightTableLoaderTest, GivenATamperedRecordWhenLoadedThenItIsRefusedNamingTheFile) {
+  // Given a sealed campaign whose flight 1 has had its clearance edited after writing
+  const std::string directory = FreshDirectory("loader_tampered_record");
+  WriteCampaign(directory, {"a"}, 3, 1, [](const std::string&, int) { return Result(1.0, "completed", nlohmann::json::array()); });
+  const std::filesystem::path record_path = std::filesystem::path(directory) / "flights/a/000001.json";
+  ASSERT_EQ(LoadError(directory), "");
+  nlohmann::json record = ReadBack(record_path);
+  record["result"]["min_clearance_m"] = 5.0;  // checksum left as it was
+  testing::WriteJson(record_path, record);
+  // When it is loaded, then it is refused, naming the file and the mismatch
+  const std::string message = LoadError(directory);
+  EXPECT_NE(message.find("000001.json"), std::string::npos) << message;
+  EXPECT_NE(message.find("checksum mismatch"), std::string::npos) << message;
+}
+
+TEST(FlightTableLoaderTest, GivenARecordWithoutChecksumWhenLoadedThenItIsRefused) {
+  const std::string directory = FreshDirectory("loader_unsealed_record");
+  WriteCampaign(directory, {"a"}, 2, 1, [](const std::string&, int) { return Result(1.0, "completed", nlohmann::json::array()); });
+  const std::filesystem::path record_path = std::filesystem::path(directory) / "flights/a/000000.json";
+  nlohmann::json record = ReadBack(record_path);
+  record.erase(kRecordChecksumKey);
+  testing::WriteJson(record_path, record);
+  const std::string message = LoadError(directory);
+  EXPECT_NE(message.find("000000.json"), std::string::npos) << message;
+  EXPECT_NE(message.find("no \"record_checksum\""), std::string::npos) << message;
+}
+
+TEST(FlightTableLoaderTest, GivenATamperedManifestWhenLoadedThenItIsRefusedNamingTheFile) {
+  const std::string directory = FreshDirectory("loader_tampered_manifest");
+  WriteCampaign(directory, {"a"}, 2, 1, [](const std::string&, int) { return Result(1.0, "completed", nlohmann::json::array()); });
+  const std::filesystem::path manifest_path = std::filesystem::path(directory) / "manifest.json";
+  nlohmann::json manifest = ReadBack(manifest_path);
+  manifest["seed"] = 2;  // another seed would pair the wrong streams
+  testing::WriteJson(manifest_path, manifest);
+  const std::string message = LoadError(directory);
+  EXPECT_NE(message.find("manifest.json"), std::string::npos) << message;
+  EXPECT_NE(message.find("checksum mismatch"), std::string::npos) << message;
+  EXPECT_THROW(LoadCampaignGates(directory), InputError);
+  EXPECT_THROW(LoadCampaignManifest(directory), InputError);
+}
+
+TEST(FlightTableLoaderTest, GivenARecordCopiedUnderAnotherIndexWhenLoadedThenItIsRefused) {
+  // A sealed record copied over another flight's file would count one flight twice.
+  const std::string directory = FreshDirectory("loader_duplicated_record");
+  WriteCampaign(directory, {"a"}, 2, 1, [](const std::string&, int) { return Result(1.0, "completed", nlohmann::json::array()); });
+  const std::filesystem::path flights = std::filesystem::path(directory) / "flights/a";
+  std::filesystem::copy_file(flights / "000000.json", flights / "000001.json",
+                             std::filesystem::copy_options::overwrite_existing);
+  const std::string message = LoadError(directory);
+  EXPECT_NE(message.find("000001.json"), std::string::npos) << message;
+  EXPECT_NE(message.find("/flight: 0"), std::string::npos) << message;
 }
 
 }  // namespace

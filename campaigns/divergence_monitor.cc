@@ -1,0 +1,52 @@
+#include "campaigns/divergence_monitor.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace ridgeline::campaigns {
+
+FieldErrors DivergenceLimits::Validate() const {
+  FieldErrors errors;
+  if (!(std::isfinite(max_tilt_deg) && max_tilt_deg > 0.0 && max_tilt_deg <= 180.0)) {
+    errors.push_back({"max_tilt_deg", "expected a number in (0, 180], found " + FormatValue(max_tilt_deg)});
+  }
+  RequirePositive("max_angular_rate_rad_s", max_angular_rate_rad_s, &errors);
+  RequireNonNegative("max_motor_pinned_s", max_motor_pinned_s, &errors);
+  return errors;
+}
+
+DivergenceMonitor::DivergenceMonitor(const DivergenceLimits& limits, const vehicle::VehicleModel& model)
+    : cos_max_tilt_(std::cos(limits.max_tilt_deg * std::numbers::pi / 180.0)),
+      max_rate_squared_(limits.max_angular_rate_rad_s * limits.max_angular_rate_rad_s),
+      max_pinned_s_(limits.max_motor_pinned_s),
+      time_step_s_(model.TimeStep()),
+      speed_min_rad_s_(model.motor_speed_min_rad_s),
+      speed_max_rad_s_(model.motor_speed_max_rad_s) {}
+
+std::string DivergenceMonitor::Check(const vehicle::VehicleState& state, const std::array<double, 4>& command_rad_s) {
+  if (!(state.position_m.allFinite() && state.velocity_m_s.allFinite() && state.attitude.coeffs().allFinite() &&
+        state.angular_velocity_rad_s.allFinite())) {
+    return "non_finite";
+  }
+  // Relative tolerance: the allocator's sqrt(clamp(w^2)) may differ from the limit in the last bit.
+  const double tolerance = 1e-9 * speed_max_rad_s_;
+  for (std::size_t i = 0; i < command_rad_s.size(); ++i) {
+    if (!std::isfinite(command_rad_s[i]) || !std::isfinite(state.motor_speed_rad_s[i]) ||
+        state.motor_speed_rad_s[i] > speed_max_rad_s_ + tolerance) {
+      return "motor_runaway";
+    }
+    const bool pinned =
+        command_rad_s[i] >= speed_max_rad_s_ - tolerance || command_rad_s[i] <= speed_min_rad_s_ + tolerance;
+    pinned_s_[i] = pinned ? pinned_s_[i] + time_step_s_ : 0.0;
+    if (max_pinned_s_ > 0.0 && pinned_s_[i] > max_pinned_s_) return "motor_runaway";
+  }
+  if (state.angular_velocity_rad_s.squaredNorm() > max_rate_squared_) return "angular_rate";
+  const Eigen::Quaterniond& q = state.attitude;
+  const double norm_squared = q.squaredNorm();
+  // R(2,2) of the normalised quaternion: 1 - 2 (x^2 + y^2) / |q|^2.
+  const double cos_tilt = 1.0 - 2.0 * (q.x() * q.x() + q.y() * q.y()) / norm_squared;
+  if (cos_tilt < cos_max_tilt_) return "tilt";
+  return "";
+}
+
+}  // namespace ridgeline::campaigns

@@ -1,0 +1,64 @@
+#pragma once
+/// @file
+/// Divergence of a flight, checked after every physics step (campaigns/
+/// flight_simulation.cc): the flight ends with outcome "diverged" and a
+/// reason (docs/reliability.md, "Divergent flights") instead of flying on in
+/// a non-physical state, aborting the campaign, or poisoning the statistics
+/// (results/flight_table_loader.h keeps a diverged flight's outcome in the
+/// rates and drops its metrics).
+///
+/// Reasons, tested in this order after each step:
+///   "non_finite"     a state component (position, velocity, attitude, rate) is NaN or inf;
+///   "motor_runaway"  a rotor command is non-finite, a rotor speed exceeds the
+///                    model's motor_speed_max_rad_s, or a rotor command has stayed
+///                    pinned at motor_speed_min_rad_s or motor_speed_max_rad_s
+///                    for longer than max_motor_pinned_s;
+///   "angular_rate"   |body angular rate| > max_angular_rate_rad_s;
+///   "tilt"           angle between body z and world up > max_tilt_deg
+///                    (cos tilt = R(2,2) of the body->world rotation).
+
+#include <array>
+#include <string>
+
+#include "vehicle/vehicle_model.h"
+#include "vehicle/vehicle_state.h"
+#include "world/field_error.h"
+
+namespace ridgeline::campaigns {
+
+/// The scenario's "divergence" section: when a flight counts as diverged.
+struct DivergenceLimits {
+  double max_tilt_deg = 90.0;             ///< Largest tilt of body z from world up [deg], (0, 180].
+  double max_angular_rate_rad_s = 35.0;   ///< Largest body rate, about a MEMS gyro's 2000 deg/s full scale [rad/s].
+  double max_motor_pinned_s = 5.0;        ///< Longest a rotor command may stay at its min or max [s]; 0 = no check.
+
+  template <class Visitor>
+  void VisitFields(Visitor& visitor) {
+    visitor.Optional("max_tilt_deg", max_tilt_deg);
+    visitor.Optional("max_angular_rate_rad_s", max_angular_rate_rad_s);
+    visitor.Optional("max_motor_pinned_s", max_motor_pinned_s);
+  }
+  FieldErrors Validate() const;
+};
+
+/// Watches one flight's state and rotor commands step by step.
+class DivergenceMonitor {
+ public:
+  DivergenceMonitor(const DivergenceLimits& limits, const vehicle::VehicleModel& model);
+
+  /// The divergence reason of the state just stepped to with rotor commands
+  /// `command_rad_s` held over the step, or "" when the flight may go on.
+  /// Call once per physics step (pinned time accumulates by the model's time step).
+  std::string Check(const vehicle::VehicleState& state, const std::array<double, 4>& command_rad_s);
+
+ private:
+  double cos_max_tilt_;
+  double max_rate_squared_;
+  double max_pinned_s_;
+  double time_step_s_;
+  double speed_min_rad_s_;
+  double speed_max_rad_s_;
+  std::array<double, 4> pinned_s_{};
+};
+
+}  // namespace ridgeline::campaigns

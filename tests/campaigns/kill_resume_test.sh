@@ -1,0 +1,106 @@
+#!/usr/bin/env bash
+# Kill a running campaign with SIGKILL at 20 random moments, resume it with
+# --resume each time, and check that the final directory equals an
+# uninterrupted run's byte for byte (diff -r) with no flight lost or
+# duplicated (docs/reliability.md, "Faults").
+#
+# Usage: kill_resume_test.sh RIDGELINE SOURCE_DIR WORK_DIR [KILLS] [SEED]
+# The kill moments come from a generator seeded with SEED (default 9) and
+# are printed, so a failure is reproduced by running the script again.
+set -euo pipefail
+ridgeline=$1
+source_dir=$2
+work=$3
+kills=${4:-20}
+seed=${5:-9}
+spec="$source_dir/tests/campaigns/data/small_campaign.json"
+flights=60      # per variant; 2 variants
+variants=2
+threads=2
+
+rm -rf "$work"
+mkdir -p "$work"
+run() { "$ridgeline" run "$spec" --flights "$flights" --threads "$threads" --no-progress "$@"; }
+
+# The uninterrupted reference, timed to scale the kill moments.
+start=$(date +%s%N)
+run --out "$work/reference" >"$work/reference.log"
+reference_ms=$(( ($(date +%s%N) - start) / 1000000 ))
+echo "reference run: ${reference_ms} ms for $((flights * variants)) flights"
+
+# Kill moments: uniform in [20 ms, 20 ms + reference/25] after each (re)start,
+# from Python's Mersenne Twister seeded with $seed: each kill lands while
+# flights remain, so 20 kills take about 20 x 2% of the work plus start-ups.
+mapfile -t moments < <(python3 -c "
+import random
+r = random.Random($seed)
+for _ in range($kills): print('%.3f' % ((20 + r.uniform(0, $reference_ms / 25.0)) / 1000.0))")
+echo "kill moments (s after each start, seed $seed): ${moments[*]}"
+
+landed=0
+finished_early=0
+records_before=0
+for i in "${!moments[@]}"; do
+  if [ "$i" -eq 0 ]; then args=(--out "$work/killed"); else args=(--out "$work/killed" --resume); fi
+  run "${args[@]}" >"$work/attempt_$i.log" 2>&1 &
+  pid=$!
+  sleep "${moments[$i]}"
+  kill -KILL "$pid" 2>/dev/null || true
+  code=0
+  wait "$pid" 2>/dev/null || code=$?
+  # 137 = killed by SIGKILL; 0 = it finished before its moment (a zombie
+  # not yet reaped takes the signal without effect).
+  if [ "$code" -eq 137 ]; then
+    landed=$((landed + 1))
+  elif [ "$code" -eq 0 ]; then
+    finished_early=$((finished_early + 1))
+  else
+    echo "FAIL: attempt $i exited with $code"; cat "$work/attempt_$i.log"; exit 1
+  fi
+  records=$(find "$work/killed/flights" -name '[0-9]*.json' 2>/dev/null | wc -l)
+  if [ "$records" -lt "$records_before" ]; then
+    echo "FAIL: records went from $records_before to $records after kill $i"
+    exit 1
+  fi
+  records_before=$records
+  echo "kill $((i + 1)) at ${moments[$i]} s: $records records on disk"
+done
+run --out "$work/killed" --resume >"$work/final.log"
+echo "final resume: $(head -1 "$work/final.log")"
+
+status=0
+if ! diff -r "$work/reference" "$work/killed" >"$work/diff.txt"; then
+  echo "FAIL: the resumed directory differs from the uninterrupted run:"
+  head -20 "$work/diff.txt"
+  status=1
+fi
+# No flight lost or duplicated: every (variant, index) exactly once, each
+# record holding its own index, and nothing else in the flight folders.
+python3 - "$work/killed" "$flights" <<'EOF' || status=1
+import json, os, sys
+root, flights = sys.argv[1], int(sys.argv[2])
+manifest = json.load(open(os.path.join(root, "manifest.json")))
+problems, count = [], 0
+for variant in manifest["variants"]:
+    folder = os.path.join(root, "flights", variant)
+    names = sorted(os.listdir(folder))
+    expected = ["%06d.json" % k for k in range(flights)]
+    if names != expected:
+        problems.append("%s: files %s, expected %06d.json..%06d.json" % (variant, names[:3] + ["..."], 0, flights - 1))
+    for name in names:
+        record = json.load(open(os.path.join(folder, name)))
+        count += 1
+        if record["flight"] != int(name[:6]) or record["variant"] != variant:
+            problems.append("%s/%s holds flight %s of %s" % (variant, name, record["flight"], record["variant"]))
+print("records: %d (expected %d), flight indices checked" % (count, flights * len(manifest["variants"])))
+if count != flights * len(manifest["variants"]) or problems:
+    print("FAIL: " + "; ".join(problems))
+    sys.exit(1)
+EOF
+echo "kills: $landed landed while running, $finished_early attempts finished before their kill moment"
+if [ "$landed" -lt "$kills" ]; then
+  echo "FAIL: only $landed of $kills kills hit a running campaign (the moments are too late for this machine)"
+  status=1
+fi
+[ "$status" -eq 0 ] && echo "PASS: $landed SIGKILLs survived, 0 flights lost, 0 duplicated, byte-identical to the uninterrupted run"
+exit "$status"
