@@ -39,7 +39,7 @@ row() {
   # The message: stderr without the usage text, lines joined, pipes escaped.
   local message
   message=$(printf '%s\n' "$output" | sed '/^usage: ridgeline/,$d' | sed '/^$/d' | head -4 | sed 's/|/\\|/g' |
-            paste -sd '~' - | sed 's/~/ <br> /g')
+            awk 'NR > 1 { printf " <br> " } { printf "%s", $0 }')
   local shown=${*/#$ridgeline/ridgeline}
   printf '| %s | %s | `%s` | %s | %s |\n' "$category" "$input" "$shown" "${message:-(nothing printed)}" "$code"
   rows=$((rows + 1))

@@ -115,8 +115,8 @@ int WorldCommand(const std::vector<std::string>& arguments) {
     std::cout << "world " << record["content_hash"].get<std::string>() << ": " << geometry->terrain.nx() << " x "
               << geometry->terrain.ny() << " heightfield, " << geometry->obstacles.size() << " obstacles, "
               << map.summary().occupied_voxels << " voxels -> " << directory.string() << "\n";
-  } catch (const std::runtime_error& error) {
-    std::cerr << "ridgeline: world: " << error.what() << "\n";
+  } catch (const std::runtime_error& write_error) {
+    std::cerr << "ridgeline: world: " << write_error.what() << "\n";
     return kExitCannotCreate;
   }
   return 0;

@@ -26,23 +26,30 @@ run() { "$ridgeline" run "$spec" --flights "$flights" --threads "$threads" --no-
 start=$(date +%s%N)
 run --out "$work/reference" >"$work/reference.log"
 reference_ms=$(( ($(date +%s%N) - start) / 1000000 ))
-echo "reference run: ${reference_ms} ms for $((flights * variants)) flights"
+# Start-up: the wall time of a one-flight run (spec, CSV, manifest, first flight).
+start=$(date +%s%N)
+"$ridgeline" run "$spec" --flights 1 --variants pid --threads 1 --no-progress --out "$work/startup" >/dev/null
+startup_ms=$(( ($(date +%s%N) - start) / 1000000 ))
+echo "reference run: ${reference_ms} ms for $((flights * variants)) flights; start-up + 1 flight: ${startup_ms} ms"
 
-# Kill moments: uniform in [20 ms, 20 ms + reference/25] after each (re)start,
+# Kill moments: start-up + uniform in [0, reference / 25] after each (re)start,
 # from Python's Mersenne Twister seeded with $seed: each kill lands while
-# flights remain, so 20 kills take about 20 x 2% of the work plus start-ups.
+# flights remain (20 kills take about 20 x 2% of the work).
 mapfile -t moments < <(python3 -c "
 import random
 r = random.Random($seed)
-for _ in range($kills): print('%.3f' % ((20 + r.uniform(0, $reference_ms / 25.0)) / 1000.0))")
+for _ in range($kills): print('%.3f' % (($startup_ms + r.uniform(0, $reference_ms / 25.0)) / 1000.0))")
 echo "kill moments (s after each start, seed $seed): ${moments[*]}"
 
 landed=0
 finished_early=0
+progressed=0
 records_before=0
 for i in "${!moments[@]}"; do
   if [ "$i" -eq 0 ]; then args=(--out "$work/killed"); else args=(--out "$work/killed" --resume); fi
-  run "${args[@]}" >"$work/attempt_$i.log" 2>&1 &
+  # Started directly (not through `run`): $! must be ridgeline itself, not a subshell.
+  "$ridgeline" run "$spec" --flights "$flights" --threads "$threads" --no-progress "${args[@]}" \
+    >"$work/attempt_$i.log" 2>&1 &
   pid=$!
   sleep "${moments[$i]}"
   kill -KILL "$pid" 2>/dev/null || true
@@ -57,14 +64,16 @@ for i in "${!moments[@]}"; do
   else
     echo "FAIL: attempt $i exited with $code"; cat "$work/attempt_$i.log"; exit 1
   fi
-  records=$(find "$work/killed/flights" -name '[0-9]*.json' 2>/dev/null | wc -l)
+  records=$( (find "$work/killed/flights" -name '[0-9]*.json' 2>/dev/null || true) | wc -l)
   if [ "$records" -lt "$records_before" ]; then
     echo "FAIL: records went from $records_before to $records after kill $i"
     exit 1
   fi
+  [ "$records" -gt "$records_before" ] && progressed=$((progressed + 1))
   records_before=$records
   echo "kill $((i + 1)) at ${moments[$i]} s: $records records on disk"
 done
+if pgrep -f -- "--out $work/killed" >/dev/null; then echo "FAIL: a killed run is still alive"; exit 1; fi
 run --out "$work/killed" --resume >"$work/final.log"
 echo "final resume: $(head -1 "$work/final.log")"
 
@@ -97,7 +106,7 @@ if count != flights * len(manifest["variants"]) or problems:
     print("FAIL: " + "; ".join(problems))
     sys.exit(1)
 EOF
-echo "kills: $landed landed while running, $finished_early attempts finished before their kill moment"
+echo "kills: $landed landed while running ($progressed after new records were written, the others in start-up or mid-flight), $finished_early attempts finished before their kill moment"
 if [ "$landed" -lt "$kills" ]; then
   echo "FAIL: only $landed of $kills kills hit a running campaign (the moments are too late for this machine)"
   status=1

@@ -28,18 +28,15 @@ fs.rmSync(workDir, {recursive: true, force: true});
 fs.mkdirSync(workDir, {recursive: true});
 const campaign = path.join(workDir, 'campaign');
 const reportDir = path.join(workDir, 'report');
-execFileSync(ridgeline, ['run', path.join(sourceDir, 'campaigns/specs/carton_box.json'), '--out', campaign,
+// The carton-box campaign with its box height dispersed, so records carry drawn
+// parameters and world hashes (records are sealed: they are not edited here).
+const spec = JSON.parse(fs.readFileSync(path.join(sourceDir, 'campaigns/specs/carton_box.json'), 'utf8'));
+spec.dispersions = {'world.boxes.0.size_m.2': {kind: 'uniform', low: 0.4, high: 0.5}};
+const specPath = path.join(workDir, 'carton_box_dispersed.json');
+fs.writeFileSync(specPath, JSON.stringify(spec));
+execFileSync(ridgeline, ['run', specPath, '--out', campaign,
                          '--flights', '3', '--variants', 'pid,cascade', '--force'], {stdio: 'inherit'});
-// Records as the campaign engine (issue 6) will write them: drawn dispersions and a world hash.
-for (const variant of fs.readdirSync(path.join(campaign, 'flights'))) {
-  for (const file of fs.readdirSync(path.join(campaign, 'flights', variant))) {
-    const recordPath = path.join(campaign, 'flights', variant, file);
-    const record = JSON.parse(fs.readFileSync(recordPath, 'utf8'));
-    record.parameters = {'world.boxes.0.size_m.2': 0.4 + 0.05 * record.flight};
-    record.world_hash = 'test-' + record.flight;
-    fs.writeFileSync(recordPath, JSON.stringify(record));
-  }
-}
+fs.rmSync(reportDir, {recursive: true, force: true});
 const gatesPath = path.join(workDir, 'gates.json');
 fs.writeFileSync(gatesPath, JSON.stringify({gates: [
   {name: 'crash rate', metric: 'crash', statistic: 'rate', comparison: '<=', threshold: 0.5},
@@ -52,7 +49,7 @@ const header = csv[0];
 const rows = csv.slice(1);
 check(rows.length === 6, 'flights.csv has ' + rows.length + ' rows, expected 6');
 check(header.includes('parameter:world.boxes.0.size_m.2'), 'flights.csv lacks the parameter column');
-check(rows.every((r) => r[header.indexOf('world_hash')].startsWith('test-')), 'flights.csv lacks world hashes');
+check(rows.every((r) => r[header.indexOf('world_hash')].startsWith('fnv1a64:')), 'flights.csv lacks world hashes');
 const safe = (name) => name.replace(/[^A-Za-z0-9_-]/g, '_');
 const firstMetric = header.indexOf('outcome') + 2;  // after the one parameter column
 const metrics = header.slice(firstMetric).filter((h) => !h.startsWith('failure:') && !h.startsWith('estimator.') &&
