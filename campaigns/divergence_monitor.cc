@@ -18,8 +18,10 @@ FieldErrors DivergenceLimits::Validate() const {
 DivergenceMonitor::DivergenceMonitor(const DivergenceLimits& limits, const vehicle::VehicleModel& model)
     : cos_max_tilt_(std::cos(limits.max_tilt_deg * std::numbers::pi / 180.0)),
       max_rate_squared_(limits.max_angular_rate_rad_s * limits.max_angular_rate_rad_s),
-      max_pinned_s_(limits.max_motor_pinned_s),
-      time_step_s_(model.TimeStep()),
+      // Whole steps (1e-9 absorbs 0.5 / 0.001 landing just below 500).
+      max_pinned_steps_(limits.max_motor_pinned_s > 0.0
+                            ? static_cast<long>(std::floor(limits.max_motor_pinned_s / model.TimeStep() + 1e-9))
+                            : -1),
       speed_min_rad_s_(model.motor_speed_min_rad_s),
       speed_max_rad_s_(model.motor_speed_max_rad_s) {}
 
@@ -37,8 +39,8 @@ std::string DivergenceMonitor::Check(const vehicle::VehicleState& state, const s
     }
     const bool pinned =
         command_rad_s[i] >= speed_max_rad_s_ - tolerance || command_rad_s[i] <= speed_min_rad_s_ + tolerance;
-    pinned_s_[i] = pinned ? pinned_s_[i] + time_step_s_ : 0.0;
-    if (max_pinned_s_ > 0.0 && pinned_s_[i] > max_pinned_s_) return "motor_runaway";
+    pinned_steps_[i] = pinned ? pinned_steps_[i] + 1 : 0;
+    if (max_pinned_steps_ >= 0 && pinned_steps_[i] > max_pinned_steps_) return "motor_runaway";
   }
   if (state.angular_velocity_rad_s.squaredNorm() > max_rate_squared_) return "angular_rate";
   const Eigen::Quaterniond& q = state.attitude;

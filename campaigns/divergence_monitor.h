@@ -48,17 +48,16 @@ class DivergenceMonitor {
 
   /// The divergence reason of the state just stepped to with rotor commands
   /// `command_rad_s` held over the step, or "" when the flight may go on.
-  /// Call once per physics step (pinned time accumulates by the model's time step).
+  /// Call once per physics step (pinned time is counted in steps of the model's time step).
   std::string Check(const vehicle::VehicleState& state, const std::array<double, 4>& command_rad_s);
 
  private:
   double cos_max_tilt_;
   double max_rate_squared_;
-  double max_pinned_s_;
-  double time_step_s_;
+  long max_pinned_steps_;  ///< max_motor_pinned_s in whole physics steps; < 0 = no check.
   double speed_min_rad_s_;
   double speed_max_rad_s_;
-  std::array<double, 4> pinned_s_{};
+  std::array<long, 4> pinned_steps_{};
 };
 
 }  // namespace ridgeline::campaigns

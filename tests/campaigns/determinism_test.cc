@@ -26,7 +26,7 @@ std::string ResultsHash(const std::filesystem::path& directory) {
   return results::ContentHash(all);
 }
 
-std::string Run(const std::string& arguments) {
+std::string RunRidgeline(const std::string& arguments) {
   const auto result = Ridgeline(arguments);
   return result.exit_code == 0 ? "" : "exit " + std::to_string(result.exit_code) + ": " + result.output;
 }
@@ -35,11 +35,11 @@ TEST(DeterminismTest, RepeatedRunsAndATwoShardSplitGiveOneResultsHash) {
   const TempPath first("determinism_first"), second("determinism_second"), shard0("determinism_shard0"),
       shard1("determinism_shard1"), merged("determinism_merged");
   const std::string run = "run " + SmallCampaign() + " --no-progress --threads 2 --out ";
-  ASSERT_EQ(Run(run + first.str()), "");
-  ASSERT_EQ(Run(run + second.str()), "");
-  ASSERT_EQ(Run(run + shard0.str() + " --shard 0/2"), "");
-  ASSERT_EQ(Run(run + shard1.str() + " --shard 1/2"), "");
-  ASSERT_EQ(Run("merge " + shard0.str() + " " + shard1.str() + " --out " + merged.str()), "");
+  ASSERT_EQ(RunRidgeline(run + first.str()), "");
+  ASSERT_EQ(RunRidgeline(run + second.str()), "");
+  ASSERT_EQ(RunRidgeline(run + shard0.str() + " --shard 0/2"), "");
+  ASSERT_EQ(RunRidgeline(run + shard1.str() + " --shard 1/2"), "");
+  ASSERT_EQ(RunRidgeline("merge " + shard0.str() + " " + shard1.str() + " --out " + merged.str()), "");
   const std::string hash = ResultsHash(first.path());
   std::cout << "results hash of the small campaign: " << hash << "\n";
   EXPECT_EQ(test::TreeContents(first.path()).size(), 2u + 14u);  // manifest, summary, 2 x 7 records

@@ -14,6 +14,7 @@
 #include "campaign_test_support.h"
 #include "campaigns/campaign_runner.h"
 #include "campaigns/campaign_spec.h"
+#include "campaigns/record_store.h"
 #include "results/campaign_statistics.h"
 #include "results/flight_table_loader.h"
 

@@ -71,10 +71,12 @@ TEST_F(OutputSafetyTest, GivenExistingGateFilesThenGivenPathsNeedForceAndDefault
   EXPECT_EQ(refused.exit_code, 73) << refused.output;
   EXPECT_EQ(test::ReadFile(junit), "precious");
   EXPECT_FALSE(std::filesystem::exists(directory.path() / "gates.md"));  // refused before anything was written
-  // The default files in DIR are gate's own: a second call rewrites them.
-  EXPECT_EQ(Ridgeline("gate " + directory.str() + " --gates " + gates_).exit_code, 0);
-  EXPECT_EQ(Ridgeline("gate " + directory.str() + " --gates " + gates_).exit_code, 0);
-  EXPECT_EQ(Ridgeline("gate " + directory.str() + " --gates " + gates_ + " --junit " + junit.string() + " --force").exit_code, 0);
+  // The default files in DIR are gate's own: a second call rewrites them
+  // (a verdict, 0 pass / 1 fail / 2 inconclusive with 3 flights, not a refusal).
+  EXPECT_LE(Ridgeline("gate " + directory.str() + " --gates " + gates_).exit_code, 2);
+  EXPECT_TRUE(std::filesystem::exists(directory.path() / "gates.md"));
+  EXPECT_LE(Ridgeline("gate " + directory.str() + " --gates " + gates_).exit_code, 2);
+  EXPECT_LE(Ridgeline("gate " + directory.str() + " --gates " + gates_ + " --junit " + junit.string() + " --force").exit_code, 2);
   EXPECT_NE(test::ReadFile(junit).find("<testsuites"), std::string::npos);
 }
 

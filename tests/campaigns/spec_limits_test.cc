@@ -52,6 +52,8 @@ struct LimitCase {
   const char* expected;                         ///< Text the message must hold (the limit, its name).
 };
 
+void PrintTo(const LimitCase& limit_case, std::ostream* out) { *out << limit_case.name; }
+
 class SpecLimitTest : public ::testing::TestWithParam<LimitCase> {};
 
 TEST_P(SpecLimitTest, GivenASpecBeyondTheLimitThenItIsRefusedWithPathAndLimit) {
@@ -115,7 +117,7 @@ INSTANTIATE_TEST_SUITE_P(
                     d["scenario"]["world"]["terrain"] = {
                         {"sinusoids", Repeated({{"amplitude_m", 0.1}, {"wavelength_m", 5.0}}, limits::kMaxTerrainLayers + 1)}};
                   },
-                  "/scenario/world/terrain/sinusoids", "gives layers: 65; the limit is 64 (limits::kMaxTerrainLayers"},
+                  "/scenario/world/terrain/sinusoids", "give layers: 65; the limit is 64 (limits::kMaxTerrainLayers"},
         LimitCase{"noise_octaves",
                   [](nlohmann::json& d) {
                     d["scenario"]["world"]["terrain"] = {
@@ -160,7 +162,7 @@ INSTANTIATE_TEST_SUITE_P(
                                           {"values", Repeated(0.5, static_cast<int>(limits::kMaxDispersionValues) + 1)}}}};
                   },
                   "/dispersions/mission.speed_m_s/values", "1000001 values; the limit is 1000000 (limits::kMaxDispersionValues"}),
-    [](const ::testing::TestParamInfo<LimitCase>& info) { return std::string(info.param.name); });
+    [](const ::testing::TestParamInfo<LimitCase>& case_info) { return std::string(case_info.param.name); });
 
 TEST(SpecLimitTest, GivenAWorldExactlyAtTheExtentAndColumnLimitsThenItIsAccepted) {
   // 20000 m x 2 m at 1 m voxels: 4e4 columns; extent exactly kMaxWorldExtentM.
