@@ -32,14 +32,21 @@ start=$(date +%s%N)
 startup_ms=$(( ($(date +%s%N) - start) / 1000000 ))
 echo "reference run: ${reference_ms} ms for $((flights * variants)) flights; start-up + 1 flight: ${startup_ms} ms"
 
-# Kill moments: start-up + uniform in [0, reference / 25] after each (re)start,
-# from Python's Mersenne Twister seeded with $seed: each kill lands while
-# flights remain (20 kills take about 20 x 2% of the work).
+# Kill moments, from Python's Mersenne Twister seeded with $seed. The machine's
+# load changes during a run, so a moment is taken from an event of the attempt,
+# not from its start alone: "s<t>" kills t seconds after the start (t uniform
+# in the start-up time: spec, manifest, resume checks), "f<t>" kills t seconds
+# after the attempt's first new record (t uniform in [0, 2 flight times]: mid-
+# flight, mid-write). Half of each; 20 kills use about 20 x 2 flights of 120.
+flight_ms=$(( reference_ms * threads / (flights * variants) ))
 mapfile -t moments < <(python3 -c "
 import random
 r = random.Random($seed)
-for _ in range($kills): print('%.3f' % (($startup_ms + r.uniform(0, $reference_ms / 25.0)) / 1000.0))")
-echo "kill moments (s after each start, seed $seed): ${moments[*]}"
+for _ in range($kills):
+    if r.random() < 0.5: print('s%.3f' % (r.uniform(0, $startup_ms) / 1000.0))
+    else: print('f%.3f' % (r.uniform(0, 2.0 * $flight_ms) / 1000.0))")
+echo "kill moments (seed $seed; s = after start, f = after the first new record; seconds): ${moments[*]}"
+count_records() { (find "$work/killed/flights" -name '[0-9]*.json' 2>/dev/null || true) | wc -l; }
 
 landed=0
 finished_early=0
@@ -51,7 +58,16 @@ for i in "${!moments[@]}"; do
   "$ridgeline" run "$spec" --flights "$flights" --threads "$threads" --no-progress "${args[@]}" \
     >"$work/attempt_$i.log" 2>&1 &
   pid=$!
-  sleep "${moments[$i]}"
+  moment=${moments[$i]}
+  if [ "${moment:0:1}" = f ]; then
+    # Wait (at most 60 s) for the attempt's first new record, then the delay.
+    for _ in $(seq 12000); do
+      [ "$(count_records)" -gt "$records_before" ] && break
+      kill -0 "$pid" 2>/dev/null || break
+      sleep 0.005
+    done
+  fi
+  sleep "${moment:1}"
   kill -KILL "$pid" 2>/dev/null || true
   code=0
   wait "$pid" 2>/dev/null || code=$?
@@ -64,14 +80,14 @@ for i in "${!moments[@]}"; do
   else
     echo "FAIL: attempt $i exited with $code"; cat "$work/attempt_$i.log"; exit 1
   fi
-  records=$( (find "$work/killed/flights" -name '[0-9]*.json' 2>/dev/null || true) | wc -l)
+  records=$(count_records)
   if [ "$records" -lt "$records_before" ]; then
     echo "FAIL: records went from $records_before to $records after kill $i"
     exit 1
   fi
   [ "$records" -gt "$records_before" ] && progressed=$((progressed + 1))
   records_before=$records
-  echo "kill $((i + 1)) at ${moments[$i]} s: $records records on disk"
+  echo "kill $((i + 1)) at $moment: $records records on disk"
 done
 if pgrep -f -- "--out $work/killed" >/dev/null; then echo "FAIL: a killed run is still alive"; exit 1; fi
 run --out "$work/killed" --resume >"$work/final.log"

@@ -225,7 +225,9 @@ TEST(WorldGeometryTest, GivenBadParametersThenErrorsNameThePathAndTheAcceptedRan
   const FieldErrors too_large = huge.Validate();
   ASSERT_EQ(too_large.size(), 1u);
   EXPECT_EQ(too_large[0].path, "terrain/resolution_m");
-  EXPECT_NE(too_large[0].message.find("limit is 1.6e+07"), std::string::npos) << too_large[0].message;
+  // (1000 / 0.04 + 2) (200 / 0.04 + 2) = 25002 * 5002 nodes, against limits::kMaxTerrainNodes.
+  EXPECT_NE(too_large[0].message.find("nodes (coarsen or shrink): 125060004; the limit is 16000000"), std::string::npos)
+      << too_large[0].message;
 }
 
 TEST(WorldGeometryTest, GradientNoiseIsZeroOnLatticeAndBounded) {
