@@ -14,6 +14,6 @@ shards=("$RIDGELINE_OUT"/shards/*)
 "$RIDGELINE" merge "${shards[@]}" --out "$RIDGELINE_OUT/merged" --force
 if [ "${RIDGELINE_GATES:-1}" = 1 ]; then
   mkdir -p "$RIDGELINE_OUT/gates"
-  "$RIDGELINE" gate "$RIDGELINE_OUT/merged" --junit "$RIDGELINE_OUT/gates/junit.xml" \
+  "$RIDGELINE" gate "$RIDGELINE_OUT/merged" --force --junit "$RIDGELINE_OUT/gates/junit.xml" \
     --markdown "$RIDGELINE_OUT/gates/summary.md"
 fi
