@@ -3,3 +3,8 @@ find_package(benchmark REQUIRED)
 add_executable(world_benchmark world_benchmark.cc)
 ridgeline_configure_target(world_benchmark)
 target_link_libraries(world_benchmark PRIVATE Ridgeline::world benchmark::benchmark)
+
+add_executable(flight_benchmark flight_benchmark.cc)
+ridgeline_configure_target(flight_benchmark)
+target_link_libraries(flight_benchmark PRIVATE Ridgeline::campaigns TBB::tbb benchmark::benchmark)
+target_compile_definitions(flight_benchmark PRIVATE RIDGELINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

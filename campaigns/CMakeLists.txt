@@ -12,6 +12,7 @@ add_library(ridgeline_campaigns
   campaign_merge.cc
   flight_replay.cc
   flight_simulation.cc
+  flight_truth.cc
   scenario_spec.cc
   spec_json.cc)
 add_library(Ridgeline::campaigns ALIAS ridgeline_campaigns)
@@ -22,6 +23,7 @@ target_link_libraries(ridgeline_campaigns
   PRIVATE TBB::tbb)
 
 add_executable(ridgeline
+  cli/bench_command.cc
   cli/command_line.cc
   cli/compare_command.cc
   cli/fly_command.cc
@@ -37,5 +39,6 @@ add_executable(ridgeline
   cli/world_command.cc)
 ridgeline_configure_target(ridgeline)
 target_link_libraries(ridgeline PRIVATE Ridgeline::campaigns)
-target_compile_definitions(ridgeline PRIVATE RIDGELINE_REPORT_ASSETS_DIR="${PROJECT_SOURCE_DIR}/results/report/node_modules")
+target_compile_definitions(ridgeline PRIVATE RIDGELINE_REPORT_ASSETS_DIR="${PROJECT_SOURCE_DIR}/results/report/node_modules"
+  RIDGELINE_BENCH_SPEC="${PROJECT_SOURCE_DIR}/benchmarks/specs/bench_corridor.json")
 set_target_properties(ridgeline PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")

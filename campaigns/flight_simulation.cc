@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "campaigns/flight_deadline.h"
+#include "campaigns/flight_truth.h"
 #include "gnc/control_allocator.h"
 #include "gnc/gnc_config.h"
 #include "vehicle/quadrotor_dynamics.h"
@@ -24,14 +25,24 @@ std::array<double, 3> ToArray(const Eigen::Vector3d& v) { return {v.x(), v.y(), 
 
 }  // namespace
 
+FlightWorld::FlightWorld(const ScenarioSpec& scenario, const FlightSeed& seed)
+    : geometry(world::BuildWorldGeometry(scenario.world,
+                                         world::WorldKey(scenario.world, seed.campaign_seed, seed.flight_index))),
+      collision(geometry),
+      map(geometry) {}
+
 FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
+                        results::FlightTrace* trace_out) {
+  const FlightWorld world(scenario, seed);
+  return FlyFlight(scenario, seed, world, trace_out);
+}
+
+FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed, const FlightWorld& world,
                         results::FlightTrace* trace_out) {
   const vehicle::VehicleModel& model = scenario.vehicle;
   const MissionSpec& mission = scenario.mission;
-  const std::shared_ptr<const world::WorldGeometry> world_geometry = world::BuildWorldGeometry(
-      scenario.world, world::WorldKey(scenario.world, seed.campaign_seed, seed.flight_index));
-  const world::CollisionWorld collision(world_geometry);
-  const world::OccupancyMap map(world_geometry);
+  const world::CollisionWorld& collision = world.collision;
+  const world::OccupancyMap& map = world.map;
 
   vehicle::Imu imu(scenario.sensors.imu,
                    RandomStream(seed.campaign_seed, seed.flight_index, "sensors.imu"));
@@ -98,6 +109,7 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
   const Eigen::Vector3d collision_half_extents(model.collision_half_extents_m[0],
                                                model.collision_half_extents_m[1],
                                                model.collision_half_extents_m[2]);
+  FlightTruth truth(collision, collision_half_extents);
   const double dt = model.TimeStep();
   const auto steps = static_cast<long>(std::llround(mission.duration_s / dt));
 
@@ -176,17 +188,12 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
       fuse_aids();
     }
 
-    world::Ray down;
-    down.origin_m = state.position_m;
-    down.direction = -Eigen::Vector3d::UnitZ();
-    down.max_range_m = 1000.0;
-    const world::RayHit truth = collision.CastRay(down);
     results::TraceSample sample;
     sample.time_s = time;
     sample.position_m = ToArray(state.position_m);
     sample.euler_rad = ToArray(vehicle::EulerAngles(state.attitude));
     sample.vertical_velocity_m_s = state.velocity_m_s.z();
-    sample.clearance_m = truth.hit ? truth.range_m : std::numeric_limits<double>::infinity();
+    sample.clearance_m = truth.Clearance(state.position_m);
     sample.terrain_height_m = state.position_m.z() - sample.clearance_m;
     sample.range_m = last_range.range_m;
     sample.range_valid = last_range.valid;
@@ -205,7 +212,7 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
     trace.push_back(sample);
     summary.flown_s = time;
 
-    if (collision.Touches(state.position_m, rotation, collision_half_extents)) {
+    if (truth.Touches(state.position_m, rotation)) {
       summary.outcome = "crashed";
       summary.crash = CrashInfo{time, state.position_m};
       break;

@@ -24,6 +24,8 @@
 #include "campaigns/scenario_spec.h"
 #include "results/flight_metrics.h"
 #include "results/flight_trace.h"
+#include "world/collision_world.h"
+#include "world/occupancy_map.h"
 
 namespace ridgeline::campaigns {
 
@@ -55,9 +57,24 @@ struct FlightSeed {
   std::uint64_t flight_index = 0;   ///< Index of the flight in the campaign.
 };
 
+/// The world of one flight: its resolved geometry, the exact (Bullet) view
+/// and the rangefinder's map, built from the scenario's world spec with the
+/// key WorldKey(spec, campaign seed, flight index).
+struct FlightWorld {
+  FlightWorld(const ScenarioSpec& scenario, const FlightSeed& seed);
+  std::shared_ptr<const world::WorldGeometry> geometry;  ///< Shared by both views.
+  world::CollisionWorld collision;                       ///< Exact view: truth and crash checks.
+  world::OccupancyMap map;                               ///< Rangefinder view.
+};
+
 /// Flies `scenario` (which must be valid) with the random streams of `seed`.
 /// When `trace` is not null it receives the full-rate trace (moved out).
 FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
+                        results::FlightTrace* trace = nullptr);
+
+/// The same flight in a world built beforehand (FlightWorld(scenario, seed);
+/// the result is identical). For benchmarks that exclude the world build.
+FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed, const FlightWorld& world,
                         results::FlightTrace* trace = nullptr);
 
 /// JSON form of a summary (the per-flight record body and `fly --json`).

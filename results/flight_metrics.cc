@@ -120,12 +120,16 @@ FlightMetrics ComputeFlightMetrics(const FlightTrace& trace, double set_clearanc
   if (estimate_samples > 0) {
     metrics.height_estimate_error_rms_m = std::sqrt(estimate_squared / static_cast<double>(estimate_samples));
   }
-  std::sort(absolute_errors.begin(), absolute_errors.end());
   const double h = 0.95 * static_cast<double>(absolute_errors.size() - 1);  // type 7, as results/statistics.h
   const auto below = static_cast<std::size_t>(h);
   const std::size_t above = std::min(below + 1, absolute_errors.size() - 1);
-  metrics.p95_tracking_error_m =
-      absolute_errors[below] + (h - static_cast<double>(below)) * (absolute_errors[above] - absolute_errors[below]);
+  // The two order statistics of a full sort, in linear time: the below-th
+  // smallest, then the smallest of the larger part.
+  const auto below_it = absolute_errors.begin() + static_cast<std::ptrdiff_t>(below);
+  std::nth_element(absolute_errors.begin(), below_it, absolute_errors.end());
+  const double below_value = *below_it;
+  const double above_value = above == below ? below_value : *std::min_element(below_it + 1, absolute_errors.end());
+  metrics.p95_tracking_error_m = below_value + (h - static_cast<double>(below)) * (above_value - below_value);
   for (std::size_t e = 0; e < metrics.events.size(); ++e) {
     const std::size_t end = e + 1 < starts.size() ? starts[e + 1] : trace.size();
     AnalyseEvent(trace, starts[e], end, set_clearance_m, config, &metrics.events[e]);

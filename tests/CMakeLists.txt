@@ -40,3 +40,17 @@ set_tests_properties(results.report_browser PROPERTIES TIMEOUT 180)
 # schema (kubernetes-models, pinned; installed by scripts/setup.sh).
 add_test(NAME deploy.kubernetes_manifests
   COMMAND ${RIDGELINE_NODE} ${PROJECT_SOURCE_DIR}/deploy/kubernetes/validate.mjs)
+
+# Smoke pass of the benchmarks (docs/performance.md): every benchmark binary
+# once with a tiny minimum time, and `ridgeline bench --smoke`. They check
+# that the programs run and agree with themselves (bench exits 70 when the 1-
+# and 2-thread campaign records differ); no timing is asserted.
+if(RIDGELINE_BUILD_BENCHMARKS)
+  foreach(benchmark_program world_benchmark flight_benchmark)
+    add_test(NAME benchmarks.smoke.${benchmark_program}
+      COMMAND $<TARGET_FILE:${benchmark_program}> --benchmark_min_time=0.000001)
+    set_tests_properties(benchmarks.smoke.${benchmark_program} PROPERTIES TIMEOUT 300 LABELS benchmarks)
+  endforeach()
+  add_test(NAME benchmarks.smoke.ridgeline_bench COMMAND $<TARGET_FILE:ridgeline> bench --smoke --json)
+  set_tests_properties(benchmarks.smoke.ridgeline_bench PROPERTIES TIMEOUT 300 LABELS benchmarks)
+endif()

@@ -35,6 +35,7 @@ int ReportCommand(const std::vector<std::string>& arguments);
 int WorldCommand(const std::vector<std::string>& arguments);
 int TuneCommand(const std::vector<std::string>& arguments);
 int PaperCommand(const std::vector<std::string>& arguments);
+int BenchCommand(const std::vector<std::string>& arguments);
 
 /// The single SPEC positional of `command`. @throws UsageError otherwise.
 std::string RequireOneSpec(const std::vector<std::string>& positionals, const char* command);

@@ -46,6 +46,8 @@ const char* const kUsage =
     "      tune a height loop on the linear model; print the gains as JSON for a spec\n"
     "  paper [--json] [--spec FILE] [--flights N] [--no-flights]\n"
     "      the paper's Table 3 and carton-box experiment recomputed beside its values\n"
+    "  bench [--json] [--smoke] [--spec FILE] [--variant V] [--flights N] [--campaign-flights N]\n"
+    "      whole-flight and 1- and 2-thread campaign throughput (docs/performance.md)\n"
     "  version\n"
     "      print the version and git revision\n";
 
@@ -62,6 +64,7 @@ const std::pair<const char*, Command> kCommands[] = {
     {"world", WorldCommand},
     {"tune", TuneCommand},
     {"paper", PaperCommand},
+    {"bench", BenchCommand},
 };
 
 int Main(int argc, char** argv) {

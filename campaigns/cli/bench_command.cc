@@ -1,0 +1,190 @@
+/// @file
+/// `ridgeline bench`: whole-flight and whole-campaign throughput of a
+/// benchmark spec (default benchmarks/specs/bench_corridor.json), measured
+/// side by side in one process, with the bare dynamics step as the baseline.
+/// docs/performance.md quotes its figures.
+
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "campaigns/campaign_runner.h"
+#include "campaigns/campaign_spec.h"
+#include "campaigns/cli/command_line.h"
+#include "campaigns/cli/commands.h"
+#include "campaigns/flight_simulation.h"
+#include "campaigns/record_store.h"
+#include "vehicle/quadrotor_dynamics.h"
+
+#ifndef RIDGELINE_BENCH_SPEC
+#define RIDGELINE_BENCH_SPEC "benchmarks/specs/bench_corridor.json"
+#endif
+
+namespace ridgeline::cli {
+namespace {
+namespace fs = std::filesystem;
+
+double ProcessCpuSeconds() {
+  timespec now{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
+
+double WallSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+/// Wall and process CPU time of a block.
+struct Stopwatch {
+  double wall0 = WallSeconds();
+  double cpu0 = ProcessCpuSeconds();
+  double wall() const { return WallSeconds() - wall0; }
+  double cpu() const { return ProcessCpuSeconds() - cpu0; }
+};
+
+/// Seconds per bare RK4 step (motors, rotor wrench, rigid body) of `model` in hover.
+double BareStepSeconds(const vehicle::VehicleModel& model, long steps, double* cpu_s) {
+  vehicle::VehicleState state;
+  state.position_m = Eigen::Vector3d(0.0, 0.0, 2.0);
+  state.motor_speed_rad_s.fill(model.HoverMotorSpeed());
+  vehicle::VehicleInputs inputs;
+  inputs.motor_speed_command_rad_s = state.motor_speed_rad_s;
+  inputs.motor_speed_command_rad_s[0] *= 1.001;  // a slow spin-up so the state keeps changing
+  const Stopwatch watch;
+  for (long k = 0; k < steps; ++k) vehicle::Step(model, inputs, &state);
+  *cpu_s = watch.cpu() / static_cast<double>(steps);
+  if (!state.position_m.allFinite()) throw std::runtime_error("bench: the bare dynamics step diverged");
+  return watch.wall() / static_cast<double>(steps);
+}
+
+long PeakResidentKiB() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss;
+}
+
+}  // namespace
+
+int BenchCommand(const std::vector<std::string>& arguments) {
+  const CommandLine line(arguments, {"spec", "flights", "campaign-flights", "variant"}, {"json", "smoke"});
+  if (!line.positionals().empty()) throw UsageError("bench takes no positional arguments (use --spec FILE)");
+  const bool smoke = line.Has("smoke");
+  const std::string spec_path = line.Value("spec").value_or(RIDGELINE_BENCH_SPEC);
+  const int flights = static_cast<int>(line.Integer("flights", smoke ? 1 : 5, 1, 1000));
+  const int campaign_flights = static_cast<int>(line.Integer("campaign-flights", smoke ? 2 : 100, 1, 10000000));
+  const campaigns::CampaignSpec spec = campaigns::LoadCampaignSpec(spec_path);
+  const campaigns::VariantSpec* variant = line.Value("variant") ? spec.FindVariant(*line.Value("variant")) : &spec.variants[0];
+  if (variant == nullptr) throw UsageError("unknown variant \"" + *line.Value("variant") + "\"");
+
+  nlohmann::json report;
+  report["spec"] = spec_path;
+  report["variant"] = variant->name;
+  report["smoke"] = smoke;
+
+  // Whole flights: world build and flight timed apart, flights 0..N-1.
+  double build_wall = 0.0, build_cpu = 0.0, fly_wall = 0.0, fly_cpu = 0.0, flown = 0.0;
+  long steps = 0;
+  vehicle::VehicleModel model;
+  for (int index = 0; index < flights; ++index) {
+    const campaigns::FlightSetup setup =
+        campaigns::PrepareFlight(spec, *variant, index, campaigns::DrawParameters(spec, index));
+    if (!setup.problems.empty()) throw campaigns::SpecError(setup.problems);
+    model = setup.scenario.vehicle;
+    const campaigns::FlightSeed seed{spec.seed, static_cast<std::uint64_t>(index)};
+    const Stopwatch build_watch;
+    const campaigns::FlightWorld world(setup.scenario, seed);
+    build_wall += build_watch.wall();
+    build_cpu += build_watch.cpu();
+    const Stopwatch fly_watch;
+    const campaigns::FlightSummary summary = campaigns::FlyFlight(setup.scenario, seed, world);
+    fly_wall += fly_watch.wall();
+    fly_cpu += fly_watch.cpu();
+    flown += summary.flown_s;
+    steps += std::lround(summary.flown_s / model.TimeStep()) + 1;
+  }
+  double bare_cpu = 0.0;
+  const double bare_wall = BareStepSeconds(model, smoke ? 1000 : 1000000, &bare_cpu);
+  const double step_cpu = fly_cpu / static_cast<double>(steps);
+  report["flight"] = {{"flights", flights},
+                      {"flown_s", flown},
+                      {"physics_steps", steps},
+                      {"world_build_s", build_wall / flights},
+                      {"world_build_cpu_s", build_cpu / flights},
+                      {"flight_s", fly_wall / flights},
+                      {"flight_cpu_s", fly_cpu / flights},
+                      {"real_time_factor", flown / fly_wall},
+                      {"real_time_factor_cpu", flown / fly_cpu},
+                      {"real_time_factor_with_world_build_cpu", flown / (fly_cpu + build_cpu)},
+                      {"full_stack_step_cpu_us", 1e6 * step_cpu},
+                      {"bare_dynamics_step_cpu_us", 1e6 * bare_cpu},
+                      {"bare_dynamics_step_us", 1e6 * bare_wall},
+                      {"full_stack_to_bare_step", step_cpu / bare_cpu},
+                      {"bare_dynamics_steps_per_s", 1.0 / bare_cpu}};
+
+  // Whole campaigns through `run`'s engine at 1 and 2 threads, side by side.
+  const fs::path scratch = fs::temp_directory_path() / ("ridgeline-bench-" + std::to_string(::getpid()));
+  nlohmann::json campaign = nlohmann::json::object();
+  std::vector<std::string> records[2];
+  double wall[2] = {0.0, 0.0};
+  for (int threads = 1; threads <= 2; ++threads) {
+    campaigns::RunOptions options;
+    options.output_directory = (scratch / ("threads-" + std::to_string(threads))).string();
+    options.threads = threads;
+    options.flights = campaign_flights;
+    options.variants = {variant->name};
+    options.force = true;
+    const Stopwatch watch;
+    const campaigns::CampaignRunSummary run = campaigns::RunCampaign(spec, options);
+    wall[threads - 1] = watch.wall();
+    const double cpu = watch.cpu();
+    const campaigns::RecordStore store(options.output_directory);
+    for (int flight = 0; flight < campaign_flights; ++flight) {
+      records[threads - 1].push_back(store.Read(variant->name, flight).value_or(nlohmann::json()).dump());
+    }
+    campaign[std::to_string(threads) + "_threads"] = {
+        {"flights", run.flights_flown},
+        {"crashed", run.crashed},
+        {"wall_s", wall[threads - 1]},
+        {"cpu_s", cpu},
+        {"flights_per_s", run.flights_flown / wall[threads - 1]},
+        {"seconds_per_10000_flights", 10000.0 * wall[threads - 1] / run.flights_flown}};
+  }
+  std::error_code ignored;
+  fs::remove_all(scratch, ignored);
+  campaign["speedup_2_over_1"] = wall[0] / wall[1];
+  campaign["records_identical"] = records[0] == records[1];
+  campaign["peak_resident_mib"] = static_cast<double>(PeakResidentKiB()) / 1024.0;
+  report["campaign"] = campaign;
+
+  if (line.Has("json")) {
+    std::cout << report.dump(2) << "\n";
+  } else {
+    const nlohmann::json& f = report["flight"];
+    std::cout << std::setprecision(4) << "spec " << spec_path << ", variant " << variant->name << "\n"
+              << "whole flight (" << flights << " x " << flown / flights << " s): " << f["flight_cpu_s"].get<double>()
+              << " s CPU per flight, " << f["real_time_factor_cpu"].get<double>() << "x real time ("
+              << f["real_time_factor_with_world_build_cpu"].get<double>() << "x with the world build of "
+              << 1e3 * f["world_build_cpu_s"].get<double>() << " ms)\n"
+              << "full-stack step " << f["full_stack_step_cpu_us"].get<double>() << " us, bare dynamics step "
+              << f["bare_dynamics_step_cpu_us"].get<double>() << " us (ratio "
+              << f["full_stack_to_bare_step"].get<double>() << ")\n";
+    for (const char* key : {"1_threads", "2_threads"}) {
+      const nlohmann::json& c = campaign[key];
+      std::cout << "campaign, " << key << ": " << c["flights"].get<int>() << " flights in " << c["wall_s"].get<double>()
+                << " s (" << c["seconds_per_10000_flights"].get<double>() << " s per 10,000 flights)\n";
+    }
+    std::cout << "2 threads / 1 thread: " << campaign["speedup_2_over_1"].get<double>() << "x; records identical: "
+              << (campaign["records_identical"].get<bool>() ? "yes" : "NO") << "; peak memory "
+              << campaign["peak_resident_mib"].get<double>() << " MiB\n";
+  }
+  return campaign["records_identical"].get<bool>() ? 0 : kExitInternal;
+}
+
+}  // namespace ridgeline::cli
