@@ -8,7 +8,6 @@
 #include "gnc/control_allocator.h"
 #include "gnc/gnc_config.h"
 #include "vehicle/quadrotor_dynamics.h"
-#include "vehicle/rotor_terrain.h"
 #include "vehicle/sample_delay.h"
 #include "world/collision_world.h"
 #include "world/occupancy_map.h"
@@ -191,7 +190,8 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed, co
     results::TraceSample sample;
     sample.time_s = time;
     sample.position_m = ToArray(state.position_m);
-    sample.euler_rad = ToArray(vehicle::EulerAngles(state.attitude));
+    // Euler angles are only written to the trace CSV (no metric reads them).
+    if (trace_out != nullptr) sample.euler_rad = ToArray(vehicle::EulerAngles(state.attitude));
     sample.vertical_velocity_m_s = state.velocity_m_s.z();
     sample.clearance_m = truth.Clearance(state.position_m);
     sample.terrain_height_m = state.position_m.z() - sample.clearance_m;
@@ -218,7 +218,7 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed, co
       break;
     }
     if (k == steps) break;
-    if (model.ground_effect) inputs.rotor_height_above_surface_m = vehicle::RotorHeightsAboveSurface(model, state, collision);
+    if (model.ground_effect) inputs.rotor_height_above_surface_m = truth.RotorHeights(model, state);
     if (!scenario.wind.Calm()) {
       inputs.wind_velocity_m_s = wind.Update(time, state.position_m.z() - sample.terrain_height_m, state.velocity_m_s);
     }

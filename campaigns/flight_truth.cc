@@ -4,10 +4,13 @@
 #include <cmath>
 #include <limits>
 
+#include "vehicle/quadrotor_dynamics.h"
+
 namespace ridgeline::campaigns {
 namespace {
 
 constexpr double kTruthRayRange_m = 1000.0;
+constexpr double kNearbyPad_m = 1.0;  // half size of the nearby-obstacle window [m]
 
 }  // namespace
 
@@ -17,13 +20,13 @@ FlightTruth::FlightTruth(const world::CollisionWorld& collision, const Eigen::Ve
       grid_low_m_(collision.geometry().terrain.origin_xy_m()),
       grid_high_m_(collision.geometry().terrain.max_xy_m()) {}
 
-double FlightTruth::Clearance(const Eigen::Vector3d& position_m) const {
+double FlightTruth::Clearance(const Eigen::Vector3d& position_m) {
   const world::WorldGeometry& geometry = collision_.geometry();
   const bool over_surface =
       geometry.flat || (position_m.x() > grid_low_m_.x() && position_m.x() < grid_high_m_.x() &&
                         position_m.y() > grid_low_m_.y() && position_m.y() < grid_high_m_.y());
   if (over_surface) {
-    const double clearance = position_m.z() - geometry.SurfaceHeightAt(position_m.x(), position_m.y());
+    const double clearance = position_m.z() - SurfaceHeightNear(position_m.x(), position_m.y());
     if (clearance > 0.0 && clearance < kTruthRayRange_m) return clearance;
   }
   world::Ray down;
@@ -87,6 +90,50 @@ bool FlightTruth::Touches(const Eigen::Vector3d& position_m, const Eigen::Matrix
   }
   ++contact_tests_;
   return collision_.Touches(position_m, rotation, half_extents_m_);
+}
+
+}  // namespace ridgeline::campaigns
+
+namespace ridgeline::campaigns {
+
+double FlightTruth::SurfaceHeightNear(double x_m, double y_m) {
+  if (!nearby_valid_ || !(x_m >= nearby_low_m_.x() && x_m <= nearby_high_m_.x() && y_m >= nearby_low_m_.y() &&
+                          y_m <= nearby_high_m_.y())) {
+    if (!std::isfinite(x_m) || !std::isfinite(y_m)) return collision_.SurfaceHeightAt(x_m, y_m);
+    nearby_low_m_ = Eigen::Vector2d(x_m - kNearbyPad_m, y_m - kNearbyPad_m);
+    nearby_high_m_ = Eigen::Vector2d(x_m + kNearbyPad_m, y_m + kNearbyPad_m);
+    nearby_.clear();
+    for (const world::Prism& prism : collision_.geometry().obstacles) {
+      const double r = prism.bounding_radius_m;
+      if (prism.center_xy_m.x() + r < nearby_low_m_.x() || prism.center_xy_m.x() - r > nearby_high_m_.x() ||
+          prism.center_xy_m.y() + r < nearby_low_m_.y() || prism.center_xy_m.y() - r > nearby_high_m_.y()) {
+        continue;
+      }
+      nearby_.push_back(&prism);
+    }
+    nearby_valid_ = true;
+  }
+  // WorldGeometry::SurfaceHeightAt's loop over the pre-selected obstacles
+  // (the maximum does not depend on their order).
+  const world::WorldGeometry& geometry = collision_.geometry();
+  double height = geometry.flat ? geometry.spec.ground_height_m : geometry.terrain.HeightAt(x_m, y_m);
+  for (const world::Prism* prism : nearby_) {
+    if (prism->top_z_m > height && std::abs(x_m - prism->center_xy_m.x()) <= prism->bounding_radius_m &&
+        std::abs(y_m - prism->center_xy_m.y()) <= prism->bounding_radius_m && prism->Contains(x_m, y_m)) {
+      height = prism->top_z_m;
+    }
+  }
+  return height;
+}
+
+std::array<double, 4> FlightTruth::RotorHeights(const vehicle::VehicleModel& model, const vehicle::VehicleState& state) {
+  const std::array<Eigen::Vector3d, 4> rotors = vehicle::RotorPositionsBody(model);
+  std::array<double, 4> heights{};
+  for (std::size_t i = 0; i < 4; ++i) {
+    const Eigen::Vector3d rotor = state.position_m + state.attitude * rotors[i];
+    heights[i] = rotor.z() - SurfaceHeightNear(rotor.x(), rotor.y());
+  }
+  return heights;
 }
 
 }  // namespace ridgeline::campaigns

@@ -5,7 +5,11 @@
 /// where a cheaper exact answer or a conservative bound exists.
 
 #include <Eigen/Core>
+#include <array>
+#include <vector>
 
+#include "vehicle/vehicle_model.h"
+#include "vehicle/vehicle_state.h"
 #include "world/collision_world.h"
 
 namespace ridgeline::campaigns {
@@ -29,6 +33,13 @@ namespace ridgeline::campaigns {
 /// skipped; otherwise it decides. The maximum is computed over a window
 /// padded by kWindowPad around the footprint and reused while the footprint
 /// stays inside it.
+///
+/// Surface heights (clearance, rotor heights for ground effect) are
+/// WorldGeometry::SurfaceHeightAt's answer, bit for bit: the highest of the
+/// terrain and the tops of the obstacles whose footprint holds the point,
+/// with the obstacles pre-selected by their bounding squares over a window
+/// around the vehicle (an obstacle outside it fails SurfaceHeightAt's own
+/// bounding-square test for every point inside it).
 class FlightTruth {
  public:
   /// Gap [m] between the box and the surface bound below which Bullet decides.
@@ -41,10 +52,14 @@ class FlightTruth {
 
   /// Range [m] of the exact ray straight down from `position_m` (max range
   /// 1000 m), +infinity when it hits nothing (as CollisionWorld::CastRay).
-  double Clearance(const Eigen::Vector3d& position_m) const;
+  double Clearance(const Eigen::Vector3d& position_m);
 
   /// Same answer as collision.Touches(position_m, rotation, half extents).
   bool Touches(const Eigen::Vector3d& position_m, const Eigen::Matrix3d& rotation);
+
+  /// Same answer as vehicle::RotorHeightsAboveSurface(model, state, collision):
+  /// each rotor's height above the surface under it [m].
+  std::array<double, 4> RotorHeights(const vehicle::VehicleModel& model, const vehicle::VehicleState& state);
 
   /// Contact tests handed to Bullet so far (the rest were excluded by the bound).
   long contact_tests() const { return contact_tests_; }
@@ -53,6 +68,8 @@ class FlightTruth {
 
  private:
   double SurfaceBound(double x_low, double y_low, double x_high, double y_high) const;
+  /// WorldGeometry::SurfaceHeightAt(x, y) over the nearby obstacles only.
+  double SurfaceHeightNear(double x_m, double y_m);
 
   const world::CollisionWorld& collision_;
   Eigen::Vector3d half_extents_m_;
@@ -64,6 +81,11 @@ class FlightTruth {
   Eigen::Vector2d window_low_m_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d window_high_m_ = Eigen::Vector2d::Zero();
   double window_bound_m_ = 0.0;
+  // Obstacles whose bounding squares meet the nearby window.
+  bool nearby_valid_ = false;
+  Eigen::Vector2d nearby_low_m_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d nearby_high_m_ = Eigen::Vector2d::Zero();
+  std::vector<const world::Prism*> nearby_;
   long contact_tests_ = 0;
   long contact_tests_skipped_ = 0;
 };

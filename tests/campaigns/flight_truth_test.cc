@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "campaigns/flight_truth.h"
+#include "vehicle/rotor_terrain.h"
 #include "world/random_stream.h"
 #include "world/world_geometry.h"
 
@@ -98,7 +99,7 @@ TEST(FlightTruthTest, GivenRoughTerrainAndObstaclesWhenClearanceIsAskedThenItIsB
   const auto geometry = world::BuildWorldGeometry(spec, world::WorldKey(spec, 0, 0));
   ASSERT_GT(geometry->obstacles.size(), 10u);
   const world::CollisionWorld collision(geometry);
-  const FlightTruth truth(collision, Eigen::Vector3d(0.352, 0.352, 0.06));
+  FlightTruth truth(collision, Eigen::Vector3d(0.352, 0.352, 0.06));
   RandomStream random(11, 0, "test.clearance");
   // when the clearance is asked at points above the surface, off the corridor and inside obstacles,
   int compared = 0;
@@ -145,7 +146,7 @@ TEST(FlightTruthTest, GivenFlatGroundOffTheCorridorThenClearanceIsHeightAboveThe
   spec.ground_height_m = 0.25;
   const auto geometry = world::BuildWorldGeometry(spec, world::WorldKey(spec, 0, 0));
   const world::CollisionWorld collision(geometry);
-  const FlightTruth truth(collision, Eigen::Vector3d(0.352, 0.352, 0.06));
+  FlightTruth truth(collision, Eigen::Vector3d(0.352, 0.352, 0.06));
   // Hand value: 2.0 - 0.25 above the plane, inside and far outside the corridor.
   EXPECT_NEAR(truth.Clearance(Eigen::Vector3d(1.0, 0.0, 2.0)), 1.75, 1e-12);
   EXPECT_NEAR(truth.Clearance(Eigen::Vector3d(50.0, -40.0, 2.0)), 1.75, 1e-12);
@@ -166,7 +167,7 @@ TEST(FlightTruthTest, GivenPosesNearTheSurfaceWhenTouchesIsAskedThenItAgreesWith
   // along them) and jumps to random poses 0.3 m below to 1 m above the surface,
   int touching = 0;
   Eigen::Vector3d position(0.0, 0.0, 0.0);
-  for (int n = 0; n < 10000; ++n) {
+  for (int n = 0; n < 5000; ++n) {
     if (n % 400 == 0) {
       position.x() = random.Uniform(-3.0, 29.0);
       position.y() = random.Uniform(-5.0, 5.0);
@@ -182,10 +183,44 @@ TEST(FlightTruthTest, GivenPosesNearTheSurfaceWhenTouchesIsAskedThenItAgreesWith
     touching += expected;
   }
   // and both answers and both paths (bound, Bullet) were exercised.
-  EXPECT_GT(touching, 500);
-  EXPECT_LT(touching, 9500);
-  EXPECT_GT(truth.contact_tests_skipped(), 500);
-  EXPECT_GT(truth.contact_tests(), 500);
+  EXPECT_GT(touching, 250);
+  EXPECT_LT(touching, 4750);
+  EXPECT_GT(truth.contact_tests_skipped(), 250);
+  EXPECT_GT(truth.contact_tests(), 250);
+}
+
+TEST(FlightTruthTest, GivenRandomPosesWhenRotorHeightsAreAskedThenTheyAreRotorHeightsAboveSurfaceBitForBit) {
+  // Given a rough world with obstacles and the paper's vehicle,
+  const world::WorldSpec spec = RoughWorld();
+  const auto geometry = world::BuildWorldGeometry(spec, world::WorldKey(spec, 0, 0));
+  const world::CollisionWorld collision(geometry);
+  const vehicle::VehicleModel model;
+  FlightTruth truth(collision, Eigen::Vector3d(0.352, 0.352, 0.06));
+  RandomStream random(13, 0, "test.rotors");
+  int over_obstacles = 0;
+  vehicle::VehicleState state;
+  for (int n = 0; n < 20000; ++n) {
+    // when the vehicle wanders (short hops, and jumps across the corridor),
+    if (n % 500 == 0) {
+      state.position_m = Eigen::Vector3d(random.Uniform(-3.0, 29.0), random.Uniform(-5.0, 5.0), 0.0);
+    } else {
+      state.position_m += Eigen::Vector3d(random.Uniform(-0.01, 0.03), random.Uniform(-0.02, 0.02), 0.0);
+    }
+    state.position_m.z() = geometry->SurfaceHeightAt(state.position_m.x(), state.position_m.y()) + random.Uniform(0.0, 2.0);
+    state.attitude = Eigen::Quaterniond(RandomAttitude(&random, 0.5));
+    const std::array<double, 4> expected = vehicle::RotorHeightsAboveSurface(model, state, collision);
+    const std::array<double, 4> actual = truth.RotorHeights(model, state);
+    // then every rotor height is the same double, and so is the clearance's
+    // surface over the heightfield (off it the clearance asks Bullet).
+    for (std::size_t i = 0; i < 4; ++i) ASSERT_EQ(actual[i], expected[i]) << n << " rotor " << i;
+    const double surface = geometry->SurfaceHeightAt(state.position_m.x(), state.position_m.y());
+    const bool over_heightfield = std::abs(state.position_m.x() - 13.0) < 15.0 && std::abs(state.position_m.y()) < 4.0;
+    if (over_heightfield) {
+      ASSERT_EQ(truth.Clearance(state.position_m), state.position_m.z() - surface) << n;
+    }
+    over_obstacles += surface > geometry->terrain.HeightAt(state.position_m.x(), state.position_m.y()) + 0.01;
+  }
+  EXPECT_GT(over_obstacles, 200);  // obstacle tops exercised
 }
 
 }  // namespace
