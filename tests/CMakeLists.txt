@@ -54,3 +54,16 @@ set_tests_properties(campaigns.kill_resume PROPERTIES TIMEOUT 120 LABELS "determ
 set_tests_properties(campaigns.disk_full_and_permissions PROPERTIES TIMEOUT 120 LABELS faults)
 # The determinism label of the discovered GoogleTest tests (after their include files).
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${PROJECT_SOURCE_DIR}/tests/campaigns/determinism_labels.cmake)
+# Smoke pass of the benchmarks (docs/performance.md): every benchmark binary
+# once with a tiny minimum time, and `ridgeline bench --smoke`. They check
+# that the programs run and agree with themselves (bench exits 70 when the 1-
+# and 2-thread campaign records differ); no timing is asserted.
+if(RIDGELINE_BUILD_BENCHMARKS)
+  foreach(benchmark_program world_benchmark flight_benchmark navigation_ekf_benchmark)
+    add_test(NAME benchmarks.smoke.${benchmark_program}
+      COMMAND $<TARGET_FILE:${benchmark_program}> --benchmark_min_time=0.000001)
+    set_tests_properties(benchmarks.smoke.${benchmark_program} PROPERTIES TIMEOUT 300 LABELS benchmarks)
+  endforeach()
+  add_test(NAME benchmarks.smoke.ridgeline_bench COMMAND $<TARGET_FILE:ridgeline> bench --smoke --json)
+  set_tests_properties(benchmarks.smoke.ridgeline_bench PROPERTIES TIMEOUT 300 LABELS benchmarks)
+endif()
