@@ -73,6 +73,26 @@ void BM_FullStackStep(benchmark::State& state) {
 }
 BENCHMARK(BM_FullStackStep)->Unit(benchmark::kMillisecond);
 
+// The full-stack configuration exactly (1 kHz dynamics and IMU, 400 Hz
+// rangefinder, baro, GNSS, magnetometer, nav_ekf, cascade): the same flight in
+// calm air, beside BM_FullStackStep's dispersed Dryden wind.
+void BM_FullStackStepCalm(benchmark::State& state) {
+  campaigns::FlightSetup setup = Setup(0);
+  setup.scenario.wind = vehicle::WindConfig{};
+  const campaigns::FlightSeed seed{Spec().seed, 0};
+  const campaigns::FlightWorld world(setup.scenario, seed);
+  std::int64_t steps = 0;
+  double flown = 0.0;
+  for (auto _ : state) {
+    const campaigns::FlightSummary summary = campaigns::FlyFlight(setup.scenario, seed, world);
+    steps += std::llround(summary.flown_s / setup.scenario.vehicle.TimeStep()) + 1;
+    flown += summary.flown_s;
+  }
+  state.SetItemsProcessed(steps);  // items = physics steps
+  state.counters["real_time_factor"] = benchmark::Counter(flown, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_FullStackStepCalm)->Unit(benchmark::kMillisecond);
+
 void BM_WholeFlight(benchmark::State& state) {
   const campaigns::FlightSetup setup = Setup(0);
   const campaigns::FlightSeed seed{Spec().seed, 0};
