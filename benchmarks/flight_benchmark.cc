@@ -57,8 +57,8 @@ void BM_BareDynamicsStep(benchmark::State& state) {
 }
 BENCHMARK(BM_BareDynamicsStep);
 
-void BM_FullStackStep(benchmark::State& state) {
-  const campaigns::FlightSetup setup = Setup(0);
+// Flies flight 0 of `setup` over and over in a world built beforehand.
+void FlyFullStack(benchmark::State& state, const campaigns::FlightSetup& setup) {
   const campaigns::FlightSeed seed{Spec().seed, 0};
   const campaigns::FlightWorld world(setup.scenario, seed);
   std::int64_t steps = 0;
@@ -71,6 +71,8 @@ void BM_FullStackStep(benchmark::State& state) {
   state.SetItemsProcessed(steps);  // items = physics steps
   state.counters["real_time_factor"] = benchmark::Counter(flown, benchmark::Counter::kIsRate);
 }
+
+void BM_FullStackStep(benchmark::State& state) { FlyFullStack(state, Setup(0)); }
 BENCHMARK(BM_FullStackStep)->Unit(benchmark::kMillisecond);
 
 // The full-stack configuration exactly (1 kHz dynamics and IMU, 400 Hz
@@ -79,17 +81,7 @@ BENCHMARK(BM_FullStackStep)->Unit(benchmark::kMillisecond);
 void BM_FullStackStepCalm(benchmark::State& state) {
   campaigns::FlightSetup setup = Setup(0);
   setup.scenario.wind = vehicle::WindConfig{};
-  const campaigns::FlightSeed seed{Spec().seed, 0};
-  const campaigns::FlightWorld world(setup.scenario, seed);
-  std::int64_t steps = 0;
-  double flown = 0.0;
-  for (auto _ : state) {
-    const campaigns::FlightSummary summary = campaigns::FlyFlight(setup.scenario, seed, world);
-    steps += std::llround(summary.flown_s / setup.scenario.vehicle.TimeStep()) + 1;
-    flown += summary.flown_s;
-  }
-  state.SetItemsProcessed(steps);  // items = physics steps
-  state.counters["real_time_factor"] = benchmark::Counter(flown, benchmark::Counter::kIsRate);
+  FlyFullStack(state, setup);
 }
 BENCHMARK(BM_FullStackStepCalm)->Unit(benchmark::kMillisecond);
 

@@ -1,4 +1,5 @@
 #include "campaigns/cli/commands.h"
+#include "campaigns/cli/variant_choice.h"
 
 #include <fstream>
 #include <sstream>
@@ -27,22 +28,8 @@ void PrintHumanSummary(const nlohmann::json& summary, std::ostream& out) {
 int FlyCommand(const std::vector<std::string>& arguments) {
   const CommandLine line(arguments, {"variant", "seed", "flight", "trace"}, {"json", "force"});
   const std::string spec_path = RequireOneSpec(line.positionals(), "fly");
-  const auto variant_name = line.Value("variant");
   const campaigns::CampaignSpec spec = campaigns::LoadCampaignSpec(spec_path);
-  std::string chosen;
-  if (variant_name) {
-    chosen = *variant_name;
-  } else if (spec.variants.size() == 1) {
-    chosen = spec.variants[0].name;
-  } else {
-    throw UsageError("fly needs --variant (one of the spec's variants)");
-  }
-  const campaigns::VariantSpec* variant = spec.FindVariant(chosen);
-  if (variant == nullptr) {
-    std::string names;
-    for (const auto& v : spec.variants) names += (names.empty() ? "" : ", ") + v.name;
-    throw UsageError("unknown variant \"" + chosen + "\" (the spec has: " + names + ")");
-  }
+  const campaigns::VariantSpec& variant = ChooseVariant(spec, line.Value("variant"), "fly");
   campaigns::FlightSeed seed;
   seed.campaign_seed = line.Value("seed") ? static_cast<std::uint64_t>(line.Integer("seed", 0, 0, (1LL << 62))) : spec.seed;
   seed.flight_index = static_cast<std::uint64_t>(line.Integer("flight", 0, 0, campaigns::CampaignSpec::kMaxFlights - 1));
@@ -58,12 +45,12 @@ int FlyCommand(const std::vector<std::string>& arguments) {
   }
   // Flight K flies its drawn dispersions (of the spec's seed), as in `run`.
   const campaigns::FlightSetup setup = campaigns::PrepareFlight(
-      spec, *variant, static_cast<int>(seed.flight_index), campaigns::DrawParameters(spec, static_cast<int>(seed.flight_index)));
+      spec, variant, static_cast<int>(seed.flight_index), campaigns::DrawParameters(spec, static_cast<int>(seed.flight_index)));
   if (!setup.problems.empty()) throw campaigns::SpecError(setup.problems);
   const campaigns::FlightSummary summary =
       campaigns::FlyFlight(setup.scenario, seed, trace_path ? &trace : nullptr);
   nlohmann::json json = campaigns::SummaryToJson(summary);
-  json["variant"] = variant->name;
+  json["variant"] = variant.name;
   json["seed"] = seed.campaign_seed;
   json["flight"] = seed.flight_index;
   if (!setup.parameters.empty()) json["parameters"] = setup.parameters;

@@ -12,6 +12,7 @@
 #include "campaigns/campaign_spec.h"
 #include "campaigns/cli/command_line.h"
 #include "campaigns/cli/commands.h"
+#include "campaigns/cli/variant_choice.h"
 #include "campaigns/nonlinear_loop_tuning.h"
 #include "campaigns/scenario_spec.h"
 #include "gnc/height_loop_analysis.h"
@@ -90,21 +91,8 @@ int TuneOnVehicle(const CommandLine& line, const std::string& method, const std:
   std::string source = "defaults (Table 1 vehicle, default gnc)";
   if (const auto spec_path = line.Value("spec")) {
     const campaigns::CampaignSpec spec = campaigns::LoadCampaignSpec(*spec_path);
-    const auto variant_name = line.Value("variant");
-    std::string chosen;
-    if (variant_name) {
-      chosen = *variant_name;
-    } else if (spec.variants.size() == 1) {
-      chosen = spec.variants[0].name;
-    } else {
-      throw UsageError("tune --spec needs --variant (one of the spec's variants)");
-    }
-    const campaigns::VariantSpec* variant = spec.FindVariant(chosen);
-    if (variant == nullptr) {
-      std::string names;
-      for (const auto& v : spec.variants) names += (names.empty() ? "" : ", ") + v.name;
-      throw UsageError("unknown variant \"" + chosen + "\" (the spec has: " + names + ")");
-    }
+    const campaigns::VariantSpec* variant = &ChooseVariant(spec, line.Value("variant"), "tune --spec");
+    const std::string& chosen = variant->name;
     scenario = variant->scenario;
     source = *spec_path + " variant " + chosen;
   } else if (line.Value("variant")) {
