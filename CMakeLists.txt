@@ -9,6 +9,10 @@ include(RidgelineVersion)
 
 option(RIDGELINE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RIDGELINE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(RIDGELINE_BUILD_FUZZERS "Build the libFuzzer harnesses of tests/fuzz (clang only; see the asan preset)" OFF)
+if(RIDGELINE_BUILD_FUZZERS AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "RIDGELINE_BUILD_FUZZERS needs clang (libFuzzer); use the asan preset")
+endif()
 
 # Module libraries, lowest layer first: world <- vehicle <- gnc <- results <- campaigns.
 add_subdirectory(world)
@@ -24,4 +28,8 @@ endif()
 if(RIDGELINE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(RIDGELINE_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()

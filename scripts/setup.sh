@@ -7,6 +7,12 @@ packages=(cmake ninja-build g++ git
           libgtest-dev libgmock-dev libbenchmark-dev
           python3-jsonschema libboost-math-dev chromium
           libgdal-dev libpng-dev)
+# Checks (docs/reliability.md): clang 14 with libFuzzer and the sanitizer
+# runtimes, clang-tidy, cppcheck.
+packages+=(clang-14
+           libclang-rt-14-dev
+           clang-tidy-14
+           cppcheck)
 # The report's charting libraries and browser-test driver come from npm;
 # Debian's nodejs/npm only when no node is installed (nodesource's conflicts).
 command -v npm > /dev/null 2>&1 || packages+=(nodejs npm)

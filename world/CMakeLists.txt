@@ -3,6 +3,7 @@ add_library(ridgeline_world
   dem_raster.cc
   field_error.cc
   occupancy_map.cc
+  octomap_binary_file.cc
   octomap_terrain.cc
   random_stream.cc
   ray_sweep.cc

@@ -45,6 +45,10 @@ void AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid) {
   double transform[6];
   if (GDALGetGeoTransform(raw, transform) != CE_None) Fail(path, "has no georeferencing (geotransform)");
   if (transform[2] != 0.0 || transform[4] != 0.0) Fail(path, "is rotated; only north-up rasters are supported");
+  if (!std::all_of(transform, transform + 6, [](double v) { return std::isfinite(v); }) || transform[1] <= 0.0 ||
+      transform[5] == 0.0) {
+    Fail(path, "has a degenerate geotransform (pixel size zero, negative width or not finite)");
+  }
 
   // Horizontal units: a projected CRS in metres (or feet, converted); a
   // geographic CRS (degrees) is refused, since the world grid is metric.
@@ -59,6 +63,7 @@ void AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid) {
       if (geographic) Fail(path, "is in a geographic CRS (degrees); reproject it to a metric CRS (e.g. UTM) first");
     }
   }
+  if (!std::isfinite(horizontal_to_m) || horizontal_to_m <= 0.0) Fail(path, "has a CRS whose linear unit is not a positive length");
   GDALRasterBandH band = GDALGetRasterBand(raw, 1);
   double vertical_to_m = 1.0;
   const std::string unit = GDALGetRasterUnitType(band);
@@ -69,12 +74,55 @@ void AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid) {
 
   const int columns = GDALGetRasterXSize(raw);
   const int rows = GDALGetRasterYSize(raw);
-  std::vector<double> values(static_cast<std::size_t>(columns) * static_cast<std::size_t>(rows));
-  if (GDALRasterIO(band, GF_Read, 0, 0, columns, rows, values.data(), columns, rows, GDT_Float64, 0, 0) != CE_None) {
+  if (columns < 1 || rows < 1) Fail(path, "has an empty raster");
+  if (grid->nx() < 1 || grid->ny() < 1) return;
+  // Continuous pixel coordinates, relative to pixel centres, of every node
+  // column (x depends on i only) and row (y on j only); each must lie within
+  // the raster's cell centres.
+  const double h = grid->resolution_m();
+  auto world_x = [&](int i) { return grid->origin_xy_m().x() + i * h; };
+  auto world_y = [&](int j) { return grid->origin_xy_m().y() + j * h; };
+  constexpr double kSlack = 1e-9;
+  std::vector<double> pixel_column(static_cast<std::size_t>(grid->nx()));
+  std::vector<double> pixel_row(static_cast<std::size_t>(grid->ny()));
+  auto outside = [&](int i, int j) {
+    Fail(path, "does not cover the corridor: world point (" + FormatValue(world_x(i)) + ", " + FormatValue(world_y(j)) +
+                   ") is outside the raster's cell centres");
+  };
+  for (int i = 0; i < grid->nx(); ++i) {
+    const double x = terrain.dem_origin_xy.x() + world_x(i) / horizontal_to_m;
+    const double pc = (x - transform[0]) / transform[1] - 0.5;
+    if (!(pc >= -kSlack && pc <= columns - 1 + kSlack)) outside(i, 0);
+    pixel_column[static_cast<std::size_t>(i)] = pc;
+  }
+  for (int j = 0; j < grid->ny(); ++j) {
+    const double y = terrain.dem_origin_xy.y() + world_y(j) / horizontal_to_m;
+    const double pr = (y - transform[3]) / transform[5] - 0.5;
+    if (!(pr >= -kSlack && pr <= rows - 1 + kSlack)) outside(0, j);
+    pixel_row[static_cast<std::size_t>(j)] = pr;
+  }
+  // Bilinear cell of a pixel coordinate: the lower of the two centres it lies between.
+  auto lower = [](double p, int count) { return std::clamp(static_cast<int>(std::floor(p)), 0, std::max(0, count - 2)); };
+  const auto [column_low, column_high] = std::minmax_element(pixel_column.begin(), pixel_column.end());
+  const auto [row_low, row_high] = std::minmax_element(pixel_row.begin(), pixel_row.end());
+  // Only the window under the corridor is read (a DEM may be far larger).
+  const int window_column = lower(*column_low, columns);
+  const int window_row = lower(*row_low, rows);
+  const int window_columns = std::min(lower(*column_high, columns) + 1, columns - 1) - window_column + 1;
+  const int window_rows = std::min(lower(*row_high, rows) + 1, rows - 1) - window_row + 1;
+  const std::size_t window_cells = static_cast<std::size_t>(window_columns) * static_cast<std::size_t>(window_rows);
+  if (window_cells > kMaxDemWindowCells) {
+    Fail(path, "the corridor covers " + std::to_string(window_columns) + " x " + std::to_string(window_rows) +
+                   " raster cells, more than " + std::to_string(kMaxDemWindowCells) + "; resample the DEM coarser");
+  }
+  std::vector<double> values(window_cells);
+  if (GDALRasterIO(band, GF_Read, window_column, window_row, window_columns, window_rows, values.data(), window_columns,
+                   window_rows, GDT_Float64, 0, 0) != CE_None) {
     Fail(path, "could not read band 1: " + std::string(CPLGetLastErrorMsg()));
   }
   auto value = [&](int c, int r) {
-    const double v = values[static_cast<std::size_t>(r) * static_cast<std::size_t>(columns) + static_cast<std::size_t>(c)];
+    const double v = values[static_cast<std::size_t>(r - window_row) * static_cast<std::size_t>(window_columns) +
+                            static_cast<std::size_t>(c - window_column)];
     if ((has_nodata != 0 && v == nodata) || !std::isfinite(v)) {
       Fail(path, "has a no-data cell at column " + std::to_string(c) + ", row " + std::to_string(r) + " inside the corridor");
     }
@@ -83,21 +131,12 @@ void AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid) {
 
   std::vector<double> sampled(grid->heights().size());
   double lowest = std::numeric_limits<double>::infinity();
-  const double h = grid->resolution_m();
   for (int j = 0; j < grid->ny(); ++j) {
     for (int i = 0; i < grid->nx(); ++i) {
-      const double x = terrain.dem_origin_xy.x() + (grid->origin_xy_m().x() + i * h) / horizontal_to_m;
-      const double y = terrain.dem_origin_xy.y() + (grid->origin_xy_m().y() + j * h) / horizontal_to_m;
-      // Continuous pixel coordinates of the point, relative to pixel centres.
-      const double pc = (x - transform[0]) / transform[1] - 0.5;
-      const double pr = (y - transform[3]) / transform[5] - 0.5;
-      constexpr double kSlack = 1e-9;
-      if (pc < -kSlack || pr < -kSlack || pc > columns - 1 + kSlack || pr > rows - 1 + kSlack) {
-        Fail(path, "does not cover the corridor: world point (" + FormatValue(grid->origin_xy_m().x() + i * h) +
-                       ", " + FormatValue(grid->origin_xy_m().y() + j * h) + ") is outside the raster's cell centres");
-      }
-      const int c0 = std::clamp(static_cast<int>(std::floor(pc)), 0, std::max(0, columns - 2));
-      const int r0 = std::clamp(static_cast<int>(std::floor(pr)), 0, std::max(0, rows - 2));
+      const double pc = pixel_column[static_cast<std::size_t>(i)];
+      const double pr = pixel_row[static_cast<std::size_t>(j)];
+      const int c0 = lower(pc, columns);
+      const int r0 = lower(pr, rows);
       const int c1 = std::min(c0 + 1, columns - 1);
       const int r1 = std::min(r0 + 1, rows - 1);
       const double fc = std::clamp(pc - c0, 0.0, 1.0);
@@ -106,6 +145,10 @@ void AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid) {
       const double bottom = value(c0, r1) + fc * (value(c1, r1) - value(c0, r1));
       const double metres = (top + fr * (bottom - top)) * vertical_to_m * terrain.dem_vertical_scale +
                             terrain.dem_vertical_offset_m;
+      if (!std::isfinite(metres)) {
+        Fail(path, "height at world point (" + FormatValue(world_x(i)) + ", " + FormatValue(world_y(j)) +
+                       ") is not finite after scaling");
+      }
       sampled[static_cast<std::size_t>(j) * static_cast<std::size_t>(grid->nx()) + static_cast<std::size_t>(i)] = metres;
       lowest = std::min(lowest, metres);
     }

@@ -6,7 +6,10 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
+
+#include "world/octomap_binary_file.h"
 
 namespace ridgeline::world {
 namespace {
@@ -156,8 +159,10 @@ std::unique_ptr<OccupancyMap> OccupancyMap::FromFile(const std::string& path) {
   if (std::filesystem::path(path).extension() != ".bt") {
     throw std::runtime_error("OctoMap " + path + ": unsupported format (expected a binary OctoMap .bt file)");
   }
+  // OctoMap's reader trusts its input; it only ever sees checked bytes.
+  std::istringstream checked(ReadCheckedOctomapBinary(path));
   auto tree = std::make_unique<octomap::OcTree>(0.1);
-  if (!tree->readBinary(path) || tree->size() == 0) {
+  if (!tree->readBinary(checked) || tree->size() == 0) {
     throw std::runtime_error("OctoMap " + path + ": not a valid binary OctoMap (.bt) file, or empty");
   }
   std::unique_ptr<OccupancyMap> map(new OccupancyMap());

@@ -136,6 +136,60 @@ TEST(DemRasterTest, GivenProjectedCrsInFeetThenWorldMetresAreConvertedToFeet) {
   std::filesystem::remove_all(dir);
 }
 
+// Found by tests/fuzz/dem_fuzzer.cc: a zero pixel size made every pixel
+// coordinate NaN, which passed the coverage test and was cast to int.
+TEST(DemRasterTest, GivenZeroCellSizeThenRefusedAsDegenerateGeotransform) {
+  const auto dir = TempDir("zero_cell");
+  const auto path = dir / "zero.asc";
+  std::ofstream(path) << "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 0\n1 2\n3 4\n";
+  TerrainSpec terrain;
+  terrain.dem_file = path.string();
+  HeightGrid grid(Eigen::Vector2d::Zero(), 0.5, 3, 3, 0.0);
+  try {
+    AddDemLayer(terrain, &grid);
+    ADD_FAILURE() << "a zero cell size was accepted";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find(path.string() + ": has a degenerate geotransform"), std::string::npos)
+        << error.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(DemRasterTest, GivenAScaleThatOverflowsThenRefusedNamingThePoint) {
+  const auto dir = TempDir("overflow");
+  TerrainSpec terrain;
+  terrain.dem_file = WritePlaneGrid(dir).string();
+  terrain.dem_origin_xy = Eigen::Vector2d(1000.5, 5000.5);
+  terrain.dem_vertical_scale = 1e307;  // 100 m * 1e307 overflows to +inf
+  HeightGrid grid(Eigen::Vector2d::Zero(), 1.0, 3, 3, 0.0);
+  try {
+    AddDemLayer(terrain, &grid);
+    ADD_FAILURE() << "an infinite height was accepted";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("height at world point (0, 0) is not finite after scaling"), std::string::npos)
+        << error.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(DemRasterTest, GivenARasterMuchLargerThanTheCorridorThenOnlyItsWindowIsReadAndHeightsAreExact) {
+  // Given the 21 x 11 plane grid and a 2 x 2 m corridor in its middle (world
+  // (0, 0) on the centre of cell (8, 4)), when resampled, then every node is
+  // 0.5 c + 0.25 r of its cell coordinates (the plane's formula, by hand).
+  const auto dir = TempDir("window");
+  TerrainSpec terrain;
+  terrain.dem_file = WritePlaneGrid(dir).string();
+  terrain.dem_origin_xy = Eigen::Vector2d(1008.5, 5004.5);
+  terrain.dem_subtract_minimum = false;
+  terrain.dem_vertical_offset_m = -100.0;
+  HeightGrid grid(Eigen::Vector2d::Zero(), 0.5, 5, 5, 0.0);
+  AddDemLayer(terrain, &grid);
+  for (int j = 0; j < 5; ++j) {
+    for (int i = 0; i < 5; ++i) EXPECT_NEAR(grid.Node(i, j), 0.5 * (8 + 0.5 * i) + 0.25 * (4 + 0.5 * j), 1e-9) << i << "," << j;
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(OctomapFileTest, GivenExportedMapThenItLoadsAndRaysHitTheSameVoxels) {
   const auto dir = TempDir("bt");
   WorldSpec spec;

@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# Static analysis of project code: clang-tidy 14 (.clang-tidy) and cppcheck
+# 2.10 (scripts/cppcheck-suppressions.txt) over the translation units of the
+# release build's compile_commands.json, 2 jobs each. Third-party headers are
+# not analysed. Prints each tool's summary; exits 1 on any finding.
+#   scripts/check-static.sh            # both tools
+#   scripts/check-static.sh FILE.cc    # only these translation units
+set -uo pipefail
+cd "$(dirname "$0")/.."
+build=build/release
+jobs=2
+if [ ! -f "$build/compile_commands.json" ] || [ CMakeLists.txt -nt "$build/compile_commands.json" ]; then
+  cmake --preset release -DRIDGELINE_BUILD_TESTS=ON > /dev/null
+fi
+log_dir="$build/static-analysis"
+rm -rf "$log_dir" && mkdir -p "$log_dir"
+
+# Project translation units (not generated files, not third-party code).
+if [ $# -gt 0 ]; then
+  printf '%s\n' "$@" | sed "s|^|$PWD/|; s|^$PWD/$PWD|$PWD|" > "$log_dir/files.txt"
+else
+  python3 - "$build/compile_commands.json" "$PWD" > "$log_dir/files.txt" <<'PY'
+import json, sys
+root = sys.argv[2] + "/"
+files = sorted({e["file"] for e in json.load(open(sys.argv[1]))
+                if e["file"].startswith(root) and "/build/" not in e["file"][len(root) - 1:]})
+print("\n".join(files))
+PY
+fi
+count=$(wc -l < "$log_dir/files.txt")
+status=0
+
+# --- clang-tidy ----------------------------------------------------------------
+start=$(date +%s)
+# -Wno-unknown-warning-option: the compile commands are GCC's (-Wno-restrict).
+xargs -a "$log_dir/files.txt" -P "$jobs" -I{} sh -c \
+  'clang-tidy-14 -p "$1" --quiet --extra-arg=-Wno-unknown-warning-option "$2" > "$3/tidy-$(basename "$2").log" 2>&1 || true' \
+  _ "$build" {} "$log_dir"
+cat "$log_dir"/tidy-*.log > "$log_dir/clang-tidy.log" 2>/dev/null || true
+# One finding per "file:line:col: warning|error: ... [check]" line, de-duplicated (headers repeat per TU).
+grep -E '^[^ ]+:[0-9]+:[0-9]+: (warning|error): .*\[[a-zA-Z0-9.,-]+\]$' "$log_dir/clang-tidy.log" | sort -u > "$log_dir/clang-tidy-findings.txt"
+tidy_findings=$(wc -l < "$log_dir/clang-tidy-findings.txt")
+cat "$log_dir/clang-tidy-findings.txt"
+echo "clang-tidy: $tidy_findings findings in $count translation units ($(( $(date +%s) - start )) s; log $log_dir/clang-tidy.log)"
+[ "$tidy_findings" -eq 0 ] || status=1
+
+# --- cppcheck ------------------------------------------------------------------
+start=$(date +%s)
+cppcheck --quiet --std=c++20 --language=c++ -j "$jobs" \
+  --enable=warning,performance,portability,style --inconclusive \
+  --library=googletest --library=boost --library=posix \
+  -I . -I "$build/generated" -D__GNUC__ -DRIDGELINE_SOURCE_DIR='"."' -DRIDGELINE_BINARY='"ridgeline"' \
+  --suppressions-list=scripts/cppcheck-suppressions.txt --inline-suppr \
+  --template='{file}:{line}:{column}: {severity}: {message} [{id}]' \
+  --file-list="$log_dir/files.txt" 2> "$log_dir/cppcheck.log"
+grep -E '^[^ ]+:[0-9]+:[0-9]+: ' "$log_dir/cppcheck.log" | sort -u > "$log_dir/cppcheck-findings.txt"
+cppcheck_findings=$(wc -l < "$log_dir/cppcheck-findings.txt")
+cat "$log_dir/cppcheck-findings.txt"
+echo "cppcheck: $cppcheck_findings findings in $count translation units ($(( $(date +%s) - start )) s; log $log_dir/cppcheck.log)"
+[ "$cppcheck_findings" -eq 0 ] || status=1
+exit $status
