@@ -120,7 +120,8 @@ CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string
   // Gates are kept raw here and parsed and validated by results/gates.h.
   if (document.contains("gates")) spec.gates = document["gates"];
   const nlohmann::json* scenario_node = required("scenario");
-  if (scenario_node == nullptr) ThrowIfAny(diagnostics);
+  if (scenario_node == nullptr) ThrowIfAny(diagnostics);  // required() recorded the problem: this throws
+  // cppcheck-suppress nullPointerRedundantCheck ; ThrowIfAny above always throws for a null node (cppcheck cannot see it)
   const ScenarioSpec base = ParseScenario(*scenario_node, "/scenario", &diagnostics);
   ThrowIfAny(diagnostics);
   spec.scenario_json = ToJson(base);
@@ -228,7 +229,7 @@ CampaignSpec LoadCampaignSpec(const std::string& path) {
   nlohmann::json document;
   try {
     document = nlohmann::json::parse(file, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/false);
-  } catch (const nlohmann::json::parse_error& error) {
+  } catch (const nlohmann::json::exception& error) {  // parse_error, and out_of_range for a number overflow
     throw SpecError({path + ": invalid JSON: " + error.what()});
   }
   return ParseCampaignSpec(document, path);

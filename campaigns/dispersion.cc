@@ -114,7 +114,11 @@ std::vector<DispersionSpec> ParseDispersions(const nlohmann::json& node, const n
     diagnostics->Add("/dispersions", "expected an object of \"dotted.path\": {\"kind\": ...}, found " + DescribeJson(node));
     return dispersions;
   }
-  for (const auto& [dotted, body] : node.items()) {
+  for (const auto& item : node.items()) {
+    // Named references, not a structured binding: the lambdas below capture
+    // them, which clang 14 does not allow for bindings (C++20 P1091R3).
+    const std::string& dotted = item.key();
+    const nlohmann::json& body = item.value();
     const std::string path = "/dispersions/" + dotted;
     const std::size_t problems_before = diagnostics->messages().size();
     nlohmann::json::json_pointer pointer;

@@ -32,7 +32,7 @@ nlohmann::json ParseRecord(const std::string& text, const std::string& path) {
   nlohmann::json record;
   try {
     record = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& error) {
+  } catch (const nlohmann::json::exception& error) {  // parse_error, and out_of_range for a number overflow
     throw RecordError(path + ": not valid JSON: " + error.what());
   }
   if (!record.is_object() || !record.contains("record_checksum") || !record["record_checksum"].is_string()) {

@@ -33,7 +33,7 @@ void ThrowIfAny(const SpecDiagnostics& diagnostics) {
 
 std::string DescribeJson(const nlohmann::json& value) {
   std::string text = value.dump();
-  if (text.size() > 40) text = text.substr(0, 37) + "...";
+  if (text.size() > 40) text.replace(37, std::string::npos, "...");
   switch (value.type()) {
     case nlohmann::json::value_t::null: return "null";
     case nlohmann::json::value_t::boolean: return "boolean " + text;

@@ -5,10 +5,12 @@
 # not analysed. Prints each tool's summary; exits 1 on any finding.
 #   scripts/check-static.sh            # both tools
 #   scripts/check-static.sh FILE.cc    # only these translation units
+#   STATIC_TOOLS=cppcheck scripts/check-static.sh   # one tool (clang-tidy, cppcheck)
 set -uo pipefail
 cd "$(dirname "$0")/.."
 build=build/release
-jobs=2
+jobs=${STATIC_JOBS:-2}
+tools=${STATIC_TOOLS:-clang-tidy cppcheck}
 if [ ! -f "$build/compile_commands.json" ] || [ CMakeLists.txt -nt "$build/compile_commands.json" ]; then
   cmake --preset release -DRIDGELINE_BUILD_TESTS=ON > /dev/null
 fi
@@ -31,6 +33,7 @@ count=$(wc -l < "$log_dir/files.txt")
 status=0
 
 # --- clang-tidy ----------------------------------------------------------------
+if [[ " $tools " == *" clang-tidy "* ]]; then
 start=$(date +%s)
 # -Wno-unknown-warning-option: the compile commands are GCC's (-Wno-restrict).
 xargs -a "$log_dir/files.txt" -P "$jobs" -I{} sh -c \
@@ -43,8 +46,10 @@ tidy_findings=$(wc -l < "$log_dir/clang-tidy-findings.txt")
 cat "$log_dir/clang-tidy-findings.txt"
 echo "clang-tidy: $tidy_findings findings in $count translation units ($(( $(date +%s) - start )) s; log $log_dir/clang-tidy.log)"
 [ "$tidy_findings" -eq 0 ] || status=1
+fi
 
 # --- cppcheck ------------------------------------------------------------------
+if [[ " $tools " == *" cppcheck "* ]]; then
 start=$(date +%s)
 cppcheck --quiet --std=c++20 --language=c++ -j "$jobs" \
   --enable=warning,performance,portability,style --inconclusive \
@@ -53,9 +58,12 @@ cppcheck --quiet --std=c++20 --language=c++ -j "$jobs" \
   --suppressions-list=scripts/cppcheck-suppressions.txt --inline-suppr \
   --template='{file}:{line}:{column}: {severity}: {message} [{id}]' \
   --file-list="$log_dir/files.txt" 2> "$log_dir/cppcheck.log"
+cppcheck_status=$?
 grep -E '^[^ ]+:[0-9]+:[0-9]+: ' "$log_dir/cppcheck.log" | sort -u > "$log_dir/cppcheck-findings.txt"
 cppcheck_findings=$(wc -l < "$log_dir/cppcheck-findings.txt")
 cat "$log_dir/cppcheck-findings.txt"
 echo "cppcheck: $cppcheck_findings findings in $count translation units ($(( $(date +%s) - start )) s; log $log_dir/cppcheck.log)"
 [ "$cppcheck_findings" -eq 0 ] || status=1
+if [ "$cppcheck_status" -ne 0 ]; then cat "$log_dir/cppcheck.log"; echo "cppcheck: failed to run (exit $cppcheck_status)"; status=1; fi
+fi
 exit $status

@@ -29,6 +29,7 @@ mkdir -p "$build/fuzz-artifacts"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 printf '%-10s %12s %10s %8s %8s\n' target executions exec/s seconds corpus > "$build/fuzz-summary.txt"
+failed=()
 for target in "${targets[@]}"; do
   corpus="$build/fuzz-corpus/$target"
   mkdir -p "$corpus"
@@ -39,9 +40,10 @@ for target in "${targets[@]}"; do
   if ! "$build/fuzz/${target}_fuzzer" -runs="$runs" "${limit[@]}" -timeout=10 -rss_limit_mb=2048 \
        -print_final_stats=1 -artifact_prefix="$build/fuzz-artifacts/${target}-" \
        "$corpus" "tests/fuzz/corpus/$target" > "$log" 2>&1; then
-    tail -n 60 "$log"
+    grep -E -A 12 'ERROR|runtime error|what\(\)' "$log" | head -n 40
     echo "fuzz: $target FAILED (log $log, reproducer in $build/fuzz-artifacts/)" >&2
-    exit 1
+    failed+=("$target")
+    continue
   fi
   elapsed=$(( $(date +%s) - start ))
   executions=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
@@ -49,5 +51,6 @@ for target in "${targets[@]}"; do
   files=$(find "$corpus" "tests/fuzz/corpus/$target" -type f | wc -l)
   printf '%-10s %12s %10s %8s %8s\n' "$target" "$executions" "$rate" "$elapsed" "$files" | tee -a "$build/fuzz-summary.txt"
 done
-echo "fuzz: all targets clean"
 cat "$build/fuzz-summary.txt"
+if [ ${#failed[@]} -gt 0 ]; then echo "fuzz: FAILED: ${failed[*]}"; exit 1; fi
+echo "fuzz: all ${#targets[@]} targets clean"

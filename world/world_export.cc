@@ -160,6 +160,8 @@ void WriteMeshPly(const WorldGeometry& world, const std::string& path) {
   out << "ply\nformat binary_little_endian 1.0\ncomment Ridgeline world, ENU metres\nelement vertex "
       << vertices.size() / 3 << "\nproperty float x\nproperty float y\nproperty float z\nelement face "
       << faces.size() / 3 << "\nproperty list uchar uint vertex_indices\nend_header\n";
+  // The PLY header declares binary_little_endian floats: the bytes are written as they are in memory.
+  // cppcheck-suppress invalidPointerCast
   out.write(reinterpret_cast<const char*>(vertices.data()), static_cast<std::streamsize>(vertices.size() * sizeof(float)));
   for (std::size_t f = 0; f < faces.size(); f += 3) {
     const unsigned char three = 3;

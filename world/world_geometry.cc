@@ -206,9 +206,7 @@ void PlaceRandom(const WorldSpec& spec, std::uint64_t world_key, const HeightGri
         std::vector<Eigen::Vector2d> polygon;
         if (set.kind == "cylinder") {
           polygon = CircleFootprint(center, size.x(), 32);
-        } else if (set.kind == "wall") {
-          polygon = RectangleFootprint(center, size.x(), size.y(), yaw);
-        } else {
+        } else {  // "box" and "wall" are both rectangles (a wall is a thin box)
           polygon = RectangleFootprint(center, size.x(), size.y(), yaw);
         }
         double radius = 0.0;

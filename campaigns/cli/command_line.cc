@@ -20,7 +20,7 @@ CommandLine::CommandLine(const std::vector<std::string>& arguments,
     std::optional<std::string> inline_value;
     if (const auto equals = name.find('='); equals != std::string::npos) {
       inline_value = name.substr(equals + 1);
-      name = name.substr(0, equals);
+      name.resize(equals);
     }
     if (switches.contains(name) && !inline_value) {
       switches_.insert(name);

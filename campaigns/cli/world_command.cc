@@ -23,7 +23,7 @@ world::WorldSpec LoadWorld(const std::string& path, std::uint64_t* campaign_seed
   nlohmann::json document;
   try {
     document = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& error) {
+  } catch (const nlohmann::json::exception& error) {  // parse_error, and out_of_range for a number overflow
     throw campaigns::SpecError({path + ": not valid JSON: " + error.what()});
   }
   if (document.is_object() && document.contains("scenario")) {

@@ -40,8 +40,7 @@ int CountRecords(const std::filesystem::path& root) {
 pid_t Spawn(const std::vector<std::string>& args) {
   const pid_t child = ::fork();
   if (child == 0) {
-    std::freopen("/dev/null", "w", stdout);
-    std::freopen("/dev/null", "w", stderr);
+    if (std::freopen("/dev/null", "w", stdout) == nullptr || std::freopen("/dev/null", "w", stderr) == nullptr) ::_exit(127);
     std::vector<char*> argv;
     const std::string binary = test::RidgelineBinary();
     argv.push_back(const_cast<char*>(binary.c_str()));

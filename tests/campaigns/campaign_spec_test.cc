@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
+
 #include "campaigns/spec_json.h"
 #include "test_paths.h"
 
@@ -27,6 +30,23 @@ std::vector<std::string> Problems(const nlohmann::json& document) {
     return error.messages();
   }
   return {};
+}
+
+// Found by tests/fuzz/record_fuzzer.cc in the record reader, which shared the
+// pattern: nlohmann throws out_of_range (not parse_error) for a number that
+// overflows a double, which escaped as an unexpected exception.
+TEST(CampaignSpecTest, GivenANumberThatOverflowsADoubleThenRefusedAsInvalidJsonNamingTheFile) {
+  const std::string path = ::testing::TempDir() + "overflow_spec.json";
+  std::ofstream(path) << R"({"name": "t", "seed": 1, "flights": 1e999})";
+  try {
+    LoadCampaignSpec(path);
+    ADD_FAILURE() << "accepted";
+  } catch (const SpecError& error) {
+    ASSERT_EQ(error.messages().size(), 1u);
+    EXPECT_NE(error.messages()[0].find(path + ": invalid JSON: "), std::string::npos) << error.messages()[0];
+    EXPECT_NE(error.messages()[0].find("number overflow"), std::string::npos) << error.messages()[0];
+  }
+  std::remove(path.c_str());
 }
 
 TEST(CampaignSpecTest, ShippedCartonBoxSpecIsValidWithBothPaperControllers) {

@@ -276,6 +276,7 @@ TEST(RecordStoreTest, CorruptRecordFailsItsChecksum) {
 TEST(RecordStoreTest, ReaderIteratesRecordsInVariantThenFlightOrder) {
   const test::TempPath out("store_order");
   ASSERT_EQ(test::Ridgeline("run " + test::SmallCampaign() + " --out " + out.str() + " --flights 3 --variants pid,cascade").exit_code, 0);
+  // cppcheck-suppress redundantCopyLocalConst ; constructed from a path, not a copy (cppcheck misreads the explicit constructor)
   const RecordStore store(out.path());
   std::vector<std::string> order;
   store.ForEach([&](const nlohmann::json& record) {

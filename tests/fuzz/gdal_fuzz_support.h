@@ -20,7 +20,6 @@ namespace ridgeline::fuzz {
 /// ~200 drivers. Silences GDAL's error printing and sidecar (.aux.xml) writing.
 inline void KeepOnlyGdalDrivers(const std::set<std::string>& keep) {
   CPLSetConfigOption("GDAL_PAM_ENABLED", "NO");
-  CPLSetConfigOption("GDAL_DISABLE_READDIR_ON_OPEN", "EMPTY_DIR");
   CPLSetErrorHandler(CPLQuietErrorHandler);
   world::TerrainSpec terrain;
   terrain.dem_file = "/nonexistent/ridgeline_fuzz.asc";
@@ -29,13 +28,14 @@ inline void KeepOnlyGdalDrivers(const std::set<std::string>& keep) {
     world::AddDemLayer(terrain, &grid);
   } catch (const std::runtime_error&) {
   }
-  // Deregistered drivers stay reachable here (GDAL no longer owns them).
-  static std::vector<GDALDriverH> deregistered;
+  // Deregistered drivers stay reachable here (GDAL no longer owns them); never
+  // destroyed, so that LeakSanitizer's check at exit still sees them.
+  static auto* const deregistered = new std::vector<GDALDriverH>();
   for (int i = GDALGetDriverCount() - 1; i >= 0; --i) {
     GDALDriverH driver = GDALGetDriver(i);
     if (keep.count(GDALGetDriverShortName(driver)) == 0) {
       GDALDeregisterDriver(driver);
-      deregistered.push_back(driver);
+      deregistered->push_back(driver);
     }
   }
 }

@@ -1,25 +1,34 @@
-// libFuzzer harness: campaign spec text -> JSON -> ParseCampaignSpec (every
+// libFuzzer harness: a campaign spec file -> LoadCampaignSpec (JSON, every
 // section's VisitFields reader and Validate()), then what `ridgeline run`
 // does next with an accepted spec: the resolved JSON, flight 0's drawn
-// dispersions and PrepareFlight for every variant.
+// dispersions and PrepareFlight for every variant. The scratch directory
+// holds tests/campaigns/data/headings.csv, so csv dispersions can draw.
 // Contract checked: refusal only by SpecError (or the documented
 // std::runtime_error of a failing draw); no crash, leak or UB.
 #include <cstddef>
 #include <cstdint>
-#include <nlohmann/json.hpp>
+#include <filesystem>
 #include <stdexcept>
+#include <string>
 
 #include "campaigns/campaign_spec.h"
 #include "campaigns/spec_json.h"
 #include "tests/fuzz/fuzz_support.h"
 
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  std::filesystem::copy_file(RIDGELINE_SOURCE_DIR "/tests/campaigns/data/headings.csv",
+                             ridgeline::fuzz::ScratchDirectory() / "headings.csv",
+                             std::filesystem::copy_options::overwrite_existing);
+  return 0;
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace ridgeline::campaigns;
-  const nlohmann::json document = nlohmann::json::parse(data, data + size, nullptr, /*allow_exceptions=*/false);
-  if (document.is_discarded()) return 0;
+  static const std::string path = (ridgeline::fuzz::ScratchDirectory() / "spec.json").string();
+  ridgeline::fuzz::WriteBytes(path, data, size);
   CampaignSpec spec;
   try {
-    spec = ParseCampaignSpec(document, "fuzz.json");
+    spec = LoadCampaignSpec(path);
   } catch (const SpecError& error) {
     ridgeline::fuzz::Check(!error.messages().empty());
     return 0;

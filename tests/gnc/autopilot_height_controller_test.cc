@@ -87,6 +87,8 @@ TEST(HeightControllerRateLimitTest, GivenThrustRateLimitWhenSetpointStepsThenThr
   SingleLoopHeightController pid(pid_config, limits);
   HeightEstimate estimate;
   estimate.height_above_ground_m = 1.0;
+  // Both loops start from hover thrust.
+  // cppcheck-suppress duplicateAssignExpression
   double last_cascade = limits.hover_thrust_n, last_pid = limits.hover_thrust_n;
   for (int k = 0; k < 100; ++k) {
     const double c = cascade.Update(3.0, estimate, 1e-3).collective_thrust_n;

@@ -1,0 +1,42 @@
+#include "campaigns/record_store.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace ridgeline::campaigns {
+namespace {
+
+TEST(RecordStoreTest, GivenASealedRecordThenItParsesBackEqual) {
+  const nlohmann::json sealed = SealRecord({{"variant", "pid"}, {"flight", 3}, {"result", {{"outcome", "completed"}}}});
+  EXPECT_EQ(ParseRecord(RecordFileText(sealed), "r.json"), sealed);
+}
+
+// Found by tests/fuzz/record_fuzzer.cc: a number too large for a double made
+// nlohmann throw out_of_range, which ParseRecord did not catch, so a corrupt
+// record ended the program instead of being reported (and re-flown on resume).
+TEST(RecordStoreTest, GivenANumberThatOverflowsADoubleThenRefusedAsARecordErrorNamingTheFile) {
+  const std::string text = R"({"flight": 1.4e8643, "record_checksum": "fnv1a64:0000000000000000"})";
+  try {
+    ParseRecord(text, "flights/pid/000001.json");
+    ADD_FAILURE() << "accepted";
+  } catch (const RecordError& error) {
+    const std::string message = error.what();
+    EXPECT_EQ(message.rfind("flights/pid/000001.json: not valid JSON: ", 0), 0u) << message;
+    EXPECT_NE(message.find("number overflow"), std::string::npos) << message;
+  }
+}
+
+TEST(RecordStoreTest, GivenOneChangedByteThenTheChecksumMismatchIsReported) {
+  std::string text = RecordFileText(SealRecord({{"variant", "pid"}, {"flight", 3}}));
+  text[text.find('3')] = '4';
+  try {
+    ParseRecord(text, "r.json");
+    ADD_FAILURE() << "accepted";
+  } catch (const RecordError& error) {
+    EXPECT_NE(std::string(error.what()).find("r.json: checksum mismatch"), std::string::npos) << error.what();
+  }
+}
+
+}  // namespace
+}  // namespace ridgeline::campaigns
