@@ -136,8 +136,8 @@ TEST(DemRasterTest, GivenProjectedCrsInFeetThenWorldMetresAreConvertedToFeet) {
   std::filesystem::remove_all(dir);
 }
 
-// Found by tests/fuzz/dem_fuzzer.cc: a zero pixel size made every pixel
-// coordinate NaN, which passed the coverage test and was cast to int.
+// A zero pixel size made every pixel coordinate NaN or infinite, which passed
+// the coverage test (every comparison with NaN is false) and was cast to int.
 TEST(DemRasterTest, GivenZeroCellSizeThenRefusedAsDegenerateGeotransform) {
   const auto dir = TempDir("zero_cell");
   const auto path = dir / "zero.asc";

@@ -13,9 +13,10 @@
 namespace ridgeline::world {
 namespace {
 
-// Inputs the libFuzzer harness tests/fuzz/octomap_fuzzer.cc found to crash
-// OctoMap's own reader, and their neighbours. Node stream: 2 bytes per node
-// read, 2 bits per child (low bit first): 1 free leaf, 2 occupied leaf, 3 inner.
+// Inputs OctoMap's own reader does not survive (OctoMap 1.9 readBinaryNode:
+// no depth limit, no end-of-stream check), and their neighbours. Node stream:
+// 2 bytes per node read, 2 bits per child (low bit first): 1 free leaf,
+// 2 occupied leaf, 3 inner.
 
 std::string Header(const std::string& size, const std::string& resolution = "0.1") {
   return "# Octomap OcTree binary file\n# comment\n#\nid OcTree\nsize " + size + "\nres " + resolution + "\ndata\n";
