@@ -39,10 +39,12 @@ std::uint64_t StreamKey(std::uint64_t campaign_seed, std::uint64_t flight_index,
   return key;
 }
 
+// cppcheck-suppress uninitMemberVar ; delegates to the constructor below, which fills state_
 RandomStream::RandomStream(std::uint64_t campaign_seed, std::uint64_t flight_index,
                            std::string_view stream_name)
     : RandomStream(StreamKey(campaign_seed, flight_index, stream_name)) {}
 
+// cppcheck-suppress uninitMemberVar ; the loop fills all four words of state_ (cppcheck does not follow it)
 RandomStream::RandomStream(std::uint64_t key) {
   std::uint64_t seeder = key;
   for (std::uint64_t& word : state_) word = SplitMix64(&seeder);

@@ -43,7 +43,7 @@ class RandomStream {
   double Normal(double mean, double standard_deviation);
 
  private:
-  std::uint64_t state_[4] = {};
+  std::uint64_t state_[4];
   bool has_spare_normal_ = false;
   double spare_normal_ = 0.0;
 };
