@@ -60,7 +60,7 @@ std::string ReadCheckedOctomapBinary(const std::string& path) {
   if (!file) Fail(path, "cannot open for reading");
   std::ostringstream buffer;
   buffer << file.rdbuf();
-  const std::string bytes = buffer.str();
+  std::string bytes = buffer.str();  // not const: returned by move
 
   std::size_t offset = 0;
   auto next_line = [&](std::string* line) {
