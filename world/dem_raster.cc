@@ -6,8 +6,10 @@
 #include <cpl_error.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <mutex>
 #include <stdexcept>
@@ -25,6 +27,36 @@ struct DatasetCloser {
   void operator()(void* dataset) const { GDALClose(static_cast<GDALDatasetH>(dataset)); }
 };
 
+/// GDAL's ESRI ASCII grid driver trusts the header's size: a header that
+/// declares more rows than the file holds sent it into a search that did not
+/// end (found by tests/fuzz/dem_fuzzer.cc). A file that starts like such a
+/// grid ("ncols") is refused when it cannot hold the cells it declares (each
+/// value takes at least one character and one separator).
+void CheckAsciiGridSize(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::string keyword;
+  if (!(file >> keyword)) return;
+  std::transform(keyword.begin(), keyword.end(), keyword.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (keyword != "ncols" && keyword != "nrows") return;
+  double columns = 0.0;
+  double rows = 0.0;
+  for (int line = 0; line < 8 && file; ++line) {
+    double value = 0.0;
+    if (!(file >> value)) break;
+    if (keyword == "ncols") columns = value;
+    if (keyword == "nrows") rows = value;
+    if (!(file >> keyword)) break;
+    std::transform(keyword.begin(), keyword.end(), keyword.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  }
+  std::error_code error;
+  const auto bytes = static_cast<double>(std::filesystem::file_size(path, error));
+  if (error) return;
+  if (!(columns >= 1.0 && rows >= 1.0) || 2.0 * columns * rows - 1.0 > bytes) {
+    Fail(path, "ESRI ASCII grid header declares " + FormatValue(columns) + " x " + FormatValue(rows) +
+                   " cells, more than its " + std::to_string(static_cast<long long>(bytes)) + " bytes can hold");
+  }
+}
+
 }  // namespace
 
 void AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid) {
@@ -32,6 +64,7 @@ void AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid) {
   static std::once_flag registered;
   std::call_once(registered, [] { GDALAllRegister(); });
   if (!std::filesystem::exists(path)) Fail(path, "no such file");
+  CheckAsciiGridSize(path);
   CPLPushErrorHandler(CPLQuietErrorHandler);
   GDALDatasetH raw = GDALOpen(path.c_str(), GA_ReadOnly);
   const std::string gdal_message = CPLGetLastErrorMsg();

@@ -155,6 +155,27 @@ TEST(DemRasterTest, GivenZeroCellSizeThenRefusedAsDegenerateGeotransform) {
   std::filesystem::remove_all(dir);
 }
 
+// Found by tests/fuzz/dem_fuzzer.cc: this header (2 x 444 cells in 119 bytes,
+// garbled lines after it) sent GDAL's ESRI ASCII grid driver into a search that
+// ran for more than 10 minutes.
+TEST(DemRasterTest, GivenAnAsciiGridHeaderDeclaringMoreCellsThanTheFileHoldsThenRefusedBeforeGdalReadsIt) {
+  const auto dir = TempDir("short_grid");
+  const auto path = dir / "short.asc";
+  std::ofstream(path, std::ios::binary) << "ncols 2\nnrows 444ols 2\nnrows`2\nxllcorner -1\nyllcorner -1\ncellsiz2\n"
+                                           "xllcorner -1\nyllco\xff\xff\xff\xff\xff\xff\xff#rner -1\ncellsize 2\n1 2\n3 4\n";
+  TerrainSpec terrain;
+  terrain.dem_file = path.string();
+  HeightGrid grid(Eigen::Vector2d::Zero(), 0.25, 9, 9, 0.0);
+  try {
+    AddDemLayer(terrain, &grid);
+    ADD_FAILURE() << "accepted";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find(path.string() + ": ESRI ASCII grid header declares 2 x 444 cells"),
+              std::string::npos) << error.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(DemRasterTest, GivenAScaleThatOverflowsThenRefusedNamingThePoint) {
   const auto dir = TempDir("overflow");
   TerrainSpec terrain;
