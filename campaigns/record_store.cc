@@ -1,7 +1,10 @@
 #include "campaigns/record_store.h"
 
 #include <cstdio>
+#include <cstdint>
 #include <fstream>
+#include <limits>
+#include <utility>
 #include <sstream>
 
 #include "world/random_stream.h"
@@ -54,15 +57,29 @@ std::string ReadWholeFile(const std::filesystem::path& path) {
   return text.str();
 }
 
+namespace {
+
+/// `value` as an int; nlohmann's get<int>() of an out-of-range floating-point
+/// number is undefined behaviour (found by tests/fuzz/manifest_fuzzer.cc).
+int ManifestInt(const nlohmann::json& value, const std::string& path, const char* key) {
+  const bool fits = value.is_number_unsigned()  ? std::in_range<int>(value.get<std::uint64_t>())
+                    : value.is_number_integer() ? std::in_range<int>(value.get<std::int64_t>())
+                                                : false;
+  if (!fits) throw RecordError(path + ": " + key + ": expected an integer, found " + value.dump());
+  return value.get<int>();
+}
+
+}  // namespace
+
 RecordStore::RecordStore(std::filesystem::path directory) : directory_(std::move(directory)) {
   const std::filesystem::path path = directory_ / "manifest.json";
   try {
     manifest_ = nlohmann::json::parse(ReadWholeFile(path));
     for (const nlohmann::json& name : manifest_.at("variants")) variants_.push_back(name.get<std::string>());
-    flights_per_variant_ = manifest_.at("flights_per_variant").get<int>();
+    flights_per_variant_ = ManifestInt(manifest_.at("flights_per_variant"), path.string(), "/flights_per_variant");
     if (manifest_.contains("shard")) {
-      shard_index_ = manifest_["shard"].at("index").get<int>();
-      shard_count_ = manifest_["shard"].at("count").get<int>();
+      shard_index_ = ManifestInt(manifest_["shard"].at("index"), path.string(), "/shard/index");
+      shard_count_ = ManifestInt(manifest_["shard"].at("count"), path.string(), "/shard/count");
       if (shard_count_ < 1 || shard_index_ < 0 || shard_index_ >= shard_count_) {
         throw RecordError(path.string() + ": invalid shard " + manifest_["shard"].dump());
       }

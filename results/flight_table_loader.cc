@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <utility>
 
 namespace ridgeline::results {
 namespace {
@@ -29,6 +30,18 @@ const nlohmann::json& Field(const nlohmann::json& node, const std::string& key, 
   return node.at(key);
 }
 
+/// `value` as an integer of type T. nlohmann's get<T>() casts a floating-point
+/// number straight to T, undefined behaviour when it is out of T's range
+/// (found by tests/fuzz/manifest_fuzzer.cc: "seed": 4.3e35).
+template <class T>
+T Integer(const nlohmann::json& value, const std::string& source, const std::string& path) {
+  const bool fits = value.is_number_unsigned()  ? std::in_range<T>(value.get<std::uint64_t>())
+                    : value.is_number_integer() ? std::in_range<T>(value.get<std::int64_t>())
+                                                : false;
+  if (!fits) throw InputError(source + ": " + path + ": expected an integer in range, found " + value.dump());
+  return value.get<T>();
+}
+
 double NumberOrNaN(const nlohmann::json& value) { return value.is_number() ? value.get<double>() : kNaN; }
 
 }  // namespace
@@ -38,8 +51,8 @@ FlightRow FlightRowFromRecord(const nlohmann::json& record, const std::string& s
   FlightRow row;
   try {
     row.variant = Field(record, "variant", source, "").get<std::string>();
-    row.flight = Field(record, "flight", source, "").get<long>();
-    row.seed = Field(record, "seed", source, "").get<std::uint64_t>();
+    row.flight = Integer<long>(Field(record, "flight", source, ""), source, "/flight");
+    row.seed = Integer<std::uint64_t>(Field(record, "seed", source, ""), source, "/seed");
     const nlohmann::json& result = Field(record, "result", source, "");
     row.outcome = Field(result, "outcome", source, "/result").get<std::string>();
     if (record.contains("world_hash") && record["world_hash"].is_string()) {
@@ -133,7 +146,7 @@ FlightTable LoadFlightTable(const std::string& directory, const FlightTableOptio
   FlightTable table;
   try {
     table.campaign = Field(manifest, "campaign", manifest_path.string(), "").get<std::string>();
-    table.seed = Field(manifest, "seed", manifest_path.string(), "").get<std::uint64_t>();
+    table.seed = Integer<std::uint64_t>(Field(manifest, "seed", manifest_path.string(), ""), manifest_path.string(), "/seed");
     nlohmann::json spec = Field(manifest, "spec", manifest_path.string(), "");
     if (spec.is_object()) spec.erase("gates");  // gates may differ between runs of one spec
     table.spec_json = spec.dump();

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace ridgeline::campaigns {
@@ -25,6 +27,22 @@ TEST(RecordStoreTest, GivenANumberThatOverflowsADoubleThenRefusedAsARecordErrorN
     EXPECT_EQ(message.rfind("flights/pid/000001.json: not valid JSON: ", 0), 0u) << message;
     EXPECT_NE(message.find("number overflow"), std::string::npos) << message;
   }
+}
+
+// Found by tests/fuzz/manifest_fuzzer.cc: get<int>() of 1e30 is undefined
+// behaviour (a float-to-int cast out of range); it is now refused.
+TEST(RecordStoreTest, GivenAManifestFlightCountThatIsNotAnIntThenRefusedNamingTheField) {
+  const std::filesystem::path directory = std::filesystem::path(::testing::TempDir()) / "ridgeline_store_overflow";
+  std::filesystem::create_directories(directory);
+  std::ofstream(directory / "manifest.json") << R"({"variants": ["pid"], "flights_per_variant": 1e30})";
+  try {
+    const RecordStore store(directory);
+    ADD_FAILURE() << "accepted";
+  } catch (const RecordError& error) {
+    EXPECT_NE(std::string(error.what()).find("manifest.json: /flights_per_variant: expected an integer, found 1e+30"),
+              std::string::npos) << error.what();
+  }
+  std::filesystem::remove_all(directory);
 }
 
 TEST(RecordStoreTest, GivenOneChangedByteThenTheChecksumMismatchIsReported) {
