@@ -106,7 +106,7 @@ double LowestUnder(const HeightGrid& grid, const Prism& prism) {
     }
   }
   const double h = grid.resolution_m();
-  const Eigen::Vector2d origin = grid.origin_xy_m();
+  const Eigen::Vector2d& origin = grid.origin_xy_m();
   const int i0 = std::max(0, static_cast<int>(std::ceil((low.x() - origin.x()) / h)));
   const int i1 = std::min(grid.nx() - 1, static_cast<int>(std::floor((high.x() - origin.x()) / h)));
   const int j0 = std::max(0, static_cast<int>(std::ceil((low.y() - origin.y()) / h)));
