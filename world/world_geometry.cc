@@ -106,7 +106,7 @@ double LowestUnder(const HeightGrid& grid, const Prism& prism) {
     }
   }
   const double h = grid.resolution_m();
-  const Eigen::Vector2d origin = grid.origin_xy_m();
+  const Eigen::Vector2d& origin = grid.origin_xy_m();
   const int i0 = std::max(0, static_cast<int>(std::ceil((low.x() - origin.x()) / h)));
   const int i1 = std::min(grid.nx() - 1, static_cast<int>(std::floor((high.x() - origin.x()) / h)));
   const int j0 = std::max(0, static_cast<int>(std::ceil((low.y() - origin.y()) / h)));
@@ -206,9 +206,7 @@ void PlaceRandom(const WorldSpec& spec, std::uint64_t world_key, const HeightGri
         std::vector<Eigen::Vector2d> polygon;
         if (set.kind == "cylinder") {
           polygon = CircleFootprint(center, size.x(), 32);
-        } else if (set.kind == "wall") {
-          polygon = RectangleFootprint(center, size.x(), size.y(), yaw);
-        } else {
+        } else {  // "box" and "wall" are both rectangles (a wall is a thin box)
           polygon = RectangleFootprint(center, size.x(), size.y(), yaw);
         }
         double radius = 0.0;
