@@ -94,6 +94,7 @@ void BM_WholeFlight(benchmark::State& state) {
 }
 BENCHMARK(BM_WholeFlight)->Unit(benchmark::kMillisecond);
 
+// cppcheck-suppress constParameterCallback ; Google Benchmark calls it through void(*)(State&)
 void BM_FlightWorldBuild(benchmark::State& state) {
   const campaigns::FlightSetup setup = Setup(0);
   const campaigns::FlightSeed seed{Spec().seed, 0};

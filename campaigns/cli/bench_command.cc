@@ -98,10 +98,12 @@ int BenchCommand(const std::vector<std::string>& arguments) {
     if (!setup.problems.empty()) throw campaigns::SpecError(setup.problems);
     model = setup.scenario.vehicle;
     const campaigns::FlightSeed seed{spec.seed, static_cast<std::uint64_t>(index)};
+    // cppcheck-suppress unassignedVariable ; the constructor reads the clocks
     const Stopwatch build_watch;
     const campaigns::FlightWorld world(setup.scenario, seed);
     build_wall += build_watch.wall();
     build_cpu += build_watch.cpu();
+    // cppcheck-suppress unassignedVariable ; the constructor reads the clocks
     const Stopwatch fly_watch;
     const campaigns::FlightSummary summary = campaigns::FlyFlight(setup.scenario, seed, world);
     fly_wall += fly_watch.wall();

@@ -48,7 +48,9 @@ std::string ProblemAt(const std::vector<std::string>& problems, const std::strin
 struct LimitCase {
   const char* name;
   std::function<void(nlohmann::json&)> exceed;  ///< Edits MinimalSpec() beyond the limit.
+  // cppcheck-suppress unusedStructMember ; read through GetParam()
   const char* path;                             ///< JSON path of the refusal.
+  // cppcheck-suppress unusedStructMember ; read through GetParam()
   const char* expected;                         ///< Text the message must hold (the limit, its name).
 };
 
