@@ -6,6 +6,8 @@
 #include <fstream>
 #include <string>
 
+#include "results/record_checksum.h"
+
 namespace ridgeline::campaigns {
 namespace {
 
@@ -34,7 +36,11 @@ TEST(RecordStoreTest, GivenANumberThatOverflowsADoubleThenRefusedAsARecordErrorN
 TEST(RecordStoreTest, GivenAManifestFlightCountThatIsNotAnIntThenRefusedNamingTheField) {
   const std::filesystem::path directory = std::filesystem::path(::testing::TempDir()) / "ridgeline_store_overflow";
   std::filesystem::create_directories(directory);
-  std::ofstream(directory / "manifest.json") << R"({"variants": ["pid"], "flights_per_variant": 1e30})";
+  // Sealed, so the checksum passes and the integer check is what refuses it.
+  std::ofstream(directory / "manifest.json")
+      << results::Seal(nlohmann::json::parse(R"({"variants": ["pid"], "flights_per_variant": 1e30})"),
+                       results::kManifestChecksumKey)
+             .dump();
   try {
     const RecordStore store(directory);
     ADD_FAILURE() << "accepted";
@@ -52,7 +58,7 @@ TEST(RecordStoreTest, GivenOneChangedByteThenTheChecksumMismatchIsReported) {
     ParseRecord(text, "r.json");
     ADD_FAILURE() << "accepted";
   } catch (const RecordError& error) {
-    EXPECT_NE(std::string(error.what()).find("r.json: checksum mismatch"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("r.json: flight record refused: checksum mismatch"), std::string::npos) << error.what();
   }
 }
 
