@@ -103,9 +103,7 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed, co
   // the mission (track start, speed, heading) and from then on only sensors;
   // the attitude and track loops fly on its estimate. The others keep the
   // true attitude and position there (the paper's ideal flight controller).
-  estimator.InitialiseNavigation(
-      track.start_m, Eigen::Vector3d(std::cos(track.heading_rad), std::sin(track.heading_rad), 0.0) * track.speed_m_s,
-      Eigen::Quaterniond(Eigen::AngleAxisd(track.heading_rad, Eigen::Vector3d::UnitZ())));
+  estimator.InitialiseNavigation(state.position_m, state.velocity_m_s, state.attitude);
   const gnc::NavigationEstimate* const navigation = estimator.navigation();
 
   const Eigen::Vector3d collision_half_extents(model.collision_half_extents_m[0],
@@ -132,9 +130,10 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed, co
     state.time_s = static_cast<double>(k) * dt;
     const double time = state.time_s;
     const Eigen::Matrix3d rotation = state.attitude.toRotationMatrix();
-    // Tilt for the estimator and the height loop: its own estimate when it has one.
-    const double cos_tilt =
-        navigation != nullptr ? navigation->attitude.toRotationMatrix()(2, 2) : rotation(2, 2);
+    // Attitude for the estimator's prediction, its tilt correction and the
+    // height loop: its own estimate when it has one.
+    const Eigen::Matrix3d flown_rotation = navigation != nullptr ? navigation->attitude.toRotationMatrix() : rotation;
+    const double cos_tilt = flown_rotation(2, 2);
 
     if (rangefinder.Due(time)) range_delay.Push(rangefinder.Sample(state, map), time + sensors.rangefinder.latency_s);
     const bool range_due = range_delay.Pop(time, &last_range);
@@ -170,7 +169,7 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed, co
     vehicle::ImuSample imu_sample;
     if (imu_delay.Pop(time, &imu_sample)) {
       const double imu_dt = have_imu ? time - last_imu_time : imu.period_s();
-      estimator.Predict(imu_sample, navigation != nullptr ? navigation->attitude.toRotationMatrix() : rotation, imu_dt);
+      estimator.Predict(imu_sample, flown_rotation, imu_dt);
       fuse_aids();
 
       const Eigen::Quaterniond attitude_setpoint =
