@@ -29,13 +29,81 @@ void Unflatten(const FlatState& flat, VehicleState* state) {
   for (int i = 0; i < 4; ++i) state->motor_speed_rad_s[i] = flat[13 + i];
 }
 
+/// What stays fixed over one step's four RK4 stages (inputs are held over the
+/// step): computed once per step instead of once per stage, with the same
+/// operations, so the result is bit-identical.
+struct StepConstants {
+  Eigen::Matrix4d allocation;
+  std::array<double, 4> ground_effect_factor;
+  bool has_airframe_drag;
+};
+
+StepConstants ComputeStepConstants(const VehicleModel& model, const VehicleInputs& inputs) {
+  StepConstants constants;
+  constants.allocation = AllocationMatrix(model);
+  for (int i = 0; i < 4; ++i) {
+    constants.ground_effect_factor[i] = GroundEffectFactor(model, inputs.rotor_height_above_surface_m[i]);
+  }
+  constants.has_airframe_drag = HasAirframeDrag(model);
+  return constants;
+}
+
+Eigen::Vector4d RotorWrenchWithEffects(const VehicleModel& model, const StepConstants& constants,
+                                       const VehicleState& state) {
+  Eigen::Vector4d thrust_squared;
+  Eigen::Vector4d torque_squared;
+  const bool failed = model.failed_motor > 0 && state.time_s >= model.motor_failure_time_s;
+  for (int i = 0; i < 4; ++i) {
+    const double squared = state.motor_speed_rad_s[i] * state.motor_speed_rad_s[i];
+    const double health = failed && model.failed_motor == i + 1 ? model.failed_motor_thrust_scale : 1.0;
+    torque_squared[i] = squared * health;
+    thrust_squared[i] = squared * health * constants.ground_effect_factor[i];
+  }
+  Eigen::Vector4d wrench = constants.allocation * thrust_squared;
+  wrench[3] = (constants.allocation * torque_squared)[3];
+  return wrench;
+}
+
+VehicleStateDerivative ComputeDerivative(const VehicleModel& model, const VehicleInputs& inputs,
+                                         const StepConstants& constants, const VehicleState& state) {
+  VehicleStateDerivative derivative;
+  const Eigen::Quaterniond unit = state.attitude.normalized();
+  const Eigen::Matrix3d rotation = unit.toRotationMatrix();
+  const Eigen::Vector4d wrench = RotorWrenchWithEffects(model, constants, state);
+
+  derivative.velocity_m_s = state.velocity_m_s;
+  Eigen::Vector3d force = rotation.col(2) * wrench[0] + inputs.external_force_n;
+  if (constants.has_airframe_drag) force += rotation * AirframeDragBody(model, inputs, state, rotation);
+  derivative.acceleration_m_s2 = force / model.mass_kg - Eigen::Vector3d(0.0, 0.0, model.gravity_m_s2);
+
+  const Eigen::Vector3d& omega = state.angular_velocity_rad_s;
+  const Eigen::Quaterniond omega_quaternion(0.0, omega.x(), omega.y(), omega.z());
+  const Eigen::Quaterniond q_dot = state.attitude * omega_quaternion;
+  derivative.attitude_rate << 0.5 * q_dot.w(), 0.5 * q_dot.x(), 0.5 * q_dot.y(), 0.5 * q_dot.z();
+
+  const Eigen::Vector3d inertia(model.inertia_xx_kg_m2, model.inertia_yy_kg_m2,
+                                model.inertia_zz_kg_m2);
+  const Eigen::Vector3d momentum = inertia.cwiseProduct(omega);
+  const Eigen::Vector3d torque = wrench.tail<3>() + inputs.external_torque_n_m - omega.cross(momentum);
+  derivative.angular_acceleration_rad_s2 = torque.cwiseQuotient(inertia);
+
+  for (int i = 0; i < 4; ++i) {
+    const double command = std::clamp(inputs.motor_speed_command_rad_s[i],
+                                      model.motor_speed_min_rad_s, model.motor_speed_max_rad_s);
+    const bool slowing = command < state.motor_speed_rad_s[i] && model.motor_spin_down_time_constant_s > 0.0;
+    const double time_constant = slowing ? model.motor_spin_down_time_constant_s : model.motor_time_constant_s;
+    derivative.motor_acceleration_rad_s2[i] = (command - state.motor_speed_rad_s[i]) / time_constant;
+  }
+  return derivative;
+}
+
 FlatState FlatDerivative(const VehicleModel& model, const VehicleInputs& inputs,
-                         const FlatState& flat, double time_s) {
+                         const StepConstants& constants, const FlatState& flat, double time_s) {
   VehicleState state;
   Unflatten(flat, &state);
   state.time_s = time_s;
   // RK4 stages see an unnormalised quaternion; R(q) must use the unit one.
-  const VehicleStateDerivative derivative = ComputeDerivative(model, inputs, state);
+  const VehicleStateDerivative derivative = ComputeDerivative(model, inputs, constants, state);
   FlatState result;
   result.segment<3>(0) = derivative.velocity_m_s;
   result.segment<3>(3) = derivative.acceleration_m_s2;
@@ -99,19 +167,7 @@ Eigen::Vector3d AirframeDragBody(const VehicleModel& model, const VehicleInputs&
 
 Eigen::Vector4d RotorWrenchWithEffects(const VehicleModel& model, const VehicleInputs& inputs,
                                        const VehicleState& state) {
-  Eigen::Vector4d thrust_squared;
-  Eigen::Vector4d torque_squared;
-  const bool failed = model.failed_motor > 0 && state.time_s >= model.motor_failure_time_s;
-  for (int i = 0; i < 4; ++i) {
-    const double squared = state.motor_speed_rad_s[i] * state.motor_speed_rad_s[i];
-    const double health = failed && model.failed_motor == i + 1 ? model.failed_motor_thrust_scale : 1.0;
-    torque_squared[i] = squared * health;
-    thrust_squared[i] = squared * health * GroundEffectFactor(model, inputs.rotor_height_above_surface_m[i]);
-  }
-  const Eigen::Matrix4d allocation = AllocationMatrix(model);
-  Eigen::Vector4d wrench = allocation * thrust_squared;
-  wrench[3] = (allocation * torque_squared)[3];
-  return wrench;
+  return RotorWrenchWithEffects(model, ComputeStepConstants(model, inputs), state);
 }
 
 std::array<Eigen::Vector3d, 4> RotorPositionsBody(const VehicleModel& model) {
@@ -122,45 +178,18 @@ std::array<Eigen::Vector3d, 4> RotorPositionsBody(const VehicleModel& model) {
 
 VehicleStateDerivative ComputeDerivative(const VehicleModel& model, const VehicleInputs& inputs,
                                          const VehicleState& state) {
-  VehicleStateDerivative derivative;
-  const Eigen::Quaterniond unit = state.attitude.normalized();
-  const Eigen::Matrix3d rotation = unit.toRotationMatrix();
-  const Eigen::Vector4d wrench = RotorWrenchWithEffects(model, inputs, state);
-
-  derivative.velocity_m_s = state.velocity_m_s;
-  Eigen::Vector3d force = rotation.col(2) * wrench[0] + inputs.external_force_n;
-  if (HasAirframeDrag(model)) force += rotation * AirframeDragBody(model, inputs, state, rotation);
-  derivative.acceleration_m_s2 = force / model.mass_kg - Eigen::Vector3d(0.0, 0.0, model.gravity_m_s2);
-
-  const Eigen::Vector3d& omega = state.angular_velocity_rad_s;
-  const Eigen::Quaterniond omega_quaternion(0.0, omega.x(), omega.y(), omega.z());
-  const Eigen::Quaterniond q_dot = state.attitude * omega_quaternion;
-  derivative.attitude_rate << 0.5 * q_dot.w(), 0.5 * q_dot.x(), 0.5 * q_dot.y(), 0.5 * q_dot.z();
-
-  const Eigen::Vector3d inertia(model.inertia_xx_kg_m2, model.inertia_yy_kg_m2,
-                                model.inertia_zz_kg_m2);
-  const Eigen::Vector3d momentum = inertia.cwiseProduct(omega);
-  const Eigen::Vector3d torque = wrench.tail<3>() + inputs.external_torque_n_m - omega.cross(momentum);
-  derivative.angular_acceleration_rad_s2 = torque.cwiseQuotient(inertia);
-
-  for (int i = 0; i < 4; ++i) {
-    const double command = std::clamp(inputs.motor_speed_command_rad_s[i],
-                                      model.motor_speed_min_rad_s, model.motor_speed_max_rad_s);
-    const bool slowing = command < state.motor_speed_rad_s[i] && model.motor_spin_down_time_constant_s > 0.0;
-    const double time_constant = slowing ? model.motor_spin_down_time_constant_s : model.motor_time_constant_s;
-    derivative.motor_acceleration_rad_s2[i] = (command - state.motor_speed_rad_s[i]) / time_constant;
-  }
-  return derivative;
+  return ComputeDerivative(model, inputs, ComputeStepConstants(model, inputs), state);
 }
 
 void StepWithTimeStep(const VehicleModel& model, const VehicleInputs& inputs, double dt_s,
                       VehicleState* state) {
   const FlatState x = Flatten(*state);
   const double t = state->time_s;
-  const FlatState k1 = FlatDerivative(model, inputs, x, t);
-  const FlatState k2 = FlatDerivative(model, inputs, x + 0.5 * dt_s * k1, t + 0.5 * dt_s);
-  const FlatState k3 = FlatDerivative(model, inputs, x + 0.5 * dt_s * k2, t + 0.5 * dt_s);
-  const FlatState k4 = FlatDerivative(model, inputs, x + dt_s * k3, t + dt_s);
+  const StepConstants constants = ComputeStepConstants(model, inputs);
+  const FlatState k1 = FlatDerivative(model, inputs, constants, x, t);
+  const FlatState k2 = FlatDerivative(model, inputs, constants, x + 0.5 * dt_s * k1, t + 0.5 * dt_s);
+  const FlatState k3 = FlatDerivative(model, inputs, constants, x + 0.5 * dt_s * k2, t + 0.5 * dt_s);
+  const FlatState k4 = FlatDerivative(model, inputs, constants, x + dt_s * k3, t + dt_s);
   const FlatState next = x + (dt_s / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   const double time = state->time_s + dt_s;
   Unflatten(next, state);

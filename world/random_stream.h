@@ -7,8 +7,9 @@
 /// stream (a new sensor, a new dispersion) changes no other stream's draws,
 /// and results cannot depend on thread count or completion order. The
 /// generator is xoshiro256** seeded through SplitMix64; normal variates use
-/// Box-Muller with the math library's log/sin/cos, so draws are reproducible
-/// bit for bit on one platform and toolchain.
+/// a 256-layer ziggurat (one 64-bit draw per variate ~99 % of the time; its
+/// tables, wedges and tail use the math library's exp/log), so draws are
+/// reproducible bit for bit on one platform and toolchain.
 
 #include <cstdint>
 #include <string_view>
@@ -37,15 +38,17 @@ class RandomStream {
   double Uniform();
   /// Uniform in [low, high).
   double Uniform(double low, double high);
-  /// Standard normal N(0, 1).
+  /// Standard normal N(0, 1), by the ziggurat method (exact: rejection
+  /// sampling under the density, no approximation).
   double Normal();
   /// Normal with the given mean and standard deviation.
   double Normal(double mean, double standard_deviation);
 
  private:
+  /// The ziggurat's rare path (wedges and tail) for the draw `bits` that fell outside its layer's rectangle.
+  [[gnu::noinline]] double NormalOutsideRectangles(std::uint64_t bits);
+
   std::uint64_t state_[4];
-  bool has_spare_normal_ = false;
-  double spare_normal_ = 0.0;
 };
 
 }  // namespace ridgeline

@@ -17,6 +17,7 @@
 #include "campaigns/record_store.h"
 #include "results/campaign_statistics.h"
 #include "results/flight_table_loader.h"
+#include "world/spec_limits.h"
 
 namespace ridgeline::campaigns {
 namespace {
@@ -204,10 +205,19 @@ TEST(DivergenceCampaignTest, GivenAStuckFlightThenTheWallTimeLimitStopsItAndTheC
   std::filesystem::create_directories(specs.path());
   nlohmann::json document = nlohmann::json::parse(test::ReadFile(test::SmallCampaign()));
   document["dispersions"].erase("mission.heading_deg");
-  // "stuck": a 10-minute flight (6e5 steps, far more than 0.5 s of work) standing in for one that hangs.
+  // Given "stuck", standing in for a flight that hangs: an hour of flight with a
+  // 17-ray rangefinder at 1 kHz, 3.6e6 dear steps, about 10 s of work at the
+  // least on a fast machine, while the ordinary 4 s flights take milliseconds
+  // (well under a second even under a sanitizer on a loaded machine). The
+  // margins on both sides of the 2 s limit keep the test independent of load.
   document["variants"] = {{"pid", {{"gnc.height.controller", "pid"}}},
-                          {"stuck", {{"gnc.height.controller", "pid"}, {"mission.duration_s", 600.0}, {"mission.speed_m_s", 0.0}}}};
+                          {"stuck", {{"gnc.height.controller", "pid"},
+                                     {"mission.duration_s", limits::kMaxDurationS},
+                                     {"mission.speed_m_s", 0.0},
+                                     {"sensors.rangefinder.rate_hz", 1000.0},
+                                     {"sensors.rangefinder.beam_ring_rays", limits::kMaxRingRays}}}};
   document["dispersions"].erase("mission.speed_m_s");
+  document["dispersions"].erase("sensors.rangefinder.rate_hz");
   const std::string path = (specs.path() / "spec.json").string();
   std::ofstream(path) << document.dump(2);
   const CampaignSpec spec = LoadCampaignSpec(path);
@@ -216,8 +226,11 @@ TEST(DivergenceCampaignTest, GivenAStuckFlightThenTheWallTimeLimitStopsItAndTheC
   options.flights = 2;
   options.threads = 2;
   options.max_attempts = 1;
-  options.flight_wall_time_limit_s = 0.5;
+  options.flight_wall_time_limit_s = 2.0;
+  // when the campaign runs with a 2 s wall-time limit per flight,
   const CampaignRunSummary run = RunCampaign(spec, options);
+  // then the stuck flights are stopped and recorded as infrastructure errors,
+  // the others complete, and so does the campaign.
   EXPECT_FALSE(run.interrupted);
   EXPECT_EQ(run.summary["variants"]["stuck"]["infrastructure_errors"], 2);
   EXPECT_EQ(run.summary["variants"]["pid"]["infrastructure_errors"], 0);

@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numbers>
+#include <vector>
 
 namespace ridgeline {
 namespace {
@@ -50,6 +54,76 @@ TEST(RandomStreamTest, UniformAndNormalMomentsMatchTheirDistributions) {
   EXPECT_NEAR(normal_sum / n, 0.0, 0.011);
   EXPECT_NEAR(normal_square / n, 1.0, 0.016);
   EXPECT_NEAR(normal_fourth / n, 3.0, 0.1);  // kurtosis of a normal
+}
+
+// The normal sampler against the exact distribution function
+// Phi(z) = erfc(-z / sqrt 2) / 2: Kolmogorov-Smirnov distance over 10^6 draws
+// (the 0.1 % critical value is 1.95 / sqrt(n) = 0.00195), and the tails the
+// ziggurat samples separately (beyond its base strip edge r = 3.6542 and far
+// out at 4.5), counted within 5 standard deviations of their expectations.
+TEST(RandomStreamTest, GivenAMillionNormalDrawsThenTheirDistributionFunctionIsPhiWithinTheKolmogorovBound) {
+  RandomStream stream(20261216, 3, "normal.ks");
+  const int n = 1000000;
+  std::vector<double> draws(n);
+  for (double& z : draws) z = stream.Normal();
+  std::sort(draws.begin(), draws.end());
+  double distance = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double phi = 0.5 * std::erfc(-draws[static_cast<std::size_t>(i)] / std::numbers::sqrt2);
+    distance = std::max({distance, phi - static_cast<double>(i) / n, static_cast<double>(i + 1) / n - phi});
+  }
+  EXPECT_LT(distance, 1.95 / std::sqrt(static_cast<double>(n))) << "Kolmogorov distance";
+}
+
+TEST(RandomStreamTest, GivenManyNormalDrawsThenTheTailsBeyondTheZigguratBaseHaveTheirExactProbability) {
+  RandomStream stream(20261216, 4, "normal.tail");
+  const long n = 4000000;
+  const double base_edge = 3.6541528853610088;
+  long beyond_base = 0, beyond_far = 0, negative_beyond_base = 0;
+  for (long i = 0; i < n; ++i) {
+    const double z = stream.Normal();
+    if (std::abs(z) > base_edge) ++beyond_base;
+    if (z < -base_edge) ++negative_beyond_base;
+    if (std::abs(z) > 4.5) ++beyond_far;
+  }
+  const auto expect_count = [n](long count, double probability) {
+    const double expected = probability * static_cast<double>(n);
+    EXPECT_NEAR(static_cast<double>(count), expected, 5.0 * std::sqrt(expected)) << "P = " << probability;
+  };
+  expect_count(beyond_base, std::erfc(base_edge / std::numbers::sqrt2));            // 2.58e-4
+  expect_count(negative_beyond_base, 0.5 * std::erfc(base_edge / std::numbers::sqrt2));
+  expect_count(beyond_far, std::erfc(4.5 / std::numbers::sqrt2));                    // 6.8e-6
+}
+
+// The same sampler in 200 bins of width 0.05 on [-5, 5] plus the two tails,
+// against Phi: Pearson's chi-square below its 0.1 % critical value
+// (Wilson-Hilferty). Finer than the Kolmogorov distance: an error confined to
+// the ziggurat's wedges (0.7 % of the mass, at the layer edges) shows here.
+TEST(RandomStreamTest, GivenManyNormalDrawsThenTheirHistogramPassesPearsonsChiSquareAgainstPhi) {
+  RandomStream stream(20261216, 5, "normal.histogram");
+  const long n = 4000000;
+  const int bins = 200;
+  const double low = -5.0, width = 0.05;
+  std::vector<long> counts(bins + 2, 0);  // [0] below low, [bins + 1] above the last bin
+  for (long i = 0; i < n; ++i) {
+    const double z = stream.Normal();
+    const double position = std::floor((z - low) / width);
+    const int bin = position < 0.0 ? 0 : position >= bins ? bins + 1 : static_cast<int>(position) + 1;
+    ++counts[static_cast<std::size_t>(bin)];
+  }
+  const auto phi = [](double z) { return 0.5 * std::erfc(-z / std::numbers::sqrt2); };
+  double chi_square = 0.0;
+  for (int bin = 0; bin < bins + 2; ++bin) {
+    const double from = bin == 0 ? -std::numeric_limits<double>::infinity() : low + (bin - 1) * width;
+    const double to = bin == bins + 1 ? std::numeric_limits<double>::infinity() : low + bin * width;
+    const double expected = (phi(to) - phi(from)) * static_cast<double>(n);
+    const double difference = static_cast<double>(counts[static_cast<std::size_t>(bin)]) - expected;
+    chi_square += difference * difference / expected;
+  }
+  const double dof = bins + 1;
+  const double term = 2.0 / (9.0 * dof);
+  const double critical = dof * std::pow(1.0 - term + 3.0902 * std::sqrt(term), 3);  // 99.9 % quantile
+  EXPECT_LT(chi_square, critical) << "chi-square " << chi_square;
 }
 
 }  // namespace
