@@ -18,7 +18,12 @@ TrackController::TrackController(const TrackControllerConfig& config, double gra
 
 Eigen::Quaterniond TrackController::Update(const Track& track, const Eigen::Vector3d& position_m,
                                            const Eigen::Vector3d& velocity_m_s) const {
-  const Eigen::Vector2d along(std::cos(track.heading_rad), std::sin(track.heading_rad));
+  if (!(track.heading_rad == cached_heading_rad_)) {  // the heading's trigonometry, once per heading
+    cached_heading_rad_ = track.heading_rad;
+    along_ = Eigen::Vector2d(std::cos(track.heading_rad), std::sin(track.heading_rad));
+    heading_rotation_ = Eigen::Quaterniond(Eigen::AngleAxisd(track.heading_rad, Eigen::Vector3d::UnitZ()));
+  }
+  const Eigen::Vector2d& along = along_;
   const Eigen::Vector2d left(-along.y(), along.x());
   const double cross_track = (position_m - track.start_m).head<2>().dot(left);
   const Eigen::Vector2d velocity_setpoint =
@@ -29,9 +34,8 @@ Eigen::Quaterniond TrackController::Update(const Track& track, const Eigen::Vect
                                   -config_.max_tilt_rad, config_.max_tilt_rad);
   const double roll = std::clamp(-std::atan(acceleration.dot(left) / gravity_m_s2_),
                                  -config_.max_tilt_rad, config_.max_tilt_rad);
-  return Eigen::Quaterniond(Eigen::AngleAxisd(track.heading_rad, Eigen::Vector3d::UnitZ()) *
-                            Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-                            Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()));
+  return heading_rotation_ * Eigen::Quaterniond(Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY())) *
+         Eigen::Quaterniond(Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()));
 }
 
 }  // namespace ridgeline::gnc

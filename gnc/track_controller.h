@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <limits>
 
 #include "world/field_error.h"
 
@@ -39,6 +40,7 @@ struct Track {
   double speed_m_s = 0.5;     ///< Ground speed along the track [m/s].
 };
 
+/// Not thread-safe (it caches the track heading's trigonometry): one per flight.
 class TrackController {
  public:
   TrackController(const TrackControllerConfig& config, double gravity_m_s2);
@@ -51,6 +53,9 @@ class TrackController {
  private:
   TrackControllerConfig config_;
   double gravity_m_s2_;
+  mutable double cached_heading_rad_ = std::numeric_limits<double>::quiet_NaN();  ///< Heading of along_ [rad].
+  mutable Eigen::Vector2d along_ = Eigen::Vector2d::UnitX();                      ///< Along-track unit, world xy.
+  mutable Eigen::Quaterniond heading_rotation_ = Eigen::Quaterniond::Identity();  ///< Yaw by the heading.
 };
 
 }  // namespace ridgeline::gnc
