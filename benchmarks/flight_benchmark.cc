@@ -49,7 +49,7 @@ void BM_BareDynamicsStep(benchmark::State& state) {
   vehicle_state.motor_speed_rad_s.fill(model.HoverMotorSpeed());
   vehicle::VehicleInputs inputs;
   inputs.motor_speed_command_rad_s = vehicle_state.motor_speed_rad_s;
-  for (auto _ : state) {
+  for ([[maybe_unused]] auto _ : state) {
     vehicle::Step(model, inputs, &vehicle_state);
     benchmark::DoNotOptimize(vehicle_state);
   }
@@ -63,7 +63,7 @@ void FlyFullStack(benchmark::State& state, const campaigns::FlightSetup& setup) 
   const campaigns::FlightWorld world(setup.scenario, seed);
   std::int64_t steps = 0;
   double flown = 0.0;
-  for (auto _ : state) {
+  for ([[maybe_unused]] auto _ : state) {
     const campaigns::FlightSummary summary = campaigns::FlyFlight(setup.scenario, seed, world);
     steps += std::llround(summary.flown_s / setup.scenario.vehicle.TimeStep()) + 1;
     flown += summary.flown_s;
@@ -89,7 +89,7 @@ void BM_WholeFlight(benchmark::State& state) {
   const campaigns::FlightSetup setup = Setup(0);
   const campaigns::FlightSeed seed{Spec().seed, 0};
   double flown = 0.0;
-  for (auto _ : state) flown += campaigns::FlyFlight(setup.scenario, seed).flown_s;
+  for ([[maybe_unused]] auto _ : state) flown += campaigns::FlyFlight(setup.scenario, seed).flown_s;
   state.counters["real_time_factor"] = benchmark::Counter(flown, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_WholeFlight)->Unit(benchmark::kMillisecond);
@@ -98,7 +98,7 @@ BENCHMARK(BM_WholeFlight)->Unit(benchmark::kMillisecond);
 void BM_FlightWorldBuild(benchmark::State& state) {
   const campaigns::FlightSetup setup = Setup(0);
   const campaigns::FlightSeed seed{Spec().seed, 0};
-  for (auto _ : state) {
+  for ([[maybe_unused]] auto _ : state) {
     const campaigns::FlightWorld world(setup.scenario, seed);
     benchmark::DoNotOptimize(&world);
   }
@@ -111,7 +111,7 @@ void BM_Campaign(benchmark::State& state) {
   constexpr int kFlights = 16;
   tbb::task_arena arena(threads);
   std::atomic<long> crashed{0};
-  for (auto _ : state) {
+  for ([[maybe_unused]] auto _ : state) {
     arena.execute([&] {
       tbb::parallel_for(0, kFlights, [&](int index) {
         const nlohmann::json record = campaigns::FlyRecord(spec, spec.variants[0], index);

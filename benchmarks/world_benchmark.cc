@@ -79,7 +79,7 @@ const Fixture& Shared() {
 void BM_WorldBuild(benchmark::State& state) {
   const WorldSpec spec = Corridor();
   std::size_t obstacles = 0;
-  for (auto _ : state) {
+  for ([[maybe_unused]] auto _ : state) {
     const auto geometry = BuildWorldGeometry(spec, WorldKey(spec, 0, 0));
     const CollisionWorld exact(geometry);
     const OccupancyMap map(geometry);
@@ -94,7 +94,7 @@ void BM_OcTreeBuild(benchmark::State& state) {
   const WorldSpec spec = Corridor();
   const auto geometry = BuildWorldGeometry(spec, WorldKey(spec, 0, 0));
   std::size_t voxels = 0;
-  for (auto _ : state) {
+  for ([[maybe_unused]] auto _ : state) {
     const OccupancyMap map(geometry);
     map.tree();
     voxels = map.summary().occupied_voxels;
@@ -107,7 +107,7 @@ template <class Query>
 void RunRays(benchmark::State& state, Query&& query) {
   const auto& rays = Shared().flight_rays;
   std::size_t n = 0;
-  for (auto _ : state) {
+  for ([[maybe_unused]] auto _ : state) {
     const RayHit hit = query(rays[n]);
     benchmark::DoNotOptimize(hit);
     if (++n == rays.size()) n = 0;

@@ -18,7 +18,7 @@ MergeSummary MergeShards(const std::vector<std::string>& shards, const std::stri
     try {
       stores.emplace_back(directory);
     } catch (const RecordError& error) {
-      problems.push_back(error.what());
+      problems.emplace_back(error.what());
     }
   }
   if (!problems.empty()) {
@@ -89,7 +89,7 @@ MergeSummary MergeShards(const std::vector<std::string>& shards, const std::stri
       try {
         store.Read(stores[0].variants()[v], flight);
       } catch (const RecordError& error) {
-        problems.push_back(error.what());
+        problems.emplace_back(error.what());
       }
     }
   }

@@ -215,6 +215,7 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
   if (options.resume && options.force) throw std::invalid_argument("--resume and --force exclude each other");
   const int flights = options.flights > 0 ? options.flights : spec.flights;
   std::vector<std::string> variant_names;
+  variant_names.reserve(variants.size());
   for (const VariantSpec* variant : variants) variant_names.push_back(variant->name);
   const nlohmann::json manifest = MakeManifest(spec, flights, variant_names, options.shard, options.dry_run);
   const std::string manifest_text = manifest.dump(2) + "\n";

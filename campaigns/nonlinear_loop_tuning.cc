@@ -47,7 +47,7 @@ void MeasureCycles(const std::vector<double>& y, double dt, double* ratio, doubl
     const bool is_max = y[i] > y[i - 1] && y[i] >= y[i + 1];
     const bool is_min = y[i] < y[i - 1] && y[i] <= y[i + 1];
     if (is_max) maxima.push_back(i);
-    if (maxima.size() >= 2 && (is_max || (is_min && extrema.size() > 0))) extrema.push_back(y[i]);
+    if (maxima.size() >= 2 && (is_max || (is_min && !extrema.empty()))) extrema.push_back(y[i]);
   }
   if (maxima.size() >= 2) {
     *period = static_cast<double>(maxima.back() - maxima.front()) * dt / static_cast<double>(maxima.size() - 1);
@@ -221,6 +221,8 @@ NonlinearAttenuationResult TuneByAttenuationOnVehicle(const NonlinearTuningPlant
   double below = 0.0, above = 0.0;
   bool any_stable = false;
   ProportionalExperiment at_above;
+  // A geometric scan up to a bound: how many gains it visits is not significant.
+  // NOLINTNEXTLINE(clang-analyzer-security.FloatLoopCounter)
   for (double gain = StartGain(result.linear.found ? result.linear.proportional_gain : 0.0, config);
        gain <= config.highest_gain; gain *= kScanFactor) {
     ProportionalExperiment e = fly(gain);
@@ -288,6 +290,7 @@ NonlinearZieglerNicholsResult TuneByZieglerNicholsOnVehicle(const NonlinearTunin
   };
   double stable_gain = 0.0, unstable_gain = 0.0;
   const double start = StartGain(result.linear.found ? result.linear.ultimate_gain : 0.0, config);
+  // NOLINTNEXTLINE(clang-analyzer-security.FloatLoopCounter): a geometric scan up to a bound, as above
   for (double gain = start; gain <= config.highest_gain; gain *= kScanFactor) {
     if (Stable(fly(gain))) {
       stable_gain = gain;

@@ -161,10 +161,13 @@ AttenuationTuning TuneByAttenuation(const TransferFunction& plant, double target
   tuning.target_decay_ratio = target_decay_ratio;
   // Scan the gain upwards (the proportional band downwards) until the decay
   // ratio reaches the target; stop at the first loss of stability.
-  constexpr double kLowest = 1e-7, kHighest = 1e7, kFactor = 1.25;
+  // Gains 1e-7 x 1.25^k for k = 0..144 (the last 9.0e6: up to 1e7).
+  constexpr double kLowest = 1e-7, kFactor = 1.25;
+  constexpr int kSteps = 145;
   double below = 0.0, above = 0.0;
   bool any_stable = false;
-  for (double gain = kLowest; gain <= kHighest; gain *= kFactor) {
+  double gain = kLowest;
+  for (int step = 0; step < kSteps; ++step, gain *= kFactor) {
     const DecayMeasurement m = MeasureDecay(plant, gain);
     if (!m.oscillatory_and_stable) {
       if (any_stable) {
@@ -225,9 +228,12 @@ ZieglerNicholsTuning TuneByZieglerNichols(const TransferFunction& plant) {
   const auto characteristic = [&plant](double gain) {
     return Add(plant.denominator, Scale(plant.numerator, gain));
   };
-  constexpr double kLowest = 1e-7, kHighest = 1e7, kFactor = 1.25;
+  // Gains 1e-7 x 1.25^k for k = 0..144 (the last 9.0e6: up to 1e7).
+  constexpr double kLowest = 1e-7, kFactor = 1.25;
+  constexpr int kSteps = 145;
   double stable_gain = 0.0, unstable_gain = 0.0;
-  for (double gain = kLowest; gain <= kHighest; gain *= kFactor) {
+  double gain = kLowest;
+  for (int step = 0; step < kSteps; ++step, gain *= kFactor) {
     if (LargestRealPart(characteristic(gain)) < 0.0) {
       stable_gain = gain;
     } else if (stable_gain > 0.0) {

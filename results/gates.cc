@@ -100,6 +100,7 @@ void EvaluateQuantile(const std::vector<double>& values, double p, GateResult* r
   const bool upper = gate.comparison == "<=";
   // Work on "statistic <= threshold": for ">=" negate (q_p(X) >= T  <=>  q_{1-p}(-X) <= -T).
   std::vector<double> sorted;
+  sorted.reserve(values.size());
   for (double value : values) sorted.push_back(upper ? value : -value);
   std::sort(sorted.begin(), sorted.end());
   const double level = upper ? p : 1.0 - p;

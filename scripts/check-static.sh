@@ -6,6 +6,12 @@
 #   scripts/check-static.sh            # both tools
 #   scripts/check-static.sh FILE.cc    # only these translation units
 #   STATIC_TOOLS=cppcheck scripts/check-static.sh   # one tool (clang-tidy, cppcheck)
+#   STATIC_SINCE=COMMIT scripts/check-static.sh      # only the translation units that
+#       depend (ninja's recorded header dependencies of the release build) on a file
+#       changed since COMMIT, committed or not; everything when the analysis set-up
+#       (.clang-tidy, this script, CMake files) changed or COMMIT is not in the history.
+#       CI runs clang-tidy this way from .ci/clang-tidy-clean-at, the commit of the
+#       last full clean run (a full run takes about an hour of one core).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 build=build/release
@@ -20,6 +26,39 @@ rm -rf "$log_dir" && mkdir -p "$log_dir"
 # Project translation units (not generated files, not third-party code).
 if [ $# -gt 0 ]; then
   printf '%s\n' "$@" | sed "s|^|$PWD/|; s|^$PWD/$PWD|$PWD|" > "$log_dir/files.txt"
+elif [ -n "${STATIC_SINCE:-}" ] && git cat-file -e "${STATIC_SINCE}^{commit}" 2>/dev/null; then
+  { git diff --name-only "$STATIC_SINCE" HEAD; git diff --name-only HEAD; git ls-files --others --exclude-standard; } |
+    sort -u > "$log_dir/changed.txt"
+  ninja -C "$build" -t deps > "$log_dir/deps.txt"
+  python3 - "$build" "$PWD" "$log_dir/changed.txt" "$log_dir/deps.txt" > "$log_dir/files.txt" <<'PY'
+import json, os, re, sys
+build, root, changed_path, deps_path = sys.argv[1:5]
+changed = {line.strip() for line in open(changed_path) if line.strip()}
+setup = re.compile(r"^(\.clang-tidy|scripts/check-static\.sh|CMakeLists\.txt|CMakePresets\.json|cmake/.*|.*/CMakeLists\.txt)$")
+entries = [e for e in json.load(open(os.path.join(build, "compile_commands.json")))
+           if e["file"].startswith(root + "/") and "/build/" not in e["file"][len(root):]]
+files = sorted({e["file"] for e in entries})
+if any(setup.match(path) for path in changed):
+    print("\n".join(files))
+    sys.exit(0)
+deps, current = {}, None
+for line in open(deps_path):
+    if not line.startswith(" ") and ": #deps" in line:
+        current = line.split(": #deps")[0]
+        deps[current] = set()
+    elif line.strip() and current is not None:
+        path = os.path.normpath(os.path.join(root, build, line.strip()))
+        if path.startswith(root + "/"):
+            deps[current].add(os.path.relpath(path, root))
+selected = set()
+for e in entries:
+    output = e.get("output", "")
+    relative = os.path.relpath(e["file"], root)
+    if relative in changed or deps.get(output, set()) & changed or output not in deps:
+        selected.add(e["file"])
+print("\n".join(sorted(selected)))
+PY
+  echo "static analysis: $(wc -l < "$log_dir/files.txt") translation units depend on files changed since ${STATIC_SINCE}"
 else
   python3 - "$build/compile_commands.json" "$PWD" > "$log_dir/files.txt" <<'PY'
 import json, sys

@@ -77,7 +77,7 @@ int Main(int argc, char** argv) {
     std::cout << kUsage;
     return all.empty() ? kExitUsage : 0;
   }
-  const std::string command = all[0];
+  const std::string& command = all[0];
   const std::vector<std::string> arguments(all.begin() + 1, all.end());
   try {
     for (const auto& [name, run] : kCommands) {

@@ -133,7 +133,7 @@ TEST(CampaignEngineTest, GivenRunKilledThenInterruptedWhenResumedThenFilesEqualA
   EXPECT_FALSE(std::filesystem::exists(resumed.path() / "summary.json"));
   // and a resumed run stopped with SIGINT (Ctrl-C) after a few more,
   std::vector<std::string> resume_args = args;
-  resume_args.push_back("--resume");
+  resume_args.emplace_back("--resume");
   const pid_t interrupted = Spawn(resume_args);
   ASSERT_TRUE(WaitForRecords(interrupted, resumed.path(), after_kill + 3)) << "run ended before it could be interrupted";
   ::kill(interrupted, SIGINT);
