@@ -28,6 +28,7 @@ DispersionSpec Dispersion(const std::string& path, const nlohmann::json& body) {
 
 std::vector<double> Draws(const DispersionSpec& dispersion, int count) {
   std::vector<double> values;
+  values.reserve(static_cast<std::size_t>(count));
   for (int flight = 0; flight < count; ++flight) values.push_back(DrawDispersion(dispersion, 7, static_cast<std::uint64_t>(flight)).get<double>());
   return values;
 }
@@ -92,7 +93,7 @@ TEST(DispersionTest, IntegerUniformHitsEveryIntegerOfTheClosedRangeEquallyAndNot
   ASSERT_EQ(counts.size(), 5u);
   EXPECT_EQ(counts.begin()->first, 398);
   EXPECT_EQ(counts.rbegin()->first, 402);
-  for (const auto& [value, count] : counts) EXPECT_NEAR(count, kDraws / 5, 5 * std::sqrt(kDraws * 0.2 * 0.8)) << value;
+  for (const auto& [value, count] : counts) EXPECT_NEAR(count, kDraws * 0.2, 5 * std::sqrt(kDraws * 0.2 * 0.8)) << value;
 }
 
 TEST(DispersionTest, WeightedChoiceFollowsTheWeights) {
@@ -171,6 +172,7 @@ TEST(InverseNormalCdfTest, InvertsTheNormalCdfAtTabulatedQuantiles) {
   EXPECT_NEAR(InverseNormalCdf(0.975), 1.959963984540054, 1e-13);
   EXPECT_NEAR(InverseNormalCdf(0.001), -3.090232306167814, 1e-13);
   EXPECT_NEAR(InverseNormalCdf(0.5), 0.0, 1e-15);
+  // NOLINTNEXTLINE(clang-analyzer-security.FloatLoopCounter): probabilities visited geometrically to 1; their number is not significant
   for (double p = 1e-10; p < 1.0; p = p < 0.5 ? p * 3 : p + (1 - p) * 0.5) {
     EXPECT_NEAR(0.5 * std::erfc(-InverseNormalCdf(p) / std::sqrt(2.0)), p, 1e-14 * std::max(1.0, p / 1e-3)) << p;
     if (1 - p < 1e-9) break;

@@ -145,7 +145,7 @@ std::string WriteMotorFailureSpec(const std::filesystem::path& directory) {
                         {"vehicle.failed_motor", 1},
                         {"vehicle.motor_failure_time_s", 1.0},
                         {"vehicle.failed_motor_thrust_scale", 0.0}}}};
-  const std::string path = (directory / "spec.json").string();
+  std::string path = (directory / "spec.json").string();
   std::ofstream(path) << spec.dump(2);
   return path;
 }
