@@ -8,11 +8,13 @@ packages=(cmake ninja-build g++ git
           python3-jsonschema libboost-math-dev chromium
           libgdal-dev libpng-dev)
 # Checks (docs/reliability.md): clang 14 with libFuzzer and the sanitizer
-# runtimes, clang-tidy, cppcheck.
+# runtimes, clang-tidy, cppcheck; dpkg-source (dpkg-dev) unpacks Debian's
+# onetbb source package for the TSan-instrumented TBB (scripts/build-tbb-tsan.sh).
 packages+=(clang-14
            libclang-rt-14-dev
            clang-tidy-14
-           cppcheck)
+           cppcheck
+           dpkg-dev)
 # The report's charting libraries and browser-test driver come from npm;
 # Debian's nodejs/npm only when no node is installed (nodesource's conflicts).
 command -v npm > /dev/null 2>&1 || packages+=(nodejs npm)
