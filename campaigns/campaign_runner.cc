@@ -40,6 +40,20 @@ void RemoveStaleTemporaries(const fs::path& directory) {
   }
 }
 
+// What a run killed before its manifest was written leaves: no directory, an
+// empty one, or one holding only the temporary of its unfinished manifest
+// write (WriteFileAtomically's "manifest.json.tmp.<pid>").
+bool HoldsNothingButAManifestTemporary(const fs::path& root) {
+  std::error_code error;
+  if (!fs::exists(root, error)) return true;
+  for (const fs::directory_entry& entry : fs::directory_iterator(root, error)) {
+    if (!entry.is_regular_file(error) || !entry.path().filename().string().starts_with("manifest.json.tmp.")) {
+      return false;
+    }
+  }
+  return !error;
+}
+
 std::string FormatJsonCell(const nlohmann::json& value) {
   if (value.is_string()) return value.dump();  // quoted; CSV-safe for names without quotes
   return value.dump();
@@ -223,8 +237,10 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
   std::error_code error;
   const bool has_manifest = fs::exists(root / "manifest.json", error);
   // A run killed before its manifest was written left nothing to keep:
-  // --resume of an absent or empty directory is a fresh start.
-  const bool resume = options.resume && !(!has_manifest && (!fs::exists(root, error) || fs::is_empty(root, error)));
+  // --resume of an absent or empty directory, or of one holding only the
+  // temporary of that manifest's unfinished write, is a fresh start.
+  const bool resume = options.resume && !(!has_manifest && HoldsNothingButAManifestTemporary(root));
+  if (options.resume && !resume) RemoveStaleTemporaries(root);
   if (fs::exists(root, error)) {
     if (!fs::is_directory(root, error)) throw std::runtime_error(root.string() + ": exists and is not a directory");
     if (resume) {

@@ -149,6 +149,22 @@ TEST(CampaignEngineTest, GivenRunKilledThenInterruptedWhenResumedThenFilesEqualA
   EXPECT_EQ(TreeDifference(reference.path(), resumed.path()), "");
 }
 
+TEST(CampaignEngineTest, GivenARunKilledWhileWritingItsManifestWhenResumedThenItStartsAfreshAndEqualsAnUninterruptedRun) {
+  const TempPath reference("manifest_kill_reference"), killed("manifest_kill_resumed");
+  ASSERT_EQ(RunSmall(reference.str(), "--flights 3"), "");
+  // Given the directory a SIGKILL during the manifest's atomic write leaves: a
+  // part-written temporary and nothing else,
+  const std::string manifest = test::ReadFile(reference.path() / "manifest.json");
+  std::filesystem::create_directories(killed.path());
+  std::ofstream(killed.path() / "manifest.json.tmp.4242") << manifest.substr(0, manifest.size() / 2);
+  // when resumed,
+  const auto result = Ridgeline("run " + SmallCampaign() + " --out " + killed.str() + " --flights 3 --resume");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  // then it flies every flight and every file equals the uninterrupted run's (the temporary gone).
+  EXPECT_NE(result.output.find(": 6 flights flown (2 variants x 3 flights)"), std::string::npos) << result.output;
+  EXPECT_EQ(TreeDifference(reference.path(), killed.path()), "");
+}
+
 TEST(CampaignEngineTest, GivenACorruptRecordWhenResumedThenItIsFlownAgainAndTheRunEqualsTheReference) {
   const TempPath reference("corrupt_reference"), damaged("corrupt_damaged");
   ASSERT_EQ(RunSmall(reference.str(), "--flights 3"), "");
