@@ -19,13 +19,26 @@ file(GLOB gnc_tests CONFIGURE_DEPENDS gnc/*_test.cc)
 file(GLOB results_tests CONFIGURE_DEPENDS results/*_test.cc)
 file(GLOB campaigns_tests CONFIGURE_DEPENDS campaigns/*_test.cc)
 
-ridgeline_add_test_suite(world_tests SOURCES ${world_tests} LIBRARIES Ridgeline::world Ridgeline::Bullet Ridgeline::OctoMap)
 ridgeline_add_test_suite(vehicle_tests SOURCES ${vehicle_tests} LIBRARIES Ridgeline::vehicle)
 ridgeline_add_test_suite(gnc_tests SOURCES ${gnc_tests} LIBRARIES Ridgeline::gnc)
 ridgeline_add_test_suite(results_tests SOURCES ${results_tests} LIBRARIES Ridgeline::results)
-ridgeline_add_test_suite(campaigns_tests SOURCES ${campaigns_tests} LIBRARIES Ridgeline::campaigns)
-add_dependencies(campaigns_tests ridgeline)
 add_dependencies(results_tests ridgeline)
+if(RIDGELINE_TSAN_SUITE)
+  # tsan preset (docs/reliability.md): of the campaigns and world suites, only
+  # the files whose tests run threads (the campaign runner, the determinism
+  # suite, the world hash per thread), so the TSan build stays short; same
+  # test names as in campaigns_tests and world_tests. And TSan's own check.
+  ridgeline_add_test_suite(parallel_runner_tests
+    SOURCES campaigns/campaign_engine_test.cc campaigns/ridgeline_cli_test.cc campaigns/determinism_test.cc
+            campaigns/divergence_monitor_test.cc world/world_geometry_test.cc
+    LIBRARIES Ridgeline::campaigns Ridgeline::world Ridgeline::Bullet Ridgeline::OctoMap)
+  add_dependencies(parallel_runner_tests ridgeline)
+  add_subdirectory(sanitizers)
+else()
+  ridgeline_add_test_suite(world_tests SOURCES ${world_tests} LIBRARIES Ridgeline::world Ridgeline::Bullet Ridgeline::OctoMap)
+  ridgeline_add_test_suite(campaigns_tests SOURCES ${campaigns_tests} LIBRARIES Ridgeline::campaigns)
+  add_dependencies(campaigns_tests ridgeline)
+endif()
 
 # The report in headless Chromium (Debian chromium + playwright-core from
 # results/report/node_modules, both installed by scripts/setup.sh); the

@@ -1,7 +1,7 @@
 # ThreadSanitizer's own check for the tsan preset (docs/reliability.md): a race
 # in a tbb::parallel_for body must be reported, and the runner's pattern (own
 # slots, read after parallel_for returns) must not be. Built with
-# RIDGELINE_BUILD_TSAN_CANARY (tsan preset only: it needs -fsanitize=thread).
+# RIDGELINE_TSAN_SUITE (tsan preset only: it needs -fsanitize=thread).
 add_executable(tbb_race_canary tbb_race_canary.cc)
 ridgeline_configure_target(tbb_race_canary)
 target_link_libraries(tbb_race_canary PRIVATE TBB::tbb)
