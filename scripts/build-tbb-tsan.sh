@@ -29,8 +29,12 @@ rm -rf "$work" "$prefix"
 mkdir -p "$work/apt/lists/partial" "$work/apt/cache/archives/partial" "$work/source"
 # The system's sources with their deb entries turned into deb-src (same
 # mirrors, suites and keyring); the .sources suffix tells apt the deb822 format.
-sed 's/^Types: deb$/Types: deb-src/' /etc/apt/sources.list.d/debian.sources \
-  > "$work/apt/debian.sources"
+system_sources=/etc/apt/sources.list.d/debian.sources
+if [ ! -f "$system_sources" ]; then
+  echo "tbb-tsan: $system_sources not found (Debian's deb822 sources are needed to fetch onetbb)" >&2
+  exit 1
+fi
+sed 's/^Types: deb$/Types: deb-src/' "$system_sources" > "$work/apt/debian.sources"
 apt_options=(-o "Dir::Etc::SourceList=$work/apt/debian.sources"
              -o Dir::Etc::SourceParts=/dev/null
              -o "Dir::State::Lists=$work/apt/lists"
