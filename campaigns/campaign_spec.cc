@@ -185,7 +185,7 @@ CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string
         applied = false;
         continue;
       }
-      if (dotted.empty() || !variant.scenario_json.contains(pointer)) {
+      if (dotted.empty() || !ContainsPath(variant.scenario_json, pointer)) {
         diagnostics.Add(override_path, "unknown scenario path (no field /scenario" + pointer.to_string() + ")");
         applied = false;
         continue;

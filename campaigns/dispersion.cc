@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "campaigns/spec_json.h"
 #include "world/random_stream.h"
 
 namespace ridgeline::campaigns {
@@ -142,7 +143,7 @@ std::vector<DispersionSpec> ParseDispersions(const nlohmann::json& node, const n
     } catch (const nlohmann::json::exception&) {
       pointer_ok = false;
     }
-    if (!pointer_ok || !scenario_json.contains(pointer)) {
+    if (!pointer_ok || !ContainsPath(scenario_json, pointer)) {
       diagnostics->Add(path, "unknown scenario path (no field /scenario" + (pointer_ok ? pointer.to_string() : dotted) +
                                  "; expected a dotted path such as mission.speed_m_s)");
       continue;

@@ -31,6 +31,14 @@ void ThrowIfAny(const SpecDiagnostics& diagnostics) {
   if (!diagnostics.empty()) throw SpecError(diagnostics.messages());
 }
 
+bool ContainsPath(const nlohmann::json& document, const nlohmann::json::json_pointer& pointer) {
+  try {
+    return document.contains(pointer);
+  } catch (const nlohmann::json::exception&) {
+    return false;  // e.g. out_of_range.404 for an empty array index token
+  }
+}
+
 std::string DescribeJson(const nlohmann::json& value) {
   std::string text = value.dump();
   if (text.size() > 40) text.replace(37, std::string::npos, "...");

@@ -55,6 +55,11 @@ void ThrowIfAny(const SpecDiagnostics& diagnostics);
 /// Short description of a JSON value for error messages: `string "abc"`, `number 3`.
 std::string DescribeJson(const nlohmann::json& value);
 
+/// True when `pointer` names a value in `document`. Unlike
+/// nlohmann::json::contains, never throws: a token that cannot index an array
+/// (empty, signed, with a leading zero) means "not there".
+bool ContainsPath(const nlohmann::json& document, const nlohmann::json::json_pointer& pointer);
+
 class JsonFieldReader;
 
 template <class T>

@@ -63,7 +63,7 @@ Rangefinder::Rangefinder(const RangefinderConfig& config, RandomStream noise)
   const double half_angle = 0.5 * config.beam_divergence_rad;
   for (int i = 0; i < ring; ++i) {
     const double phi = 2.0 * std::numbers::pi * i / ring;
-    directions_body_[static_cast<std::size_t>(i + 1)] =
+    directions_body_[static_cast<std::size_t>(i) + 1] =
         (std::cos(half_angle) * axis +
          std::sin(half_angle) * (std::cos(phi) * across_1 + std::sin(phi) * across_2)).normalized();
   }

@@ -31,22 +31,33 @@ struct DatasetCloser {
 /// declares more rows than the file holds sent it into a search that did not
 /// end (found by tests/fuzz/dem_fuzzer.cc). A file that starts like such a
 /// grid ("ncols") is refused when it cannot hold the cells it declares (each
-/// value takes at least one character and one separator).
+/// value takes at least one character and one separator), or when it declares
+/// ncols or nrows twice (GDAL reads the first, a hang again when it is the
+/// larger: found by the same fuzzer).
 void CheckAsciiGridSize(const std::string& path) {
   std::ifstream file(path, std::ios::binary);
   std::string keyword;
   if (!(file >> keyword)) return;
-  std::transform(keyword.begin(), keyword.end(), keyword.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const auto lower = [](std::string* text) {
+    std::transform(text->begin(), text->end(), text->begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  };
+  lower(&keyword);
   if (keyword != "ncols" && keyword != "nrows") return;
   double columns = 0.0;
   double rows = 0.0;
+  bool have_columns = false;
+  bool have_rows = false;
   for (int line = 0; line < 8 && file; ++line) {
     double value = 0.0;
     if (!(file >> value)) break;
-    if (keyword == "ncols") columns = value;
-    if (keyword == "nrows") rows = value;
+    if (keyword == "ncols" || keyword == "nrows") {
+      bool& seen = keyword == "ncols" ? have_columns : have_rows;
+      if (seen) Fail(path, "ESRI ASCII grid header declares " + keyword + " twice");
+      seen = true;
+      (keyword == "ncols" ? columns : rows) = value;
+    }
     if (!(file >> keyword)) break;
-    std::transform(keyword.begin(), keyword.end(), keyword.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    lower(&keyword);
   }
   std::error_code error;
   const auto bytes = static_cast<double>(std::filesystem::file_size(path, error));

@@ -265,6 +265,12 @@ TEST(CampaignEngineTest, GivenMalformedSpecsThenRunRefusesNamingFileAndPathAndWr
        ": /dispersions/mission.speed_m_s/kind: expected one of choice, csv, integer_uniform, log_uniform, normal, truncated_normal, uniform, found string \"gaussian\""},
       {"variant_overrides_dispersed", [](nlohmann::json& s) { s["variants"]["pid"]["mission.speed_m_s"] = 1.0; },
        ": /variants/pid/mission.speed_m_s: this path is also dispersed"},
+      // Found by the spec fuzzer: an empty token at an array made nlohmann's
+      // contains() throw out_of_range.404, which escaped the reader.
+      {"empty_array_index_dispersed", [](nlohmann::json& s) { s["dispersions"]["world.boxes..size_m"] = {{"kind", "uniform"}, {"low", 1}, {"high", 2}}; },
+       ": /dispersions/world.boxes..size_m: unknown scenario path (no field /scenario/world/boxes//size_m"},
+      {"empty_array_index_overridden", [](nlohmann::json& s) { s["variants"]["pid"]["world.boxes..size_m"] = 1.0; },
+       ": /variants/pid/world.boxes..size_m: unknown scenario path (no field /scenario/world/boxes//size_m"},
   };
   for (const Case& c : cases) {
     nlohmann::json spec = good;

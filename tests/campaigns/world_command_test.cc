@@ -20,7 +20,7 @@ namespace {
 test::CommandResult RunRidgeline(const std::string& arguments) { return test::Ridgeline(arguments); }
 
 std::filesystem::path TempDir(const std::string& name) {
-  const auto path = std::filesystem::temp_directory_path() / ("ridgeline_world_test_" + name + "_" + std::to_string(::getpid()));
+  auto path = std::filesystem::temp_directory_path() / ("ridgeline_world_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(path);
   return path;
 }

@@ -33,7 +33,7 @@ std::string Read(const std::string& path) {
 /// 60 flights of variant "v": minimum clearance 1.2 + k / 100 m, flight 0 crashed
 /// when `one_crash`.
 std::string Campaign(const std::string& name, bool one_crash) {
-  const std::string directory = FreshDirectory(name);
+  std::string directory = FreshDirectory(name);
   WriteCampaign(directory, {"v"}, 60, 3, [&](const std::string&, int k) {
     return Result(1.2 + k / 100.0, one_crash && k == 0 ? "crashed" : "completed", nlohmann::json::array());
   });

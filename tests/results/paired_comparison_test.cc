@@ -57,6 +57,7 @@ std::vector<FlightRow> Rows(const std::string& variant, const std::vector<double
 
 std::vector<const FlightRow*> Pointers(const std::vector<FlightRow>& rows) {
   std::vector<const FlightRow*> pointers;
+  pointers.reserve(rows.size());
   for (const FlightRow& row : rows) pointers.push_back(&row);
   return pointers;
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
+#include <stdexcept>
 #include <vector>
 
 namespace ridgeline::vehicle {
@@ -38,6 +39,7 @@ void Fft(std::vector<std::complex<double>>* data) {
 
 /// Welch estimate (Hann window, no overlap) of the one-sided PSD [unit^2/Hz].
 std::vector<double> WelchPsd(const std::vector<double>& signal, std::size_t segment, double rate_hz) {
+  if (segment == 0) throw std::invalid_argument("WelchPsd: empty segment");
   std::vector<double> psd(segment / 2 + 1, 0.0);
   std::vector<double> window(segment);
   double window_power = 0.0;
@@ -97,7 +99,8 @@ TEST(DrydenTest, GivenTurbulenceThenEachChannelsPowerSpectrumMatchesTheDrydenMod
   const double bin_hz = rate / static_cast<double>(segment);
   for (int c = 0; c < 3; ++c) {
     const std::vector<double> psd = WelchPsd(channels[static_cast<std::size_t>(c)], segment, rate);
-    for (double low = 0.125; low < 32.0; low *= 2.0) {
+    for (int octave = 0; octave < 8; ++octave) {  // bands [0.125, 0.25) .. [16, 32) Hz
+      const double low = std::ldexp(0.125, octave);
       double measured = 0.0, model = 0.0, bins = 0.0;
       for (std::size_t k = 0; k < psd.size(); ++k) {
         const double f = static_cast<double>(k) * bin_hz;

@@ -16,7 +16,7 @@ namespace ridgeline::world {
 namespace {
 
 std::filesystem::path TempDir(const std::string& name) {
-  const auto path = std::filesystem::temp_directory_path() / ("ridgeline_dem_test_" + name + "_" + std::to_string(::getpid()));
+  auto path = std::filesystem::temp_directory_path() / ("ridgeline_dem_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(path);
   std::filesystem::create_directories(path);
   return path;
@@ -26,7 +26,7 @@ std::filesystem::path TempDir(const std::string& name) {
 /// (1000, 5000); the cell in column c, row r from the bottom holds
 /// 100 + 0.5 c + 0.25 r (a plane), so bilinear resampling is exact.
 std::filesystem::path WritePlaneGrid(const std::filesystem::path& dir) {
-  const auto path = dir / "plane.asc";
+  auto path = dir / "plane.asc";
   std::ofstream out(path);
   out << "ncols 21\nnrows 11\nxllcorner 1000\nyllcorner 5000\ncellsize 1\nNODATA_value -9999\n";
   for (int row_from_top = 0; row_from_top < 11; ++row_from_top) {
@@ -92,7 +92,7 @@ TEST(DemRasterTest, GivenMissingCorruptUnsupportedOrTooSmallFilesThenRefusedClea
     return std::string("(accepted)");
   };
   EXPECT_EQ(message(DemWorld((dir / "none.tif").string())), "DEM " + (dir / "none.tif").string() + ": no such file");
-  std::ofstream(dir / "corrupt.tif") << "II*\0 this is not a tiff";
+  std::ofstream(dir / "corrupt.tif") << std::string("II*\0 this is not a tiff", 23);  // TIFF magic, then junk
   EXPECT_NE(message(DemWorld((dir / "corrupt.tif").string())).find("not a raster GDAL can read"), std::string::npos);
   std::ofstream(dir / "notes.txt") << "hello\n";
   EXPECT_NE(message(DemWorld((dir / "notes.txt").string())).find("not a raster GDAL can read"), std::string::npos);
@@ -171,6 +171,26 @@ TEST(DemRasterTest, GivenAnAsciiGridHeaderDeclaringMoreCellsThanTheFileHoldsThen
     ADD_FAILURE() << "accepted";
   } catch (const std::runtime_error& error) {
     EXPECT_NE(std::string(error.what()).find(path.string() + ": ESRI ASCII grid header declares 2 x 444 cells"),
+              std::string::npos) << error.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(DemRasterTest, GivenAnAsciiGridHeaderDeclaringNrowsTwiceThenRefusedBeforeGdalReadsIt) {
+  // Found by the DEM fuzzer: "nrows 88" then "nrows 8" passed the size check
+  // on the second value while GDAL read the first and did not return.
+  const auto dir = TempDir("twice_grid");
+  const auto path = dir / "twice.asc";
+  std::ofstream(path, std::ios::binary) << "ncols 8\nnrows 88\nnrows 8\nxllcorner -1\nyllcorner -1\ncellsize 0.5\n"
+                                           "NODATA_value -9999\n" << std::string(8 * 8 * 2, '1');
+  TerrainSpec terrain;
+  terrain.dem_file = path.string();
+  HeightGrid grid(Eigen::Vector2d::Zero(), 0.25, 9, 9, 0.0);
+  try {
+    AddDemLayer(terrain, &grid);
+    ADD_FAILURE() << "accepted";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find(path.string() + ": ESRI ASCII grid header declares nrows twice"),
               std::string::npos) << error.what();
   }
   std::filesystem::remove_all(dir);
