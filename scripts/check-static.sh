@@ -52,7 +52,8 @@ for line in open(deps_path):
             deps[current].add(os.path.relpath(path, root))
 selected = set()
 for e in entries:
-    output = e.get("output", "")
+    match = re.search(r"\s-o\s+(\S+)", e.get("command", ""))
+    output = e.get("output") or (match.group(1) if match else "")
     relative = os.path.relpath(e["file"], root)
     if relative in changed or deps.get(output, set()) & changed or output not in deps:
         selected.add(e["file"])
