@@ -57,7 +57,8 @@ for e in entries:
     relative = os.path.relpath(e["file"], root)
     if relative in changed or deps.get(output, set()) & changed or output not in deps:
         selected.add(e["file"])
-print("\n".join(sorted(selected)))
+if selected:
+    print("\n".join(sorted(selected)))
 PY
   echo "static analysis: $(wc -l < "$log_dir/files.txt") translation units depend on files changed since ${STATIC_SINCE}"
 else
