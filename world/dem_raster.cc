@@ -6,14 +6,18 @@
 #include <cpl_error.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace ridgeline::world {
@@ -28,36 +32,39 @@ struct DatasetCloser {
 };
 
 /// GDAL's ESRI ASCII grid driver trusts the header's size: a header that
-/// declares more rows than the file holds sent it into a search that did not
-/// end (found by tests/fuzz/dem_fuzzer.cc). A file that starts like such a
-/// grid ("ncols") is refused when it cannot hold the cells it declares (each
-/// value takes at least one character and one separator), or when it declares
-/// ncols or nrows twice (GDAL reads the first, a hang again when it is the
-/// larger: found by the same fuzzer).
+/// declares more cells than the file holds sent it into a search that did not
+/// end (found by tests/fuzz/dem_fuzzer.cc, three times). So a file GDAL would
+/// take for such a grid (it starts with one of the driver's header keywords,
+/// in any case) is read the way the driver reads its header (whitespace
+/// tokens; the first "ncols" / "nrows" token, in any case, followed by its
+/// value) and refused when it declares ncols or nrows twice or not at all, or
+/// more cells than its bytes can hold (each value takes at least one
+/// character and one separator).
 void CheckAsciiGridSize(const std::string& path) {
   std::ifstream file(path, std::ios::binary);
-  std::string keyword;
-  if (!(file >> keyword)) return;
-  const auto lower = [](std::string* text) {
-    std::transform(text->begin(), text->end(), text->begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  };
-  lower(&keyword);
-  if (keyword != "ncols" && keyword != "nrows") return;
+  std::string header(4096, '\0');
+  file.read(header.data(), static_cast<std::streamsize>(header.size()));
+  header.resize(static_cast<std::size_t>(file.gcount()));
+  std::string lower = header;
+  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  static constexpr std::array<std::string_view, 9> kHeaderKeywords{
+      "ncols", "nrows", "xllcorner", "xllcenter", "yllcorner", "yllcenter", "dx", "dy", "cellsize"};
+  if (std::none_of(kHeaderKeywords.begin(), kHeaderKeywords.end(),
+                   [&lower](std::string_view keyword) { return lower.starts_with(keyword); })) {
+    return;
+  }
+  std::vector<std::string> tokens;
+  std::istringstream stream(lower);
+  for (std::string token; tokens.size() < 64 && stream >> token;) tokens.push_back(token);
   double columns = 0.0;
   double rows = 0.0;
-  bool have_columns = false;
-  bool have_rows = false;
-  for (int line = 0; line < 8 && file; ++line) {
+  for (const char* keyword : {"ncols", "nrows"}) {
+    const auto count = std::count(tokens.begin(), tokens.end(), keyword);
+    if (count > 1) Fail(path, std::string("ESRI ASCII grid header declares ") + keyword + " twice");
+    const auto found = std::find(tokens.begin(), tokens.end(), keyword);
     double value = 0.0;
-    if (!(file >> value)) break;
-    if (keyword == "ncols" || keyword == "nrows") {
-      bool& seen = keyword == "ncols" ? have_columns : have_rows;
-      if (seen) Fail(path, "ESRI ASCII grid header declares " + keyword + " twice");
-      seen = true;
-      (keyword == "ncols" ? columns : rows) = value;
-    }
-    if (!(file >> keyword)) break;
-    lower(&keyword);
+    if (found != tokens.end() && found + 1 != tokens.end()) value = std::strtod((found + 1)->c_str(), nullptr);
+    (std::string_view(keyword) == "ncols" ? columns : rows) = value;
   }
   std::error_code error;
   const auto bytes = static_cast<double>(std::filesystem::file_size(path, error));

@@ -196,6 +196,26 @@ TEST(DemRasterTest, GivenAnAsciiGridHeaderDeclaringNrowsTwiceThenRefusedBeforeGd
   std::filesystem::remove_all(dir);
 }
 
+TEST(DemRasterTest, GivenAGridWhoseFirstTokenIsMangledThenItsHeaderIsStillReadAsGdalReadsIt) {
+  // Found by the DEM fuzzer: GDAL takes any file starting with "ncols" (in
+  // any case) for an ESRI grid and reads the first "nrows" token; a mangled
+  // first token ("ncols\x8f8") hid the header from the size check.
+  const auto dir = TempDir("mangled_grid");
+  const auto path = dir / "mangled.asc";
+  std::ofstream(path, std::ios::binary) << "ncols\x8f" "8\nNROWS 88\nncols 8\nxllcorner -1\nyllcorner -1\ncellsize 0.5\n1 2 3 4\n";
+  TerrainSpec terrain;
+  terrain.dem_file = path.string();
+  HeightGrid grid(Eigen::Vector2d::Zero(), 0.25, 9, 9, 0.0);
+  try {
+    AddDemLayer(terrain, &grid);
+    ADD_FAILURE() << "accepted";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find(path.string() + ": ESRI ASCII grid header declares 8 x 88 cells"),
+              std::string::npos) << error.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(DemRasterTest, GivenAScaleThatOverflowsThenRefusedNamingThePoint) {
   const auto dir = TempDir("overflow");
   TerrainSpec terrain;
