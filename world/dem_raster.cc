@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -31,47 +32,84 @@ struct DatasetCloser {
   void operator()(void* dataset) const { GDALClose(static_cast<GDALDatasetH>(dataset)); }
 };
 
-/// GDAL's ESRI ASCII grid driver trusts the header's size: a header that
-/// declares more cells than the file holds sent it into a search that did not
-/// end (found by tests/fuzz/dem_fuzzer.cc, three times). So a file GDAL would
-/// take for such a grid (it starts with one of the driver's header keywords,
-/// in any case) is read the way the driver reads its header (whitespace
-/// tokens; the first "ncols" / "nrows" token, in any case, followed by its
-/// value) and refused when it declares ncols or nrows twice or not at all, or
-/// more cells than its bytes can hold (each value takes at least one
-/// character and one separator).
-void CheckAsciiGridSize(const std::string& path) {
+/// GDAL's ESRI ASCII grid driver does not return on some malformed grids
+/// (a header declaring more cells than the file holds, a repeated or
+/// mangled ncols/nrows, junk among the values: four different hangs found by
+/// tests/fuzz/dem_fuzzer.cc). So a file GDAL would take for such a grid (it
+/// starts, in any case, with one of the driver's header keywords) must be a
+/// well-formed one before GDAL reads it: "keyword value" header lines, each
+/// keyword once, ncols and nrows positive integers, a corner or centre in x
+/// and y and a cell size, then exactly ncols x nrows numbers.
+void CheckAsciiGrid(const std::string& path) {
   std::ifstream file(path, std::ios::binary);
-  std::string header(4096, '\0');
-  file.read(header.data(), static_cast<std::streamsize>(header.size()));
-  header.resize(static_cast<std::size_t>(file.gcount()));
-  std::string lower = header;
-  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  static constexpr std::array<std::string_view, 9> kHeaderKeywords{
-      "ncols", "nrows", "xllcorner", "xllcenter", "yllcorner", "yllcenter", "dx", "dy", "cellsize"};
-  if (std::none_of(kHeaderKeywords.begin(), kHeaderKeywords.end(),
-                   [&lower](std::string_view keyword) { return lower.starts_with(keyword); })) {
+  std::string start(16, '\0');
+  file.read(start.data(), static_cast<std::streamsize>(start.size()));
+  start.resize(static_cast<std::size_t>(file.gcount()));
+  const auto lower = [](std::string text) {
+    std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return text;
+  };
+  static constexpr std::array<std::string_view, 10> kKeywords{
+      "ncols", "nrows", "xllcorner", "xllcenter", "yllcorner", "yllcenter", "dx", "dy", "cellsize", "nodata_value"};
+  const std::string start_lower = lower(start);
+  if (std::none_of(kKeywords.begin(), kKeywords.end() - 1,
+                   [&start_lower](std::string_view keyword) { return start_lower.starts_with(keyword); })) {
     return;
   }
-  std::vector<std::string> tokens;
-  std::istringstream stream(lower);
-  for (std::string token; tokens.size() < 64 && stream >> token;) tokens.push_back(token);
-  double columns = 0.0;
-  double rows = 0.0;
-  for (const char* keyword : {"ncols", "nrows"}) {
-    const auto count = std::count(tokens.begin(), tokens.end(), keyword);
-    if (count > 1) Fail(path, std::string("ESRI ASCII grid header declares ") + keyword + " twice");
-    const auto found = std::find(tokens.begin(), tokens.end(), keyword);
+  const auto number = [](const std::string& token, double* value) {
+    char* end = nullptr;
+    *value = std::strtod(token.c_str(), &end);
+    return !token.empty() && end == token.c_str() + token.size();
+  };
+  file.clear();
+  file.seekg(0);
+  std::map<std::string, double> header;
+  std::string token;
+  bool have_token = false;
+  while (file >> token) {
+    const std::string keyword = lower(token);
+    if (std::find(kKeywords.begin(), kKeywords.end(), keyword) == kKeywords.end()) {
+      have_token = true;  // the first value
+      break;
+    }
+    if (header.contains(keyword)) Fail(path, "ESRI ASCII grid header declares " + keyword + " twice");
+    std::string value_token;
     double value = 0.0;
-    if (found != tokens.end() && found + 1 != tokens.end()) value = std::strtod((found + 1)->c_str(), nullptr);
-    (std::string_view(keyword) == "ncols" ? columns : rows) = value;
+    if (!(file >> value_token) || !number(value_token, &value)) {
+      Fail(path, "ESRI ASCII grid header: " + keyword + " needs a number, found \"" + value_token.substr(0, 32) + "\"");
+    }
+    header[keyword] = value;
   }
+  const auto has = [&header](const char* keyword) { return header.contains(keyword); };
+  for (const char* keyword : {"ncols", "nrows"}) {
+    const double value = has(keyword) ? header[keyword] : 0.0;
+    if (!has(keyword) || !(value >= 1.0 && value <= 1e9 && value == std::floor(value))) {
+      Fail(path, std::string("ESRI ASCII grid header: ") + keyword + " must be a positive integer" +
+                     (has(keyword) ? ", found " + FormatValue(value) : std::string(" and is missing")));
+    }
+  }
+  if (!(has("xllcorner") || has("xllcenter")) || !(has("yllcorner") || has("yllcenter")) ||
+      !(has("cellsize") || (has("dx") && has("dy")))) {
+    Fail(path, "ESRI ASCII grid header needs xllcorner or xllcenter, yllcorner or yllcenter, and cellsize (or dx and dy)");
+  }
+  const double declared = header["ncols"] * header["nrows"];
   std::error_code error;
   const auto bytes = static_cast<double>(std::filesystem::file_size(path, error));
-  if (error) return;
-  if (!(columns >= 1.0 && rows >= 1.0) || 2.0 * columns * rows - 1.0 > bytes) {
-    Fail(path, "ESRI ASCII grid header declares " + FormatValue(columns) + " x " + FormatValue(rows) +
+  if (!error && 2.0 * declared - 1.0 > bytes) {
+    Fail(path, "ESRI ASCII grid header declares " + FormatValue(header["ncols"]) + " x " + FormatValue(header["nrows"]) +
                    " cells, more than its " + std::to_string(static_cast<long long>(bytes)) + " bytes can hold");
+  }
+  double values = 0.0;
+  for (; have_token; have_token = static_cast<bool>(file >> token)) {
+    double value = 0.0;
+    if (!number(token, &value)) {
+      Fail(path, "ESRI ASCII grid: value " + FormatValue(values + 1.0) + " is not a number: \"" + token.substr(0, 32) + "\"");
+    }
+    values += 1.0;
+  }
+  if (values != declared) {
+    Fail(path, "ESRI ASCII grid holds " + FormatValue(values) + " values; its header declares " +
+                   FormatValue(header["ncols"]) + " x " + FormatValue(header["nrows"]) + " = " + FormatValue(declared));
   }
 }
 
@@ -82,7 +120,7 @@ void AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid) {
   static std::once_flag registered;
   std::call_once(registered, [] { GDALAllRegister(); });
   if (!std::filesystem::exists(path)) Fail(path, "no such file");
-  CheckAsciiGridSize(path);
+  CheckAsciiGrid(path);
   CPLPushErrorHandler(CPLQuietErrorHandler);
   GDALDatasetH raw = GDALOpen(path.c_str(), GA_ReadOnly);
   const std::string gdal_message = CPLGetLastErrorMsg();

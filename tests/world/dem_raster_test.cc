@@ -7,6 +7,8 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "world/collision_world.h"
 #include "world/occupancy_map.h"
@@ -161,8 +163,7 @@ TEST(DemRasterTest, GivenZeroCellSizeThenRefusedAsDegenerateGeotransform) {
 TEST(DemRasterTest, GivenAnAsciiGridHeaderDeclaringMoreCellsThanTheFileHoldsThenRefusedBeforeGdalReadsIt) {
   const auto dir = TempDir("short_grid");
   const auto path = dir / "short.asc";
-  std::ofstream(path, std::ios::binary) << "ncols 2\nnrows 444ols 2\nnrows`2\nxllcorner -1\nyllcorner -1\ncellsiz2\n"
-                                           "xllcorner -1\nyllco\xff\xff\xff\xff\xff\xff\xff#rner -1\ncellsize 2\n1 2\n3 4\n";
+  std::ofstream(path, std::ios::binary) << "ncols 2\nnrows 444\nxllcorner -1\nyllcorner -1\ncellsize 2\n1 2\n3 4\n";
   TerrainSpec terrain;
   terrain.dem_file = path.string();
   HeightGrid grid(Eigen::Vector2d::Zero(), 0.25, 9, 9, 0.0);
@@ -198,8 +199,9 @@ TEST(DemRasterTest, GivenAnAsciiGridHeaderDeclaringNrowsTwiceThenRefusedBeforeGd
 
 TEST(DemRasterTest, GivenAGridWhoseFirstTokenIsMangledThenItsHeaderIsStillReadAsGdalReadsIt) {
   // Found by the DEM fuzzer: GDAL takes any file starting with "ncols" (in
-  // any case) for an ESRI grid and reads the first "nrows" token; a mangled
-  // first token ("ncols\x8f8") hid the header from the size check.
+  // any case) for an ESRI grid; a mangled first token ("ncols\x8f8") hid the
+  // header from the size check and GDAL did not return. Now refused as a
+  // grid without a well-formed ncols line.
   const auto dir = TempDir("mangled_grid");
   const auto path = dir / "mangled.asc";
   std::ofstream(path, std::ios::binary) << "ncols\x8f" "8\nNROWS 88\nncols 8\nxllcorner -1\nyllcorner -1\ncellsize 0.5\n1 2 3 4\n";
@@ -210,8 +212,34 @@ TEST(DemRasterTest, GivenAGridWhoseFirstTokenIsMangledThenItsHeaderIsStillReadAs
     AddDemLayer(terrain, &grid);
     ADD_FAILURE() << "accepted";
   } catch (const std::runtime_error& error) {
-    EXPECT_NE(std::string(error.what()).find(path.string() + ": ESRI ASCII grid header declares 8 x 88 cells"),
+    EXPECT_NE(std::string(error.what()).find(path.string() + ": ESRI ASCII grid header: ncols must be a positive integer and is missing"),
               std::string::npos) << error.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(DemRasterTest, GivenAnAsciiGridWithJunkOrMissingValuesThenRefusedNamingWhatIsWrong) {
+  // Found by the DEM fuzzer: junk among a grid's values also kept GDAL from
+  // returning. A grid must hold exactly ncols x nrows numbers.
+  const auto dir = TempDir("junk_grid");
+  const std::string header = "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"1 2\n3 x4\n", ": ESRI ASCII grid: value 4 is not a number: \"x4\""},
+      {"1 2\n3\n", ": ESRI ASCII grid holds 3 values; its header declares 2 x 2 = 4"},
+      {"1 2\n3 4 5\n", ": ESRI ASCII grid holds 5 values; its header declares 2 x 2 = 4"},
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const auto path = dir / ("junk" + std::to_string(i) + ".asc");
+    std::ofstream(path, std::ios::binary) << header << cases[i].first;
+    TerrainSpec terrain;
+    terrain.dem_file = path.string();
+    HeightGrid grid(Eigen::Vector2d::Zero(), 0.25, 9, 9, 0.0);
+    try {
+      AddDemLayer(terrain, &grid);
+      ADD_FAILURE() << "accepted " << cases[i].first;
+    } catch (const std::runtime_error& error) {
+      EXPECT_NE(std::string(error.what()).find(path.string() + cases[i].second), std::string::npos) << error.what();
+    }
   }
   std::filesystem::remove_all(dir);
 }
