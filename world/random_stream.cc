@@ -128,21 +128,23 @@ double RandomStream::NormalOutsideRectangles(std::uint64_t bits) {
     const auto magnitude = static_cast<std::int64_t>((bits >> 9) & 0x000FFFFFFFFFFFFFULL);
     const double x = static_cast<double>(magnitude) * tables.width[layer];
     if (magnitude < tables.accept_below[layer]) return negative ? -x : x;
-    if (layer == 0) {
-      // Tail beyond r (Marsaglia 1964): x = r + e1 / r with e1, e2 exponential, accepted when 2 e2 > e1^2 / r^2.
-      for (;;) {
-        const double excess = -std::log1p(-Uniform()) / ZigguratTables::kTailStart;
-        const double exponential = -std::log1p(-Uniform());
-        if (exponential + exponential > excess * excess) {
-          const double tail = ZigguratTables::kTailStart + excess;
-          return negative ? -tail : tail;
-        }
-      }
-    }
+    if (layer == 0) return NormalTail(negative);
     // Wedge between the layer's rectangle and the density: accept under f.
     const double height = tables.density[layer] + Uniform() * (tables.density[layer - 1] - tables.density[layer]);
     if (height < std::exp(-0.5 * x * x)) return negative ? -x : x;
     bits = NextU64();
+  }
+}
+
+double RandomStream::NormalTail(bool negative) {
+  // Beyond r (Marsaglia 1964): x = r + e1 / r with e1, e2 exponential, accepted when 2 e2 > e1^2 / r^2.
+  for (;;) {
+    const double excess = -std::log1p(-Uniform()) / ZigguratTables::kTailStart;
+    const double exponential = -std::log1p(-Uniform());
+    if (exponential + exponential > excess * excess) {
+      const double tail = ZigguratTables::kTailStart + excess;
+      return negative ? -tail : tail;
+    }
   }
 }
 

@@ -47,6 +47,8 @@ class RandomStream {
  private:
   /// The ziggurat's rare path (wedges and tail) for the draw `bits` that fell outside its layer's rectangle.
   [[gnu::noinline]] double NormalOutsideRectangles(std::uint64_t bits);
+  /// A variate beyond the ziggurat's base strip edge r, signed by `negative`.
+  double NormalTail(bool negative);
 
   std::uint64_t state_[4];
 };
