@@ -77,7 +77,7 @@ TEST(RandomStreamTest, GivenAMillionNormalDrawsThenTheirDistributionFunctionIsPh
 
 TEST(RandomStreamTest, GivenManyNormalDrawsThenTheTailsBeyondTheZigguratBaseHaveTheirExactProbability) {
   RandomStream stream(20261216, 4, "normal.tail");
-  const long n = 4000000;
+  constexpr long n = 4000000;
   const double base_edge = 3.6541528853610088;
   long beyond_base = 0, beyond_far = 0, negative_beyond_base = 0;
   for (long i = 0; i < n; ++i) {
@@ -86,7 +86,7 @@ TEST(RandomStreamTest, GivenManyNormalDrawsThenTheTailsBeyondTheZigguratBaseHave
     if (z < -base_edge) ++negative_beyond_base;
     if (std::abs(z) > 4.5) ++beyond_far;
   }
-  const auto expect_count = [n](long count, double probability) {
+  const auto expect_count = [](long count, double probability) {
     const double expected = probability * static_cast<double>(n);
     EXPECT_NEAR(static_cast<double>(count), expected, 5.0 * std::sqrt(expected)) << "P = " << probability;
   };
@@ -101,7 +101,7 @@ TEST(RandomStreamTest, GivenManyNormalDrawsThenTheTailsBeyondTheZigguratBaseHave
 // the ziggurat's wedges (0.7 % of the mass, at the layer edges) shows here.
 TEST(RandomStreamTest, GivenManyNormalDrawsThenTheirHistogramPassesPearsonsChiSquareAgainstPhi) {
   RandomStream stream(20261216, 5, "normal.histogram");
-  const long n = 4000000;
+  constexpr long n = 4000000;
   const int bins = 200;
   const double low = -5.0, width = 0.05;
   std::vector<long> counts(bins + 2, 0);  // [0] below low, [bins + 1] above the last bin
