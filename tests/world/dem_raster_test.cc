@@ -24,6 +24,20 @@ std::filesystem::path TempDir(const std::string& name) {
   return path;
 }
 
+/// The message AddDemLayer refuses the DEM `path` with (on a 9 x 9 grid of
+/// 0.25 m), or "accepted" when it takes it.
+std::string RefusalOf(const std::filesystem::path& path) {
+  TerrainSpec terrain;
+  terrain.dem_file = path.string();
+  HeightGrid grid(Eigen::Vector2d::Zero(), 0.25, 9, 9, 0.0);
+  try {
+    AddDemLayer(terrain, &grid);
+  } catch (const std::runtime_error& error) {
+    return error.what();
+  }
+  return "accepted";
+}
+
 /// An ESRI ASCII grid of 21 x 11 cells of 1 m whose lower-left corner is at
 /// (1000, 5000); the cell in column c, row r from the bottom holds
 /// 100 + 0.5 c + 0.25 r (a plane), so bilinear resampling is exact.
@@ -157,23 +171,15 @@ TEST(DemRasterTest, GivenZeroCellSizeThenRefusedAsDegenerateGeotransform) {
   std::filesystem::remove_all(dir);
 }
 
-// Found by tests/fuzz/dem_fuzzer.cc: this header (2 x 444 cells in 119 bytes,
-// garbled lines after it) sent GDAL's ESRI ASCII grid driver into a search that
+// Found by tests/fuzz/dem_fuzzer.cc: a header declaring 2 x 444 cells in a
+// file of a few bytes sent GDAL's ESRI ASCII grid driver into a search that
 // ran for more than 10 minutes.
 TEST(DemRasterTest, GivenAnAsciiGridHeaderDeclaringMoreCellsThanTheFileHoldsThenRefusedBeforeGdalReadsIt) {
   const auto dir = TempDir("short_grid");
   const auto path = dir / "short.asc";
   std::ofstream(path, std::ios::binary) << "ncols 2\nnrows 444\nxllcorner -1\nyllcorner -1\ncellsize 2\n1 2\n3 4\n";
-  TerrainSpec terrain;
-  terrain.dem_file = path.string();
-  HeightGrid grid(Eigen::Vector2d::Zero(), 0.25, 9, 9, 0.0);
-  try {
-    AddDemLayer(terrain, &grid);
-    ADD_FAILURE() << "accepted";
-  } catch (const std::runtime_error& error) {
-    EXPECT_NE(std::string(error.what()).find(path.string() + ": ESRI ASCII grid header declares 2 x 444 cells"),
-              std::string::npos) << error.what();
-  }
+  const std::string refusal = RefusalOf(path);
+  EXPECT_NE(refusal.find(path.string() + ": ESRI ASCII grid header declares 2 x 444 cells"), std::string::npos) << refusal;
   std::filesystem::remove_all(dir);
 }
 
@@ -184,16 +190,8 @@ TEST(DemRasterTest, GivenAnAsciiGridHeaderDeclaringNrowsTwiceThenRefusedBeforeGd
   const auto path = dir / "twice.asc";
   std::ofstream(path, std::ios::binary) << "ncols 8\nnrows 88\nnrows 8\nxllcorner -1\nyllcorner -1\ncellsize 0.5\n"
                                            "NODATA_value -9999\n" << std::string(8 * 8 * 2, '1');
-  TerrainSpec terrain;
-  terrain.dem_file = path.string();
-  HeightGrid grid(Eigen::Vector2d::Zero(), 0.25, 9, 9, 0.0);
-  try {
-    AddDemLayer(terrain, &grid);
-    ADD_FAILURE() << "accepted";
-  } catch (const std::runtime_error& error) {
-    EXPECT_NE(std::string(error.what()).find(path.string() + ": ESRI ASCII grid header declares nrows twice"),
-              std::string::npos) << error.what();
-  }
+  const std::string refusal = RefusalOf(path);
+  EXPECT_NE(refusal.find(path.string() + ": ESRI ASCII grid header declares nrows twice"), std::string::npos) << refusal;
   std::filesystem::remove_all(dir);
 }
 
@@ -205,16 +203,8 @@ TEST(DemRasterTest, GivenAGridWhoseFirstTokenIsMangledThenItsHeaderIsStillReadAs
   const auto dir = TempDir("mangled_grid");
   const auto path = dir / "mangled.asc";
   std::ofstream(path, std::ios::binary) << "ncols\x8f" "8\nNROWS 88\nncols 8\nxllcorner -1\nyllcorner -1\ncellsize 0.5\n1 2 3 4\n";
-  TerrainSpec terrain;
-  terrain.dem_file = path.string();
-  HeightGrid grid(Eigen::Vector2d::Zero(), 0.25, 9, 9, 0.0);
-  try {
-    AddDemLayer(terrain, &grid);
-    ADD_FAILURE() << "accepted";
-  } catch (const std::runtime_error& error) {
-    EXPECT_NE(std::string(error.what()).find(path.string() + ": ESRI ASCII grid header: ncols must be a positive integer and is missing"),
-              std::string::npos) << error.what();
-  }
+  const std::string refusal = RefusalOf(path);
+  EXPECT_NE(refusal.find(path.string() + ": ESRI ASCII grid header: ncols must be a positive integer and is missing"), std::string::npos) << refusal;
   std::filesystem::remove_all(dir);
 }
 
@@ -231,15 +221,8 @@ TEST(DemRasterTest, GivenAnAsciiGridWithJunkOrMissingValuesThenRefusedNamingWhat
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const auto path = dir / ("junk" + std::to_string(i) + ".asc");
     std::ofstream(path, std::ios::binary) << header << cases[i].first;
-    TerrainSpec terrain;
-    terrain.dem_file = path.string();
-    HeightGrid grid(Eigen::Vector2d::Zero(), 0.25, 9, 9, 0.0);
-    try {
-      AddDemLayer(terrain, &grid);
-      ADD_FAILURE() << "accepted " << cases[i].first;
-    } catch (const std::runtime_error& error) {
-      EXPECT_NE(std::string(error.what()).find(path.string() + cases[i].second), std::string::npos) << error.what();
-    }
+    const std::string refusal = RefusalOf(path);
+    EXPECT_NE(refusal.find(path.string() + cases[i].second), std::string::npos) << cases[i].first << ": " << refusal;
   }
   std::filesystem::remove_all(dir);
 }
