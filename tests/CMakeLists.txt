@@ -58,7 +58,7 @@ add_test(NAME deploy.kubernetes_manifests
 # and disk full / read-only output during a run. The first is also part of the
 # determinism suite (its resumed run equals an uninterrupted one byte for byte).
 add_test(NAME campaigns.kill_resume
-  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/campaigns/kill_resume_test.sh
+  COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/campaigns/kill_resume_test.py
           $<TARGET_FILE:ridgeline> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/kill_resume_test)
 add_test(NAME campaigns.disk_full_and_permissions
   COMMAND bash ${PROJECT_SOURCE_DIR}/tests/campaigns/disk_full_test.sh
