@@ -152,8 +152,11 @@ void NavigationEkf::Predict(const vehicle::ImuSample& imu, const Eigen::Matrix3d
   accumulated_delta_velocity_ += force_world * dt_s;
   time_s_ = imu.time_s;
   last_rate_ = rate;
-  const double alpha = 1.0 - std::exp(-2.0 * std::numbers::pi * config_.acceleration_filter_cutoff_hz * dt_s);
-  last_acceleration_m_s2_ += alpha * (acceleration.z() - last_acceleration_m_s2_);
+  if (dt_s != filter_alpha_dt_s_) {  // the IMU interval is constant: one exp per flight, not per sample
+    filter_alpha_ = 1.0 - std::exp(-2.0 * std::numbers::pi * config_.acceleration_filter_cutoff_hz * dt_s);
+    filter_alpha_dt_s_ = dt_s;
+  }
+  last_acceleration_m_s2_ += filter_alpha_ * (acceleration.z() - last_acceleration_m_s2_);
 
   history_head_ = (history_head_ + 1) % kHistorySamples;
   history_count_ = std::min(history_count_ + 1, kHistorySamples);

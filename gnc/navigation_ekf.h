@@ -43,6 +43,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <limits>
 
 #include "gnc/height_estimator.h"
 #include "world/field_error.h"
@@ -233,6 +234,8 @@ class NavigationEkf final : public HeightEstimator {
   double unchanged_range_m_ = -1.0;  ///< First reading of the current unchanged run [m].
   double unchanged_altitude_m_ = 0.0;  ///< Altitude estimate at its start [m].
   double last_acceleration_m_s2_ = 0.0;
+  double filter_alpha_ = 0.0;  ///< Smoothing factor of the last_acceleration_m_s2_ filter at filter_alpha_dt_s_.
+  double filter_alpha_dt_s_ = std::numeric_limits<double>::quiet_NaN();  ///< IMU interval it is for [s]; NaN: none yet.
 };
 
 }  // namespace ridgeline::gnc

@@ -64,6 +64,15 @@ Eigen::Vector4d RotorWrenchWithEffects(const VehicleModel& model, const StepCons
   return wrench;
 }
 
+/// World acceleration v' [m/s^2] under the collective thrust `thrust_n` [N]
+/// along the body z axis of `rotation` (R(q) of the unit quaternion).
+Eigen::Vector3d Acceleration(const VehicleModel& model, const VehicleInputs& inputs, const StepConstants& constants,
+                             const VehicleState& state, const Eigen::Matrix3d& rotation, double thrust_n) {
+  Eigen::Vector3d force = rotation.col(2) * thrust_n + inputs.external_force_n;
+  if (constants.has_airframe_drag) force += rotation * AirframeDragBody(model, inputs, state, rotation);
+  return force / model.mass_kg - Eigen::Vector3d(0.0, 0.0, model.gravity_m_s2);
+}
+
 VehicleStateDerivative ComputeDerivative(const VehicleModel& model, const VehicleInputs& inputs,
                                          const StepConstants& constants, const VehicleState& state) {
   VehicleStateDerivative derivative;
@@ -72,9 +81,7 @@ VehicleStateDerivative ComputeDerivative(const VehicleModel& model, const Vehicl
   const Eigen::Vector4d wrench = RotorWrenchWithEffects(model, constants, state);
 
   derivative.velocity_m_s = state.velocity_m_s;
-  Eigen::Vector3d force = rotation.col(2) * wrench[0] + inputs.external_force_n;
-  if (constants.has_airframe_drag) force += rotation * AirframeDragBody(model, inputs, state, rotation);
-  derivative.acceleration_m_s2 = force / model.mass_kg - Eigen::Vector3d(0.0, 0.0, model.gravity_m_s2);
+  derivative.acceleration_m_s2 = Acceleration(model, inputs, constants, state, rotation, wrench[0]);
 
   const Eigen::Vector3d& omega = state.angular_velocity_rad_s;
   const Eigen::Quaterniond omega_quaternion(0.0, omega.x(), omega.y(), omega.z());
@@ -181,6 +188,14 @@ VehicleStateDerivative ComputeDerivative(const VehicleModel& model, const Vehicl
   return ComputeDerivative(model, inputs, ComputeStepConstants(model, inputs), state);
 }
 
+Eigen::Vector3d ComputeAcceleration(const VehicleModel& model, const VehicleInputs& inputs,
+                                    const VehicleState& state) {
+  const StepConstants constants = ComputeStepConstants(model, inputs);
+  const Eigen::Matrix3d rotation = state.attitude.normalized().toRotationMatrix();
+  const Eigen::Vector4d wrench = RotorWrenchWithEffects(model, constants, state);
+  return Acceleration(model, inputs, constants, state, rotation, wrench[0]);
+}
+
 void StepWithTimeStep(const VehicleModel& model, const VehicleInputs& inputs, double dt_s,
                       VehicleState* state) {
   const FlatState x = Flatten(*state);
@@ -203,10 +218,14 @@ void Step(const VehicleModel& model, const VehicleInputs& inputs, VehicleState* 
 }
 
 Eigen::Vector3d SpecificForceBody(const VehicleModel& model, const VehicleState& state,
-                                  const VehicleStateDerivative& derivative) {
-  const Eigen::Vector3d world =
-      derivative.acceleration_m_s2 + Eigen::Vector3d(0.0, 0.0, model.gravity_m_s2);
+                                  const Eigen::Vector3d& acceleration_m_s2) {
+  const Eigen::Vector3d world = acceleration_m_s2 + Eigen::Vector3d(0.0, 0.0, model.gravity_m_s2);
   return state.attitude.conjugate() * world;
+}
+
+Eigen::Vector3d SpecificForceBody(const VehicleModel& model, const VehicleState& state,
+                                  const VehicleStateDerivative& derivative) {
+  return SpecificForceBody(model, state, derivative.acceleration_m_s2);
 }
 
 }  // namespace ridgeline::vehicle

@@ -58,6 +58,12 @@ std::array<Eigen::Vector3d, 4> RotorPositionsBody(const VehicleModel& model);
 VehicleStateDerivative ComputeDerivative(const VehicleModel& model, const VehicleInputs& inputs,
                                          const VehicleState& state);
 
+/// ComputeDerivative(model, inputs, state).acceleration_m_s2 alone, bit for
+/// bit, without the rotational and motor terms (the IMU's truth every step):
+/// v' = (R e_z T + f_ext + R f_drag) / m - g e_z [m/s^2], world frame.
+Eigen::Vector3d ComputeAcceleration(const VehicleModel& model, const VehicleInputs& inputs,
+                                    const VehicleState& state);
+
 /// Advances `state` by one fixed step dt = model.TimeStep() with classical
 /// RK4 (inputs held over the step), then renormalises the attitude
 /// quaternion. Rotor speeds stay >= 0.
@@ -71,5 +77,8 @@ void StepWithTimeStep(const VehicleModel& model, const VehicleInputs& inputs, do
 /// R^T (v' + g e_z). Equals [0, 0, g] at hover.
 Eigen::Vector3d SpecificForceBody(const VehicleModel& model, const VehicleState& state,
                                   const VehicleStateDerivative& derivative);
+/// The same from the world acceleration v' alone [m/s^2].
+Eigen::Vector3d SpecificForceBody(const VehicleModel& model, const VehicleState& state,
+                                  const Eigen::Vector3d& acceleration_m_s2);
 
 }  // namespace ridgeline::vehicle

@@ -25,10 +25,12 @@ class SampleDelay {
   /// Queues `sample` for delivery at `delivery_time_s` [s] (non-decreasing between calls).
   void Push(const Sample& sample, double delivery_time_s) {
     if (size_ == slots_.size()) {
-      head_ = (head_ + 1) % slots_.size();
+      head_ = Next(head_);
       --size_;
     }
-    slots_[(head_ + size_) % slots_.size()] = Slot{sample, delivery_time_s};
+    std::size_t tail = head_ + size_;
+    if (tail >= slots_.size()) tail -= slots_.size();
+    slots_[tail] = Slot{sample, delivery_time_s};
     ++size_;
   }
 
@@ -39,7 +41,7 @@ class SampleDelay {
     // The nanosecond tolerance absorbs rounding of accumulated step times.
     if (oldest.delivery_time_s > time_s + 1e-9) return false;
     *out = oldest.sample;
-    head_ = (head_ + 1) % slots_.size();
+    head_ = Next(head_);
     --size_;
     return true;
   }
@@ -47,6 +49,9 @@ class SampleDelay {
   std::size_t size() const { return size_; }
 
  private:
+  // The ring's next index (a compare, not a modulo: this runs every step).
+  std::size_t Next(std::size_t index) const { return index + 1 == slots_.size() ? 0 : index + 1; }
+
   struct Slot {
     Sample sample{};
     double delivery_time_s = 0.0;
