@@ -178,6 +178,34 @@ TEST(QuadrotorDynamicsTest, GivenTorqueFreeTumbleWhenHalvingTheStepThenErrorShri
   EXPECT_LT((momentum(end) - momentum(start)).norm() / momentum(start).norm(), 1e-7);
 }
 
+TEST(QuadrotorDynamicsTest, GivenTiltedDraggedStateInGroundEffectWhenComputingAccelerationThenItEqualsTheDerivativesBitForBit) {
+  // Given: every term of the translational equation switched on (drag, rotor
+  // drag, wind, an external force, ground effect per rotor, a failed motor),
+  // a tilted, unnormalised attitude and unequal rotor speeds.
+  VehicleModel model;
+  model.drag_linear_n_s_m = {0.1, 0.2, 0.3};
+  model.drag_quadratic_n_s2_m2 = {0.03, 0.03, 0.06};
+  model.rotor_drag_coefficient = 1e-4;
+  model.failed_motor = 3;
+  model.failed_motor_thrust_scale = 0.4;
+  VehicleState state = HoverState(model);
+  state.time_s = 1.0;
+  state.velocity_m_s = Eigen::Vector3d(1.8, -0.4, 0.3);
+  state.attitude = Eigen::Quaterniond(0.97, 0.1, -0.2, 0.05);  // |q| != 1, as in an RK4 stage
+  state.angular_velocity_rad_s = Eigen::Vector3d(0.3, -0.1, 0.2);
+  state.motor_speed_rad_s = {400.0, 420.0, 380.0, 450.0};
+  VehicleInputs inputs = HoldMotors(state);
+  inputs.wind_velocity_m_s = Eigen::Vector3d(-2.0, 1.0, 0.5);
+  inputs.external_force_n = Eigen::Vector3d(0.1, 0.0, -0.2);
+  inputs.rotor_height_above_surface_m = {0.2, 0.5, 1.0, 3.0};
+  // When / then: the IMU's shortcut gives the full derivative's v' exactly,
+  // and the shortcut's terms are all active (not the hover value).
+  const Eigen::Vector3d full = ComputeDerivative(model, inputs, state).acceleration_m_s2;
+  const Eigen::Vector3d shortcut = ComputeAcceleration(model, inputs, state);
+  for (int axis = 0; axis < 3; ++axis) EXPECT_EQ(shortcut[axis], full[axis]) << "axis " << axis;
+  EXPECT_GT((full - Eigen::Vector3d::Zero()).norm(), 0.5);
+}
+
 TEST(VehicleModelTest, RefusesOutOfRangeParametersByName) {
   VehicleModel model;
   model.mass_kg = -1.0;
