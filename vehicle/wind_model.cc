@@ -99,14 +99,18 @@ Eigen::Vector3d WindModel::Update(double time_s, double height_m, const Eigen::V
         std::max((vehicle_velocity_m_s - mean_).norm(), config_.turbulence_min_airspeed_m_s);
     // u: exact Gauss-Markov with correlation time L_u / V, unit variance.
     const double a_u = std::exp(-dt_s_ * airspeed / p.length_u_m);
-    u_ = a_u * u_ + std::sqrt(1.0 - a_u * a_u) * stream_.Normal();
+    const double b_u = std::sqrt(1.0 - a_u * a_u);
+    u_ = a_u * u_ + b_u * stream_.Normal();
     const double lengths[2] = {p.length_v_m, p.length_w_m};
     const double sigmas[2] = {p.sigma_v_m_s, p.sigma_w_m_s};
     double out[2];
     for (std::size_t c = 0; c < 2; ++c) {
-      const double a = std::exp(-dt_s_ * airspeed / lengths[c]);
+      // L_v = L_u in the low-altitude model: the same factors, not computed twice.
+      const bool same_as_u = lengths[c] == p.length_u_m;
+      const double a = same_as_u ? a_u : std::exp(-dt_s_ * airspeed / lengths[c]);
+      const double b = same_as_u ? b_u : std::sqrt(1.0 - a * a);
       x2_[c] = a * x2_[c] + (1.0 - a) * x1_[c];
-      x1_[c] = a * x1_[c] + std::sqrt(1.0 - a * a) * stream_.Normal();
+      x1_[c] = a * x1_[c] + b * stream_.Normal();
       out[c] = sigmas[c] / std::numbers::sqrt2 * (std::numbers::sqrt3 * x1_[c] + (1.0 - std::numbers::sqrt3) * x2_[c]);
     }
     turbulence_ = Eigen::Vector3d(p.sigma_u_m_s * u_, out[0], out[1]);
