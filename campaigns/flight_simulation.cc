@@ -163,9 +163,8 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed, co
     };
 
     if (imu.Due(time)) {
-      const Eigen::Vector3d specific_force =
-          vehicle::SpecificForceBody(model, state, vehicle::ComputeAcceleration(model, inputs, state));
-      imu_delay.Push(imu.Measure(time, state.angular_velocity_rad_s, specific_force), time + sensors.imu.latency_s);
+      imu_delay.Push(imu.Sample(model, state, vehicle::ComputeAcceleration(model, inputs, state)),
+                     time + sensors.imu.latency_s);
     }
     vehicle::ImuSample imu_sample;
     if (imu_delay.Pop(time, &imu_sample)) {

@@ -163,12 +163,12 @@ ProportionalExperiment RunProportionalExperiment(const NonlinearTuningPlant& pla
     if (model.ground_effect) {
       for (int i = 0; i < 4; ++i) inputs.rotor_height_above_surface_m[i] = (state.position_m + rotation * rotors[i]).z();
     }
-    const vehicle::VehicleStateDerivative derivative = vehicle::ComputeDerivative(model, inputs, state);
+    const Eigen::Vector3d acceleration = vehicle::ComputeAcceleration(model, inputs, state);
     gnc::HeightEstimate truth;
     truth.height_above_ground_m = state.position_m.z();
     truth.height_valid = true;
     truth.vertical_velocity_m_s = state.velocity_m_s.z();
-    truth.vertical_acceleration_m_s2 = derivative.acceleration_m_s2.z();
+    truth.vertical_acceleration_m_s2 = acceleration.z();
     truth.cos_tilt = rotation(2, 2);
     const double output = velocity_loop ? truth.vertical_velocity_m_s : truth.height_above_ground_m - config.hover_clearance_m;
     const double y = output / step;

@@ -91,9 +91,8 @@ ImuSample Imu::Measure(double time_s, const Eigen::Vector3d& angular_velocity_ra
   return sample;
 }
 
-ImuSample Imu::Sample(const VehicleModel& model, const VehicleState& state,
-                      const VehicleStateDerivative& derivative) {
-  return Measure(state.time_s, state.angular_velocity_rad_s, SpecificForceBody(model, state, derivative));
+ImuSample Imu::Sample(const VehicleModel& model, const VehicleState& state, const Eigen::Vector3d& acceleration_m_s2) {
+  return Measure(state.time_s, state.angular_velocity_rad_s, SpecificForceBody(model, state, acceleration_m_s2));
 }
 
 }  // namespace ridgeline::vehicle

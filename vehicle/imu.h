@@ -87,9 +87,9 @@ class Imu {
   Imu(const ImuConfig& config, RandomStream noise);
   bool Due(double time_s) { return clock_.Due(time_s); }
   double period_s() const { return clock_.period_s(); }
-  /// Measures the truth in `state` with the accelerations in `derivative`.
-  ImuSample Sample(const VehicleModel& model, const VehicleState& state,
-                   const VehicleStateDerivative& derivative);
+  /// Measures the truth in `state` with the world acceleration v' [m/s^2]
+  /// (vehicle::ComputeAcceleration) giving the specific force.
+  ImuSample Sample(const VehicleModel& model, const VehicleState& state, const Eigen::Vector3d& acceleration_m_s2);
   /// Measures given truths at `time_s`: body rates [rad/s] and specific force [m/s^2], body FLU.
   ImuSample Measure(double time_s, const Eigen::Vector3d& angular_velocity_rad_s,
                     const Eigen::Vector3d& specific_force_m_s2);

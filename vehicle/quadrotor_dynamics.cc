@@ -223,9 +223,5 @@ Eigen::Vector3d SpecificForceBody(const VehicleModel& model, const VehicleState&
   return state.attitude.conjugate() * world;
 }
 
-Eigen::Vector3d SpecificForceBody(const VehicleModel& model, const VehicleState& state,
-                                  const VehicleStateDerivative& derivative) {
-  return SpecificForceBody(model, state, derivative.acceleration_m_s2);
-}
 
 }  // namespace ridgeline::vehicle

@@ -76,9 +76,6 @@ void StepWithTimeStep(const VehicleModel& model, const VehicleInputs& inputs, do
 /// Specific force the accelerometer senses, body FLU [m/s^2]:
 /// R^T (v' + g e_z). Equals [0, 0, g] at hover.
 Eigen::Vector3d SpecificForceBody(const VehicleModel& model, const VehicleState& state,
-                                  const VehicleStateDerivative& derivative);
-/// The same from the world acceleration v' alone [m/s^2].
-Eigen::Vector3d SpecificForceBody(const VehicleModel& model, const VehicleState& state,
                                   const Eigen::Vector3d& acceleration_m_s2);
 
 }  // namespace ridgeline::vehicle
