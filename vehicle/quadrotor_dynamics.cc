@@ -223,5 +223,4 @@ Eigen::Vector3d SpecificForceBody(const VehicleModel& model, const VehicleState&
   return state.attitude.conjugate() * world;
 }
 
-
 }  // namespace ridgeline::vehicle

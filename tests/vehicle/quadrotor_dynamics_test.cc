@@ -198,12 +198,13 @@ TEST(QuadrotorDynamicsTest, GivenTiltedDraggedStateInGroundEffectWhenComputingAc
   inputs.wind_velocity_m_s = Eigen::Vector3d(-2.0, 1.0, 0.5);
   inputs.external_force_n = Eigen::Vector3d(0.1, 0.0, -0.2);
   inputs.rotor_height_above_surface_m = {0.2, 0.5, 1.0, 3.0};
-  // When / then: the IMU's shortcut gives the full derivative's v' exactly,
-  // and the shortcut's terms are all active (not the hover value).
+  // When / then: the IMU's shortcut gives the full derivative's v' exactly
+  // (a dropped term would show: each moves v' well above rounding), far from
+  // hover's zero.
   const Eigen::Vector3d full = ComputeDerivative(model, inputs, state).acceleration_m_s2;
   const Eigen::Vector3d shortcut = ComputeAcceleration(model, inputs, state);
   for (int axis = 0; axis < 3; ++axis) EXPECT_EQ(shortcut[axis], full[axis]) << "axis " << axis;
-  EXPECT_GT((full - Eigen::Vector3d::Zero()).norm(), 0.5);
+  EXPECT_GT(full.norm(), 0.5);
 }
 
 TEST(VehicleModelTest, RefusesOutOfRangeParametersByName) {
