@@ -15,6 +15,7 @@ add_library(ridgeline_campaigns
   flight_replay.cc
   flight_simulation.cc
   flight_truth.cc
+  input_files.cc
   scenario_spec.cc
   spec_json.cc)
 add_library(Ridgeline::campaigns ALIAS ridgeline_campaigns)

@@ -5,6 +5,7 @@
 
 #include "campaigns/atomic_file.h"
 #include "campaigns/campaign_runner.h"
+#include "campaigns/input_files.h"
 #include "campaigns/record_store.h"
 
 namespace ridgeline::campaigns {
@@ -41,6 +42,10 @@ MergeSummary MergeShards(const std::vector<std::string>& shards, const std::stri
         if (!other.contains(key) || other[key] != value) keys += (keys.empty() ? "" : ", ") + key;
       }
       problems.push_back(shards[i] + ": a different campaign from " + shards[0] + " (manifests differ in: " + keys + ")");
+      for (const std::string& change : ChangedInputs(reference.value("inputs", nlohmann::json::array()),
+                                                     InputsFromJson(other.value("inputs", nlohmann::json::array())))) {
+        problems.push_back(shards[i] + ": " + change + " (its run read a different file from " + shards[0] + "'s)");
+      }
     }
   }
   if (!problems.empty()) {

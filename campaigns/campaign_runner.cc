@@ -9,14 +9,17 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <new>
 #include <stdexcept>
 
 #include "campaigns/atomic_file.h"
 #include "campaigns/flight_deadline.h"
 #include "campaigns/flight_simulation.h"
+#include "campaigns/input_files.h"
 #include "campaigns/progress_reporter.h"
 #include "campaigns/record_store.h"
 #include "campaigns/version.h"
+#include "results/flight_outcome.h"
 
 namespace ridgeline::campaigns {
 namespace fs = std::filesystem;
@@ -65,12 +68,13 @@ nlohmann::json MakeManifest(const CampaignSpec& spec, int flights, const std::ve
                             const ShardSpec& shard, bool dry_run) {
   nlohmann::json manifest;
   const nlohmann::json resolved = spec.ToResolvedJson();
-  manifest["format"] = "ridgeline-campaign-1";
+  manifest["format"] = "ridgeline-campaign-2";
   manifest["ridgeline_version"] = kVersion;
   manifest["git_revision"] = kGitRevision;
   manifest["campaign"] = spec.name;
   manifest["seed"] = spec.seed;
   manifest["spec_hash"] = ContentHash(resolved.dump());
+  manifest["inputs"] = InputsToJson(spec.inputs);
   manifest["flights_per_variant"] = flights;
   manifest["variants"] = variants;
   manifest["counts"] = {{"variants", variants.size()},
@@ -100,13 +104,16 @@ nlohmann::json FlyRecord(const CampaignSpec& spec, const VariantSpec& variant, i
     return record;
   }
   record["parameters"] = setup.parameters;
-  record["world_hash"] = ContentHash(setup.scenario_json["world"].dump());
+  record["world_hash"] = WorldHash(setup.scenario_json["world"], spec.inputs);
   if (!setup.problems.empty()) {
     std::string message = "the drawn parameters make the scenario invalid:";
     for (const std::string& problem : setup.problems) message += " " + problem + ";";
     record["result"] = ErrorResult(message, 1);
     return record;
   }
+  // Only a transient fault is tried again: the wall-clock limit (a loaded
+  // machine) and memory exhaustion. Any other exception comes from the
+  // flight's own deterministic inputs and would recur on every attempt.
   std::string last_error;
   const int attempts = std::max(1, max_attempts);
   for (int attempt = 1; attempt <= attempts; ++attempt) {
@@ -116,8 +123,13 @@ nlohmann::json FlyRecord(const CampaignSpec& spec, const VariantSpec& variant, i
           FlyFlight(setup.scenario, FlightSeed{spec.seed, static_cast<std::uint64_t>(index)}, trace);
       record["result"] = SummaryToJson(summary);
       return record;
-    } catch (const std::exception& error) {
+    } catch (const FlightDeadlineExceeded& error) {
       last_error = error.what();
+    } catch (const std::bad_alloc& error) {
+      last_error = std::string("out of memory: ") + error.what();
+    } catch (const std::exception& error) {
+      record["result"] = ErrorResult(error.what(), attempt);
+      return record;
     }
   }
   record["result"] = ErrorResult(last_error, attempts);
@@ -154,7 +166,7 @@ void VariantSummaryAccumulator::Add(const nlohmann::json& record) {
   errors_ += outcome == "infrastructure_error";
   if (outcome == "diverged") ++divergence_reasons_[result.value("divergence", std::string("non_finite"))];
   // Counted above; a diverged or unflown flight's numbers are no statistic.
-  if (outcome == "infrastructure_error" || outcome == "diverged") return;
+  if (!results::IsEvidence(outcome) || outcome == "diverged") return;
   if (result["min_clearance_m"].is_number()) min_clearance_.Add(result["min_clearance_m"].get<double>());
   for (const nlohmann::json& event : result["events"]) {
     ++events_;
@@ -252,6 +264,15 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
         try {
           old_manifest = nlohmann::json::parse(existing);
         } catch (const nlohmann::json::exception&) {
+        }
+        if (old_manifest.is_object() && old_manifest.contains("inputs")) {
+          std::vector<std::string> changed = ChangedInputs(old_manifest["inputs"], spec.inputs);
+          if (!changed.empty()) {
+            for (std::string& message : changed) {
+              message = spec.source + ": " + message + "; cannot resume " + root.string() + " (use --force to start over)";
+            }
+            throw SpecError(changed);
+          }
         }
         std::string differing;
         for (const auto& [key, value] : manifest.items()) {

@@ -4,7 +4,7 @@
 /// one sealed record per flight (campaigns/record_store.h).
 ///
 /// Output directory layout (docs/campaigns.md):
-///   manifest.json                  resolved spec, spec hash, seed, counts, version, git revision
+///   manifest.json                  resolved spec, spec hash, input files' content hashes, seed, counts, version, git revision
 ///   flights/<variant>/<index>.json one record per flight (index zero-padded to 6)
 ///   summary.json                   per-variant aggregates, written once every flight is stored
 ///   parameters.csv                 --dry-run only: every flight's drawn parameters
@@ -40,7 +40,7 @@ struct RunOptions {
   bool resume = false;                 ///< Continue the campaign already in the directory.
   bool dry_run = false;                ///< Write manifest.json and parameters.csv only; fly nothing.
   ShardSpec shard;                     ///< Which flights this process flies.
-  int max_attempts = 3;                ///< Attempts per flight before an infrastructure error is recorded.
+  int max_attempts = 3;                ///< Attempts at a transient fault before an infrastructure error is recorded.
   double flight_wall_time_limit_s = 0.0;  ///< Per-attempt wall-clock limit [s]; 0 = none.
   const std::atomic<bool>* stop = nullptr;  ///< When set true, no new flight starts (Ctrl-C).
   bool progress = false;               ///< Report progress on stderr (bar on a terminal, lines otherwise).
@@ -61,8 +61,10 @@ struct CampaignRunSummary {
 
 /// Runs the campaign.
 /// @throws std::invalid_argument for an unknown variant or a bad option;
-///         std::runtime_error when the output directory is unusable or holds
-///         a different campaign. Both are raised before any file is written.
+///         SpecError when --resume finds an input file changed since the
+///         directory's run; std::runtime_error when the output directory is
+///         unusable or holds a different campaign. All are raised before any
+///         file is written.
 CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& options);
 
 /// The manifest.json content of a run of `spec` with `flights` flights per
@@ -71,10 +73,11 @@ nlohmann::json MakeManifest(const CampaignSpec& spec, int flights, const std::ve
                             const ShardSpec& shard, bool dry_run);
 
 /// Flies flight `index` of `variant` and returns its unsealed record:
-/// campaign, variant, flight, seed, parameters, world_hash, result. An
-/// exception in the flight is retried up to `max_attempts` times, then
-/// recorded as outcome "infrastructure_error"; an invalid drawn scenario is
-/// recorded the same way without retry. `trace` (optional) receives the
+/// campaign, variant, flight, seed, parameters, world_hash, result. A
+/// transient fault (FlightDeadlineExceeded, std::bad_alloc) is retried up to
+/// `max_attempts` times, then recorded as outcome "infrastructure_error";
+/// any other exception, and an invalid drawn scenario, is recorded the same
+/// way at once (it would recur). `trace` (optional) receives the
 /// full-rate trace of the last attempt.
 nlohmann::json FlyRecord(const CampaignSpec& spec, const VariantSpec& variant, int index, int max_attempts = 3,
                          double wall_time_limit_s = 0.0, results::FlightTrace* trace = nullptr);

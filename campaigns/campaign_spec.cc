@@ -1,6 +1,8 @@
 #include "campaigns/campaign_spec.h"
 
+#include <algorithm>
 #include <filesystem>
+#include <set>
 #include <fstream>
 #include <sstream>
 
@@ -41,6 +43,65 @@ nlohmann::json::json_pointer ToPointer(const std::string& dotted) {
   std::string part;
   while (std::getline(stream, part, '.')) pointer += "/" + part;
   return nlohmann::json::json_pointer(pointer);
+}
+
+/// True when the dotted scenario path names a file (ScenarioFileFields).
+bool IsFileField(const std::string& dotted) {
+  std::string pointer;
+  for (const char c : dotted) pointer += c == '.' ? '/' : c;
+  pointer = "/" + pointer;
+  const std::vector<std::string>& fields = ScenarioFileFields();
+  return std::find(fields.begin(), fields.end(), pointer) != fields.end();
+}
+
+/// Reads and hashes every file `spec` names, then decodes each distinct
+/// world's files on its corridor; problems go to `diagnostics` (and throw).
+void ReadInputFiles(const nlohmann::json& document, const std::string& base_directory, CampaignSpec* spec,
+                    SpecDiagnostics* diagnostics) {
+  std::set<std::string> seen;
+  auto add = [&](const std::string& path, const std::string& json_path) {
+    if (path.empty() || !seen.insert(path).second) return;
+    InputFile input = ReadInputFile(path, json_path, diagnostics);
+    if (!input.content_hash.empty()) spec->inputs.push_back(std::move(input));
+  };
+  for (const std::string& field : ScenarioFileFields()) {
+    const nlohmann::json::json_pointer pointer(field);
+    if (spec->scenario_json.contains(pointer) && spec->scenario_json[pointer].is_string()) {
+      add(spec->scenario_json[pointer].get<std::string>(), "/scenario" + field);
+    }
+  }
+  for (const VariantSpec& variant : spec->variants) {
+    for (const auto& [dotted, value] : variant.overrides.items()) {
+      if (IsFileField(dotted) && value.is_string()) add(value.get<std::string>(), "/variants/" + variant.name + "/" + dotted);
+    }
+  }
+  const nlohmann::json* written = document.contains("dispersions") ? &document["dispersions"] : nullptr;
+  for (const DispersionSpec& dispersion : spec->dispersions) {
+    const std::string path = "/dispersions/" + dispersion.path;
+    if (IsFileField(dispersion.path)) {
+      for (std::size_t i = 0; i < dispersion.values.size(); ++i) {
+        if (dispersion.values[i].is_string()) {
+          add(dispersion.values[i].get<std::string>(), path + "/values/" + std::to_string(i));
+        }
+      }
+    }
+    // A csv dispersion read from its file (a manifest inlines the rows instead).
+    const bool inlined = written != nullptr && written->contains(dispersion.path) &&
+                         (*written)[dispersion.path].is_object() && (*written)[dispersion.path].contains("values");
+    if (dispersion.kind == "csv" && !dispersion.file.empty() && !inlined) {
+      add(ResolveInputPath(dispersion.file, base_directory), path + "/file");
+    }
+  }
+  ThrowIfAny(*diagnostics);
+  std::set<std::string> checked;
+  for (const VariantSpec& variant : spec->variants) {
+    const nlohmann::json& world_json = variant.scenario_json["world"];
+    if (!checked.insert(world_json.dump()).second) continue;
+    const bool base = world_json == spec->scenario_json["world"];
+    CheckWorldFiles(variant.scenario.world, base ? "/scenario/world" : "/variants/" + variant.name + " /scenario/world",
+                    diagnostics);
+  }
+  ThrowIfAny(*diagnostics);
 }
 
 }  // namespace
@@ -122,10 +183,17 @@ CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string
   const ScenarioSpec base = ParseScenario(*scenario_node, "/scenario", &diagnostics);
   ThrowIfAny(diagnostics);
   spec.scenario_json = ToJson(base);
+  std::string base_directory = std::filesystem::path(source).parent_path().string();
+  if (base_directory.empty()) base_directory = ".";
+  ResolveScenarioFiles(&spec.scenario_json, base_directory);
   if (document.contains("dispersions")) {
-    const std::string base_directory = std::filesystem::path(source).parent_path().string();
-    spec.dispersions = ParseDispersions(document["dispersions"], spec.scenario_json,
-                                        base_directory.empty() ? "." : base_directory, &diagnostics);
+    spec.dispersions = ParseDispersions(document["dispersions"], spec.scenario_json, base_directory, &diagnostics);
+    for (DispersionSpec& dispersion : spec.dispersions) {
+      if (!IsFileField(dispersion.path)) continue;
+      for (nlohmann::json& value : dispersion.values) {
+        if (value.is_string()) value = ResolveInputPath(value.get<std::string>(), base_directory);
+      }
+    }
   }
   if (document.contains("correlations")) {
     spec.correlations = ParseCorrelations(document["correlations"], spec.dispersions, &diagnostics);
@@ -196,7 +264,10 @@ CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string
         applied = false;
         continue;
       }
-      variant.scenario_json[pointer] = value;
+      if (IsFileField(dotted) && value.is_string()) {
+        variant.overrides[dotted] = ResolveInputPath(value.get<std::string>(), base_directory);
+      }
+      variant.scenario_json[pointer] = variant.overrides[dotted];
     }
     if (!applied) continue;
     SpecDiagnostics variant_diagnostics(source + " (variant \"" + variant_name + "\")");
@@ -207,6 +278,7 @@ CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string
     spec.variants.push_back(std::move(variant));
   }
   ThrowIfAny(diagnostics);
+  ReadInputFiles(document, base_directory, &spec, &diagnostics);
   return spec;
 }
 

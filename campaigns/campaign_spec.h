@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "campaigns/dispersion.h"
+#include "campaigns/input_files.h"
 #include "campaigns/scenario_spec.h"
 #include "world/spec_limits.h"
 
@@ -40,6 +41,7 @@ struct CampaignSpec {
   std::vector<DispersionSpec> dispersions;  ///< In path order; drawn per flight.
   std::vector<CorrelationGroup> correlations;  ///< Jointly drawn groups of dispersions (optional).
   nlohmann::json gates;          ///< "gates" as written (null if absent); read by the results code.
+  std::vector<InputFile> inputs; ///< Every file the spec names, read and hashed (campaigns/input_files.h).
 
   static constexpr int kMaxFlights = limits::kMaxFlights;  ///< world/spec_limits.h
 
@@ -67,10 +69,13 @@ nlohmann::json DrawParameters(const CampaignSpec& spec, int index);
 FlightSetup PrepareFlight(const CampaignSpec& spec, const VariantSpec& variant, int index,
                           const nlohmann::json& parameters);
 
-/// Reads and validates the spec file at `path`.
+/// Reads and validates the spec file at `path`. Every file it names (a
+/// relative name resolves against the spec's folder) is read, hashed and
+/// decoded on the corridor once, before any flight.
 /// @throws SpecError listing every problem (unreadable file, bad JSON, missing
-///         or unknown field, wrong type, value out of range), each naming the
-///         file and the JSON path.
+///         or unknown field, wrong type, value out of range, a named file
+///         missing, unreadable, truncated or unusable), each naming the file
+///         and the JSON path.
 CampaignSpec LoadCampaignSpec(const std::string& path);
 
 /// Same, from already parsed JSON; `source` names it in messages.

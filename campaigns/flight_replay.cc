@@ -5,6 +5,7 @@
 
 #include "campaigns/campaign_runner.h"
 #include "campaigns/campaign_spec.h"
+#include "campaigns/input_files.h"
 #include "campaigns/record_store.h"
 
 namespace ridgeline::campaigns {
@@ -14,6 +15,7 @@ ReplayResult ReplayFlight(const std::string& directory, const std::string& varia
   const RecordStore store(directory);
   const std::string source = (std::filesystem::path(directory) / "manifest.json").string();
   const CampaignSpec spec = ParseCampaignSpec(store.manifest().at("spec"), source);
+  RefuseChangedInputs(store.manifest(), spec.inputs, source);
   const VariantSpec* variant = spec.FindVariant(variant_name);
   if (variant == nullptr) throw std::invalid_argument(source + ": no variant \"" + variant_name + "\"");
   if (flight < 0 || flight >= store.flights_per_variant()) {

@@ -3,6 +3,7 @@ find_package(Boost 1.74 REQUIRED)
 add_library(ridgeline_results
   campaign_statistics.cc
   flight_metrics.cc
+  flight_outcome.cc
   flight_table.cc
   flight_table_loader.cc
   flight_trace.cc

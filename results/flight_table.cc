@@ -4,6 +4,8 @@
 #include <limits>
 #include <set>
 
+#include "results/flight_outcome.h"
+
 namespace ridgeline::results {
 
 std::vector<const FlightRow*> FlightTable::RowsOf(const std::string& variant) const {
@@ -14,6 +16,19 @@ std::vector<const FlightRow*> FlightTable::RowsOf(const std::string& variant) co
   std::sort(selected.begin(), selected.end(),
             [](const FlightRow* a, const FlightRow* b) { return a->flight < b->flight; });
   return selected;
+}
+
+long FlightTable::NotFlown(const std::string& variant) const {
+  long recorded = 0;
+  long evidence = 0;
+  for (const FlightRow& row : rows) {
+    if (row.variant != variant) continue;
+    ++recorded;
+    evidence += IsEvidence(row.outcome) ? 1 : 0;
+  }
+  const auto declared = declared_flights.find(variant);
+  const long missing = declared == declared_flights.end() ? 0 : std::max(0L, declared->second - recorded);
+  return recorded - evidence + missing;
 }
 
 std::vector<double> FlightTable::Values(const std::string& variant, const std::string& metric) const {

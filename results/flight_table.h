@@ -25,7 +25,7 @@ struct FlightRow {
   std::uint64_t seed = 0;                    ///< Campaign seed.
   std::map<std::string, double> parameters;  ///< Drawn dispersion values by dotted path (may be empty).
   std::string world_hash;                    ///< Hash of the flown world (empty when not recorded).
-  std::string outcome;                       ///< "completed", "crashed", "diverged" or "infrastructure_error".
+  std::string outcome;                       ///< Outcome name (results/flight_outcome.h).
   std::string divergence;                    ///< Reason of a "diverged" outcome (tilt, angular_rate, ...); else "".
   std::map<std::string, double> metrics;     ///< Metric name -> value; NaN when undefined for the flight.
   std::map<std::string, bool> failures;      ///< Failure mode -> occurred ("crash", "floor_breach", ...).
@@ -36,13 +36,23 @@ struct FlightTable {
   std::string campaign;               ///< Campaign name.
   std::uint64_t seed = 0;             ///< Campaign seed.
   std::string spec_json;              ///< Resolved spec, canonical JSON text (for same-spec checks).
+  /// {JSON path: content hash} of every input file the manifest lists
+  /// (manifest.json /inputs), canonical JSON text (for same-input checks).
+  std::string inputs_json = "{}";
   std::vector<std::string> variants;  ///< Variant names in campaign order.
   std::vector<FlightRow> rows;        ///< Every flight of every variant.
+  /// Flights of each variant the campaign declares for this directory (its
+  /// shard's share when sharded); a variant absent here declares the rows it has.
+  std::map<std::string, long> declared_flights;
 
   /// Rows of `variant` in flight order.
   std::vector<const FlightRow*> RowsOf(const std::string& variant) const;
   /// `metric` of every flight of `variant` in flight order (NaN where missing).
   std::vector<double> Values(const std::string& variant, const std::string& metric) const;
+  /// Flights of `variant` that are no evidence: declared but without a
+  /// record, or recorded with an outcome that is no evidence
+  /// (results/flight_outcome.h).
+  long NotFlown(const std::string& variant) const;
   /// Union of metric names over all rows, sorted.
   std::vector<std::string> MetricNames() const;
   /// Union of parameter paths over all rows, sorted.

@@ -8,6 +8,7 @@
 #include <limits>
 #include <utility>
 
+#include "results/flight_outcome.h"
 #include "results/record_checksum.h"
 #include "results/safe_name.h"
 
@@ -154,7 +155,7 @@ FlightRow FlightRowFromRecord(const nlohmann::json& record, const std::string& s
     // that never flew (infrastructure error) has no metrics worth a
     // statistic: it counts in the outcome rates above, not in the
     // clearance, tracking or adjustment-time distributions.
-    if (row.outcome == "diverged" || row.outcome == "infrastructure_error") {
+    if (row.outcome == "diverged" || !IsEvidence(row.outcome)) {
       for (auto& [name, value] : row.metrics) value = kNaN;
     }
     if (row.outcome == "diverged") row.divergence = result.value("divergence", std::string("non_finite"));
@@ -176,7 +177,32 @@ FlightTable LoadFlightTable(const std::string& directory, const FlightTableOptio
     nlohmann::json spec = Field(manifest, "spec", manifest_path.string(), "");
     if (spec.is_object()) spec.erase("gates");  // gates may differ between runs of one spec
     table.spec_json = spec.dump();
+    nlohmann::json inputs = nlohmann::json::object();
+    if (manifest.contains("inputs") && manifest["inputs"].is_array()) {
+      for (const nlohmann::json& input : manifest["inputs"]) {
+        inputs[Field(input, "path", manifest_path.string(), "/inputs").get<std::string>()] =
+            Field(input, "content_hash", manifest_path.string(), "/inputs");
+      }
+    }
+    table.inputs_json = inputs.dump();
     table.variants = Field(manifest, "variants", manifest_path.string(), "").get<std::vector<std::string>>();
+    if (manifest.contains("flights_per_variant")) {
+      const long flights = Integer<long>(manifest["flights_per_variant"], manifest_path.string(), "/flights_per_variant");
+      long shard_index = 0;
+      long shard_count = 1;
+      if (manifest.contains("shard")) {
+        shard_index = Integer<long>(Field(manifest["shard"], "index", manifest_path.string(), "/shard"),
+                                    manifest_path.string(), "/shard/index");
+        shard_count = Integer<long>(Field(manifest["shard"], "count", manifest_path.string(), "/shard"),
+                                    manifest_path.string(), "/shard/count");
+        if (shard_count < 1 || shard_index < 0 || shard_index >= shard_count) {
+          throw InputError(manifest_path.string() + ": /shard: expected 0 <= index < count");
+        }
+      }
+      // Flights k in [0, flights) with k mod count == index.
+      const long declared = flights > shard_index ? (flights - shard_index + shard_count - 1) / shard_count : 0;
+      for (const std::string& variant : table.variants) table.declared_flights[variant] = declared;
+    }
   } catch (const nlohmann::json::exception& error) {
     throw InputError(manifest_path.string() + ": malformed manifest (" + error.what() + ")");
   }

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "results/campaign_statistics.h"
+#include "results/flight_outcome.h"
 #include "results/statistics.h"
 
 namespace ridgeline::results {
@@ -70,11 +71,19 @@ void EvaluateRate(const FlightTable& table, const std::string& variant, GateResu
   long failures = 0;
   long trials = 0;
   for (const FlightRow* row : table.RowsOf(variant)) {
+    if (!IsEvidence(row->outcome)) continue;
     ++trials;
     const auto found = row->failures.find(gate.metric);
     if (found != row->failures.end() && found->second) ++failures;
   }
   result->flights = trials;
+  if (trials == 0) {
+    result->verdict = Verdict::kInconclusive;
+    result->estimate = std::nan("");
+    result->bound = std::nan("");
+    result->detail = "no flight flew";
+    return;
+  }
   const double rate = static_cast<double>(failures) / static_cast<double>(trials);
   result->estimate = rate;
   const bool upper = gate.comparison == "<=";
@@ -147,6 +156,33 @@ void EvaluateMean(const std::vector<double>& values, std::uint64_t seed, GateRes
     const double needed = std::ceil(static_cast<double>(values.size()) * ratio * ratio);
     result->flights_needed = needed < static_cast<double>(kMaxFlightsNeeded) ? static_cast<long>(needed) : 0;
   }
+}
+
+/// A pass needs every declared flight to be evidence.
+void DecideOnMissingEvidence(long not_flown, GateResult* result) {
+  result->not_flown = not_flown;
+  if (not_flown == 0) return;
+  const long declared = result->flights + not_flown;
+  result->detail = std::to_string(not_flown) + " of " + std::to_string(declared) +
+                   " declared flights did not fly (no evidence); " + result->detail;
+  if (result->verdict == Verdict::kPass) {
+    result->verdict = Verdict::kInconclusive;
+    result->flights_needed = declared;
+  } else if (result->verdict == Verdict::kInconclusive && result->flights_needed > 0) {
+    result->flights_needed = std::max(result->flights_needed, declared);
+  }
+}
+
+/// One line per variant with flights that are no evidence, for the head of a table.
+std::string NotFlownLines(const std::vector<GateResult>& results, const char* prefix) {
+  std::string lines;
+  std::set<std::string> seen;
+  for (const GateResult& result : results) {
+    if (result.not_flown == 0 || !seen.insert(result.variant).second) continue;
+    lines += std::string(prefix) + "variant " + result.variant + ": " + std::to_string(result.not_flown) +
+             " declared flights did not fly (no evidence); no gate on it can pass\n";
+  }
+  return lines;
 }
 
 }  // namespace
@@ -288,6 +324,7 @@ std::vector<GateResult> EvaluateGates(const FlightTable& table, const std::vecto
           EvaluateQuantile(values, QuantileLevel(gate.statistic), &result);
         }
       }
+      DecideOnMissingEvidence(table.NotFlown(variant), &result);
       results.push_back(result);
     }
   }
@@ -329,6 +366,7 @@ std::string XmlEscape(const std::string& text) {
 
 std::string GatesTable(const std::vector<GateResult>& results) {
   std::ostringstream out;
+  out << NotFlownLines(results, "NOT EVIDENCE: ");
   char line[512];
   std::snprintf(line, sizeof(line), "%-13s %-12s %-40s %10s %10s %7s %7s\n", "verdict", "variant", "gate",
                 "estimate", "bound", "flights", "needed");
@@ -377,6 +415,8 @@ std::string GatesMarkdown(const std::vector<GateResult>& results) {
   std::ostringstream out;
   const int code = GateExitCode(results);
   out << "## Ridgeline gates: " << (code == 0 ? "PASS" : code == 1 ? "FAIL" : "INCONCLUSIVE") << "\n\n";
+  const std::string not_flown = NotFlownLines(results, "- **not evidence**: ");
+  if (!not_flown.empty()) out << not_flown << "\n";
   out << "| verdict | variant | gate | requirement | estimate | bound | flights | flights needed |\n";
   out << "|---|---|---|---|---|---|---|---|\n";
   for (const GateResult& result : results) {
@@ -402,6 +442,7 @@ nlohmann::json ToJson(const std::vector<GateResult>& results) {
                     {"bound", JsonNumber(result.bound)},
                     {"flights", result.flights},
                     {"flights_needed", result.flights_needed},
+                    {"not_flown", result.not_flown},
                     {"detail", result.detail}});
   }
   return json;

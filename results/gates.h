@@ -41,10 +41,15 @@ struct GateResult {
   double bound = 0.0;           ///< One-sided bound at gate.confidence (+-inf when the data cannot bound it).
   long flights = 0;             ///< Flights used (finite values).
   long flights_needed = 0;      ///< For INCONCLUSIVE: flights that would decide it; else 0.
+  long not_flown = 0;           ///< Declared flights of the variant that are no evidence (FlightTable::NotFlown).
   std::string detail;           ///< One-line explanation.
 };
 
-/// Evaluates every gate on every variant it names. Bootstrap bounds (mean)
+/// Evaluates every gate on every variant it names, on the flights that are
+/// evidence only (results/flight_outcome.h). A gate whose variant has
+/// declared flights that are no evidence (not flown, errored or missing) is
+/// never PASS: such a pass becomes INCONCLUSIVE, with every declared flight
+/// needed; a FAIL on the flown flights stays FAIL. Bootstrap bounds (mean)
 /// derive their stream from the table's seed and the gate's name.
 /// @throws InputError for an unknown variant, metric or failure mode.
 std::vector<GateResult> EvaluateGates(const FlightTable& table, const std::vector<GateSpec>& gates);

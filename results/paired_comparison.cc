@@ -159,6 +159,10 @@ std::vector<ComparisonReport> CompareCampaigns(const FlightTable& baseline, cons
   if (baseline.spec_json != candidate.spec_json) {
     throw InputError("campaigns have different resolved specs (manifest.json /spec): refusing to compare");
   }
+  if (baseline.inputs_json != candidate.inputs_json) {
+    throw InputError("campaigns read input files of different contents (manifest.json /inputs: " +
+                     baseline.inputs_json + " vs " + candidate.inputs_json + "): refusing to compare");
+  }
   std::vector<ComparisonReport> reports;
   for (const std::string& variant : baseline.variants) {
     reports.push_back(ComparePaired(baseline.RowsOf(variant), candidate.RowsOf(variant), "A:" + variant,

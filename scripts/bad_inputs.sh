@@ -40,7 +40,9 @@ row() {
   local message
   message=$(printf '%s\n' "$output" | sed '/^usage: ridgeline/,$d' | sed '/^$/d' | head -4 | sed 's/|/\\|/g' |
             awk 'NR > 1 { printf " <br> " } { printf "%s", $0 }')
-  local shown=${*/#$ridgeline/ridgeline}
+  message=${message//$scratch\//}
+  local shown=${*//$ridgeline/ridgeline}
+  shown=${shown//$scratch\//}
   printf '| %s | %s | `%s` | %s | %s |\n' "$category" "$input" "$shown" "${message:-(nothing printed)}" "$code"
   rows=$((rows + 1))
 }
@@ -90,6 +92,65 @@ row limit "spec file of 16 MiB + 1 KiB" "$ridgeline" validate huge.json
 python3 -c "open('rows.csv', 'w').write('heading_deg\n' + '0.0\n' * 1000001)"
 spec csv_rows 'd["dispersions"]["mission.heading_deg"]["file"] = "rows.csv"'
 row limit "dispersion CSV of 1,000,001 rows" "$ridgeline" validate csv_rows.json
+
+# --- Input files (DEM, .bt, CSV) ------------------------------------------------
+# dem NAME SLOPE: an ESRI ASCII grid over x in [-5, 15], y in [-5, 7] (covers small.json's corridor).
+dem() {
+  python3 -c "
+import sys
+rows = ['ncols 20', 'nrows 12', 'xllcorner -5', 'yllcorner -5', 'cellsize 1', 'NODATA_value -9999']
+rows += [' '.join(str($2 * c) for c in range(20)) for r in range(12)]
+open('$1', 'w').write('\n'.join(rows) + '\n')"
+}
+mkdir -p specs elsewhere
+dem specs/dem.asc 0.01
+cp headings.csv specs/headings.csv
+spec specs/dem_campaign 'd["scenario"]["world"]["terrain"] = {"dem_file": "dem.asc"}; d["flights"] = 2'
+spec dem_missing 'd["scenario"]["world"]["terrain"] = {"dem_file": "absent.asc"}'
+row input "DEM does not exist" "$ridgeline" run dem_missing.json --out dem_out --no-progress
+dem dem_cut.asc 0.01 && python3 -c "t = open('dem_cut.asc').read(); open('dem_cut.asc', 'w').write(t[:len(t) // 2])"
+spec dem_truncated 'd["scenario"]["world"]["terrain"] = {"dem_file": "dem_cut.asc"}'
+row input "DEM cut in half" "$ridgeline" fly dem_truncated.json --variant pid
+mkdir -p dem_dir.asc
+spec dem_directory 'd["scenario"]["world"]["terrain"] = {"dem_file": "dem_dir.asc"}'
+row input "DEM is a directory" "$ridgeline" world dem_directory.json --out dem_world
+dem dem_geo.asc 0.01
+echo 'GEOGCS["WGS 84",DATUM["WGS_1984",SPHEROID["WGS 84",6378137,298.257223563]],PRIMEM["Greenwich",0],UNIT["degree",0.0174532925199433]]' >dem_geo.prj
+spec dem_geographic 'd["scenario"]["world"]["terrain"] = {"dem_file": "dem_geo.asc"}'
+row input "DEM in a geographic CRS" "$ridgeline" validate dem_geographic.json
+"$ridgeline" world small.json --out bt_world >/dev/null 2>&1
+python3 -c "t = open('bt_world/map.bt', 'rb').read(); open('scan_cut.bt', 'wb').write(t[:len(t) // 2])"
+spec bt_truncated 'd["scenario"]["world"]["terrain"] = {"octomap_file": "scan_cut.bt"}'
+row input ".bt cut in half" "$ridgeline" run bt_truncated.json --out bt_out --no-progress
+spec bt_missing 'd["scenario"]["world"]["terrain"] = {"octomap_file": "absent.bt"}'
+row input ".bt does not exist" "$ridgeline" validate bt_missing.json
+spec csv_missing 'd["dispersions"]["mission.heading_deg"]["file"] = "absent.csv"'
+row input "CSV does not exist" "$ridgeline" run csv_missing.json --out csv_out --no-progress
+printf 'index,heading_deg\n0,1.5\n1,' >cut.csv
+spec csv_truncated 'd["dispersions"]["mission.heading_deg"]["file"] = "cut.csv"'
+row input "CSV cut inside a row" "$ridgeline" validate csv_truncated.json
+row input "spec named from another directory (relative DEM, CSV)" bash -c "cd elsewhere && '$ridgeline' run ../specs/dem_campaign.json --out ../dem_camp --no-progress"
+row input "replay and report from another directory" bash -c "cd / && '$ridgeline' replay '$scratch/dem_camp' --variant pid --flight 1 && '$ridgeline' report '$scratch/dem_camp' --worst 1"
+cp -a dem_camp dem_resume && rm dem_resume/flights/pid/000001.json && rm dem_resume/summary.json
+"$ridgeline" run specs/dem_campaign.json --out dem_shard0 --shard 0/2 --no-progress >/dev/null 2>&1
+dem specs/dem.asc 0.03
+"$ridgeline" run specs/dem_campaign.json --out dem_shard1 --shard 1/2 --no-progress >/dev/null 2>&1
+"$ridgeline" run specs/dem_campaign.json --out dem_camp2 --no-progress >/dev/null 2>&1
+row input "DEM changed, then --resume" "$ridgeline" run specs/dem_campaign.json --out dem_resume --resume --no-progress
+row input "DEM changed, then replay" "$ridgeline" replay dem_camp --variant pid --flight 0
+row input "DEM changed between shards, merge" "$ridgeline" merge dem_shard0 dem_shard1 --out dem_merged
+row input "DEM changed between runs, compare" "$ridgeline" compare dem_camp dem_camp2
+mv specs/dem.asc specs/dem_moved.asc
+row input "DEM removed, then report" "$ridgeline" report dem_camp --worst 1
+mv specs/dem_moved.asc specs/dem.asc
+# Every flight's drawn DEM misses the corridor: each flight is an infrastructure error.
+dem specs/dem_small.asc 0.01 && sed -i 's/^ncols 20/ncols 4/; s/^nrows 12/nrows 3/' specs/dem_small.asc
+python3 -c "
+lines = open('specs/dem_small.asc').read().split('\n')[:6] + [' '.join(['0'] * 4)] * 3
+open('specs/dem_small.asc', 'w').write('\n'.join(lines) + '\n')"
+spec specs/dem_errored 'd["scenario"]["world"]["terrain"] = {"dem_file": "dem.asc"}; d["flights"] = 3; d["dispersions"]["world.terrain.dem_file"] = {"kind": "choice", "values": ["dem_small.asc"]}'
+row evidence "every flight an infrastructure error" "$ridgeline" run specs/dem_errored.json --out errored --no-progress
+row evidence "gate on that campaign" "$ridgeline" gate errored --gates gates.json
 
 # --- Names used in paths -----------------------------------------------------
 spec escape_variant 'd["variants"]["../x"] = {}'
@@ -154,6 +215,9 @@ mkdir -p locked && chmod 555 locked
 row permission "output under a read-only directory" "${as_user[@]}" "$ridgeline" run small.json --out locked/out --flights 2 --no-progress
 cp -a camp ro_camp && chmod a-w ro_camp
 row permission "gate writes into a read-only campaign" "${as_user[@]}" "$ridgeline" gate ro_camp --gates gates.json
+dem dem_locked.asc 0.01 && chmod 000 dem_locked.asc
+spec dem_locked 'd["scenario"]["world"]["terrain"] = {"dem_file": "dem_locked.asc"}'
+row permission "DEM of mode 000" "${as_user[@]}" "$ridgeline" validate dem_locked.json
 chmod u+w ro_camp
 cat >full.sh <<EOF
 mkdir -p disk && mount -t tmpfs -o size=48k tmpfs disk || exit 99

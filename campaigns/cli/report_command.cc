@@ -11,6 +11,7 @@
 #include "campaigns/cli/table_options.h"
 #include "campaigns/cli/commands.h"
 #include "campaigns/flight_simulation.h"
+#include "campaigns/input_files.h"
 #include "results/campaign_statistics.h"
 #include "results/flight_table_loader.h"
 #include "results/gates.h"
@@ -83,6 +84,7 @@ int ReportCommand(const std::vector<std::string>& arguments) {
       const nlohmann::json manifest = results::LoadCampaignManifest(directory);
       const campaigns::CampaignSpec spec =
           campaigns::ParseCampaignSpec(manifest.at("spec"), directory + "/manifest.json /spec");
+      campaigns::RefuseChangedInputs(manifest, spec.inputs, directory + "/manifest.json");
       for (const std::string& variant_name : table.variants) {
         const campaigns::VariantSpec* variant = spec.FindVariant(variant_name);
         if (variant == nullptr) throw results::InputError(directory + ": variant " + variant_name + " not in the spec");

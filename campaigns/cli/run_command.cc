@@ -58,6 +58,8 @@ int RunCommand(const std::vector<std::string>& arguments) {
     run = campaigns::RunCampaign(spec, options);
   } catch (const std::invalid_argument& error) {
     throw UsageError(error.what());
+  } catch (const campaigns::SpecError&) {
+    throw;  // an input problem: exit 65
   } catch (const std::runtime_error& error) {
     std::cerr << "ridgeline: " << error.what() << "\n";
     return kExitCannotCreate;
@@ -70,7 +72,12 @@ int RunCommand(const std::vector<std::string>& arguments) {
               << " flight/variant pairs with an invalid drawn scenario)\n";
     return 0;
   }
-  std::cout << "campaign " << spec.name << ": " << run.flights_flown << " flights flown";
+  std::cout << "campaign " << spec.name << ": ";
+  if (run.infrastructure_errors > 0) {
+    std::cout << run.infrastructure_errors << " flights did not fly (infrastructure errors: no evidence, no gate on "
+              << "their variants can pass); ";
+  }
+  std::cout << run.flights_flown << " flights flown";
   if (run.flights_resumed > 0) std::cout << ", " << run.flights_resumed << " kept from before";
   std::cout << " (" << run.variants << " variants x " << run.flights_per_variant << " flights";
   if (options.shard.count > 1) std::cout << ", shard " << options.shard.index << "/" << options.shard.count;
@@ -89,6 +96,11 @@ int RunCommand(const std::vector<std::string>& arguments) {
               << " m\n";
   }
   std::cout << "records and summary: " << *out << "/summary.json\n";
+  if (run.infrastructure_errors > 0) {
+    std::cerr << "ridgeline: " << run.infrastructure_errors << " flights ended in an infrastructure error (their "
+              << "records say why: /result/error)\n";
+    return kExitInternal;
+  }
   return 0;
 }
 

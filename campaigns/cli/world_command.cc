@@ -7,6 +7,7 @@
 #include "campaigns/campaign_spec.h"
 #include "campaigns/cli/command_line.h"
 #include "campaigns/cli/commands.h"
+#include "campaigns/input_files.h"
 #include "campaigns/spec_json.h"
 #include "world/collision_world.h"
 #include "world/occupancy_map.h"
@@ -17,7 +18,8 @@ namespace ridgeline::cli {
 namespace {
 
 /// The world of SPEC: a campaign spec's scenario.world, or a bare world spec.
-world::WorldSpec LoadWorld(const std::string& path, std::uint64_t* campaign_seed) {
+/// `world_path` receives the world's JSON path in the file ("/scenario/world" or "").
+world::WorldSpec LoadWorld(const std::string& path, std::uint64_t* campaign_seed, std::string* world_path) {
   std::ifstream in(path);
   if (!in) throw campaigns::SpecError({path + ": cannot open file"});
   std::error_code size_error;
@@ -36,12 +38,24 @@ world::WorldSpec LoadWorld(const std::string& path, std::uint64_t* campaign_seed
   if (document.is_object() && document.contains("scenario")) {
     const campaigns::CampaignSpec spec = campaigns::ParseCampaignSpec(document, path);
     *campaign_seed = spec.seed;
+    *world_path = "/scenario/world";
     return spec.variants.front().scenario.world;
   }
   world::WorldSpec world;
   campaigns::SpecDiagnostics diagnostics(path);
   campaigns::ReadJson(document, "", &diagnostics, world);
   if (diagnostics.empty()) diagnostics.AddAll("", world.Validate());
+  if (!diagnostics.empty()) throw campaigns::SpecError(diagnostics.messages());
+  // Named files resolve against the spec's folder, as in a campaign spec.
+  std::string base_directory = std::filesystem::path(path).parent_path().string();
+  if (base_directory.empty()) base_directory = ".";
+  world.terrain.dem_file = campaigns::ResolveInputPath(world.terrain.dem_file, base_directory);
+  world.terrain.octomap_file = campaigns::ResolveInputPath(world.terrain.octomap_file, base_directory);
+  if (!world.terrain.dem_file.empty()) campaigns::ReadInputFile(world.terrain.dem_file, "/terrain/dem_file", &diagnostics);
+  if (!world.terrain.octomap_file.empty()) {
+    campaigns::ReadInputFile(world.terrain.octomap_file, "/terrain/octomap_file", &diagnostics);
+  }
+  if (diagnostics.empty()) campaigns::CheckWorldFiles(world, "", &diagnostics);
   if (!diagnostics.empty()) throw campaigns::SpecError(diagnostics.messages());
   return world;
 }
@@ -54,7 +68,8 @@ int WorldCommand(const std::vector<std::string>& arguments) {
   const std::optional<std::string> out = line.Value("out");
   if (!out) throw UsageError("world: --out DIR is required");
   std::uint64_t campaign_seed = 0;
-  world::WorldSpec spec = LoadWorld(spec_path, &campaign_seed);
+  std::string world_path;
+  world::WorldSpec spec = LoadWorld(spec_path, &campaign_seed, &world_path);
   if (line.Has("seed")) {
     spec.seed = static_cast<std::uint64_t>(line.Integer("seed", 0, 0, std::numeric_limits<long long>::max()));
     spec.seed_per_flight = false;
@@ -65,17 +80,18 @@ int WorldCommand(const std::vector<std::string>& arguments) {
     std::cerr << "ridgeline: world: " << directory.string() << " is not empty (use --force to overwrite)\n";
     return kExitCannotCreate;
   }
+  // The world first: a refused input leaves no directory behind.
+  std::shared_ptr<const world::WorldGeometry> geometry;
+  try {
+    geometry = world::BuildWorldGeometry(spec, world::WorldKey(spec, campaign_seed, flight));
+  } catch (const std::runtime_error& failure) {
+    throw campaigns::SpecError({spec_path + ": " + world_path + "/terrain: " + failure.what()});
+  }
   std::error_code error;
   std::filesystem::create_directories(directory, error);
   if (error) {
     std::cerr << "ridgeline: world: cannot create " << directory.string() << ": " << error.message() << "\n";
     return kExitCannotCreate;
-  }
-  std::shared_ptr<const world::WorldGeometry> geometry;
-  try {
-    geometry = world::BuildWorldGeometry(spec, world::WorldKey(spec, campaign_seed, flight));
-  } catch (const std::runtime_error& failure) {
-    throw campaigns::SpecError({spec_path + ": /terrain: " + failure.what()});
   }
   const world::OccupancyMap map(geometry);
   try {  // a write that fails (disk full, permission) is exit 73, not an internal error

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <thread>
 
 #include "campaign_test_support.h"
@@ -180,7 +181,7 @@ TEST(CampaignEngineTest, GivenACorruptRecordWhenResumedThenItIsFlownAgainAndTheR
   EXPECT_EQ(TreeDifference(reference.path(), damaged.path()), "");
 }
 
-TEST(CampaignEngineTest, InvalidDrawnScenariosAreRecordedAsInfrastructureErrorsAndTheCampaignCompletes) {
+TEST(CampaignEngineTest, InvalidDrawnScenariosAreRecordedAsInfrastructureErrorsAndTheRunSaysSoFirstAndFails) {
   const TempPath specs("infra_spec"), out("infra_out");
   std::filesystem::create_directories(specs.path());
   nlohmann::json spec = nlohmann::json::parse(test::ReadFile(SmallCampaign()));
@@ -192,7 +193,11 @@ TEST(CampaignEngineTest, InvalidDrawnScenariosAreRecordedAsInfrastructureErrorsA
   EXPECT_EQ(validate.exit_code, 0) << validate.output;
   EXPECT_NE(validate.output.find("warning: "), std::string::npos) << validate.output;
   const auto result = Ridgeline("run " + path + " --out " + out.str() + " --flights 12 --variants pid");
-  ASSERT_EQ(result.exit_code, 0) << result.output;
+  // A flight that did not fly is no evidence: the run fails, and its summary line says so first.
+  ASSERT_EQ(result.exit_code, 70) << result.output;
+  EXPECT_TRUE(std::regex_search(result.output, std::regex("(^|\n)campaign small: [1-9][0-9]* flights did not fly "
+                                                           "\\(infrastructure errors")))
+      << result.output;
   const nlohmann::json summary = nlohmann::json::parse(test::ReadFile(out.path() / "summary.json"));
   const nlohmann::json& pid = summary["variants"]["pid"];
   EXPECT_EQ(pid["flights"], 12);

@@ -256,6 +256,19 @@ TEST(FlightRecordTest, ExceptionsAndWallTimeLimitsBecomeInfrastructureErrorsAfte
   EXPECT_TRUE(record["result"].contains("events"));  // the results code reads every record the same way
 }
 
+TEST(FlightRecordTest, ADeterministicExceptionIsRecordedAtOnceWithoutRetry) {
+  // A DEM that vanished after the spec was read: the world build throws on
+  // every attempt alike, so one attempt is recorded, not max_attempts.
+  CampaignSpec spec = SmallSpec(SmallSpecJson());
+  VariantSpec& variant = spec.variants.front();
+  variant.scenario.world.terrain.dem_file = "/nonexistent/vanished.asc";
+  variant.scenario_json["world"]["terrain"]["dem_file"] = "/nonexistent/vanished.asc";
+  const nlohmann::json record = FlyRecord(spec, variant, 0, /*max_attempts=*/3);
+  EXPECT_EQ(record["result"]["outcome"], "infrastructure_error");
+  EXPECT_EQ(record["result"]["attempts"], 1);
+  EXPECT_NE(record["result"]["error"].get<std::string>().find("vanished.asc"), std::string::npos) << record["result"]["error"];
+}
+
 TEST(FlightRecordTest, InvalidDrawnScenarioIsRecordedNotThrown) {
   nlohmann::json document = SmallSpecJson();
   document["dispersions"]["mission.speed_m_s"] = {{"kind", "uniform"}, {"low", -2.0}, {"high", -1.0}};

@@ -92,7 +92,9 @@ TEST(WorldCommandTest, GivenBadWorldThenRefusedWithPathAndRange) {
   std::ofstream(spec) << R"({"terrain": {"dem_file": "/nonexistent/dem.tif"}})";
   const test::CommandResult missing = RunRidgeline("world " + spec.string() + " --out " + (dir / "out2").string());
   EXPECT_EQ(missing.exit_code, 65);
-  EXPECT_NE(missing.output.find("DEM /nonexistent/dem.tif: no such file"), std::string::npos) << missing.output;
+  EXPECT_NE(missing.output.find(spec.string() + ": /terrain/dem_file: /nonexistent/dem.tif: no such file"), std::string::npos)
+      << missing.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out2"));
   std::filesystem::remove_all(dir);
 }
 

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -89,6 +90,53 @@ TEST(GateCommandTest, GatesFromTheSpecAndInputErrors) {
   EXPECT_EQ(RunRidgeline("gate /nonexistent_campaign_dir"), 65);
   WriteGates(directory + "/bad.json", R"([{"metric": "nope", "statistic": "mean", "comparison": "<=", "threshold": 1}])");
   EXPECT_EQ(RunRidgeline("gate " + directory + " --gates " + directory + "/bad.json"), 65);
+}
+
+/// The gates that pass on Campaign(name, false): a crash rate and a clearance quantile.
+const char* const kPassingGates = R"({"gates": [
+    {"name": "crash rate", "metric": "crash", "statistic": "rate", "comparison": "<=", "threshold": 0.05},
+    {"name": "clearance p5", "metric": "min_clearance_m", "statistic": "p5", "comparison": ">=", "threshold": 1.0}]})";
+
+TEST(GateCommandTest, GivenEveryFlightAnInfrastructureErrorThenNoGatePassesAndTheNotFlownAreShown) {
+  const std::string directory = FreshDirectory("gate_all_errored");
+  WriteCampaign(directory, {"v"}, 50, 3,
+                [](const std::string&, int) { return Result(1.5, "infrastructure_error", nlohmann::json::array()); });
+  WriteGates(directory + "/gates.json", kPassingGates);
+  const std::string command = "gate " + directory + " --gates " + directory + "/gates.json";
+  EXPECT_EQ(RunRidgeline(command), 2);
+  const std::string markdown = Read(directory + "/gates.md");
+  EXPECT_EQ(markdown.find("| PASS |"), std::string::npos) << markdown;
+  EXPECT_NE(markdown.find("variant v: 50 declared flights did not fly"), std::string::npos) << markdown;
+  const std::string json_path = directory + "/out.json";
+  ASSERT_EQ(std::system((std::string(RIDGELINE_BINARY) + " " + command + " --json > " + json_path).c_str()) >> 8, 2);
+  for (const nlohmann::json& gate : nlohmann::json::parse(Read(json_path))) {
+    EXPECT_EQ(gate["verdict"], "INCONCLUSIVE") << gate;
+    EXPECT_EQ(gate["flights"], 0) << gate;
+    EXPECT_EQ(gate["not_flown"], 50) << gate;
+  }
+}
+
+TEST(GateCommandTest, GivenOneErroredFlightAmongPassingOnesThenInconclusiveNeverPass) {
+  // 59 completed flights and one infrastructure error: the 59 alone would
+  // pass both gates (crash bound 4.95%), but a declared flight did not fly.
+  const std::string directory = FreshDirectory("gate_one_errored");
+  WriteCampaign(directory, {"v"}, 60, 3, [](const std::string&, int k) {
+    return Result(1.2 + k / 100.0, k == 7 ? "infrastructure_error" : "completed", nlohmann::json::array());
+  });
+  WriteGates(directory + "/gates.json", kPassingGates);
+  EXPECT_EQ(RunRidgeline("gate " + directory + " --gates " + directory + "/gates.json"), 2);
+  const std::string markdown = Read(directory + "/gates.md");
+  EXPECT_NE(markdown.find("| INCONCLUSIVE | v | crash rate |"), std::string::npos) << markdown;
+  EXPECT_NE(markdown.find("| INCONCLUSIVE | v | clearance p5 |"), std::string::npos) << markdown;
+  EXPECT_NE(Read(directory + "/gates.junit.xml").find("1 of 60 declared flights did not fly"), std::string::npos);
+}
+
+TEST(GateCommandTest, GivenADeclaredFlightWithoutARecordThenNoGatePasses) {
+  const std::string directory = Campaign("gate_missing_record", false);
+  std::filesystem::remove(directory + "/flights/v/000042.json");
+  WriteGates(directory + "/gates.json", kPassingGates);
+  EXPECT_EQ(RunRidgeline("gate " + directory + " --gates " + directory + "/gates.json"), 2);
+  EXPECT_NE(Read(directory + "/gates.md").find("variant v: 1 declared flights did not fly"), std::string::npos);
 }
 
 TEST(GateCommandTest, CompareRefusesCampaignsOfDifferentSeedsAndWritesBothFormats) {

@@ -20,6 +20,7 @@ FlightTable Table(long n, long crashes, double scale = 1.0) {
     row.flight = k;
     row.metrics["error_m"] = (static_cast<double>(k) + 0.5) / static_cast<double>(n) * scale;
     row.failures["crash"] = k < crashes;
+    row.outcome = k < crashes ? "crashed" : "completed";
     table.rows.push_back(row);
   }
   return table;
@@ -107,6 +108,55 @@ TEST(GatesTest, BadGatesAreRefusedWithTheirJsonPath) {
                InputError);
   EXPECT_THROW(EvaluateGates(Table(5, 0), Gates(R"([{"variant": "w", "metric": "error_m", "statistic": "mean", "comparison": "<=", "threshold": 1}])")),
                InputError);
+}
+
+}  // namespace
+}  // namespace ridgeline::results
+
+namespace ridgeline::results {
+namespace {
+
+TEST(GatesTest, GivenADeclaredFlightThatIsNoEvidenceThenAPassIsInconclusiveAndAFailStaysFail) {
+  // 59 clean flights pass a 5% crash gate (bound 0.0495); a 60th flight was
+  // declared and errored, and a 61st has no record at all.
+  FlightTable table = Table(59, 0);
+  FlightRow errored;
+  errored.variant = "v";
+  errored.flight = 59;
+  errored.outcome = "infrastructure_error";
+  errored.failures["crash"] = false;
+  errored.metrics["error_m"] = std::nan("");
+  table.rows.push_back(errored);
+  table.declared_flights["v"] = 61;
+  const auto results = EvaluateGates(table, Gates(R"([
+      {"metric": "crash", "statistic": "rate", "comparison": "<=", "threshold": 0.05},
+      {"metric": "error_m", "statistic": "p50", "comparison": "<=", "threshold": 0.1}])"));
+  ASSERT_EQ(results.size(), 2u);
+  EXPECT_EQ(results[0].verdict, Verdict::kInconclusive);
+  EXPECT_EQ(results[0].flights, 59);  // the errored flight is no trial
+  EXPECT_NEAR(results[0].bound, 1.0 - std::pow(0.05, 1.0 / 59.0), 1e-12);
+  EXPECT_EQ(results[0].not_flown, 2);
+  EXPECT_EQ(results[0].flights_needed, 61);
+  EXPECT_NE(results[0].detail.find("2 of 61 declared flights did not fly"), std::string::npos) << results[0].detail;
+  EXPECT_EQ(results[1].verdict, Verdict::kFail);  // the median 0.5 misses 0.1 on the flown flights already
+  EXPECT_EQ(results[1].not_flown, 2);
+  EXPECT_EQ(GateExitCode(results), 1);
+}
+
+TEST(GatesTest, GivenNoFlownFlightThenTheRateGateIsInconclusive) {
+  FlightTable table = Table(0, 0);
+  FlightRow errored;
+  errored.variant = "v";
+  errored.outcome = "infrastructure_error";
+  errored.failures["crash"] = false;
+  table.rows.push_back(errored);
+  const auto results =
+      EvaluateGates(table, Gates(R"([{"metric": "crash", "statistic": "rate", "comparison": "<=", "threshold": 0.5}])"));
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_EQ(results[0].verdict, Verdict::kInconclusive);
+  EXPECT_EQ(results[0].flights, 0);
+  EXPECT_EQ(results[0].not_flown, 1);
+  EXPECT_TRUE(std::isnan(results[0].estimate));
 }
 
 }  // namespace

@@ -1,0 +1,49 @@
+#include "results/flight_outcome.h"
+
+#include <array>
+#include <utility>
+
+namespace ridgeline::results {
+namespace {
+
+constexpr std::array<std::pair<FlightOutcome, const char*>, 4> kNames = {{
+    {FlightOutcome::kCompleted, "completed"},
+    {FlightOutcome::kCrashed, "crashed"},
+    {FlightOutcome::kDiverged, "diverged"},
+    {FlightOutcome::kInfrastructureError, "infrastructure_error"},
+}};
+
+}  // namespace
+
+const char* OutcomeName(FlightOutcome outcome) {
+  for (const auto& [value, name] : kNames) {
+    if (value == outcome) return name;
+  }
+  return "?";
+}
+
+std::optional<FlightOutcome> ParseFlightOutcome(std::string_view name) {
+  for (const auto& [value, known] : kNames) {
+    if (name == known) return value;
+  }
+  return std::nullopt;
+}
+
+bool IsEvidence(FlightOutcome outcome) {
+  switch (outcome) {
+    case FlightOutcome::kCompleted:
+    case FlightOutcome::kCrashed:
+    case FlightOutcome::kDiverged:
+      return true;
+    case FlightOutcome::kInfrastructureError:
+      return false;
+  }
+  return false;
+}
+
+bool IsEvidence(std::string_view name) {
+  const std::optional<FlightOutcome> outcome = ParseFlightOutcome(name);
+  return outcome.has_value() && IsEvidence(*outcome);
+}
+
+}  // namespace ridgeline::results
