@@ -16,7 +16,8 @@ add_library(ridgeline_campaigns
   flight_simulation.cc
   flight_truth.cc
   scenario_spec.cc
-  spec_json.cc)
+  spec_json.cc
+  world_extent.cc)
 add_library(Ridgeline::campaigns ALIAS ridgeline_campaigns)
 ridgeline_configure_target(ridgeline_campaigns)
 target_include_directories(ridgeline_campaigns PUBLIC "${PROJECT_BINARY_DIR}/generated")

@@ -16,6 +16,7 @@
 #include "campaigns/flight_simulation.h"
 #include "campaigns/progress_reporter.h"
 #include "campaigns/record_store.h"
+#include "campaigns/world_extent.h"
 #include "campaigns/version.h"
 
 namespace ridgeline::campaigns {
@@ -151,10 +152,11 @@ void VariantSummaryAccumulator::Add(const nlohmann::json& record) {
   completed_ += outcome == "completed";
   crashed_ += outcome == "crashed";
   diverged_ += outcome == "diverged";
+  left_world_ += outcome == "left_world";
   errors_ += outcome == "infrastructure_error";
   if (outcome == "diverged") ++divergence_reasons_[result.value("divergence", std::string("non_finite"))];
-  // Counted above; a diverged or unflown flight's numbers are no statistic.
-  if (outcome == "infrastructure_error" || outcome == "diverged") return;
+  // Counted above; a diverged, cut-short (left its world) or unflown flight's numbers are no statistic.
+  if (outcome == "infrastructure_error" || outcome == "diverged" || outcome == "left_world") return;
   if (result["min_clearance_m"].is_number()) min_clearance_.Add(result["min_clearance_m"].get<double>());
   for (const nlohmann::json& event : result["events"]) {
     ++events_;
@@ -174,6 +176,7 @@ nlohmann::json VariantSummaryAccumulator::ToJson() const {
   summary["completed"] = completed_;
   summary["crashed"] = crashed_;
   summary["diverged"] = diverged_;
+  summary["left_world"] = left_world_;
   summary["infrastructure_errors"] = errors_;
   summary["divergence_reasons"] = nlohmann::json::object();
   for (const auto& [reason, count] : divergence_reasons_) summary["divergence_reasons"][reason] = count;
@@ -300,19 +303,25 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
     AtomicFileWriter csv((root / "parameters.csv").string());
     std::string header = "flight";
     for (const DispersionSpec& dispersion : spec.dispersions) header += "," + dispersion.path;
-    csv.Write(header + ",invalid_variants\n");
+    csv.Write(header + ",invalid_variants,left_world_variants\n");
+    LeavingTracks leaving;
     for (long position = 0; position < shard_flights; ++position) {
       const int flight = shard.index + static_cast<int>(position) * shard.count;
       std::string row = std::to_string(flight);
       nlohmann::json parameters;
       std::string invalid;
+      std::string left_world;
       try {
         parameters = DrawParameters(spec, flight);
         for (const DispersionSpec& dispersion : spec.dispersions) row += "," + FormatJsonCell(parameters[dispersion.path]);
         for (const VariantSpec* variant : variants) {
-          if (!PrepareFlight(spec, *variant, flight, parameters).problems.empty()) {
+          const FlightSetup setup = PrepareFlight(spec, *variant, flight, parameters);
+          if (!setup.problems.empty()) {
             invalid += (invalid.empty() ? "" : ";") + variant->name;
             ++run.invalid_parameter_sets;
+          } else if (PlannedTrackExit(setup.scenario)) {
+            left_world += (left_world.empty() ? "" : ";") + variant->name;
+            leaving.Check(flight, flight, variant->name, setup.scenario);
           }
         }
       } catch (const std::exception& draw_error) {
@@ -320,9 +329,11 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
         invalid = "draw failed";
         run.invalid_parameter_sets += static_cast<int>(variants.size());
       }
-      csv.Write(row + "," + invalid + "\n");
+      csv.Write(row + "," + invalid + "," + left_world + "\n");
     }
     csv.Commit();
+    run.leaving_tracks = static_cast<int>(leaving.count());
+    run.leaving_tracks_warning = leaving.Warning("campaign " + spec.name);
     return run;
   }
 
@@ -386,6 +397,7 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
   for (const auto& [name, variant_summary] : run.summary["variants"].items()) {
     run.crashed += variant_summary["crashed"].get<int>();
     run.diverged += variant_summary["diverged"].get<int>();
+    run.left_world += variant_summary["left_world"].get<int>();
     run.infrastructure_errors += variant_summary["infrastructure_errors"].get<int>();
   }
   if (!run.interrupted) WriteFileAtomically((root / "summary.json").string(), run.summary.dump(2) + "\n");

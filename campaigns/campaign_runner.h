@@ -53,8 +53,11 @@ struct CampaignRunSummary {
   int flights_resumed = 0;   ///< Records already present (--resume) and kept.
   int crashed = 0;           ///< Over every stored record of this shard.
   int diverged = 0;
+  int left_world = 0;        ///< Flights that left their world's flyable region.
   int infrastructure_errors = 0;
   int invalid_parameter_sets = 0;  ///< --dry-run: (flight, variant) pairs whose drawn scenario is invalid.
+  int leaving_tracks = 0;          ///< --dry-run: (flight, variant) pairs whose planned track leaves the world.
+  std::string leaving_tracks_warning;  ///< --dry-run: their warning (LeavingTracks::Warning); "" when none.
   bool interrupted = false;  ///< Stopped by `stop`; summary.json not written.
   nlohmann::json summary;    ///< Content of summary.json.
 };
@@ -97,7 +100,7 @@ class VariantSummaryAccumulator {
     void Add(double value);
     nlohmann::json ToJson() const;
   };
-  long flights_ = 0, completed_ = 0, crashed_ = 0, diverged_ = 0, errors_ = 0, events_ = 0, unsettled_ = 0;
+  long flights_ = 0, completed_ = 0, crashed_ = 0, diverged_ = 0, left_world_ = 0, errors_ = 0, events_ = 0, unsettled_ = 0;
   Range adjustment_all_, adjustment_up_, adjustment_down_, min_clearance_;
   std::map<std::string, long> divergence_reasons_;  ///< Diverged flights by reason (divergence_monitor.h).
 };

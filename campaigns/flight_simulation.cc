@@ -5,6 +5,7 @@
 
 #include "campaigns/flight_deadline.h"
 #include "campaigns/flight_truth.h"
+#include "campaigns/world_extent.h"
 #include "gnc/control_allocator.h"
 #include "gnc/gnc_config.h"
 #include "vehicle/quadrotor_dynamics.h"
@@ -18,6 +19,16 @@ namespace {
 std::array<double, 3> ToArray(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 }  // namespace
+
+const char* FlightOutcomeName(FlightOutcome outcome) {
+  switch (outcome) {
+    case FlightOutcome::kCompleted: return "completed";
+    case FlightOutcome::kCrashed: return "crashed";
+    case FlightOutcome::kDiverged: return "diverged";
+    case FlightOutcome::kLeftWorld: return "left_world";
+  }
+  return "?";
+}
 
 FlightWorld::FlightWorld(const ScenarioSpec& scenario, const FlightSeed& seed)
     : geometry(world::BuildWorldGeometry(scenario.world,
@@ -113,6 +124,8 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed, co
   const double dt = model.TimeStep();
   const auto steps = static_cast<long>(std::llround(mission.duration_s / dt));
   DivergenceMonitor divergence(scenario.divergence, model);
+  // Past this region the truth would see ground the rangefinder's map does not hold.
+  const FlyableRegion flyable = MakeFlyableRegion(scenario);
 
   FlightSummary summary;
   results::FlightTrace trace;
@@ -221,11 +234,16 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed, co
     summary.flown_s = time;
 
     if (truth.Touches(state.position_m, rotation)) {
-      summary.outcome = "crashed";
+      summary.outcome = FlightOutcome::kCrashed;
       summary.crash = CrashInfo{time, state.position_m};
       break;
     }
     if (k == steps) break;
+    if (!flyable.Contains(state.position_m.head<2>())) {
+      summary.outcome = FlightOutcome::kLeftWorld;
+      summary.world_exit = WorldExitInfo{time, state.position_m};
+      break;
+    }
     if (model.ground_effect) inputs.rotor_height_above_surface_m = truth.RotorHeights(model, state);
     if (!scenario.wind.Calm()) {
       inputs.wind_velocity_m_s = wind.Update(time, state.position_m.z() - sample.terrain_height_m, state.velocity_m_s);
@@ -233,7 +251,7 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed, co
     vehicle::Step(model, inputs, &state);
     summary.divergence = divergence.Check(state, inputs.motor_speed_command_rad_s);
     if (!summary.divergence.empty()) {
-      summary.outcome = "diverged";
+      summary.outcome = FlightOutcome::kDiverged;
       break;
     }
   }
@@ -251,10 +269,15 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed, co
 
 nlohmann::json SummaryToJson(const FlightSummary& summary) {
   nlohmann::json json;
-  json["outcome"] = summary.outcome;
-  json["crashed"] = summary.outcome == "crashed";
+  json["outcome"] = FlightOutcomeName(summary.outcome);
+  json["crashed"] = summary.outcome == FlightOutcome::kCrashed;
   json["flown_s"] = summary.flown_s;
-  if (summary.outcome == "diverged") json["divergence"] = summary.divergence;
+  if (summary.outcome == FlightOutcome::kDiverged) json["divergence"] = summary.divergence;
+  if (summary.world_exit) {
+    json["left_world"] = {{"t_s", summary.world_exit->time_s},
+                          {"position_m", {summary.world_exit->position_m.x(), summary.world_exit->position_m.y(),
+                                          summary.world_exit->position_m.z()}}};
+  }
   if (summary.crash) {
     json["crash"] = {{"t_s", summary.crash->time_s},
                      {"position_m", {summary.crash->position_m.x(), summary.crash->position_m.y(),

@@ -38,14 +38,31 @@ struct CrashInfo {
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  ///< Centre of mass then, world ENU [m].
 };
 
+/// Where and when a flight ended by leaving its world's flyable region
+/// (campaigns/world_extent.h).
+struct WorldExitInfo {
+  double time_s = 0.0;                ///< Simulation time of the first sample outside [s].
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  ///< Centre of mass then, world ENU [m].
+};
+
+/// How a flight ended.
+enum class FlightOutcome {
+  kCompleted,   ///< Flew its duration.
+  kCrashed,     ///< Touched the world.
+  kDiverged,    ///< Left the physical envelope (campaigns/divergence_monitor.h).
+  kLeftWorld,   ///< Left the world's flyable region (campaigns/world_extent.h): no evidence past it.
+};
+
+/// The outcome's name in records and outputs: "completed", "crashed", "diverged", "left_world".
+const char* FlightOutcomeName(FlightOutcome outcome);
+
 /// Outcome and metrics of one flight (Ceres-Summary style).
 struct FlightSummary {
-  /// "completed" (flew its duration), "crashed" (touched the world) or
-  /// "diverged" (campaigns/divergence_monitor.h; reason in `divergence`).
-  std::string outcome = "completed";
+  FlightOutcome outcome = FlightOutcome::kCompleted;
   std::string divergence;                ///< Why it diverged: non_finite | motor_runaway | angular_rate | tilt; "" otherwise.
   double flown_s = 0.0;                  ///< Simulated time actually flown [s].
-  std::optional<CrashInfo> crash;        ///< Set when outcome == "crashed".
+  std::optional<CrashInfo> crash;        ///< Set when outcome is kCrashed.
+  std::optional<WorldExitInfo> world_exit;  ///< Set when outcome is kLeftWorld.
   results::FlightMetrics metrics;        ///< Metrics of the flown trace.
   long range_samples_fused = 0;          ///< Range differentials fused by the estimator.
   long range_samples_rejected = 0;       ///< Range differentials gated out.

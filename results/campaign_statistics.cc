@@ -21,6 +21,9 @@ CampaignStatistics ComputeCampaignStatistics(const FlightTable& table, double co
     VariantStatistics variant_statistics;
     variant_statistics.variant = variant;
     variant_statistics.flights = static_cast<long>(rows.size());
+    variant_statistics.left_world = static_cast<long>(
+        std::count_if(rows.begin(), rows.end(), [](const FlightRow* row) { return row->outcome == "left_world"; }));
+    const long trials = variant_statistics.flights - MissingEvidence(rows);
     for (const std::string& metric : metric_names) {
       variant_statistics.metrics.push_back(SummariseMetric(metric, table.Values(variant, metric), confidence));
     }
@@ -31,7 +34,7 @@ CampaignStatistics ComputeCampaignStatistics(const FlightTable& table, double co
         if (found != row->failures.end() && found->second) ++count;
       }
       variant_statistics.rates.push_back(
-          SummariseRate(failure, count, static_cast<long>(rows.size()), confidence));
+          SummariseRate(failure, count, trials, confidence));
     }
     variant_statistics.wilks = SummariseWilks(wilks_gamma, confidence, static_cast<long>(rows.size()));
     statistics.variants.push_back(variant_statistics);
@@ -115,6 +118,7 @@ nlohmann::json ToJson(const CampaignStatistics& statistics) {
   for (const VariantStatistics& variant : statistics.variants) {
     nlohmann::json entry;
     entry["flights"] = variant.flights;
+    entry["left_world"] = variant.left_world;
     for (const MetricSummary& metric : variant.metrics) entry["metrics"][metric.metric] = ToJson(metric);
     for (const RateSummary& rate : variant.rates) entry["failure_rates"][rate.name] = ToJson(rate);
     entry["wilks"] = {{"gamma", variant.wilks.gamma},

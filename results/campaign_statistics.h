@@ -15,6 +15,7 @@ namespace ridgeline::results {
 struct VariantStatistics {
   std::string variant;
   long flights = 0;
+  long left_world = 0;                 ///< Flights that left their world (no evidence: in no statistic or rate).
   std::vector<MetricSummary> metrics;  ///< One per metric name, sorted by name.
   std::vector<RateSummary> rates;      ///< One per failure mode (one-sided Clopper-Pearson).
   WilksSummary wilks;                  ///< Worst-of-n check at (wilks_gamma, confidence).

@@ -6,6 +6,13 @@
 
 namespace ridgeline::results {
 
+bool OutcomeIsEvidence(const std::string& outcome) { return outcome != "left_world"; }
+
+long MissingEvidence(const std::vector<const FlightRow*>& rows) {
+  return static_cast<long>(
+      std::count_if(rows.begin(), rows.end(), [](const FlightRow* row) { return !OutcomeIsEvidence(row->outcome); }));
+}
+
 std::vector<const FlightRow*> FlightTable::RowsOf(const std::string& variant) const {
   std::vector<const FlightRow*> selected;
   for (const FlightRow& row : rows) {

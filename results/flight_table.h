@@ -25,11 +25,21 @@ struct FlightRow {
   std::uint64_t seed = 0;                    ///< Campaign seed.
   std::map<std::string, double> parameters;  ///< Drawn dispersion values by dotted path (may be empty).
   std::string world_hash;                    ///< Hash of the flown world (empty when not recorded).
-  std::string outcome;                       ///< "completed", "crashed", "diverged" or "infrastructure_error".
+  std::string outcome;                       ///< "completed", "crashed", "diverged", "left_world" or "infrastructure_error".
   std::string divergence;                    ///< Reason of a "diverged" outcome (tilt, angular_rate, ...); else "".
   std::map<std::string, double> metrics;     ///< Metric name -> value; NaN when undefined for the flight.
   std::map<std::string, bool> failures;      ///< Failure mode -> occurred ("crash", "floor_breach", ...).
 };
+
+/// Whether a flight's outcome is evidence about the flown GNC. "left_world"
+/// is not (the flight left its world's flyable region: what it would have
+/// met past it is unknown, and leaving is the spec's doing): such a flight
+/// is left out of every statistic, failure rate and gate, is counted apart,
+/// and keeps a gate from passing.
+bool OutcomeIsEvidence(const std::string& outcome);
+
+/// Rows of `rows` whose outcome is no evidence (OutcomeIsEvidence).
+long MissingEvidence(const std::vector<const FlightRow*>& rows);
 
 /// All flights of a campaign.
 struct FlightTable {

@@ -154,8 +154,12 @@ FlightRow FlightRowFromRecord(const nlohmann::json& record, const std::string& s
     // that never flew (infrastructure error) has no metrics worth a
     // statistic: it counts in the outcome rates above, not in the
     // clearance, tracking or adjustment-time distributions.
-    if (row.outcome == "diverged" || row.outcome == "infrastructure_error") {
+    if (row.outcome == "diverged" || row.outcome == "infrastructure_error" || !OutcomeIsEvidence(row.outcome)) {
       for (auto& [name, value] : row.metrics) value = kNaN;
+    }
+    // Nor is a flight that is no evidence anyone's failure.
+    if (!OutcomeIsEvidence(row.outcome)) {
+      for (auto& [name, failed] : row.failures) failed = false;
     }
     if (row.outcome == "diverged") row.divergence = result.value("divergence", std::string("non_finite"));
   } catch (const nlohmann::json::exception& error) {

@@ -32,7 +32,9 @@ struct FlightTableOptions {
 /// else min_clearance_m < floor), unsettled (any unsettled event). A
 /// diverged or infrastructure_error flight keeps its outcome and failures
 /// (counted in the rates) but every metric is NaN (left out of the
-/// distributions); `divergence` holds the reason of a diverged one.
+/// distributions); `divergence` holds the reason of a diverged one. A
+/// left_world flight (no evidence, OutcomeIsEvidence) has every metric NaN
+/// and no failure.
 /// @throws InputError naming `source` and the JSON path of a missing field.
 FlightRow FlightRowFromRecord(const nlohmann::json& record, const std::string& source,
                               const FlightTableOptions& options);

@@ -70,11 +70,19 @@ void EvaluateRate(const FlightTable& table, const std::string& variant, GateResu
   long failures = 0;
   long trials = 0;
   for (const FlightRow* row : table.RowsOf(variant)) {
+    if (!OutcomeIsEvidence(row->outcome)) continue;  // counted apart (EvaluateGates)
     ++trials;
     const auto found = row->failures.find(gate.metric);
     if (found != row->failures.end() && found->second) ++failures;
   }
   result->flights = trials;
+  if (trials == 0) {
+    result->verdict = Verdict::kInconclusive;
+    result->estimate = std::nan("");
+    result->bound = std::nan("");
+    result->detail = "no flight is evidence";
+    return;
+  }
   const double rate = static_cast<double>(failures) / static_cast<double>(trials);
   result->estimate = rate;
   const bool upper = gate.comparison == "<=";
@@ -287,6 +295,17 @@ std::vector<GateResult> EvaluateGates(const FlightTable& table, const std::vecto
         } else {
           EvaluateQuantile(values, QuantileLevel(gate.statistic), &result);
         }
+      }
+      // Flights that are no evidence keep the gate from passing; more
+      // flights of the same spec cannot decide it.
+      const long missing = MissingEvidence(table.RowsOf(variant));
+      if (missing > 0) {
+        if (result.verdict == Verdict::kPass) {
+          result.verdict = Verdict::kInconclusive;
+          result.flights_needed = 0;
+        }
+        result.detail = std::to_string(missing) + " flights left their world (no evidence; fix the spec's extent or track); " +
+                        result.detail;
       }
       results.push_back(result);
     }

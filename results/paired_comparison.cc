@@ -80,7 +80,11 @@ ComparisonReport ComparePaired(const std::vector<const FlightRow*>& baseline,
   std::vector<std::pair<const FlightRow*, const FlightRow*>> pairs;
   for (const FlightRow* row : candidate) {
     const auto found = baseline_by_flight.find(row->flight);
-    if (found != baseline_by_flight.end()) pairs.emplace_back(found->second, row);
+    // A pair with a flight that is no evidence (left its world) compares nothing.
+    if (found != baseline_by_flight.end() && OutcomeIsEvidence(found->second->outcome) &&
+        OutcomeIsEvidence(row->outcome)) {
+      pairs.emplace_back(found->second, row);
+    }
   }
   std::map<std::string, bool> metric_names;
   std::map<std::string, bool> failure_names;

@@ -127,6 +127,10 @@ const char* const kPageScript = R"JS(
   const stats = document.getElementById('statistics');
   Object.entries(data.statistics.variants).forEach(([variant, v]) => {
     stats.appendChild(el('h3', {}, variant + ' (' + v.flights + ' flights)'));
+    if (v.left_world) {
+      stats.appendChild(el('p', {class: 'note', 'data-left-world': String(v.left_world)}, v.left_world +
+          ' flights left their world (outcome left_world): no evidence, in no statistic, failure rate or gate below.'));
+    }
     const q = (m, i) => m.quantiles[i] ? fmt(m.quantiles[i].value) + ' [' + fmt(m.quantiles[i].lower) + ', ' + fmt(m.quantiles[i].upper) + ']' : '\u2013';
     table(stats, ['metric', '', 'n', 'mean', 'sd', 'p1 [CI]', 'p5 [CI]', 'p50 [CI]', 'p95 [CI]', 'p99 [CI]'],
           Object.entries(v.metrics).map(([name, m]) => [name, '', m.count, fmt(m.mean), fmt(m.sd), q(m, 0), q(m, 1), q(m, 2), q(m, 3), q(m, 4)]));

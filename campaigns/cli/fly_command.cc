@@ -16,6 +16,11 @@ namespace {
 void PrintHumanSummary(const nlohmann::json& summary, std::ostream& out) {
   out << "outcome: " << summary["outcome"].get<std::string>() << "  flown: " << summary["flown_s"] << " s"
       << "  min clearance: " << summary["min_clearance_m"] << " m\n";
+  if (summary.contains("left_world")) {
+    const nlohmann::json& world_exit = summary["left_world"];
+    out << "  left the world's flyable region at t=" << world_exit["t_s"] << " s, position " << world_exit["position_m"]
+        << " m: no evidence past it (enlarge the world's x_range_m / y_range_m or shorten the track)\n";
+  }
   for (const nlohmann::json& event : summary["events"]) {
     out << "  " << event["kind"].get<std::string>() << " at t=" << event["t_s"] << " s, x=" << event["x_m"]
         << " m: adjustment " << (event["settled"].get<bool>() ? event["adjustment_time_s"].dump() + " s" : "unsettled")

@@ -47,7 +47,7 @@ AdjustmentRange FlyVariant(const campaigns::CampaignSpec& spec, const std::strin
   for (int k = 0; k < flights; ++k) {
     const campaigns::FlightSummary summary =
         campaigns::FlyFlight(variant->scenario, {spec.seed, static_cast<std::uint64_t>(k)});
-    if (summary.outcome == "crashed") ++range.crashed;
+    if (summary.outcome == campaigns::FlightOutcome::kCrashed) ++range.crashed;
     range.min_clearance_m = std::min(range.min_clearance_m, summary.metrics.min_clearance_m);
     for (const auto& event : summary.metrics.events) {
       ++range.events;

@@ -67,14 +67,17 @@ int RunCommand(const std::vector<std::string>& arguments) {
   if (options.dry_run) {
     std::cout << "campaign " << spec.name << ": dry run, drawn parameters of " << run.flights_per_variant
               << " flights in " << *out << "/parameters.csv (" << run.invalid_parameter_sets
-              << " flight/variant pairs with an invalid drawn scenario)\n";
+              << " flight/variant pairs with an invalid drawn scenario, " << run.leaving_tracks
+              << " whose track leaves the world)\n";
+    if (!run.leaving_tracks_warning.empty()) std::cout << run.leaving_tracks_warning << "\n";
     return 0;
   }
   std::cout << "campaign " << spec.name << ": " << run.flights_flown << " flights flown";
   if (run.flights_resumed > 0) std::cout << ", " << run.flights_resumed << " kept from before";
   std::cout << " (" << run.variants << " variants x " << run.flights_per_variant << " flights";
   if (options.shard.count > 1) std::cout << ", shard " << options.shard.index << "/" << options.shard.count;
-  std::cout << "), " << run.crashed << " crashed, " << run.diverged << " diverged, " << run.infrastructure_errors
+  std::cout << "), " << run.crashed << " crashed, " << run.diverged << " diverged, " << run.left_world
+            << " left the world, " << run.infrastructure_errors
             << " infrastructure errors\n";
   if (run.interrupted) {
     std::cout << "interrupted: finished flights are kept; continue with: ridgeline run " << spec_path << " --out "

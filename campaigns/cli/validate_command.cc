@@ -4,6 +4,7 @@
 
 #include "campaigns/campaign_spec.h"
 #include "campaigns/cli/command_line.h"
+#include "campaigns/world_extent.h"
 
 namespace ridgeline::cli {
 
@@ -23,17 +24,21 @@ int ValidateCommand(const std::vector<std::string>& arguments) {
     std::cout << ")";
   }
   std::cout << "\n";
-  // Drawn scenarios that break a range check are flown as infrastructure errors; warn about them.
+  // Drawn scenarios that break a range check are flown as infrastructure
+  // errors, tracks that leave the world end as left_world; warn about both.
+  // Without dispersions every flight of a variant flies flight 0's track.
   int invalid = 0;
   std::string first;
-  if (!spec.dispersions.empty()) {
-    for (int flight = 0; flight < spec.flights; ++flight) {
-      const nlohmann::json parameters = campaigns::DrawParameters(spec, flight);
-      for (const campaigns::VariantSpec& variant : spec.variants) {
-        const campaigns::FlightSetup setup = campaigns::PrepareFlight(spec, variant, flight, parameters);
-        if (!setup.problems.empty()) {
-          if (invalid++ == 0) first = setup.problems.front();
-        }
+  campaigns::LeavingTracks leaving;
+  const int drawn_flights = spec.dispersions.empty() ? 1 : spec.flights;
+  for (int flight = 0; flight < drawn_flights; ++flight) {
+    const nlohmann::json parameters = campaigns::DrawParameters(spec, flight);
+    for (const campaigns::VariantSpec& variant : spec.variants) {
+      const campaigns::FlightSetup setup = campaigns::PrepareFlight(spec, variant, flight, parameters);
+      if (!setup.problems.empty()) {
+        if (invalid++ == 0) first = setup.problems.front();
+      } else {
+        leaving.Check(flight, spec.dispersions.empty() ? spec.flights - 1 : flight, variant.name, setup.scenario);
       }
     }
   }
@@ -41,6 +46,7 @@ int ValidateCommand(const std::vector<std::string>& arguments) {
     std::cout << "warning: " << invalid << " drawn (flight, variant) scenarios are invalid and would be recorded as "
               << "infrastructure errors; first: " << first << "\n";
   }
+  if (leaving.count() > 0) std::cout << leaving.Warning(spec_path) << "\n";
   return 0;
 }
 

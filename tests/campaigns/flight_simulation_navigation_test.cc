@@ -35,7 +35,7 @@ EdgeFigures FlyEdges(const std::string& variant) {
     results::FlightTrace trace;
     const FlightSummary summary = FlyFlight(CartonBox().FindVariant(variant)->scenario,
                                             FlightSeed{CartonBox().seed, static_cast<std::uint64_t>(flight)}, &trace);
-    figures.crashes += summary.outcome == "crashed" ? 1 : 0;
+    figures.crashes += summary.outcome == FlightOutcome::kCrashed ? 1 : 0;
     figures.terrain_resets += summary.terrain_resets;
     for (const results::TerrainStepEvent& event : summary.metrics.events) {
       ++figures.events;
@@ -103,7 +103,7 @@ FaultFigures FlyWithFaults(const std::string& variant, bool faults) {
   for (int flight = 0; flight < kFlights; ++flight) {
     const FlightSummary summary =
         FlyFlight(scenario, FlightSeed{CartonBox().seed, static_cast<std::uint64_t>(flight)});
-    figures.crashes += summary.outcome == "crashed" ? 1 : 0;
+    figures.crashes += summary.outcome == FlightOutcome::kCrashed ? 1 : 0;
     figures.min_clearance_m = std::min(figures.min_clearance_m, summary.metrics.min_clearance_m);
     figures.max_tracking_error_m = std::max(figures.max_tracking_error_m, summary.metrics.max_tracking_error_m);
     figures.max_rms_tracking_error_m = std::max(figures.max_rms_tracking_error_m, summary.metrics.rms_tracking_error_m);

@@ -36,7 +36,7 @@ TEST(FlightSimulationTest, GivenNoiseOffWhenHoveringTenSecondsUnderEitherControl
     ASSERT_TRUE(scenario.Validate().empty());
     results::FlightTrace trace;
     const FlightSummary summary = FlyFlight(scenario, FlightSeed{1, 0}, &trace);
-    EXPECT_EQ(summary.outcome, "completed");
+    EXPECT_EQ(summary.outcome, FlightOutcome::kCompleted);
     double worst = 0.0;
     for (const auto& sample : trace) worst = std::max(worst, std::abs(sample.clearance_m - 1.9));
     EXPECT_LT(worst, 1e-3) << controller;
@@ -67,7 +67,7 @@ CartonResults FlyCarton(const CampaignSpec& spec, const std::string& variant) {
   for (int flight = 0; flight < spec.flights; ++flight) {
     const FlightSummary summary =
         FlyFlight(spec.FindVariant(variant)->scenario, FlightSeed{spec.seed, static_cast<std::uint64_t>(flight)});
-    results.crashes += summary.outcome == "crashed";
+    results.crashes += summary.outcome == FlightOutcome::kCrashed;
     results.min_clearance = std::min(results.min_clearance, summary.metrics.min_clearance_m);
     for (const auto& event : summary.metrics.events) {
       ++results.events;

@@ -76,8 +76,8 @@ TEST(VehicleSpecTest, GivenCrosswindGustAndDragWhenFlyingThenTheVehicleIsBlownDo
   results::FlightTrace calm_trace, gusty_trace;
   const FlightSummary calm_summary = FlyFlight(calm.variants[0].scenario, FlightSeed{1, 0}, &calm_trace);
   const FlightSummary gusty_summary = FlyFlight(gusty.variants[0].scenario, FlightSeed{1, 0}, &gusty_trace);
-  EXPECT_EQ(calm_summary.outcome, "completed");
-  EXPECT_EQ(gusty_summary.outcome, "completed");
+  EXPECT_EQ(calm_summary.outcome, FlightOutcome::kCompleted);
+  EXPECT_EQ(gusty_summary.outcome, FlightOutcome::kCompleted);
   double push = 0.0;
   for (std::size_t k = 0; k < gusty_trace.size(); ++k) {
     push = std::max(push, gusty_trace[k].position_m[1] - calm_trace[k].position_m[1]);

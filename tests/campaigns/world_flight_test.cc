@@ -30,7 +30,7 @@ TEST(WorldFlightTest, GivenRollingTerrainPerFlightThenFlightsSeeDifferentGroundA
   for (std::uint64_t flight = 0; flight < 2; ++flight) {
     results::FlightTrace trace;
     const FlightSummary summary = FlyFlight(scenario, FlightSeed{3, flight}, &trace);
-    EXPECT_EQ(summary.outcome, "completed") << flight;
+    EXPECT_EQ(summary.outcome, FlightOutcome::kCompleted) << flight;
     // Given ground that undulates by decimetres, the clearance stays near 1.9 m.
     double lowest = 1e9;
     double terrain_low = 1e9;

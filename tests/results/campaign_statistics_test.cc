@@ -45,5 +45,29 @@ TEST(CampaignStatisticsTest, GivenADispersedParameterThenMetricsAreBinnedAgainst
   EXPECT_TRUE(json["variants"]["v"]["metrics"]["adjustment_time_s"]["quantiles"][4]["upper"].is_null());  // p99 of 10: unbounded
 }
 
+TEST(CampaignStatisticsTest, FlightsThatLeftTheirWorldAreCountedApartAndInNoRate) {
+  FlightTable table;
+  table.campaign = "c";
+  table.variants = {"v"};
+  for (int k = 0; k < 10; ++k) {
+    FlightRow row;
+    row.variant = "v";
+    row.flight = k;
+    row.outcome = k < 3 ? "left_world" : "completed";
+    row.metrics["min_clearance_m"] = k < 3 ? std::nan("") : 1.0 + 0.1 * k;
+    row.failures["crash"] = k == 9;
+    table.rows.push_back(row);
+  }
+  const CampaignStatistics statistics = ComputeCampaignStatistics(table, 0.95, 0.95, 5);
+  const VariantStatistics& variant = statistics.variants.at(0);
+  EXPECT_EQ(variant.flights, 10);
+  EXPECT_EQ(variant.left_world, 3);
+  ASSERT_EQ(variant.rates.size(), 1u);
+  EXPECT_EQ(variant.rates[0].failures, 1);
+  EXPECT_EQ(variant.rates[0].trials, 7);
+  EXPECT_NEAR(variant.rates[0].upper_bound, ClopperPearsonUpper(1, 7, 0.95), 1e-15);
+  EXPECT_EQ(ToJson(statistics)["variants"]["v"]["left_world"], 3);
+}
+
 }  // namespace
 }  // namespace ridgeline::results

@@ -144,5 +144,20 @@ TEST(FlightTableLoaderTest, GivenARecordCopiedUnderAnotherIndexWhenLoadedThenItI
   EXPECT_NE(message.find("/flight: 0"), std::string::npos) << message;
 }
 
+TEST(FlightTableLoaderTest, AFlightThatLeftItsWorldIsNoEvidence) {
+  nlohmann::json result = Result(0.4, "left_world", nlohmann::json::array());
+  result["time_below_floor_s"] = 0.3;
+  result["left_world"] = {{"t_s", 7.7}, {"position_m", {11.5, 0.0, 1.9}}};
+  const nlohmann::json record = {{"variant", "a"}, {"flight", 0}, {"seed", 1}, {"result", result}};
+  const FlightRow row = FlightRowFromRecord(record, "r.json", {});
+  EXPECT_EQ(row.outcome, "left_world");
+  EXPECT_FALSE(OutcomeIsEvidence(row.outcome));
+  EXPECT_TRUE(std::isnan(row.metrics.at("min_clearance_m")));
+  EXPECT_TRUE(std::isnan(row.metrics.at("time_below_floor_s")));
+  for (const auto& [name, failed] : row.failures) EXPECT_FALSE(failed) << name;
+  EXPECT_TRUE(row.failures.contains("floor_breach"));
+  for (const char* outcome : {"completed", "crashed", "diverged"}) EXPECT_TRUE(OutcomeIsEvidence(outcome)) << outcome;
+}
+
 }  // namespace
 }  // namespace ridgeline::results

@@ -109,5 +109,41 @@ TEST(GatesTest, BadGatesAreRefusedWithTheirJsonPath) {
                InputError);
 }
 
+/// `table` plus `count` flights of variant "v" that left their world.
+FlightTable WithLeftWorld(FlightTable table, long count) {
+  for (long k = 0; k < count; ++k) {
+    FlightRow row;
+    row.variant = "v";
+    row.flight = static_cast<long>(table.rows.size());
+    row.outcome = "left_world";
+    row.metrics["error_m"] = std::nan("");
+    row.failures["crash"] = true;  // even if marked, no evidence is nobody's failure
+    table.rows.push_back(row);
+  }
+  return table;
+}
+
+TEST(GatesTest, GivenFlightsThatLeftTheirWorldThenAGateThatWouldPassIsInconclusiveAndTheyAreNoFailures) {
+  const auto gates = Gates(R"([
+      {"metric": "crash", "statistic": "rate", "comparison": "<=", "threshold": 0.05, "confidence": 0.95},
+      {"metric": "error_m", "statistic": "p95", "comparison": "<=", "threshold": 1.0}])");
+  const auto results = EvaluateGates(WithLeftWorld(Table(59, 0), 3), gates);
+  ASSERT_EQ(results.size(), 2u);
+  for (const GateResult& result : results) {
+    EXPECT_EQ(result.verdict, Verdict::kInconclusive) << result.detail;
+    EXPECT_EQ(result.flights, 59);
+    EXPECT_EQ(result.flights_needed, 0);  // more flights of the same spec cannot decide it
+    EXPECT_EQ(result.detail.rfind("3 flights left their world", 0), 0u) << result.detail;
+  }
+  // The bound is that of the 59 flights in their world: 0 of 59 crashed.
+  EXPECT_EQ(results[0].estimate, 0.0);
+  EXPECT_NEAR(results[0].bound, 1.0 - std::pow(0.05, 1.0 / 59.0), 1e-12);
+  EXPECT_EQ(GateExitCode(results), 2);
+  // Failing evidence still fails.
+  const auto failing = EvaluateGates(WithLeftWorld(Table(59, 5), 3), gates);
+  EXPECT_EQ(failing[0].verdict, Verdict::kFail);
+  EXPECT_NEAR(failing[0].estimate, 5.0 / 59.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace ridgeline::results

@@ -111,5 +111,21 @@ TEST(PairedComparisonTest, CampaignsWithDifferentSeedsOrSpecsAreRefused) {
   EXPECT_EQ(CompareCampaigns(a, b).size(), 1u);
 }
 
+TEST(PairedComparisonTest, APairWithAFlightThatLeftItsWorldComparesNothing) {
+  // Flights 1 and 3 of the candidate left their world: of 5 pairs, 3 remain,
+  // and the candidate's marked crash on flight 3 is nobody's failure.
+  auto rows_a = Rows("a", {1.0, 2.0, 3.0, 4.0, 5.0}, std::vector<bool>(5, false));
+  auto rows_b = Rows("b", {1.5, 2.5, 3.5, 4.5, 5.5}, {false, false, false, true, false});
+  rows_b[1].outcome = "left_world";
+  rows_b[3].outcome = "left_world";
+  const ComparisonReport report = ComparePaired(Pointers(rows_a), Pointers(rows_b), "a", "b", 1);
+  ASSERT_EQ(report.metrics.size(), 1u);
+  EXPECT_EQ(report.metrics[0].pairs, 3);
+  EXPECT_DOUBLE_EQ(report.metrics[0].mean_difference, 0.5);
+  ASSERT_EQ(report.failures.size(), 1u);
+  EXPECT_EQ(report.failures[0].both_pass, 3);
+  EXPECT_EQ(report.failures[0].candidate_only, 0);
+}
+
 }  // namespace
 }  // namespace ridgeline::results
