@@ -26,6 +26,7 @@
 
 #include "campaigns/scenario_spec.h"
 #include "results/flight_metrics.h"
+#include "results/flight_outcome.h"
 #include "results/flight_trace.h"
 #include "world/collision_world.h"
 #include "world/occupancy_map.h"
@@ -38,14 +39,25 @@ struct CrashInfo {
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  ///< Centre of mass then, world ENU [m].
 };
 
+/// Where and when a flight ended by leaving its world's flyable region
+/// (campaigns/world_extent.h).
+struct WorldExitInfo {
+  double time_s = 0.0;                ///< Simulation time of the first sample outside [s].
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  ///< Centre of mass then, world ENU [m].
+};
+
+/// How a flight ended (results/flight_outcome.h; a flight never ends as
+/// kInfrastructureError here: that is the runner's record of a flight that
+/// did not fly).
+using results::FlightOutcome;
+
 /// Outcome and metrics of one flight (Ceres-Summary style).
 struct FlightSummary {
-  /// "completed" (flew its duration), "crashed" (touched the world) or
-  /// "diverged" (campaigns/divergence_monitor.h; reason in `divergence`).
-  std::string outcome = "completed";
+  FlightOutcome outcome = FlightOutcome::kCompleted;
   std::string divergence;                ///< Why it diverged: non_finite | motor_runaway | angular_rate | tilt; "" otherwise.
   double flown_s = 0.0;                  ///< Simulated time actually flown [s].
-  std::optional<CrashInfo> crash;        ///< Set when outcome == "crashed".
+  std::optional<CrashInfo> crash;        ///< Set when outcome is kCrashed.
+  std::optional<WorldExitInfo> world_exit;  ///< Set when outcome is kLeftWorld.
   results::FlightMetrics metrics;        ///< Metrics of the flown trace.
   long range_samples_fused = 0;          ///< Range differentials fused by the estimator.
   long range_samples_rejected = 0;       ///< Range differentials gated out.

@@ -6,11 +6,12 @@
 namespace ridgeline::results {
 namespace {
 
-constexpr std::array<std::pair<FlightOutcome, const char*>, 4> kNames = {{
+constexpr std::array<std::pair<FlightOutcome, const char*>, 5> kNames = {{
     {FlightOutcome::kCompleted, "completed"},
     {FlightOutcome::kCrashed, "crashed"},
     {FlightOutcome::kDiverged, "diverged"},
     {FlightOutcome::kInfrastructureError, "infrastructure_error"},
+    {FlightOutcome::kLeftWorld, "left_world"},
 }};
 
 }  // namespace
@@ -36,6 +37,7 @@ bool IsEvidence(FlightOutcome outcome) {
     case FlightOutcome::kDiverged:
       return true;
     case FlightOutcome::kInfrastructureError:
+    case FlightOutcome::kLeftWorld:
       return false;
   }
   return false;

@@ -15,6 +15,8 @@ enum class FlightOutcome {
   kCrashed,              ///< Hit the world: the controller's failure.
   kDiverged,             ///< Its state left the physical envelope: the controller's failure.
   kInfrastructureError,  ///< Did not fly (the simulation threw or timed out): no evidence.
+  kLeftWorld,            ///< Left its world's flyable region (campaigns/world_extent.h): no evidence past it, and
+                         ///< leaving is the spec's doing, not the controller's.
 };
 
 /// The record's name of `outcome` ("completed", "crashed", ...).

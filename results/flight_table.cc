@@ -8,6 +8,11 @@
 
 namespace ridgeline::results {
 
+long MissingEvidence(const std::vector<const FlightRow*>& rows) {
+  return static_cast<long>(
+      std::count_if(rows.begin(), rows.end(), [](const FlightRow* row) { return !IsEvidence(row->outcome); }));
+}
+
 std::vector<const FlightRow*> FlightTable::RowsOf(const std::string& variant) const {
   std::vector<const FlightRow*> selected;
   for (const FlightRow& row : rows) {

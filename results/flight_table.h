@@ -31,6 +31,9 @@ struct FlightRow {
   std::map<std::string, bool> failures;      ///< Failure mode -> occurred ("crash", "floor_breach", ...).
 };
 
+/// Rows of `rows` whose outcome is no evidence (results/flight_outcome.h IsEvidence).
+long MissingEvidence(const std::vector<const FlightRow*>& rows);
+
 /// All flights of a campaign.
 struct FlightTable {
   std::string campaign;               ///< Campaign name.

@@ -158,6 +158,10 @@ FlightRow FlightRowFromRecord(const nlohmann::json& record, const std::string& s
     if (row.outcome == "diverged" || !IsEvidence(row.outcome)) {
       for (auto& [name, value] : row.metrics) value = kNaN;
     }
+    // Nor is a flight that is no evidence anyone's failure.
+    if (!IsEvidence(row.outcome)) {
+      for (auto& [name, failed] : row.failures) failed = false;
+    }
     if (row.outcome == "diverged") row.divergence = result.value("divergence", std::string("non_finite"));
   } catch (const nlohmann::json::exception& error) {
     throw InputError(source + ": malformed flight record (" + error.what() + ")");

@@ -71,7 +71,7 @@ void EvaluateRate(const FlightTable& table, const std::string& variant, GateResu
   long failures = 0;
   long trials = 0;
   for (const FlightRow* row : table.RowsOf(variant)) {
-    if (!IsEvidence(row->outcome)) continue;
+    if (!IsEvidence(row->outcome)) continue;  // counted apart (EvaluateGates)
     ++trials;
     const auto found = row->failures.find(gate.metric);
     if (found != row->failures.end() && found->second) ++failures;
@@ -81,7 +81,7 @@ void EvaluateRate(const FlightTable& table, const std::string& variant, GateResu
     result->verdict = Verdict::kInconclusive;
     result->estimate = std::nan("");
     result->bound = std::nan("");
-    result->detail = "no flight flew";
+    result->detail = "no flight is evidence";
     return;
   }
   const double rate = static_cast<double>(failures) / static_cast<double>(trials);
@@ -158,18 +158,36 @@ void EvaluateMean(const std::vector<double>& values, std::uint64_t seed, GateRes
   }
 }
 
-/// A pass needs every declared flight to be evidence.
-void DecideOnMissingEvidence(long not_flown, GateResult* result) {
-  result->not_flown = not_flown;
-  if (not_flown == 0) return;
-  const long declared = result->flights + not_flown;
-  result->detail = std::to_string(not_flown) + " of " + std::to_string(declared) +
-                   " declared flights did not fly (no evidence); " + result->detail;
+long LeftWorld(const std::vector<const FlightRow*>& rows) {
+  return static_cast<long>(std::count_if(rows.begin(), rows.end(), [](const FlightRow* row) {
+    return row->outcome == OutcomeName(FlightOutcome::kLeftWorld);
+  }));
+}
+
+/// A pass needs every declared flight to be evidence. `not_evidence` counts
+/// the declared flights that are not (not flown, missing or left their
+/// world), `left_world` those of them that left their world: more flights of
+/// the same spec cannot replace those, so no flights-needed figure then.
+void DecideOnMissingEvidence(long not_evidence, long left_world, GateResult* result) {
+  result->not_flown = not_evidence;
+  result->left_world = left_world;
+  if (not_evidence == 0) return;
+  const long declared = result->flights + not_evidence;
+  const long not_flown = not_evidence - left_world;
+  std::string prefix;
+  if (left_world > 0) {
+    prefix += std::to_string(left_world) + " flights left their world (no evidence; fix the spec's extent or track); ";
+  }
+  if (not_flown > 0) {
+    prefix += std::to_string(not_flown) + " of " + std::to_string(declared) +
+              " declared flights did not fly (no evidence); ";
+  }
+  result->detail = prefix + result->detail;
   if (result->verdict == Verdict::kPass) {
     result->verdict = Verdict::kInconclusive;
-    result->flights_needed = declared;
+    result->flights_needed = left_world > 0 ? 0 : declared;
   } else if (result->verdict == Verdict::kInconclusive && result->flights_needed > 0) {
-    result->flights_needed = std::max(result->flights_needed, declared);
+    result->flights_needed = left_world > 0 ? 0 : std::max(result->flights_needed, declared);
   }
 }
 
@@ -179,8 +197,15 @@ std::string NotFlownLines(const std::vector<GateResult>& results, const char* pr
   std::set<std::string> seen;
   for (const GateResult& result : results) {
     if (result.not_flown == 0 || !seen.insert(result.variant).second) continue;
-    lines += std::string(prefix) + "variant " + result.variant + ": " + std::to_string(result.not_flown) +
-             " declared flights did not fly (no evidence); no gate on it can pass\n";
+    const long not_flown = result.not_flown - result.left_world;
+    if (not_flown > 0) {
+      lines += std::string(prefix) + "variant " + result.variant + ": " + std::to_string(not_flown) +
+               " declared flights did not fly (no evidence); no gate on it can pass\n";
+    }
+    if (result.left_world > 0) {
+      lines += std::string(prefix) + "variant " + result.variant + ": " + std::to_string(result.left_world) +
+               " flights left their world (no evidence); no gate on it can pass\n";
+    }
   }
   return lines;
 }
@@ -324,7 +349,7 @@ std::vector<GateResult> EvaluateGates(const FlightTable& table, const std::vecto
           EvaluateQuantile(values, QuantileLevel(gate.statistic), &result);
         }
       }
-      DecideOnMissingEvidence(table.NotFlown(variant), &result);
+      DecideOnMissingEvidence(table.NotFlown(variant), LeftWorld(table.RowsOf(variant)), &result);
       results.push_back(result);
     }
   }

@@ -42,6 +42,7 @@ struct GateResult {
   long flights = 0;             ///< Flights used (finite values).
   long flights_needed = 0;      ///< For INCONCLUSIVE: flights that would decide it; else 0.
   long not_flown = 0;           ///< Declared flights of the variant that are no evidence (FlightTable::NotFlown).
+  long left_world = 0;          ///< Of not_flown, the flights that left their world (outcome left_world).
   std::string detail;           ///< One-line explanation.
 };
 

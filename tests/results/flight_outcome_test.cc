@@ -13,7 +13,8 @@ TEST(FlightOutcomeTest, EveryOutcomeRoundTripsByNameAndOnlyFlownOnesAreEvidence)
   } kCases[] = {{FlightOutcome::kCompleted, "completed", true},
                 {FlightOutcome::kCrashed, "crashed", true},
                 {FlightOutcome::kDiverged, "diverged", true},
-                {FlightOutcome::kInfrastructureError, "infrastructure_error", false}};
+                {FlightOutcome::kInfrastructureError, "infrastructure_error", false},
+                {FlightOutcome::kLeftWorld, "left_world", false}};
   for (const auto& expected : kCases) {
     EXPECT_STREQ(OutcomeName(expected.outcome), expected.name);
     ASSERT_EQ(ParseFlightOutcome(expected.name), expected.outcome) << expected.name;
