@@ -65,7 +65,7 @@ nlohmann::json MakeManifest(const CampaignSpec& spec, int flights, const std::ve
                             const ShardSpec& shard, bool dry_run) {
   nlohmann::json manifest;
   const nlohmann::json resolved = spec.ToResolvedJson();
-  manifest["format"] = "ridgeline-campaign-1";
+  manifest["format"] = "ridgeline-campaign-2";
   manifest["ridgeline_version"] = kVersion;
   manifest["git_revision"] = kGitRevision;
   manifest["campaign"] = spec.name;

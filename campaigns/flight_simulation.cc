@@ -238,7 +238,9 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed, co
     }
   }
 
-  summary.metrics = results::ComputeFlightMetrics(trace, mission.set_clearance_m, scenario.metrics);
+  summary.metrics = results::ComputeFlightMetrics(
+      trace, mission.set_clearance_m, scenario.metrics,
+      summary.crash ? results::TraceEnd::kContact : results::TraceEnd::kFlown);
   summary.range_samples_fused = estimator.status().range.fused_count;
   summary.range_samples_rejected = estimator.status().range.rejected_count;
   summary.estimator_name = estimator.name();

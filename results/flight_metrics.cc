@@ -9,6 +9,7 @@ namespace ridgeline::results {
 FieldErrors FlightMetricsConfig::Validate() const {
   FieldErrors errors;
   RequirePositive("step_threshold_m", step_threshold_m, &errors);
+  RequirePositive("step_distance_m", step_distance_m, &errors);
   RequirePositive("settle_band_m", settle_band_m, &errors);
   RequireNonNegative("settle_hold_s", settle_hold_s, &errors);
   RequireNonNegative("floor_clearance_m", floor_clearance_m, &errors);
@@ -18,24 +19,24 @@ FieldErrors FlightMetricsConfig::Validate() const {
 
 namespace {
 
-/// Fills settled / adjustment_time_s / overshoot_m for the event starting at
-/// sample `begin`, looking no further than sample `end` (exclusive).
-void AnalyseEvent(const FlightTrace& trace, std::size_t begin, std::size_t end, double set_clearance_m,
-                  const FlightMetricsConfig& config, TerrainStepEvent* event) {
+/// Fills settled / adjustment_time_s / overshoot_m / rise_time_s for the event
+/// starting at sample `begin`, looking no further than sample `end` (exclusive).
+void AnalyseEvent(const FlightTrace& trace, const std::vector<double>& clearance, std::size_t begin, std::size_t end,
+                  double set_clearance_m, const FlightMetricsConfig& config, TerrainStepEvent* event) {
   // A step up lowers the clearance, so the vehicle climbs: overshoot is clearance above the set value.
   const double direction = event->step_m > 0.0 ? 1.0 : -1.0;
   double overshoot = 0.0;
   for (std::size_t i = begin; i < end; ++i) {
-    overshoot = std::max(overshoot, direction * (trace[i].clearance_m - set_clearance_m));
+    overshoot = std::max(overshoot, direction * (clearance[i] - set_clearance_m));
   }
   event->overshoot_m = overshoot;
 
   // Rise time: 10% -> 90% recovery of the error present at the event.
-  const double initial_error = trace[begin].clearance_m - set_clearance_m;
+  const double initial_error = clearance[begin] - set_clearance_m;
   if (std::abs(initial_error) > config.settle_band_m) {
     std::optional<double> t10;
     for (std::size_t i = begin; i < end; ++i) {
-      const double recovered = 1.0 - (trace[i].clearance_m - set_clearance_m) / initial_error;
+      const double recovered = 1.0 - (clearance[i] - set_clearance_m) / initial_error;
       if (!t10 && recovered >= 0.1) t10 = trace[i].time_s;
       if (t10 && recovered >= 0.9) {
         event->rise_time_s = trace[i].time_s - *t10;
@@ -44,52 +45,99 @@ void AnalyseEvent(const FlightTrace& trace, std::size_t begin, std::size_t end, 
     }
   }
 
-  std::size_t window_start = end;  // start of the current in-band run, end = none
-  for (std::size_t i = begin; i < end; ++i) {
-    const bool in_band = std::abs(trace[i].clearance_m - set_clearance_m) <= config.settle_band_m;
-    if (!in_band) {
-      window_start = end;
-      continue;
-    }
-    if (window_start == end) window_start = i;
-    if (trace[i].time_s - trace[window_start].time_s >= config.settle_hold_s - 1e-9) {
-      event->settled = true;
-      event->adjustment_time_s = trace[window_start].time_s - event->time_s;
-      return;
+  // Settling: the last entry into the band, held to the end of the interval.
+  std::size_t settle = begin;
+  for (std::size_t i = end; i > begin; --i) {
+    if (std::abs(clearance[i - 1] - set_clearance_m) > config.settle_band_m) {
+      settle = i;
+      break;
     }
   }
+  if (settle < end && trace[end - 1].time_s - trace[settle].time_s >= config.settle_hold_s - 1e-9) {
+    event->settled = true;
+    event->adjustment_time_s = trace[settle].time_s - event->time_s;
+  }
+}
+
+struct EventSpan {
+  std::size_t first = 0;  ///< First sample whose windowed change exceeds the threshold.
+  std::size_t base = 0;   ///< Sample the change of `first` is measured from.
+  std::size_t last = 0;   ///< Last sample of the run.
+};
+
+/// Terrain-step events: runs of samples whose terrain change over the
+/// preceding step_distance_m of track, within the current strictly monotone
+/// stretch of the terrain profile, exceeds step_threshold_m with one sign.
+std::vector<EventSpan> FindSteps(const FlightTrace& trace, const FlightMetricsConfig& config) {
+  std::vector<EventSpan> spans;
+  std::vector<double> along(trace.size(), 0.0);
+  std::size_t stretch_start = 0;  // sample before the first change of the current monotone stretch
+  int stretch_sign = 0;
+  std::size_t base = 0;
+  int run_sign = 0;
+  for (std::size_t i = 1; i < trace.size(); ++i) {
+    along[i] = along[i - 1] + std::hypot(trace[i].position_m[0] - trace[i - 1].position_m[0],
+                                         trace[i].position_m[1] - trace[i - 1].position_m[1]);
+    const double difference = trace[i].terrain_height_m - trace[i - 1].terrain_height_m;
+    int sign = 0;
+    if (difference > 0.0) sign = 1;
+    if (difference < 0.0) sign = -1;
+    if (sign == 0 || sign != stretch_sign) {
+      stretch_sign = sign;
+      stretch_start = i - 1;
+    }
+    base = std::max(base, stretch_start);
+    while (base + 1 < i && along[i] - along[base + 1] >= config.step_distance_m) ++base;
+    const double change = sign == 0 ? 0.0 : trace[i].terrain_height_m - trace[base].terrain_height_m;
+    const int change_sign = std::abs(change) > config.step_threshold_m ? (change > 0.0 ? 1 : -1) : 0;
+    if (change_sign != 0 && change_sign == run_sign) {
+      spans.back().last = i;
+    } else if (change_sign != 0) {
+      spans.push_back({i, base, i});
+    }
+    run_sign = change_sign;
+  }
+  return spans;
 }
 
 }  // namespace
 
 FlightMetrics ComputeFlightMetrics(const FlightTrace& trace, double set_clearance_m,
-                                   const FlightMetricsConfig& config) {
+                                   const FlightMetricsConfig& config, TraceEnd end) {
   FlightMetrics metrics;
   if (trace.empty()) return metrics;
 
+  // Clearance as the metrics count it: the contact of a crash is clearance 0.
+  std::vector<double> clearance(trace.size());
+  for (std::size_t i = 0; i < trace.size(); ++i) clearance[i] = trace[i].clearance_m;
+  const bool contact = end == TraceEnd::kContact;
+  if (contact) clearance.back() = 0.0;
+
+  // Event e is analysed from its first sample up to where the terrain change
+  // of event e + 1 began (its base sample, included).
   std::vector<std::size_t> starts;
+  std::vector<std::size_t> change_begins;
+  for (const EventSpan& span : FindSteps(trace, config)) {
+    const TraceSample& sample = trace[span.first];
+    TerrainStepEvent event;
+    event.step_m = trace[span.last].terrain_height_m - trace[span.base].terrain_height_m;
+    event.kind = event.step_m > 0.0 ? "step_up" : "step_down";
+    event.time_s = sample.time_s;
+    event.x_m = sample.position_m[0];
+    metrics.events.push_back(event);
+    starts.push_back(span.first);
+    change_begins.push_back(span.base);
+  }
+
   metrics.min_clearance_m = std::numeric_limits<double>::infinity();
   double squared_error = 0.0;
   for (std::size_t i = 0; i < trace.size(); ++i) {
     const TraceSample& sample = trace[i];
-    metrics.min_clearance_m = std::min(metrics.min_clearance_m, sample.clearance_m);
-    const double error = sample.clearance_m - set_clearance_m;
+    metrics.min_clearance_m = std::min(metrics.min_clearance_m, clearance[i]);
+    const double error = clearance[i] - set_clearance_m;
     squared_error += error * error;
     metrics.max_tracking_error_m = std::max(metrics.max_tracking_error_m, std::abs(error));
-    if (i > 0) {
-      const double dt = sample.time_s - trace[i - 1].time_s;
-      if (sample.motor_saturated) metrics.motor_saturation_time_s += dt;
-      const double step = sample.terrain_height_m - trace[i - 1].terrain_height_m;
-      if (std::abs(step) > config.step_threshold_m) {
-        TerrainStepEvent event;
-        event.kind = step > 0.0 ? "step_up" : "step_down";
-        event.time_s = sample.time_s;
-        event.x_m = sample.position_m[0];
-        event.step_m = step;
-        metrics.events.push_back(event);
-        starts.push_back(i);
-      }
-    }
+    if (i > 0 && sample.motor_saturated) metrics.motor_saturation_time_s += sample.time_s - trace[i - 1].time_s;
   }
   metrics.rms_tracking_error_m = std::sqrt(squared_error / static_cast<double>(trace.size()));
 
@@ -100,14 +148,14 @@ FlightMetrics ComputeFlightMetrics(const FlightTrace& trace, double set_clearanc
   bool estimator_running = false;
   for (std::size_t i = 0; i < trace.size(); ++i) {
     const TraceSample& sample = trace[i];
-    absolute_errors.push_back(std::abs(sample.clearance_m - set_clearance_m));
-    if (i > 0 && sample.clearance_m < config.floor_clearance_m) {
+    absolute_errors.push_back(std::abs(clearance[i] - set_clearance_m));
+    if (i > 0 && clearance[i] < config.floor_clearance_m) {
       metrics.time_below_floor_s += sample.time_s - trace[i - 1].time_s;
     }
-    if (!std::isnan(sample.clearance_3d_m)) {
-      metrics.min_clearance_3d_m = std::isnan(metrics.min_clearance_3d_m)
-                                       ? sample.clearance_3d_m
-                                       : std::min(metrics.min_clearance_3d_m, sample.clearance_3d_m);
+    const double clearance_3d = contact && i + 1 == trace.size() ? 0.0 : sample.clearance_3d_m;
+    if (!std::isnan(clearance_3d)) {
+      metrics.min_clearance_3d_m =
+          std::isnan(metrics.min_clearance_3d_m) ? clearance_3d : std::min(metrics.min_clearance_3d_m, clearance_3d);
     }
     estimator_running = estimator_running || sample.range_valid;
     if (estimator_running && std::isfinite(sample.clearance_m)) {
@@ -131,8 +179,8 @@ FlightMetrics ComputeFlightMetrics(const FlightTrace& trace, double set_clearanc
   const double above_value = above == below ? below_value : *std::min_element(below_it + 1, absolute_errors.end());
   metrics.p95_tracking_error_m = below_value + (h - static_cast<double>(below)) * (above_value - below_value);
   for (std::size_t e = 0; e < metrics.events.size(); ++e) {
-    const std::size_t end = e + 1 < starts.size() ? starts[e + 1] : trace.size();
-    AnalyseEvent(trace, starts[e], end, set_clearance_m, config, &metrics.events[e]);
+    const std::size_t next = e + 1 < starts.size() ? std::max(starts[e] + 1, change_begins[e + 1] + 1) : trace.size();
+    AnalyseEvent(trace, clearance, starts[e], next, set_clearance_m, config, &metrics.events[e]);
   }
   return metrics;
 }

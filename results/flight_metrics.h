@@ -15,8 +15,13 @@ namespace ridgeline::results {
 /// Parameters of the metric definitions.
 struct FlightMetricsConfig {
   /// A change of the true terrain height under the vehicle larger than this
-  /// between consecutive samples is a terrain-step event [m].
+  /// within step_distance_m along the track is a terrain-step event [m].
   double step_threshold_m = 0.1;
+  /// Along-track (horizontal path) distance over which a terrain change is
+  /// measured [m]: a heightfield cliff is spread over one grid cell, so this
+  /// must be at least the cell (0.1 m by default, 0.2 m on the undulating
+  /// campaign) for the cliff to count as the step a box of the same height is.
+  double step_distance_m = 0.25;
   /// Settled means |clearance - set clearance| <= this band [m] (about 10% of
   /// the paper's 0.48 m carton, twice the Lidar-Lite's accuracy).
   double settle_band_m = 0.05;
@@ -34,6 +39,7 @@ struct FlightMetricsConfig {
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
     visitor.Optional("step_threshold_m", step_threshold_m);
+    visitor.Optional("step_distance_m", step_distance_m);
     visitor.Optional("settle_band_m", settle_band_m);
     visitor.Optional("settle_hold_s", settle_hold_s);
     visitor.Optional("floor_clearance_m", floor_clearance_m);
@@ -45,12 +51,14 @@ struct FlightMetricsConfig {
 /// One terrain step under the track.
 struct TerrainStepEvent {
   std::string kind;             ///< "step_up" (terrain rises) or "step_down".
-  double time_s = 0.0;          ///< When the true terrain under the vehicle stepped [s].
+  double time_s = 0.0;          ///< First sample at which the terrain change exceeded the threshold [s].
   double x_m = 0.0;             ///< Vehicle x at that time, world [m].
-  double step_m = 0.0;          ///< Signed terrain change [m] (> 0 up).
-  bool settled = false;         ///< Settled before the next event or the end of the flight.
-  /// Adjustment time: from time_s to the start of the first settle_hold_s
-  /// window inside the band [s]; empty when not settled.
+  double step_m = 0.0;          ///< Signed terrain change over the whole event [m] (> 0 up).
+  /// The clearance entered the band for the last time before the next event
+  /// (or the end of the flight) and stayed in it for at least settle_hold_s.
+  bool settled = false;
+  /// Adjustment time: from time_s to that last entry into the band [s];
+  /// empty when not settled.
   std::optional<double> adjustment_time_s;
   double overshoot_m = 0.0;     ///< Largest excursion past the set clearance in the step's direction [m], >= 0.
   /// Rise time: from 10% to 90% recovery of the tracking error at time_s
@@ -76,9 +84,18 @@ struct FlightMetrics {
   double min_clearance_3d_m = std::numeric_limits<double>::quiet_NaN();
 };
 
+/// How a trace ends.
+enum class TraceEnd {
+  kFlown,    ///< The flight flew its duration, or stopped without touching anything.
+  kContact,  ///< The last sample is the first contact with the world (a crash).
+};
+
 /// Computes the metrics of `trace` flown at set clearance `set_clearance_m`.
 /// `trace` must be in time order with a fixed step; an empty trace gives zeros.
+/// With TraceEnd::kContact the last sample counts with vertical and 3D
+/// clearance 0 in every clearance and tracking-error metric (the vehicle
+/// touched the world there), so a crashed flight's minimum clearances are 0.
 FlightMetrics ComputeFlightMetrics(const FlightTrace& trace, double set_clearance_m,
-                                   const FlightMetricsConfig& config);
+                                   const FlightMetricsConfig& config, TraceEnd end = TraceEnd::kFlown);
 
 }  // namespace ridgeline::results

@@ -1,13 +1,14 @@
 #include "results/gates.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <set>
 #include <sstream>
 
 #include "results/campaign_statistics.h"
+#include "results/number_format.h"
 #include "results/statistics.h"
 
 namespace ridgeline::results {
@@ -16,13 +17,7 @@ namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr long kMaxFlightsNeeded = 100'000'000;
 
-std::string Format(double value) {
-  if (std::isnan(value)) return "-";
-  if (std::isinf(value)) return value > 0 ? "+inf" : "-inf";
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.4g", value);
-  return buffer;
-}
+std::string Format(double value) { return FormatNumber(value); }
 
 /// Quantile level of "pNN[.N]" in (0, 1), or NaN when `statistic` is not one.
 double QuantileLevel(const std::string& statistic) {
@@ -328,16 +323,28 @@ std::string XmlEscape(const std::string& text) {
 }  // namespace
 
 std::string GatesTable(const std::vector<GateResult>& results) {
-  std::ostringstream out;
-  char line[512];
-  std::snprintf(line, sizeof(line), "%-13s %-12s %-40s %10s %10s %7s %7s\n", "verdict", "variant", "gate",
-                "estimate", "bound", "flights", "needed");
-  out << line;
+  // Columns as wide as their longest cell: text left-aligned, numbers right-aligned.
+  const std::array<bool, 7> right_aligned{false, false, false, true, true, true, true};
+  std::vector<std::array<std::string, 7>> rows;
+  rows.push_back({"verdict", "variant", "gate", "estimate", "bound", "flights", "needed"});
   for (const GateResult& result : results) {
-    std::snprintf(line, sizeof(line), "%-13s %-12s %-40s %10s %10s %7ld %7s\n", VerdictName(result.verdict),
-                  result.variant.c_str(), Requirement(result).c_str(), Format(result.estimate).c_str(),
-                  Format(result.bound).c_str(), result.flights, Needed(result).c_str());
-    out << line;
+    rows.push_back({VerdictName(result.verdict), result.variant, Requirement(result), Format(result.estimate),
+                    Format(result.bound), std::to_string(result.flights), Needed(result)});
+  }
+  std::array<std::size_t, 7> widths{};
+  for (const auto& row : rows) {
+    for (std::size_t c = 0; c < row.size(); ++c) widths[c] = std::max(widths[c], row[c].size());
+  }
+  std::ostringstream out;
+  for (const auto& row : rows) {
+    std::string line;
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      const std::string padding(widths[c] - row[c].size(), ' ');
+      if (c > 0) line += ' ';
+      line += right_aligned[c] ? padding + row[c] : row[c] + padding;
+    }
+    line.erase(line.find_last_not_of(' ') + 1);
+    out << line << "\n";
   }
   return out.str();
 }

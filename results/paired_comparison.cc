@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <map>
 #include <sstream>
 
 #include "results/campaign_statistics.h"
+#include "results/number_format.h"
 
 namespace ridgeline::results {
 
@@ -197,12 +197,7 @@ nlohmann::json ToJson(const std::vector<ComparisonReport>& reports) {
 }
 
 namespace {
-std::string Format(double value) {
-  if (!std::isfinite(value)) return "-";
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.4g", value);
-  return buffer;
-}
+std::string Format(double value) { return std::isfinite(value) ? FormatNumber(value) : "-"; }
 }  // namespace
 
 std::string ToMarkdown(const std::vector<ComparisonReport>& reports) {

@@ -9,17 +9,24 @@
 #include "campaigns/cli/command_line.h"
 #include "campaigns/cli/output_guard.h"
 #include "campaigns/flight_simulation.h"
+#include "results/number_format.h"
 
 namespace ridgeline::cli {
 namespace {
 
+/// A JSON number rounded for reading; "-" when it is null (no value).
+std::string Number(const nlohmann::json& value) {
+  return value.is_number() ? results::FormatDecimals(value.get<double>()) : "-";
+}
+
 void PrintHumanSummary(const nlohmann::json& summary, std::ostream& out) {
-  out << "outcome: " << summary["outcome"].get<std::string>() << "  flown: " << summary["flown_s"] << " s"
-      << "  min clearance: " << summary["min_clearance_m"] << " m\n";
+  out << "outcome: " << summary["outcome"].get<std::string>() << "  flown: " << Number(summary["flown_s"]) << " s"
+      << "  min clearance: " << Number(summary["min_clearance_m"]) << " m\n";
   for (const nlohmann::json& event : summary["events"]) {
-    out << "  " << event["kind"].get<std::string>() << " at t=" << event["t_s"] << " s, x=" << event["x_m"]
-        << " m: adjustment " << (event["settled"].get<bool>() ? event["adjustment_time_s"].dump() + " s" : "unsettled")
-        << ", overshoot " << event["overshoot_m"] << " m\n";
+    out << "  " << event["kind"].get<std::string>() << " at t=" << Number(event["t_s"]) << " s, x="
+        << Number(event["x_m"]) << " m: adjustment "
+        << (event["settled"].get<bool>() ? Number(event["adjustment_time_s"]) + " s" : "unsettled") << ", overshoot "
+        << Number(event["overshoot_m"]) << " m\n";
   }
 }
 

@@ -11,6 +11,7 @@
 #include "campaigns/campaign_spec.h"
 #include "campaigns/cli/command_line.h"
 #include "campaigns/shard_selection.h"
+#include "results/number_format.h"
 
 namespace ridgeline::cli {
 namespace {
@@ -20,6 +21,11 @@ std::atomic<bool> stop_requested{false};
 extern "C" void RequestStop(int signal_number) {
   stop_requested.store(true);
   std::signal(signal_number, SIG_DFL);  // a second Ctrl-C kills at once
+}
+
+/// A JSON number rounded for reading; "-" when it is null (no value).
+std::string Number(const nlohmann::json& value) {
+  return value.is_number() ? results::FormatDecimals(value.get<double>()) : "-";
 }
 
 }  // namespace
@@ -83,10 +89,10 @@ int RunCommand(const std::vector<std::string>& arguments) {
   }
   for (const auto& [name, variant] : run.summary["variants"].items()) {
     const nlohmann::json& adjustment = variant["adjustment_time_s"];
-    std::cout << "  " << name << ": adjustment time " << adjustment["min"] << " .. " << adjustment["max"]
-              << " s (mean " << adjustment["mean"] << ", " << adjustment["count"] << " events, "
-              << variant["unsettled_events"] << " unsettled), min clearance " << variant["min_clearance_m"]["min"]
-              << " m\n";
+    std::cout << "  " << name << ": adjustment time " << Number(adjustment["min"]) << " .. "
+              << Number(adjustment["max"]) << " s (mean " << Number(adjustment["mean"]) << ", " << variant["events"]
+              << " events, " << variant["unsettled_events"] << " unsettled), min clearance "
+              << Number(variant["min_clearance_m"]["min"]) << " m\n";
   }
   std::cout << "records and summary: " << *out << "/summary.json\n";
   return 0;
