@@ -9,22 +9,31 @@
 #include "campaigns/cli/command_line.h"
 #include "campaigns/cli/output_guard.h"
 #include "campaigns/flight_simulation.h"
+#include "results/number_format.h"
 
 namespace ridgeline::cli {
 namespace {
 
+/// A JSON number rounded for reading; "-" when it is null (no value).
+std::string Number(const nlohmann::json& value) {
+  return value.is_number() ? results::FormatDecimals(value.get<double>()) : "-";
+}
+
 void PrintHumanSummary(const nlohmann::json& summary, std::ostream& out) {
-  out << "outcome: " << summary["outcome"].get<std::string>() << "  flown: " << summary["flown_s"] << " s"
-      << "  min clearance: " << summary["min_clearance_m"] << " m\n";
+  out << "outcome: " << summary["outcome"].get<std::string>() << "  flown: " << Number(summary["flown_s"]) << " s"
+      << "  min clearance: " << Number(summary["min_clearance_m"]) << " m\n";
   if (summary.contains("left_world")) {
     const nlohmann::json& world_exit = summary["left_world"];
-    out << "  left the world's flyable region at t=" << world_exit["t_s"] << " s, position " << world_exit["position_m"]
-        << " m: no evidence past it (enlarge the world's x_range_m / y_range_m or shorten the track)\n";
+    const nlohmann::json& where = world_exit["position_m"];
+    out << "  left the world's flyable region at t=" << Number(world_exit["t_s"]) << " s, position (" << Number(where[0])
+        << ", " << Number(where[1]) << ", " << Number(where[2])
+        << ") m: no evidence past it (enlarge the world's x_range_m / y_range_m or shorten the track)\n";
   }
   for (const nlohmann::json& event : summary["events"]) {
-    out << "  " << event["kind"].get<std::string>() << " at t=" << event["t_s"] << " s, x=" << event["x_m"]
-        << " m: adjustment " << (event["settled"].get<bool>() ? event["adjustment_time_s"].dump() + " s" : "unsettled")
-        << ", overshoot " << event["overshoot_m"] << " m\n";
+    out << "  " << event["kind"].get<std::string>() << " at t=" << Number(event["t_s"]) << " s, x="
+        << Number(event["x_m"]) << " m: adjustment "
+        << (event["settled"].get<bool>() ? Number(event["adjustment_time_s"]) + " s" : "unsettled") << ", overshoot "
+        << Number(event["overshoot_m"]) << " m\n";
   }
 }
 
