@@ -6,7 +6,8 @@ packages=(cmake ninja-build g++ git
           libbullet-dev liboctomap-dev libtbb-dev nlohmann-json3-dev libeigen3-dev
           libgtest-dev libgmock-dev libbenchmark-dev
           python3-jsonschema libboost-math-dev chromium
-          libgdal-dev libpng-dev)
+          libgdal-dev libpng-dev
+          gdal-bin)  # gdal_translate, for scripts/make-example-terrain.py
 # Checks (docs/reliability.md): clang 14 with libFuzzer and the sanitizer
 # runtimes, clang-tidy, cppcheck; dpkg-source (dpkg-dev) unpacks Debian's
 # onetbb source package for the TSan-instrumented TBB (scripts/build-tbb-tsan.sh).

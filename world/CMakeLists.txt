@@ -1,6 +1,7 @@
 add_library(ridgeline_world
   collision_world.cc
   dem_raster.cc
+  gdal_error_capture.cc
   field_error.cc
   occupancy_map.cc
   octomap_binary_file.cc

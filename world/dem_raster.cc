@@ -1,9 +1,12 @@
 #include "world/dem_raster.h"
 
-#include <gdal.h>
-#include <ogr_srs_api.h>
 #include <cpl_conv.h>
 #include <cpl_error.h>
+#include <cpl_string.h>
+#include <gdal.h>
+#include <gdal_alg.h>
+#include <gdalwarper.h>
+#include <ogr_srs_api.h>
 
 #include <algorithm>
 #include <array>
@@ -14,12 +17,16 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <memory>
 #include <mutex>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "world/gdal_error_capture.h"
 
 namespace ridgeline::world {
 namespace {
@@ -113,141 +120,342 @@ void CheckAsciiGrid(const std::string& path) {
   }
 }
 
+struct SrsDestroyer {
+  void operator()(void* srs) const { OSRDestroySpatialReference(static_cast<OGRSpatialReferenceH>(srs)); }
+};
+using Srs = std::unique_ptr<void, SrsDestroyer>;
+
+/// A spatial reference with x = easting / longitude and y = northing / latitude.
+Srs MakeSrs(const char* wkt) {
+  Srs srs(OSRNewSpatialReference(wkt));
+  if (srs) OSRSetAxisMappingStrategy(static_cast<OGRSpatialReferenceH>(srs.get()), OAMS_TRADITIONAL_GIS_ORDER);
+  return srs;
+}
+
+std::string ExportWkt(OGRSpatialReferenceH srs) {
+  char* text = nullptr;
+  std::string wkt;
+  if (OSRExportToWkt(srs, &text) == OGRERR_NONE && text != nullptr) wkt = text;
+  CPLFree(text);
+  return wkt;
+}
+
+/// The open raster and what AddDemLayer reads of it.
+struct Raster {
+  std::string path;
+  GDALDatasetH dataset = nullptr;
+  GDALRasterBandH band = nullptr;
+  int columns = 0;
+  int rows = 0;
+  double transform[6] = {};
+  int has_nodata = 0;
+  double nodata = 0.0;
+};
+
+/// Reads the window [column, column + columns) x [row, row + rows) of band 1,
+/// row-major; refuses one larger than kMaxDemWindowCells.
+std::vector<double> ReadWindow(const Raster& raster, int column, int row, int columns, int rows,
+                               const GdalErrorCapture& gdal) {
+  const std::size_t cells = static_cast<std::size_t>(columns) * static_cast<std::size_t>(rows);
+  if (cells > kMaxDemWindowCells) {
+    Fail(raster.path, "the corridor covers " + std::to_string(columns) + " x " + std::to_string(rows) +
+                          " raster cells, more than " + std::to_string(kMaxDemWindowCells) + "; resample the DEM coarser");
+  }
+  std::vector<double> values(cells);
+  if (GDALRasterIO(raster.band, GF_Read, column, row, columns, rows, values.data(), columns, rows, GDT_Float64, 0, 0) !=
+      CE_None) {
+    Fail(raster.path, "could not read band 1" + gdal.Suffix());
+  }
+  return values;
+}
+
+/// Refuses the no-data or non-finite value `v` of cell (column, row).
+void RequireData(const Raster& raster, double v, int column, int row) {
+  if ((raster.has_nodata != 0 && v == raster.nodata) || !std::isfinite(v)) {
+    Fail(raster.path, "has a no-data cell at column " + std::to_string(column) + ", row " + std::to_string(row) +
+                          " inside the corridor");
+  }
+}
+
+/// Bilinear cell of a pixel coordinate (relative to cell centres): the lower
+/// of the two centres it lies between.
+int LowerCentre(double p, int count) { return std::clamp(static_cast<int>(std::floor(p)), 0, std::max(0, count - 2)); }
+
+[[noreturn]] void Outside(const std::string& path, double x, double y) {
+  Fail(path, "does not cover the corridor: world point (" + FormatValue(x) + ", " + FormatValue(y) +
+                 ") is outside the raster's cell centres");
+}
+
+/// A projected raster: node (i, j) reads the raster at origin + (x, y)
+/// (converted to the CRS's linear unit), bilinearly between cell centres.
+std::vector<double> SampleProjected(const Raster& raster, const HeightGrid& grid, const Eigen::Vector2d& origin,
+                                    double horizontal_to_m, const GdalErrorCapture& gdal) {
+  const double h = grid.resolution_m();
+  auto world_x = [&](int i) { return grid.origin_xy_m().x() + i * h; };
+  auto world_y = [&](int j) { return grid.origin_xy_m().y() + j * h; };
+  constexpr double kSlack = 1e-9;
+  const double* transform = raster.transform;
+  // Continuous pixel coordinates, relative to pixel centres, of every node
+  // column (x depends on i only) and row (y on j only).
+  std::vector<double> pixel_column(static_cast<std::size_t>(grid.nx()));
+  std::vector<double> pixel_row(static_cast<std::size_t>(grid.ny()));
+  for (int i = 0; i < grid.nx(); ++i) {
+    const double x = origin.x() + world_x(i) / horizontal_to_m;
+    const double pc = (x - transform[0]) / transform[1] - 0.5;
+    if (!(pc >= -kSlack && pc <= raster.columns - 1 + kSlack)) Outside(raster.path, world_x(i), world_y(0));
+    pixel_column[static_cast<std::size_t>(i)] = pc;
+  }
+  for (int j = 0; j < grid.ny(); ++j) {
+    const double y = origin.y() + world_y(j) / horizontal_to_m;
+    const double pr = (y - transform[3]) / transform[5] - 0.5;
+    if (!(pr >= -kSlack && pr <= raster.rows - 1 + kSlack)) Outside(raster.path, world_x(0), world_y(j));
+    pixel_row[static_cast<std::size_t>(j)] = pr;
+  }
+  const auto [column_low, column_high] = std::minmax_element(pixel_column.begin(), pixel_column.end());
+  const auto [row_low, row_high] = std::minmax_element(pixel_row.begin(), pixel_row.end());
+  // Only the window under the corridor is read (a DEM may be far larger).
+  const int window_column = LowerCentre(*column_low, raster.columns);
+  const int window_row = LowerCentre(*row_low, raster.rows);
+  const int window_columns = std::min(LowerCentre(*column_high, raster.columns) + 1, raster.columns - 1) - window_column + 1;
+  const int window_rows = std::min(LowerCentre(*row_high, raster.rows) + 1, raster.rows - 1) - window_row + 1;
+  const std::vector<double> values = ReadWindow(raster, window_column, window_row, window_columns, window_rows, gdal);
+  auto value = [&](int c, int r) {
+    const double v = values[static_cast<std::size_t>(r - window_row) * static_cast<std::size_t>(window_columns) +
+                            static_cast<std::size_t>(c - window_column)];
+    RequireData(raster, v, c, r);
+    return v;
+  };
+  std::vector<double> sampled(grid.heights().size());
+  for (int j = 0; j < grid.ny(); ++j) {
+    for (int i = 0; i < grid.nx(); ++i) {
+      const double pc = pixel_column[static_cast<std::size_t>(i)];
+      const double pr = pixel_row[static_cast<std::size_t>(j)];
+      const int c0 = LowerCentre(pc, raster.columns);
+      const int r0 = LowerCentre(pr, raster.rows);
+      const int c1 = std::min(c0 + 1, raster.columns - 1);
+      const int r1 = std::min(r0 + 1, raster.rows - 1);
+      const double fc = std::clamp(pc - c0, 0.0, 1.0);
+      const double fr = std::clamp(pr - r0, 0.0, 1.0);
+      const double top = value(c0, r0) + fc * (value(c1, r0) - value(c0, r0));
+      const double bottom = value(c0, r1) + fc * (value(c1, r1) - value(c0, r1));
+      sampled[static_cast<std::size_t>(j) * static_cast<std::size_t>(grid.nx()) + static_cast<std::size_t>(i)] =
+          top + fr * (bottom - top);
+    }
+  }
+  return sampled;
+}
+
+/// A geographic raster: warped (GDALReprojectImage, bilinear, exact
+/// per-pixel transformation) onto the world grid in the local transverse
+/// Mercator centred on the corridor origin (longitude, latitude in the
+/// raster's own geographic CRS).
+std::vector<double> SampleGeographic(const Raster& raster, OGRSpatialReferenceH raster_srs, const HeightGrid& grid,
+                                     const Eigen::Vector2d& origin_lon_lat, std::string* local_crs,
+                                     const GdalErrorCapture& gdal) {
+  const double degrees_per_unit = OSRGetAngularUnits(raster_srs, nullptr) * 180.0 / std::numbers::pi;
+  const double lon0 = origin_lon_lat.x() * degrees_per_unit;
+  const double lat0 = origin_lon_lat.y() * degrees_per_unit;
+  if (!(std::isfinite(lat0) && std::abs(lat0) < 90.0 && std::isfinite(lon0) && std::abs(lon0) <= 540.0)) {
+    Fail(raster.path, "corridor origin (longitude " + FormatValue(lon0) + ", latitude " + FormatValue(lat0) +
+                          ") is not a point on the globe; set terrain.dem_origin_lat_lon_deg or dem_origin_xy "
+                          "(longitude, latitude in the raster's CRS)");
+  }
+  const Srs local(OSRNewSpatialReference(nullptr));
+  auto* local_srs = static_cast<OGRSpatialReferenceH>(local.get());
+  OSRSetAxisMappingStrategy(local_srs, OAMS_TRADITIONAL_GIS_ORDER);
+  if (OSRSetProjCS(local_srs, "Ridgeline local transverse Mercator") != OGRERR_NONE ||
+      OSRCopyGeogCSFrom(local_srs, raster_srs) != OGRERR_NONE || OSRSetTM(local_srs, lat0, lon0, 1.0, 0.0, 0.0) != OGRERR_NONE ||
+      OSRSetLinearUnits(local_srs, SRS_UL_METER, 1.0) != OGRERR_NONE) {
+    Fail(raster.path, "cannot set up the local transverse Mercator projection for its geographic CRS" + gdal.Suffix());
+  }
+  char* proj = nullptr;
+  if (OSRExportToProj4(local_srs, &proj) == OGRERR_NONE && proj != nullptr) *local_crs = proj;
+  CPLFree(proj);
+  const std::string local_wkt = ExportWkt(local_srs);
+
+  // The destination: one pixel per world node, pixel centre on the node, north up.
+  GDALDriverH memory = GDALGetDriverByName("MEM");
+  if (memory == nullptr) Fail(raster.path, "GDAL's MEM driver is not available");
+  const double h = grid.resolution_m();
+  const std::unique_ptr<void, DatasetCloser> target(GDALCreate(memory, "", grid.nx(), grid.ny(), 1, GDT_Float64, nullptr));
+  if (!target) Fail(raster.path, "cannot create the warp target" + gdal.Suffix());
+  auto* target_dataset = static_cast<GDALDatasetH>(target.get());
+  double target_transform[6] = {grid.origin_xy_m().x() - 0.5 * h, h, 0.0, grid.max_xy_m().y() + 0.5 * h, 0.0, -h};
+  GDALSetGeoTransform(target_dataset, target_transform);
+  GDALSetProjection(target_dataset, local_wkt.c_str());
+  GDALRasterBandH target_band = GDALGetRasterBand(target_dataset, 1);
+  const double unset = std::numeric_limits<double>::quiet_NaN();
+  GDALSetRasterNoDataValue(target_band, unset);
+  GDALFillRaster(target_band, unset, 0.0);
+
+  // Coverage and no-data, before warping: the grid's boundary nodes in raster
+  // pixel coordinates must lie within the cell centres, and the cells under
+  // their bounding box (which holds every node's support) must all be valid.
+  void* transformer = GDALCreateGenImgProjTransformer2(raster.dataset, target_dataset, nullptr);
+  if (transformer == nullptr) {
+    Fail(raster.path, "GDAL cannot transform between its CRS and the local transverse Mercator" + gdal.Suffix());
+  }
+  std::vector<std::pair<int, int>> boundary;
+  for (int i = 0; i < grid.nx(); ++i) boundary.insert(boundary.end(), {{i, 0}, {i, grid.ny() - 1}});
+  for (int j = 1; j + 1 < grid.ny(); ++j) boundary.insert(boundary.end(), {{0, j}, {grid.nx() - 1, j}});
+  std::vector<double> px(boundary.size());
+  std::vector<double> py(boundary.size());
+  std::vector<double> pz(boundary.size(), 0.0);
+  std::vector<int> ok(boundary.size(), 0);
+  for (std::size_t k = 0; k < boundary.size(); ++k) {
+    px[k] = boundary[k].first + 0.5;
+    py[k] = (grid.ny() - 1 - boundary[k].second) + 0.5;
+  }
+  GDALGenImgProjTransform(transformer, TRUE, static_cast<int>(boundary.size()), px.data(), py.data(), pz.data(), ok.data());
+  GDALDestroyGenImgProjTransformer(transformer);
+  constexpr double kSlack = 1e-7;
+  double column_low = std::numeric_limits<double>::infinity();
+  double column_high = -column_low;
+  double row_low = column_low;
+  double row_high = -column_low;
+  for (std::size_t k = 0; k < boundary.size(); ++k) {
+    const double pc = px[k] - 0.5;  // relative to cell centres
+    const double pr = py[k] - 0.5;
+    if (ok[k] == 0 || !(pc >= -kSlack && pc <= raster.columns - 1 + kSlack && pr >= -kSlack && pr <= raster.rows - 1 + kSlack)) {
+      Outside(raster.path, grid.origin_xy_m().x() + boundary[k].first * h, grid.origin_xy_m().y() + boundary[k].second * h);
+    }
+    column_low = std::min(column_low, pc);
+    column_high = std::max(column_high, pc);
+    row_low = std::min(row_low, pr);
+    row_high = std::max(row_high, pr);
+  }
+  const int window_column = LowerCentre(column_low, raster.columns);
+  const int window_row = LowerCentre(row_low, raster.rows);
+  const int window_columns = std::min(LowerCentre(column_high, raster.columns) + 1, raster.columns - 1) - window_column + 1;
+  const std::vector<double> window = ReadWindow(raster, window_column, window_row, window_columns,
+                                                std::min(LowerCentre(row_high, raster.rows) + 1, raster.rows - 1) - window_row + 1, gdal);
+  for (std::size_t k = 0; k < window.size(); ++k) {
+    RequireData(raster, window[k], window_column + static_cast<int>(k % static_cast<std::size_t>(window_columns)),
+                window_row + static_cast<int>(k / static_cast<std::size_t>(window_columns)));
+  }
+
+  // XSCALE = YSCALE = 1: plain bilinear between the four nearest cell
+  // centres, as for a projected raster; by default GDAL widens the kernel to
+  // an average where the world grid is coarser than the raster.
+  GDALWarpOptions* options = GDALCreateWarpOptions();
+  options->papszWarpOptions = CSLSetNameValue(options->papszWarpOptions, "XSCALE", "1");
+  options->papszWarpOptions = CSLSetNameValue(options->papszWarpOptions, "YSCALE", "1");
+  const CPLErr warped = GDALReprojectImage(raster.dataset, GDALGetProjectionRef(raster.dataset), target_dataset,
+                                           local_wkt.c_str(), GRA_Bilinear, 0.0, 0.0, nullptr, nullptr, options);
+  GDALDestroyWarpOptions(options);
+  if (warped != CE_None) Fail(raster.path, "reprojection to the local transverse Mercator failed" + gdal.Suffix());
+  std::vector<double> rows_north_first(grid.heights().size());
+  if (GDALRasterIO(target_band, GF_Read, 0, 0, grid.nx(), grid.ny(), rows_north_first.data(), grid.nx(), grid.ny(),
+                   GDT_Float64, 0, 0) != CE_None) {
+    Fail(raster.path, "could not read the reprojected heights" + gdal.Suffix());
+  }
+  std::vector<double> sampled(grid.heights().size());
+  const auto nx = static_cast<std::size_t>(grid.nx());
+  for (int j = 0; j < grid.ny(); ++j) {
+    const auto source_row = static_cast<std::size_t>(grid.ny() - 1 - j);
+    for (std::size_t i = 0; i < nx; ++i) {
+      const double v = rows_north_first[source_row * nx + i];
+      if (!std::isfinite(v)) Outside(raster.path, grid.origin_xy_m().x() + static_cast<double>(i) * h, grid.origin_xy_m().y() + j * h);
+      sampled[static_cast<std::size_t>(j) * nx + i] = v;
+    }
+  }
+  return sampled;
+}
+
 }  // namespace
 
-void AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid) {
+DemSampling AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid) {
   const std::string& path = terrain.dem_file;
   static std::once_flag registered;
   std::call_once(registered, [] { GDALAllRegister(); });
   if (!std::filesystem::exists(path)) Fail(path, "no such file");
   CheckAsciiGrid(path);
-  CPLPushErrorHandler(CPLQuietErrorHandler);
-  GDALDatasetH raw = GDALOpen(path.c_str(), GA_ReadOnly);
-  const std::string gdal_message = CPLGetLastErrorMsg();
-  CPLPopErrorHandler();
-  if (raw == nullptr) {
-    Fail(path, "not a raster GDAL can read (GeoTIFF, ESRI ASCII grid, DTED, SRTM HGT, ...)" +
-                   (gdal_message.empty() ? std::string() : ": " + gdal_message));
+  const GdalErrorCapture gdal;
+  Raster raster;
+  raster.path = path;
+  raster.dataset = GDALOpen(path.c_str(), GA_ReadOnly);
+  if (raster.dataset == nullptr) {
+    Fail(path, "not a raster GDAL can read (GeoTIFF, ESRI ASCII grid, DTED, SRTM HGT, ...)" + gdal.Suffix());
   }
-  const std::unique_ptr<void, DatasetCloser> dataset(raw);
-  if (GDALGetRasterCount(raw) < 1) Fail(path, "has no raster band");
-  double transform[6];
-  if (GDALGetGeoTransform(raw, transform) != CE_None) Fail(path, "has no georeferencing (geotransform)");
+  const std::unique_ptr<void, DatasetCloser> dataset(raster.dataset);
+  if (GDALGetRasterCount(raster.dataset) < 1) Fail(path, "has no raster band");
+  double* transform = raster.transform;
+  if (GDALGetGeoTransform(raster.dataset, transform) != CE_None) Fail(path, "has no georeferencing (geotransform)");
   if (transform[2] != 0.0 || transform[4] != 0.0) Fail(path, "is rotated; only north-up rasters are supported");
   if (!std::all_of(transform, transform + 6, [](double v) { return std::isfinite(v); }) || transform[1] <= 0.0 ||
       transform[5] == 0.0) {
     Fail(path, "has a degenerate geotransform (pixel size zero, negative width or not finite)");
   }
+  raster.band = GDALGetRasterBand(raster.dataset, 1);
+  raster.columns = GDALGetRasterXSize(raster.dataset);
+  raster.rows = GDALGetRasterYSize(raster.dataset);
+  raster.nodata = GDALGetRasterNoDataValue(raster.band, &raster.has_nodata);
+  if (raster.columns < 1 || raster.rows < 1) Fail(path, "has an empty raster");
 
-  // Horizontal units: a projected CRS in metres (or feet, converted); a
-  // geographic CRS (degrees) is refused, since the world grid is metric.
+  // Horizontal reference: a projected CRS in metres (or another length unit,
+  // converted); a geographic CRS (degrees) is reprojected onto the world grid.
+  const char* wkt = GDALGetProjectionRef(raster.dataset);
+  const Srs srs = (wkt != nullptr && wkt[0] != '\0') ? MakeSrs(wkt) : Srs();
+  auto* raster_srs = static_cast<OGRSpatialReferenceH>(srs.get());
+  const bool geographic = raster_srs != nullptr && OSRIsGeographic(raster_srs) != 0;
   double horizontal_to_m = 1.0;
-  const char* wkt = GDALGetProjectionRef(raw);
-  if (wkt != nullptr && wkt[0] != '\0') {
-    OGRSpatialReferenceH srs = OSRNewSpatialReference(wkt);
-    if (srs != nullptr) {
-      const bool geographic = OSRIsGeographic(srs) != 0;
-      if (!geographic && OSRIsProjected(srs)) horizontal_to_m = OSRGetLinearUnits(srs, nullptr);
-      OSRDestroySpatialReference(srs);
-      if (geographic) Fail(path, "is in a geographic CRS (degrees); reproject it to a metric CRS (e.g. UTM) first");
-    }
-  }
+  if (raster_srs != nullptr && !geographic && OSRIsProjected(raster_srs)) horizontal_to_m = OSRGetLinearUnits(raster_srs, nullptr);
   if (!std::isfinite(horizontal_to_m) || horizontal_to_m <= 0.0) Fail(path, "has a CRS whose linear unit is not a positive length");
-  GDALRasterBandH band = GDALGetRasterBand(raw, 1);
+
+  // The corridor origin (world x/y = 0) in the raster's coordinates.
+  Eigen::Vector2d origin = terrain.dem_origin_xy;
+  if (!terrain.dem_origin_lat_lon_deg.empty()) {
+    if (raster_srs == nullptr) {
+      Fail(path, "has no CRS, so terrain.dem_origin_lat_lon_deg cannot be placed on it; give terrain.dem_origin_xy "
+                 "in the raster's coordinates instead");
+    }
+    const Srs wgs84(OSRNewSpatialReference(nullptr));
+    auto* wgs84_srs = static_cast<OGRSpatialReferenceH>(wgs84.get());
+    OSRImportFromEPSG(wgs84_srs, 4326);
+    OSRSetAxisMappingStrategy(wgs84_srs, OAMS_TRADITIONAL_GIS_ORDER);
+    OGRCoordinateTransformationH to_raster = OCTNewCoordinateTransformation(wgs84_srs, raster_srs);
+    double x = terrain.dem_origin_lat_lon_deg[1];
+    double y = terrain.dem_origin_lat_lon_deg[0];
+    const bool moved = to_raster != nullptr && OCTTransform(to_raster, 1, &x, &y, nullptr) != 0;
+    if (to_raster != nullptr) OCTDestroyCoordinateTransformation(to_raster);
+    if (!moved || !std::isfinite(x) || !std::isfinite(y)) {
+      Fail(path, "cannot transform terrain.dem_origin_lat_lon_deg (WGS 84) into the raster's CRS" + gdal.Suffix());
+    }
+    origin = Eigen::Vector2d(x, y);
+  }
+
+  GDALRasterBandH band = raster.band;
   double vertical_to_m = 1.0;
   const std::string unit = GDALGetRasterUnitType(band);
   if (unit == "ft" || unit == "foot" || unit == "feet") vertical_to_m = 0.3048;
   if (unit == "US survey foot") vertical_to_m = 1200.0 / 3937.0;
-  int has_nodata = 0;
-  const double nodata = GDALGetRasterNoDataValue(band, &has_nodata);
 
-  const int columns = GDALGetRasterXSize(raw);
-  const int rows = GDALGetRasterYSize(raw);
-  if (columns < 1 || rows < 1) Fail(path, "has an empty raster");
-  if (grid->nx() < 1 || grid->ny() < 1) return;
-  // Continuous pixel coordinates, relative to pixel centres, of every node
-  // column (x depends on i only) and row (y on j only); each must lie within
-  // the raster's cell centres.
-  const double h = grid->resolution_m();
-  auto world_x = [&](int i) { return grid->origin_xy_m().x() + i * h; };
-  auto world_y = [&](int j) { return grid->origin_xy_m().y() + j * h; };
-  constexpr double kSlack = 1e-9;
-  std::vector<double> pixel_column(static_cast<std::size_t>(grid->nx()));
-  std::vector<double> pixel_row(static_cast<std::size_t>(grid->ny()));
-  auto outside = [&](int i, int j) {
-    Fail(path, "does not cover the corridor: world point (" + FormatValue(world_x(i)) + ", " + FormatValue(world_y(j)) +
-                   ") is outside the raster's cell centres");
-  };
-  for (int i = 0; i < grid->nx(); ++i) {
-    const double x = terrain.dem_origin_xy.x() + world_x(i) / horizontal_to_m;
-    const double pc = (x - transform[0]) / transform[1] - 0.5;
-    if (!(pc >= -kSlack && pc <= columns - 1 + kSlack)) outside(i, 0);
-    pixel_column[static_cast<std::size_t>(i)] = pc;
-  }
-  for (int j = 0; j < grid->ny(); ++j) {
-    const double y = terrain.dem_origin_xy.y() + world_y(j) / horizontal_to_m;
-    const double pr = (y - transform[3]) / transform[5] - 0.5;
-    if (!(pr >= -kSlack && pr <= rows - 1 + kSlack)) outside(0, j);
-    pixel_row[static_cast<std::size_t>(j)] = pr;
-  }
-  // Bilinear cell of a pixel coordinate: the lower of the two centres it lies between.
-  auto lower = [](double p, int count) { return std::clamp(static_cast<int>(std::floor(p)), 0, std::max(0, count - 2)); };
-  const auto [column_low, column_high] = std::minmax_element(pixel_column.begin(), pixel_column.end());
-  const auto [row_low, row_high] = std::minmax_element(pixel_row.begin(), pixel_row.end());
-  // Only the window under the corridor is read (a DEM may be far larger).
-  const int window_column = lower(*column_low, columns);
-  const int window_row = lower(*row_low, rows);
-  const int window_columns = std::min(lower(*column_high, columns) + 1, columns - 1) - window_column + 1;
-  const int window_rows = std::min(lower(*row_high, rows) + 1, rows - 1) - window_row + 1;
-  const std::size_t window_cells = static_cast<std::size_t>(window_columns) * static_cast<std::size_t>(window_rows);
-  if (window_cells > kMaxDemWindowCells) {
-    Fail(path, "the corridor covers " + std::to_string(window_columns) + " x " + std::to_string(window_rows) +
-                   " raster cells, more than " + std::to_string(kMaxDemWindowCells) + "; resample the DEM coarser");
-  }
-  std::vector<double> values(window_cells);
-  if (GDALRasterIO(band, GF_Read, window_column, window_row, window_columns, window_rows, values.data(), window_columns,
-                   window_rows, GDT_Float64, 0, 0) != CE_None) {
-    Fail(path, "could not read band 1: " + std::string(CPLGetLastErrorMsg()));
-  }
-  auto value = [&](int c, int r) {
-    const double v = values[static_cast<std::size_t>(r - window_row) * static_cast<std::size_t>(window_columns) +
-                            static_cast<std::size_t>(c - window_column)];
-    if ((has_nodata != 0 && v == nodata) || !std::isfinite(v)) {
-      Fail(path, "has a no-data cell at column " + std::to_string(c) + ", row " + std::to_string(r) + " inside the corridor");
-    }
-    return v;
-  };
-
-  std::vector<double> sampled(grid->heights().size());
+  DemSampling sampling;
+  if (grid->nx() < 1 || grid->ny() < 1) return sampling;
+  sampling.reprojected = geographic;
+  sampling.origin_in_raster_crs = origin;
+  const std::vector<double> sampled = geographic
+                                          ? SampleGeographic(raster, raster_srs, *grid, origin, &sampling.local_crs, gdal)
+                                          : SampleProjected(raster, *grid, origin, horizontal_to_m, gdal);
+  std::vector<double> metres(sampled.size());
   double lowest = std::numeric_limits<double>::infinity();
-  for (int j = 0; j < grid->ny(); ++j) {
-    for (int i = 0; i < grid->nx(); ++i) {
-      const double pc = pixel_column[static_cast<std::size_t>(i)];
-      const double pr = pixel_row[static_cast<std::size_t>(j)];
-      const int c0 = lower(pc, columns);
-      const int r0 = lower(pr, rows);
-      const int c1 = std::min(c0 + 1, columns - 1);
-      const int r1 = std::min(r0 + 1, rows - 1);
-      const double fc = std::clamp(pc - c0, 0.0, 1.0);
-      const double fr = std::clamp(pr - r0, 0.0, 1.0);
-      const double top = value(c0, r0) + fc * (value(c1, r0) - value(c0, r0));
-      const double bottom = value(c0, r1) + fc * (value(c1, r1) - value(c0, r1));
-      const double metres = (top + fr * (bottom - top)) * vertical_to_m * terrain.dem_vertical_scale +
-                            terrain.dem_vertical_offset_m;
-      if (!std::isfinite(metres)) {
-        Fail(path, "height at world point (" + FormatValue(world_x(i)) + ", " + FormatValue(world_y(j)) +
-                       ") is not finite after scaling");
-      }
-      sampled[static_cast<std::size_t>(j) * static_cast<std::size_t>(grid->nx()) + static_cast<std::size_t>(i)] = metres;
-      lowest = std::min(lowest, metres);
+  const double h = grid->resolution_m();
+  for (std::size_t k = 0; k < sampled.size(); ++k) {
+    metres[k] = sampled[k] * vertical_to_m * terrain.dem_vertical_scale + terrain.dem_vertical_offset_m;
+    if (!std::isfinite(metres[k])) {
+      const auto nx = static_cast<std::size_t>(grid->nx());
+      Fail(path, "height at world point (" + FormatValue(grid->origin_xy_m().x() + static_cast<double>(k % nx) * h) + ", " +
+                     FormatValue(grid->origin_xy_m().y() + static_cast<double>(k / nx) * h) + ") is not finite after scaling");
     }
+    lowest = std::min(lowest, metres[k]);
   }
   const double shift = terrain.dem_subtract_minimum ? lowest : 0.0;
   for (int j = 0; j < grid->ny(); ++j) {
     for (int i = 0; i < grid->nx(); ++i) {
-      grid->Node(i, j) += sampled[static_cast<std::size_t>(j) * static_cast<std::size_t>(grid->nx()) + static_cast<std::size_t>(i)] - shift;
+      grid->Node(i, j) += metres[static_cast<std::size_t>(j) * static_cast<std::size_t>(grid->nx()) + static_cast<std::size_t>(i)] - shift;
     }
   }
+  return sampling;
 }
 
 }  // namespace ridgeline::world

@@ -4,7 +4,9 @@
 
 #include "world/world_geometry.h"
 
+#include <Eigen/Core>
 #include <cstddef>
+#include <string>
 
 namespace ridgeline::world {
 
@@ -12,17 +14,32 @@ namespace ridgeline::world {
 /// DEM is refused with a request to resample it.
 inline constexpr std::size_t kMaxDemWindowCells = 16'000'000;
 
+/// How AddDemLayer placed the DEM on the world grid.
+struct DemSampling {
+  bool reprojected = false;  ///< True for a geographic raster, warped to local_crs.
+  std::string local_crs;     ///< PROJ string of the local transverse Mercator (reprojected only).
+  Eigen::Vector2d origin_in_raster_crs = Eigen::Vector2d::Zero();  ///< World x/y = 0 in the raster's CRS units (x: easting or longitude).
+};
+
 /// Adds terrain.dem_file, resampled bilinearly at every node of `grid`, to
-/// the grid's heights. A node at world (x, y) samples the DEM at
-/// terrain.dem_origin_xy + (x, y) in the raster's georeferenced coordinates
-/// (world metres converted to the CRS's linear unit; a geographic CRS is
-/// refused). DEM value d (band unit feet converted to metres)
-/// becomes d * dem_vertical_scale + dem_vertical_offset_m, then the minimum
-/// over the grid is subtracted when dem_subtract_minimum.
-/// @throws std::runtime_error naming the file when it is missing, not a
-/// raster GDAL can read, has no band, a degenerate geotransform, does not
-/// cover the corridor, has no-data or non-finite heights under it, or needs
-/// more than kMaxDemWindowCells cells read.
-void AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid);
+/// the grid's heights. World x/y = 0 is the corridor origin: terrain.dem_origin_xy
+/// in the raster's own coordinates, or terrain.dem_origin_lat_lon_deg (WGS 84)
+/// transformed into them.
+///
+/// Projected raster: node (x, y) samples the raster at origin + (x, y)
+/// (metres converted to the CRS's linear unit). Geographic raster: the raster
+/// is warped (GDALReprojectImage, bilinear, every pixel transformed exactly)
+/// onto the world grid in the transverse Mercator with scale 1 on the
+/// meridian of the origin and the origin at (0, 0) on the raster's own datum,
+/// so world x is east and y north at the origin.
+/// DEM value d (band unit feet converted to metres) becomes
+/// d * dem_vertical_scale + dem_vertical_offset_m, then the minimum over the
+/// grid is subtracted when dem_subtract_minimum.
+/// @throws std::runtime_error naming the file (with GDAL's own messages)
+/// when it is missing, not a raster GDAL can read, has no band, a degenerate
+/// geotransform, does not cover the corridor, has no-data or non-finite
+/// heights under it, needs more than kMaxDemWindowCells cells read, or
+/// cannot be reprojected.
+DemSampling AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid);
 
 }  // namespace ridgeline::world

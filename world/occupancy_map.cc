@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "world/octomap_binary_file.h"
 
@@ -159,10 +160,15 @@ std::unique_ptr<OccupancyMap> OccupancyMap::FromFile(const std::string& path) {
   if (std::filesystem::path(path).extension() != ".bt") {
     throw std::runtime_error("OctoMap " + path + ": unsupported format (expected a binary OctoMap .bt file)");
   }
-  // OctoMap's reader trusts its input; it only ever sees checked bytes.
-  std::istringstream checked(ReadCheckedOctomapBinary(path));
-  auto tree = std::make_unique<octomap::OcTree>(0.1);
-  if (!tree->readBinary(checked) || tree->size() == 0) {
+  // OctoMap's reader trusts its input; it only ever sees checked bytes. The
+  // header is parsed by the check, so only the node stream goes to OctoMap,
+  // through readBinaryData: readBinary would print "Reading binary octree
+  // type ..." to std::cerr on every load, i.e. on every flight.
+  CheckedOctomapBinary checked = ReadCheckedOctomapBinary(path);
+  std::istringstream stream(std::move(checked.bytes));
+  stream.seekg(static_cast<std::streamoff>(checked.data_offset));
+  auto tree = std::make_unique<octomap::OcTree>(checked.resolution_m);
+  if (!tree->readBinaryData(stream) || tree->size() == 0) {
     throw std::runtime_error("OctoMap " + path + ": not a valid binary OctoMap (.bt) file, or empty");
   }
   std::unique_ptr<OccupancyMap> map(new OccupancyMap());

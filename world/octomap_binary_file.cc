@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace ridgeline::world {
 namespace {
@@ -55,7 +56,7 @@ class NodeStreamCheck {
 
 }  // namespace
 
-std::string ReadCheckedOctomapBinary(const std::string& path) {
+CheckedOctomapBinary ReadCheckedOctomapBinary(const std::string& path) {
   std::ifstream file(path, std::ios::binary);
   if (!file) Fail(path, "cannot open for reading");
   std::ostringstream buffer;
@@ -78,6 +79,7 @@ std::string ReadCheckedOctomapBinary(const std::string& path) {
   bool have_size = false;
   bool have_resolution = false;
   unsigned long long size = 0;
+  double resolution = 0.0;
   for (;;) {
     next_line(&line);
     if (line.empty() || line[0] == '#') continue;
@@ -98,7 +100,7 @@ std::string ReadCheckedOctomapBinary(const std::string& path) {
       have_size = true;
     } else if (keyword == "res") {
       char* end = nullptr;
-      const double resolution = std::strtod(value.c_str(), &end);
+      resolution = std::strtod(value.c_str(), &end);
       if (value.empty() || *end != '\0' || !std::isfinite(resolution) || resolution < kOctomapMinResolution_m ||
           resolution > kOctomapMaxResolution_m) {
         Fail(path, "\"res " + value.substr(0, 40) + "\" (expected a voxel edge in [" +
@@ -118,7 +120,11 @@ std::string ReadCheckedOctomapBinary(const std::string& path) {
   if (check.nodes() != size) {
     Fail(path, "header says " + std::to_string(size) + " nodes, the data holds " + std::to_string(check.nodes()));
   }
-  return bytes;
+  CheckedOctomapBinary checked;
+  checked.resolution_m = resolution;
+  checked.data_offset = offset;
+  checked.bytes = std::move(bytes);
+  return checked;
 }
 
 }  // namespace ridgeline::world

@@ -7,6 +7,7 @@
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <utility>
 
 #include "world/dem_raster.h"
 #include "world/octomap_terrain.h"
@@ -332,8 +333,12 @@ std::shared_ptr<const WorldGeometry> BuildWorldGeometry(const WorldSpec& spec, s
         grid.Node(i, j) += LayerSum(spec.terrain, fbm_seeds, ridged_seeds, origin.x() + i * h, y);
       }
     }
-    if (!spec.terrain.dem_file.empty()) AddDemLayer(spec.terrain, &grid);
-    if (!spec.terrain.octomap_file.empty()) AddOctomapLayer(spec.terrain, &grid);
+    if (!spec.terrain.dem_file.empty()) {
+      DemSampling dem = AddDemLayer(spec.terrain, &grid);
+      geometry->summary.dem_reprojected = dem.reprojected;
+      geometry->summary.dem_local_crs = std::move(dem.local_crs);
+    }
+    if (!spec.terrain.octomap_file.empty()) geometry->summary.scan_nodes_filled = AddOctomapLayer(spec.terrain, &grid);
   }
 
   for (const BoxObstacle& box : spec.boxes) {

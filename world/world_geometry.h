@@ -67,6 +67,9 @@ struct WorldGeometrySummary {
   std::size_t random_obstacles_requested = 0;  ///< Sum of the random sets' counts.
   std::size_t random_obstacles_placed = 0;     ///< Placed without overlap (<= requested).
   std::uint64_t content_hash = 0;              ///< FNV-1a over grid, heights and obstacles.
+  std::size_t scan_nodes_filled = 0;           ///< Heightfield nodes under no occupied voxel of terrain.octomap_file, filled from the nearest covered node.
+  bool dem_reprojected = false;                ///< terrain.dem_file was geographic and warped to dem_local_crs.
+  std::string dem_local_crs;                   ///< PROJ string of that local transverse Mercator; empty when not reprojected.
 };
 
 /// The resolved world. Immutable once built; shared by CollisionWorld and OccupancyMap.
@@ -87,8 +90,8 @@ struct WorldGeometry {
 std::uint64_t WorldKey(const WorldSpec& spec, std::uint64_t campaign_seed, std::uint64_t flight_index);
 
 /// Builds the world of `spec` (which must be valid) with the random draws of `world_key`.
-/// @throws std::runtime_error when terrain.dem_file or terrain.octomap_file cannot be read or
-/// does not cover the corridor.
+/// @throws std::runtime_error when terrain.dem_file or terrain.octomap_file cannot be read,
+/// cannot be reprojected or does not cover the corridor (world/dem_raster.h, world/octomap_terrain.h).
 std::shared_ptr<const WorldGeometry> BuildWorldGeometry(const WorldSpec& spec, std::uint64_t world_key);
 
 /// The content hash as 16 lower-case hex digits.

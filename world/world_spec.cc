@@ -172,6 +172,20 @@ FieldErrors TerrainSpec::Validate() const {
   RequireFinite("dem_vertical_offset_m", dem_vertical_offset_m, &errors);
   RequireFinite("dem_origin_xy/0", dem_origin_xy.x(), &errors);
   RequireFinite("dem_origin_xy/1", dem_origin_xy.y(), &errors);
+  if (!dem_origin_lat_lon_deg.empty()) {
+    if (dem_origin_lat_lon_deg.size() != 2) {
+      errors.push_back({"dem_origin_lat_lon_deg", "expected [latitude, longitude] in degrees, found " +
+                                                      std::to_string(dem_origin_lat_lon_deg.size()) + " numbers"});
+    } else {
+      RequireInRange("dem_origin_lat_lon_deg/0", dem_origin_lat_lon_deg[0], -89.999, 89.999, &errors);
+      RequireInRange("dem_origin_lat_lon_deg/1", dem_origin_lat_lon_deg[1], -180.0, 180.0, &errors);
+    }
+    if (dem_origin_xy != Eigen::Vector2d::Zero()) {
+      errors.push_back({"dem_origin_lat_lon_deg", "give the corridor origin once: dem_origin_xy or dem_origin_lat_lon_deg, not both"});
+    }
+  }
+  RequireInRange("octomap_fill_radius_m", octomap_fill_radius_m, 0.0, 100.0, &errors);
+  RequireInRange("octomap_max_hole_fraction", octomap_max_hole_fraction, 0.0, 1.0, &errors);
   return errors;
 }
 

@@ -210,8 +210,11 @@ struct TerrainSpec {
   double dem_vertical_scale = 1.0;     ///< Multiplies DEM values into metres (e.g. 0.3048 for feet) [-].
   double dem_vertical_offset_m = 0.0;  ///< Added after scaling: datum shift to the world's z = 0 [m].
   bool dem_subtract_minimum = true;    ///< Shift the cropped DEM so its lowest point is at 0 [-].
-  Eigen::Vector2d dem_origin_xy = {0.0, 0.0};  ///< DEM coordinate placed at world x/y = 0 (DEM CRS units).
+  Eigen::Vector2d dem_origin_xy = {0.0, 0.0};  ///< DEM coordinate placed at world x/y = 0 (DEM CRS units; longitude, latitude for a geographic DEM).
+  std::vector<double> dem_origin_lat_lon_deg;  ///< WGS 84 latitude, longitude placed at world x/y = 0 [deg]; empty: dem_origin_xy.
   std::string octomap_file;            ///< A scanned OctoMap (.bt) whose top surface is added as a layer; empty: none.
+  double octomap_fill_radius_m = 1.0;  ///< A node under no occupied voxel takes the nearest covered node's height within this distance [m].
+  double octomap_max_hole_fraction = 0.05;  ///< Most heightfield nodes under no occupied voxel, as a fraction of all [-], [0, 1].
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
@@ -227,7 +230,10 @@ struct TerrainSpec {
     visitor.Optional("dem_vertical_offset_m", dem_vertical_offset_m);
     visitor.Optional("dem_subtract_minimum", dem_subtract_minimum);
     visitor.Optional("dem_origin_xy", dem_origin_xy);
+    visitor.Optional("dem_origin_lat_lon_deg", dem_origin_lat_lon_deg);
     visitor.Optional("octomap_file", octomap_file);
+    visitor.Optional("octomap_fill_radius_m", octomap_fill_radius_m);
+    visitor.Optional("octomap_max_hole_fraction", octomap_max_hole_fraction);
   }
   /// True when no layer changes the ground (the world is the flat plane).
   bool IsFlat() const;

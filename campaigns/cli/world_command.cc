@@ -16,8 +16,9 @@
 namespace ridgeline::cli {
 namespace {
 
-/// The world of SPEC: a campaign spec's scenario.world, or a bare world spec.
-world::WorldSpec LoadWorld(const std::string& path, std::uint64_t* campaign_seed) {
+/// The world of SPEC: a campaign spec's scenario.world, or a bare world spec;
+/// `world_path` is the JSON path of that world in the file.
+world::WorldSpec LoadWorld(const std::string& path, std::uint64_t* campaign_seed, std::string* world_path) {
   std::ifstream in(path);
   if (!in) throw campaigns::SpecError({path + ": cannot open file"});
   std::error_code size_error;
@@ -36,6 +37,7 @@ world::WorldSpec LoadWorld(const std::string& path, std::uint64_t* campaign_seed
   if (document.is_object() && document.contains("scenario")) {
     const campaigns::CampaignSpec spec = campaigns::ParseCampaignSpec(document, path);
     *campaign_seed = spec.seed;
+    *world_path = "/scenario/world";
     return spec.variants.front().scenario.world;
   }
   world::WorldSpec world;
@@ -54,7 +56,8 @@ int WorldCommand(const std::vector<std::string>& arguments) {
   const std::optional<std::string> out = line.Value("out");
   if (!out) throw UsageError("world: --out DIR is required");
   std::uint64_t campaign_seed = 0;
-  world::WorldSpec spec = LoadWorld(spec_path, &campaign_seed);
+  std::string world_path;
+  world::WorldSpec spec = LoadWorld(spec_path, &campaign_seed, &world_path);
   if (line.Has("seed")) {
     spec.seed = static_cast<std::uint64_t>(line.Integer("seed", 0, 0, std::numeric_limits<long long>::max()));
     spec.seed_per_flight = false;
@@ -75,7 +78,7 @@ int WorldCommand(const std::vector<std::string>& arguments) {
   try {
     geometry = world::BuildWorldGeometry(spec, world::WorldKey(spec, campaign_seed, flight));
   } catch (const std::runtime_error& failure) {
-    throw campaigns::SpecError({spec_path + ": /terrain: " + failure.what()});
+    throw campaigns::SpecError({spec_path + ": " + world_path + "/terrain: " + failure.what()});
   }
   const world::OccupancyMap map(geometry);
   try {  // a write that fails (disk full, permission) is exit 73, not an internal error
@@ -110,6 +113,20 @@ int WorldCommand(const std::vector<std::string>& arguments) {
                                   {"placed", geometry->summary.random_obstacles_placed}};
     record["octomap"] = {{"file", "map.bt"}, {"resolution_m", map.summary().resolution_m},
                          {"occupied_voxels", map.summary().occupied_voxels}};
+    if (!spec.terrain.dem_file.empty()) {
+      record["dem"] = {{"file", spec.terrain.dem_file},
+                       {"reprojected", geometry->summary.dem_reprojected},
+                       {"local_crs", geometry->summary.dem_local_crs}};
+    }
+    if (!spec.terrain.octomap_file.empty()) {
+      const double nodes = static_cast<double>(geometry->terrain.heights().size());
+      record["scan"] = {{"file", spec.terrain.octomap_file},
+                        {"nodes", geometry->terrain.heights().size()},
+                        {"filled_nodes", geometry->summary.scan_nodes_filled},
+                        {"filled_fraction", static_cast<double>(geometry->summary.scan_nodes_filled) / nodes},
+                        {"max_hole_fraction", spec.terrain.octomap_max_hole_fraction},
+                        {"fill_radius_m", spec.terrain.octomap_fill_radius_m}};
+    }
     record["files"] = {"preview.png", "heightmap.png", "mesh.ply", "map.bt", "world.json"};
     campaigns::WriteFileAtomically((directory / "world.json").string(), record.dump(2) + "\n");
     std::cout << "world " << record["content_hash"].get<std::string>() << ": " << geometry->terrain.nx() << " x "

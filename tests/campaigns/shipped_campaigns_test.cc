@@ -54,9 +54,11 @@ TEST(ShippedCampaignsTest, GivenEachShippedSpecWhenTwoFlightsPerVariantFlyThenNo
     const nlohmann::json spec = ReadJson(spec_path);
     const test::TempPath out("shipped_" + spec.at("name").get<std::string>());
 
-    // Given: the shipped spec. When: two flights of every variant.
+    // Given: the shipped spec. When: two flights of every variant, run from
+    // the spec's folder (the DEM and scan paths are relative to it).
     const test::CommandResult run =
-        test::Run(test::RidgelineBinary() + " run " + spec_path + " --flights 2 --no-progress --out " + out.str());
+        test::Run("cd " + test::SourcePath("campaigns/specs") + " && " + test::RidgelineBinary() + " run " + spec_path +
+                  " --flights 2 --no-progress --out " + out.str());
     ASSERT_EQ(run.exit_code, 0) << run.output;
 
     // Then: one record per (variant, flight), none an infrastructure error.

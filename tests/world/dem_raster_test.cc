@@ -118,7 +118,9 @@ TEST(DemRasterTest, GivenMissingCorruptUnsupportedOrTooSmallFilesThenRefusedClea
   std::filesystem::remove_all(dir);
 }
 
-TEST(DemRasterTest, GivenGeographicCrsThenRefusedAsDegrees) {
+TEST(DemRasterTest, GivenGeographicCrsWhoseCellsAreNoPlaceOnEarthThenRefusedAsNotCoveringTheCorridor) {
+  // The plane grid's corners (1000, 5000) read as degrees: the corridor at
+  // longitude 0, latitude 0 (the default origin) is not on it.
   const auto dir = TempDir("geographic");
   const auto grid = WritePlaneGrid(dir);
   std::ofstream(dir / "plane.prj")
@@ -126,9 +128,9 @@ TEST(DemRasterTest, GivenGeographicCrsThenRefusedAsDegrees) {
       << R"(PRIMEM["Greenwich",0.0],UNIT["Degree",0.0174532925199433]])";
   try {
     BuildWorldGeometry(DemWorld(grid.string()), 0);
-    ADD_FAILURE() << "accepted a DEM in degrees";
+    ADD_FAILURE() << "accepted a DEM whose degrees are out of range";
   } catch (const std::runtime_error& error) {
-    EXPECT_NE(std::string(error.what()).find("geographic CRS (degrees)"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("does not cover the corridor"), std::string::npos) << error.what();
   }
   std::filesystem::remove_all(dir);
 }

@@ -1,0 +1,228 @@
+// A DEM in geographic coordinates (EPSG:4326) reprojected on load, checked
+// against truths that do not go through AddDemLayer: published lengths of a
+// degree on the WGS 84 ellipsoid, and the test's own transverse Mercator
+// (a PROJ string written here) plus its own bilinear sampling of the raster.
+#include <cpl_conv.h>
+#include <gdal.h>
+#include <gtest/gtest.h>
+#include <ogr_srs_api.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "world/dem_raster.h"
+#include "world/world_geometry.h"
+
+namespace ridgeline::world {
+namespace {
+
+std::filesystem::path TempDir(const std::string& name) {
+  auto path = std::filesystem::temp_directory_path() / ("ridgeline_dem_geo_test_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(path);
+  std::filesystem::create_directories(path);
+  return path;
+}
+
+/// A raster in EPSG:4326 with its north-west corner at (west, north) [deg],
+/// cells of (dlon, dlat) [deg]; cell (c, r) (r from the north) holds
+/// height(longitude, latitude) of its centre.
+struct GeoRaster {
+  double west = 0.0;
+  double north = 0.0;
+  double dlon = 0.0;
+  double dlat = 0.0;
+  int columns = 0;
+  int rows = 0;
+  std::vector<double> values;  // row-major, north first
+
+  /// Bilinear value at (longitude, latitude) between cell centres, by hand.
+  double Sample(double lon, double lat) const {
+    const double pc = (lon - west) / dlon - 0.5;
+    const double pr = (north - lat) / dlat - 0.5;
+    const int c0 = static_cast<int>(std::floor(pc));
+    const int r0 = static_cast<int>(std::floor(pr));
+    const double fc = pc - c0;
+    const double fr = pr - r0;
+    auto v = [&](int c, int r) { return values[static_cast<std::size_t>(r) * static_cast<std::size_t>(columns) + static_cast<std::size_t>(c)]; };
+    const double top = v(c0, r0) + fc * (v(c0 + 1, r0) - v(c0, r0));
+    const double bottom = v(c0, r0 + 1) + fc * (v(c0 + 1, r0 + 1) - v(c0, r0 + 1));
+    return top + fr * (bottom - top);
+  }
+};
+
+GeoRaster WriteGeoTiff(const std::filesystem::path& path, double west, double north, double dlon, double dlat, int columns,
+                       int rows, const std::function<double(double, double)>& height, bool with_crs = true) {
+  GDALAllRegister();
+  GeoRaster raster{west, north, dlon, dlat, columns, rows, {}};
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < columns; ++c) raster.values.push_back(height(west + (c + 0.5) * dlon, north - (r + 0.5) * dlat));
+  }
+  GDALDatasetH dataset = GDALCreate(GDALGetDriverByName("GTiff"), path.c_str(), columns, rows, 1, GDT_Float64, nullptr);
+  double transform[6] = {west, dlon, 0.0, north, 0.0, -dlat};
+  GDALSetGeoTransform(dataset, transform);
+  if (with_crs) {
+    OGRSpatialReferenceH srs = OSRNewSpatialReference(nullptr);
+    OSRImportFromEPSG(srs, 4326);
+    char* wkt = nullptr;
+    OSRExportToWkt(srs, &wkt);
+    GDALSetProjection(dataset, wkt);
+    CPLFree(wkt);
+    OSRDestroySpatialReference(srs);
+  }
+  EXPECT_EQ(GDALRasterIO(GDALGetRasterBand(dataset, 1), GF_Write, 0, 0, columns, rows, raster.values.data(), columns, rows,
+                         GDT_Float64, 0, 0),
+            CE_None);
+  GDALClose(dataset);
+  return raster;
+}
+
+/// Metres per degree of latitude and of longitude at latitude phi on WGS 84
+/// (the series of the standard geodesy tables, e.g. "Latitude" in the
+/// Wikipedia / NGA tables: 111132.954 - 559.822 cos 2phi + 1.175 cos 4phi and
+/// 111412.84 cos phi - 93.5 cos 3phi + 0.118 cos 5phi).
+double MetresPerDegreeLatitude(double phi_deg) {
+  const double phi = phi_deg * std::numbers::pi / 180.0;
+  return 111132.954 - 559.822 * std::cos(2 * phi) + 1.175 * std::cos(4 * phi);
+}
+double MetresPerDegreeLongitude(double phi_deg) {
+  const double phi = phi_deg * std::numbers::pi / 180.0;
+  return 111412.84 * std::cos(phi) - 93.5 * std::cos(3 * phi) + 0.118 * std::cos(5 * phi);
+}
+
+TEST(DemRasterGeographicTest, GivenAPlaneInLongitudeAndLatitudeThenHeightsFollowThePublishedDegreeLengths) {
+  // Given h = 1000 (lon - 7) + 2000 (lat - 45) on 1e-4 degree cells (bilinear
+  // is exact on it) and the corridor origin at 45 N, 7 E. When the world is
+  // built, then along the axes through the origin world x is east and y north
+  // in metres: h(x, 0) = 1000 x / (m per degree of longitude at 45 deg) and
+  // h(0, y) = 2000 y / (m per degree of latitude).
+  const auto dir = TempDir("plane");
+  WriteGeoTiff(dir / "plane.tif", 6.99, 45.01, 1e-4, 1e-4, 200, 200,
+               [](double lon, double lat) { return 1000.0 * (lon - 7.0) + 2000.0 * (lat - 45.0); });
+  TerrainSpec terrain;
+  terrain.dem_file = (dir / "plane.tif").string();
+  terrain.dem_origin_lat_lon_deg = {45.0, 7.0};
+  terrain.dem_subtract_minimum = false;
+  HeightGrid grid(Eigen::Vector2d(-100.0, -100.0), 10.0, 21, 21, 0.0);
+  const DemSampling sampling = AddDemLayer(terrain, &grid);
+  EXPECT_TRUE(sampling.reprojected);
+  EXPECT_NE(sampling.local_crs.find("+proj=tmerc"), std::string::npos) << sampling.local_crs;
+  EXPECT_NEAR(grid.Node(10, 10), 0.0, 1e-9);
+  for (int k = 0; k < 21; ++k) {
+    const double d = -100.0 + 10.0 * k;
+    EXPECT_NEAR(grid.Node(k, 10), 1000.0 * d / MetresPerDegreeLongitude(45.0), 2e-5) << "x " << d;
+    EXPECT_NEAR(grid.Node(10, k), 2000.0 * d / MetresPerDegreeLatitude(45.0), 2e-5) << "y " << d;
+  }
+  // The same origin given in the raster's own coordinates (longitude, latitude) gives the same grid.
+  TerrainSpec by_xy = terrain;
+  by_xy.dem_origin_lat_lon_deg.clear();
+  by_xy.dem_origin_xy = Eigen::Vector2d(7.0, 45.0);
+  HeightGrid same(Eigen::Vector2d(-100.0, -100.0), 10.0, 21, 21, 0.0);
+  AddDemLayer(by_xy, &same);
+  for (std::size_t k = 0; k < grid.heights().size(); ++k) EXPECT_NEAR(same.heights()[k], grid.heights()[k], 1e-9);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(DemRasterGeographicTest, GivenRoughTerrainThenEveryNodeIsTheSourceSampledAtItsOwnInverseProjection) {
+  // Given rough terrain on 2e-5 x 3e-5 degree cells around 46.52 N, 6.63 E.
+  // When built on a 1.3 m grid (not aligned with anything), then each node
+  // equals the raster sampled bilinearly by this test at the longitude and
+  // latitude that the test's own transverse Mercator (k = 1, origin at the
+  // corridor origin) gives for the node.
+  const auto dir = TempDir("rough");
+  const auto height = [](double lon, double lat) {
+    return 400.0 + 30.0 * std::sin(lon * 4000.0) * std::cos(lat * 3000.0) + 5.0 * std::sin(lon * 21000.0 + lat * 17000.0);
+  };
+  const double lat0 = 46.5201;
+  const double lon0 = 6.6302;
+  const GeoRaster raster = WriteGeoTiff(dir / "rough.tif", 6.6285, 46.5215, 3e-5, 2e-5, 110, 140, height);
+  TerrainSpec terrain;
+  terrain.dem_file = (dir / "rough.tif").string();
+  terrain.dem_origin_lat_lon_deg = {lat0, lon0};
+  terrain.dem_subtract_minimum = false;
+  HeightGrid grid(Eigen::Vector2d(-60.3, -45.1), 1.3, 90, 70, 0.0);
+  AddDemLayer(terrain, &grid);
+
+  OGRSpatialReferenceH local = OSRNewSpatialReference(nullptr);
+  const std::string proj = "+proj=tmerc +lat_0=" + std::to_string(lat0) + " +lon_0=" + std::to_string(lon0) +
+                           " +k=1 +x_0=0 +y_0=0 +datum=WGS84 +units=m +no_defs";
+  ASSERT_EQ(OSRImportFromProj4(local, proj.c_str()), OGRERR_NONE);
+  OGRSpatialReferenceH geographic = OSRNewSpatialReference(nullptr);
+  OSRImportFromEPSG(geographic, 4326);
+  OSRSetAxisMappingStrategy(geographic, OAMS_TRADITIONAL_GIS_ORDER);
+  OGRCoordinateTransformationH inverse = OCTNewCoordinateTransformation(local, geographic);
+  ASSERT_NE(inverse, nullptr);
+  double worst = 0.0;
+  for (int j = 0; j < grid.ny(); ++j) {
+    for (int i = 0; i < grid.nx(); ++i) {
+      double lon = grid.origin_xy_m().x() + i * grid.resolution_m();
+      double lat = grid.origin_xy_m().y() + j * grid.resolution_m();
+      ASSERT_TRUE(OCTTransform(inverse, 1, &lon, &lat, nullptr));
+      worst = std::max(worst, std::abs(grid.Node(i, j) - raster.Sample(lon, lat)));
+    }
+  }
+  EXPECT_LT(worst, 1e-6) << "largest difference [m]";
+  OCTDestroyCoordinateTransformation(inverse);
+  OSRDestroySpatialReference(local);
+  OSRDestroySpatialReference(geographic);
+  std::filesystem::remove_all(dir);
+}
+
+std::string RefusalOf(const TerrainSpec& terrain, HeightGrid grid) {
+  try {
+    AddDemLayer(terrain, &grid);
+  } catch (const std::runtime_error& error) {
+    return error.what();
+  }
+  return "accepted";
+}
+
+TEST(DemRasterGeographicTest, GivenAGeographicRasterThatMissesTheCorridorOrHasNoCrsThenRefusedSayingWhatToDo) {
+  const auto dir = TempDir("refusals");
+  const auto flat = [](double, double) { return 10.0; };
+  WriteGeoTiff(dir / "small.tif", 6.99, 45.01, 1e-4, 1e-4, 20, 20, flat);
+  TerrainSpec terrain;
+  terrain.dem_file = (dir / "small.tif").string();
+  terrain.dem_origin_lat_lon_deg = {45.0, 7.0};
+  const HeightGrid grid(Eigen::Vector2d(-10.0, -10.0), 5.0, 5, 5, 0.0);
+  // (7, 45) is the raster's south-east corner: the corridor leaves it.
+  EXPECT_NE(RefusalOf(terrain, grid).find(terrain.dem_file + ": does not cover the corridor: world point ("), std::string::npos)
+      << RefusalOf(terrain, grid);
+  // The default origin dem_origin_xy = (0, 0) is longitude 0, latitude 0.
+  terrain.dem_origin_lat_lon_deg.clear();
+  EXPECT_NE(RefusalOf(terrain, grid).find("does not cover the corridor"), std::string::npos) << RefusalOf(terrain, grid);
+  // Latitude and longitude cannot be placed on a raster without a CRS.
+  WriteGeoTiff(dir / "no_crs.tif", 6.99, 45.01, 1e-4, 1e-4, 20, 20, flat, false);
+  terrain.dem_file = (dir / "no_crs.tif").string();
+  terrain.dem_origin_lat_lon_deg = {45.005, 6.995};
+  EXPECT_NE(RefusalOf(terrain, grid).find("has no CRS, so terrain.dem_origin_lat_lon_deg cannot be placed on it; give "
+                                          "terrain.dem_origin_xy"),
+            std::string::npos)
+      << RefusalOf(terrain, grid);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(DemRasterGeographicTest, GivenNoDataUnderTheCorridorThenRefusedNamingTheCell) {
+  const auto dir = TempDir("nodata");
+  WriteGeoTiff(dir / "holes.tif", 6.99, 45.01, 1e-4, 1e-4, 200, 200,
+               [](double lon, double lat) { return std::abs(lon - 7.00005) < 4e-5 && std::abs(lat - 45.00005) < 4e-5 ? -9999.0 : 5.0; });
+  GDALDatasetH dataset = GDALOpen((dir / "holes.tif").c_str(), GA_Update);
+  GDALSetRasterNoDataValue(GDALGetRasterBand(dataset, 1), -9999.0);
+  GDALClose(dataset);
+  TerrainSpec terrain;
+  terrain.dem_file = (dir / "holes.tif").string();
+  terrain.dem_origin_lat_lon_deg = {45.0, 7.0};
+  const HeightGrid grid(Eigen::Vector2d(-20.0, -20.0), 5.0, 9, 9, 0.0);
+  // Cell (100, 99): longitude 7.00005, latitude 45.00005 at its centre.
+  EXPECT_NE(RefusalOf(terrain, grid).find("has a no-data cell at column 100, row 99 inside the corridor"), std::string::npos)
+      << RefusalOf(terrain, grid);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace ridgeline::world
