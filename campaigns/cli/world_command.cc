@@ -126,6 +126,20 @@ int WorldCommand(const std::vector<std::string>& arguments) {
                                   {"placed", geometry->summary.random_obstacles_placed}};
     record["octomap"] = {{"file", "map.bt"}, {"resolution_m", map.summary().resolution_m},
                          {"occupied_voxels", map.summary().occupied_voxels}};
+    if (!spec.terrain.dem_file.empty()) {
+      record["dem"] = {{"file", spec.terrain.dem_file},
+                       {"reprojected", geometry->summary.dem_reprojected},
+                       {"local_crs", geometry->summary.dem_local_crs}};
+    }
+    if (!spec.terrain.octomap_file.empty()) {
+      const double nodes = static_cast<double>(geometry->terrain.heights().size());
+      record["scan"] = {{"file", spec.terrain.octomap_file},
+                        {"nodes", geometry->terrain.heights().size()},
+                        {"filled_nodes", geometry->summary.scan_nodes_filled},
+                        {"filled_fraction", static_cast<double>(geometry->summary.scan_nodes_filled) / nodes},
+                        {"max_hole_fraction", spec.terrain.octomap_max_hole_fraction},
+                        {"fill_radius_m", spec.terrain.octomap_fill_radius_m}};
+    }
     record["files"] = {"preview.png", "heightmap.png", "mesh.ply", "map.bt", "world.json"};
     campaigns::WriteFileAtomically((directory / "world.json").string(), record.dump(2) + "\n");
     std::cout << "world " << record["content_hash"].get<std::string>() << ": " << geometry->terrain.nx() << " x "
