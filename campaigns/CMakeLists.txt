@@ -4,6 +4,7 @@ add_library(ridgeline_campaigns
   atomic_file.cc
   campaign_runner.cc
   campaign_spec.cc
+  directory_lock.cc
   dispersion.cc
   divergence_monitor.cc
   flight_deadline.cc

@@ -12,11 +12,13 @@
 #include <stdexcept>
 
 #include "campaigns/atomic_file.h"
+#include "campaigns/directory_lock.h"
 #include "campaigns/flight_deadline.h"
 #include "campaigns/flight_simulation.h"
 #include "campaigns/progress_reporter.h"
 #include "campaigns/record_store.h"
 #include "campaigns/version.h"
+#include "results/json_input.h"
 
 namespace ridgeline::campaigns {
 namespace fs = std::filesystem;
@@ -47,6 +49,7 @@ bool HoldsNothingButAManifestTemporary(const fs::path& root) {
   std::error_code error;
   if (!fs::exists(root, error)) return true;
   for (const fs::directory_entry& entry : fs::directory_iterator(root, error)) {
+    if (entry.path().filename() == kLockFileName) continue;
     if (!entry.is_regular_file(error) || !entry.path().filename().string().starts_with("manifest.json.tmp.")) {
       return false;
     }
@@ -236,6 +239,13 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
 
   const fs::path root(options.output_directory);
   std::error_code error;
+  // One writer per directory, from before the first look at its content.
+  if (fs::exists(root, error) && !fs::is_directory(root, error)) {
+    throw std::runtime_error(root.string() + ": exists and is not a directory");
+  }
+  fs::create_directories(root, error);
+  if (error) throw std::runtime_error(root.string() + ": cannot create: " + error.message());
+  const DirectoryLock lock(root);
   const bool has_manifest = fs::exists(root / "manifest.json", error);
   // A run killed before its manifest was written left nothing to keep:
   // --resume of an absent or empty directory, or of one holding only the
@@ -250,8 +260,8 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
       if (existing != manifest_text) {
         nlohmann::json old_manifest;
         try {
-          old_manifest = nlohmann::json::parse(existing);
-        } catch (const nlohmann::json::exception&) {
+          old_manifest = results::ParseJson(existing);
+        } catch (const results::JsonInputError&) {
         }
         std::string differing;
         for (const auto& [key, value] : manifest.items()) {
@@ -262,7 +272,7 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
                                  differing + " (same spec, --flights, --variants and --shard, and the same build, "
                                  "are required; use --force to start over)");
       }
-    } else if (!fs::is_empty(root, error)) {
+    } else if (!IsEmptyApartFromLock(root)) {
       if (!options.force) {
         throw std::runtime_error(root.string() + ": output directory is not empty (use --resume to continue the "
                                  "campaign in it or --force to start over)");

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "campaigns/spec_json.h"
+#include "results/json_input.h"
 #include "results/safe_name.h"
 
 namespace ridgeline::campaigns {
@@ -14,7 +15,8 @@ namespace {
 std::string NameProblem(const std::string& name) {
   const std::string problem = results::UnsafeNameProblem(name);
   return problem.empty() ? "" : "expected a name of 1-64 characters of [A-Za-z0-9_.-] (it names a directory), found " +
-                                    nlohmann::json(name).dump(-1, ' ', true, nlohmann::json::error_handler_t::replace) +
+                                    results::ShortenForMessage(nlohmann::json(name).dump(
+                                        -1, ' ', true, nlohmann::json::error_handler_t::replace)) +
                                     ", which " + problem;
 }
 
@@ -243,8 +245,8 @@ CampaignSpec LoadCampaignSpec(const std::string& path) {
   }
   nlohmann::json document;
   try {
-    document = nlohmann::json::parse(file, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/false);
-  } catch (const nlohmann::json::exception& error) {  // parse_error, and out_of_range for a number overflow
+    document = results::ParseJson(file);
+  } catch (const results::JsonInputError& error) {
     throw SpecError({path + ": invalid JSON: " + error.what()});
   }
   return ParseCampaignSpec(document, path);

@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "campaigns/spec_json.h"
+#include "results/json_input.h"
 #include "world/random_stream.h"
 
 namespace ridgeline::campaigns {
@@ -80,7 +81,7 @@ std::vector<nlohmann::json> ReadCsvColumn(const std::string& path, const std::st
     if (header[i] == column) index = i;
   }
   if (index == header.size()) {
-    diagnostics->Add(json_path + "/column", path + ": no column \"" + column + "\" in the header \"" + line + "\"");
+    diagnostics->Add(json_path + "/column", path + ": no column \"" + column + "\" in the header \"" + results::ShortenForMessage(line) + "\"");
     return {};
   }
   std::vector<nlohmann::json> values;
@@ -95,7 +96,7 @@ std::vector<nlohmann::json> ReadCsvColumn(const std::string& path, const std::st
     if (cell.empty() || result.ec != std::errc() || result.ptr != cell.data() + cell.size() || !std::isfinite(value)) {
       diagnostics->Add(json_path + "/column",
                        path + ":" + std::to_string(line_number) + ": expected a number in column \"" + column +
-                           "\", found \"" + cell + "\"");
+                           "\", found \"" + results::ShortenForMessage(cell) + "\"");
       return {};
     }
     values.emplace_back(value);

@@ -7,6 +7,7 @@
 #include <utility>
 #include <sstream>
 
+#include "results/json_input.h"
 #include "results/safe_name.h"
 
 namespace ridgeline::campaigns {
@@ -27,8 +28,8 @@ nlohmann::json SealManifest(nlohmann::json manifest) {
 nlohmann::json ParseManifest(const std::string& text, const std::string& path) {
   nlohmann::json manifest;
   try {
-    manifest = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& error) {
+    manifest = results::ParseJson(text);
+  } catch (const results::JsonInputError& error) {
     throw RecordError(path + ": not valid JSON: " + error.what());
   }
   const std::string problem = results::ChecksumProblem(manifest, results::kManifestChecksumKey);
@@ -41,8 +42,8 @@ std::string RecordFileText(const nlohmann::json& sealed_record) { return sealed_
 nlohmann::json ParseRecord(const std::string& text, const std::string& path) {
   nlohmann::json record;
   try {
-    record = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& error) {  // parse_error, and out_of_range for a number overflow
+    record = results::ParseJson(text);
+  } catch (const results::JsonInputError& error) {
     throw RecordError(path + ": not valid JSON: " + error.what());
   }
   const std::string problem = results::ChecksumProblem(record, results::kRecordChecksumKey);
@@ -66,7 +67,7 @@ int ManifestInt(const nlohmann::json& value, const std::string& path, const char
   const bool fits = value.is_number_unsigned()  ? std::in_range<int>(value.get<std::uint64_t>())
                     : value.is_number_integer() ? std::in_range<int>(value.get<std::int64_t>())
                                                 : false;
-  if (!fits) throw RecordError(path + ": " + key + ": expected an integer, found " + value.dump());
+  if (!fits) throw RecordError(path + ": " + key + ": expected an integer, found " + results::EchoJson(value));
   return value.get<int>();
 }
 
@@ -79,14 +80,14 @@ RecordStore::RecordStore(std::filesystem::path directory) : directory_(std::move
     for (const nlohmann::json& name : manifest_.at("variants")) {
       variants_.push_back(name.get<std::string>());
       const std::string problem = results::UnsafeNameProblem(variants_.back());
-      if (!problem.empty()) throw RecordError(path.string() + ": /variants: variant name " + name.dump() + " " + problem);
+      if (!problem.empty()) throw RecordError(path.string() + ": /variants: variant name " + results::EchoJson(name) + " " + problem);
     }
     flights_per_variant_ = ManifestInt(manifest_.at("flights_per_variant"), path.string(), "/flights_per_variant");
     if (manifest_.contains("shard")) {
       shard_index_ = ManifestInt(manifest_["shard"].at("index"), path.string(), "/shard/index");
       shard_count_ = ManifestInt(manifest_["shard"].at("count"), path.string(), "/shard/count");
       if (shard_count_ < 1 || shard_index_ < 0 || shard_index_ >= shard_count_) {
-        throw RecordError(path.string() + ": invalid shard " + manifest_["shard"].dump());
+        throw RecordError(path.string() + ": invalid shard " + results::EchoJson(manifest_["shard"]));
       }
     }
   } catch (const nlohmann::json::exception& error) {

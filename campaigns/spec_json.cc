@@ -1,5 +1,7 @@
 #include "campaigns/spec_json.h"
 
+#include "results/json_input.h"
+
 #include <cmath>
 #include <limits>
 
@@ -40,8 +42,7 @@ bool ContainsPath(const nlohmann::json& document, const nlohmann::json::json_poi
 }
 
 std::string DescribeJson(const nlohmann::json& value) {
-  std::string text = value.dump();
-  if (text.size() > 40) text.replace(37, std::string::npos, "...");
+  const std::string text = results::EchoJson(value, 40);
   switch (value.type()) {
     case nlohmann::json::value_t::null: return "null";
     case nlohmann::json::value_t::boolean: return "boolean " + text;

@@ -7,6 +7,7 @@ add_library(ridgeline_results
   flight_table_loader.cc
   flight_trace.cc
   gates.cc
+  json_input.cc
   paired_comparison.cc
   record_checksum.cc
   safe_name.cc

@@ -8,6 +8,7 @@
 #include <limits>
 #include <utility>
 
+#include "results/json_input.h"
 #include "results/record_checksum.h"
 #include "results/safe_name.h"
 
@@ -20,8 +21,8 @@ nlohmann::json ReadJson(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path.string() + ": cannot be read");
   try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& error) {
+    return ParseJson(in);
+  } catch (const JsonInputError& error) {
     throw InputError(path.string() + ": not valid JSON (" + error.what() + ")");
   }
 }
@@ -59,7 +60,7 @@ T Integer(const nlohmann::json& value, const std::string& source, const std::str
   const bool fits = value.is_number_unsigned()  ? std::in_range<T>(value.get<std::uint64_t>())
                     : value.is_number_integer() ? std::in_range<T>(value.get<std::int64_t>())
                                                 : false;
-  if (!fits) throw InputError(source + ": " + path + ": expected an integer in range, found " + value.dump());
+  if (!fits) throw InputError(source + ": " + path + ": expected an integer in range, found " + EchoJson(value));
   return value.get<T>();
 }
 
@@ -183,7 +184,7 @@ FlightTable LoadFlightTable(const std::string& directory, const FlightTableOptio
   for (const std::string& variant : table.variants) {
     const std::string problem = UnsafeNameProblem(variant);
     if (!problem.empty()) {
-      throw InputError(manifest_path.string() + ": /variants: variant name " + nlohmann::json(variant).dump() + " " + problem);
+      throw InputError(manifest_path.string() + ": /variants: variant name " + EchoJson(nlohmann::json(variant)) + " " + problem);
     }
     const fs::path folder = root / "flights" / variant;
     std::vector<fs::path> files;

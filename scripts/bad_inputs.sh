@@ -103,6 +103,13 @@ row path 'variant `"a\u0000b"` (NUL)' "$ridgeline" validate nul_variant.json
 spec dotdot_name 'd["name"] = ".."'
 row path 'campaign name `".."`' "$ridgeline" validate dotdot_name.json
 
+# --- Hostile JSON (results/json_input.h) -----------------------------------------
+python3 -c 'print("{\"flights\": " + "[" * 100000 + "]" * 100000 + "}")' >deep.json
+row json "spec nested 100,000 levels" "$ridgeline" validate deep.json
+python3 -c 'print("{\"flights\": \"" + "x" * 1000000 + "\"}")' >long_value.json
+row json "a 1 MB string where a number belongs" "$ridgeline" validate long_value.json
+python3 -c 'print("[" * 100000 + "]" * 100000)' >deep_gates.json
+
 # --- Outputs -----------------------------------------------------------------
 "$ridgeline" run small.json --out camp --flights 3 --threads 2 --no-progress >/dev/null
 row output "run into a campaign directory" "$ridgeline" run small.json --out camp --flights 3 --no-progress
@@ -140,11 +147,28 @@ cp -a camp t5 && head -c 300 camp/flights/pid/000002.json >t5/flights/pid/000002
 row checksum "a record cut short" "$ridgeline" replay t5 --variant pid --flight 2
 cp -a camp t6 && head -c 200 camp/manifest.json >t6/manifest.json
 row checksum "a manifest cut short" "$ridgeline" merge t6 --out t6_merged
+row json "gates file nested 100,000 levels" "$ridgeline" gate camp --gates deep_gates.json
+cp -a camp t7 && cp deep_gates.json t7/flights/pid/000001.json
+row json "record nested 100,000 levels" "$ridgeline" gate t7 --gates gates.json
+cp -a camp t8 && cp deep_gates.json t8/manifest.json
+row json "manifest nested 100,000 levels" "$ridgeline" report t8 --out t8_report
+
+# --- One writer per directory (campaigns/directory_lock.h) -------------------------
+cp -a camp busy
+setsid flock --exclusive --nonblock busy/.ridgeline.lock sh -c 'echo 4242 > "$0"; exec sleep 60' busy/.ridgeline.lock &
+holder=$!
+for _ in $(seq 100); do [ -s busy/.ridgeline.lock ] && break; sleep 0.05; done
+row lock "a directory held by another process (pid 4242 written by flock(1))" "$ridgeline" run small.json --out busy --flights 3 --resume --no-progress
+row lock "the same for merge" "$ridgeline" merge camp --out busy --force
+kill -9 -- -$holder 2>/dev/null; wait $holder 2>/dev/null  # flock and its sleep: one process group
+row lock "its holder killed (SIGKILL), lock file left" "$ridgeline" run small.json --out busy --flights 3 --resume --no-progress
 
 # --- Usage -------------------------------------------------------------------
 row usage "--threads 0" "$ridgeline" run small.json --out u --threads 0
 row usage "--shard 3/2" "$ridgeline" run small.json --out u --shard 3/2
 row usage "unknown option" "$ridgeline" gate camp --gate gates.json
+row usage "a value option followed by an option" "$ridgeline" run small.json --out --force
+row usage "a switch given a value" "$ridgeline" fly small.json --variant pid --json=yes
 
 # --- Permissions and disk full -------------------------------------------------
 as_user=()

@@ -6,7 +6,9 @@
 # from the checked-in corpus tests/fuzz/corpus/TARGET; new inputs go to
 # build/asan/fuzz-corpus/TARGET, a crash to build/asan/fuzz-artifacts/.
 # Prints executions and exec/s per target; exits non-zero on any crash, hang
-# (-timeout 10 s per input), leak or sanitizer report.
+# (-timeout 10 s per input), leak or sanitizer report. Inputs are at most 256 KiB
+# for the JSON targets (spec, record, manifest) and libFuzzer's default (the
+# largest seed) for the others.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=1000000
@@ -37,6 +39,9 @@ for target in "${targets[@]}"; do
   start=$(date +%s)
   limit=()
   [ "$seconds" = 0 ] || limit=(-max_total_time="$seconds")
+  # JSON targets: long enough for the 100,000-level seeds (regression_deep_nesting.json)
+  # to be read whole, far past limits::kMaxJsonDepth and kMaxEchoBytes.
+  case "$target" in spec|record|manifest) limit+=(-max_len=262144) ;; esac
   if ! "$build/fuzz/${target}_fuzzer" -runs="$runs" "${limit[@]}" -timeout=10 -rss_limit_mb=2048 \
        -print_final_stats=1 -artifact_prefix="$build/fuzz-artifacts/${target}-" \
        "$corpus" "tests/fuzz/corpus/$target" > "$log" 2>&1; then

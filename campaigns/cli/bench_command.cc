@@ -72,8 +72,26 @@ long PeakResidentKiB() {
 
 }  // namespace
 
+namespace {
+
+constexpr OptionSpec kBenchOptions[] = {
+    {"spec", "FILE", "benchmark spec (default benchmarks/specs/bench_corridor.json)"},
+    {"variant", "V", "variant to time (default: the first)"},
+    {"flights", "N", "whole flights timed [-] in [1, 1000] (default 5; 1 with --smoke)"},
+    {"campaign-flights", "N", "flights of the 1- and 2-thread campaigns [-] (default 100; 2 with --smoke)"},
+    {"smoke", nullptr, "a quick run that checks the benchmark works (figures not meaningful)"},
+    {"json", nullptr, "print JSON"},
+};
+
+}  // namespace
+
+const CommandSpec kBenchSpec{
+    "bench", "[options]",
+    "Whole-flight and 1- and 2-thread campaign throughput (docs/performance.md).",
+    kBenchOptions, "ridgeline bench --smoke"};
+
 int BenchCommand(const std::vector<std::string>& arguments) {
-  const CommandLine line(arguments, {"spec", "flights", "campaign-flights", "variant"}, {"json", "smoke"});
+  const CommandLine line(arguments, kBenchSpec);
   if (!line.positionals().empty()) throw UsageError("bench takes no positional arguments (use --spec FILE)");
   const bool smoke = line.Has("smoke");
   const std::string spec_path = line.Value("spec").value_or(RIDGELINE_BENCH_SPEC);

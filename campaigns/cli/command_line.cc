@@ -2,14 +2,46 @@
 
 #include "campaigns/cli/commands.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 
 namespace ridgeline::cli {
 
-CommandLine::CommandLine(const std::vector<std::string>& arguments,
-                         const std::set<std::string>& value_options,
-                         const std::set<std::string>& switches) {
+namespace {
+
+const OptionSpec* FindOption(const CommandSpec& spec, const std::string& name) {
+  for (const OptionSpec& option : spec.options) {
+    if (name == option.name) return &option;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+std::string HelpText(const CommandSpec& spec) {
+  std::string text = std::string("usage: ridgeline ") + spec.name + " " + spec.synopsis + "\n\n" + spec.summary + "\n";
+  std::size_t width = 0;
+  std::vector<std::string> left;
+  for (const OptionSpec& option : spec.options) {
+    left.push_back(std::string("--") + option.name + (option.value != nullptr ? std::string(" ") + option.value : ""));
+    width = std::max(width, left.back().size());
+  }
+  left.emplace_back("--help");
+  width = std::max(width, left.back().size());
+  text += "\noptions:\n";
+  for (std::size_t i = 0; i < left.size(); ++i) {
+    const char* description = i < spec.options.size() ? spec.options[i].description : "print this help and exit";
+    text += "  " + left[i] + std::string(width + 2 - left[i].size(), ' ') + description + "\n";
+  }
+  text += std::string("\nexample:\n  ") + spec.example + "\n";
+  return text;
+}
+
+CommandLine::CommandLine(const std::vector<std::string>& arguments, const CommandSpec& spec) {
+  for (const std::string& argument : arguments) {
+    if (argument == "--help" || argument == "-h") throw HelpRequest{HelpText(spec)};
+  }
   for (std::size_t i = 0; i < arguments.size(); ++i) {
     const std::string& argument = arguments[i];
     if (argument.rfind("--", 0) != 0) {
@@ -22,19 +54,22 @@ CommandLine::CommandLine(const std::vector<std::string>& arguments,
       inline_value = name.substr(equals + 1);
       name.resize(equals);
     }
-    if (switches.contains(name) && !inline_value) {
+    const OptionSpec* option = FindOption(spec, name);
+    if (option == nullptr) throw UsageError("unknown option --" + name + " (ridgeline " + spec.name + " --help lists them)");
+    if (values_.contains(name) || switches_.contains(name)) throw UsageError("option --" + name + " given twice");
+    if (option->value == nullptr) {
+      if (inline_value) throw UsageError("option --" + name + " is a switch and takes no value (found \"" + argument + "\")");
       switches_.insert(name);
-    } else if (value_options.contains(name)) {
-      if (inline_value) {
-        values_[name] = *inline_value;
-      } else if (i + 1 < arguments.size()) {
-        values_[name] = arguments[++i];
-      } else {
-        throw UsageError("option --" + name + " needs a value");
-      }
-    } else {
-      throw UsageError("unknown option --" + name);
+      continue;
     }
+    if (!inline_value) {
+      if (i + 1 >= arguments.size() || arguments[i + 1].rfind("--", 0) == 0) {
+        throw UsageError("option --" + name + " needs a value (--" + name + " " + option->value + ")");
+      }
+      inline_value = arguments[++i];
+    }
+    if (inline_value->empty()) throw UsageError("option --" + name + " needs a value (--" + name + " " + option->value + ")");
+    values_[name] = *inline_value;
   }
 }
 

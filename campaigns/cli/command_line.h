@@ -1,30 +1,60 @@
 #pragma once
 /// @file
-/// Minimal command-line parsing for the `ridgeline` tool.
+/// Command-line parsing for the `ridgeline` tool: each command declares its
+/// options once (CommandSpec), which gives both the parser and its `--help`.
 
 #include <map>
 #include <optional>
 #include <set>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace ridgeline::cli {
 
-/// A usage error: the message goes to stderr with the command's usage line.
+/// A usage error: the message goes to stderr with the usage (exit 64).
 class UsageError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
 
-/// Parsed arguments of one subcommand: positionals, `--name value` options
-/// and `--flag` switches.
+/// One option of a command: `--name VALUE`, or a switch `--name` when
+/// `value` is null.
+struct OptionSpec {
+  const char* name;         ///< Without the leading "--".
+  const char* value;        ///< Placeholder of the value ("N", "DIR"), or nullptr for a switch.
+  const char* description;  ///< One line, with the unit of the value.
+};
+
+/// A command's options and what `ridgeline <name> --help` prints.
+struct CommandSpec {
+  const char* name;
+  const char* synopsis;  ///< The arguments after "ridgeline <name> ".
+  const char* summary;   ///< What the command does (may span lines).
+  std::span<const OptionSpec> options;
+  const char* example;  ///< A command line that works from the repository root.
+};
+
+/// `--help` or `-h` was given: ridgeline_main.cc prints `text` to stdout and
+/// exits 0 (before anything is read or written).
+struct HelpRequest {
+  std::string text;
+};
+
+/// The help of `spec`: usage line, summary, one line per option, example.
+std::string HelpText(const CommandSpec& spec);
+
+/// Parsed arguments of one command: positionals, `--name value` or
+/// `--name=value` options and `--flag` switches.
 class CommandLine {
  public:
-  /// Parses `arguments` (after the subcommand). `value_options` take a value,
-  /// `switches` do not; anything else starting with "--" is a UsageError.
-  CommandLine(const std::vector<std::string>& arguments, const std::set<std::string>& value_options,
-              const std::set<std::string>& switches);
+  /// Parses `arguments` (after the command name) against `spec`.
+  /// @throws HelpRequest for `--help` / `-h`.
+  /// @throws UsageError for an unknown option, a value option without a
+  ///         value (or followed by another option), a value given to a
+  ///         switch, or an option given twice.
+  CommandLine(const std::vector<std::string>& arguments, const CommandSpec& spec);
 
   const std::vector<std::string>& positionals() const { return positionals_; }
   bool Has(const std::string& name) const;

@@ -5,10 +5,13 @@
 ///
 /// Exit codes (sysexits-style so CI can tell them apart): 0 success,
 /// 1 a gate failed, 2 gates inconclusive, 64 usage error, 65 input refused
-/// (bad spec or data), 70 internal error, 73 output cannot be created.
+/// (bad spec or data), 70 internal error, 73 output cannot be created (or
+/// the output directory is in use by another process), 130 interrupted.
 
 #include <string>
 #include <vector>
+
+#include "campaigns/cli/command_line.h"
 
 namespace ridgeline::cli {
 
@@ -36,6 +39,20 @@ int WorldCommand(const std::vector<std::string>& arguments);
 int TuneCommand(const std::vector<std::string>& arguments);
 int PaperCommand(const std::vector<std::string>& arguments);
 int BenchCommand(const std::vector<std::string>& arguments);
+
+/// Each command's options and help (defined in its <name>_command.cc).
+extern const CommandSpec kFlySpec;
+extern const CommandSpec kRunSpec;
+extern const CommandSpec kValidateSpec;
+extern const CommandSpec kReplaySpec;
+extern const CommandSpec kMergeSpec;
+extern const CommandSpec kGateSpec;
+extern const CommandSpec kCompareSpec;
+extern const CommandSpec kReportSpec;
+extern const CommandSpec kWorldSpec;
+extern const CommandSpec kTuneSpec;
+extern const CommandSpec kPaperSpec;
+extern const CommandSpec kBenchSpec;
 
 /// The single SPEC positional of `command`. @throws UsageError otherwise.
 std::string RequireOneSpec(const std::vector<std::string>& positionals, const char* command);

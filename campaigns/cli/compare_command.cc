@@ -9,8 +9,26 @@
 
 namespace ridgeline::cli {
 
+namespace {
+
+constexpr OptionSpec kCompareOptions[] = {
+    {"baseline", "V", "baseline variant (one DIR; default: the first variant)"},
+    {"json", "FILE", "JSON output (default LAST_DIR/comparison.json)"},
+    {"markdown", "FILE", "Markdown output (default LAST_DIR/comparison.md)"},
+    {"resamples", "N", "bootstrap resamples [-] in [100, 1000000] (default 2000)"},
+    {"confidence", "P", "confidence level of the intervals [-] in (0, 1) (default 0.95)"},
+    {"force", nullptr, "overwrite existing --json / --markdown files"},
+};
+
+}  // namespace
+
+const CommandSpec kCompareSpec{
+    "compare", "DIR [--baseline V] | DIR_A DIR_B [options]",
+    "Paired comparison of variants against a baseline, or of two runs of one spec, on common random numbers.",
+    kCompareOptions, "ridgeline compare out/carton_box --baseline pid"};
+
 int CompareCommand(const std::vector<std::string>& arguments) {
-  const CommandLine line(arguments, {"baseline", "json", "markdown", "resamples", "confidence"}, {"force"});
+  const CommandLine line(arguments, kCompareSpec);
   const auto& positionals = line.positionals();
   if (positionals.empty() || positionals.size() > 2) {
     throw UsageError("compare needs DIR (variants against a baseline variant) or DIR_A DIR_B (same spec)");

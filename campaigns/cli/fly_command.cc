@@ -25,8 +25,26 @@ void PrintHumanSummary(const nlohmann::json& summary, std::ostream& out) {
 
 }  // namespace
 
+namespace {
+
+constexpr OptionSpec kFlyOptions[] = {
+    {"variant", "V", "variant to fly (required when the spec has several)"},
+    {"seed", "S", "campaign seed [-] in [0, 2^62] (default: the spec's seed)"},
+    {"flight", "K", "flight index [-] (default 0): its drawn dispersions and noise streams, as in run"},
+    {"trace", "FILE.csv", "write the full trace, one row per physics step, as CSV"},
+    {"json", nullptr, "print the summary as JSON"},
+    {"force", nullptr, "overwrite an existing --trace file"},
+};
+
+}  // namespace
+
+const CommandSpec kFlySpec{
+    "fly", "SPEC [--variant V] [options]",
+    "Fly one flight of a campaign spec and print its events, adjustment times and minimum clearance.",
+    kFlyOptions, "ridgeline fly campaigns/specs/carton_box.json --variant cascade --flight 3 --json"};
+
 int FlyCommand(const std::vector<std::string>& arguments) {
-  const CommandLine line(arguments, {"variant", "seed", "flight", "trace"}, {"json", "force"});
+  const CommandLine line(arguments, kFlySpec);
   const std::string spec_path = RequireOneSpec(line.positionals(), "fly");
   const campaigns::CampaignSpec spec = campaigns::LoadCampaignSpec(spec_path);
   const campaigns::VariantSpec& variant = ChooseVariant(spec, line.Value("variant"), "fly");

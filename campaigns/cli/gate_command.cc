@@ -11,8 +11,26 @@
 
 namespace ridgeline::cli {
 
+namespace {
+
+constexpr OptionSpec kGateOptions[] = {
+    {"gates", "FILE", "gates file (default: the spec's gates in DIR/manifest.json)"},
+    {"junit", "FILE", "JUnit XML output (default DIR/gates.junit.xml)"},
+    {"markdown", "FILE", "Markdown output (default DIR/gates.md)"},
+    {"floor", "M", "floor clearance [m] that counts as a crash, instead of the records'"},
+    {"json", nullptr, "print the verdicts as JSON"},
+    {"force", nullptr, "overwrite existing --junit / --markdown files"},
+};
+
+}  // namespace
+
+const CommandSpec kGateSpec{
+    "gate", "DIR [options]",
+    "Judge a campaign's release gates on their confidence bounds: exit 0 pass, 1 fail, 2 inconclusive.",
+    kGateOptions, "ridgeline gate out/carton_box --junit out/gates.xml"};
+
 int GateCommand(const std::vector<std::string>& arguments) {
-  const CommandLine line(arguments, {"gates", "junit", "markdown", "floor"}, {"json", "force"});
+  const CommandLine line(arguments, kGateSpec);
   if (line.positionals().size() != 1) throw UsageError("gate needs exactly one campaign DIR");
   const std::string directory = line.positionals()[0];
   std::vector<results::GateResult> evaluated;

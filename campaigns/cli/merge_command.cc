@@ -9,8 +9,22 @@
 
 namespace ridgeline::cli {
 
+namespace {
+
+constexpr OptionSpec kMergeOptions[] = {
+    {"out", "DIR", "merged campaign directory to write (required)"},
+    {"force", nullptr, "overwrite a non-empty DIR"},
+};
+
+}  // namespace
+
+const CommandSpec kMergeSpec{
+    "merge", "DIR... --out DIR [--force]",
+    "Merge the directories of a sharded run into one byte-identical to an unsharded run.",
+    kMergeOptions, "ridgeline merge out/shard_0 out/shard_1 --out out/merged"};
+
 int MergeCommand(const std::vector<std::string>& arguments) {
-  const CommandLine line(arguments, {"out"}, {"force"});
+  const CommandLine line(arguments, kMergeSpec);
   const auto out = line.Value("out");
   if (!out) throw UsageError("merge needs --out DIR");
   if (line.positionals().empty()) throw UsageError("merge needs the shard directories DIR...");

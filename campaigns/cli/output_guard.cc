@@ -6,6 +6,7 @@
 
 #include "campaigns/atomic_file.h"
 #include "campaigns/cli/commands.h"
+#include "campaigns/directory_lock.h"
 
 namespace ridgeline::cli {
 
@@ -22,7 +23,7 @@ std::string ExistingDirectoryProblem(const std::string& path, bool force) {
   const std::filesystem::file_status status = std::filesystem::status(path, error);
   if (!std::filesystem::exists(status)) return "";
   if (!std::filesystem::is_directory(status)) return path + ": exists and is not a directory";
-  if (!force && !std::filesystem::is_empty(path, error)) {
+  if (!force && !campaigns::IsEmptyApartFromLock(path)) {
     return path + ": output directory is not empty (use --force to overwrite it)";
   }
   return "";

@@ -133,8 +133,24 @@ std::string Cell(double value, int decimals = 3) {
 
 }  // namespace
 
+namespace {
+
+constexpr OptionSpec kPaperOptions[] = {
+    {"spec", "FILE", "carton-box spec (default campaigns/specs/carton_box.json)"},
+    {"flights", "N", "flights per controller [-] in [1, 10000] (default: the spec's)"},
+    {"no-flights", nullptr, "the linear-model tables only (no flights)"},
+    {"json", nullptr, "print JSON"},
+};
+
+}  // namespace
+
+const CommandSpec kPaperSpec{
+    "paper", "[options]",
+    "The paper's Table 3 and carton-box experiment recomputed beside the published values.",
+    kPaperOptions, "ridgeline paper --no-flights"};
+
 int PaperCommand(const std::vector<std::string>& arguments) {
-  const CommandLine line(arguments, {"spec", "flights"}, {"json", "no-flights"});
+  const CommandLine line(arguments, kPaperSpec);
   if (!line.positionals().empty()) throw UsageError("paper takes no positional arguments");
   const gnc::VerticalPlantParameters plant;  // the paper's Table 4
   const gnc::PidGains single = gnc::SingleLoopHeightConfig{}.gains;

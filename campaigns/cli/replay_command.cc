@@ -11,8 +11,25 @@
 
 namespace ridgeline::cli {
 
+namespace {
+
+constexpr OptionSpec kReplayOptions[] = {
+    {"variant", "V", "variant of the recorded flight (required)"},
+    {"flight", "K", "flight index [-] (required)"},
+    {"trace", "FILE.csv", "write the replayed trace, one row per physics step, as CSV"},
+    {"json", nullptr, "print the replayed record as JSON"},
+    {"force", nullptr, "overwrite an existing --trace file"},
+};
+
+}  // namespace
+
+const CommandSpec kReplaySpec{
+    "replay", "DIR --variant V --flight K [options]",
+    "Re-fly one recorded flight and check it reproduces its record bit for bit (exit 1 if it differs).",
+    kReplayOptions, "ridgeline replay out/carton_box --variant cascade --flight 3"};
+
 int ReplayCommand(const std::vector<std::string>& arguments) {
-  const CommandLine line(arguments, {"flight", "variant", "trace"}, {"json", "force"});
+  const CommandLine line(arguments, kReplaySpec);
   if (line.positionals().size() != 1) throw UsageError("replay takes exactly one campaign DIR");
   const auto variant = line.Value("variant");
   if (!variant) throw UsageError("replay needs --variant V");

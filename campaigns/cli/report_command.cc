@@ -10,6 +10,7 @@
 #include "campaigns/cli/output_guard.h"
 #include "campaigns/cli/table_options.h"
 #include "campaigns/cli/commands.h"
+#include "campaigns/directory_lock.h"
 #include "campaigns/flight_simulation.h"
 #include "results/campaign_statistics.h"
 #include "results/flight_table_loader.h"
@@ -45,8 +46,27 @@ std::vector<const results::FlightRow*> WorstFlights(const results::FlightTable& 
 
 }  // namespace
 
+namespace {
+
+constexpr OptionSpec kReportOptions[] = {
+    {"out", "DIR", "report directory (default DIR/report)"},
+    {"gates", "FILE", "gates file (default: the spec's gates in DIR/manifest.json)"},
+    {"worst", "N", "worst flights per variant re-flown for their traces [-] in [0, 50] (default 2)"},
+    {"points", "N", "trace points per worst flight [-] in [10, 100000] (default 600)"},
+    {"assets", "DIR", "charting libraries to inline (default: the build's results/report assets)"},
+    {"floor", "M", "floor clearance [m] that counts as a crash, instead of the records'"},
+    {"force", nullptr, "overwrite a non-empty report directory"},
+};
+
+}  // namespace
+
+const CommandSpec kReportSpec{
+    "report", "DIR [options]",
+    "Write summary.json, flights.csv and a self-contained, offline report.html of a campaign.",
+    kReportOptions, "ridgeline report out/carton_box --worst 3"};
+
 int ReportCommand(const std::vector<std::string>& arguments) {
-  const CommandLine line(arguments, {"out", "gates", "worst", "assets", "floor", "points"}, {"force"});
+  const CommandLine line(arguments, kReportSpec);
   if (line.positionals().size() != 1) throw UsageError("report needs exactly one campaign DIR");
   const std::string directory = line.positionals()[0];
   const std::string out = line.Value("out").value_or(directory + "/report");
@@ -113,6 +133,7 @@ int ReportCommand(const std::vector<std::string>& arguments) {
     const nlohmann::json data = results::ReportData(table, statistics, gate_results, comparisons, traces);
     try {
       std::filesystem::create_directories(out);
+      const campaigns::DirectoryLock lock(out);
       campaigns::WriteFileAtomically(out + "/summary.json", summary.dump(2) + "\n");
       campaigns::WriteFileAtomically(out + "/flights.csv", results::FlightsCsv(table));
       campaigns::WriteFileAtomically(out + "/report.html", results::BuildReportHtml(data, assets));

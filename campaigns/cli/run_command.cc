@@ -24,11 +24,33 @@ extern "C" void RequestStop(int signal_number) {
 
 }  // namespace
 
+namespace {
+
+constexpr OptionSpec kRunOptions[] = {
+    {"out", "DIR", "campaign directory to write (required)"},
+    {"threads", "N", "worker threads [-] in [1, 1024] (default: every core); results do not depend on it"},
+    {"flights", "N", "flights per variant [-] in [1, 10000000] (default: the spec's flights)"},
+    {"variants", "A,B", "fly only these variants (comma-separated names)"},
+    {"resume", nullptr, "continue the campaign in DIR: keep its verified records, fly the missing ones"},
+    {"dry-run", nullptr, "fly nothing; write every flight's drawn parameters to DIR/parameters.csv"},
+    {"shard", "I/N", "fly shard I of N [-] (0 <= I < N): flights I, I+N, I+2N, ..."},
+    {"shard-count", "N", "shards [-]; the index from SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX"},
+    {"max-attempts", "N", "attempts per flight [-] in [1, 100] before an infrastructure error (default 3)"},
+    {"flight-time-limit", "S", "wall-time limit per flight [s] (default 0: none)"},
+    {"no-progress", nullptr, "print no progress lines"},
+    {"force", nullptr, "start over in a non-empty DIR (removes only what Ridgeline wrote there)"},
+};
+
+}  // namespace
+
+const CommandSpec kRunSpec{
+    "run", "SPEC --out DIR [options]",
+    "Fly every flight of every variant in parallel; write sealed records, manifest.json and summary.json.\n"
+    "One process writes a directory at a time (DIR/.ridgeline.lock); a second is refused with exit 73.",
+    kRunOptions, "ridgeline run campaigns/specs/carton_box.json --out out/carton_box --threads 2"};
+
 int RunCommand(const std::vector<std::string>& arguments) {
-  const CommandLine line(arguments,
-                         {"out", "threads", "flights", "variants", "shard", "shard-count", "max-attempts",
-                          "flight-time-limit"},
-                         {"force", "resume", "dry-run", "no-progress"});
+  const CommandLine line(arguments, kRunSpec);
   const std::string spec_path = RequireOneSpec(line.positionals(), "run");
   const auto out = line.Value("out");
   if (!out) throw UsageError("run needs --out DIR");

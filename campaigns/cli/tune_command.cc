@@ -196,12 +196,38 @@ nlohmann::json PolesJson(const std::vector<std::complex<double>>& poles) {
   return list;
 }
 
+namespace {
+
+constexpr OptionSpec kTuneOptions[] = {
+    {"method", "M", "attenuation (default) or ziegler-nichols"},
+    {"loop", "L", "single, inner (default) or outer"},
+    {"controller", "C", "p, pi or pid (default)"},
+    {"decay-ratio", "R", "target decay ratio of the attenuation method [-] in (0, 1) (default 0.25)"},
+    {"time-base", "T", "period (default) or rise: the time the attenuation rules scale"},
+    {"derivative", "D", "measurement (default) or error: what the D term differentiates"},
+    {"inner-kp", "K", "inner (velocity) loop Kp1 [s/m] around which --loop outer is tuned (default 0.037975)"},
+    {"inner-ti-s", "T", "inner loop Ti1 [s] (default 0.117)"},
+    {"inner-td-s", "T", "inner loop Td1 [s] (default 0.039)"},
+    {"thrust-gain-n", "K", "linear model: thrust per unit command K [N] (default 1542, Table 4)"},
+    {"mass-kg", "M", "linear model: vehicle mass [kg] (default 1.2)"},
+    {"motor-time-constant-s", "T", "linear model: motor time constant Tm [s] (default 0.153)"},
+    {"plant", "P", "linear (default) or nonlinear: experiments on the 6-DOF vehicle"},
+    {"spec", "FILE", "nonlinear plant: campaign spec whose vehicle is tuned"},
+    {"variant", "V", "nonlinear plant: variant of --spec"},
+    {"step", "U", "nonlinear plant: setpoint step, [m/s] inner loop, [m] single/outer (default 0: sized per experiment)"},
+    {"clearance-m", "H", "nonlinear plant: hover height of the experiments [m] (default 5)"},
+};
+
+}  // namespace
+
+const CommandSpec kTuneSpec{
+    "tune", "[options]",
+    "Tune a height loop by the attenuation curve or Ziegler-Nichols, on the linear model or by\n"
+    "experiments on the 6-DOF vehicle; print the gains as JSON for a spec.",
+    kTuneOptions, "ridgeline tune --method ziegler-nichols --loop outer"};
+
 int TuneCommand(const std::vector<std::string>& arguments) {
-  const CommandLine line(arguments,
-                         {"method", "loop", "controller", "decay-ratio", "time-base", "derivative",
-                          "inner-kp", "inner-ti-s", "inner-td-s", "thrust-gain-n", "mass-kg",
-                          "motor-time-constant-s", "plant", "spec", "variant", "step", "clearance-m"},
-                         {});
+  const CommandLine line(arguments, kTuneSpec);
   if (!line.positionals().empty()) throw UsageError("tune takes no positional arguments");
   const std::string method = line.Value("method").value_or("attenuation");
   if (method != "attenuation" && method != "ziegler-nichols") {

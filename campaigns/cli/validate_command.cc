@@ -7,8 +7,13 @@
 
 namespace ridgeline::cli {
 
+const CommandSpec kValidateSpec{
+    "validate", "SPEC",
+    "Check a spec without flying; print its variants and dispersions and warn about invalid drawn scenarios.",
+    std::span<const OptionSpec>{}, "ridgeline validate campaigns/specs/undulating.json"};
+
 int ValidateCommand(const std::vector<std::string>& arguments) {
-  const CommandLine line(arguments, {}, {});
+  const CommandLine line(arguments, kValidateSpec);
   const std::string spec_path = RequireOneSpec(line.positionals(), "validate");
   const campaigns::CampaignSpec spec = campaigns::LoadCampaignSpec(spec_path);
   std::cout << spec_path << ": valid campaign \"" << spec.name << "\", seed " << spec.seed << ", "

@@ -7,7 +7,9 @@
 #include "campaigns/campaign_spec.h"
 #include "campaigns/cli/command_line.h"
 #include "campaigns/cli/commands.h"
+#include "campaigns/directory_lock.h"
 #include "campaigns/spec_json.h"
+#include "results/json_input.h"
 #include "world/collision_world.h"
 #include "world/occupancy_map.h"
 #include "world/world_export.h"
@@ -29,8 +31,8 @@ world::WorldSpec LoadWorld(const std::string& path, std::uint64_t* campaign_seed
   }
   nlohmann::json document;
   try {
-    document = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& error) {  // parse_error, and out_of_range for a number overflow
+    document = results::ParseJson(in);
+  } catch (const results::JsonInputError& error) {
     throw campaigns::SpecError({path + ": not valid JSON: " + error.what()});
   }
   if (document.is_object() && document.contains("scenario")) {
@@ -48,8 +50,25 @@ world::WorldSpec LoadWorld(const std::string& path, std::uint64_t* campaign_seed
 
 }  // namespace
 
+namespace {
+
+constexpr OptionSpec kWorldOptions[] = {
+    {"out", "DIR", "directory to write (required)"},
+    {"seed", "S", "world seed [-] (default: the spec's)"},
+    {"flight", "K", "flight index [-] for a world drawn per flight (default 0)"},
+    {"force", nullptr, "overwrite a non-empty DIR"},
+};
+
+}  // namespace
+
+const CommandSpec kWorldSpec{
+    "world", "SPEC --out DIR [options]",
+    "Build the world of a campaign or world spec; write preview.png, heightmap.png, mesh.ply, map.bt\n"
+    "and world.json with its content hash.",
+    kWorldOptions, "ridgeline world campaigns/specs/undulating.json --out out/world --flight 2"};
+
 int WorldCommand(const std::vector<std::string>& arguments) {
-  const CommandLine line(arguments, {"seed", "flight", "out"}, {"force"});
+  const CommandLine line(arguments, kWorldSpec);
   const std::string spec_path = RequireOneSpec(line.positionals(), "world");
   const std::optional<std::string> out = line.Value("out");
   if (!out) throw UsageError("world: --out DIR is required");
@@ -79,6 +98,7 @@ int WorldCommand(const std::vector<std::string>& arguments) {
   }
   const world::OccupancyMap map(geometry);
   try {  // a write that fails (disk full, permission) is exit 73, not an internal error
+    const campaigns::DirectoryLock lock(directory);
     world::WriteShadedReliefPng(*geometry, (directory / "preview.png").string());
     double min_height = 0.0;
     double max_height = 0.0;

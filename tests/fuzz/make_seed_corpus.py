@@ -154,3 +154,13 @@ for name, depth, codes in [("occupied_deep.bt", 15, [2] * 8), ("mixed.bt", 15, [
     write("octomap", name, bt(count, stream))
 count, stream = chain(15, [2] * 8)
 write("octomap", "coarse.bt", bt(count, stream, res="0.5"))
+
+# --- JSON readers: inputs deep and long enough to reach the limits of
+# results/json_input.h (limits::kMaxJsonDepth, kMaxEchoBytes). 100,000 levels
+# overflowed the stack when a message printed the value; scripts/fuzz.sh
+# passes -max_len 262144 so that these seeds are read whole and mutated.
+DEEP = 100000
+write("spec", "regression_deep_nesting.json", '{"flights": ' + "[" * DEEP + "]" * DEEP + "}\n")
+write("spec", "regression_long_string.json", '{"name": "' + "x" * 200000 + '", "flights": 1}\n')
+write("record", "regression_deep_nesting.json", '{"variant": "pid", "flight": 0, "result": ' + "[" * DEEP + "]" * DEEP + "}\n")
+write("manifest", "regression_deep_nesting.json", '{"variants": ["pid"], "spec": ' + "[" * DEEP + "]" * DEEP + "}\n")

@@ -10,6 +10,7 @@
 
 #include "campaigns/record_store.h"
 #include "results/flight_table_loader.h"
+#include "results/json_input.h"
 #include "tests/fuzz/fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -22,8 +23,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     fuzz::Check(again == record);
   } catch (const campaigns::RecordError&) {
   }
-  const nlohmann::json document = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (document.is_discarded()) return 0;
+  nlohmann::json document;
+  try {
+    document = results::ParseJson(text);  // the reader LoadFlightTable uses
+  } catch (const results::JsonInputError&) {
+    return 0;
+  }
   try {
     const results::FlightRow row = results::FlightRowFromRecord(document, "flights/pid/000000.json", {});
     fuzz::Check(row.metrics.count("events") == 1 && row.failures.count("crash") == 1);

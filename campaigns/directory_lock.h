@@ -1,0 +1,53 @@
+#pragma once
+/// @file
+/// One writer per output directory: an exclusive flock(2) on the lock file
+/// `<directory>/.ridgeline.lock`, which holds the holder's pid. The kernel
+/// drops the lock when its process ends, however it ends, so a lock file left
+/// by a killed process never blocks the next writer; a holder that ends
+/// normally removes the file.
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+namespace ridgeline::campaigns {
+
+/// Name of the lock file inside a locked directory.
+inline constexpr const char* kLockFileName = ".ridgeline.lock";
+
+/// Another live process holds the directory's lock; the message names the
+/// directory and that process's pid.
+class DirectoryInUse : public std::runtime_error {
+ public:
+  DirectoryInUse(const std::string& message, long holder_pid) : std::runtime_error(message), holder_pid_(holder_pid) {}
+  /// The holder's pid, or 0 if it had not written it yet.
+  long holder_pid() const { return holder_pid_; }
+
+ private:
+  long holder_pid_;
+};
+
+/// The exclusive lock of one existing directory, held for the object's life.
+class DirectoryLock {
+ public:
+  /// Takes the lock of `directory` without waiting and writes this process's
+  /// pid into the lock file.
+  /// @throws DirectoryInUse when another process holds it.
+  /// @throws std::runtime_error naming the lock file when it cannot be
+  ///         created or locked (read-only directory, ...).
+  explicit DirectoryLock(const std::filesystem::path& directory);
+  /// Removes the lock file, then releases the lock.
+  ~DirectoryLock();
+  DirectoryLock(const DirectoryLock&) = delete;
+  DirectoryLock& operator=(const DirectoryLock&) = delete;
+
+ private:
+  std::filesystem::path path_;
+  int fd_ = -1;
+};
+
+/// True if `directory` holds nothing, or nothing but a lock file (the one a
+/// killed writer left, or the caller's own).
+bool IsEmptyApartFromLock(const std::filesystem::path& directory);
+
+}  // namespace ridgeline::campaigns
