@@ -23,6 +23,7 @@ std::string HelpText(const CommandSpec& spec) {
   std::string text = std::string("usage: ridgeline ") + spec.name + " " + spec.synopsis + "\n\n" + spec.summary + "\n";
   std::size_t width = 0;
   std::vector<std::string> left;
+  left.reserve(spec.options.size() + 1);
   for (const OptionSpec& option : spec.options) {
     left.push_back(std::string("--") + option.name + (option.value != nullptr ? std::string(" ") + option.value : ""));
     width = std::max(width, left.back().size());
