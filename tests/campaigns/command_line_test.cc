@@ -100,7 +100,7 @@ TEST(CommandLineTest, TheReadmeSynopsisNamesOnlyOptionsTheHelpLists) {
 }
 
 TEST(CommandLineTest, GivenOptionEqualsValueThenTheSameAsTheSeparateValue) {
-  const std::string spec = test::SmallCampaign();
+  const std::string& spec = test::SmallCampaign();
   const test::CommandResult separate = test::Ridgeline("fly " + spec + " --variant cascade --seed 7 --flight 2 --json");
   const test::CommandResult joined = test::Ridgeline("fly " + spec + " --variant=cascade --seed=7 --flight=2 --json");
   ASSERT_EQ(separate.exit_code, 0) << separate.output;
@@ -116,7 +116,7 @@ TEST(CommandLineTest, GivenOptionEqualsValueThenTheSameAsTheSeparateValue) {
 TEST(CommandLineTest, GivenMalformedOptionsThenUsageErrorsNamingTheOption) {
   const test::TempPath scratch("malformed");
   fs::create_directories(scratch.path());
-  const std::string spec = test::SmallCampaign();
+  const std::string& spec = test::SmallCampaign();
   struct Case {
     std::string arguments, message;
   };
