@@ -9,6 +9,7 @@ add_library(ridgeline_results
   flight_trace.cc
   gates.cc
   number_format.cc
+  json_input.cc
   paired_comparison.cc
   record_checksum.cc
   safe_name.cc
