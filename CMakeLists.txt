@@ -31,6 +31,8 @@ if(RIDGELINE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-if(RIDGELINE_BUILD_FUZZERS)
+# The fuzz harnesses: libFuzzer programs (RIDGELINE_BUILD_FUZZERS), else corpus
+# replays registered with the tests (tests/fuzz/CMakeLists.txt).
+if(RIDGELINE_BUILD_FUZZERS OR (RIDGELINE_BUILD_TESTS AND NOT RIDGELINE_TSAN_SUITE))
   add_subdirectory(tests/fuzz)
 endif()

@@ -48,8 +48,11 @@ std::string CsvField(const std::string& text) {
   return quoted + "\"";
 }
 
+/// A number cell: "" for NaN (undefined), "inf" / "-inf" for infinities (e.g.
+/// the +inf adjustment time of a flight that never settled).
 std::string CsvNumber(double value) {
-  if (!std::isfinite(value)) return "";
+  if (std::isnan(value)) return "";
+  if (std::isinf(value)) return value > 0.0 ? "inf" : "-inf";
   std::ostringstream out;
   out.precision(10);
   out << value;
@@ -155,24 +158,46 @@ const char* const kPageScript = R"JS(
     comparisons.appendChild(el('p', {class: 'note'}, 'One variant only: nothing to compare.'));
   }
 
+  // Infinite metric values (a flight that never settled: +inf) arrive as
+  // "inf" / "-inf" and are drawn at the edge of the finite range, 10 % of
+  // the span beyond it, with value_text "+inf" and the count in the title.
+  const numeric = (v) => v === 'inf' ? Infinity : v === '-inf' ? -Infinity : v;
+  const hasValue = (v) => v !== null && v !== undefined;
+  const edges = (metric) => {
+    const finite = data.flights.map((f) => numeric(f.metrics[metric])).filter((v) => hasValue(v) && isFinite(v));
+    const low = finite.length ? Math.min(...finite) : 0, high = finite.length ? Math.max(...finite) : 0;
+    const margin = 0.1 * ((high - low) || Math.abs(high) || 1);
+    return {low: low - margin, high: high + margin};
+  };
+  const plotted = (metric, v) => {
+    const value = numeric(v);
+    if (isFinite(value)) return {value: value, value_text: String(value), infinite: false};
+    const edge = edges(metric);
+    return {value: value > 0 ? edge.high : edge.low, value_text: value > 0 ? '+inf' : '-inf', infinite: true};
+  };
+  const infiniteNote = (values) => {
+    const count = values.filter((v) => v.infinite).length;
+    return count ? ' (' + count + ' at ±inf, drawn at the edge)' : '';
+  };
+
   // Distributions: CDF and box plot per metric.
   const distributions = document.getElementById('distributions');
   data.chart_metrics.forEach((metric) => {
-    const values = data.flights.filter((f) => f.metrics[metric] !== null && f.metrics[metric] !== undefined)
-                               .map((f) => ({variant: f.variant, flight: f.flight, value: f.metrics[metric]}));
+    const values = data.flights.filter((f) => hasValue(f.metrics[metric]))
+                               .map((f) => Object.assign({variant: f.variant, flight: f.flight}, plotted(metric, f.metrics[metric])));
     if (!values.length) return;
     const row = el('div', {class: 'row'});
     distributions.appendChild(el('h3', {}, metric));
     distributions.appendChild(row);
     embed(row, 'cdf-' + safe(metric), {
-      title: 'CDF of ' + metric, width: 340, height: 200, data: {values: values},
+      title: 'CDF of ' + metric + infiniteNote(values), width: 340, height: 200, data: {values: values},
       transform: [{window: [{op: 'cume_dist', as: 'cdf'}], sort: [{field: 'value'}], groupby: ['variant']}],
       mark: {type: 'line', interpolate: 'step-after', point: true},
       encoding: {x: {field: 'value', type: 'quantitative', title: metric, scale: {zero: false}},
                  y: {field: 'cdf', type: 'quantitative', title: 'fraction of flights'},
-                 color: {field: 'variant', type: 'nominal'}, tooltip: [{field: 'variant'}, {field: 'flight'}, {field: 'value'}]}});
+                 color: {field: 'variant', type: 'nominal'}, tooltip: [{field: 'variant'}, {field: 'flight'}, {field: 'value_text', title: metric}]}});
     embed(row, 'box-' + safe(metric), {
-      title: metric + ' by variant', width: 220, height: 200, data: {values: values},
+      title: metric + ' by variant' + infiniteNote(values), width: 220, height: 200, data: {values: values},
       mark: {type: 'boxplot', extent: 'min-max'},
       encoding: {x: {field: 'variant', type: 'nominal'}, y: {field: 'value', type: 'quantitative', title: metric, scale: {zero: false}},
                  color: {field: 'variant', type: 'nominal', legend: null}}});
@@ -188,14 +213,18 @@ const char* const kPageScript = R"JS(
     scatter.appendChild(el('h3', {}, parameter));
     scatter.appendChild(row);
     data.scatter_metrics.forEach((metric) => {
-      const values = data.flights.filter((f) => f.parameters[parameter] !== undefined && f.metrics[metric] !== null && f.metrics[metric] !== undefined)
-                                 .map((f) => ({variant: f.variant, flight: f.flight, parameter: f.parameters[parameter], value: f.metrics[metric]}));
+      const values = data.flights.filter((f) => f.parameters[parameter] !== undefined && hasValue(f.metrics[metric]))
+                                 .map((f) => Object.assign({variant: f.variant, flight: f.flight, parameter: f.parameters[parameter]},
+                                                           plotted(metric, f.metrics[metric])));
       if (!values.length) return;
       embed(row, 'scatter-' + safe(parameter) + '-' + safe(metric), {
-        title: metric + ' against ' + parameter, width: 280, height: 200, data: {values: values}, mark: {type: 'point', filled: true},
+        title: metric + ' against ' + parameter + infiniteNote(values), width: 280, height: 200, data: {values: values},
+        mark: {type: 'point', filled: true},
         encoding: {x: {field: 'parameter', type: 'quantitative', title: parameter, scale: {zero: false}},
                    y: {field: 'value', type: 'quantitative', title: metric, scale: {zero: false}},
-                   color: {field: 'variant', type: 'nominal'}, tooltip: [{field: 'variant'}, {field: 'flight'}, {field: 'parameter'}, {field: 'value'}]}});
+                   shape: {field: 'infinite', type: 'nominal', legend: null, scale: {domain: [false, true], range: ['circle', 'triangle-up']}},
+                   color: {field: 'variant', type: 'nominal'},
+                   tooltip: [{field: 'variant'}, {field: 'flight'}, {field: 'parameter'}, {field: 'value_text', title: metric}]}});
     });
   });
 
@@ -313,19 +342,21 @@ nlohmann::json ReportData(const FlightTable& table, const CampaignStatistics& st
   nlohmann::json flights = nlohmann::json::array();
   for (const FlightRow& row : table.rows) {
     nlohmann::json metrics = nlohmann::json::object();
-    for (const auto& [name, value] : row.metrics) metrics[name] = JsonNumber(value);
+    for (const auto& [name, value] : row.metrics) {
+      metrics[name] = std::isinf(value) ? nlohmann::json(value > 0.0 ? "inf" : "-inf") : JsonNumber(value);
+    }
     flights.push_back({{"variant", row.variant}, {"flight", row.flight}, {"outcome", row.outcome},
                        {"world_hash", row.world_hash}, {"parameters", row.parameters}, {"metrics", metrics}});
   }
   data["flights"] = flights;
-  // Charted metrics: every metric with a finite value somewhere; counters of
-  // the estimator and event counts are in the tables only.
+  // Charted metrics: every metric with a value (finite or infinite) somewhere;
+  // counters of the estimator and event counts are in the tables only.
   nlohmann::json chart_metrics = nlohmann::json::array();
   for (const std::string& name : table.MetricNames()) {
     if (name.rfind("estimator.", 0) == 0 || name == "events") continue;
     for (const FlightRow& row : table.rows) {
       const auto found = row.metrics.find(name);
-      if (found != row.metrics.end() && std::isfinite(found->second)) {
+      if (found != row.metrics.end() && !std::isnan(found->second)) {
         chart_metrics.push_back(name);
         break;
       }

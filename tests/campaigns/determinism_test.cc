@@ -7,9 +7,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <iostream>
 
 #include "campaign_test_support.h"
+#include "campaigns/campaign_spec.h"
+#include "campaigns/flight_simulation.h"
 #include "results/record_checksum.h"
 
 namespace ridgeline {
@@ -45,6 +48,45 @@ TEST(DeterminismTest, RepeatedRunsAndATwoShardSplitGiveOneResultsHash) {
   EXPECT_EQ(test::TreeContents(first.path()).size(), 2u + 14u);  // manifest, summary, 2 x 7 records
   EXPECT_EQ(ResultsHash(second.path()), hash);
   EXPECT_EQ(ResultsHash(merged.path()), hash);
+}
+
+// The pinned physics of one flight, so that a change across builds,
+// compilers or platforms is seen (the tests above compare runs of one
+// binary). The hash covers what the vehicle did, not what the metrics make
+// of it: time, position, attitude and rotor speeds of every 1 kHz sample of
+// the small campaign's cascade variant, flight 0 (no dispersions), each
+// printed with %.17g. Metrics, records and reports can change without
+// moving it.
+//
+// kPinnedPhysicsHash changes only when the flight itself changes: the
+// vehicle model, the integrator, a sensor or its noise stream, the estimator
+// or the controller. If such a change is intended, replace the constant with
+// the hash this test prints and say why in the commit; if not, the flight
+// differs from the one pinned here (e.g. a math library or compiler that
+// rounds differently) and the change is to be understood before it is
+// accepted.
+constexpr const char* kPinnedPhysicsHash = "fnv1a64:8485ea60231f56ef";
+
+TEST(DeterminismTest, GivenOneSeededFlightThenItsPhysicsTraceHashIsThePinnedOne) {
+  const campaigns::CampaignSpec spec = campaigns::LoadCampaignSpec(SmallCampaign());
+  const campaigns::VariantSpec* cascade = spec.FindVariant("cascade");
+  ASSERT_NE(cascade, nullptr);
+  results::FlightTrace trace;
+  const campaigns::FlightSummary summary = campaigns::FlyFlight(cascade->scenario, campaigns::FlightSeed{spec.seed, 0}, &trace);
+  EXPECT_EQ(summary.outcome, "completed");
+  ASSERT_GT(trace.size(), 1000u);
+  std::string text;
+  char line[512];
+  for (const results::TraceSample& sample : trace) {
+    std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+                  sample.time_s, sample.position_m[0], sample.position_m[1], sample.position_m[2], sample.euler_rad[0],
+                  sample.euler_rad[1], sample.euler_rad[2], sample.motor_speed_rad_s[0], sample.motor_speed_rad_s[1],
+                  sample.motor_speed_rad_s[2], sample.motor_speed_rad_s[3]);
+    text += line;
+  }
+  const std::string hash = results::ContentHash(text);
+  std::cout << "physics hash of the small campaign's cascade flight 0: " << hash << "\n";
+  EXPECT_EQ(hash, kPinnedPhysicsHash);
 }
 
 }  // namespace

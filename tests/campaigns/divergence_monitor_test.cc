@@ -115,8 +115,12 @@ TEST(DivergenceMonitorTest, GivenACommandPinnedAtItsLimitThenMotorRunawayAfterTh
   for (int step = 0; step < 400; ++step) ASSERT_EQ(again.Check(Hover(model), command), "");
   ASSERT_EQ(again.Check(Hover(model), HoverCommand(model)), "");
   for (int step = 0; step < 400; ++step) ASSERT_EQ(again.Check(Hover(model), command), "");
-  // Pinned at the minimum counts too; 0 turns the check off.
+  // Pinned at the minimum counts too (a monitor watching only the maximum
+  // passes the 501st step here); 0 turns the check off.
   command[0] = model.motor_speed_min_rad_s;
+  DivergenceMonitor at_minimum(limits, model);
+  for (int step = 0; step < 500; ++step) ASSERT_EQ(at_minimum.Check(Hover(model), command), "") << step;
+  EXPECT_EQ(at_minimum.Check(Hover(model), command), "motor_runaway");
   limits.max_motor_pinned_s = 0.0;
   DivergenceMonitor off(limits, model);
   for (int step = 0; step < 5000; ++step) ASSERT_EQ(off.Check(Hover(model), command), "");

@@ -1,15 +1,25 @@
 # libFuzzer harnesses, one per input reader (docs/reliability.md, "Fuzzing").
-# The libraries are built with -fsanitize=fuzzer-no-link,address,undefined by
-# the asan preset; the harnesses add -fsanitize=fuzzer (libFuzzer's main).
+# With RIDGELINE_BUILD_FUZZERS (asan preset, clang) the libraries are built
+# with -fsanitize=fuzzer-no-link,address,undefined and the harnesses add
+# -fsanitize=fuzzer (libFuzzer's main). Otherwise (any compiler, e.g. the gcc
+# release build) each harness links fuzz_replay_main.cc and replays its seed
+# corpus corpus/<reader>/ as the ctest test fuzz.replay.<harness>.
 add_custom_target(ridgeline_fuzzers)
 
 function(ridgeline_add_fuzzer name)
   cmake_parse_arguments(ARG "" "" "LIBRARIES" ${ARGN})
-  add_executable(${name} ${name}.cc)
+  if(RIDGELINE_BUILD_FUZZERS)
+    add_executable(${name} ${name}.cc)
+    target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  else()
+    add_executable(${name} ${name}.cc fuzz_replay_main.cc)
+    string(REPLACE "_fuzzer" "" corpus ${name})
+    add_test(NAME fuzz.replay.${name} COMMAND ${name} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${corpus})
+    set_tests_properties(fuzz.replay.${name} PROPERTIES TIMEOUT 120 LABELS fuzz)
+  endif()
   ridgeline_configure_target(${name})
   target_compile_definitions(${name} PRIVATE RIDGELINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
-  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_libraries(${name} PRIVATE ${ARG_LIBRARIES})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/fuzz")
   add_dependencies(ridgeline_fuzzers ${name})

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -40,6 +41,46 @@ TEST(FlightTableLoaderTest, GivenRecordsWhenLoadedThenRowsCarryMetricsEventsAndF
   EXPECT_TRUE(rows[1]->failures.at("floor_breach"));
   EXPECT_TRUE(rows[2]->failures.at("crash"));
   EXPECT_TRUE(std::isnan(rows[2]->metrics.at("adjustment_time_step_up_s")));  // no such event
+}
+
+// A diverged flight and a flight that never flew keep their outcome and are
+// counted in the outcome rates, but none of their recorded numbers enters a
+// metric distribution: a loader that kept them (a diverged flight's huge
+// clearance, an errored flight's zeros) would pass the old tests.
+TEST(FlightTableLoaderTest, GivenDivergedAndErroredRecordsThenTheirMetricsAreUndefinedAndTheOutcomeIsKept) {
+  const std::string directory = FreshDirectory("loader_diverged");
+  const nlohmann::json settled = {{"kind", "step_up"}, {"t_s", 5.0}, {"settled", true}, {"adjustment_time_s", 0.6}, {"overshoot_m", 0.02}};
+  WriteCampaign(directory, {"a"}, 4, 9, [&](const std::string&, int k) {
+    nlohmann::json result = Result(1.5, "completed", nlohmann::json::array({settled}));
+    if (k == 1) {
+      result = Result(250.0, "diverged", nlohmann::json::array({settled}));
+      result["divergence"] = "tilt";
+    } else if (k == 2) {
+      result = Result(0.0, "diverged", nlohmann::json::array());  // a record without its reason
+    } else if (k == 3) {
+      result = {{"outcome", "infrastructure_error"}, {"error", "world build failed"}, {"attempts", 2},
+                {"flown_s", 0.0}, {"min_clearance_m", 0.0}};
+    }
+    return result;
+  });
+  const FlightTable table = LoadFlightTable(directory);
+  const auto rows = table.RowsOf("a");
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_DOUBLE_EQ(rows[0]->metrics.at("min_clearance_m"), 1.5);
+  EXPECT_EQ(rows[1]->outcome, "diverged");
+  EXPECT_EQ(rows[1]->divergence, "tilt");
+  EXPECT_EQ(rows[2]->divergence, "non_finite");
+  EXPECT_EQ(rows[3]->outcome, "infrastructure_error");
+  EXPECT_EQ(rows[3]->divergence, "");
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    for (const auto& [name, value] : rows[k]->metrics) EXPECT_TRUE(std::isnan(value)) << "flight " << k << " " << name;
+    EXPECT_FALSE(rows[k]->failures.at("crash")) << k;
+  }
+  EXPECT_TRUE(rows[1]->failures.at("diverged"));
+  EXPECT_TRUE(rows[2]->failures.at("diverged"));
+  EXPECT_FALSE(rows[3]->failures.at("diverged"));
+  const std::vector<double> clearance = table.Values("a", "min_clearance_m");
+  EXPECT_EQ(std::count_if(clearance.begin(), clearance.end(), [](double v) { return !std::isnan(v); }), 1);
 }
 
 TEST(FlightTableLoaderTest, RecordedTimeBelowFloorDecidesUnlessAFloorIsGiven) {

@@ -92,6 +92,59 @@ TEST(GatesTest, QuantileAndMeanGatesUseTheBoundNotTheEstimate) {
   EXPECT_EQ(results[4].verdict, Verdict::kFail);
 }
 
+// The mean gate's 95 % bound against the normal approximation of the
+// percentile bootstrap: 100 values (k + 0.5) / 100 have mean 0.5 and
+// population standard deviation sqrt((1 - 1 / n^2) / 12) = 0.28866, so the
+// bootstrap mean is close to N(0.5, 0.028866^2) and its 95th percentile is
+// 0.5 + 1.6449 x 0.028866 = 0.54748 (Monte-Carlo error of 4000 resamples
+// about 0.001; the tolerance is 3 of it). Thresholds between the estimate
+// and the bound catch a gate deciding on the estimate (0.52 would pass) and
+// 0.552, between the 95 % and the 97.5 % bound (0.5566), catches a bound
+// taken at the wrong level.
+TEST(GatesTest, GivenMeanGateThresholdsBetweenEstimateAndBoundThenTheBoundDecides) {
+  const FlightTable table = Table(100, 0);
+  const auto results = EvaluateGates(table, Gates(R"([
+      {"metric": "error_m", "statistic": "mean", "comparison": "<=", "threshold": 0.52},
+      {"metric": "error_m", "statistic": "mean", "comparison": "<=", "threshold": 0.552},
+      {"metric": "error_m", "statistic": "mean", "comparison": ">=", "threshold": 0.48},
+      {"metric": "error_m", "statistic": "mean", "comparison": ">=", "threshold": 0.448}])"));
+  ASSERT_EQ(results.size(), 4u);
+  const double standard_error = std::sqrt((1.0 - 1.0 / (100.0 * 100.0)) / 12.0) / 10.0;
+  const double z95 = 1.6448536269514722;
+  EXPECT_NEAR(results[0].estimate, 0.5, 1e-12);
+  EXPECT_NEAR(results[0].bound, 0.5 + z95 * standard_error, 0.003);
+  EXPECT_EQ(results[0].verdict, Verdict::kInconclusive);
+  EXPECT_GT(results[0].flights_needed, 100);
+  EXPECT_EQ(results[1].verdict, Verdict::kPass);
+  EXPECT_NEAR(results[2].bound, 0.5 - z95 * standard_error, 0.003);
+  EXPECT_EQ(results[2].verdict, Verdict::kInconclusive);
+  EXPECT_EQ(results[3].verdict, Verdict::kPass);
+}
+
+// An errored flight (no metric values) is not a clean flight: 58 clean
+// flights and one infrastructure error leave the Wilks 95/95 gate one clean
+// flight short. Catches a gate counting every row as a flight of the metric.
+TEST(GatesTest, GivenTooFewCleanFlightsAndAnErroredOneThenTheErroredFlightIsNotCountedAsClean) {
+  FlightTable table = Table(58, 0);
+  FlightRow errored;
+  errored.variant = "v";
+  errored.flight = 58;
+  errored.outcome = "infrastructure_error";
+  errored.metrics["error_m"] = std::nan("");
+  table.rows.push_back(errored);
+  const auto results = EvaluateGates(table, Gates(R"([
+      {"metric": "error_m", "statistic": "p95", "comparison": "<=", "threshold": 1.0},
+      {"metric": "error_m", "statistic": "p99", "comparison": "<=", "threshold": 1.0}])"));
+  ASSERT_EQ(results.size(), 2u);
+  for (const GateResult& result : results) {
+    EXPECT_EQ(result.verdict, Verdict::kInconclusive) << result.gate.name;
+    EXPECT_EQ(result.flights, 58) << result.gate.name;
+  }
+  EXPECT_EQ(results[0].flights_needed, 59);
+  EXPECT_EQ(results[1].flights_needed, 299);
+  EXPECT_EQ(GateExitCode(results), 2);
+}
+
 TEST(GatesTest, BadGatesAreRefusedWithTheirJsonPath) {
   try {
     Gates(R"([{"metric": "x", "statistic": "p100", "comparison": "<", "threshold": "a", "colour": 1}])");

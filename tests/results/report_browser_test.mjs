@@ -47,6 +47,51 @@ execFileSync(ridgeline, ['report', campaign, '--gates', gatesPath, '--out', repo
 const csv = fs.readFileSync(path.join(reportDir, 'flights.csv'), 'utf8').trim().split('\n').map((l) => l.split(','));
 const header = csv[0];
 const rows = csv.slice(1);
+const cell = (row, name) => row[header.indexOf(name)];
+const numberOf = (text) => text === 'inf' ? Infinity : text === '-inf' ? -Infinity : text === '' ? NaN : Number(text);
+
+// Expected gate verdicts, recomputed from flights.csv by the definitions of
+// docs/statistics.md (PASS: the one-sided bound meets the requirement; FAIL:
+// bound and estimate miss it; else INCONCLUSIVE). Crash rate: Clopper-Pearson
+// upper bound, P(X <= k; n, p) = 1 - c by bisection. Median >= T: the lower
+// bound is order statistic j from below, the largest with P(Bin(n, 1/2) >= j)
+// >= c (-inf when none), estimate the type-7 median. Catches a verdict taken
+// from the estimate, from the wrong side or a bound at the wrong level.
+const binomialCdf = (n, k, p) => {
+  let sum = 0, choose = 1;
+  for (let i = 0; i <= Math.min(k, n); ++i) {
+    if (i > 0) choose = choose * (n - i + 1) / i;
+    sum += choose * Math.pow(p, i) * Math.pow(1 - p, n - i);
+  }
+  return sum;
+};
+const clopperPearsonUpper = (k, n, c) => {
+  if (k >= n) return 1;
+  let low = 0, high = 1;
+  for (let i = 0; i < 200; ++i) {
+    const p = (low + high) / 2;
+    if (binomialCdf(n, k, p) > 1 - c) low = p; else high = p;
+  }
+  return (low + high) / 2;
+};
+const decide = (boundMeets, estimateMeets) => boundMeets ? 'PASS' : (estimateMeets ? 'INCONCLUSIVE' : 'FAIL');
+const expectedVerdicts = {};
+for (const variant of ['pid', 'cascade']) {
+  const mine = rows.filter((r) => cell(r, 'variant') === variant);
+  const crashes = mine.filter((r) => cell(r, 'failure:crash') === '1').length;
+  expectedVerdicts[variant + '/crash rate'] =
+      decide(clopperPearsonUpper(crashes, mine.length, 0.95) <= 0.5, crashes / mine.length <= 0.5);
+  const clearances = mine.map((r) => numberOf(cell(r, 'min_clearance_m'))).filter((v) => !Number.isNaN(v)).sort((a, b) => a - b);
+  const n = clearances.length;
+  let j = 0;  // 1-based order statistic; 0: no lower bound at this confidence
+  for (let candidate = n; candidate >= 1; --candidate) {
+    if (1 - binomialCdf(n, candidate - 1, 0.5) >= 0.95) { j = candidate; break; }
+  }
+  const lowerBound = j > 0 ? clearances[j - 1] : -Infinity;
+  const h = (n - 1) * 0.5, below = Math.floor(h);
+  const median = below + 1 < n ? clearances[below] + (h - below) * (clearances[below + 1] - clearances[below]) : clearances[n - 1];
+  expectedVerdicts[variant + '/clearance p50'] = decide(lowerBound >= 1.0, median >= 1.0);
+}
 check(rows.length === 6, 'flights.csv has ' + rows.length + ' rows, expected 6');
 check(header.includes('parameter:world.boxes.0.size_m.2'), 'flights.csv lacks the parameter column');
 check(rows.every((r) => r[header.indexOf('world_hash')].startsWith('fnv1a64:')), 'flights.csv lacks world hashes');
@@ -95,9 +140,12 @@ try {
     if (chart.count !== undefined) check(marks === chart.count, `chart ${chart.id}: ${marks} points, expected ${chart.count}`);
     else check(marks > 0, 'chart ' + chart.id + ' draws no ' + chart.mark);
   }
-  const gateRows = await page.$$eval('#gates tr', (trs) => trs.slice(1).map((tr) => tr.cells[0].textContent));
+  const gateRows = await page.$$eval('#gates tr', (trs) => trs.slice(1).map((tr) => [tr.cells[0].textContent, tr.cells[1].textContent, tr.cells[2].textContent]));
   check(gateRows.length === 4, 'gate table has ' + gateRows.length + ' rows, expected 4 (2 gates x 2 variants)');
-  check(gateRows.every((v) => ['PASS', 'FAIL', 'INCONCLUSIVE'].includes(v)), 'bad gate verdicts: ' + gateRows);
+  for (const [verdict, variant, gate] of gateRows) {
+    const expectedVerdict = expectedVerdicts[variant + '/' + gate];
+    check(verdict === expectedVerdict, `gate ${gate} / ${variant}: ${verdict}, expected ${expectedVerdict} from flights.csv`);
+  }
   const statisticsTables = (await page.$$('#statistics table')).length;
   check(statisticsTables === 4, 'statistics tables: ' + statisticsTables + ', expected 4 (metrics + rates per variant)');
   await page.screenshot({path: path.join(workDir, 'report_screenshot.png'), fullPage: true});

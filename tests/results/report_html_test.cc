@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -23,18 +24,35 @@ FlightTable TwoFlights() {
     row.parameters["wind.speed_m_s"] = 1.5 * k;
     row.metrics["min_clearance_m"] = 1.25 + k;
     row.metrics["adjustment_time_max_s"] = k == 0 ? 0.5 : std::numeric_limits<double>::infinity();
+    row.metrics["rise_time_max_s"] = k == 0 ? 0.25 : std::nan("");
     row.failures["crash"] = k == 1;
     table.rows.push_back(row);
   }
   return table;
 }
 
+// The flight that never settled has adjustment time +inf, written "inf" (an
+// empty cell would drop it from the charts as if it had no value); an
+// undefined metric (NaN) stays empty.
 TEST(ReportHtmlTest, FlightsCsvHasOneRowPerFlightWithParametersMetricsAndFailures) {
   EXPECT_EQ(FlightsCsv(TwoFlights()),
             "variant,flight,seed,world_hash,outcome,parameter:wind.speed_m_s,adjustment_time_max_s,min_clearance_m,"
-            "failure:crash\n"
-            "v,0,7,\"h,0\",completed,0,0.5,1.25,0\n"
-            "v,1,7,h1,completed,1.5,,2.25,1\n");
+            "rise_time_max_s,failure:crash\n"
+            "v,0,7,\"h,0\",completed,0,0.5,1.25,0.25,0\n"
+            "v,1,7,h1,completed,1.5,inf,2.25,,1\n");
+}
+
+TEST(ReportHtmlTest, GivenAFlightThatNeverSettledThenTheReportDataKeepsItsInfiniteValueForTheCharts) {
+  FlightTable table = TwoFlights();
+  for (FlightRow& row : table.rows) row.metrics["adjustment_time_max_s"] = std::numeric_limits<double>::infinity();
+  const nlohmann::json data = ReportData(table, ComputeCampaignStatistics(table), nullptr, nullptr, nullptr);
+  EXPECT_EQ(data["flights"][1]["metrics"]["adjustment_time_max_s"], "inf");
+  EXPECT_TRUE(data["flights"][1]["metrics"]["rise_time_max_s"].is_null());
+  const auto& charted = data["chart_metrics"];
+  EXPECT_NE(std::find(charted.begin(), charted.end(), "adjustment_time_max_s"), charted.end())
+      << "a metric every flight of which is +inf is still charted";
+  const auto& scatter = data["scatter_metrics"];
+  EXPECT_NE(std::find(scatter.begin(), scatter.end(), "adjustment_time_max_s"), scatter.end());
 }
 
 TEST(ReportHtmlTest, TraceIsDecimatedWithAlongTrackDistanceAndSensedSurface) {

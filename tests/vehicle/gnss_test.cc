@@ -75,27 +75,51 @@ TEST(GnssTest, GivenOutageWindowThenFixesMeasuredInsideAreInvalid) {
   }
 }
 
-TEST(GnssTest, GivenDefaultNoiseThenPositionErrorHasWhitePlusBiasSpreadAndBiasIsSlow) {
+TEST(GnssTest, GivenDefaultNoiseThenPositionErrorHasWhitePlusBiasSpread) {
   const GnssConfig config;
   // Across many flights the total horizontal error has sigma hypot(0.3, 0.95).
-  double square = 0.0, lag_product = 0.0, first_square = 0.0;
+  double square = 0.0;
   const int flights = 3000;
   for (int flight = 0; flight < flights; ++flight) {
     Gnss gnss(config, RandomStream(8, static_cast<std::uint64_t>(flight), "sensors.gnss"));
-    VehicleState state;
-    const GnssSample first = gnss.Measure(state);
-    state.time_s = 0.2;
-    const GnssSample second = gnss.Measure(state);
+    const GnssSample first = gnss.Measure(VehicleState{});
     square += first.position_m.x() * first.position_m.x();
-    // Successive fixes share the bias (decay exp(-0.2/60)), not the white noise.
-    lag_product += first.position_m.x() * second.position_m.x();
-    first_square += first.position_m.x() * first.position_m.x();
   }
   const double sigma = std::sqrt(square / flights);
   EXPECT_NEAR(sigma, std::hypot(0.3, 0.95), 0.05 * std::hypot(0.3, 0.95));
-  const double correlation = lag_product / first_square;
-  const double expected = 0.95 * 0.95 * std::exp(-0.2 / 60.0) / (0.95 * 0.95 + 0.3 * 0.3);
-  EXPECT_NEAR(correlation, expected, 0.05);
+}
+
+// The bias alone (white noise off) is a first-order Gauss-Markov process with
+// the documented 60 s correlation time: the regression slope of the fix at lag
+// L on the first fix is exp(-L / 60 s). Its standard error over n flights is
+// sqrt(1 - rho^2) / sqrt(n); the tolerance is 4 of them (0.0061 at 0.2 s,
+// 0.058 at 30 s). Catches a wrong correlation time: 4 s gives 0.951 and
+// 0.00055, 45 s gives 0.9956 and 0.51.
+TEST(GnssTest, GivenBiasOnlyThenItsAutocorrelationDecaysWithTheSixtySecondTimeConstant) {
+  constexpr double kDocumentedTimeConstantS = 60.0;
+  GnssConfig config;
+  config.horizontal_noise_std_m = config.vertical_noise_std_m = 0.0;
+  const int flights = 3000, lags = 150;  // 5 Hz: 150 fixes = 30 s
+  double first_square = 0.0, lag1_product = 0.0, lag_far_product = 0.0;
+  for (int flight = 0; flight < flights; ++flight) {
+    Gnss gnss(config, RandomStream(8, static_cast<std::uint64_t>(flight), "sensors.gnss.bias"));
+    VehicleState state;
+    const double first = gnss.Measure(state).position_m.x();
+    first_square += first * first;
+    for (int k = 1; k <= lags; ++k) {
+      state.time_s = 0.2 * k;
+      const double x = gnss.Measure(state).position_m.x();
+      if (k == 1) lag1_product += first * x;
+      if (k == lags) lag_far_product += first * x;
+    }
+  }
+  const auto expect_slope = [&](double product, double lag_s) {
+    const double rho = std::exp(-lag_s / kDocumentedTimeConstantS);
+    const double standard_error = std::sqrt((1.0 - rho * rho) / flights);
+    EXPECT_NEAR(product / first_square, rho, 4.0 * standard_error) << "lag " << lag_s << " s";
+  };
+  expect_slope(lag1_product, 0.2);
+  expect_slope(lag_far_product, 0.2 * lags);
 }
 
 TEST(GnssTest, GivenRandomOutageRateThenOnsetsOccurAtThatRate) {

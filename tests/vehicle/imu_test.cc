@@ -78,6 +78,38 @@ TEST(AllanDeviationTest, GivenWhiteNoiseOfKnownDensityThenDeviationIsDensityOver
   }
 }
 
+// The random-walk branch on a synthetic walk, independent of the IMU: a rate
+// b_k = b_{k-1} + K sqrt(tau_0) w_k (w standard normal) has the Allan
+// deviation K sqrt(tau / 3) for tau >> tau_0 (IEEE Std 952, Annex C; the
+// discrete walk adds K^2 tau_0^2 / (6 tau), under 0.1 % here). 10^6 samples
+// at 100 Hz: from tau = 1 s to 100 s (>= 100 clusters) every point within
+// 15 % (the overlapping estimator's sampling error at 100 clusters is about
+// 7 % for a walk), and the fit recovers K within 10 % and N near zero.
+// Catches a walk term of tau / 2 or tau, or a wrong cluster count, that an
+// error shared with the IMU's own walk would hide.
+TEST(AllanDeviationTest, GivenSyntheticRandomWalkThenDeviationIsWalkTimesRootTauOverThree) {
+  RandomStream stream(5);
+  const double rate = 100.0, walk = 2.0e-3;
+  std::vector<double> signal(1000000);
+  double bias = 0.0;
+  for (double& value : signal) {
+    bias += walk * std::sqrt(1.0 / rate) * stream.Normal();
+    value = bias;
+  }
+  const std::vector<AllanPoint> points = OverlappingAllanDeviation(signal, 1.0 / rate);
+  int checked = 0;
+  for (const AllanPoint& point : points) {
+    if (point.tau_s < 1.0 || point.tau_s > 100.0) continue;
+    const double expected = walk * std::sqrt(point.tau_s / 3.0);
+    EXPECT_NEAR(point.deviation, expected, 0.15 * expected) << "tau " << point.tau_s;
+    ++checked;
+  }
+  EXPECT_GE(checked, 20);
+  const AllanFit fit = FitWhiteNoiseAndRandomWalk(points, 1.0, 100.0);
+  EXPECT_NEAR(fit.bias_random_walk, walk, 0.1 * walk);
+  EXPECT_LT(fit.noise_density, 0.1 * walk);
+}
+
 void ExpectAllanRecovers(const ImuConfig& config, double duration_s, std::uint64_t seed) {
   const StationaryRecord record = RecordStationary(config, duration_s, seed);
   const double period = 1.0 / config.rate_hz;
@@ -107,8 +139,7 @@ TEST(ImuTest, GivenStationaryImuWhenComputingAllanDeviationThenNoiseDensityAndBi
   ExpectAllanRecovers(config, 600.0, 11);
 }
 
-// Long run (about 10 s): ./vehicle_tests --gtest_also_run_disabled_tests --gtest_filter='*LongRecord*'
-TEST(ImuTest, DISABLED_GivenLongRecordThenPx4GyroBiasWalkIsRecovered) {
+TEST(ImuTest, GivenLongRecordThenPx4GyroBiasWalkIsRecovered) {
   ExpectAllanRecovers(AllanConfig(), 7200.0, 11);
 }
 

@@ -59,6 +59,31 @@ std::vector<double> WelchPsd(const std::vector<double>& signal, std::size_t segm
   return psd;
 }
 
+/// MIL-F-8785C low-altitude Dryden model written out here, independently of
+/// LowAltitudeDryden and DrydenSpectrum (the standard's low-altitude forms,
+/// h in ft above 10 ft): sigma_w = 0.1 W20, sigma_u = sigma_v =
+/// sigma_w / (0.177 + 0.000823 h)^0.4, L_w = h, L_u = L_v = h / (0.177 +
+/// 0.000823 h)^1.2, and with Omega = omega / V
+///   Phi_u(omega) = sigma_u^2 (2 L_u / (pi V)) / (1 + (L_u Omega)^2),
+///   Phi_v,w(omega) = sigma^2 (L / (pi V)) (1 + 3 (L Omega)^2) / (1 + (L Omega)^2)^2,
+/// one-sided in (m/s)^2 / (rad/s).
+double MilF8785cSpectrum(int channel, double w20_m_s, double height_m, double airspeed_m_s, double omega_rad_s) {
+  const double foot = 0.3048;
+  const double h_ft = height_m / foot;
+  const double sigma_w = 0.1 * w20_m_s;
+  const double sigma_uv = sigma_w / std::pow(0.177 + 0.000823 * h_ft, 0.4);
+  const double length_uv = h_ft / std::pow(0.177 + 0.000823 * h_ft, 1.2) * foot;
+  const double length_w = height_m;
+  if (channel == 0) {
+    const double x = length_uv * omega_rad_s / airspeed_m_s;
+    return sigma_uv * sigma_uv * 2.0 * length_uv / (std::numbers::pi * airspeed_m_s) / (1.0 + x * x);
+  }
+  const double sigma = channel == 1 ? sigma_uv : sigma_w;
+  const double length = channel == 1 ? length_uv : length_w;
+  const double x = length * omega_rad_s / airspeed_m_s;
+  return sigma * sigma * length / (std::numbers::pi * airspeed_m_s) * (1.0 + 3.0 * x * x) / ((1.0 + x * x) * (1.0 + x * x));
+}
+
 TEST(DrydenTest, GivenLowAltitudeFormThenIntensitiesAndScalesMatchHandValuesAt50Feet) {
   WindConfig config;
   config.turbulence_w20_m_s = 10.0;
@@ -81,6 +106,9 @@ TEST(DrydenTest, GivenLowAltitudeFormThenIntensitiesAndScalesMatchHandValuesAt50
 // 4 % at 16-32 Hz. Over seeds 21..25 the worst deviation was 18 % in the
 // lowest band and 7 % from 0.5 Hz up (docs/vehicle.md). A missing
 // sqrt(3) term, a wrong L / V or a wrong sigma moves some band by more than 30 %.
+// The expected spectrum is the standard's form above, not the production
+// DrydenSpectrum / LowAltitudeDryden pair, so an error shared by the shaping
+// filters and those functions (e.g. sigma_v set to sigma_w) is caught.
 TEST(DrydenTest, GivenTurbulenceThenEachChannelsPowerSpectrumMatchesTheDrydenModel) {
   WindConfig config;
   config.turbulence_w20_m_s = 10.0;
@@ -94,7 +122,6 @@ TEST(DrydenTest, GivenTurbulenceThenEachChannelsPowerSpectrumMatchesTheDrydenMod
     wind.Update(static_cast<double>(k) * dt, height, vehicle_velocity);
     for (int c = 0; c < 3; ++c) channels[static_cast<std::size_t>(c)].push_back(wind.turbulence_uvw_m_s()[c]);
   }
-  const DrydenParameters parameters = LowAltitudeDryden(config, height);
   const double rate = 1.0 / dt;
   const double bin_hz = rate / static_cast<double>(segment);
   for (int c = 0; c < 3; ++c) {
@@ -108,7 +135,8 @@ TEST(DrydenTest, GivenTurbulenceThenEachChannelsPowerSpectrumMatchesTheDrydenMod
         measured += psd[k];
         bins += 1.0;
         // One-sided in Hz: P(f) = 2 pi Phi(omega = 2 pi f).
-        model += 2.0 * std::numbers::pi * DrydenSpectrum(parameters, c, airspeed, 2.0 * std::numbers::pi * f);
+        model += 2.0 * std::numbers::pi *
+                 MilF8785cSpectrum(c, config.turbulence_w20_m_s, height, airspeed, 2.0 * std::numbers::pi * f);
       }
       const double tolerance = 4.0 * std::sqrt(1.5 / (bins * static_cast<double>(segments))) + 0.02;
       EXPECT_NEAR(measured / model, 1.0, tolerance) << "channel " << c << " band " << low << " Hz";

@@ -24,14 +24,63 @@ TEST(RandomStreamTest, SeedIndexAndNameEachChangeTheStream) {
   EXPECT_NE(base, RandomStream(42, 7, "sensors.baro").NextU64());
 }
 
-TEST(RandomStreamTest, XoshiroMatchesReferenceForKnownState) {
-  // Given the SplitMix64 seeding of key 0, the first xoshiro256** output is
-  // fixed by the algorithm; pin it so a change of generator is noticed.
-  RandomStream stream(0ULL);
-  const std::uint64_t first = stream.NextU64();
-  RandomStream again(0ULL);
-  EXPECT_EQ(first, again.NextU64());
-  EXPECT_NE(first, stream.NextU64());
+// Reference outputs of the published generators (Vigna and Blackman,
+// prng.di.unimi.it), computed by this independent Python implementation:
+//
+//   M = (1 << 64) - 1
+//   def splitmix64(state):
+//       state = (state + 0x9E3779B97F4A7C15) & M
+//       z = state
+//       z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & M
+//       z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & M
+//       return state, z ^ (z >> 31)
+//   def rotl(x, k): return ((x << k) | (x >> (64 - k))) & M
+//   def xoshiro256starstar(s):
+//       r = (rotl((s[1] * 5) & M, 7) * 9) & M
+//       t = (s[1] << 17) & M
+//       s[2] ^= s[0]; s[3] ^= s[1]; s[1] ^= s[2]; s[0] ^= s[3]; s[2] ^= t; s[3] = rotl(s[3], 45)
+//       return r
+//   def fnv1a(data):
+//       h = 0xCBF29CE484222325
+//       for c in data: h = ((h ^ c) * 0x100000001B3) & M
+//       return h
+//
+// The implementation itself is checked against published vectors: SplitMix64
+// from seed 1234567 gives 6457827717110365317, 3203168211198807973,
+// 9817491932198370423, 4593380528125082431 (the sequence widely quoted for
+// it), and xoshiro256** from the state {1, 2, 3, 4} gives 11520, 0,
+// 1509978240, 1215971899390074240 (the reference C code's first outputs);
+// FNV-1a 64 of "", "a" and "foobar" are the FNV reference values.
+TEST(RandomStreamTest, GivenKeyThenTheStateIsSplitMix64AndTheOutputsAreXoshiro256StarStar) {
+  // RandomStream(key) seeds its four words with SplitMix64 from `key`, so the
+  // stream of key 1234567 runs xoshiro256** from the state {6457827717110365317,
+  // 3203168211198807973, 9817491932198370423, 4593380528125082431}.
+  // Catches any change of seeding, rotation, shift or multiplier.
+  RandomStream stream(1234567ULL);
+  EXPECT_EQ(stream.NextU64(), 0x30A3A1C363600467ULL);
+  EXPECT_EQ(stream.NextU64(), 0x19405F0F579929CAULL);
+  EXPECT_EQ(stream.NextU64(), 0x115BEAAC046DDBD9ULL);
+  EXPECT_EQ(stream.NextU64(), 0xEB17CAF48F27D7F6ULL);
+}
+
+TEST(RandomStreamTest, GivenReferenceStringsThenHashNameIsFnv1a64) {
+  EXPECT_EQ(HashName(""), 0xCBF29CE484222325ULL);
+  EXPECT_EQ(HashName("a"), 0xAF63DC4C8601EC8CULL);
+  EXPECT_EQ(HashName("foobar"), 0x85944171F73967E8ULL);
+}
+
+// One pinned stream, so that a change of the key derivation or of the
+// generator across builds or platforms is seen (the determinism suite only
+// compares runs of one binary). StreamKey(seed, k, name) =
+//   mix(mix(mix(seed ^ 0x52494447454C494E) ^ mix(k + 0x632BE59BD9B4E019)) ^ fnv1a(name)),
+// mix(v) = the first SplitMix64 output from state v; by the Python above.
+TEST(RandomStreamTest, GivenCampaignSeedFlightAndNameThenTheStreamIsPinned) {
+  EXPECT_EQ(StreamKey(42, 7, "sensors.imu"), 0x13C2DD72107E8899ULL);
+  RandomStream stream(42, 7, "sensors.imu");
+  EXPECT_EQ(stream.NextU64(), 0xC84F1AC8454328DCULL);
+  EXPECT_EQ(stream.NextU64(), 0x35DC5CF2AD487E84ULL);
+  RandomStream uniform(42, 7, "sensors.imu");
+  EXPECT_EQ(uniform.Uniform(), 0.7824570406858241);  // (0xC84F1AC8454328DC >> 11) 2^-53, exact
 }
 
 TEST(RandomStreamTest, UniformAndNormalMomentsMatchTheirDistributions) {

@@ -169,6 +169,18 @@ TEST(WorldGeometryTest, GivenSameSpecAndSeedThenSameHashOnEveryThreadAndRun) {
   EXPECT_NE(BuildWorldGeometry(other, WorldKey(other, 0, 0))->summary.content_hash, reference);
 }
 
+// One pinned world content hash, so that a change of the terrain layers,
+// the gradient noise, the random placements or the math library across
+// builds and platforms is seen (the test above compares builds of one
+// binary). If the world generation is changed on purpose, replace the
+// constant with the printed hash and say why in the commit.
+TEST(WorldGeometryTest, GivenTheRoughWorldOfSeedElevenThenItsContentHashIsThePinnedOne) {
+  constexpr std::uint64_t kPinnedRoughWorldHash = 0xB1ECDE7106C9F1E6ULL;
+  const WorldSpec spec = RoughWorld(11);
+  const std::uint64_t hash = BuildWorldGeometry(spec, WorldKey(spec, 0, 0))->summary.content_hash;
+  EXPECT_EQ(FormatContentHash(hash), FormatContentHash(kPinnedRoughWorldHash));
+}
+
 TEST(WorldGeometryTest, GivenSeedPerFlightThenFlightsGetDifferentWorlds) {
   WorldSpec spec = RoughWorld(0);
   spec.seed_per_flight = true;
