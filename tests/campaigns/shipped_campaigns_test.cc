@@ -213,7 +213,8 @@ TEST(ShippedCampaignsTest, GivenEachShippedSpecWhenTwoFlightsPerVariantFlyThenNo
     std::size_t expected_results = 0;
     bool any_fail = false, any_inconclusive = false;
     for (const nlohmann::json& gate_spec : spec.at("gates")) {
-      for (const auto& [variant, overrides] : spec.at("variants").items()) {
+      for (const auto& variant_item : spec.at("variants").items()) {
+        const std::string variant = variant_item.key();
         if (gate_spec.contains("variant") && gate_spec["variant"] != variant) continue;
         std::vector<const std::map<std::string, std::string>*> rows;
         for (const auto& row : csv.rows) {

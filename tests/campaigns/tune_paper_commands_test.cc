@@ -139,9 +139,11 @@ struct Table3Cells {
 
 Table3Cells StepCells(const ClosedLoop& loop) {
   Polynomial derivative;
+  derivative.reserve(loop.denominator.size());
   for (std::size_t i = 1; i < loop.denominator.size(); ++i) derivative.push_back(static_cast<double>(i) * loop.denominator[i]);
-  std::vector<std::complex<double>> residues;
   const std::vector<std::complex<double>> poles = Roots(loop.denominator);
+  std::vector<std::complex<double>> residues;
+  residues.reserve(poles.size());
   for (const auto& pole : poles) {
     residues.push_back(Evaluate(loop.numerator, pole) / (pole * Evaluate(derivative, pole)));
   }

@@ -28,7 +28,7 @@ std::filesystem::path WriteSpec(const std::filesystem::path& directory, const st
   } else {
     spec["scenario"]["world"]["terrain"]["octomap_file"] = octomap_file;
   }
-  const std::filesystem::path path = directory / "spec.json";
+  std::filesystem::path path = directory / "spec.json";
   std::ofstream(path) << spec.dump(2);
   return path;
 }
