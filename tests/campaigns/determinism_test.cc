@@ -73,7 +73,7 @@ TEST(DeterminismTest, GivenOneSeededFlightThenItsPhysicsTraceHashIsThePinnedOne)
   ASSERT_NE(cascade, nullptr);
   results::FlightTrace trace;
   const campaigns::FlightSummary summary = campaigns::FlyFlight(cascade->scenario, campaigns::FlightSeed{spec.seed, 0}, &trace);
-  EXPECT_EQ(summary.outcome, "completed");
+  EXPECT_EQ(summary.outcome, campaigns::FlightOutcome::kCompleted);
   ASSERT_GT(trace.size(), 1000u);
   std::string text;
   char line[512];

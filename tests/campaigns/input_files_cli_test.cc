@@ -102,14 +102,16 @@ TEST(InputFilesCliTest, GivenADemThatIsADirectoryOrUnreadableThenRefusedUpFront)
   ExpectRefusedEverywhere(locked_spec, scratch.path(), "/scenario/world/terrain/dem_file", "cannot be read");
 }
 
-TEST(InputFilesCliTest, GivenADemInAGeographicCrsThenRefusedUpFront) {
+TEST(InputFilesCliTest, GivenAGeographicDemWhoseOriginIsNoPointOnTheGlobeThenRefusedUpFront) {
   const TempPath scratch("geographic_dem");
   std::filesystem::create_directories(scratch.path() / "specs");
   WriteDem(scratch.path() / "specs" / "dem.asc", 0.01);
   std::ofstream(scratch.path() / "specs" / "dem.prj")
       << R"(GEOGCS["WGS 84",DATUM["WGS_1984",SPHEROID["WGS 84",6378137,298.257223563]],PRIMEM["Greenwich",0],UNIT["degree",0.0174532925199433]])";
-  const std::string spec = WriteSpec(scratch.path() / "specs", DemSpec({{"dem_file", "dem.asc"}}));
-  ExpectRefusedEverywhere(spec, scratch.path(), "/scenario/world/terrain/dem_file", "geographic CRS");
+  // A geographic DEM is reprojected (DemRasterGeographicTest); latitude 95 cannot be.
+  const std::string spec = WriteSpec(scratch.path() / "specs",
+                                     DemSpec({{"dem_file", "dem.asc"}, {"dem_origin_xy", {0.0, 95.0}}}));
+  ExpectRefusedEverywhere(spec, scratch.path(), "/scenario/world/terrain/dem_file", "is not a point on the globe");
 }
 
 TEST(InputFilesCliTest, GivenATruncatedOrMissingOctomapThenRefusedUpFront) {

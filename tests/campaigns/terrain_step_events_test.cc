@@ -104,7 +104,7 @@ TEST_F(TerrainStepEventsTest, GivenTheSameStepAsBoxStepsLayerAndDemThenEventsAnd
     ASSERT_TRUE(scenario.Validate().empty()) << name;
     flights.push_back(FlyFlight(scenario, FlightSeed{20210201, 0}));
     const FlightSummary& summary = flights.back();
-    EXPECT_EQ(summary.outcome, "completed") << name;
+    EXPECT_EQ(summary.outcome, campaigns::FlightOutcome::kCompleted) << name;
     ASSERT_EQ(summary.metrics.events.size(), 2u) << name;
     const results::TerrainStepEvent& up = summary.metrics.events[0];
     const results::TerrainStepEvent& down = summary.metrics.events[1];
@@ -138,7 +138,7 @@ TEST_F(TerrainStepEventsTest, GivenACrashIntoAWallThenTheMinimumClearancesAreThe
   scenario.world.boxes.push_back(wall);
   ASSERT_TRUE(scenario.Validate().empty());
   const FlightSummary summary = FlyFlight(scenario, FlightSeed{20210201, 0});
-  ASSERT_EQ(summary.outcome, "crashed");
+  ASSERT_EQ(summary.outcome, campaigns::FlightOutcome::kCrashed);
   EXPECT_EQ(summary.metrics.min_clearance_m, 0.0);
   EXPECT_EQ(summary.metrics.min_clearance_3d_m, 0.0);
   EXPECT_GT(summary.metrics.time_below_floor_s, 0.0);

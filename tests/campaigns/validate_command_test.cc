@@ -49,7 +49,7 @@ TEST(ValidateCommandTest, GivenAnEmptyOrMissingBtFileThenValidateRefusesItNaming
   const std::string missing = (directory.path() / "missing.bt").string();
   const auto in_variant = Ridgeline("validate " + WriteSpec(directory.path(), missing, true).string());
   EXPECT_EQ(in_variant.exit_code, 65) << in_variant.output;
-  EXPECT_NE(in_variant.output.find("/variants/pid/world.terrain.octomap_file: OctoMap " + missing), std::string::npos)
+  EXPECT_NE(in_variant.output.find("/variants/pid/world.terrain.octomap_file: " + missing), std::string::npos)
       << in_variant.output;
 }
 

@@ -77,7 +77,7 @@ TEST(WorldTerrainFilesTest, GivenAScanWithMoreHolesThanTheSpecAllowsThenRefusedW
   std::ofstream(spec_path) << spec.dump(2);
   const test::CommandResult result = test::Ridgeline("world " + spec_path.string() + " --out " + (dir / "out").string());
   EXPECT_EQ(result.exit_code, 65) << result.output;
-  EXPECT_NE(result.output.find(spec_path.string() + ": /scenario/world/terrain: OctoMap " + scan + ": "), std::string::npos)
+  EXPECT_NE(result.output.find(spec_path.string() + ": /scenario/world/terrain/octomap_file: OctoMap " + scan + ": "), std::string::npos)
       << result.output;
   EXPECT_NE(result.output.find("heightfield nodes (fraction 0.0"), std::string::npos) << result.output;
   EXPECT_NE(result.output.find("more than terrain/octomap_max_hole_fraction = 0.01"), std::string::npos) << result.output;

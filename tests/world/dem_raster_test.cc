@@ -118,9 +118,10 @@ TEST(DemRasterTest, GivenMissingCorruptUnsupportedOrTooSmallFilesThenRefusedClea
   std::filesystem::remove_all(dir);
 }
 
-TEST(DemRasterTest, GivenGeographicCrsWhoseCellsAreNoPlaceOnEarthThenRefusedAsNotCoveringTheCorridor) {
-  // The plane grid's corners (1000, 5000) read as degrees: the corridor at
-  // longitude 0, latitude 0 (the default origin) is not on it.
+TEST(DemRasterTest, GivenGeographicCrsWhoseCellsAreNoPlaceOnEarthThenRefusedAsNoPointOnTheGlobe) {
+  // The plane grid's coordinates (about 1000, 5000) read as degrees: the
+  // corridor origin placed there is no longitude/latitude, so nothing can be
+  // reprojected and the message says which origin field to set.
   const auto dir = TempDir("geographic");
   const auto grid = WritePlaneGrid(dir);
   std::ofstream(dir / "plane.prj")
@@ -130,7 +131,7 @@ TEST(DemRasterTest, GivenGeographicCrsWhoseCellsAreNoPlaceOnEarthThenRefusedAsNo
     BuildWorldGeometry(DemWorld(grid.string()), 0);
     ADD_FAILURE() << "accepted a DEM whose degrees are out of range";
   } catch (const std::runtime_error& error) {
-    EXPECT_NE(std::string(error.what()).find("does not cover the corridor"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("is not a point on the globe"), std::string::npos) << error.what();
   }
   std::filesystem::remove_all(dir);
 }
