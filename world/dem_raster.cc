@@ -444,8 +444,10 @@ DemSampling AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid) {
     metres[k] = sampled[k] * vertical_to_m * terrain.dem_vertical_scale + terrain.dem_vertical_offset_m;
     if (!std::isfinite(metres[k])) {
       const auto nx = static_cast<std::size_t>(grid->nx());
-      Fail(path, "height at world point (" + FormatValue(grid->origin_xy_m().x() + static_cast<double>(k % nx) * h) + ", " +
-                     FormatValue(grid->origin_xy_m().y() + static_cast<double>(k / nx) * h) + ") is not finite after scaling");
+      const std::size_t column = k % nx;
+      const std::size_t row = k / nx;
+      Fail(path, "height at world point (" + FormatValue(grid->origin_xy_m().x() + static_cast<double>(column) * h) + ", " +
+                     FormatValue(grid->origin_xy_m().y() + static_cast<double>(row) * h) + ") is not finite after scaling");
     }
     lowest = std::min(lowest, metres[k]);
   }

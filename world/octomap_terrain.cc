@@ -58,7 +58,7 @@ std::size_t FillHoles(const TerrainSpec& terrain, const HeightGrid& grid, std::v
   const std::size_t holes = static_cast<std::size_t>(std::count_if(top->begin(), top->end(), [](double v) { return !std::isfinite(v); }));
   if (holes == 0) return 0;
   const double h = grid.resolution_m();
-  const Eigen::Vector2d origin = grid.origin_xy_m();
+  const Eigen::Vector2d& origin = grid.origin_xy_m();
   const double fraction = static_cast<double>(holes) / static_cast<double>(top->size());
   if (fraction > terrain.octomap_max_hole_fraction) {
     char text[32];

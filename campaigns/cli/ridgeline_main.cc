@@ -2,6 +2,7 @@
 /// The `ridgeline` command-line tool: dispatch to the subcommands of
 /// commands.h and the mapping of errors to exit codes.
 
+#include <algorithm>
 #include <csignal>
 #include <iostream>
 #include <string>
@@ -31,7 +32,7 @@ std::string Usage() {
   std::string text = "usage: ridgeline <command> [options]   (ridgeline <command> --help for its options)\n\ncommands:\n";
   for (const CommandEntry& entry : kCommands) {
     std::string summary = entry.spec->summary;
-    summary = summary.substr(0, summary.find('\n'));
+    summary.resize(std::min(summary.size(), summary.find('\n')));
     text += std::string("  ") + entry.spec->name + " " + entry.spec->synopsis + "\n      " + summary + "\n";
   }
   text += "  version\n      print the version and git revision\n";
