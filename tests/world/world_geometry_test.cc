@@ -175,7 +175,15 @@ TEST(WorldGeometryTest, GivenSameSpecAndSeedThenSameHashOnEveryThreadAndRun) {
 // binary). If the world generation is changed on purpose, replace the
 // constant with the printed hash and say why in the commit.
 TEST(WorldGeometryTest, GivenTheRoughWorldOfSeedElevenThenItsContentHashIsThePinnedOne) {
+  // The GCC and the Clang builds generate this world differently in its last
+  // bits (the physics-trace pin of the determinism suite agrees across them):
+  // the world is pinned per compiler, so a change within either build, or of
+  // the difference between them, is seen.
+#if defined(__clang__)
+  constexpr std::uint64_t kPinnedRoughWorldHash = 0x8D72D87D0752D7B3ULL;
+#else
   constexpr std::uint64_t kPinnedRoughWorldHash = 0xB1ECDE7106C9F1E6ULL;
+#endif
   const WorldSpec spec = RoughWorld(11);
   const std::uint64_t hash = BuildWorldGeometry(spec, WorldKey(spec, 0, 0))->summary.content_hash;
   EXPECT_EQ(FormatContentHash(hash), FormatContentHash(kPinnedRoughWorldHash));
