@@ -47,7 +47,7 @@ nlohmann::json DemSpec(const nlohmann::json& terrain) {
 
 std::string WriteSpec(const std::filesystem::path& folder, const nlohmann::json& spec) {
   std::filesystem::create_directories(folder);
-  const std::string path = (folder / "spec.json").string();
+  std::string path = (folder / "spec.json").string();
   std::ofstream(path) << spec.dump(2);
   return path;
 }
