@@ -216,7 +216,7 @@ TEST(ShippedCampaignsTest, GivenEachShippedSpecWhenTwoFlightsPerVariantFlyThenNo
     bool any_fail = false, any_inconclusive = false;
     for (const nlohmann::json& gate_spec : spec.at("gates")) {
       for (const auto& variant_item : spec.at("variants").items()) {
-        const std::string variant = variant_item.key();
+        const std::string& variant = variant_item.key();
         if (gate_spec.contains("variant") && gate_spec["variant"] != variant) continue;
         std::vector<const std::map<std::string, std::string>*> rows;
         for (const auto& row : csv.rows) {
