@@ -1,8 +1,8 @@
 // Estimator cost per 1 kHz physics step, with the flight loop's sensor
 // rates: IMU 1 kHz, range 400 Hz, barometer 50 Hz, magnetometer 100 Hz,
 // GNSS 5 Hz (120 ms late). nav_ekf and paper_ekf side by side, so the
-// figure to quote is their ratio; the per-step time is for the budget of
-// issue 8 (about 1 us per step for the whole stack).
+// figure to quote is their ratio; the per-step time is for the whole
+// stack's budget of about 1 us per step (docs/performance.md).
 //
 //   build/release/benchmarks/navigation_ekf_benchmark [benchmark flags]
 

@@ -57,8 +57,8 @@ struct SensorsSpec {
 };
 
 /// A scenario: `world` and `mission` are required, the other sections
-/// default to the paper's vehicle, the field notes' sensors and the paper's
-/// GNC.
+/// default to the paper's vehicle, datasheet-class sensors (vehicle/*.h) and
+/// the paper's GNC.
 struct ScenarioSpec {
   world::WorldSpec world;
   vehicle::VehicleModel vehicle;

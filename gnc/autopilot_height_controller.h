@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Common-autopilot height controller (`autopilot`, PX4 multicopter position
-/// control defaults from field-notes.md):
+/// control defaults):
 ///
 ///   w_set = clamp(Kh (h_set - h), -max_descent, +max_climb)          height P
 ///   a_set = Kp (e_w + (1/Ti) integral(e_w) dt) - Kd a_f               vertical-velocity PID

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// One-state Kalman filter of the hover thrust (PX4 mc_hover_thrust_estimator
-/// style, field-notes.md): the collective thrust that balances gravity.
+/// style): the collective thrust that balances gravity.
 ///
 /// Measurement model, world up: a_up = g (T cos(tilt) / T_h - 1), with T the
 /// thrust the motors make and a_up the measured vertical acceleration;

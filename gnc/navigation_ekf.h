@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Navigation EKF `nav_ekf`: an error-state EKF in the PX4 EKF2 style
-/// (field-notes.md) with terrain height as a state.
+/// with terrain height as a state.
 ///
 /// Nominal state: attitude q (body FLU -> world ENU), velocity v and
 /// position p (world ENU), gyro bias b_g and accelerometer bias b_a (body),
@@ -77,7 +77,7 @@ struct NavigationEkfConfig {
   double kinematic_gate_sigma = 5.0;             ///< Gate of the range-rate consistency test [sigma].
   int stuck_samples = 20;                        ///< Unchanged readings before a stuck check (drivers: 20) [-].
   double stuck_motion_m = 0.05;                  ///< Altitude change over them that makes them stuck [m].
-  double barometer_noise_std_m = 0.08;           ///< sigma_b (field notes, 1 Pa) [m].
+  double barometer_noise_std_m = 0.08;           ///< sigma_b (MS5611 class, 1 Pa) [m].
   double barometer_gate_sigma = 5.0;             ///< (PX4 EKF2_BARO_GATE 5) [sigma].
   double gnss_gate_sigma = 5.0;                  ///< Position and velocity gates (EKF2_GPS_P/V_GATE 5) [sigma].
   bool gnss_latency_compensation = true;         ///< Innovation against the state at the fix's time of validity.

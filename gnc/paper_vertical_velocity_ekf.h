@@ -34,7 +34,7 @@ struct PaperEkfConfig {
   double range_noise_std_m = 0.025;        ///< Assumed range noise sigma_r [m].
   double range_resolution_m = 0.01;        ///< Assumed range quantisation [m].
   double innovation_gate_sigma = 5.0;      ///< Gate on |innovation| / sqrt(S).
-  double barometer_noise_std_m = 0.08;     ///< Assumed baro altitude noise sigma_b [m] (field notes).
+  double barometer_noise_std_m = 0.08;     ///< Assumed baro altitude noise sigma_b [m] (MS5611 class, 1 Pa).
   /// Fuse barometer differentials (off by default: the paper's flight code
   /// used range and accelerometer only).
   bool use_barometer = false;

@@ -18,9 +18,10 @@
 
 namespace ridgeline::vehicle {
 
-/// Defaults from the field notes: 50 Hz, about 1 Pa RMS (about 8 cm); the
+/// Defaults of an MS5611-class part as PX4 SITL models it: 50 Hz, about 1 Pa
+/// RMS (about 8 cm); the
 /// ground-effect band is the autopilots' 0.5 m. Drift and ground-effect
-/// magnitude default to 0 (off): the field notes give no figure.
+/// magnitude default to 0 (off): no published figure to default to.
 struct BarometerConfig {
   double rate_hz = 50.0;       ///< Sample rate [Hz].
   double noise_std_m = 0.08;   ///< White altitude noise, 1 sigma [m].

@@ -32,7 +32,7 @@ struct GnssSample {
   double speed_accuracy_m_s = 0.3;     ///< Reported 1-sigma velocity accuracy [m/s].
 };
 
-/// Consumer receiver defaults (field notes): 5 Hz, 120 ms delay, horizontal
+/// Consumer receiver defaults: 5 Hz, 120 ms delay, horizontal
 /// accuracy about 1 m split into 0.3 m white noise and a 0.95 m Gauss-Markov
 /// bias (tau 60 s), vertical twice that, velocity noise 0.3 m/s. Outages off.
 struct GnssConfig {

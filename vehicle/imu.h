@@ -23,7 +23,7 @@
 
 namespace ridgeline::vehicle {
 
-/// MPU9250-class defaults (field notes): white noise densities per datasheet;
+/// MPU9250-class defaults: white noise densities per datasheet;
 /// saturation at +-2000 deg/s and +-16 g as PX4 configures the part. The
 /// error sources the paper's estimator has no state for default to 0 (off) so
 /// that the paper's flights keep their behaviour: bias random walk (PX4 SITL

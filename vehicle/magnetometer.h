@@ -21,9 +21,9 @@ struct MagnetometerSample {
   Eigen::Vector3d field_body_gauss = Eigen::Vector3d::Zero();  ///< Measured field, body FLU [gauss].
 };
 
-/// Defaults: 100 Hz and 4e-4 gauss/sqrt(Hz) (field notes); the world field is
+/// Defaults: 100 Hz and 4e-4 gauss/sqrt(Hz) (a typical consumer part); the world field is
 /// a mid-latitude one (0.48 gauss, 66 degrees inclination, no declination),
-/// chosen, the field notes give none.
+/// chosen.
 struct MagnetometerConfig {
   double rate_hz = 100.0;                            ///< Sample rate [Hz].
   double noise_density_gauss_sqrt_hz = 4.0e-4;       ///< White noise density [gauss/sqrt(Hz)].

@@ -14,7 +14,7 @@
 
 namespace ridgeline::vehicle {
 
-/// Lidar-Lite v3 defaults (Garmin datasheet, field notes): 400 Hz as flown in
+/// Lidar-Lite v3 defaults (Garmin datasheet): 400 Hz as flown in
 /// the paper, +-2.5 cm, 1 cm resolution, 0.05-40 m, 8 mrad divergence.
 ///
 /// Measurement model: r_true = nearest return of the central ray and
@@ -47,7 +47,7 @@ struct RangefinderConfig {
   FaultSchedule stuck;             ///< Output frozen (at the last value, or 0 per stuck_at_zero).
   bool stuck_at_zero = false;      ///< Stuck state reports 0 (Lidar-Lite's stuck-zero) instead of the last value.
   FaultSchedule offset;            ///< Constant offset offset_m added to the range.
-  double offset_m = 9.0;           ///< Offset while the offset fault is active (field notes: about 9 m) [m].
+  double offset_m = 9.0;           ///< Offset while the offset fault is active (about 9 m, as reported on real units) [m].
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {

@@ -1,4 +1,4 @@
-// Spec-level checks of the vehicle, sensor and wind sections (issue 4).
+// Spec-level checks of the vehicle, sensor and wind sections.
 #include <gtest/gtest.h>
 
 #include "campaigns/campaign_spec.h"

@@ -34,7 +34,7 @@ TEST(StatisticsTest, BinomialCdfMatchesDirectSum) {
 }
 
 TEST(StatisticsTest, ClopperPearsonMatchesPublishedValues) {
-  // Zero failures: p_U = 1 - alpha^(1/n) (field notes); 59 flights at 95% -> 4.95%.
+  // Zero failures: p_U = 1 - alpha^(1/n) (Clopper-Pearson with k = 0); 59 flights at 95% -> 4.95%.
   EXPECT_NEAR(ClopperPearsonUpper(0, 59, 0.95), 1.0 - std::pow(0.05, 1.0 / 59.0), 1e-12);
   EXPECT_NEAR(ClopperPearsonUpper(0, 59, 0.95), 0.0495, 1e-4);
   // "Rule of three": 0 of 300 at 95% -> about 3/300.
@@ -55,12 +55,12 @@ TEST(StatisticsTest, ClopperPearsonMatchesPublishedValues) {
   EXPECT_THROW(ClopperPearsonUpper(0, 4, 1.0), std::invalid_argument);
 }
 
-TEST(StatisticsTest, WilksCountsMatchFieldNotesTable) {
+TEST(StatisticsTest, WilksCountsMatchPublishedTable) {
   struct Row {
     double gamma, beta;
     long worst, second, third;
   };
-  // Field notes, "Statistics for release gates" (worst / 2nd worst / 3rd worst).
+  // Wilks (1941) sample sizes, worst / 2nd worst / 3rd worst, as tabulated for release gates.
   const Row rows[] = {{0.95, 0.95, 59, 93, 124},
                       {0.99, 0.95, 299, 473, 628},
                       {0.9973, 0.90, 852, 1440, 1970},

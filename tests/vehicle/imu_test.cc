@@ -10,7 +10,7 @@
 namespace ridgeline::vehicle {
 namespace {
 
-/// PX4 SITL (iris) figures from the field notes, bias as a pure random walk so
+/// PX4 SITL (iris model) IMU figures, bias as a pure random walk so
 /// that the Allan deviation has the textbook form N / sqrt(tau) + K sqrt(tau / 3).
 ImuConfig AllanConfig() {
   ImuConfig config;
