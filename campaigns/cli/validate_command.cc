@@ -1,40 +1,12 @@
 #include "campaigns/cli/commands.h"
 
 #include <iostream>
-#include <set>
 
 #include "campaigns/campaign_spec.h"
 #include "campaigns/cli/command_line.h"
 #include "campaigns/world_extent.h"
-#include "campaigns/spec_json.h"
-#include "world/occupancy_map.h"
 
 namespace ridgeline::cli {
-namespace {
-
-/// Reads every OctoMap scan the variants name, as a flight would.
-/// @throws campaigns::SpecError naming the spec file, the JSON path of the
-/// octomap_file and why the scan is refused (missing, empty, not a .bt).
-void CheckOctomapFiles(const campaigns::CampaignSpec& spec, const std::string& spec_path) {
-  campaigns::SpecDiagnostics diagnostics(spec_path);
-  std::set<std::string> checked;
-  for (const campaigns::VariantSpec& variant : spec.variants) {
-    const std::string& file = variant.scenario.world.terrain.octomap_file;
-    if (file.empty() || !checked.insert(file).second) continue;
-    const bool overridden = variant.overrides.contains("world.terrain.octomap_file");
-    const std::string path = overridden ? "/variants/" + variant.name + "/world.terrain.octomap_file"
-                                        : "/scenario/world/terrain/octomap_file";
-    try {
-      if (world::OccupancyMap::FromFile(file) == nullptr) diagnostics.Add(path, "OctoMap " + file + ": not read");
-    } catch (const std::exception& error) {
-      diagnostics.Add(path, std::string(error.what()) + " (expected a non-empty binary OctoMap .bt file)");
-    }
-  }
-  campaigns::ThrowIfAny(diagnostics);
-}
-
-}  // namespace
-
 const CommandSpec kValidateSpec{
     "validate", "SPEC",
     "Check a spec without flying; print its variants and dispersions and warn about invalid drawn scenarios.",
@@ -44,7 +16,6 @@ int ValidateCommand(const std::vector<std::string>& arguments) {
   const CommandLine line(arguments, kValidateSpec);
   const std::string spec_path = RequireOneSpec(line.positionals(), "validate");
   const campaigns::CampaignSpec spec = campaigns::LoadCampaignSpec(spec_path);
-  CheckOctomapFiles(spec, spec_path);
   std::cout << spec_path << ": valid campaign \"" << spec.name << "\", seed " << spec.seed << ", "
             << spec.flights << " flights x " << spec.variants.size() << " variants (";
   for (std::size_t i = 0; i < spec.variants.size(); ++i) std::cout << (i ? ", " : "") << spec.variants[i].name;
