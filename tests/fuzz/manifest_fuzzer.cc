@@ -19,7 +19,7 @@ namespace {
 
 const std::filesystem::path& CampaignDirectory() {
   static const std::filesystem::path directory = [] {
-    const std::filesystem::path path = ridgeline::fuzz::ScratchDirectory() / "campaign";
+    std::filesystem::path path = ridgeline::fuzz::ScratchDirectory() / "campaign";
     for (const char* variant : {"pid", "cascade"}) {
       std::filesystem::create_directories(path / "flights" / variant);
       const nlohmann::json record = {
