@@ -15,12 +15,22 @@ if(RIDGELINE_BUILD_FUZZERS AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "RIDGELINE_BUILD_FUZZERS needs clang (libFuzzer); use the asan preset")
 endif()
 
-# Module libraries, lowest layer first: world <- vehicle <- gnc <- results <- campaigns.
+# Modules, lowest layer first; each may include only the modules below it
+# (docs/architecture.md): core (errors, random streams, limits) <- world <-
+# vehicle <- gnc; core <- results; gnc + results <- sim (one flight) <-
+# campaigns (specs, the campaign engine) <- cli (the ridgeline program).
+# test_support (world, vehicle) serves only the tests and the benchmarks.
+add_subdirectory(core)
 add_subdirectory(world)
 add_subdirectory(vehicle)
 add_subdirectory(gnc)
 add_subdirectory(results)
+add_subdirectory(sim)
 add_subdirectory(campaigns)
+add_subdirectory(cli)
+if(RIDGELINE_BUILD_TESTS OR RIDGELINE_BUILD_BENCHMARKS)
+  add_subdirectory(test_support)
+endif()
 
 if(RIDGELINE_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

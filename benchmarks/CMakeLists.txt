@@ -2,7 +2,7 @@ find_package(benchmark REQUIRED)
 
 add_executable(world_benchmark world_benchmark.cc)
 ridgeline_configure_target(world_benchmark)
-target_link_libraries(world_benchmark PRIVATE Ridgeline::world benchmark::benchmark)
+target_link_libraries(world_benchmark PRIVATE Ridgeline::world Ridgeline::test_support benchmark::benchmark)
 
 add_executable(navigation_ekf_benchmark navigation_ekf_benchmark.cc)
 ridgeline_configure_target(navigation_ekf_benchmark)

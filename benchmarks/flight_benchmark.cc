@@ -24,7 +24,7 @@
 
 #include "campaigns/campaign_runner.h"
 #include "campaigns/campaign_spec.h"
-#include "campaigns/flight_simulation.h"
+#include "sim/flight_simulation.h"
 #include "vehicle/quadrotor_dynamics.h"
 
 namespace {
@@ -59,12 +59,12 @@ BENCHMARK(BM_BareDynamicsStep);
 
 // Flies flight 0 of `setup` over and over in a world built beforehand.
 void FlyFullStack(benchmark::State& state, const campaigns::FlightSetup& setup) {
-  const campaigns::FlightSeed seed{Spec().seed, 0};
-  const campaigns::FlightWorld world(setup.scenario, seed);
+  const sim::FlightSeed seed{Spec().seed, 0};
+  const sim::FlightWorld world(setup.scenario, seed);
   std::int64_t steps = 0;
   double flown = 0.0;
   for ([[maybe_unused]] auto _ : state) {
-    const campaigns::FlightSummary summary = campaigns::FlyFlight(setup.scenario, seed, world);
+    const sim::FlightSummary summary = sim::FlyFlight(setup.scenario, seed, world);
     steps += std::llround(summary.flown_s / setup.scenario.vehicle.TimeStep()) + 1;
     flown += summary.flown_s;
   }
@@ -87,9 +87,9 @@ BENCHMARK(BM_FullStackStepCalm)->Unit(benchmark::kMillisecond);
 
 void BM_WholeFlight(benchmark::State& state) {
   const campaigns::FlightSetup setup = Setup(0);
-  const campaigns::FlightSeed seed{Spec().seed, 0};
+  const sim::FlightSeed seed{Spec().seed, 0};
   double flown = 0.0;
-  for ([[maybe_unused]] auto _ : state) flown += campaigns::FlyFlight(setup.scenario, seed).flown_s;
+  for ([[maybe_unused]] auto _ : state) flown += sim::FlyFlight(setup.scenario, seed).flown_s;
   state.counters["real_time_factor"] = benchmark::Counter(flown, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_WholeFlight)->Unit(benchmark::kMillisecond);
@@ -97,9 +97,9 @@ BENCHMARK(BM_WholeFlight)->Unit(benchmark::kMillisecond);
 // cppcheck-suppress constParameterCallback ; Google Benchmark calls it through void(*)(State&)
 void BM_FlightWorldBuild(benchmark::State& state) {
   const campaigns::FlightSetup setup = Setup(0);
-  const campaigns::FlightSeed seed{Spec().seed, 0};
+  const sim::FlightSeed seed{Spec().seed, 0};
   for ([[maybe_unused]] auto _ : state) {
-    const campaigns::FlightWorld world(setup.scenario, seed);
+    const sim::FlightWorld world(setup.scenario, seed);
     benchmark::DoNotOptimize(&world);
   }
 }

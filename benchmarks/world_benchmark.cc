@@ -17,7 +17,7 @@
 
 #include "world/collision_world.h"
 #include "world/occupancy_map.h"
-#include "world/ray_sweep.h"
+#include "test_support/ray_sweep.h"
 #include "world/world_geometry.h"
 
 namespace {

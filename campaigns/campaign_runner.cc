@@ -14,12 +14,12 @@
 
 #include "campaigns/atomic_file.h"
 #include "campaigns/directory_lock.h"
-#include "campaigns/flight_deadline.h"
-#include "campaigns/flight_simulation.h"
+#include "sim/flight_deadline.h"
+#include "sim/flight_simulation.h"
 #include "campaigns/input_files.h"
 #include "campaigns/progress_reporter.h"
 #include "campaigns/record_store.h"
-#include "campaigns/world_extent.h"
+#include "sim/world_extent.h"
 #include "campaigns/version.h"
 #include "results/flight_outcome.h"
 #include "results/json_input.h"
@@ -29,7 +29,7 @@ namespace fs = std::filesystem;
 namespace {
 
 nlohmann::json ErrorResult(const std::string& message, int attempts) {
-  nlohmann::json result = SummaryToJson(FlightSummary{});
+  nlohmann::json result = sim::SummaryToJson(sim::FlightSummary{});
   result["outcome"] = "infrastructure_error";
   result["crashed"] = false;
   result["error"] = message;
@@ -122,12 +122,12 @@ nlohmann::json FlyRecord(const CampaignSpec& spec, const VariantSpec& variant, i
   const int attempts = std::max(1, max_attempts);
   for (int attempt = 1; attempt <= attempts; ++attempt) {
     try {
-      const ScopedFlightDeadline deadline(wall_time_limit_s);
-      const FlightSummary summary =
-          FlyFlight(setup.scenario, FlightSeed{spec.seed, static_cast<std::uint64_t>(index)}, trace);
-      record["result"] = SummaryToJson(summary);
+      const sim::ScopedFlightDeadline deadline(wall_time_limit_s);
+      const sim::FlightSummary summary =
+          sim::FlyFlight(setup.scenario, sim::FlightSeed{spec.seed, static_cast<std::uint64_t>(index)}, trace);
+      record["result"] = sim::SummaryToJson(summary);
       return record;
-    } catch (const FlightDeadlineExceeded& error) {
+    } catch (const sim::FlightDeadlineExceeded& error) {
       last_error = error.what();
     } catch (const std::bad_alloc& error) {
       last_error = std::string("out of memory: ") + error.what();
@@ -335,7 +335,7 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
     std::string header = "flight";
     for (const DispersionSpec& dispersion : spec.dispersions) header += "," + dispersion.path;
     csv.Write(header + ",invalid_variants,left_world_variants\n");
-    LeavingTracks leaving;
+    sim::LeavingTracks leaving;
     for (long position = 0; position < shard_flights; ++position) {
       const int flight = shard.index + static_cast<int>(position) * shard.count;
       std::string row = std::to_string(flight);
@@ -350,7 +350,7 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
           if (!setup.problems.empty()) {
             invalid += (invalid.empty() ? "" : ";") + variant->name;
             ++run.invalid_parameter_sets;
-          } else if (PlannedTrackExit(setup.scenario)) {
+          } else if (sim::PlannedTrackExit(setup.scenario)) {
             left_world += (left_world.empty() ? "" : ";") + variant->name;
             leaving.Check(flight, flight, variant->name, setup.scenario);
           }

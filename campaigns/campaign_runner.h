@@ -57,7 +57,7 @@ struct CampaignRunSummary {
   int infrastructure_errors = 0;
   int invalid_parameter_sets = 0;  ///< --dry-run: (flight, variant) pairs whose drawn scenario is invalid.
   int leaving_tracks = 0;          ///< --dry-run: (flight, variant) pairs whose planned track leaves the world.
-  std::string leaving_tracks_warning;  ///< --dry-run: their warning (LeavingTracks::Warning); "" when none.
+  std::string leaving_tracks_warning;  ///< --dry-run: their warning (sim::LeavingTracks::Warning); "" when none.
   bool interrupted = false;  ///< Stopped by `stop`; summary.json not written.
   nlohmann::json summary;    ///< Content of summary.json.
 };
@@ -77,7 +77,7 @@ nlohmann::json MakeManifest(const CampaignSpec& spec, int flights, const std::ve
 
 /// Flies flight `index` of `variant` and returns its unsealed record:
 /// campaign, variant, flight, seed, parameters, world_hash, result. A
-/// transient fault (FlightDeadlineExceeded, std::bad_alloc) is retried up to
+/// transient fault (sim::FlightDeadlineExceeded, std::bad_alloc) is retried up to
 /// `max_attempts` times, then recorded as outcome "infrastructure_error";
 /// any other exception, and an invalid drawn scenario, is recorded the same
 /// way at once (it would recur). `trace` (optional) receives the

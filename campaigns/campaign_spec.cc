@@ -23,9 +23,9 @@ std::string NameProblem(const std::string& name) {
 }
 
 /// Parses and validates a scenario object; problems go to `diagnostics` under `path`.
-ScenarioSpec ParseScenario(const nlohmann::json& node, const std::string& path,
+sim::ScenarioSpec ParseScenario(const nlohmann::json& node, const std::string& path,
                            SpecDiagnostics* diagnostics) {
-  ScenarioSpec scenario;
+  sim::ScenarioSpec scenario;
   const std::size_t problems_before = diagnostics->messages().size();
   ReadJson(node, path, diagnostics, scenario);
   // Range checks only make sense once every field parsed.
@@ -182,7 +182,7 @@ CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string
   const nlohmann::json* scenario_node = required("scenario");
   if (scenario_node == nullptr) ThrowIfAny(diagnostics);  // required() recorded the problem: this throws
   // cppcheck-suppress nullPointerRedundantCheck ; ThrowIfAny above always throws for a null node (cppcheck cannot see it)
-  const ScenarioSpec base = ParseScenario(*scenario_node, "/scenario", &diagnostics);
+  const sim::ScenarioSpec base = ParseScenario(*scenario_node, "/scenario", &diagnostics);
   ThrowIfAny(diagnostics);
   spec.scenario_json = ToJson(base);
   std::string base_directory = std::filesystem::path(source).parent_path().string();

@@ -18,8 +18,8 @@
 
 #include "campaigns/dispersion.h"
 #include "campaigns/input_files.h"
-#include "campaigns/scenario_spec.h"
-#include "world/spec_limits.h"
+#include "sim/scenario_spec.h"
+#include "core/spec_limits.h"
 
 namespace ridgeline::campaigns {
 
@@ -28,7 +28,7 @@ struct VariantSpec {
   std::string name;             ///< Variant name (a safe file name: [A-Za-z0-9_.-]+).
   nlohmann::json overrides;     ///< The variant's dotted-path overrides as written.
   nlohmann::json scenario_json; ///< Resolved scenario with the overrides applied.
-  ScenarioSpec scenario;        ///< Parsed and validated scenario_json.
+  sim::ScenarioSpec scenario;        ///< Parsed and validated scenario_json.
 };
 
 struct CampaignSpec {
@@ -43,7 +43,7 @@ struct CampaignSpec {
   nlohmann::json gates;          ///< "gates" as written (null if absent); read by the results code.
   std::vector<InputFile> inputs; ///< Every file the spec names, read and hashed (campaigns/input_files.h).
 
-  static constexpr int kMaxFlights = limits::kMaxFlights;  ///< world/spec_limits.h
+  static constexpr int kMaxFlights = limits::kMaxFlights;  ///< core/spec_limits.h
 
   /// Variant called `name`, or nullptr.
   const VariantSpec* FindVariant(const std::string& name) const;
@@ -55,7 +55,7 @@ struct CampaignSpec {
 struct FlightSetup {
   nlohmann::json parameters = nlohmann::json::object();  ///< Drawn value per dispersion path.
   nlohmann::json scenario_json;  ///< The variant's scenario with the drawn values applied.
-  ScenarioSpec scenario;         ///< Parsed scenario_json (valid only if `problems` is empty).
+  sim::ScenarioSpec scenario;         ///< Parsed scenario_json (valid only if `problems` is empty).
   std::vector<std::string> problems;  ///< Why the drawn scenario is invalid (empty = valid).
 };
 

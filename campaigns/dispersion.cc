@@ -14,7 +14,7 @@
 
 #include "campaigns/spec_json.h"
 #include "results/json_input.h"
-#include "world/random_stream.h"
+#include "core/random_stream.h"
 
 namespace ridgeline::campaigns {
 namespace {

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "world/field_error.h"
+#include "core/field_error.h"
 
 namespace ridgeline::campaigns {
 

@@ -17,9 +17,9 @@
 
 #include "campaigns/campaign_runner.h"
 #include "campaigns/campaign_spec.h"
-#include "campaigns/cli/command_line.h"
-#include "campaigns/cli/commands.h"
-#include "campaigns/flight_simulation.h"
+#include "cli/command_line.h"
+#include "cli/commands.h"
+#include "sim/flight_simulation.h"
 #include "campaigns/record_store.h"
 #include "vehicle/quadrotor_dynamics.h"
 
@@ -115,15 +115,15 @@ int BenchCommand(const std::vector<std::string>& arguments) {
         campaigns::PrepareFlight(spec, *variant, index, campaigns::DrawParameters(spec, index));
     if (!setup.problems.empty()) throw campaigns::SpecError(setup.problems);
     model = setup.scenario.vehicle;
-    const campaigns::FlightSeed seed{spec.seed, static_cast<std::uint64_t>(index)};
+    const sim::FlightSeed seed{spec.seed, static_cast<std::uint64_t>(index)};
     // cppcheck-suppress unassignedVariable ; the constructor reads the clocks
     const Stopwatch build_watch;
-    const campaigns::FlightWorld world(setup.scenario, seed);
+    const sim::FlightWorld world(setup.scenario, seed);
     build_wall += build_watch.wall();
     build_cpu += build_watch.cpu();
     // cppcheck-suppress unassignedVariable ; the constructor reads the clocks
     const Stopwatch fly_watch;
-    const campaigns::FlightSummary summary = campaigns::FlyFlight(setup.scenario, seed, world);
+    const sim::FlightSummary summary = sim::FlyFlight(setup.scenario, seed, world);
     fly_wall += fly_watch.wall();
     fly_cpu += fly_watch.cpu();
     flown += summary.flown_s;

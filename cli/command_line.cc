@@ -1,6 +1,6 @@
-#include "campaigns/cli/command_line.h"
+#include "cli/command_line.h"
 
-#include "campaigns/cli/commands.h"
+#include "cli/commands.h"
 
 #include <algorithm>
 #include <charconv>

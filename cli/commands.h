@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "campaigns/cli/command_line.h"
+#include "cli/command_line.h"
 
 namespace ridgeline::cli {
 

@@ -1,9 +1,9 @@
 #include <iostream>
 
 #include "campaigns/atomic_file.h"
-#include "campaigns/cli/command_line.h"
-#include "campaigns/cli/output_guard.h"
-#include "campaigns/cli/commands.h"
+#include "cli/command_line.h"
+#include "cli/output_guard.h"
+#include "cli/commands.h"
 #include "results/flight_table_loader.h"
 #include "results/paired_comparison.h"
 

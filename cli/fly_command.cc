@@ -1,14 +1,14 @@
-#include "campaigns/cli/commands.h"
-#include "campaigns/cli/variant_choice.h"
+#include "cli/commands.h"
+#include "cli/variant_choice.h"
 
 #include <fstream>
 #include <sstream>
 #include <iostream>
 
 #include "campaigns/campaign_spec.h"
-#include "campaigns/cli/command_line.h"
-#include "campaigns/cli/output_guard.h"
-#include "campaigns/flight_simulation.h"
+#include "cli/command_line.h"
+#include "cli/output_guard.h"
+#include "sim/flight_simulation.h"
 #include "results/number_format.h"
 
 namespace ridgeline::cli {
@@ -62,7 +62,7 @@ int FlyCommand(const std::vector<std::string>& arguments) {
   const std::string spec_path = RequireOneSpec(line.positionals(), "fly");
   const campaigns::CampaignSpec spec = campaigns::LoadCampaignSpec(spec_path);
   const campaigns::VariantSpec& variant = ChooseVariant(spec, line.Value("variant"), "fly");
-  campaigns::FlightSeed seed;
+  sim::FlightSeed seed;
   seed.campaign_seed = line.Value("seed") ? static_cast<std::uint64_t>(line.Integer("seed", 0, 0, (1LL << 62))) : spec.seed;
   seed.flight_index = static_cast<std::uint64_t>(line.Integer("flight", 0, 0, campaigns::CampaignSpec::kMaxFlights - 1));
 
@@ -79,9 +79,9 @@ int FlyCommand(const std::vector<std::string>& arguments) {
   const campaigns::FlightSetup setup = campaigns::PrepareFlight(
       spec, variant, static_cast<int>(seed.flight_index), campaigns::DrawParameters(spec, static_cast<int>(seed.flight_index)));
   if (!setup.problems.empty()) throw campaigns::SpecError(setup.problems);
-  const campaigns::FlightSummary summary =
-      campaigns::FlyFlight(setup.scenario, seed, trace_path ? &trace : nullptr);
-  nlohmann::json json = campaigns::SummaryToJson(summary);
+  const sim::FlightSummary summary =
+      sim::FlyFlight(setup.scenario, seed, trace_path ? &trace : nullptr);
+  nlohmann::json json = sim::SummaryToJson(summary);
   json["variant"] = variant.name;
   json["seed"] = seed.campaign_seed;
   json["flight"] = seed.flight_index;

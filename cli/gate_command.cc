@@ -2,10 +2,10 @@
 #include <iostream>
 
 #include "campaigns/atomic_file.h"
-#include "campaigns/cli/command_line.h"
-#include "campaigns/cli/output_guard.h"
-#include "campaigns/cli/table_options.h"
-#include "campaigns/cli/commands.h"
+#include "cli/command_line.h"
+#include "cli/output_guard.h"
+#include "cli/table_options.h"
+#include "cli/commands.h"
 #include "results/flight_table_loader.h"
 #include "results/gates.h"
 

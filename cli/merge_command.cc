@@ -1,10 +1,10 @@
-#include "campaigns/cli/commands.h"
+#include "cli/commands.h"
 
 #include <iostream>
 
 #include "campaigns/campaign_merge.h"
-#include "campaigns/cli/command_line.h"
-#include "campaigns/cli/output_guard.h"
+#include "cli/command_line.h"
+#include "cli/output_guard.h"
 #include "campaigns/record_store.h"
 
 namespace ridgeline::cli {

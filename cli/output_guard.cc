@@ -1,11 +1,11 @@
-#include "campaigns/cli/output_guard.h"
+#include "cli/output_guard.h"
 
 #include <filesystem>
 #include <iostream>
 #include <stdexcept>
 
 #include "campaigns/atomic_file.h"
-#include "campaigns/cli/commands.h"
+#include "cli/commands.h"
 #include "campaigns/directory_lock.h"
 
 namespace ridgeline::cli {

@@ -11,10 +11,10 @@
 #include <nlohmann/json.hpp>
 
 #include "campaigns/campaign_spec.h"
-#include "campaigns/cli/command_line.h"
-#include "campaigns/cli/commands.h"
-#include "campaigns/flight_simulation.h"
-#include "campaigns/nonlinear_loop_tuning.h"
+#include "cli/command_line.h"
+#include "cli/commands.h"
+#include "sim/flight_simulation.h"
+#include "sim/nonlinear_loop_tuning.h"
 #include "gnc/cascade_height_controller.h"
 #include "gnc/height_loop_analysis.h"
 #include "gnc/single_loop_height_controller.h"
@@ -45,9 +45,9 @@ AdjustmentRange FlyVariant(const campaigns::CampaignSpec& spec, const std::strin
   AdjustmentRange range;
   double sum = 0.0;
   for (int k = 0; k < flights; ++k) {
-    const campaigns::FlightSummary summary =
-        campaigns::FlyFlight(variant->scenario, {spec.seed, static_cast<std::uint64_t>(k)});
-    if (summary.outcome == campaigns::FlightOutcome::kCrashed) ++range.crashed;
+    const sim::FlightSummary summary =
+        sim::FlyFlight(variant->scenario, {spec.seed, static_cast<std::uint64_t>(k)});
+    if (summary.outcome == results::FlightOutcome::kCrashed) ++range.crashed;
     range.min_clearance_m = std::min(range.min_clearance_m, summary.metrics.min_clearance_m);
     for (const auto& event : summary.metrics.events) {
       ++range.events;
@@ -72,7 +72,7 @@ constexpr double kStepHeightM = 3.0;
 gnc::StepResponseMetrics NonlinearStep(const campaigns::CampaignSpec& spec, const std::string& variant_name) {
   const campaigns::VariantSpec* variant = spec.FindVariant(variant_name);
   if (variant == nullptr) throw UsageError("the spec has no variant \"" + variant_name + "\"");
-  campaigns::ScenarioSpec scenario = variant->scenario;
+  sim::ScenarioSpec scenario = variant->scenario;
   world::BoxObstacle platform;
   platform.center_xy_m = Eigen::Vector2d(-1.0, 0.0);
   platform.size_m = Eigen::Vector3d(3.0, 4.0, kStepHeightM);
@@ -83,7 +83,7 @@ gnc::StepResponseMetrics NonlinearStep(const campaigns::CampaignSpec& spec, cons
   scenario.mission.set_clearance_m = 3.0;
   scenario.mission.duration_s = 41.0;
   results::FlightTrace trace;
-  campaigns::FlyFlight(scenario, {spec.seed, 0}, &trace);
+  sim::FlyFlight(scenario, {spec.seed, 0}, &trace);
   gnc::StepResponse response;
   response.stable = true;
   response.final_value = 1.0;
@@ -101,26 +101,26 @@ gnc::StepResponseMetrics NonlinearStep(const campaigns::CampaignSpec& spec, cons
 nlohmann::json Number(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr); }
 
 /// The attenuation method on the cascade's inner loop and Ziegler-Nichols on
-/// its outer loop, flown on the variant's vehicle (campaigns/nonlinear_loop_tuning.h)
+/// its outer loop, flown on the variant's vehicle (sim/nonlinear_loop_tuning.h)
 /// beside the linear model of the same vehicle.
 struct VehicleTuning {
-  campaigns::NonlinearAttenuationResult inner;
-  campaigns::NonlinearZieglerNicholsResult outer;
+  sim::NonlinearAttenuationResult inner;
+  sim::NonlinearZieglerNicholsResult outer;
 };
 
-VehicleTuning TuneVehicle(const campaigns::ScenarioSpec& scenario) {
-  campaigns::NonlinearTuningPlant plant;
+VehicleTuning TuneVehicle(const sim::ScenarioSpec& scenario) {
+  sim::NonlinearTuningPlant plant;
   plant.vehicle = scenario.vehicle;
   plant.attitude = scenario.gnc.attitude;
   plant.mixer = scenario.gnc.mixer.Priority();
   plant.thrust_gain_n = scenario.gnc.height.thrust_gain_n;
   plant.cascade = scenario.gnc.height.cascade;
-  const campaigns::NonlinearTuningConfig config;
+  const sim::NonlinearTuningConfig config;
   VehicleTuning tuning;
   plant.loop = gnc::TuningLoop::kInner;
-  tuning.inner = campaigns::TuneByAttenuationOnVehicle(plant, config, 0.25);
+  tuning.inner = sim::TuneByAttenuationOnVehicle(plant, config, 0.25);
   plant.loop = gnc::TuningLoop::kOuter;
-  tuning.outer = campaigns::TuneByZieglerNicholsOnVehicle(plant, config);
+  tuning.outer = sim::TuneByZieglerNicholsOnVehicle(plant, config);
   return tuning;
 }
 

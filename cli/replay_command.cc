@@ -1,11 +1,11 @@
-#include "campaigns/cli/commands.h"
+#include "cli/commands.h"
 
 #include <fstream>
 #include <sstream>
 #include <iostream>
 
-#include "campaigns/cli/command_line.h"
-#include "campaigns/cli/output_guard.h"
+#include "cli/command_line.h"
+#include "cli/output_guard.h"
 #include "campaigns/flight_replay.h"
 #include "campaigns/record_store.h"
 

@@ -6,12 +6,12 @@
 
 #include "campaigns/atomic_file.h"
 #include "campaigns/campaign_spec.h"
-#include "campaigns/cli/command_line.h"
-#include "campaigns/cli/output_guard.h"
-#include "campaigns/cli/table_options.h"
-#include "campaigns/cli/commands.h"
+#include "cli/command_line.h"
+#include "cli/output_guard.h"
+#include "cli/table_options.h"
+#include "cli/commands.h"
 #include "campaigns/directory_lock.h"
-#include "campaigns/flight_simulation.h"
+#include "sim/flight_simulation.h"
 #include "campaigns/input_files.h"
 #include "results/campaign_statistics.h"
 #include "results/flight_table_loader.h"
@@ -115,7 +115,7 @@ int ReportCommand(const std::vector<std::string>& arguments) {
               campaigns::PrepareFlight(spec, *variant, index, campaigns::DrawParameters(spec, index));
           if (!setup.problems.empty()) continue;  // recorded as an infrastructure error: nothing to trace
           results::FlightTrace trace;
-          campaigns::FlyFlight(setup.scenario, {table.seed, static_cast<std::uint64_t>(row->flight)}, &trace);
+          sim::FlyFlight(setup.scenario, {table.seed, static_cast<std::uint64_t>(row->flight)}, &trace);
           const auto clearance = row->metrics.find("min_clearance_m");
           std::string reason = row->outcome;
           if (clearance != row->metrics.end() && std::isfinite(clearance->second)) {

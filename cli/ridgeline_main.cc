@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "campaigns/cli/command_line.h"
-#include "campaigns/cli/commands.h"
+#include "cli/command_line.h"
+#include "cli/commands.h"
 #include "campaigns/spec_json.h"
 #include "campaigns/version.h"
 

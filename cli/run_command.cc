@@ -1,4 +1,4 @@
-#include "campaigns/cli/commands.h"
+#include "cli/commands.h"
 
 #include <unistd.h>
 
@@ -9,7 +9,7 @@
 
 #include "campaigns/campaign_runner.h"
 #include "campaigns/campaign_spec.h"
-#include "campaigns/cli/command_line.h"
+#include "cli/command_line.h"
 #include "campaigns/shard_selection.h"
 #include "results/number_format.h"
 

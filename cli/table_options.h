@@ -3,7 +3,7 @@
 /// The options shared by the commands that read a campaign's flight table
 /// (gate, report): `--floor M` overrides the records' floor clearance.
 
-#include "campaigns/cli/command_line.h"
+#include "cli/command_line.h"
 #include "results/flight_table_loader.h"
 
 namespace ridgeline::cli {

@@ -2,7 +2,7 @@
 /// `ridgeline tune`: the paper's attenuation-curve method (Table 2) and
 /// Ziegler-Nichols, automated on the linear vertical-channel model
 /// (`--plant linear`, the default) or as closed-loop experiments on the
-/// nonlinear 6-DOF vehicle (`--plant nonlinear`, campaigns/nonlinear_loop_tuning.h).
+/// nonlinear 6-DOF vehicle (`--plant nonlinear`, sim/nonlinear_loop_tuning.h).
 
 #include <charconv>
 #include <cmath>
@@ -10,11 +10,11 @@
 #include <nlohmann/json.hpp>
 
 #include "campaigns/campaign_spec.h"
-#include "campaigns/cli/command_line.h"
-#include "campaigns/cli/commands.h"
-#include "campaigns/cli/variant_choice.h"
-#include "campaigns/nonlinear_loop_tuning.h"
-#include "campaigns/scenario_spec.h"
+#include "cli/command_line.h"
+#include "cli/commands.h"
+#include "cli/variant_choice.h"
+#include "sim/nonlinear_loop_tuning.h"
+#include "sim/scenario_spec.h"
 #include "gnc/height_loop_analysis.h"
 
 namespace ridgeline::cli {
@@ -73,7 +73,7 @@ std::string SpecPath(gnc::TuningLoop loop) {
                                            : "gnc.height.cascade.outer";
 }
 
-/// `tune --plant nonlinear`: the experiments of campaigns/nonlinear_loop_tuning.h
+/// `tune --plant nonlinear`: the experiments of sim/nonlinear_loop_tuning.h
 /// on the spec's vehicle (or the default Table 1 vehicle), beside the linear
 /// model of the same vehicle.
 int TuneOnVehicle(const CommandLine& line, const std::string& method, const std::string& loop_name,
@@ -87,7 +87,7 @@ int TuneOnVehicle(const CommandLine& line, const std::string& method, const std:
   if (line.Value("derivative").value_or("measurement") != "measurement") {
     throw UsageError("--plant nonlinear flies the derivative on the measurement (as the controllers do)");
   }
-  campaigns::ScenarioSpec scenario;  // default: Table 1 vehicle, default GNC
+  sim::ScenarioSpec scenario;  // default: Table 1 vehicle, default GNC
   std::string source = "defaults (Table 1 vehicle, default gnc)";
   if (const auto spec_path = line.Value("spec")) {
     const campaigns::CampaignSpec spec = campaigns::LoadCampaignSpec(*spec_path);
@@ -98,7 +98,7 @@ int TuneOnVehicle(const CommandLine& line, const std::string& method, const std:
   } else if (line.Value("variant")) {
     throw UsageError("--variant needs --spec");
   }
-  campaigns::NonlinearTuningPlant plant;
+  sim::NonlinearTuningPlant plant;
   plant.vehicle = scenario.vehicle;
   plant.attitude = scenario.gnc.attitude;
   plant.mixer = scenario.gnc.mixer.Priority();
@@ -109,7 +109,7 @@ int TuneOnVehicle(const CommandLine& line, const std::string& method, const std:
   plant.cascade.inner.ti_s = NumberOption(line, "inner-ti-s", plant.cascade.inner.ti_s);
   plant.cascade.inner.td_s = NumberOption(line, "inner-td-s", plant.cascade.inner.td_s);
   for (const FieldError& error : plant.cascade.inner.Validate()) throw UsageError("inner gains " + error.path + ": " + error.message);
-  campaigns::NonlinearTuningConfig config;
+  sim::NonlinearTuningConfig config;
   config.step_size = NumberOption(line, "step", config.step_size);
   config.hover_clearance_m = NumberOption(line, "clearance-m", config.hover_clearance_m);
   for (const FieldError& error : config.Validate()) {
@@ -144,7 +144,7 @@ int TuneOnVehicle(const CommandLine& line, const std::string& method, const std:
   std::string reason;
   gnc::PidGains gains;
   if (method == "attenuation") {
-    const campaigns::NonlinearAttenuationResult result = campaigns::TuneByAttenuationOnVehicle(plant, config, target);
+    const sim::NonlinearAttenuationResult result = sim::TuneByAttenuationOnVehicle(plant, config, target);
     out["time_base"] = time_base;
     out["experiments"] = result.experiments;
     out["p_only"] = AttenuationJson(result.tuning);
@@ -155,7 +155,7 @@ int TuneOnVehicle(const CommandLine& line, const std::string& method, const std:
     reason = result.tuning.reason;
     if (found) gains = PickAttenuation(result.tuning, controller, rise);
   } else {
-    const campaigns::NonlinearZieglerNicholsResult result = campaigns::TuneByZieglerNicholsOnVehicle(plant, config);
+    const sim::NonlinearZieglerNicholsResult result = sim::TuneByZieglerNicholsOnVehicle(plant, config);
     out["experiments"] = result.experiments;
     out["ultimate"] = UltimateJson(result.tuning);
     out["ultimate"]["cycle_amplitude_ratio_below"] = NumberOrNull(result.cycle_amplitude_ratio);

@@ -1,10 +1,10 @@
-#include "campaigns/cli/commands.h"
+#include "cli/commands.h"
 
 #include <iostream>
 
 #include "campaigns/campaign_spec.h"
-#include "campaigns/cli/command_line.h"
-#include "campaigns/world_extent.h"
+#include "cli/command_line.h"
+#include "sim/world_extent.h"
 
 namespace ridgeline::cli {
 const CommandSpec kValidateSpec{
@@ -33,7 +33,7 @@ int ValidateCommand(const std::vector<std::string>& arguments) {
   // Without dispersions every flight of a variant flies flight 0's track.
   int invalid = 0;
   std::string first;
-  campaigns::LeavingTracks leaving;
+  sim::LeavingTracks leaving;
   const int drawn_flights = spec.dispersions.empty() ? 1 : spec.flights;
   for (int flight = 0; flight < drawn_flights; ++flight) {
     const nlohmann::json parameters = campaigns::DrawParameters(spec, flight);

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "campaigns/campaign_spec.h"
-#include "campaigns/cli/command_line.h"
+#include "cli/command_line.h"
 
 namespace ridgeline::cli {
 

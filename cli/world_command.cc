@@ -5,8 +5,8 @@
 
 #include "campaigns/atomic_file.h"
 #include "campaigns/campaign_spec.h"
-#include "campaigns/cli/command_line.h"
-#include "campaigns/cli/commands.h"
+#include "cli/command_line.h"
+#include "cli/commands.h"
 #include "campaigns/input_files.h"
 #include "campaigns/directory_lock.h"
 #include "campaigns/spec_json.h"

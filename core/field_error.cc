@@ -1,4 +1,4 @@
-#include "world/field_error.h"
+#include "core/field_error.h"
 
 #include <charconv>
 #include <cmath>

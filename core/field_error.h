@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "world/spec_limits.h"  // the limits every Validate() enforces
+#include "core/spec_limits.h"  // the limits every Validate() enforces
 
 namespace ridgeline {
 
@@ -36,7 +36,7 @@ void RequireFinite(const std::string& path, double value, FieldErrors* errors);
 
 /// Adds a limit error unless `amount` <= `limit`: "<what> <amount>; the limit
 /// is <limit> (limits::<limit_name>)". `what` says how the value at `path`
-/// gives `amount`, e.g. "0.001 gives voxel columns:" (world/spec_limits.h).
+/// gives `amount`, e.g. "0.001 gives voxel columns:" (core/spec_limits.h).
 void RequireWithinLimit(const std::string& path, const std::string& what, double amount, double limit,
                         const char* limit_name, FieldErrors* errors);
 /// Formats a double the way error messages quote values (shortest round-trip).

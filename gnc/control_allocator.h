@@ -18,7 +18,7 @@
 #include <string>
 
 #include "vehicle/vehicle_model.h"
-#include "world/field_error.h"
+#include "core/field_error.h"
 
 namespace ridgeline::gnc {
 

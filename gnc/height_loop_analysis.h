@@ -15,7 +15,7 @@
 
 #include "gnc/pid_controller.h"
 #include "gnc/transfer_function.h"
-#include "world/field_error.h"
+#include "core/field_error.h"
 
 namespace ridgeline::gnc {
 

@@ -14,7 +14,7 @@
 
 #include <string>
 
-#include "world/field_error.h"
+#include "core/field_error.h"
 
 namespace ridgeline::gnc {
 

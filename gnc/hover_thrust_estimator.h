@@ -14,7 +14,7 @@
 /// random walk with density q_h; innovations past `innovation_gate_sigma`
 /// are not fused.
 
-#include "world/field_error.h"
+#include "core/field_error.h"
 
 namespace ridgeline::gnc {
 

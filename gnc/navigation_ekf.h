@@ -46,7 +46,7 @@
 #include <limits>
 
 #include "gnc/height_estimator.h"
-#include "world/field_error.h"
+#include "core/field_error.h"
 
 namespace ridgeline::gnc {
 

@@ -24,7 +24,7 @@
 #include "gnc/height_estimator.h"
 #include "vehicle/imu.h"
 #include "vehicle/rangefinder.h"
-#include "world/field_error.h"
+#include "core/field_error.h"
 
 namespace ridgeline::gnc {
 

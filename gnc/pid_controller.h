@@ -2,7 +2,7 @@
 /// @file
 /// PID in standard (ISA) form with derivative on measurement and anti-windup.
 
-#include "world/field_error.h"
+#include "core/field_error.h"
 
 namespace ridgeline::gnc {
 

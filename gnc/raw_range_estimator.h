@@ -10,7 +10,7 @@
 /// and w. Invalid samples (dropouts) hold the last h and set w to 0.
 
 #include "gnc/height_estimator.h"
-#include "world/field_error.h"
+#include "core/field_error.h"
 
 namespace ridgeline::gnc {
 

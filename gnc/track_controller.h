@@ -15,7 +15,7 @@
 #include <Eigen/Geometry>
 #include <limits>
 
-#include "world/field_error.h"
+#include "core/field_error.h"
 
 namespace ridgeline::gnc {
 

@@ -17,4 +17,4 @@ add_library(ridgeline_results
   statistics.cc)
 add_library(Ridgeline::results ALIAS ridgeline_results)
 ridgeline_configure_target(ridgeline_results)
-target_link_libraries(ridgeline_results PUBLIC Ridgeline::world nlohmann_json::nlohmann_json PRIVATE Boost::headers)
+target_link_libraries(ridgeline_results PUBLIC Ridgeline::core nlohmann_json::nlohmann_json PRIVATE Boost::headers)

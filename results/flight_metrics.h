@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "results/flight_trace.h"
-#include "world/field_error.h"
+#include "core/field_error.h"
 
 namespace ridgeline::results {
 

@@ -15,7 +15,7 @@ enum class FlightOutcome {
   kCrashed,              ///< Hit the world: the controller's failure.
   kDiverged,             ///< Its state left the physical envelope: the controller's failure.
   kInfrastructureError,  ///< Did not fly (the simulation threw or timed out): no evidence.
-  kLeftWorld,            ///< Left its world's flyable region (campaigns/world_extent.h): no evidence past it, and
+  kLeftWorld,            ///< Left its world's flyable region (sim/world_extent.h): no evidence past it, and
                          ///< leaving is the spec's doing, not the controller's.
 };
 

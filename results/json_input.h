@@ -14,7 +14,7 @@
 namespace ridgeline::limits {
 
 /// Nested arrays and objects of any JSON file Ridgeline reads (spec, gates
-/// file, record, manifest) [levels]; listed with world/spec_limits.h's in
+/// file, record, manifest) [levels]; listed with core/spec_limits.h's in
 /// docs/campaign-spec.md#limits.
 inline constexpr int kMaxJsonDepth = 64;
 /// Bytes of an input value or line quoted in an error message [bytes].

@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-#include "world/random_stream.h"
+#include "core/random_stream.h"
 
 namespace ridgeline::results {
 

@@ -7,7 +7,7 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "world/random_stream.h"
+#include "core/random_stream.h"
 
 namespace ridgeline::results {
 namespace {

@@ -1,9 +1,9 @@
-#include "campaigns/divergence_monitor.h"
+#include "sim/divergence_monitor.h"
 
 #include <cmath>
 #include <numbers>
 
-namespace ridgeline::campaigns {
+namespace ridgeline::sim {
 
 FieldErrors DivergenceLimits::Validate() const {
   FieldErrors errors;
@@ -51,4 +51,4 @@ std::string DivergenceMonitor::Check(const vehicle::VehicleState& state, const s
   return "";
 }
 
-}  // namespace ridgeline::campaigns
+}  // namespace ridgeline::sim

@@ -22,9 +22,9 @@
 
 #include "vehicle/vehicle_model.h"
 #include "vehicle/vehicle_state.h"
-#include "world/field_error.h"
+#include "core/field_error.h"
 
-namespace ridgeline::campaigns {
+namespace ridgeline::sim {
 
 /// The scenario's "divergence" section: when a flight counts as diverged.
 struct DivergenceLimits {
@@ -60,4 +60,4 @@ class DivergenceMonitor {
   std::array<long, 4> pinned_steps_{};
 };
 
-}  // namespace ridgeline::campaigns
+}  // namespace ridgeline::sim

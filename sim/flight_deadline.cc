@@ -1,8 +1,8 @@
-#include "campaigns/flight_deadline.h"
+#include "sim/flight_deadline.h"
 
 #include <string>
 
-namespace ridgeline::campaigns {
+namespace ridgeline::sim {
 namespace {
 thread_local bool has_deadline = false;
 thread_local std::chrono::steady_clock::time_point deadline;
@@ -31,4 +31,4 @@ void CheckFlightDeadline() {
   }
 }
 
-}  // namespace ridgeline::campaigns
+}  // namespace ridgeline::sim

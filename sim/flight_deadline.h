@@ -1,13 +1,13 @@
 #pragma once
 /// @file
 /// A per-thread wall-clock deadline for the flight in progress, checked
-/// cooperatively by the flight loop (campaigns/flight_simulation.cc), so a
+/// cooperatively by the flight loop (sim/flight_simulation.cc), so a
 /// runaway flight becomes an infrastructure error instead of a hang.
 
 #include <chrono>
 #include <stdexcept>
 
-namespace ridgeline::campaigns {
+namespace ridgeline::sim {
 
 /// Thrown by CheckFlightDeadline once the deadline has passed.
 class FlightDeadlineExceeded : public std::runtime_error {
@@ -33,4 +33,4 @@ class ScopedFlightDeadline {
 /// @throws FlightDeadlineExceeded if this thread's deadline has passed.
 void CheckFlightDeadline();
 
-}  // namespace ridgeline::campaigns
+}  // namespace ridgeline::sim

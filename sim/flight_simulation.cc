@@ -1,11 +1,11 @@
-#include "campaigns/flight_simulation.h"
+#include "sim/flight_simulation.h"
 
 #include <cmath>
 #include <numbers>
 
-#include "campaigns/flight_deadline.h"
-#include "campaigns/flight_truth.h"
-#include "campaigns/world_extent.h"
+#include "sim/flight_deadline.h"
+#include "sim/flight_truth.h"
+#include "sim/world_extent.h"
 #include "gnc/control_allocator.h"
 #include "gnc/gnc_config.h"
 #include "vehicle/quadrotor_dynamics.h"
@@ -13,7 +13,7 @@
 #include "world/collision_world.h"
 #include "world/occupancy_map.h"
 
-namespace ridgeline::campaigns {
+namespace ridgeline::sim {
 namespace {
 
 std::array<double, 3> ToArray(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
@@ -311,4 +311,4 @@ nlohmann::json SummaryToJson(const FlightSummary& summary) {
   return json;
 }
 
-}  // namespace ridgeline::campaigns
+}  // namespace ridgeline::sim

@@ -24,14 +24,14 @@
 #include <optional>
 #include <string>
 
-#include "campaigns/scenario_spec.h"
+#include "sim/scenario_spec.h"
 #include "results/flight_metrics.h"
 #include "results/flight_outcome.h"
 #include "results/flight_trace.h"
 #include "world/collision_world.h"
 #include "world/occupancy_map.h"
 
-namespace ridgeline::campaigns {
+namespace ridgeline::sim {
 
 /// Where and when a flight ended by touching the world.
 struct CrashInfo {
@@ -40,7 +40,7 @@ struct CrashInfo {
 };
 
 /// Where and when a flight ended by leaving its world's flyable region
-/// (campaigns/world_extent.h).
+/// (sim/world_extent.h).
 struct WorldExitInfo {
   double time_s = 0.0;                ///< Simulation time of the first sample outside [s].
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  ///< Centre of mass then, world ENU [m].
@@ -96,4 +96,4 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed, co
 /// JSON form of a summary (the per-flight record body and `fly --json`).
 nlohmann::json SummaryToJson(const FlightSummary& summary);
 
-}  // namespace ridgeline::campaigns
+}  // namespace ridgeline::sim

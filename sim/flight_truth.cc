@@ -1,4 +1,4 @@
-#include "campaigns/flight_truth.h"
+#include "sim/flight_truth.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include "vehicle/quadrotor_dynamics.h"
 
-namespace ridgeline::campaigns {
+namespace ridgeline::sim {
 namespace {
 
 constexpr double kTruthRayRange_m = 1000.0;
@@ -92,9 +92,9 @@ bool FlightTruth::Touches(const Eigen::Vector3d& position_m, const Eigen::Matrix
   return collision_.Touches(position_m, rotation, half_extents_m_);
 }
 
-}  // namespace ridgeline::campaigns
+}  // namespace ridgeline::sim
 
-namespace ridgeline::campaigns {
+namespace ridgeline::sim {
 
 double FlightTruth::SurfaceHeightNear(double x_m, double y_m) {
   if (!nearby_valid_ || !(x_m >= nearby_low_m_.x() && x_m <= nearby_high_m_.x() && y_m >= nearby_low_m_.y() &&
@@ -136,4 +136,4 @@ std::array<double, 4> FlightTruth::RotorHeights(const vehicle::VehicleModel& mod
   return heights;
 }
 
-}  // namespace ridgeline::campaigns
+}  // namespace ridgeline::sim

@@ -12,7 +12,7 @@
 #include "vehicle/vehicle_state.h"
 #include "world/collision_world.h"
 
-namespace ridgeline::campaigns {
+namespace ridgeline::sim {
 
 /// Truth queries of one flight against its world (the exact geometry shared
 /// with `collision`). Not thread-safe (caches a bound); one per flight.
@@ -90,4 +90,4 @@ class FlightTruth {
   long contact_tests_skipped_ = 0;
 };
 
-}  // namespace ridgeline::campaigns
+}  // namespace ridgeline::sim

@@ -1,4 +1,4 @@
-#include "campaigns/nonlinear_loop_tuning.h"
+#include "sim/nonlinear_loop_tuning.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,7 @@
 #include "vehicle/quadrotor_dynamics.h"
 #include "vehicle/vehicle_state.h"
 
-namespace ridgeline::campaigns {
+namespace ridgeline::sim {
 namespace {
 
 constexpr double kScanFactor = 1.25;
@@ -334,4 +334,4 @@ NonlinearZieglerNicholsResult TuneByZieglerNicholsOnVehicle(const NonlinearTunin
   return result;
 }
 
-}  // namespace ridgeline::campaigns
+}  // namespace ridgeline::sim

@@ -33,9 +33,9 @@
 #include "gnc/height_loop_analysis.h"
 #include "gnc/transfer_function.h"
 #include "vehicle/vehicle_model.h"
-#include "world/field_error.h"
+#include "core/field_error.h"
 
-namespace ridgeline::campaigns {
+namespace ridgeline::sim {
 
 /// How the experiments are flown.
 struct NonlinearTuningConfig {
@@ -147,4 +147,4 @@ struct NonlinearZieglerNicholsResult {
 NonlinearZieglerNicholsResult TuneByZieglerNicholsOnVehicle(const NonlinearTuningPlant& plant,
                                                             const NonlinearTuningConfig& config);
 
-}  // namespace ridgeline::campaigns
+}  // namespace ridgeline::sim

@@ -1,8 +1,8 @@
-#include "campaigns/scenario_spec.h"
+#include "sim/scenario_spec.h"
 
 #include "vehicle/quadrotor_dynamics.h"
 
-namespace ridgeline::campaigns {
+namespace ridgeline::sim {
 
 FieldErrors MissionSpec::Validate() const {
   FieldErrors errors;
@@ -54,4 +54,4 @@ FieldErrors ScenarioSpec::Validate() const {
   return errors;
 }
 
-}  // namespace ridgeline::campaigns
+}  // namespace ridgeline::sim

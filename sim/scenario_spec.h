@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
-#include "campaigns/divergence_monitor.h"
+#include "sim/divergence_monitor.h"
 #include "gnc/gnc_config.h"
 #include "results/flight_metrics.h"
 #include "vehicle/barometer.h"
@@ -17,7 +17,7 @@
 #include "vehicle/wind_model.h"
 #include "world/world_spec.h"
 
-namespace ridgeline::campaigns {
+namespace ridgeline::sim {
 
 /// What the vehicle is asked to do. All fields are required in a spec.
 struct MissionSpec {
@@ -67,7 +67,7 @@ struct ScenarioSpec {
   gnc::GncConfig gnc;
   results::FlightMetricsConfig metrics;
   vehicle::WindConfig wind;  ///< Mean wind, turbulence, gusts (aero coefficients live in `vehicle`).
-  DivergenceLimits divergence;  ///< When the flight counts as diverged (campaigns/divergence_monitor.h).
+  DivergenceLimits divergence;  ///< When the flight counts as diverged (sim/divergence_monitor.h).
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
@@ -85,4 +85,4 @@ struct ScenarioSpec {
   FieldErrors Validate() const;
 };
 
-}  // namespace ridgeline::campaigns
+}  // namespace ridgeline::sim

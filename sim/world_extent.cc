@@ -1,4 +1,4 @@
-#include "campaigns/world_extent.h"
+#include "sim/world_extent.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <numbers>
 #include <sstream>
 
-namespace ridgeline::campaigns {
+namespace ridgeline::sim {
 
 FlyableRegion MakeFlyableRegion(const ScenarioSpec& scenario) {
   const vehicle::RangefinderConfig& rangefinder = scenario.sensors.rangefinder;
@@ -86,4 +86,4 @@ std::string LeavingTracks::Warning(const std::string& source) const {
   return text.str();
 }
 
-}  // namespace ridgeline::campaigns
+}  // namespace ridgeline::sim

@@ -11,9 +11,9 @@
 #include <utility>
 #include <vector>
 
-#include "campaigns/scenario_spec.h"
+#include "sim/scenario_spec.h"
 
-namespace ridgeline::campaigns {
+namespace ridgeline::sim {
 
 /// The flyable region of a scenario: the rectangle x_range_m x y_range_m of
 /// its world shrunk on every side by `margin_m`, where
@@ -68,4 +68,4 @@ class LeavingTracks {
   std::string first_;  // description of the first exit recorded
 };
 
-}  // namespace ridgeline::campaigns
+}  // namespace ridgeline::sim

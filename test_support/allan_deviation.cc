@@ -1,4 +1,4 @@
-#include "vehicle/allan_deviation.h"
+#include "test_support/allan_deviation.h"
 
 #include <cmath>
 #include <algorithm>

@@ -12,7 +12,7 @@
 #include <sstream>
 #include <string>
 
-#include "test_paths.h"
+#include "test_support/test_paths.h"
 
 namespace ridgeline::test {
 

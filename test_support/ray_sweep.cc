@@ -1,10 +1,10 @@
-#include "world/ray_sweep.h"
+#include "test_support/ray_sweep.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-#include "world/random_stream.h"
+#include "core/random_stream.h"
 
 namespace ridgeline::world {
 namespace {

@@ -1,4 +1,4 @@
-#include "vehicle/rotor_terrain.h"
+#include "test_support/rotor_terrain.h"
 
 #include "vehicle/quadrotor_dynamics.h"
 

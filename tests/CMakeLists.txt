@@ -13,13 +13,17 @@ function(ridgeline_add_test_suite name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+file(GLOB core_tests CONFIGURE_DEPENDS core/*_test.cc)
 file(GLOB world_tests CONFIGURE_DEPENDS world/*_test.cc)
 file(GLOB vehicle_tests CONFIGURE_DEPENDS vehicle/*_test.cc)
 file(GLOB gnc_tests CONFIGURE_DEPENDS gnc/*_test.cc)
 file(GLOB results_tests CONFIGURE_DEPENDS results/*_test.cc)
+file(GLOB sim_tests CONFIGURE_DEPENDS sim/*_test.cc)
 file(GLOB campaigns_tests CONFIGURE_DEPENDS campaigns/*_test.cc)
+file(GLOB cli_tests CONFIGURE_DEPENDS cli/*_test.cc)
 
-ridgeline_add_test_suite(vehicle_tests SOURCES ${vehicle_tests} LIBRARIES Ridgeline::vehicle)
+ridgeline_add_test_suite(core_tests SOURCES ${core_tests} LIBRARIES Ridgeline::core)
+ridgeline_add_test_suite(vehicle_tests SOURCES ${vehicle_tests} LIBRARIES Ridgeline::vehicle Ridgeline::test_support)
 ridgeline_add_test_suite(gnc_tests SOURCES ${gnc_tests} LIBRARIES Ridgeline::gnc)
 ridgeline_add_test_suite(results_tests SOURCES ${results_tests} LIBRARIES Ridgeline::results)
 add_dependencies(results_tests ridgeline)
@@ -29,15 +33,20 @@ if(RIDGELINE_TSAN_SUITE)
   # suite, the world hash per thread), so the TSan build stays short; same
   # test names as in campaigns_tests and world_tests. And TSan's own check.
   ridgeline_add_test_suite(parallel_runner_tests
-    SOURCES campaigns/campaign_engine_test.cc campaigns/ridgeline_cli_test.cc campaigns/determinism_test.cc
-            campaigns/divergence_monitor_test.cc world/world_geometry_test.cc
-    LIBRARIES Ridgeline::campaigns Ridgeline::world Ridgeline::Bullet Ridgeline::OctoMap)
+    SOURCES campaigns/campaign_engine_test.cc cli/ridgeline_cli_test.cc campaigns/determinism_test.cc
+            sim/divergence_monitor_test.cc world/world_geometry_test.cc
+    LIBRARIES Ridgeline::campaigns Ridgeline::world Ridgeline::test_support Ridgeline::Bullet Ridgeline::OctoMap)
   add_dependencies(parallel_runner_tests ridgeline)
   add_subdirectory(sanitizers)
 else()
-  ridgeline_add_test_suite(world_tests SOURCES ${world_tests} LIBRARIES Ridgeline::world Ridgeline::Bullet Ridgeline::OctoMap GDAL::GDAL)
+  ridgeline_add_test_suite(world_tests SOURCES ${world_tests}
+    LIBRARIES Ridgeline::world Ridgeline::test_support Ridgeline::Bullet Ridgeline::OctoMap GDAL::GDAL)
+  ridgeline_add_test_suite(sim_tests SOURCES ${sim_tests} LIBRARIES Ridgeline::campaigns Ridgeline::test_support)
   ridgeline_add_test_suite(campaigns_tests SOURCES ${campaigns_tests} LIBRARIES Ridgeline::campaigns)
+  ridgeline_add_test_suite(cli_tests SOURCES ${cli_tests} LIBRARIES Ridgeline::campaigns)
+  add_dependencies(sim_tests ridgeline)
   add_dependencies(campaigns_tests ridgeline)
+  add_dependencies(cli_tests ridgeline)
 endif()
 
 # The report in headless Chromium (Debian chromium + playwright-core from

@@ -1,12 +1,10 @@
 add_library(ridgeline_vehicle
-  allan_deviation.cc
   barometer.cc
   gnss.cc
   magnetometer.cc
   imu.cc
   quadrotor_dynamics.cc
   rangefinder.cc
-  rotor_terrain.cc
   sensor_fault.cc
   vehicle_model.cc
   vehicle_state.cc

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <string_view>
 
-#include "world/random_stream.h"
+#include "core/random_stream.h"
 
 namespace ridgeline::vehicle {
 

@@ -10,8 +10,8 @@
 
 #include "vehicle/sample_clock.h"
 #include "vehicle/vehicle_state.h"
-#include "world/field_error.h"
-#include "world/random_stream.h"
+#include "core/field_error.h"
+#include "core/random_stream.h"
 
 namespace ridgeline::vehicle {
 

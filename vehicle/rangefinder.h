@@ -8,9 +8,9 @@
 #include "vehicle/sample_clock.h"
 #include "vehicle/sensor_fault.h"
 #include "vehicle/vehicle_state.h"
-#include "world/field_error.h"
+#include "core/field_error.h"
 #include "world/occupancy_map.h"
-#include "world/random_stream.h"
+#include "core/random_stream.h"
 
 namespace ridgeline::vehicle {
 

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "world/field_error.h"
-#include "world/random_stream.h"
+#include "core/field_error.h"
+#include "core/random_stream.h"
 
 namespace ridgeline::vehicle {
 

@@ -21,7 +21,7 @@
 
 #include <array>
 
-#include "world/field_error.h"
+#include "core/field_error.h"
 
 namespace ridgeline::vehicle {
 

@@ -25,8 +25,8 @@
 #include <array>
 #include <vector>
 
-#include "world/field_error.h"
-#include "world/random_stream.h"
+#include "core/field_error.h"
+#include "core/random_stream.h"
 
 namespace ridgeline::vehicle {
 

@@ -2,18 +2,14 @@ add_library(ridgeline_world
   collision_world.cc
   dem_raster.cc
   gdal_error_capture.cc
-  field_error.cc
   occupancy_map.cc
   octomap_binary_file.cc
   octomap_terrain.cc
-  random_stream.cc
-  ray_sweep.cc
   world_export.cc
   world_geometry.cc
   world_spec.cc)
 add_library(Ridgeline::world ALIAS ridgeline_world)
 ridgeline_configure_target(ridgeline_world)
-target_include_directories(ridgeline_world PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(ridgeline_world
-  PUBLIC Eigen3::Eigen
+  PUBLIC Ridgeline::core Eigen3::Eigen
   PRIVATE Ridgeline::Bullet Ridgeline::OctoMap GDAL::GDAL PNG::PNG)

@@ -11,7 +11,7 @@
 
 #include "world/dem_raster.h"
 #include "world/octomap_terrain.h"
-#include "world/random_stream.h"
+#include "core/random_stream.h"
 
 namespace ridgeline::world {
 namespace {

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "world/field_error.h"
-#include "world/spec_limits.h"
+#include "core/field_error.h"
+#include "core/spec_limits.h"
 
 namespace ridgeline::world {
 
@@ -279,7 +279,7 @@ struct WorldSpec {
     visitor.Optional("start_pad_xy_m", start_pad_xy_m);
     visitor.Optional("start_pad_radius_m", start_pad_radius_m);
   }
-  /// Checks ranges; also refuses what world/spec_limits.h bounds (extent,
+  /// Checks ranges; also refuses what core/spec_limits.h bounds (extent,
   /// voxel columns, heightfield nodes, layers, obstacle counts).
   FieldErrors Validate() const;
 

@@ -9,7 +9,7 @@
 
 #include "campaigns/campaign_spec.h"
 #include "campaigns/spec_json.h"
-#include "campaign_test_support.h"
+#include "test_support/campaign_test_support.h"
 
 namespace ridgeline {
 namespace {

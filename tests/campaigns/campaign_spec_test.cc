@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "campaigns/spec_json.h"
-#include "test_paths.h"
+#include "test_support/test_paths.h"
 
 namespace ridgeline::campaigns {
 namespace {

@@ -10,9 +10,9 @@
 #include <cstdio>
 #include <iostream>
 
-#include "campaign_test_support.h"
+#include "test_support/campaign_test_support.h"
 #include "campaigns/campaign_spec.h"
-#include "campaigns/flight_simulation.h"
+#include "sim/flight_simulation.h"
 #include "results/record_checksum.h"
 
 namespace ridgeline {
@@ -72,8 +72,8 @@ TEST(DeterminismTest, GivenOneSeededFlightThenItsPhysicsTraceHashIsThePinnedOne)
   const campaigns::VariantSpec* cascade = spec.FindVariant("cascade");
   ASSERT_NE(cascade, nullptr);
   results::FlightTrace trace;
-  const campaigns::FlightSummary summary = campaigns::FlyFlight(cascade->scenario, campaigns::FlightSeed{spec.seed, 0}, &trace);
-  EXPECT_EQ(summary.outcome, campaigns::FlightOutcome::kCompleted);
+  const sim::FlightSummary summary = sim::FlyFlight(cascade->scenario, sim::FlightSeed{spec.seed, 0}, &trace);
+  EXPECT_EQ(summary.outcome, results::FlightOutcome::kCompleted);
   ASSERT_GT(trace.size(), 1000u);
   std::string text;
   char line[512];

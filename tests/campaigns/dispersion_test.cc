@@ -9,7 +9,7 @@
 #include "campaigns/campaign_spec.h"
 #include "campaigns/record_store.h"
 #include "campaigns/shard_selection.h"
-#include "campaign_test_support.h"
+#include "test_support/campaign_test_support.h"
 
 namespace ridgeline::campaigns {
 namespace {

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "campaign_test_support.h"
+#include "test_support/campaign_test_support.h"
 #include "campaigns/record_store.h"
 #include "results/flight_table_loader.h"
 #include "results/record_checksum.h"

@@ -1,8 +1,8 @@
-// The stated limits of world/spec_limits.h: each one refused with its JSON
+// The stated limits of core/spec_limits.h: each one refused with its JSON
 // path, the value and the limit, and (where the boundary is cheap to build)
 // a spec exactly at the limit accepted.
 
-#include "world/spec_limits.h"
+#include "core/spec_limits.h"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include <fstream>
 #include <functional>
 
-#include "campaign_test_support.h"
+#include "test_support/campaign_test_support.h"
 #include "campaigns/campaign_spec.h"
 #include "campaigns/spec_json.h"
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "campaigns/flight_simulation.h"
+#include "sim/flight_simulation.h"
 
 namespace ridgeline::campaigns {
 namespace {
@@ -21,8 +21,8 @@ constexpr double kRise_m = 0.48;
 
 /// The carton-box experiment (0.5 m/s, 1.9 m set clearance, cascade) over flat
 /// ground with a 1.2 m long plateau of 0.48 m across the whole corridor.
-ScenarioSpec Plateau() {
-  ScenarioSpec scenario;
+sim::ScenarioSpec Plateau() {
+  sim::ScenarioSpec scenario;
   scenario.world.x_range_m = Eigen::Vector2d(-2.0, 12.0);
   scenario.world.y_range_m = Eigen::Vector2d(-3.0, 3.0);
   scenario.world.ceiling_m = 6.0;
@@ -31,8 +31,8 @@ ScenarioSpec Plateau() {
   return scenario;
 }
 
-ScenarioSpec AsBox() {
-  ScenarioSpec scenario = Plateau();
+sim::ScenarioSpec AsBox() {
+  sim::ScenarioSpec scenario = Plateau();
   world::BoxObstacle box;
   box.center_xy_m = Eigen::Vector2d(0.5 * (kUpEdge_m + kDownEdge_m), 0.0);
   box.size_m = Eigen::Vector3d(kDownEdge_m - kUpEdge_m, 6.0, kRise_m);
@@ -40,8 +40,8 @@ ScenarioSpec AsBox() {
   return scenario;
 }
 
-ScenarioSpec AsStepsLayer() {
-  ScenarioSpec scenario = Plateau();
+sim::ScenarioSpec AsStepsLayer() {
+  sim::ScenarioSpec scenario = Plateau();
   world::StepLayer up;
   up.position_m = kUpEdge_m;
   up.rise_m = kRise_m;
@@ -56,7 +56,7 @@ ScenarioSpec AsStepsLayer() {
 /// centred on the plateau hold 0.48 m; world (0, 0) is UTM (500000, 4000000),
 /// and the cell centres lie on the terrain grid's nodes, so the escarpment is
 /// spread over one grid cell, as a `steps` cliff is.
-ScenarioSpec AsDem(const std::filesystem::path& dir) {
+sim::ScenarioSpec AsDem(const std::filesystem::path& dir) {
   const auto grid = dir / "plateau.asc";
   const int columns = 151;  // centres at world x -2.5, -2.4, .. 12.5
   const int rows = 71;      // centres at world y -3.5 .. 3.5
@@ -76,7 +76,7 @@ ScenarioSpec AsDem(const std::filesystem::path& dir) {
       << R"(PROJECTION["Transverse_Mercator"],PARAMETER["False_Easting",500000.0],PARAMETER["False_Northing",0.0],)"
       << R"(PARAMETER["Central_Meridian",15.0],PARAMETER["Scale_Factor",0.9996],PARAMETER["Latitude_Of_Origin",0.0],)"
       << R"(UNIT["Meter",1.0]])";
-  ScenarioSpec scenario = Plateau();
+  sim::ScenarioSpec scenario = Plateau();
   scenario.world.terrain.dem_file = grid.string();
   scenario.world.terrain.dem_origin_xy = Eigen::Vector2d(500000.0, 4000000.0);
   return scenario;
@@ -97,14 +97,14 @@ TEST_F(TerrainStepEventsTest, GivenTheSameStepAsBoxStepsLayerAndDemThenEventsAnd
   // DEM (both cliffs spread over the 0.1 m grid), flown with the same seed, then each
   // gives one step up at the up edge and one step down at the down edge of the full
   // height, and adjustment times within 0.1 s of the box's (docs/metrics.md).
-  const std::vector<std::pair<std::string, ScenarioSpec>> worlds = {
+  const std::vector<std::pair<std::string, sim::ScenarioSpec>> worlds = {
       {"box", AsBox()}, {"steps", AsStepsLayer()}, {"dem", AsDem(dir_)}};
-  std::vector<FlightSummary> flights;
+  std::vector<sim::FlightSummary> flights;
   for (const auto& [name, scenario] : worlds) {
     ASSERT_TRUE(scenario.Validate().empty()) << name;
-    flights.push_back(FlyFlight(scenario, FlightSeed{20210201, 0}));
-    const FlightSummary& summary = flights.back();
-    EXPECT_EQ(summary.outcome, campaigns::FlightOutcome::kCompleted) << name;
+    flights.push_back(sim::FlyFlight(scenario, sim::FlightSeed{20210201, 0}));
+    const sim::FlightSummary& summary = flights.back();
+    EXPECT_EQ(summary.outcome, results::FlightOutcome::kCompleted) << name;
     ASSERT_EQ(summary.metrics.events.size(), 2u) << name;
     const results::TerrainStepEvent& up = summary.metrics.events[0];
     const results::TerrainStepEvent& down = summary.metrics.events[1];
@@ -131,18 +131,18 @@ TEST_F(TerrainStepEventsTest, GivenACrashIntoAWallThenTheMinimumClearancesAreThe
   // Given a 3 m high wall across the track, flown into at 1.9 m clearance (the ray
   // straight down never sees it before the contact), then the crash is in the
   // clearance metrics: both minimum clearances are 0, and the contact is below the floor.
-  ScenarioSpec scenario = Plateau();
+  sim::ScenarioSpec scenario = Plateau();
   world::BoxObstacle wall;
   wall.center_xy_m = Eigen::Vector2d(3.0, 0.0);
   wall.size_m = Eigen::Vector3d(0.5, 6.0, 3.0);
   scenario.world.boxes.push_back(wall);
   ASSERT_TRUE(scenario.Validate().empty());
-  const FlightSummary summary = FlyFlight(scenario, FlightSeed{20210201, 0});
-  ASSERT_EQ(summary.outcome, campaigns::FlightOutcome::kCrashed);
+  const sim::FlightSummary summary = sim::FlyFlight(scenario, sim::FlightSeed{20210201, 0});
+  ASSERT_EQ(summary.outcome, results::FlightOutcome::kCrashed);
   EXPECT_EQ(summary.metrics.min_clearance_m, 0.0);
   EXPECT_EQ(summary.metrics.min_clearance_3d_m, 0.0);
   EXPECT_GT(summary.metrics.time_below_floor_s, 0.0);
-  const nlohmann::json json = SummaryToJson(summary);
+  const nlohmann::json json = sim::SummaryToJson(summary);
   EXPECT_EQ(json["min_clearance_m"], 0.0);
 }
 

@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "campaigns/campaign_spec.h"
-#include "campaigns/flight_simulation.h"
+#include "sim/flight_simulation.h"
 #include "campaigns/spec_json.h"
 
 namespace ridgeline::campaigns {
@@ -74,10 +74,10 @@ TEST(VehicleSpecTest, GivenCrosswindGustAndDragWhenFlyingThenTheVehicleIsBlownDo
     "wind": {"gusts": [{"start_s": 0.5, "duration_s": 1.0, "amplitude_m_s": [0.0, 4.0, 0.0]}]}
   })")), "spec.json");
   results::FlightTrace calm_trace, gusty_trace;
-  const FlightSummary calm_summary = FlyFlight(calm.variants[0].scenario, FlightSeed{1, 0}, &calm_trace);
-  const FlightSummary gusty_summary = FlyFlight(gusty.variants[0].scenario, FlightSeed{1, 0}, &gusty_trace);
-  EXPECT_EQ(calm_summary.outcome, FlightOutcome::kCompleted);
-  EXPECT_EQ(gusty_summary.outcome, FlightOutcome::kCompleted);
+  const sim::FlightSummary calm_summary = sim::FlyFlight(calm.variants[0].scenario, sim::FlightSeed{1, 0}, &calm_trace);
+  const sim::FlightSummary gusty_summary = sim::FlyFlight(gusty.variants[0].scenario, sim::FlightSeed{1, 0}, &gusty_trace);
+  EXPECT_EQ(calm_summary.outcome, results::FlightOutcome::kCompleted);
+  EXPECT_EQ(gusty_summary.outcome, results::FlightOutcome::kCompleted);
   double push = 0.0;
   for (std::size_t k = 0; k < gusty_trace.size(); ++k) {
     push = std::max(push, gusty_trace[k].position_m[1] - calm_trace[k].position_m[1]);

@@ -5,14 +5,14 @@
 #include <algorithm>
 #include <cmath>
 
-#include "campaigns/flight_simulation.h"
+#include "sim/flight_simulation.h"
 #include "world/world_geometry.h"
 
 namespace ridgeline::campaigns {
 namespace {
 
-ScenarioSpec RollingTerrain() {
-  ScenarioSpec scenario;
+sim::ScenarioSpec RollingTerrain() {
+  sim::ScenarioSpec scenario;
   scenario.world.x_range_m = Eigen::Vector2d(-3.0, 15.0);
   scenario.world.y_range_m = Eigen::Vector2d(-3.0, 3.0);
   scenario.world.seed_per_flight = true;
@@ -24,13 +24,13 @@ ScenarioSpec RollingTerrain() {
 }
 
 TEST(WorldFlightTest, GivenRollingTerrainPerFlightThenFlightsSeeDifferentGroundAndFollowIt) {
-  const ScenarioSpec scenario = RollingTerrain();
+  const sim::ScenarioSpec scenario = RollingTerrain();
   ASSERT_TRUE(scenario.Validate().empty());
   std::vector<double> first_terrain;
   for (std::uint64_t flight = 0; flight < 2; ++flight) {
     results::FlightTrace trace;
-    const FlightSummary summary = FlyFlight(scenario, FlightSeed{3, flight}, &trace);
-    EXPECT_EQ(summary.outcome, FlightOutcome::kCompleted) << flight;
+    const sim::FlightSummary summary = sim::FlyFlight(scenario, sim::FlightSeed{3, flight}, &trace);
+    EXPECT_EQ(summary.outcome, results::FlightOutcome::kCompleted) << flight;
     // Given ground that undulates by decimetres, the clearance stays near 1.9 m.
     double lowest = 1e9;
     double terrain_low = 1e9;

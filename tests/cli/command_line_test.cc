@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "campaign_test_support.h"
-#include "test_paths.h"
+#include "test_support/campaign_test_support.h"
+#include "test_support/test_paths.h"
 
 namespace ridgeline {
 namespace {

@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "campaign_test_support.h"
+#include "test_support/campaign_test_support.h"
 
 namespace ridgeline {
 namespace {

@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "campaign_test_support.h"
+#include "test_support/campaign_test_support.h"
 #include "campaigns/campaign_spec.h"
-#include "test_paths.h"
+#include "test_support/test_paths.h"
 
 namespace ridgeline {
 namespace {

@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "campaign_test_support.h"
-#include "test_paths.h"
+#include "test_support/campaign_test_support.h"
+#include "test_support/test_paths.h"
 
 namespace ridgeline {
 namespace {

@@ -1,4 +1,4 @@
-#include "world/random_stream.h"
+#include "core/random_stream.h"
 
 #include <gtest/gtest.h>
 

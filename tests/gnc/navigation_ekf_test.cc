@@ -15,7 +15,7 @@
 #include "gnc/paper_vertical_velocity_ekf.h"
 #include "gnc/raw_range_estimator.h"
 #include "vehicle/vehicle_state.h"
-#include "world/random_stream.h"
+#include "core/random_stream.h"
 
 namespace ridgeline::gnc {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "world/random_stream.h"
+#include "core/random_stream.h"
 
 namespace ridgeline::results {
 namespace {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <iostream>
 
-#include "world/random_stream.h"
+#include "core/random_stream.h"
 
 namespace ridgeline::results {
 namespace {

@@ -1,9 +1,9 @@
-// Divergent flights: each reason of campaigns/divergence_monitor.h on hand-built
+// Divergent flights: each reason of sim/divergence_monitor.h on hand-built
 // states, and end to end a campaign where one variant loses a motor: the
 // campaign completes, the failing flights are "diverged" with a reason, and
 // the other variant's statistics are those it has when flown alone.
 
-#include "campaigns/divergence_monitor.h"
+#include "sim/divergence_monitor.h"
 
 #include <gtest/gtest.h>
 
@@ -11,13 +11,13 @@
 #include <fstream>
 #include <numbers>
 
-#include "campaign_test_support.h"
+#include "test_support/campaign_test_support.h"
 #include "campaigns/campaign_runner.h"
 #include "campaigns/campaign_spec.h"
 #include "campaigns/record_store.h"
 #include "results/campaign_statistics.h"
 #include "results/flight_table_loader.h"
-#include "world/spec_limits.h"
+#include "core/spec_limits.h"
 
 namespace ridgeline::campaigns {
 namespace {
@@ -43,13 +43,13 @@ Eigen::Quaterniond Roll(double degrees) {
 
 TEST(DivergenceMonitorTest, GivenHoverThenNothingIsReported) {
   const vehicle::VehicleModel model;
-  DivergenceMonitor monitor({}, model);
+  sim::DivergenceMonitor monitor({}, model);
   for (int step = 0; step < 10000; ++step) EXPECT_EQ(monitor.Check(Hover(model), HoverCommand(model)), "");
 }
 
 TEST(DivergenceMonitorTest, GivenTiltBeyondTheLimitThenTiltIsReportedAndJustBelowItIsNot) {
   const vehicle::VehicleModel model;
-  DivergenceMonitor monitor({}, model);  // 90 deg
+  sim::DivergenceMonitor monitor({}, model);  // 90 deg
   vehicle::VehicleState state = Hover(model);
   state.attitude = Roll(89.9);
   EXPECT_EQ(monitor.Check(state, HoverCommand(model)), "");
@@ -58,16 +58,16 @@ TEST(DivergenceMonitorTest, GivenTiltBeyondTheLimitThenTiltIsReportedAndJustBelo
   // A non-unit quaternion of the same rotation gives the same answer.
   state.attitude.coeffs() *= 3.0;
   EXPECT_EQ(monitor.Check(state, HoverCommand(model)), "tilt");
-  DivergenceLimits tight;
+  sim::DivergenceLimits tight;
   tight.max_tilt_deg = 30.0;
-  DivergenceMonitor tight_monitor(tight, model);
+  sim::DivergenceMonitor tight_monitor(tight, model);
   state.attitude = Roll(31.0);
   EXPECT_EQ(tight_monitor.Check(state, HoverCommand(model)), "tilt");
 }
 
 TEST(DivergenceMonitorTest, GivenABodyRateBeyondTheLimitThenAngularRateIsReported) {
   const vehicle::VehicleModel model;
-  DivergenceMonitor monitor({}, model);  // 35 rad/s
+  sim::DivergenceMonitor monitor({}, model);  // 35 rad/s
   vehicle::VehicleState state = Hover(model);
   state.angular_velocity_rad_s = Eigen::Vector3d(20.0, 20.0, 20.0);  // |w| = 34.6
   EXPECT_EQ(monitor.Check(state, HoverCommand(model)), "");
@@ -77,7 +77,7 @@ TEST(DivergenceMonitorTest, GivenABodyRateBeyondTheLimitThenAngularRateIsReporte
 
 TEST(DivergenceMonitorTest, GivenANonFiniteStateThenNonFiniteIsReportedFirst) {
   const vehicle::VehicleModel model;
-  DivergenceMonitor monitor({}, model);
+  sim::DivergenceMonitor monitor({}, model);
   vehicle::VehicleState state = Hover(model);
   state.velocity_m_s.z() = std::nan("");
   state.attitude = Roll(120.0);  // also tilted: non_finite wins
@@ -87,13 +87,13 @@ TEST(DivergenceMonitorTest, GivenANonFiniteStateThenNonFiniteIsReportedFirst) {
 TEST(DivergenceMonitorTest, GivenRunawayMotorsThenMotorRunawayIsReported) {
   const vehicle::VehicleModel model;
   {
-    DivergenceMonitor monitor({}, model);
+    sim::DivergenceMonitor monitor({}, model);
     std::array<double, 4> command = HoverCommand(model);
     command[2] = std::numeric_limits<double>::infinity();
     EXPECT_EQ(monitor.Check(Hover(model), command), "motor_runaway");
   }
   {
-    DivergenceMonitor monitor({}, model);
+    sim::DivergenceMonitor monitor({}, model);
     vehicle::VehicleState state = Hover(model);
     state.motor_speed_rad_s[1] = model.motor_speed_max_rad_s * 1.01;  // beyond the physical maximum
     EXPECT_EQ(monitor.Check(state, HoverCommand(model)), "motor_runaway");
@@ -102,32 +102,32 @@ TEST(DivergenceMonitorTest, GivenRunawayMotorsThenMotorRunawayIsReported) {
 
 TEST(DivergenceMonitorTest, GivenACommandPinnedAtItsLimitThenMotorRunawayAfterTheConfiguredTimeOnly) {
   const vehicle::VehicleModel model;  // 1 kHz
-  DivergenceLimits limits;
+  sim::DivergenceLimits limits;
   limits.max_motor_pinned_s = 0.5;
-  DivergenceMonitor monitor(limits, model);
+  sim::DivergenceMonitor monitor(limits, model);
   std::array<double, 4> command = HoverCommand(model);
   command[0] = model.motor_speed_max_rad_s;
   // 500 steps of 1 ms = 0.5 s pinned: allowed; the 501st step exceeds it.
   for (int step = 0; step < 500; ++step) ASSERT_EQ(monitor.Check(Hover(model), command), "") << step;
   EXPECT_EQ(monitor.Check(Hover(model), command), "motor_runaway");
   // A command that leaves the limit restarts the count.
-  DivergenceMonitor again(limits, model);
+  sim::DivergenceMonitor again(limits, model);
   for (int step = 0; step < 400; ++step) ASSERT_EQ(again.Check(Hover(model), command), "");
   ASSERT_EQ(again.Check(Hover(model), HoverCommand(model)), "");
   for (int step = 0; step < 400; ++step) ASSERT_EQ(again.Check(Hover(model), command), "");
   // Pinned at the minimum counts too (a monitor watching only the maximum
   // passes the 501st step here); 0 turns the check off.
   command[0] = model.motor_speed_min_rad_s;
-  DivergenceMonitor at_minimum(limits, model);
+  sim::DivergenceMonitor at_minimum(limits, model);
   for (int step = 0; step < 500; ++step) ASSERT_EQ(at_minimum.Check(Hover(model), command), "") << step;
   EXPECT_EQ(at_minimum.Check(Hover(model), command), "motor_runaway");
   limits.max_motor_pinned_s = 0.0;
-  DivergenceMonitor off(limits, model);
+  sim::DivergenceMonitor off(limits, model);
   for (int step = 0; step < 5000; ++step) ASSERT_EQ(off.Check(Hover(model), command), "");
 }
 
 TEST(DivergenceMonitorTest, LimitsAreValidated) {
-  DivergenceLimits limits;
+  sim::DivergenceLimits limits;
   limits.max_tilt_deg = 0.0;
   limits.max_angular_rate_rad_s = -1.0;
   limits.max_motor_pinned_s = std::nan("");

@@ -1,4 +1,4 @@
-// Scenario tests of FlyFlight (campaigns/flight_simulation.h) with the
+// Scenario tests of sim::FlyFlight (sim/flight_simulation.h) with the
 // navigation EKF flying the attitude and track loops: the carton box of the
 // shipped campaign, with and without rangefinder faults.
 #include <gtest/gtest.h>
@@ -8,8 +8,8 @@
 #include <iostream>
 
 #include "campaigns/campaign_spec.h"
-#include "campaigns/flight_simulation.h"
-#include "test_paths.h"
+#include "sim/flight_simulation.h"
+#include "test_support/test_paths.h"
 
 namespace ridgeline::campaigns {
 namespace {
@@ -33,9 +33,9 @@ EdgeFigures FlyEdges(const std::string& variant) {
   EdgeFigures figures;
   for (int flight = 0; flight < kFlights; ++flight) {
     results::FlightTrace trace;
-    const FlightSummary summary = FlyFlight(CartonBox().FindVariant(variant)->scenario,
-                                            FlightSeed{CartonBox().seed, static_cast<std::uint64_t>(flight)}, &trace);
-    figures.crashes += summary.outcome == FlightOutcome::kCrashed ? 1 : 0;
+    const sim::FlightSummary summary = sim::FlyFlight(CartonBox().FindVariant(variant)->scenario,
+                                            sim::FlightSeed{CartonBox().seed, static_cast<std::uint64_t>(flight)}, &trace);
+    figures.crashes += summary.outcome == results::FlightOutcome::kCrashed ? 1 : 0;
     figures.terrain_resets += summary.terrain_resets;
     for (const results::TerrainStepEvent& event : summary.metrics.events) {
       ++figures.events;
@@ -78,7 +78,7 @@ TEST(FlightSimulationNavigationTest, GivenCartonBoxUnderNavEkfThenTerrainEstimat
 }
 
 /// The carton box with the rangefinder faults of the vehicle model switched on.
-ScenarioSpec WithRangefinderFaults(ScenarioSpec scenario) {
+sim::ScenarioSpec WithRangefinderFaults(sim::ScenarioSpec scenario) {
   vehicle::RangefinderConfig& rangefinder = scenario.sensors.rangefinder;
   rangefinder.spurious.rate_per_s = 4.0;    // single wild returns, uniform in [0.05, 40] m
   rangefinder.dropout.rate_per_s = 1.0;     // missing returns for 0.3 s
@@ -98,12 +98,12 @@ struct FaultFigures {
 
 FaultFigures FlyWithFaults(const std::string& variant, bool faults) {
   FaultFigures figures;
-  const ScenarioSpec& base = CartonBox().FindVariant(variant)->scenario;
-  const ScenarioSpec scenario = faults ? WithRangefinderFaults(base) : base;
+  const sim::ScenarioSpec& base = CartonBox().FindVariant(variant)->scenario;
+  const sim::ScenarioSpec scenario = faults ? WithRangefinderFaults(base) : base;
   for (int flight = 0; flight < kFlights; ++flight) {
-    const FlightSummary summary =
-        FlyFlight(scenario, FlightSeed{CartonBox().seed, static_cast<std::uint64_t>(flight)});
-    figures.crashes += summary.outcome == FlightOutcome::kCrashed ? 1 : 0;
+    const sim::FlightSummary summary =
+        sim::FlyFlight(scenario, sim::FlightSeed{CartonBox().seed, static_cast<std::uint64_t>(flight)});
+    figures.crashes += summary.outcome == results::FlightOutcome::kCrashed ? 1 : 0;
     figures.min_clearance_m = std::min(figures.min_clearance_m, summary.metrics.min_clearance_m);
     figures.max_tracking_error_m = std::max(figures.max_tracking_error_m, summary.metrics.max_tracking_error_m);
     figures.max_rms_tracking_error_m = std::max(figures.max_rms_tracking_error_m, summary.metrics.rms_tracking_error_m);

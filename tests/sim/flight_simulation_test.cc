@@ -1,4 +1,4 @@
-#include "campaigns/flight_simulation.h"
+#include "sim/flight_simulation.h"
 
 #include <gtest/gtest.h>
 
@@ -6,13 +6,13 @@
 #include <cmath>
 
 #include "campaigns/campaign_spec.h"
-#include "test_paths.h"
+#include "test_support/test_paths.h"
 
 namespace ridgeline::campaigns {
 namespace {
 
-ScenarioSpec FlatHover(const std::string& controller) {
-  ScenarioSpec scenario;
+sim::ScenarioSpec FlatHover(const std::string& controller) {
+  sim::ScenarioSpec scenario;
   scenario.world.x_range_m = Eigen::Vector2d(-5.0, 5.0);
   scenario.mission.speed_m_s = 0.0;
   scenario.mission.duration_s = 10.0;
@@ -32,11 +32,11 @@ ScenarioSpec FlatHover(const std::string& controller) {
 
 TEST(FlightSimulationTest, GivenNoiseOffWhenHoveringTenSecondsUnderEitherControllerThenHeightHoldsWithinOneMillimetre) {
   for (const std::string controller : {"pid", "cascade"}) {
-    const ScenarioSpec scenario = FlatHover(controller);
+    const sim::ScenarioSpec scenario = FlatHover(controller);
     ASSERT_TRUE(scenario.Validate().empty());
     results::FlightTrace trace;
-    const FlightSummary summary = FlyFlight(scenario, FlightSeed{1, 0}, &trace);
-    EXPECT_EQ(summary.outcome, FlightOutcome::kCompleted);
+    const sim::FlightSummary summary = sim::FlyFlight(scenario, sim::FlightSeed{1, 0}, &trace);
+    EXPECT_EQ(summary.outcome, results::FlightOutcome::kCompleted);
     double worst = 0.0;
     for (const auto& sample : trace) worst = std::max(worst, std::abs(sample.clearance_m - 1.9));
     EXPECT_LT(worst, 1e-3) << controller;
@@ -46,10 +46,10 @@ TEST(FlightSimulationTest, GivenNoiseOffWhenHoveringTenSecondsUnderEitherControl
 
 TEST(FlightSimulationTest, SameSeedGivesIdenticalFlightsAndAnotherSeedDiffers) {
   const CampaignSpec spec = LoadCampaignSpec(test::SourcePath("campaigns/specs/carton_box.json"));
-  const ScenarioSpec& scenario = spec.FindVariant("cascade")->scenario;
-  const nlohmann::json a = SummaryToJson(FlyFlight(scenario, FlightSeed{spec.seed, 3}));
-  const nlohmann::json b = SummaryToJson(FlyFlight(scenario, FlightSeed{spec.seed, 3}));
-  const nlohmann::json c = SummaryToJson(FlyFlight(scenario, FlightSeed{spec.seed, 4}));
+  const sim::ScenarioSpec& scenario = spec.FindVariant("cascade")->scenario;
+  const nlohmann::json a = sim::SummaryToJson(sim::FlyFlight(scenario, sim::FlightSeed{spec.seed, 3}));
+  const nlohmann::json b = sim::SummaryToJson(sim::FlyFlight(scenario, sim::FlightSeed{spec.seed, 3}));
+  const nlohmann::json c = sim::SummaryToJson(sim::FlyFlight(scenario, sim::FlightSeed{spec.seed, 4}));
   EXPECT_EQ(a.dump(), b.dump());
   EXPECT_NE(a.dump(), c.dump());
 }
@@ -65,9 +65,9 @@ struct CartonResults {
 CartonResults FlyCarton(const CampaignSpec& spec, const std::string& variant) {
   CartonResults results;
   for (int flight = 0; flight < spec.flights; ++flight) {
-    const FlightSummary summary =
-        FlyFlight(spec.FindVariant(variant)->scenario, FlightSeed{spec.seed, static_cast<std::uint64_t>(flight)});
-    results.crashes += summary.outcome == FlightOutcome::kCrashed;
+    const sim::FlightSummary summary =
+        sim::FlyFlight(spec.FindVariant(variant)->scenario, sim::FlightSeed{spec.seed, static_cast<std::uint64_t>(flight)});
+    results.crashes += summary.outcome == results::FlightOutcome::kCrashed;
     results.min_clearance = std::min(results.min_clearance, summary.metrics.min_clearance_m);
     for (const auto& event : summary.metrics.events) {
       ++results.events;

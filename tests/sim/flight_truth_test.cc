@@ -1,4 +1,4 @@
-// The flight loop's truth queries (campaigns/flight_truth.h) against the
+// The flight loop's truth queries (sim/flight_truth.h) against the
 // Bullet queries they replace: Bullet's downward rayTest for the clearance
 // and Bullet's contactTest for the crash check, on rough terrain with boxes,
 // walls and poles.
@@ -9,9 +9,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "campaigns/flight_truth.h"
-#include "vehicle/rotor_terrain.h"
-#include "world/random_stream.h"
+#include "sim/flight_truth.h"
+#include "test_support/rotor_terrain.h"
+#include "core/random_stream.h"
 #include "world/world_geometry.h"
 
 namespace ridgeline::campaigns {
@@ -99,7 +99,7 @@ TEST(FlightTruthTest, GivenRoughTerrainAndObstaclesWhenClearanceIsAskedThenItIsB
   const auto geometry = world::BuildWorldGeometry(spec, world::WorldKey(spec, 0, 0));
   ASSERT_GT(geometry->obstacles.size(), 10u);
   const world::CollisionWorld collision(geometry);
-  FlightTruth truth(collision, Eigen::Vector3d(0.352, 0.352, 0.06));
+  sim::FlightTruth truth(collision, Eigen::Vector3d(0.352, 0.352, 0.06));
   RandomStream random(11, 0, "test.clearance");
   // when the clearance is asked at points above the surface, off the corridor and inside obstacles,
   int compared = 0;
@@ -146,7 +146,7 @@ TEST(FlightTruthTest, GivenFlatGroundOffTheCorridorThenClearanceIsHeightAboveThe
   spec.ground_height_m = 0.25;
   const auto geometry = world::BuildWorldGeometry(spec, world::WorldKey(spec, 0, 0));
   const world::CollisionWorld collision(geometry);
-  FlightTruth truth(collision, Eigen::Vector3d(0.352, 0.352, 0.06));
+  sim::FlightTruth truth(collision, Eigen::Vector3d(0.352, 0.352, 0.06));
   // Hand value: 2.0 - 0.25 above the plane, inside and far outside the corridor.
   EXPECT_NEAR(truth.Clearance(Eigen::Vector3d(1.0, 0.0, 2.0)), 1.75, 1e-12);
   EXPECT_NEAR(truth.Clearance(Eigen::Vector3d(50.0, -40.0, 2.0)), 1.75, 1e-12);
@@ -161,7 +161,7 @@ TEST(FlightTruthTest, GivenPosesNearTheSurfaceWhenTouchesIsAskedThenItAgreesWith
   const auto geometry = world::BuildWorldGeometry(spec, world::WorldKey(spec, 0, 0));
   const world::CollisionWorld collision(geometry);
   const Eigen::Vector3d half_extents(0.352, 0.352, 0.06);
-  FlightTruth truth(collision, half_extents);
+  sim::FlightTruth truth(collision, half_extents);
   RandomStream random(12, 0, "test.touches");
   // when the collision box flies low random walks (the bound window is reused
   // along them) and jumps to random poses 0.3 m below to 1 m above the surface,
@@ -195,7 +195,7 @@ TEST(FlightTruthTest, GivenRandomPosesWhenRotorHeightsAreAskedThenTheyAreRotorHe
   const auto geometry = world::BuildWorldGeometry(spec, world::WorldKey(spec, 0, 0));
   const world::CollisionWorld collision(geometry);
   const vehicle::VehicleModel model;
-  FlightTruth truth(collision, Eigen::Vector3d(0.352, 0.352, 0.06));
+  sim::FlightTruth truth(collision, Eigen::Vector3d(0.352, 0.352, 0.06));
   RandomStream random(13, 0, "test.rotors");
   int over_obstacles = 0;
   vehicle::VehicleState state;

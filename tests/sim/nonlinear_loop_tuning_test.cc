@@ -18,7 +18,7 @@
 //    14.91 rad/s, K = 0.02470, against a / (2 zeta) = 15.17 rad/s,
 //    K = 0.02557 without delay), so 5% is the stated tolerance there.
 
-#include "campaigns/nonlinear_loop_tuning.h"
+#include "sim/nonlinear_loop_tuning.h"
 
 #include <gtest/gtest.h>
 
@@ -40,15 +40,15 @@ gnc::TransferFunction WithHalfStepDelay(const gnc::TransferFunction& plant, doub
   return delayed;
 }
 
-NonlinearTuningPlant TableOneVehicle(gnc::TuningLoop loop) {
-  NonlinearTuningPlant plant;  // Table 1 vehicle, paper's K, paper's cascade gains
+sim::NonlinearTuningPlant TableOneVehicle(gnc::TuningLoop loop) {
+  sim::NonlinearTuningPlant plant;  // Table 1 vehicle, paper's K, paper's cascade gains
   plant.loop = loop;
   return plant;
 }
 
 TEST(NonlinearLoopTuningTest, LinearisedPlantIsThePapersTransferFunctionWithTheVehicleMass) {
   // Given the Table 1 vehicle (m = 1.12 kg, Tm = 0.153 s) and K = 1542 N,
-  const NonlinearTuningPlant plant = TableOneVehicle(gnc::TuningLoop::kInner);
+  const sim::NonlinearTuningPlant plant = TableOneVehicle(gnc::TuningLoop::kInner);
   // then G_v = (K / (m Tm)) / (s (s + 1/Tm)): 1542 / (1.12 * 0.153) = 8998.6.
   const gnc::TransferFunction gv = plant.LinearTuningPlant();
   EXPECT_NEAR(gv.numerator[0], 1542.0 / (1.12 * 0.153), 1e-9);
@@ -57,9 +57,9 @@ TEST(NonlinearLoopTuningTest, LinearisedPlantIsThePapersTransferFunctionWithTheV
 
 TEST(NonlinearLoopTuningTest, SmallStepOfTheVehicleFollowsItsLinearisation) {
   // Given the P-only velocity loop at K = 0.027 on the vehicle, hovering at 5 m,
-  const NonlinearTuningPlant plant = TableOneVehicle(gnc::TuningLoop::kInner);
-  const NonlinearTuningConfig config;
-  const ProportionalExperiment flown = RunProportionalExperiment(plant, config, 0.027);
+  const sim::NonlinearTuningPlant plant = TableOneVehicle(gnc::TuningLoop::kInner);
+  const sim::NonlinearTuningConfig config;
+  const sim::ProportionalExperiment flown = sim::RunProportionalExperiment(plant, config, 0.027);
   // when the same loop is closed on the linear model (exact ZOH response at 1 ms),
   const gnc::TransferFunction closed = gnc::CloseLoop(plant.LinearTuningPlant(), gnc::TransferFunction{{0.027}, {1.0}},
                                                       gnc::TransferFunction{{0.0}, {1.0}});
@@ -76,14 +76,14 @@ TEST(NonlinearLoopTuningTest, SmallStepOfTheVehicleFollowsItsLinearisation) {
 
 TEST(NonlinearLoopTuningTest, InnerLoopAttenuationGainDecaysFourToOneWhenReflown) {
   // Given the attenuation method run on the vehicle's velocity loop,
-  const NonlinearTuningPlant plant = TableOneVehicle(gnc::TuningLoop::kInner);
-  NonlinearTuningConfig config;
+  const sim::NonlinearTuningPlant plant = TableOneVehicle(gnc::TuningLoop::kInner);
+  sim::NonlinearTuningConfig config;
   config.gain_tolerance = 1e-3;
-  const NonlinearAttenuationResult result = TuneByAttenuationOnVehicle(plant, config, 0.25);
+  const sim::NonlinearAttenuationResult result = sim::TuneByAttenuationOnVehicle(plant, config, 0.25);
   ASSERT_TRUE(result.tuning.found) << result.tuning.reason;
   ASSERT_TRUE(result.linear.found) << result.linear.reason;
   // when the found K_s is flown again (a fresh experiment),
-  const ProportionalExperiment again = RunProportionalExperiment(plant, config, result.tuning.proportional_gain);
+  const sim::ProportionalExperiment again = sim::RunProportionalExperiment(plant, config, result.tuning.proportional_gain);
   // then successive peaks decay 4:1 within 5%,
   EXPECT_NEAR(again.metrics.decay_ratio, 0.25, 0.05 * 0.25);
   // and K_s and T_s agree with the linear model of the same vehicle: within
@@ -103,10 +103,10 @@ TEST(NonlinearLoopTuningTest, InnerLoopAttenuationGainDecaysFourToOneWhenReflown
 
 TEST(NonlinearLoopTuningTest, OuterLoopUltimateGainMatchesTheLinearModel) {
   // Given Ziegler-Nichols on the vehicle's height loop around the paper's inner PID,
-  const NonlinearTuningPlant plant = TableOneVehicle(gnc::TuningLoop::kOuter);
-  NonlinearTuningConfig config;
+  const sim::NonlinearTuningPlant plant = TableOneVehicle(gnc::TuningLoop::kOuter);
+  sim::NonlinearTuningConfig config;
   config.gain_tolerance = 1e-3;
-  const NonlinearZieglerNicholsResult result = TuneByZieglerNicholsOnVehicle(plant, config);
+  const sim::NonlinearZieglerNicholsResult result = sim::TuneByZieglerNicholsOnVehicle(plant, config);
   // then K_u and T_u agree with the linear model's analytic ones (poles on the
   // imaginary axis): within 1% with the half-step delay, 5% without.
   ASSERT_TRUE(result.linear.found) << result.linear.reason;
@@ -127,10 +127,10 @@ TEST(NonlinearLoopTuningTest, OuterLoopUltimateGainMatchesTheLinearModel) {
 TEST(NonlinearLoopTuningTest, SampledVelocityLoopHasTheUltimateGainItsHalfStepDelayGives) {
   // Given Ziegler-Nichols on the vehicle's P-only velocity loop (the paper's
   // continuous G_v is stable for every K: its phase never reaches -180 degrees),
-  const NonlinearTuningPlant plant = TableOneVehicle(gnc::TuningLoop::kInner);
-  NonlinearTuningConfig config;
+  const sim::NonlinearTuningPlant plant = TableOneVehicle(gnc::TuningLoop::kInner);
+  sim::NonlinearTuningConfig config;
   config.gain_tolerance = 1e-3;
-  const NonlinearZieglerNicholsResult result = TuneByZieglerNicholsOnVehicle(plant, config);
+  const sim::NonlinearZieglerNicholsResult result = sim::TuneByZieglerNicholsOnVehicle(plant, config);
   ASSERT_FALSE(result.linear.found);
   // then the 1 kHz loop does oscillate, where -90 - atan(w Tm) - w T/2 = -180
   // degrees (w about sqrt(2 / (Tm T)) = 114 rad/s): the delayed linear model's K_u, T_u within 1%.
@@ -145,16 +145,16 @@ TEST(NonlinearLoopTuningTest, SampledVelocityLoopHasTheUltimateGainItsHalfStepDe
 TEST(NonlinearLoopTuningTest, SingleLoopProportionalHeightControlGrowsOnTheVehicle) {
   // Given P-only height control on the vehicle (G_h's s^3 + a s^2 + K b lacks
   // the s term: unstable for every K by Routh),
-  const NonlinearTuningPlant plant = TableOneVehicle(gnc::TuningLoop::kSingle);
-  const NonlinearTuningConfig config;
+  const sim::NonlinearTuningPlant plant = TableOneVehicle(gnc::TuningLoop::kSingle);
+  const sim::NonlinearTuningConfig config;
   // when a 0.1 m step is flown at K = 0.005,
-  const ProportionalExperiment flown = RunProportionalExperiment(plant, config, 0.005);
+  const sim::ProportionalExperiment flown = sim::RunProportionalExperiment(plant, config, 0.005);
   // then the oscillation grows from cycle to cycle.
   EXPECT_GT(flown.cycle_amplitude_ratio, 1.0);
 }
 
 TEST(NonlinearLoopTuningTest, ConfigRejectsAnInvertedDurationRange) {
-  NonlinearTuningConfig config;
+  sim::NonlinearTuningConfig config;
   config.min_duration_s = 10.0;
   config.max_duration_s = 5.0;
   const FieldErrors errors = config.Validate();

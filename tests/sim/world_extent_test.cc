@@ -1,4 +1,4 @@
-#include "campaigns/world_extent.h"
+#include "sim/world_extent.h"
 
 #include <gtest/gtest.h>
 
@@ -6,8 +6,8 @@
 #include <numbers>
 
 #include "campaigns/campaign_spec.h"
-#include "campaigns/flight_simulation.h"
-#include "test_paths.h"
+#include "sim/flight_simulation.h"
+#include "test_support/test_paths.h"
 
 namespace ridgeline::campaigns {
 namespace {
@@ -17,8 +17,8 @@ namespace {
 const double kDefaultMargin_m = std::hypot(0.352, 0.352) + 1.9 * std::tan(0.004);
 
 /// The carton-box world (x in [-2, 12] m, y in [-3, 3] m) flown at `speed` for `duration`.
-ScenarioSpec CartonScenario(double speed_m_s, double duration_s) {
-  ScenarioSpec scenario =
+sim::ScenarioSpec CartonScenario(double speed_m_s, double duration_s) {
+  sim::ScenarioSpec scenario =
       LoadCampaignSpec(test::SourcePath("campaigns/specs/carton_box.json")).FindVariant("cascade")->scenario;
   scenario.mission.speed_m_s = speed_m_s;
   scenario.mission.duration_s = duration_s;
@@ -26,8 +26,8 @@ ScenarioSpec CartonScenario(double speed_m_s, double duration_s) {
 }
 
 TEST(WorldExtentTest, TheRegionIsTheExtentLessTheBoxReachAndTheBeamFootprint) {
-  ScenarioSpec scenario = CartonScenario(0.5, 18.0);
-  FlyableRegion region = MakeFlyableRegion(scenario);
+  sim::ScenarioSpec scenario = CartonScenario(0.5, 18.0);
+  sim::FlyableRegion region = sim::MakeFlyableRegion(scenario);
   EXPECT_NEAR(region.margin_m, kDefaultMargin_m, 1e-12);
   EXPECT_NEAR(region.low_m.x(), -2.0 + kDefaultMargin_m, 1e-12);
   EXPECT_NEAR(region.high_m.x(), 12.0 - kDefaultMargin_m, 1e-12);
@@ -37,38 +37,38 @@ TEST(WorldExtentTest, TheRegionIsTheExtentLessTheBoxReachAndTheBeamFootprint) {
   scenario.sensors.rangefinder.mount_position_body_m = {0.3, 0.0, -0.1};
   scenario.sensors.rangefinder.mount_pitch_deg = -10.0;
   scenario.vehicle.collision_half_extents_m = {0.5, 0.1, 0.05};
-  region = MakeFlyableRegion(scenario);
+  region = sim::MakeFlyableRegion(scenario);
   EXPECT_NEAR(region.margin_m, std::hypot(0.5, 0.1) + 0.3 + 1.9 * std::tan(10.0 * std::numbers::pi / 180.0 + 0.004), 1e-12);
 }
 
 TEST(WorldExtentTest, APlannedTrackLeavesWhereItCrossesTheRegionsEdge) {
   // The flight: 1.5 m/s for 14 s from x = 0 toward x = 12 m.
-  const std::optional<TrackExit> fast = PlannedTrackExit(CartonScenario(1.5, 14.0));
+  const std::optional<sim::TrackExit> fast = sim::PlannedTrackExit(CartonScenario(1.5, 14.0));
   ASSERT_TRUE(fast.has_value());
   EXPECT_NEAR(fast->time_s, (12.0 - kDefaultMargin_m) / 1.5, 1e-12);  // 7.66 s
   EXPECT_NEAR(fast->position_m.x(), 12.0 - kDefaultMargin_m, 1e-12);
   EXPECT_NEAR(fast->position_m.y(), 0.0, 1e-12);
   // The shipped flight (0.5 m/s for 18 s ends at x = 9 m) stays inside.
-  EXPECT_FALSE(PlannedTrackExit(CartonScenario(0.5, 18.0)).has_value());
+  EXPECT_FALSE(sim::PlannedTrackExit(CartonScenario(0.5, 18.0)).has_value());
   // Heading 90 deg at 1 m/s: the y edge, at t = 3 - margin.
-  ScenarioSpec north = CartonScenario(1.0, 10.0);
+  sim::ScenarioSpec north = CartonScenario(1.0, 10.0);
   north.mission.heading_deg = 90.0;
-  const std::optional<TrackExit> side = PlannedTrackExit(north);
+  const std::optional<sim::TrackExit> side = sim::PlannedTrackExit(north);
   ASSERT_TRUE(side.has_value());
   EXPECT_NEAR(side->time_s, 3.0 - kDefaultMargin_m, 1e-9);
   EXPECT_NEAR(side->position_m.y(), 3.0 - kDefaultMargin_m, 1e-9);
   // A start closer to the edge than the margin leaves at once.
-  ScenarioSpec edge = CartonScenario(0.0, 10.0);
+  sim::ScenarioSpec edge = CartonScenario(0.0, 10.0);
   edge.mission.start_xy_m = Eigen::Vector2d(11.8, 0.0);
-  const std::optional<TrackExit> at_start = PlannedTrackExit(edge);
+  const std::optional<sim::TrackExit> at_start = sim::PlannedTrackExit(edge);
   ASSERT_TRUE(at_start.has_value());
   EXPECT_EQ(at_start->time_s, 0.0);
 }
 
 TEST(WorldExtentTest, LeavingTracksListsEveryVariantsFlightsAsRanges) {
-  LeavingTracks leaving;
-  const ScenarioSpec fast = CartonScenario(1.5, 14.0);
-  const ScenarioSpec slow = CartonScenario(0.5, 14.0);
+  sim::LeavingTracks leaving;
+  const sim::ScenarioSpec fast = CartonScenario(1.5, 14.0);
+  const sim::ScenarioSpec slow = CartonScenario(0.5, 14.0);
   for (int flight : {0, 2, 3, 4, 7}) leaving.Check(flight, flight, "cascade", fast);
   leaving.Check(5, 5, "cascade", slow);
   leaving.Check(0, 9, "pid", fast);
@@ -79,17 +79,17 @@ TEST(WorldExtentTest, LeavingTracksListsEveryVariantsFlightsAsRanges) {
   EXPECT_NE(warning.find("variant cascade: flights 0, 2-4, 7;"), std::string::npos) << warning;
   EXPECT_NE(warning.find("variant pid: flights 0-9;"), std::string::npos) << warning;
   EXPECT_NE(warning.find("first: flight 0 of cascade"), std::string::npos) << warning;
-  EXPECT_EQ(LeavingTracks().Warning("spec.json"), "");
+  EXPECT_EQ(sim::LeavingTracks().Warning("spec.json"), "");
 }
 
 TEST(WorldExtentTest, GivenAFlightForcedPastTheEdgeThenItEndsLeftWorldThereNotCrashed) {
   // Over the edge of the carton-box world the old flight lost its range
   // (the map ends at x = 12 m), sank on a coasting estimate and crashed into
   // ground only the truth saw.
-  const ScenarioSpec scenario = CartonScenario(1.5, 14.0);
+  const sim::ScenarioSpec scenario = CartonScenario(1.5, 14.0);
   results::FlightTrace trace;
-  const FlightSummary summary = FlyFlight(scenario, FlightSeed{20210201, 0}, &trace);
-  EXPECT_EQ(summary.outcome, FlightOutcome::kLeftWorld);
+  const sim::FlightSummary summary = sim::FlyFlight(scenario, sim::FlightSeed{20210201, 0}, &trace);
+  EXPECT_EQ(summary.outcome, results::FlightOutcome::kLeftWorld);
   EXPECT_FALSE(summary.crash.has_value());
   ASSERT_TRUE(summary.world_exit.has_value());
   const double edge_m = 12.0 - kDefaultMargin_m;
@@ -111,7 +111,7 @@ TEST(WorldExtentTest, GivenAFlightForcedPastTheEdgeThenItEndsLeftWorldThereNotCr
   }
   EXPECT_GT(checked, 7000);
   EXPECT_LE(disagreeing, 20);
-  const nlohmann::json json = SummaryToJson(summary);
+  const nlohmann::json json = sim::SummaryToJson(summary);
   EXPECT_EQ(json["outcome"], "left_world");
   EXPECT_FALSE(json["crashed"].get<bool>());
   EXPECT_EQ(json["left_world"]["t_s"].get<double>(), summary.world_exit->time_s);
@@ -119,10 +119,10 @@ TEST(WorldExtentTest, GivenAFlightForcedPastTheEdgeThenItEndsLeftWorldThereNotCr
 }
 
 TEST(WorldExtentTest, AFlightThatStaysInItsWorldHasNoExitKey) {
-  const FlightSummary summary = FlyFlight(CartonScenario(0.5, 4.0), FlightSeed{20210201, 0});
-  EXPECT_EQ(summary.outcome, FlightOutcome::kCompleted);
+  const sim::FlightSummary summary = sim::FlyFlight(CartonScenario(0.5, 4.0), sim::FlightSeed{20210201, 0});
+  EXPECT_EQ(summary.outcome, results::FlightOutcome::kCompleted);
   EXPECT_FALSE(summary.world_exit.has_value());
-  EXPECT_FALSE(SummaryToJson(summary).contains("left_world"));
+  EXPECT_FALSE(sim::SummaryToJson(summary).contains("left_world"));
 }
 
 }  // namespace

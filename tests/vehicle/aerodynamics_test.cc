@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "vehicle/quadrotor_dynamics.h"
-#include "vehicle/rotor_terrain.h"
+#include "test_support/rotor_terrain.h"
 
 namespace ridgeline::vehicle {
 namespace {

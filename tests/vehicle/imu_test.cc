@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "vehicle/allan_deviation.h"
+#include "test_support/allan_deviation.h"
 
 namespace ridgeline::vehicle {
 namespace {

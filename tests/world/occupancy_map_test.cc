@@ -6,8 +6,8 @@
 #include <numbers>
 
 #include "world/collision_world.h"
-#include "world/ray_sweep.h"
-#include "world/random_stream.h"
+#include "test_support/ray_sweep.h"
+#include "core/random_stream.h"
 
 namespace ridgeline::world {
 namespace {

@@ -7,7 +7,7 @@
 #include <thread>
 
 #include "world/collision_world.h"
-#include "world/random_stream.h"
+#include "core/random_stream.h"
 
 namespace ridgeline::world {
 namespace {

@@ -1,0 +1,6 @@
+add_library(ridgeline_core
+  field_error.cc
+  random_stream.cc)
+add_library(Ridgeline::core ALIAS ridgeline_core)
+ridgeline_configure_target(ridgeline_core)
+target_include_directories(ridgeline_core PUBLIC "${PROJECT_SOURCE_DIR}")
