@@ -122,9 +122,10 @@ nlohmann::json FlyRecord(const CampaignSpec& spec, const VariantSpec& variant, i
   const int attempts = std::max(1, max_attempts);
   for (int attempt = 1; attempt <= attempts; ++attempt) {
     try {
-      const sim::ScopedFlightDeadline deadline(wall_time_limit_s);
+      sim::FlightOptions options;
+      options.wall_time_limit_s = wall_time_limit_s;
       const sim::FlightSummary summary =
-          sim::FlyFlight(setup.scenario, sim::FlightSeed{spec.seed, static_cast<std::uint64_t>(index)}, trace);
+          sim::FlyFlight(setup.scenario, sim::FlightSeed{spec.seed, static_cast<std::uint64_t>(index)}, trace, options);
       record["result"] = sim::SummaryToJson(summary);
       return record;
     } catch (const sim::FlightDeadlineExceeded& error) {

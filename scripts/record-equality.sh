@@ -3,7 +3,8 @@
 # shipped campaign (campaigns/specs/*.json) is run by two ridgeline binaries and
 # the campaign directories must be equal byte for byte (the records and
 # summary.json; manifest.json but for the build's git_revision and the
-# manifest checksum over it); `fly --json` of flight 1 of every variant must print the same; and the
+# manifest checksum over it); `fly --json` of flight 1 of every variant must print the same and its
+# `--trace` CSV must be equal; and the
 # second binary must replay every record the first one wrote.
 #   scripts/record-equality.sh OLD_BINARY NEW_BINARY [FLIGHTS]   # FLIGHTS per variant, default 6
 # Exits 0 when everything is equal, 1 on the first difference (named).
@@ -43,6 +44,11 @@ PY
                 <("$new" fly "$spec" --variant "$variant" --flight 1 --json); then
       echo "record-equality: $name/$variant: fly --json differs"; status=1
     fi
+    "$old" fly "$spec" --variant "$variant" --flight 1 --trace "$work/old.csv" --force > /dev/null
+    "$new" fly "$spec" --variant "$variant" --flight 1 --trace "$work/new.csv" --force > /dev/null
+    if ! cmp -s "$work/old.csv" "$work/new.csv"; then
+      echo "record-equality: $name/$variant: fly --trace differs"; status=1
+    fi
     for record in "$variant_dir"*.json; do
       flight=$((10#$(basename "$record" .json)))
       if ! "$new" replay "$work/old/$name" --variant "$variant" --flight "$flight" > /dev/null; then
@@ -51,6 +57,6 @@ PY
       records=$((records + 1))
     done
   done
-  echo "record-equality: $name: $records records equal, fly --json equal, replayed"
+  echo "record-equality: $name: $records records equal, fly --json and --trace equal, replayed"
 done
 exit $status

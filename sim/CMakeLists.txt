@@ -1,8 +1,11 @@
 add_library(ridgeline_sim
   divergence_monitor.cc
+  flight.cc
   flight_deadline.cc
   flight_simulation.cc
+  flight_summary.cc
   flight_truth.cc
+  flight_world.cc
   nonlinear_loop_tuning.cc
   scenario_spec.cc
   world_extent.cc)

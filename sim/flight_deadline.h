@@ -1,36 +1,53 @@
 #pragma once
 /// @file
-/// A per-thread wall-clock deadline for the flight in progress, checked
-/// cooperatively by the flight loop (sim/flight_simulation.cc), so a
-/// runaway flight becomes an infrastructure error instead of a hang.
+/// The limits a caller puts on one flight from outside the simulation: a
+/// wall-clock deadline and a stop token, checked cooperatively by the flight
+/// (sim/flight.h) every kCheckEverySteps physics steps, so a runaway flight
+/// becomes an infrastructure error instead of a hang and a campaign can stop
+/// the flights in progress.
 
+#include <atomic>
 #include <chrono>
 #include <stdexcept>
 
 namespace ridgeline::sim {
 
-/// Thrown by CheckFlightDeadline once the deadline has passed.
+/// Thrown by FlightDeadline::Check once the wall-time limit has passed.
 class FlightDeadlineExceeded : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
 
-/// Sets this thread's deadline `limit_s` seconds from now for its lifetime;
-/// `limit_s` <= 0 means none. Restores the previous deadline on destruction.
-class ScopedFlightDeadline {
+/// Thrown by FlightDeadline::Check once the stop token is set.
+class FlightStopped : public std::runtime_error {
  public:
-  explicit ScopedFlightDeadline(double limit_s);
-  ~ScopedFlightDeadline();
-  ScopedFlightDeadline(const ScopedFlightDeadline&) = delete;
-  ScopedFlightDeadline& operator=(const ScopedFlightDeadline&) = delete;
-
- private:
-  bool had_previous_;
-  std::chrono::steady_clock::time_point previous_;
-  double previous_limit_s_;
+  using std::runtime_error::runtime_error;
 };
 
-/// @throws FlightDeadlineExceeded if this thread's deadline has passed.
-void CheckFlightDeadline();
+/// What a caller limits a flight by.
+struct FlightOptions {
+  /// Wall-clock time the flight may take from its construction [s]; <= 0: no limit.
+  double wall_time_limit_s = 0.0;
+  /// When not null and set, the flight stops at its next check (FlightStopped).
+  /// Must outlive the flight.
+  const std::atomic<bool>* stop = nullptr;
+};
+
+/// The wall-time limit and stop token of one flight, started at construction.
+class FlightDeadline {
+ public:
+  /// Physics steps between two checks (a check reads the steady clock).
+  static constexpr long kCheckEverySteps = 1024;
+
+  explicit FlightDeadline(const FlightOptions& options);
+
+  /// @throws FlightDeadlineExceeded if the wall-time limit has passed.
+  /// @throws FlightStopped if the stop token is set.
+  void Check() const;
+
+ private:
+  FlightOptions options_;
+  std::chrono::steady_clock::time_point deadline_;
+};
 
 }  // namespace ridgeline::sim

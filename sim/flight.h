@@ -1,0 +1,202 @@
+#pragma once
+/// @file
+/// One flight, built once and stepped: a fixed model (the resolved scenario,
+/// its world and what follows from them) apart from the changing data
+/// (vehicle state, sensors, estimator and controller state, the trace), and
+/// a physics step in named stages that read like the block diagram:
+///
+///   sample sensors -> estimate -> guidance (track) -> attitude -> height ->
+///   mix -> record -> check contact -> advance -> check divergence
+///
+/// Per physics step k (t = k dt, dt = 1 / vehicle.integration_rate_hz):
+///   - SampleSensors: each sensor due at t samples the true state (each from
+///     its own stream "sensors.<name>") into its delay line (latency exact to
+///     one step); the samples whose latency has passed are delivered.
+///   - On a delivered IMU sample: Estimate (prediction, then the aid sources
+///     delivered this step: barometer, GNSS, magnetometer, range), Guidance
+///     (the track controller's attitude setpoint), Attitude (torque), Height
+///     (setpoint generator and height controller: collective thrust) and Mix
+///     (the allocator's rotor commands, held until the next IMU sample).
+///     Without an IMU sample the delivered aid sources are fused alone.
+///   - Record: the trace sample of the step (truth clearance and terrain,
+///     sensor, estimate and command values).
+///   - CheckContact: the collision box against the exact world (crashed),
+///     the last step (completed), the flyable region (left_world).
+///   - Advance: ground effect heights, wind, RK4 over dt.
+///   - CheckDivergence: non-finite or runaway state (diverged).
+///
+/// The attitude and track loops fly on the estimator's navigation estimate or
+/// on the truth (FlightModel::loop_feedback); the height loop always flies on
+/// the estimator's HeightEstimate.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+
+#include "gnc/attitude_controller.h"
+#include "gnc/control_allocator.h"
+#include "gnc/gnc_config.h"
+#include "gnc/height_controller.h"
+#include "gnc/height_estimator.h"
+#include "gnc/height_setpoint_generator.h"
+#include "gnc/track_controller.h"
+#include "results/flight_trace.h"
+#include "sim/divergence_monitor.h"
+#include "sim/flight_deadline.h"
+#include "sim/flight_summary.h"
+#include "sim/flight_truth.h"
+#include "sim/flight_world.h"
+#include "sim/scenario_spec.h"
+#include "sim/world_extent.h"
+#include "vehicle/barometer.h"
+#include "vehicle/gnss.h"
+#include "vehicle/imu.h"
+#include "vehicle/magnetometer.h"
+#include "vehicle/quadrotor_dynamics.h"
+#include "vehicle/rangefinder.h"
+#include "vehicle/sample_delay.h"
+#include "vehicle/vehicle_state.h"
+#include "vehicle/wind_model.h"
+
+namespace ridgeline::sim {
+
+/// What the attitude and track loops fly on.
+enum class LoopFeedback {
+  kTruth,     ///< True attitude and position, gyro rates: the paper's ideal flight controller.
+  kEstimate,  ///< The estimator's navigation estimate (an estimator that has one: nav_ekf).
+};
+
+/// The fixed part of a flight: what the scenario, the seed and the world
+/// resolve to before the first step. Refers to `scenario` and `world`, which
+/// must outlive it.
+struct FlightModel {
+  /// @param scenario a valid scenario (CampaignSpec validated it).
+  FlightModel(const ScenarioSpec& scenario, const FlightSeed& seed, const FlightWorld& world);
+
+  const ScenarioSpec& scenario;
+  const FlightWorld& world;
+  FlightSeed seed;
+  double dt_s;                                   ///< Physics step [s].
+  long steps;                                    ///< Last step index: round(duration / dt) [-].
+  gnc::ThrustLimits thrust_limits;               ///< Hover, minimum and maximum collective thrust [N].
+  gnc::Track track;                              ///< The mission's straight track from its start [m, rad, m/s].
+  Eigen::Vector3d collision_half_extents_m;      ///< The vehicle's collision box [m].
+  FlyableRegion flyable;                         ///< Where the truth and the rangefinder's map agree.
+};
+
+/// The five sensors of the vehicle, each with the delay line of its latency,
+/// and the latest sample each has delivered.
+struct SensorSuite {
+  SensorSuite(const ScenarioSpec& scenario, const FlightSeed& seed);
+
+  vehicle::Imu imu;
+  vehicle::Rangefinder rangefinder;
+  vehicle::Barometer barometer;
+  vehicle::Magnetometer magnetometer;
+  vehicle::Gnss gnss;
+  vehicle::SampleDelay<vehicle::ImuSample> imu_delay;
+  vehicle::SampleDelay<vehicle::RangeSample> range_delay;
+  vehicle::SampleDelay<vehicle::BarometerSample> barometer_delay;
+  vehicle::SampleDelay<vehicle::MagnetometerSample> magnetometer_delay;
+  vehicle::SampleDelay<vehicle::GnssSample> gnss_delay;
+  vehicle::RangeSample range;                ///< Latest delivered range sample.
+  vehicle::BarometerSample barometer_sample;  ///< Latest delivered barometer sample.
+  vehicle::MagnetometerSample magnetometer_sample;  ///< Latest delivered magnetometer sample.
+  vehicle::GnssSample gnss_fix;              ///< Latest delivered GNSS fix.
+  vehicle::ImuSample imu_sample;             ///< IMU sample delivered this step (valid when imu_delivered).
+  bool imu_delivered = false;                ///< Samples delivered in the current step, per sensor.
+  bool range_delivered = false;
+  bool barometer_delivered = false;
+  bool magnetometer_delivered = false;
+  bool gnss_delivered = false;
+};
+
+/// The changing part of a flight.
+struct FlightData {
+  explicit FlightData(const FlightModel& model);
+
+  long step = 0;                                   ///< Index of the next step to take [-].
+  vehicle::VehicleState state;                     ///< True vehicle state at the current step.
+  vehicle::VehicleInputs inputs;                   ///< Rotor commands, wind and ground effect heights.
+  SensorSuite sensors;
+  vehicle::WindModel wind;
+  std::unique_ptr<gnc::HeightEstimator> estimator;
+  std::unique_ptr<gnc::HeightController> height_controller;
+  gnc::HeightSetpointGenerator setpoint_generator;
+  gnc::AttitudeController attitude_controller;
+  gnc::TrackController track_controller;
+  gnc::ControlAllocator allocator;
+  FlightTruth truth;
+  DivergenceMonitor divergence;
+  // Values carried from one stage or one IMU sample to the next.
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();        ///< True attitude of the step.
+  Eigen::Matrix3d flown_rotation = Eigen::Matrix3d::Identity();  ///< Attitude the estimator and height loop use.
+  double imu_dt_s = 0.0;                             ///< Time since the previous IMU sample [s].
+  double last_imu_time_s = 0.0;
+  bool have_imu = false;
+  Eigen::Quaterniond attitude_setpoint = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d torque_n_m = Eigen::Vector3d::Zero();
+  double height_setpoint_m = 0.0;
+  gnc::HeightCommand height_command;
+  bool allocation_saturated = false;
+  results::TraceSample sample;                     ///< The step's trace sample (Record).
+  results::FlightTrace trace;                      ///< Every recorded sample so far.
+  FlightSummary summary;                           ///< Outcome so far; metrics once finished.
+  bool ended = false;                              ///< A check ended the flight.
+};
+
+/// One flight of a scenario. Build it, Step() it (or RunUntil a time), read
+/// model() and data() between steps, Finish() it for the summary; flying it
+/// to the end gives the same summary and trace as FlyFlight, bit for bit.
+class Flight {
+ public:
+  /// `scenario` (valid) and `world` (built for this scenario and seed) must
+  /// outlive the flight. With `full_trace` the trace keeps every column (the
+  /// Euler angles too, which only the trace CSV reads).
+  Flight(const ScenarioSpec& scenario, const FlightSeed& seed, const FlightWorld& world,
+         const FlightOptions& options = {}, bool full_trace = false);
+  Flight(const Flight&) = delete;
+  Flight& operator=(const Flight&) = delete;
+
+  /// Takes one physics step, all stages. Returns false once the flight has
+  /// ended (and does nothing then).
+  /// @throws FlightDeadlineExceeded, FlightStopped (FlightOptions), checked every
+  ///         FlightDeadline::kCheckEverySteps steps.
+  bool Step();
+  /// Steps while the flight runs and its time is below `time_s` [s]; returns
+  /// false once the flight has ended.
+  bool RunUntil(double time_s);
+  /// Flies to the end, computes the metrics and returns the summary. When
+  /// `trace` is not null it receives the recorded trace (moved out).
+  FlightSummary Finish(results::FlightTrace* trace = nullptr);
+
+  bool ended() const { return data_.ended; }
+  /// Simulation time of the next step [s].
+  double time_s() const { return static_cast<double>(data_.step) * model_.dt_s; }
+  const FlightModel& model() const { return model_; }
+  const FlightData& data() const { return data_; }
+  /// What the attitude and track loops fly on.
+  LoopFeedback loop_feedback() const { return loop_feedback_; }
+
+ private:
+  void SampleSensors();
+  void Estimate();
+  void Guidance();
+  void Attitude();
+  void Height();
+  void Mix();
+  void FuseAids();
+  void Record();
+  void CheckContact();
+  void Advance();
+  void CheckDivergence();
+
+  FlightModel model_;
+  FlightData data_;
+  FlightDeadline deadline_;
+  bool full_trace_;
+  LoopFeedback loop_feedback_;
+  const gnc::NavigationEstimate* navigation_;  ///< The estimator's, when loop_feedback_ is kEstimate.
+};
+
+}  // namespace ridgeline::sim
