@@ -123,7 +123,7 @@ int WorldCommand(const std::vector<std::string>& arguments) {
     world::WriteOctomapBt(map, (directory / "map.bt").string());
 
     nlohmann::json record;
-    record["content_hash"] = world::FormatContentHash(geometry->summary.content_hash);
+    record["content_hash"] = FormatContentHash(geometry->summary.content_hash);
     record["world_key"] = geometry->world_key;
     record["spec"] = campaigns::ToJson(spec);
     record["heightfield"] = {{"nx", geometry->terrain.nx()},

@@ -1,4 +1,5 @@
 add_library(ridgeline_core
+  content_hash.cc
   field_error.cc
   random_stream.cc)
 add_library(Ridgeline::core ALIAS ridgeline_core)

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/content_hash.h"
+
 namespace ridgeline {
 namespace {
 
@@ -60,20 +62,12 @@ const ZigguratTables& Ziggurat() {
 
 }  // namespace
 
-std::uint64_t HashName(std::string_view name) {
-  std::uint64_t hash = 0xCBF29CE484222325ULL;
-  for (const char c : name) {
-    hash ^= static_cast<unsigned char>(c);
-    hash *= 0x100000001B3ULL;
-  }
-  return hash;
-}
 
 std::uint64_t StreamKey(std::uint64_t campaign_seed, std::uint64_t flight_index,
                         std::string_view stream_name) {
   std::uint64_t key = Mix(campaign_seed ^ 0x52494447454C494EULL);  // "RIDGELIN"
   key = Mix(key ^ Mix(flight_index + 0x632BE59BD9B4E019ULL));
-  key = Mix(key ^ HashName(stream_name));
+  key = Mix(key ^ Fnv1a64Hash(stream_name));
   return key;
 }
 

@@ -16,9 +16,6 @@
 
 namespace ridgeline {
 
-/// 64-bit FNV-1a of a stream name.
-std::uint64_t HashName(std::string_view name);
-
 /// Key of the stream (campaign seed, flight index, stream name).
 std::uint64_t StreamKey(std::uint64_t campaign_seed, std::uint64_t flight_index,
                         std::string_view stream_name);

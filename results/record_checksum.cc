@@ -1,15 +1,11 @@
 #include "results/record_checksum.h"
 
-#include <cstdio>
-
-#include "core/random_stream.h"
+#include "core/content_hash.h"
 
 namespace ridgeline::results {
 
 std::string ContentHash(const std::string& text) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "fnv1a64:%016llx", static_cast<unsigned long long>(HashName(text)));
-  return buffer;
+  return FormatContentHash(Fnv1a64Hash(text));
 }
 
 nlohmann::json Seal(nlohmann::json document, const char* key) {

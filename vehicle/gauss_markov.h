@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "core/random_stream.h"
+#include "core/content_hash.h"
 
 namespace ridgeline::vehicle {
 
@@ -15,7 +16,7 @@ namespace ridgeline::vehicle {
 /// leaves the other draws of that sensor unchanged).
 inline RandomStream DeriveStream(const RandomStream& parent, std::string_view name) {
   RandomStream copy = parent;
-  return RandomStream(copy.NextU64() ^ HashName(name));
+  return RandomStream(copy.NextU64() ^ Fnv1a64Hash(name));
 }
 
 /// Exact discretisation of db/dt = -b / tau + sqrt(2 sigma^2 / tau) w(t)

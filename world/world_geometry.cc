@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "core/content_hash.h"
 #include "world/dem_raster.h"
 #include "world/octomap_terrain.h"
 #include "core/random_stream.h"
@@ -49,18 +50,6 @@ double Ramp(double s, double width) {
   if (width <= 0.0) return s >= 0.0 ? 1.0 : 0.0;
   return std::clamp(s / width + 0.5, 0.0, 1.0);
 }
-
-struct Fnv {
-  std::uint64_t hash = 0xCBF29CE484222325ULL;
-  void Bytes(const void* data, std::size_t size) {
-    const auto* bytes = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < size; ++i) {
-      hash ^= bytes[i];
-      hash *= 0x100000001B3ULL;
-    }
-  }
-  void Double(double value) { Bytes(&value, sizeof value); }
-};
 
 /// Footprint of a box of edges (sx, sy) centred at c, rotated by yaw, CCW.
 std::vector<Eigen::Vector2d> RectangleFootprint(const Eigen::Vector2d& center, double size_x,
@@ -353,7 +342,7 @@ std::shared_ptr<const WorldGeometry> BuildWorldGeometry(const WorldSpec& spec, s
   }
   PlaceRandom(spec, world_key, grid, &geometry->obstacles, &geometry->summary);
 
-  Fnv fnv;
+  Fnv1a64 fnv;
   const std::int64_t dims[2] = {grid.nx(), grid.ny()};
   fnv.Bytes(dims, sizeof dims);
   fnv.Double(grid.resolution_m());
@@ -370,14 +359,8 @@ std::shared_ptr<const WorldGeometry> BuildWorldGeometry(const WorldSpec& spec, s
     fnv.Double(prism.base_z_m);
     fnv.Double(prism.top_z_m);
   }
-  geometry->summary.content_hash = fnv.hash;
+  geometry->summary.content_hash = fnv.value();
   return geometry;
-}
-
-std::string FormatContentHash(std::uint64_t hash) {
-  char buffer[17];
-  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(hash));
-  return buffer;
 }
 
 }  // namespace ridgeline::world

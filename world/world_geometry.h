@@ -94,8 +94,6 @@ std::uint64_t WorldKey(const WorldSpec& spec, std::uint64_t campaign_seed, std::
 /// cannot be reprojected or does not cover the corridor (world/dem_raster.h, world/octomap_terrain.h).
 std::shared_ptr<const WorldGeometry> BuildWorldGeometry(const WorldSpec& spec, std::uint64_t world_key);
 
-/// The content hash as 16 lower-case hex digits.
-std::string FormatContentHash(std::uint64_t hash);
 
 /// 2-D gradient (Perlin) noise in about [-1, 1], 0 on integer lattice points,
 /// seeded by `seed`.

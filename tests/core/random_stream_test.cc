@@ -8,6 +8,8 @@
 #include <numbers>
 #include <vector>
 
+#include "core/content_hash.h"
+
 namespace ridgeline {
 namespace {
 
@@ -64,9 +66,9 @@ TEST(RandomStreamTest, GivenKeyThenTheStateIsSplitMix64AndTheOutputsAreXoshiro25
 }
 
 TEST(RandomStreamTest, GivenReferenceStringsThenHashNameIsFnv1a64) {
-  EXPECT_EQ(HashName(""), 0xCBF29CE484222325ULL);
-  EXPECT_EQ(HashName("a"), 0xAF63DC4C8601EC8CULL);
-  EXPECT_EQ(HashName("foobar"), 0x85944171F73967E8ULL);
+  EXPECT_EQ(Fnv1a64Hash(""), 0xCBF29CE484222325ULL);
+  EXPECT_EQ(Fnv1a64Hash("a"), 0xAF63DC4C8601EC8CULL);
+  EXPECT_EQ(Fnv1a64Hash("foobar"), 0x85944171F73967E8ULL);
 }
 
 // One pinned stream, so that a change of the key derivation or of the

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <thread>
 
+#include "core/content_hash.h"
 #include "world/collision_world.h"
 #include "core/random_stream.h"
 
