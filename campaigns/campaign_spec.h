@@ -19,6 +19,7 @@
 #include "campaigns/dispersion.h"
 #include "campaigns/input_files.h"
 #include "sim/scenario_spec.h"
+#include "campaigns/campaign_limits.h"
 #include "core/spec_limits.h"
 
 namespace ridgeline::campaigns {
@@ -43,7 +44,7 @@ struct CampaignSpec {
   nlohmann::json gates;          ///< "gates" as written (null if absent); read by the results code.
   std::vector<InputFile> inputs; ///< Every file the spec names, read and hashed (campaigns/input_files.h).
 
-  static constexpr int kMaxFlights = limits::kMaxFlights;  ///< core/spec_limits.h
+  static constexpr int kMaxFlights = limits::kMaxFlights;  ///< campaigns/campaign_limits.h
 
   /// Variant called `name`, or nullptr.
   const VariantSpec* FindVariant(const std::string& name) const;

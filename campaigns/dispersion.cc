@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "campaigns/campaign_limits.h"
 #include "campaigns/spec_json.h"
 #include "results/json_input.h"
 #include "core/random_stream.h"

@@ -1,8 +1,9 @@
 #pragma once
 /// @file
-/// The stated limits on everything a spec can make large: one place, read by
-/// every Validate() that enforces them and listed in docs/campaign-spec.md
-/// ("Limits"). A spec beyond a limit is refused (exit 65) with the JSON path,
+/// The stated limits on everything a scenario or world spec can make large,
+/// read by every Validate() that enforces them and listed in
+/// docs/campaign-spec.md ("Limits"); the campaign's own (flights, variants,
+/// dispersions) are in campaigns/campaign_limits.h. A spec beyond a limit is refused (exit 65) with the JSON path,
 /// the value, what it implies and the limit; nothing is allocated first.
 ///
 /// The limits bound memory and time per flight and per campaign on one node
@@ -10,10 +11,6 @@
 
 namespace ridgeline::limits {
 
-/// Flights per variant of a campaign ("flights", --flights) [-].
-inline constexpr int kMaxFlights = 10'000'000;
-/// Variants of a campaign ("variants") [-].
-inline constexpr int kMaxVariants = 256;
 /// Flight length (mission.duration_s) [s].
 inline constexpr double kMaxDurationS = 3600.0;
 /// Physics rate (vehicle.integration_rate_hz) [Hz].
@@ -50,9 +47,5 @@ inline constexpr int kMaxGusts = 1'000;
 inline constexpr int kMaxFaultWindows = 1'000;
 /// Size of a spec file (campaign or world spec) [bytes].
 inline constexpr long long kMaxSpecFileBytes = 16LL << 20;
-/// Size of a dispersion CSV file ("kind": "csv") [bytes].
-inline constexpr long long kMaxDispersionCsvBytes = 64LL << 20;
-/// Rows of a dispersion CSV column, or values of a "choice" [-].
-inline constexpr long long kMaxDispersionValues = 1'000'000;
 
 }  // namespace ridgeline::limits

@@ -1,8 +1,9 @@
-// The stated limits of core/spec_limits.h: each one refused with its JSON
+// The stated limits of core/spec_limits.h and campaigns/campaign_limits.h: each one refused with its JSON
 // path, the value and the limit, and (where the boundary is cheap to build)
 // a spec exactly at the limit accepted.
 
 #include "core/spec_limits.h"
+#include "campaigns/campaign_limits.h"
 
 #include <gtest/gtest.h>
 
