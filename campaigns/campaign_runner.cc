@@ -61,11 +61,6 @@ bool HoldsNothingButAManifestTemporary(const fs::path& root) {
   return !error;
 }
 
-std::string FormatJsonCell(const nlohmann::json& value) {
-  if (value.is_string()) return value.dump();  // quoted; CSV-safe for names without quotes
-  return value.dump();
-}
-
 }  // namespace
 
 nlohmann::json MakeManifest(const CampaignSpec& spec, int flights, const std::vector<std::string>& variants,
@@ -141,10 +136,6 @@ nlohmann::json FlyRecord(const CampaignSpec& spec, const VariantSpec& variant, i
   return record;
 }
 
-nlohmann::json FlightRecord(const CampaignSpec& spec, const VariantSpec& variant, int index) {
-  return FlyRecord(spec, variant, index);
-}
-
 void VariantSummaryAccumulator::Range::Add(double value) {
   if (count == 0) {
     min = max = value;
@@ -203,12 +194,6 @@ nlohmann::json VariantSummaryAccumulator::ToJson() const {
   summary["adjustment_time_step_down_s"] = adjustment_down_.ToJson();
   summary["min_clearance_m"] = min_clearance_.ToJson();
   return summary;
-}
-
-nlohmann::json SummariseVariant(const std::vector<nlohmann::json>& records) {
-  VariantSummaryAccumulator accumulator;
-  for (const nlohmann::json& record : records) accumulator.Add(record);
-  return accumulator.ToJson();
 }
 
 nlohmann::json SummariseDirectory(const std::string& directory) {
@@ -345,7 +330,7 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
       std::string left_world;
       try {
         parameters = DrawParameters(spec, flight);
-        for (const DispersionSpec& dispersion : spec.dispersions) row += "," + FormatJsonCell(parameters[dispersion.path]);
+        for (const DispersionSpec& dispersion : spec.dispersions) row += "," + parameters[dispersion.path].dump();
         for (const VariantSpec* variant : variants) {
           const FlightSetup setup = PrepareFlight(spec, *variant, flight, parameters);
           if (!setup.problems.empty()) {

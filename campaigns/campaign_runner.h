@@ -85,9 +85,6 @@ nlohmann::json MakeManifest(const CampaignSpec& spec, int flights, const std::ve
 nlohmann::json FlyRecord(const CampaignSpec& spec, const VariantSpec& variant, int index, int max_attempts = 3,
                          double wall_time_limit_s = 0.0, results::FlightTrace* trace = nullptr);
 
-/// Record JSON of flight `index` of `variant` (unsealed; FlyRecord with defaults).
-nlohmann::json FlightRecord(const CampaignSpec& spec, const VariantSpec& variant, int index);
-
 /// Streaming aggregate of one variant's records for summary.json: outcome
 /// counts over every flight (diverged ones also by reason); clearance and
 /// adjustment-time ranges over flights that completed or crashed only.
@@ -107,9 +104,6 @@ class VariantSummaryAccumulator {
   Range adjustment_all_, adjustment_up_, adjustment_down_, min_clearance_;
   std::map<std::string, long> divergence_reasons_;  ///< Diverged flights by reason (divergence_monitor.h).
 };
-
-/// Aggregates the records of one variant (in flight order) for summary.json.
-nlohmann::json SummariseVariant(const std::vector<nlohmann::json>& records);
 
 /// summary.json of the campaign directory `directory`, streaming its records.
 nlohmann::json SummariseDirectory(const std::string& directory);

@@ -12,6 +12,7 @@ add_executable(ridgeline
   ridgeline_main.cc
   run_command.cc
   tune_command.cc
+  tuning_json.cc
   validate_command.cc
   world_command.cc)
 ridgeline_configure_target(ridgeline)

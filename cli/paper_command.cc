@@ -13,6 +13,8 @@
 #include "campaigns/campaign_spec.h"
 #include "cli/command_line.h"
 #include "cli/commands.h"
+#include "cli/tuning_json.h"
+#include "sim/platform_step.h"
 #include "sim/flight_simulation.h"
 #include "sim/nonlinear_loop_tuning.h"
 #include "gnc/cascade_height_controller.h"
@@ -20,9 +22,6 @@
 #include "gnc/single_loop_height_controller.h"
 
 namespace ridgeline::cli {
-
-nlohmann::json StepMetricsJson(const gnc::StepResponseMetrics& m);  // tune_command.cc
-nlohmann::json PolesJson(const std::vector<std::complex<double>>& poles);
 
 namespace {
 
@@ -63,42 +62,11 @@ AdjustmentRange FlyVariant(const campaigns::CampaignSpec& spec, const std::strin
   return range;
 }
 
-/// Table 3 on the nonlinear simulation: the variant's scenario flown off a
-/// 3 m high platform (edge 1 s after the start, set clearance 3 m), so the
-/// full model (sensors, estimator, controllers, motors) answers a 3 m
-/// clearance step; y = (c + H - clearance) / H from the edge on, y_f = 1.
-constexpr double kStepHeightM = 3.0;
-
 gnc::StepResponseMetrics NonlinearStep(const campaigns::CampaignSpec& spec, const std::string& variant_name) {
   const campaigns::VariantSpec* variant = spec.FindVariant(variant_name);
   if (variant == nullptr) throw UsageError("the spec has no variant \"" + variant_name + "\"");
-  sim::ScenarioSpec scenario = variant->scenario;
-  world::BoxObstacle platform;
-  platform.center_xy_m = Eigen::Vector2d(-1.0, 0.0);
-  platform.size_m = Eigen::Vector3d(3.0, 4.0, kStepHeightM);
-  scenario.world.boxes = {platform};
-  scenario.world.x_range_m = Eigen::Vector2d(-3.0, 25.0);
-  scenario.world.ceiling_m = 10.0;
-  scenario.mission.start_xy_m = Eigen::Vector2d(0.0, 0.0);
-  scenario.mission.set_clearance_m = 3.0;
-  scenario.mission.duration_s = 41.0;
-  results::FlightTrace trace;
-  sim::FlyFlight(scenario, {spec.seed, 0}, &trace);
-  gnc::StepResponse response;
-  response.stable = true;
-  response.final_value = 1.0;
-  response.time_step_s = trace.size() > 1 ? trace[1].time_s - trace[0].time_s : 1e-3;
-  bool after_edge = false;
-  for (const results::TraceSample& sample : trace) {
-    if (!after_edge && sample.terrain_height_m < 0.5 * kStepHeightM) after_edge = true;
-    if (after_edge) {
-      response.output.push_back((scenario.mission.set_clearance_m + kStepHeightM - sample.clearance_m) / kStepHeightM);
-    }
-  }
-  return gnc::ComputeStepMetrics(response);
+  return sim::PlatformStepResponse(variant->scenario, {spec.seed, 0});
 }
-
-nlohmann::json Number(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr); }
 
 /// The attenuation method on the cascade's inner loop and Ziegler-Nichols on
 /// its outer loop, flown on the variant's vehicle (sim/nonlinear_loop_tuning.h)
@@ -218,8 +186,8 @@ int PaperCommand(const std::vector<std::string>& arguments) {
     if (fly) {
       const auto range_json = [](const AdjustmentRange& r, double paper_min, double paper_max) {
         return nlohmann::json{{"events", r.events}, {"settled", r.settled}, {"crashed_flights", r.crashed},
-                              {"adjustment_min_s", Number(r.min_s)}, {"adjustment_max_s", Number(r.max_s)},
-                              {"adjustment_mean_s", Number(r.mean_s)}, {"min_clearance_m", Number(r.min_clearance_m)},
+                              {"adjustment_min_s", NumberOrNull(r.min_s)}, {"adjustment_max_s", NumberOrNull(r.max_s)},
+                              {"adjustment_mean_s", NumberOrNull(r.mean_s)}, {"min_clearance_m", NumberOrNull(r.min_clearance_m)},
                               {"paper_min_s", paper_min}, {"paper_max_s", paper_max}};
       };
       out["table3_nonlinear"] = {
@@ -234,7 +202,7 @@ int PaperCommand(const std::vector<std::string>& arguments) {
           {"inner_attenuation", {{"found", inner.tuning.found},
                                  {"reason", inner.tuning.reason},
                                  {"proportional_gain", inner.tuning.proportional_gain},
-                                 {"decay_ratio", Number(inner.tuning.decay_ratio)},
+                                 {"decay_ratio", NumberOrNull(inner.tuning.decay_ratio)},
                                  {"period_s", inner.tuning.period_s},
                                  {"pid", {{"kp", inner.tuning.pid.kp}, {"ti_s", inner.tuning.pid.ti_s}, {"td_s", inner.tuning.pid.td_s}}},
                                  {"linear_proportional_gain", inner.linear.proportional_gain},

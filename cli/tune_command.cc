@@ -12,6 +12,7 @@
 #include "campaigns/campaign_spec.h"
 #include "cli/command_line.h"
 #include "cli/commands.h"
+#include "cli/tuning_json.h"
 #include "cli/variant_choice.h"
 #include "sim/nonlinear_loop_tuning.h"
 #include "sim/scenario_spec.h"
@@ -30,12 +31,6 @@ double NumberOption(const CommandLine& line, const std::string& name, double fal
   }
   return value;
 }
-
-nlohmann::json GainsJson(const gnc::PidGains& gains) {
-  return {{"kp", gains.kp}, {"ti_s", gains.ti_s}, {"td_s", gains.td_s}};
-}
-
-nlohmann::json NumberOrNull(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr); }
 
 nlohmann::json AttenuationJson(const gnc::AttenuationTuning& tuning) {
   if (!tuning.found) return {{"found", false}, {"reason", tuning.reason}};
@@ -177,26 +172,6 @@ int TuneOnVehicle(const CommandLine& line, const std::string& method, const std:
   std::cout << out.dump(2) << "\n";
   return 0;
 }
-
-}  // namespace
-
-nlohmann::json StepMetricsJson(const gnc::StepResponseMetrics& m) {
-  return {{"overshoot_percent", NumberOrNull(m.overshoot_percent)},
-          {"peak_time_s", NumberOrNull(m.peak_time_s)},
-          {"rise_time_10_90_s", NumberOrNull(m.rise_time_10_90_s)},
-          {"rise_time_0_100_s", NumberOrNull(m.rise_time_0_100_s)},
-          {"settling_time_2_percent_s", NumberOrNull(m.settling_time_2_percent_s)},
-          {"settling_time_5_percent_s", NumberOrNull(m.settling_time_5_percent_s)},
-          {"final_value", NumberOrNull(m.final_value)}};
-}
-
-nlohmann::json PolesJson(const std::vector<std::complex<double>>& poles) {
-  nlohmann::json list = nlohmann::json::array();
-  for (const auto& pole : poles) list.push_back({pole.real(), pole.imag()});
-  return list;
-}
-
-namespace {
 
 constexpr OptionSpec kTuneOptions[] = {
     {"method", "M", "attenuation (default) or ziegler-nichols"},

@@ -7,6 +7,7 @@ add_library(ridgeline_sim
   flight_truth.cc
   flight_world.cc
   nonlinear_loop_tuning.cc
+  platform_step.cc
   scenario_spec.cc
   world_extent.cc)
 add_library(Ridgeline::sim ALIAS ridgeline_sim)
