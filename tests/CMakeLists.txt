@@ -58,6 +58,9 @@ add_test(NAME results.report_browser
           $<TARGET_FILE:ridgeline> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_browser_test)
 set_tests_properties(results.report_browser PROPERTIES TIMEOUT 180)
 
+# The module graph of docs/architecture.md on the sources' includes.
+add_test(NAME architecture.layering COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check-layering.py ${PROJECT_SOURCE_DIR})
+
 # The Kubernetes manifests of deploy/kubernetes against the Kubernetes API
 # schema (kubernetes-models, pinned; installed by scripts/setup.sh).
 add_test(NAME deploy.kubernetes_manifests
