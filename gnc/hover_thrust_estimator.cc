@@ -35,7 +35,7 @@ void HoverThrustEstimator::Update(double thrust_n, double cos_tilt, double verti
   const double h = -gravity_m_s2_ * vertical_thrust / (hover_thrust_n_ * hover_thrust_n_);
   const double innovation = vertical_acceleration_m_s2 - predicted;
   const double s = h * variance_ * h + config_.acceleration_noise_m_s2 * config_.acceleration_noise_m_s2;
-  if (innovation * innovation > config_.innovation_gate_sigma * config_.innovation_gate_sigma * s) {
+  if (!(innovation * innovation <= config_.innovation_gate_sigma * config_.innovation_gate_sigma * s)) {  // NaN too
     ++rejected_count_;
     return;
   }

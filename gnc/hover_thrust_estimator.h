@@ -12,7 +12,7 @@
 /// with the acceleration turns every thrust step into a false hover-thrust
 /// change of several percent (docs/paper-reproduction.md, autopilot). State
 /// random walk with density q_h; innovations past `innovation_gate_sigma`
-/// are not fused.
+/// and non-finite ones are not fused (counted in rejected_count()).
 
 #include "core/field_error.h"
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -130,6 +131,45 @@ TEST(HoverThrustEstimatorTest, GivenOutlierAccelerationThenRejectedAndEstimateUn
               1e-12);
   estimator.Update(kNominalN, 1.0, 0.0, dt);  // a consistent sample is fused again
   EXPECT_EQ(estimator.rejected_count(), 1);
+}
+
+// Catches a gate on the wrong quantity (e.g. sigma not squared, or S without the square root):
+// an innovation 1 % inside gate sqrt(S) is fused, 1 % outside is not, S = H P H + R by hand.
+TEST(HoverThrustEstimatorTest, GivenInnovationAtTheGateThenFusedInsideAndRejectedOutside) {
+  const HoverThrustEstimatorConfig config = WithoutLag();
+  const double dt = 0.004;
+  const double p = std::pow(config.initial_std_fraction * kNominalN, 2) +
+                   std::pow(config.process_noise_per_sqrt_s * kNominalN, 2) * dt;
+  const double h = -kGravity / kNominalN;  // at T = T_h = T0 the predicted acceleration is 0
+  const double gate = config.innovation_gate_sigma * std::sqrt(h * p * h + config.acceleration_noise_m_s2 *
+                                                                              config.acceleration_noise_m_s2);
+  for (const double sign : {1.0, -1.0}) {
+    HoverThrustEstimator inside(config, kNominalN, kGravity);
+    inside.Update(kNominalN, 1.0, sign * 0.99 * gate, dt);
+    EXPECT_EQ(inside.rejected_count(), 0) << sign;
+    EXPECT_NE(inside.hover_thrust_n(), kNominalN) << sign;
+    HoverThrustEstimator outside(config, kNominalN, kGravity);
+    outside.Update(kNominalN, 1.0, sign * 1.01 * gate, dt);
+    EXPECT_EQ(outside.rejected_count(), 1) << sign;
+    EXPECT_EQ(outside.hover_thrust_n(), kNominalN) << sign;
+  }
+}
+
+// Catches a NaN measurement passing the gate (NaN compares false): it pinned the estimate at the
+// 0.5x bound, from where the gate rejected every later, valid sample.
+TEST(HoverThrustEstimatorTest, GivenNonFiniteMeasurementThenRejectedAndEstimateKept) {
+  for (const double bad : {std::nan(""), std::numeric_limits<double>::infinity()}) {
+    HoverThrustEstimator estimator(WithoutLag(), kNominalN, kGravity);
+    const double true_hover = 1.05 * kNominalN;
+    for (int k = 0; k < 2500; ++k) estimator.Update(kNominalN, 1.0, TrueAcceleration(kNominalN, 1.0, true_hover), 0.004);
+    const double learnt = estimator.hover_thrust_n();
+    estimator.Update(kNominalN, 1.0, bad, 0.004);
+    EXPECT_EQ(estimator.rejected_count(), 1) << bad;
+    EXPECT_EQ(estimator.hover_thrust_n(), learnt) << bad;
+    EXPECT_TRUE(std::isfinite(estimator.variance())) << bad;
+    for (int k = 0; k < 2500; ++k) estimator.Update(kNominalN, 1.0, TrueAcceleration(kNominalN, 1.0, true_hover), 0.004);
+    EXPECT_NEAR(estimator.hover_thrust_n(), true_hover, 1e-3 * true_hover) << bad;
+  }
 }
 
 // Catches a missing bound: a true hover thrust 3x (or 0.3x) nominal leaves the estimate at 2x (0.5x).
