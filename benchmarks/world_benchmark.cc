@@ -15,9 +15,9 @@
 #include <cstring>
 #include <string>
 
+#include "test_support/ray_sweep.h"
 #include "world/collision_world.h"
 #include "world/occupancy_map.h"
-#include "test_support/ray_sweep.h"
 #include "world/world_geometry.h"
 
 namespace {
@@ -136,8 +136,8 @@ void PrintErrors(const char* name, const SweepErrors& errors) {
 void AccuracySweep(std::size_t count) {
   const Fixture& fixture = Shared();
   for (const bool flight_loop : {false, true}) {
-    const std::vector<Ray> rays = flight_loop ? MakeFlightLoopRays(*fixture.geometry, count, 2)
-                                              : MakeSweepRays(*fixture.geometry, count, 3);
+    const std::vector<Ray> rays =
+        flight_loop ? MakeFlightLoopRays(*fixture.geometry, count, 2) : MakeSweepRays(*fixture.geometry, count, 3);
     const SweepSummary summary = CompareRays(*fixture.exact, *fixture.map, rays, /*with_stock=*/true);
     std::printf("%s rays: %zu cast, %zu exact hits, %zu grazing within Bullet's edge tolerance\n",
                 flight_loop ? "flight-loop" : "sweep", summary.rays, summary.exact_hits, summary.grazing);

@@ -5,8 +5,8 @@
 
 #include "campaigns/atomic_file.h"
 #include "campaigns/campaign_runner.h"
-#include "campaigns/input_files.h"
 #include "campaigns/directory_lock.h"
+#include "campaigns/input_files.h"
 #include "campaigns/record_store.h"
 
 namespace ridgeline::campaigns {
@@ -42,7 +42,8 @@ MergeSummary MergeShards(const std::vector<std::string>& shards, const std::stri
       for (const auto& [key, value] : reference.items()) {
         if (!other.contains(key) || other[key] != value) keys += (keys.empty() ? "" : ", ") + key;
       }
-      problems.push_back(shards[i] + ": a different campaign from " + shards[0] + " (manifests differ in: " + keys + ")");
+      problems.push_back(shards[i] + ": a different campaign from " + shards[0] + " (manifests differ in: " + keys +
+                         ")");
       for (const std::string& change : ChangedInputs(reference.value("inputs", nlohmann::json::array()),
                                                      InputsFromJson(other.value("inputs", nlohmann::json::array())))) {
         problems.push_back(shards[i] + ": " + change + " (its run read a different file from " + shards[0] + "'s)");
@@ -57,7 +58,8 @@ MergeSummary MergeShards(const std::vector<std::string>& shards, const std::stri
   // Where each (variant, flight) is: exactly one shard must hold it.
   const int flights = stores[0].flights_per_variant();
   std::vector<std::string> missing, duplicated;
-  std::vector<std::vector<int>> owner(stores[0].variants().size(), std::vector<int>(static_cast<std::size_t>(flights), -1));
+  std::vector<std::vector<int>> owner(stores[0].variants().size(),
+                                      std::vector<int>(static_cast<std::size_t>(flights), -1));
   for (std::size_t v = 0; v < stores[0].variants().size(); ++v) {
     const std::string& variant = stores[0].variants()[v];
     for (int flight = 0; flight < flights; ++flight) {

@@ -14,15 +14,15 @@
 
 #include "campaigns/atomic_file.h"
 #include "campaigns/directory_lock.h"
-#include "sim/flight_deadline.h"
-#include "sim/flight_simulation.h"
 #include "campaigns/input_files.h"
 #include "campaigns/progress_reporter.h"
 #include "campaigns/record_store.h"
-#include "sim/world_extent.h"
 #include "campaigns/version.h"
 #include "results/flight_outcome.h"
 #include "results/json_input.h"
+#include "sim/flight_deadline.h"
+#include "sim/flight_simulation.h"
+#include "sim/world_extent.h"
 
 namespace ridgeline::campaigns {
 namespace fs = std::filesystem;
@@ -268,7 +268,8 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
           std::vector<std::string> changed = ChangedInputs(old_manifest["inputs"], spec.inputs);
           if (!changed.empty()) {
             for (std::string& message : changed) {
-              message = spec.source + ": " + message + "; cannot resume " + root.string() + " (use --force to start over)";
+              message =
+                  spec.source + ": " + message + "; cannot resume " + root.string() + " (use --force to start over)";
             }
             throw SpecError(changed);
           }
@@ -276,15 +277,18 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
         std::string differing;
         for (const auto& [key, value] : manifest.items()) {
           if (key == results::kManifestChecksumKey) continue;
-          if (!old_manifest.contains(key) || old_manifest[key] != value) differing += (differing.empty() ? "" : ", ") + key;
+          if (!old_manifest.contains(key) || old_manifest[key] != value)
+            differing += (differing.empty() ? "" : ", ") + key;
         }
-        throw std::runtime_error(root.string() + ": cannot resume: its manifest.json differs from this run's in: " +
-                                 differing + " (same spec, --flights, --variants and --shard, and the same build, "
+        throw std::runtime_error(root.string() +
+                                 ": cannot resume: its manifest.json differs from this run's in: " + differing +
+                                 " (same spec, --flights, --variants and --shard, and the same build, "
                                  "are required; use --force to start over)");
       }
     } else if (!IsEmptyApartFromLock(root)) {
       if (!options.force) {
-        throw std::runtime_error(root.string() + ": output directory is not empty (use --resume to continue the "
+        throw std::runtime_error(root.string() +
+                                 ": output directory is not empty (use --resume to continue the "
                                  "campaign in it or --force to start over)");
       }
       if (has_manifest) {
@@ -356,16 +360,15 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
 
   for (const VariantSpec* variant : variants) {
     fs::create_directories(root / "flights" / variant->name, error);
-    if (error) throw std::runtime_error((root / "flights" / variant->name).string() + ": cannot create: " + error.message());
+    if (error)
+      throw std::runtime_error((root / "flights" / variant->name).string() + ": cannot create: " + error.message());
     RemoveStaleTemporaries(root / "flights" / variant->name);
   }
 
   // Jobs: all variants of one flight next to each other, flights of this shard ascending.
   const std::size_t variant_count = variants.size();
   const std::size_t total = variant_count * static_cast<std::size_t>(shard_flights);
-  auto job_flight = [&](std::size_t job) {
-    return shard.index + static_cast<int>(job / variant_count) * shard.count;
-  };
+  auto job_flight = [&](std::size_t job) { return shard.index + static_cast<int>(job / variant_count) * shard.count; };
   // Resume: keep every record that exists and verifies; anything else is flown again.
   std::vector<unsigned char> stored(total, 0);
   long already = 0;

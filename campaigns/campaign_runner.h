@@ -4,10 +4,10 @@
 /// one sealed record per flight (campaigns/record_store.h).
 ///
 /// Output directory layout (docs/campaigns.md):
-///   manifest.json                  resolved spec, spec hash, input files' content hashes, seed, counts, version, git revision
-///   flights/<variant>/<index>.json one record per flight (index zero-padded to 6)
-///   summary.json                   per-variant aggregates, written once every flight is stored
-///   parameters.csv                 --dry-run only: every flight's drawn parameters
+///   manifest.json                  resolved spec, spec hash, input files' content hashes, seed, counts, version, git
+///   revision flights/<variant>/<index>.json one record per flight (index zero-padded to 6) summary.json per-variant
+///   aggregates, written once every flight is stored parameters.csv                 --dry-run only: every flight's
+///   drawn parameters
 /// Flight k of every variant uses the streams of (campaign seed, k), so
 /// variants fly the same dispersed scenarios and noise (common random
 /// numbers) and no file depends on the thread count, completion order,
@@ -32,34 +32,34 @@ struct ShardSpec {
 };
 
 struct RunOptions {
-  std::string output_directory;        ///< Created if missing.
-  int threads = 0;                     ///< Worker threads; 0 = all cores.
-  int flights = 0;                     ///< Flights per variant; 0 = the spec's count.
-  std::vector<std::string> variants;   ///< Variants to fly; empty = all.
-  bool force = false;                  ///< Start over in a directory that holds files.
-  bool resume = false;                 ///< Continue the campaign already in the directory.
-  bool dry_run = false;                ///< Write manifest.json and parameters.csv only; fly nothing.
-  ShardSpec shard;                     ///< Which flights this process flies.
-  int max_attempts = 3;                ///< Attempts at a transient fault before an infrastructure error is recorded.
+  std::string output_directory;           ///< Created if missing.
+  int threads = 0;                        ///< Worker threads; 0 = all cores.
+  int flights = 0;                        ///< Flights per variant; 0 = the spec's count.
+  std::vector<std::string> variants;      ///< Variants to fly; empty = all.
+  bool force = false;                     ///< Start over in a directory that holds files.
+  bool resume = false;                    ///< Continue the campaign already in the directory.
+  bool dry_run = false;                   ///< Write manifest.json and parameters.csv only; fly nothing.
+  ShardSpec shard;                        ///< Which flights this process flies.
+  int max_attempts = 3;                   ///< Attempts at a transient fault before an infrastructure error is recorded.
   double flight_wall_time_limit_s = 0.0;  ///< Per-attempt wall-clock limit [s]; 0 = none.
   const std::atomic<bool>* stop = nullptr;  ///< When set true, no new flight starts (Ctrl-C).
-  bool progress = false;               ///< Report progress on stderr (bar on a terminal, lines otherwise).
+  bool progress = false;                    ///< Report progress on stderr (bar on a terminal, lines otherwise).
 };
 
 struct CampaignRunSummary {
   int flights_per_variant = 0;
   int variants = 0;
-  int flights_flown = 0;     ///< Records written by this run.
-  int flights_resumed = 0;   ///< Records already present (--resume) and kept.
-  int crashed = 0;           ///< Over every stored record of this shard.
+  int flights_flown = 0;    ///< Records written by this run.
+  int flights_resumed = 0;  ///< Records already present (--resume) and kept.
+  int crashed = 0;          ///< Over every stored record of this shard.
   int diverged = 0;
-  int left_world = 0;        ///< Flights that left their world's flyable region.
+  int left_world = 0;  ///< Flights that left their world's flyable region.
   int infrastructure_errors = 0;
-  int invalid_parameter_sets = 0;  ///< --dry-run: (flight, variant) pairs whose drawn scenario is invalid.
-  int leaving_tracks = 0;          ///< --dry-run: (flight, variant) pairs whose planned track leaves the world.
+  int invalid_parameter_sets = 0;      ///< --dry-run: (flight, variant) pairs whose drawn scenario is invalid.
+  int leaving_tracks = 0;              ///< --dry-run: (flight, variant) pairs whose planned track leaves the world.
   std::string leaving_tracks_warning;  ///< --dry-run: their warning (sim::LeavingTracks::Warning); "" when none.
-  bool interrupted = false;  ///< Stopped by `stop`; summary.json not written.
-  nlohmann::json summary;    ///< Content of summary.json.
+  bool interrupted = false;            ///< Stopped by `stop`; summary.json not written.
+  nlohmann::json summary;              ///< Content of summary.json.
 };
 
 /// Runs the campaign.
@@ -100,7 +100,8 @@ class VariantSummaryAccumulator {
     void Add(double value);
     nlohmann::json ToJson() const;
   };
-  long flights_ = 0, completed_ = 0, crashed_ = 0, diverged_ = 0, left_world_ = 0, errors_ = 0, events_ = 0, unsettled_ = 0;
+  long flights_ = 0, completed_ = 0, crashed_ = 0, diverged_ = 0, left_world_ = 0, errors_ = 0, events_ = 0,
+       unsettled_ = 0;
   Range adjustment_all_, adjustment_up_, adjustment_down_, min_clearance_;
   std::map<std::string, long> divergence_reasons_;  ///< Diverged flights by reason (divergence_monitor.h).
 };

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <set>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "campaigns/spec_json.h"
@@ -16,15 +16,15 @@ namespace {
 /// "" or why `name` is no safe file name, for a message at a JSON path.
 std::string NameProblem(const std::string& name) {
   const std::string problem = results::UnsafeNameProblem(name);
-  return problem.empty() ? "" : "expected a name of 1-64 characters of [A-Za-z0-9_.-] (it names a directory), found " +
-                                    results::ShortenForMessage(nlohmann::json(name).dump(
-                                        -1, ' ', true, nlohmann::json::error_handler_t::replace)) +
-                                    ", which " + problem;
+  return problem.empty() ? ""
+                         : "expected a name of 1-64 characters of [A-Za-z0-9_.-] (it names a directory), found " +
+                               results::ShortenForMessage(
+                                   nlohmann::json(name).dump(-1, ' ', true, nlohmann::json::error_handler_t::replace)) +
+                               ", which " + problem;
 }
 
 /// Parses and validates a scenario object; problems go to `diagnostics` under `path`.
-sim::ScenarioSpec ParseScenario(const nlohmann::json& node, const std::string& path,
-                           SpecDiagnostics* diagnostics) {
+sim::ScenarioSpec ParseScenario(const nlohmann::json& node, const std::string& path, SpecDiagnostics* diagnostics) {
   sim::ScenarioSpec scenario;
   const std::size_t problems_before = diagnostics->messages().size();
   ReadJson(node, path, diagnostics, scenario);
@@ -74,7 +74,8 @@ void ReadInputFiles(const nlohmann::json& document, const std::string& base_dire
   }
   for (const VariantSpec& variant : spec->variants) {
     for (const auto& [dotted, value] : variant.overrides.items()) {
-      if (IsFileField(dotted) && value.is_string()) add(value.get<std::string>(), "/variants/" + variant.name + "/" + dotted);
+      if (IsFileField(dotted) && value.is_string())
+        add(value.get<std::string>(), "/variants/" + variant.name + "/" + dotted);
     }
   }
   const nlohmann::json* written = document.contains("dispersions") ? &document["dispersions"] : nullptr;
@@ -144,12 +145,13 @@ CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string
     diagnostics.Add("", "expected a JSON object, found " + DescribeJson(document));
     ThrowIfAny(diagnostics);
   }
-  static const std::set<std::string> kKnown = {"name", "seed", "flights", "scenario", "variants",
-                                                 "description", "dispersions", "gates", "correlations"};
+  static const std::set<std::string> kKnown = {"name",        "seed",        "flights", "scenario",    "variants",
+                                               "description", "dispersions", "gates",   "correlations"};
   for (const auto& [key, unused] : document.items()) {
     if (!kKnown.contains(key)) {
-      diagnostics.Add("/" + key, "unknown field (expected one of: correlations, description, dispersions, flights, gates, name, "
-                                     "scenario, seed, variants)");
+      diagnostics.Add("/" + key,
+                      "unknown field (expected one of: correlations, description, dispersions, flights, gates, name, "
+                      "scenario, seed, variants)");
     }
   }
   auto required = [&](const char* key) -> const nlohmann::json* {
@@ -175,13 +177,15 @@ CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string
     }
   }
   if (const auto* description = document.contains("description") ? &document["description"] : nullptr) {
-    if (!description->is_string()) diagnostics.Add("/description", "expected a string, found " + DescribeJson(*description));
+    if (!description->is_string())
+      diagnostics.Add("/description", "expected a string, found " + DescribeJson(*description));
   }
   // Gates are kept raw here and parsed and validated by results/gates.h.
   if (document.contains("gates")) spec.gates = document["gates"];
   const nlohmann::json* scenario_node = required("scenario");
   if (scenario_node == nullptr) ThrowIfAny(diagnostics);  // required() recorded the problem: this throws
-  // cppcheck-suppress nullPointerRedundantCheck ; ThrowIfAny above always throws for a null node (cppcheck cannot see it)
+  // cppcheck-suppress nullPointerRedundantCheck ; ThrowIfAny above always throws for a null node (cppcheck cannot see
+  // it)
   const sim::ScenarioSpec base = ParseScenario(*scenario_node, "/scenario", &diagnostics);
   ThrowIfAny(diagnostics);
   spec.scenario_json = ToJson(base);
@@ -222,8 +226,10 @@ CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string
     if (!NameProblem(variant_name).empty()) {
       std::string pointer = "/variants/";  // JSON-pointer escaped; control bytes shown as '?'
       for (const char c : variant_name) {
-        pointer += c == '~' ? std::string("~0") : c == '/' ? std::string("~1")
-                 : static_cast<unsigned char>(c) < 0x20 ? std::string("?") : std::string(1, c);
+        pointer += c == '~'                               ? std::string("~0")
+                   : c == '/'                             ? std::string("~1")
+                   : static_cast<unsigned char>(c) < 0x20 ? std::string("?")
+                                                          : std::string(1, c);
       }
       diagnostics.Add(pointer, NameProblem(variant_name));
       continue;
@@ -262,7 +268,8 @@ CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string
       }
       const nlohmann::json& current = variant.scenario_json[pointer];
       if (!SameJsonKind(current, value)) {
-        diagnostics.Add(override_path, "expected the type of " + DescribeJson(current) + ", found " + DescribeJson(value));
+        diagnostics.Add(override_path,
+                        "expected the type of " + DescribeJson(current) + ", found " + DescribeJson(value));
         applied = false;
         continue;
       }
@@ -299,7 +306,8 @@ FlightSetup PrepareFlight(const CampaignSpec& spec, const VariantSpec& variant, 
   }
   setup.scenario_json = variant.scenario_json;
   for (const auto& [dotted, value] : parameters.items()) setup.scenario_json[ToPointer(dotted)] = value;
-  SpecDiagnostics diagnostics(spec.source + " (variant \"" + variant.name + "\", flight " + std::to_string(index) + ")");
+  SpecDiagnostics diagnostics(spec.source + " (variant \"" + variant.name + "\", flight " + std::to_string(index) +
+                              ")");
   setup.scenario = ParseScenario(setup.scenario_json, "/scenario", &diagnostics);
   setup.problems = diagnostics.messages();
   return setup;

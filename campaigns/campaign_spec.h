@@ -16,33 +16,33 @@
 #include <string>
 #include <vector>
 
+#include "campaigns/campaign_limits.h"
 #include "campaigns/dispersion.h"
 #include "campaigns/input_files.h"
-#include "sim/scenario_spec.h"
-#include "campaigns/campaign_limits.h"
 #include "core/spec_limits.h"
+#include "sim/scenario_spec.h"
 
 namespace ridgeline::campaigns {
 
 /// One named variant, resolved.
 struct VariantSpec {
-  std::string name;             ///< Variant name (a safe file name: [A-Za-z0-9_.-]+).
-  nlohmann::json overrides;     ///< The variant's dotted-path overrides as written.
-  nlohmann::json scenario_json; ///< Resolved scenario with the overrides applied.
-  sim::ScenarioSpec scenario;        ///< Parsed and validated scenario_json.
+  std::string name;              ///< Variant name (a safe file name: [A-Za-z0-9_.-]+).
+  nlohmann::json overrides;      ///< The variant's dotted-path overrides as written.
+  nlohmann::json scenario_json;  ///< Resolved scenario with the overrides applied.
+  sim::ScenarioSpec scenario;    ///< Parsed and validated scenario_json.
 };
 
 struct CampaignSpec {
-  std::string source;            ///< File the spec came from (for messages).
-  std::string name;              ///< Campaign name.
-  std::uint64_t seed = 0;        ///< Campaign seed: every random stream derives from it.
-  int flights = 0;               ///< Flights per variant, 1..kMaxFlights.
-  nlohmann::json scenario_json;  ///< Resolved base scenario (all defaults filled in).
-  std::vector<VariantSpec> variants;  ///< In name order.
-  std::vector<DispersionSpec> dispersions;  ///< In path order; drawn per flight.
+  std::string source;                          ///< File the spec came from (for messages).
+  std::string name;                            ///< Campaign name.
+  std::uint64_t seed = 0;                      ///< Campaign seed: every random stream derives from it.
+  int flights = 0;                             ///< Flights per variant, 1..kMaxFlights.
+  nlohmann::json scenario_json;                ///< Resolved base scenario (all defaults filled in).
+  std::vector<VariantSpec> variants;           ///< In name order.
+  std::vector<DispersionSpec> dispersions;     ///< In path order; drawn per flight.
   std::vector<CorrelationGroup> correlations;  ///< Jointly drawn groups of dispersions (optional).
-  nlohmann::json gates;          ///< "gates" as written (null if absent); read by the results code.
-  std::vector<InputFile> inputs; ///< Every file the spec names, read and hashed (campaigns/input_files.h).
+  nlohmann::json gates;                        ///< "gates" as written (null if absent); read by the results code.
+  std::vector<InputFile> inputs;  ///< Every file the spec names, read and hashed (campaigns/input_files.h).
 
   static constexpr int kMaxFlights = limits::kMaxFlights;  ///< campaigns/campaign_limits.h
 
@@ -55,9 +55,9 @@ struct CampaignSpec {
 /// What one flight of one variant flies.
 struct FlightSetup {
   nlohmann::json parameters = nlohmann::json::object();  ///< Drawn value per dispersion path.
-  nlohmann::json scenario_json;  ///< The variant's scenario with the drawn values applied.
-  sim::ScenarioSpec scenario;         ///< Parsed scenario_json (valid only if `problems` is empty).
-  std::vector<std::string> problems;  ///< Why the drawn scenario is invalid (empty = valid).
+  nlohmann::json scenario_json;                          ///< The variant's scenario with the drawn values applied.
+  sim::ScenarioSpec scenario;                            ///< Parsed scenario_json (valid only if `problems` is empty).
+  std::vector<std::string> problems;                     ///< Why the drawn scenario is invalid (empty = valid).
 };
 
 /// Draws every dispersion of flight `index` (the same for every variant).

@@ -14,8 +14,8 @@
 
 #include "campaigns/campaign_limits.h"
 #include "campaigns/spec_json.h"
-#include "results/json_input.h"
 #include "core/random_stream.h"
+#include "results/json_input.h"
 
 namespace ridgeline::campaigns {
 namespace {
@@ -82,7 +82,8 @@ std::vector<nlohmann::json> ReadCsvColumn(const std::string& path, const std::st
     if (header[i] == column) index = i;
   }
   if (index == header.size()) {
-    diagnostics->Add(json_path + "/column", path + ": no column \"" + column + "\" in the header \"" + results::ShortenForMessage(line) + "\"");
+    diagnostics->Add(json_path + "/column", path + ": no column \"" + column + "\" in the header \"" +
+                                                results::ShortenForMessage(line) + "\"");
     return {};
   }
   std::vector<nlohmann::json> values;
@@ -95,9 +96,9 @@ std::vector<nlohmann::json> ReadCsvColumn(const std::string& path, const std::st
     const std::string cell = index < cells.size() ? cells[index] : "";
     const auto result = std::from_chars(cell.data(), cell.data() + cell.size(), value);
     if (cell.empty() || result.ec != std::errc() || result.ptr != cell.data() + cell.size() || !std::isfinite(value)) {
-      diagnostics->Add(json_path + "/column",
-                       path + ":" + std::to_string(line_number) + ": expected a number in column \"" + column +
-                           "\", found \"" + results::ShortenForMessage(cell) + "\"");
+      diagnostics->Add(json_path + "/column", path + ":" + std::to_string(line_number) +
+                                                  ": expected a number in column \"" + column + "\", found \"" +
+                                                  results::ShortenForMessage(cell) + "\"");
       return {};
     }
     values.emplace_back(value);
@@ -128,7 +129,8 @@ std::vector<DispersionSpec> ParseDispersions(const nlohmann::json& node, const n
                                              const std::string& base_directory, SpecDiagnostics* diagnostics) {
   std::vector<DispersionSpec> dispersions;
   if (!node.is_object()) {
-    diagnostics->Add("/dispersions", "expected an object of \"dotted.path\": {\"kind\": ...}, found " + DescribeJson(node));
+    diagnostics->Add("/dispersions",
+                     "expected an object of \"dotted.path\": {\"kind\": ...}, found " + DescribeJson(node));
     return dispersions;
   }
   for (const auto& item : node.items()) {
@@ -155,9 +157,11 @@ std::vector<DispersionSpec> ParseDispersions(const nlohmann::json& node, const n
       diagnostics->Add(path, "expected an object {\"kind\": ...}, found " + DescribeJson(body));
       continue;
     }
-    if (!body.contains("kind") || !body["kind"].is_string() || !KeysByKind().contains(body["kind"].get<std::string>())) {
-      diagnostics->Add(path + "/kind", "expected one of " + KindList() + ", found " +
-                                           (body.contains("kind") ? DescribeJson(body["kind"]) : std::string("nothing")));
+    if (!body.contains("kind") || !body["kind"].is_string() ||
+        !KeysByKind().contains(body["kind"].get<std::string>())) {
+      diagnostics->Add(path + "/kind",
+                       "expected one of " + KindList() + ", found " +
+                           (body.contains("kind") ? DescribeJson(body["kind"]) : std::string("nothing")));
       continue;
     }
     DispersionSpec dispersion;
@@ -168,7 +172,8 @@ std::vector<DispersionSpec> ParseDispersions(const nlohmann::json& node, const n
       if (key != "kind" && !keys.contains(key)) {
         std::string expected = "kind";
         for (const std::string& name : keys) expected += ", " + name;
-        diagnostics->Add(path + "/" + key, "unknown field for kind " + dispersion.kind + " (expected one of: " + expected + ")");
+        diagnostics->Add(path + "/" + key,
+                         "unknown field for kind " + dispersion.kind + " (expected one of: " + expected + ")");
       }
     }
     auto number = [&](const char* key, double* value) {
@@ -181,8 +186,8 @@ std::vector<DispersionSpec> ParseDispersions(const nlohmann::json& node, const n
     };
     const bool numeric_kind = dispersion.kind != "choice";
     if (numeric_kind && !target.is_number()) {
-      diagnostics->Add(path, "kind " + dispersion.kind + " needs a numeric scenario field, found " + DescribeJson(target) +
-                                 " at /scenario" + pointer.to_string());
+      diagnostics->Add(path, "kind " + dispersion.kind + " needs a numeric scenario field, found " +
+                                 DescribeJson(target) + " at /scenario" + pointer.to_string());
       continue;
     }
     const bool integer_target = target.is_number_integer();
@@ -216,7 +221,8 @@ std::vector<DispersionSpec> ParseDispersions(const nlohmann::json& node, const n
       number("standard_deviation", &dispersion.standard_deviation);
       if (body.contains("standard_deviation") && body["standard_deviation"].is_number() &&
           !(dispersion.standard_deviation >= 0.0)) {
-        diagnostics->Add(path + "/standard_deviation", "expected >= 0, found " + DescribeJson(body["standard_deviation"]));
+        diagnostics->Add(path + "/standard_deviation",
+                         "expected >= 0, found " + DescribeJson(body["standard_deviation"]));
       }
       if (dispersion.kind == "truncated_normal" && diagnostics->messages().size() == problems_before &&
           dispersion.standard_deviation > 0.0) {
@@ -231,8 +237,9 @@ std::vector<DispersionSpec> ParseDispersions(const nlohmann::json& node, const n
     }
     if (dispersion.kind == "choice") {
       if (!body.contains("values") || !body["values"].is_array() || body["values"].empty()) {
-        diagnostics->Add(path + "/values", "expected a non-empty array of candidate values, found " +
-                                               (body.contains("values") ? DescribeJson(body["values"]) : std::string("nothing")));
+        diagnostics->Add(path + "/values",
+                         "expected a non-empty array of candidate values, found " +
+                             (body.contains("values") ? DescribeJson(body["values"]) : std::string("nothing")));
         continue;
       }
       if (static_cast<long long>(body["values"].size()) > limits::kMaxDispersionValues) {
@@ -244,9 +251,9 @@ std::vector<DispersionSpec> ParseDispersions(const nlohmann::json& node, const n
       for (std::size_t i = 0; i < body["values"].size(); ++i) {
         const nlohmann::json& value = body["values"][i];
         if (!SameKind(value, target) || (integer_target && !value.is_number_integer())) {
-          diagnostics->Add(path + "/values/" + std::to_string(i),
-                           "expected the type of " + DescribeJson(target) + " at /scenario" + pointer.to_string() +
-                               ", found " + DescribeJson(value));
+          diagnostics->Add(path + "/values/" + std::to_string(i), "expected the type of " + DescribeJson(target) +
+                                                                      " at /scenario" + pointer.to_string() +
+                                                                      ", found " + DescribeJson(value));
         }
         dispersion.values.push_back(value);
       }
@@ -282,7 +289,8 @@ std::vector<DispersionSpec> ParseDispersions(const nlohmann::json& node, const n
       if (body.contains("values")) {
         // Resolved form (a manifest): rows inlined.
         if (!body["values"].is_array() || body["values"].empty()) {
-          diagnostics->Add(path + "/values", "expected a non-empty array of numbers, found " + DescribeJson(body["values"]));
+          diagnostics->Add(path + "/values",
+                           "expected a non-empty array of numbers, found " + DescribeJson(body["values"]));
         } else {
           for (const nlohmann::json& value : body["values"]) dispersion.values.push_back(value);
         }
@@ -297,8 +305,8 @@ std::vector<DispersionSpec> ParseDispersions(const nlohmann::json& node, const n
         for (const nlohmann::json& value : dispersion.values) {
           const double number_value = value.get<double>();
           if (std::floor(number_value) != number_value) {
-            diagnostics->Add(path, "the integer field /scenario" + pointer.to_string() + " needs integer values, found " +
-                                       DescribeJson(value));
+            diagnostics->Add(path, "the integer field /scenario" + pointer.to_string() +
+                                       " needs integer values, found " + DescribeJson(value));
             break;
           }
         }
@@ -388,12 +396,12 @@ nlohmann::json DrawDispersion(const DispersionSpec& dispersion, std::uint64_t ca
 }
 
 double InverseNormalCdf(double p) {
-  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
-                                 1.383577518672690e+02, -3.066479806614716e+01, 2.506628277459239e+00};
+  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,  -2.759285104469687e+02,
+                                 1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
   static constexpr double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
                                  6.680131188771972e+01, -1.328068155288572e+01};
   static constexpr double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
-                                 -2.549732539343734e+00, 4.374664141464968e+00, 2.938163982698783e+00};
+                                 -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
   static constexpr double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
                                  3.754408661907416e+00};
   if (!(p > 0.0)) return -std::numeric_limits<double>::infinity();
@@ -429,7 +437,8 @@ nlohmann::json DispersionQuantile(const DispersionSpec& dispersion, double u, do
     auto phi = [](double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); };
     const double p_low = phi((dispersion.low - dispersion.mean) / dispersion.standard_deviation);
     const double p_high = phi((dispersion.high - dispersion.mean) / dispersion.standard_deviation);
-    const double value = dispersion.mean + dispersion.standard_deviation * InverseNormalCdf(p_low + u * (p_high - p_low));
+    const double value =
+        dispersion.mean + dispersion.standard_deviation * InverseNormalCdf(p_low + u * (p_high - p_low));
     return std::clamp(value, dispersion.low, dispersion.high);
   }
   if (kind == "log_uniform") {
@@ -468,7 +477,8 @@ std::vector<CorrelationGroup> ParseCorrelations(const nlohmann::json& node,
                                                 SpecDiagnostics* diagnostics) {
   std::vector<CorrelationGroup> groups;
   if (!node.is_array()) {
-    diagnostics->Add("/correlations", "expected an array of {\"paths\": [...], \"matrix\": [[...]]}, found " + DescribeJson(node));
+    diagnostics->Add("/correlations",
+                     "expected an array of {\"paths\": [...], \"matrix\": [[...]]}, found " + DescribeJson(node));
     return groups;
   }
   std::set<std::string> used;
@@ -481,7 +491,8 @@ std::vector<CorrelationGroup> ParseCorrelations(const nlohmann::json& node,
       continue;
     }
     for (const auto& [key, unused] : item.items()) {
-      if (key != "paths" && key != "matrix") diagnostics->Add(path + "/" + key, "unknown field (expected one of: matrix, paths)");
+      if (key != "paths" && key != "matrix")
+        diagnostics->Add(path + "/" + key, "unknown field (expected one of: matrix, paths)");
     }
     CorrelationGroup group;
     if (!item.contains("paths")) {
@@ -500,7 +511,8 @@ std::vector<CorrelationGroup> ParseCorrelations(const nlohmann::json& node,
       } else if (found->kind == "csv" && found->pick != "random") {
         diagnostics->Add(member_path, "a csv dispersion with pick \"flight\" is not random and cannot be correlated");
       }
-      if (!used.insert(group.paths[i]).second) diagnostics->Add(member_path, "\"" + group.paths[i] + "\" is already in a correlation group");
+      if (!used.insert(group.paths[i]).second)
+        diagnostics->Add(member_path, "\"" + group.paths[i] + "\" is already in a correlation group");
     }
     if (!item.contains("matrix")) {
       diagnostics->Add(path + "/matrix", "missing required field");
@@ -512,7 +524,8 @@ std::vector<CorrelationGroup> ParseCorrelations(const nlohmann::json& node,
     bool shape_ok = group.correlation.size() == n;
     for (const auto& row : group.correlation) shape_ok = shape_ok && row.size() == n;
     if (!shape_ok) {
-      diagnostics->Add(path + "/matrix", "expected a " + std::to_string(n) + " x " + std::to_string(n) + " matrix (one row per path)");
+      diagnostics->Add(path + "/matrix",
+                       "expected a " + std::to_string(n) + " x " + std::to_string(n) + " matrix (one row per path)");
       continue;
     }
     Eigen::MatrixXd matrix(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
@@ -521,7 +534,8 @@ std::vector<CorrelationGroup> ParseCorrelations(const nlohmann::json& node,
         const double value = group.correlation[i][j];
         matrix(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = value;
         if (i == j && value != 1.0) {
-          diagnostics->Add(path + "/matrix/" + std::to_string(i) + "/" + std::to_string(j), "expected 1 on the diagonal, found " + FormatValue(value));
+          diagnostics->Add(path + "/matrix/" + std::to_string(i) + "/" + std::to_string(j),
+                           "expected 1 on the diagonal, found " + FormatValue(value));
         }
         if (value != group.correlation[j][i] || !(std::fabs(value) <= 1.0)) {
           diagnostics->Add(path + "/matrix/" + std::to_string(i) + "/" + std::to_string(j),
@@ -538,7 +552,8 @@ std::vector<CorrelationGroup> ParseCorrelations(const nlohmann::json& node,
     const Eigen::MatrixXd lower = llt.matrixL();
     group.cholesky.assign(n, std::vector<double>(n, 0.0));
     for (std::size_t i = 0; i < n; ++i) {
-      for (std::size_t j = 0; j <= i; ++j) group.cholesky[i][j] = lower(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+      for (std::size_t j = 0; j <= i; ++j)
+        group.cholesky[i][j] = lower(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
     }
     groups.push_back(std::move(group));
   }

@@ -32,7 +32,7 @@ struct DispersionSpec {
   double low = 0.0;   ///< Lower bound (uniform, truncated_normal, log_uniform, integer_uniform) [field unit].
   double high = 0.0;  ///< Upper bound, inclusive for integer_uniform [field unit].
   double mean = 0.0;  ///< Mean (normal, truncated_normal) [field unit].
-  double standard_deviation = 0.0;   ///< Standard deviation (normal, truncated_normal) [field unit].
+  double standard_deviation = 0.0;     ///< Standard deviation (normal, truncated_normal) [field unit].
   std::vector<nlohmann::json> values;  ///< Candidates (choice) or the column's rows (csv).
   std::vector<double> weights;         ///< Relative weights of `values` (choice); empty = equal.
   std::string file;                    ///< CSV file as written in the spec (csv).
@@ -47,7 +47,7 @@ struct DispersionSpec {
 /// keep their marginal laws; their normal scores have correlation matrix
 /// `correlation`. Members do not use their own streams.
 struct CorrelationGroup {
-  std::vector<std::string> paths;               ///< Member dispersion paths, as written.
+  std::vector<std::string> paths;                ///< Member dispersion paths, as written.
   std::vector<std::vector<double>> correlation;  ///< Symmetric positive-definite, unit diagonal.
   std::vector<std::vector<double>> cholesky;     ///< Lower-triangular L of `correlation`.
 };

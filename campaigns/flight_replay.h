@@ -12,10 +12,10 @@
 namespace ridgeline::campaigns {
 
 struct ReplayResult {
-  nlohmann::json recorded;              ///< The stored record (verified).
-  nlohmann::json replayed;              ///< The record of the re-flown flight (sealed).
-  bool identical = false;               ///< replayed == recorded, every byte of the file text.
-  std::vector<std::string> differences; ///< JSON pointers where they differ.
+  nlohmann::json recorded;               ///< The stored record (verified).
+  nlohmann::json replayed;               ///< The record of the re-flown flight (sealed).
+  bool identical = false;                ///< replayed == recorded, every byte of the file text.
+  std::vector<std::string> differences;  ///< JSON pointers where they differ.
 };
 
 /// Re-flies flight `flight` of `variant` from `directory`'s manifest (the

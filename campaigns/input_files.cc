@@ -61,7 +61,8 @@ InputFile ReadInputFile(const std::string& path, const std::string& json_path, S
 
 void CheckWorldFiles(const world::WorldSpec& world, const std::string& json_prefix, SpecDiagnostics* diagnostics) {
   const std::pair<const std::string world::TerrainSpec::*, const char*> kFiles[] = {
-      {&world::TerrainSpec::dem_file, "/terrain/dem_file"}, {&world::TerrainSpec::octomap_file, "/terrain/octomap_file"}};
+      {&world::TerrainSpec::dem_file, "/terrain/dem_file"},
+      {&world::TerrainSpec::octomap_file, "/terrain/octomap_file"}};
   for (const auto& [member, field] : kFiles) {
     if ((world.terrain.*member).empty()) continue;
     // The file's layer alone on the world's corridor: its problems are its own.
@@ -141,14 +142,17 @@ std::vector<InputFile> InputsFromJson(const nlohmann::json& inputs) {
     file.json_path = entry["path"].get<std::string>();
     file.path = entry["file"].get<std::string>();
     file.content_hash = entry["content_hash"].get<std::string>();
-    if (entry.contains("bytes") && entry["bytes"].is_number_unsigned()) file.bytes = entry["bytes"].get<std::uintmax_t>();
+    if (entry.contains("bytes") && entry["bytes"].is_number_unsigned())
+      file.bytes = entry["bytes"].get<std::uintmax_t>();
     files.push_back(std::move(file));
   }
   return files;
 }
 
-void RefuseChangedInputs(const nlohmann::json& manifest, const std::vector<InputFile>& current, const std::string& source) {
-  const nlohmann::json recorded = manifest.is_object() && manifest.contains("inputs") ? manifest["inputs"] : nlohmann::json::array();
+void RefuseChangedInputs(const nlohmann::json& manifest, const std::vector<InputFile>& current,
+                         const std::string& source) {
+  const nlohmann::json recorded =
+      manifest.is_object() && manifest.contains("inputs") ? manifest["inputs"] : nlohmann::json::array();
   std::vector<std::string> changed = ChangedInputs(recorded, current);
   if (changed.empty()) return;
   for (std::string& message : changed) message = source + ": " + message;
@@ -159,7 +163,8 @@ std::string WorldHash(const nlohmann::json& world_json, const std::vector<InputF
   nlohmann::json hashed = world_json;
   for (const std::string& field : ScenarioFileFields()) {
     const nlohmann::json::json_pointer pointer(field.substr(std::string("/world").size()));
-    if (!hashed.contains(pointer) || !hashed[pointer].is_string() || hashed[pointer].get<std::string>().empty()) continue;
+    if (!hashed.contains(pointer) || !hashed[pointer].is_string() || hashed[pointer].get<std::string>().empty())
+      continue;
     const std::string file = hashed[pointer].get<std::string>();
     for (const InputFile& input : inputs) {
       if (input.path == file) {

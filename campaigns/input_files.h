@@ -58,7 +58,8 @@ std::vector<InputFile> InputsFromJson(const nlohmann::json& inputs);
 
 /// @throws SpecError listing ChangedInputs(manifest["inputs"], current), each
 /// naming `source`, when any input changed since the run of `manifest`.
-void RefuseChangedInputs(const nlohmann::json& manifest, const std::vector<InputFile>& current, const std::string& source);
+void RefuseChangedInputs(const nlohmann::json& manifest, const std::vector<InputFile>& current,
+                         const std::string& source);
 
 /// Content hash of a flown world: results::ContentHash of `world_json` with
 /// each named file replaced by its content hash from `inputs`, so it changes

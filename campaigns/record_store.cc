@@ -1,17 +1,16 @@
 #include "campaigns/record_store.h"
 
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <limits>
-#include <utility>
 #include <sstream>
+#include <utility>
 
 #include "results/json_input.h"
 #include "results/safe_name.h"
 
 namespace ridgeline::campaigns {
-
 
 std::filesystem::path RecordRelativePath(const std::string& variant, int flight) {
   char name[32];
@@ -19,7 +18,9 @@ std::filesystem::path RecordRelativePath(const std::string& variant, int flight)
   return std::filesystem::path("flights") / variant / name;
 }
 
-nlohmann::json SealRecord(nlohmann::json record) { return results::Seal(std::move(record), results::kRecordChecksumKey); }
+nlohmann::json SealRecord(nlohmann::json record) {
+  return results::Seal(std::move(record), results::kRecordChecksumKey);
+}
 
 nlohmann::json SealManifest(nlohmann::json manifest) {
   return results::Seal(std::move(manifest), results::kManifestChecksumKey);
@@ -80,7 +81,8 @@ RecordStore::RecordStore(std::filesystem::path directory) : directory_(std::move
     for (const nlohmann::json& name : manifest_.at("variants")) {
       variants_.push_back(name.get<std::string>());
       const std::string problem = results::UnsafeNameProblem(variants_.back());
-      if (!problem.empty()) throw RecordError(path.string() + ": /variants: variant name " + results::EchoJson(name) + " " + problem);
+      if (!problem.empty())
+        throw RecordError(path.string() + ": /variants: variant name " + results::EchoJson(name) + " " + problem);
     }
     flights_per_variant_ = ManifestInt(manifest_.at("flights_per_variant"), path.string(), "/flights_per_variant");
     if (manifest_.contains("shard")) {

@@ -45,11 +45,13 @@ ShardSpec SelectShard(const std::optional<std::string>& shard_option, int shard_
   }
   for (const char* name : {"JOB_COMPLETION_INDEX", "AWS_BATCH_JOB_ARRAY_INDEX"}) {
     if (const auto index = environment(name)) {
-      if (shard_count < 1) throw std::invalid_argument(std::string(name) + " is set: give the shard count with --shard-count N");
+      if (shard_count < 1)
+        throw std::invalid_argument(std::string(name) + " is set: give the shard count with --shard-count N");
       return Checked(ParseCount(*index, name), shard_count, name);
     }
   }
-  if (shard_count > 1) throw std::invalid_argument("--shard-count needs --shard or a scheduler index in the environment");
+  if (shard_count > 1)
+    throw std::invalid_argument("--shard-count needs --shard or a scheduler index in the environment");
   return ShardSpec{};
 }
 

@@ -44,12 +44,18 @@ bool ContainsPath(const nlohmann::json& document, const nlohmann::json::json_poi
 std::string DescribeJson(const nlohmann::json& value) {
   const std::string text = results::EchoJson(value, 40);
   switch (value.type()) {
-    case nlohmann::json::value_t::null: return "null";
-    case nlohmann::json::value_t::boolean: return "boolean " + text;
-    case nlohmann::json::value_t::string: return "string " + text;
-    case nlohmann::json::value_t::array: return "array " + text;
-    case nlohmann::json::value_t::object: return "object " + text;
-    default: return "number " + text;
+    case nlohmann::json::value_t::null:
+      return "null";
+    case nlohmann::json::value_t::boolean:
+      return "boolean " + text;
+    case nlohmann::json::value_t::string:
+      return "string " + text;
+    case nlohmann::json::value_t::array:
+      return "array " + text;
+    case nlohmann::json::value_t::object:
+      return "object " + text;
+    default:
+      return "number " + text;
   }
 }
 
@@ -80,8 +86,7 @@ void ReadJson(const nlohmann::json& node, const std::string& path, SpecDiagnosti
   value = node.get<int>();
 }
 
-void ReadJson(const nlohmann::json& node, const std::string& path, SpecDiagnostics* diagnostics,
-              std::uint64_t& value) {
+void ReadJson(const nlohmann::json& node, const std::string& path, SpecDiagnostics* diagnostics, std::uint64_t& value) {
   if (!node.is_number_unsigned()) {
     diagnostics->Add(path, "expected a non-negative integer, found " + DescribeJson(node));
     return;
@@ -97,8 +102,7 @@ void ReadJson(const nlohmann::json& node, const std::string& path, SpecDiagnosti
   value = node.get<bool>();
 }
 
-void ReadJson(const nlohmann::json& node, const std::string& path, SpecDiagnostics* diagnostics,
-              std::string& value) {
+void ReadJson(const nlohmann::json& node, const std::string& path, SpecDiagnostics* diagnostics, std::string& value) {
   if (!node.is_string()) {
     diagnostics->Add(path, "expected a string, found " + DescribeJson(node));
     return;
@@ -114,7 +118,8 @@ void ReadVector(const nlohmann::json& node, const std::string& path, SpecDiagnos
     diagnostics->Add(path, "expected an array of " + std::to_string(N) + " numbers, found " + DescribeJson(node));
     return;
   }
-  for (int i = 0; i < N; ++i) ReadJson(node[static_cast<std::size_t>(i)], path + "/" + std::to_string(i), diagnostics, value[i]);
+  for (int i = 0; i < N; ++i)
+    ReadJson(node[static_cast<std::size_t>(i)], path + "/" + std::to_string(i), diagnostics, value[i]);
 }
 }  // namespace
 
@@ -134,8 +139,6 @@ nlohmann::json ToJson(std::uint64_t value) { return value; }
 nlohmann::json ToJson(bool value) { return value; }
 nlohmann::json ToJson(const std::string& value) { return value; }
 nlohmann::json ToJson(const Eigen::Vector2d& value) { return nlohmann::json::array({value.x(), value.y()}); }
-nlohmann::json ToJson(const Eigen::Vector3d& value) {
-  return nlohmann::json::array({value.x(), value.y(), value.z()});
-}
+nlohmann::json ToJson(const Eigen::Vector3d& value) { return nlohmann::json::array({value.x(), value.y(), value.z()}); }
 
 }  // namespace ridgeline::campaigns

@@ -63,21 +63,24 @@ bool ContainsPath(const nlohmann::json& document, const nlohmann::json::json_poi
 class JsonFieldReader;
 
 template <class T>
-concept Visitable = requires(T& value, JsonFieldReader& reader) { value.VisitFields(reader); };
+concept Visitable = requires(T& value, JsonFieldReader& reader) {
+  value.VisitFields(reader);
+};
 
 void ReadJson(const nlohmann::json& node, const std::string& path, SpecDiagnostics* diagnostics, double& value);
 void ReadJson(const nlohmann::json& node, const std::string& path, SpecDiagnostics* diagnostics, int& value);
 void ReadJson(const nlohmann::json& node, const std::string& path, SpecDiagnostics* diagnostics, std::uint64_t& value);
 void ReadJson(const nlohmann::json& node, const std::string& path, SpecDiagnostics* diagnostics, bool& value);
 void ReadJson(const nlohmann::json& node, const std::string& path, SpecDiagnostics* diagnostics, std::string& value);
-void ReadJson(const nlohmann::json& node, const std::string& path, SpecDiagnostics* diagnostics, Eigen::Vector2d& value);
-void ReadJson(const nlohmann::json& node, const std::string& path, SpecDiagnostics* diagnostics, Eigen::Vector3d& value);
+void ReadJson(const nlohmann::json& node, const std::string& path, SpecDiagnostics* diagnostics,
+              Eigen::Vector2d& value);
+void ReadJson(const nlohmann::json& node, const std::string& path, SpecDiagnostics* diagnostics,
+              Eigen::Vector3d& value);
 template <std::size_t N>
 void ReadJson(const nlohmann::json& node, const std::string& path, SpecDiagnostics* diagnostics,
               std::array<double, N>& value);
 template <class T>
-void ReadJson(const nlohmann::json& node, const std::string& path, SpecDiagnostics* diagnostics,
-              std::vector<T>& value);
+void ReadJson(const nlohmann::json& node, const std::string& path, SpecDiagnostics* diagnostics, std::vector<T>& value);
 template <Visitable T>
 void ReadJson(const nlohmann::json& node, const std::string& path, SpecDiagnostics* diagnostics, T& value);
 
@@ -88,9 +91,13 @@ class JsonFieldReader {
       : object_(object), path_(std::move(path)), diagnostics_(diagnostics) {}
 
   template <class T>
-  void Required(const char* key, T& value) { Field(key, value, true); }
+  void Required(const char* key, T& value) {
+    Field(key, value, true);
+  }
   template <class T>
-  void Optional(const char* key, T& value) { Field(key, value, false); }
+  void Optional(const char* key, T& value) {
+    Field(key, value, false);
+  }
 
   /// Reports every key of the object that no Required/Optional call named.
   void ReportUnknownKeys();
@@ -168,9 +175,13 @@ class JsonFieldWriter {
  public:
   explicit JsonFieldWriter(nlohmann::json* object) : object_(object) {}
   template <class T>
-  void Required(const char* key, T& value) { (*object_)[key] = ToJson(value); }
+  void Required(const char* key, T& value) {
+    (*object_)[key] = ToJson(value);
+  }
   template <class T>
-  void Optional(const char* key, T& value) { (*object_)[key] = ToJson(value); }
+  void Optional(const char* key, T& value) {
+    (*object_)[key] = ToJson(value);
+  }
 
  private:
   nlohmann::json* object_;

@@ -17,10 +17,10 @@
 
 #include "campaigns/campaign_runner.h"
 #include "campaigns/campaign_spec.h"
+#include "campaigns/record_store.h"
 #include "cli/command_line.h"
 #include "cli/commands.h"
 #include "sim/flight_simulation.h"
-#include "campaigns/record_store.h"
 #include "vehicle/quadrotor_dynamics.h"
 
 #ifndef RIDGELINE_BENCH_SPEC
@@ -85,10 +85,9 @@ constexpr OptionSpec kBenchOptions[] = {
 
 }  // namespace
 
-const CommandSpec kBenchSpec{
-    "bench", "[options]",
-    "Whole-flight and 1- and 2-thread campaign throughput (docs/performance.md).",
-    kBenchOptions, "ridgeline bench --smoke"};
+const CommandSpec kBenchSpec{"bench", "[options]",
+                             "Whole-flight and 1- and 2-thread campaign throughput (docs/performance.md).",
+                             kBenchOptions, "ridgeline bench --smoke"};
 
 int BenchCommand(const std::vector<std::string>& arguments) {
   const CommandLine line(arguments, kBenchSpec);
@@ -98,7 +97,8 @@ int BenchCommand(const std::vector<std::string>& arguments) {
   const int flights = static_cast<int>(line.Integer("flights", smoke ? 1 : 5, 1, 1000));
   const int campaign_flights = static_cast<int>(line.Integer("campaign-flights", smoke ? 2 : 100, 1, 10000000));
   const campaigns::CampaignSpec spec = campaigns::LoadCampaignSpec(spec_path);
-  const campaigns::VariantSpec* variant = line.Value("variant") ? spec.FindVariant(*line.Value("variant")) : &spec.variants[0];
+  const campaigns::VariantSpec* variant =
+      line.Value("variant") ? spec.FindVariant(*line.Value("variant")) : &spec.variants[0];
   if (variant == nullptr) throw UsageError("unknown variant \"" + *line.Value("variant") + "\"");
 
   nlohmann::json report;
@@ -200,9 +200,9 @@ int BenchCommand(const std::vector<std::string>& arguments) {
       std::cout << "campaign, " << key << ": " << c["flights"].get<int>() << " flights in " << c["wall_s"].get<double>()
                 << " s (" << c["seconds_per_10000_flights"].get<double>() << " s per 10,000 flights)\n";
     }
-    std::cout << "2 threads / 1 thread: " << campaign["speedup_2_over_1"].get<double>() << "x; records identical: "
-              << (campaign["records_identical"].get<bool>() ? "yes" : "NO") << "; peak memory "
-              << campaign["peak_resident_mib"].get<double>() << " MiB\n";
+    std::cout << "2 threads / 1 thread: " << campaign["speedup_2_over_1"].get<double>()
+              << "x; records identical: " << (campaign["records_identical"].get<bool>() ? "yes" : "NO")
+              << "; peak memory " << campaign["peak_resident_mib"].get<double>() << " MiB\n";
   }
   return campaign["records_identical"].get<bool>() ? 0 : kExitInternal;
 }

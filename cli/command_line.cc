@@ -56,10 +56,12 @@ CommandLine::CommandLine(const std::vector<std::string>& arguments, const Comman
       name.resize(equals);
     }
     const OptionSpec* option = FindOption(spec, name);
-    if (option == nullptr) throw UsageError("unknown option --" + name + " (ridgeline " + spec.name + " --help lists them)");
+    if (option == nullptr)
+      throw UsageError("unknown option --" + name + " (ridgeline " + spec.name + " --help lists them)");
     if (values_.contains(name) || switches_.contains(name)) throw UsageError("option --" + name + " given twice");
     if (option->value == nullptr) {
-      if (inline_value) throw UsageError("option --" + name + " is a switch and takes no value (found \"" + argument + "\")");
+      if (inline_value)
+        throw UsageError("option --" + name + " is a switch and takes no value (found \"" + argument + "\")");
       switches_.insert(name);
       continue;
     }
@@ -69,14 +71,13 @@ CommandLine::CommandLine(const std::vector<std::string>& arguments, const Comman
       }
       inline_value = arguments[++i];
     }
-    if (inline_value->empty()) throw UsageError("option --" + name + " needs a value (--" + name + " " + option->value + ")");
+    if (inline_value->empty())
+      throw UsageError("option --" + name + " needs a value (--" + name + " " + option->value + ")");
     values_[name] = *inline_value;
   }
 }
 
-bool CommandLine::Has(const std::string& name) const {
-  return switches_.contains(name) || values_.contains(name);
-}
+bool CommandLine::Has(const std::string& name) const { return switches_.contains(name) || values_.contains(name); }
 
 std::optional<std::string> CommandLine::Value(const std::string& name) const {
   const auto found = values_.find(name);
@@ -84,15 +85,14 @@ std::optional<std::string> CommandLine::Value(const std::string& name) const {
   return found->second;
 }
 
-long long CommandLine::Integer(const std::string& name, long long fallback, long long low,
-                               long long high) const {
+long long CommandLine::Integer(const std::string& name, long long fallback, long long low, long long high) const {
   const auto text = Value(name);
   if (!text) return fallback;
   long long value = 0;
   const auto result = std::from_chars(text->data(), text->data() + text->size(), value);
   if (result.ec != std::errc() || result.ptr != text->data() + text->size() || value < low || value > high) {
-    throw UsageError("--" + name + " expects an integer in [" + std::to_string(low) + ", " +
-                     std::to_string(high) + "], found \"" + *text + "\"");
+    throw UsageError("--" + name + " expects an integer in [" + std::to_string(low) + ", " + std::to_string(high) +
+                     "], found \"" + *text + "\"");
   }
   return value;
 }

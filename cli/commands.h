@@ -19,8 +19,8 @@ inline constexpr int kExitUsage = 64;
 inline constexpr int kExitInput = 65;
 inline constexpr int kExitInternal = 70;
 inline constexpr int kExitCannotCreate = 73;
-inline constexpr int kExitGateFailed = 1;      ///< Also: a replay that differs from its record.
-inline constexpr int kExitInterrupted = 130;   ///< Run stopped by Ctrl-C / SIGTERM; --resume continues.
+inline constexpr int kExitGateFailed = 1;     ///< Also: a replay that differs from its record.
+inline constexpr int kExitInterrupted = 130;  ///< Run stopped by Ctrl-C / SIGTERM; --resume continues.
 
 /// A subcommand: receives the arguments after its name, returns the exit
 /// code. May throw UsageError (exit 64), campaigns::SpecError (exit 65) or

@@ -2,8 +2,8 @@
 
 #include "campaigns/atomic_file.h"
 #include "cli/command_line.h"
-#include "cli/output_guard.h"
 #include "cli/commands.h"
+#include "cli/output_guard.h"
 #include "results/flight_table_loader.h"
 #include "results/paired_comparison.h"
 
@@ -69,7 +69,8 @@ int CompareCommand(const std::vector<std::string>& arguments) {
         return kExitCannotCreate;
       }
     }
-    if (const int status = WriteOutputFile(json_path, results::ToJson(reports).dump(2) + "\n", json_force); status != 0) {
+    if (const int status = WriteOutputFile(json_path, results::ToJson(reports).dump(2) + "\n", json_force);
+        status != 0) {
       return status;
     }
     if (const int status = WriteOutputFile(markdown_path, markdown, markdown_force); status != 0) return status;

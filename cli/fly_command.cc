@@ -2,14 +2,14 @@
 #include "cli/variant_choice.h"
 
 #include <fstream>
-#include <sstream>
 #include <iostream>
+#include <sstream>
 
 #include "campaigns/campaign_spec.h"
 #include "cli/command_line.h"
 #include "cli/output_guard.h"
-#include "sim/flight_simulation.h"
 #include "results/number_format.h"
+#include "sim/flight_simulation.h"
 
 namespace ridgeline::cli {
 namespace {
@@ -25,13 +25,13 @@ void PrintHumanSummary(const nlohmann::json& summary, std::ostream& out) {
   if (summary.contains("left_world")) {
     const nlohmann::json& world_exit = summary["left_world"];
     const nlohmann::json& where = world_exit["position_m"];
-    out << "  left the world's flyable region at t=" << Number(world_exit["t_s"]) << " s, position (" << Number(where[0])
-        << ", " << Number(where[1]) << ", " << Number(where[2])
+    out << "  left the world's flyable region at t=" << Number(world_exit["t_s"]) << " s, position ("
+        << Number(where[0]) << ", " << Number(where[1]) << ", " << Number(where[2])
         << ") m: no evidence past it (enlarge the world's x_range_m / y_range_m or shorten the track)\n";
   }
   for (const nlohmann::json& event : summary["events"]) {
-    out << "  " << event["kind"].get<std::string>() << " at t=" << Number(event["t_s"]) << " s, x="
-        << Number(event["x_m"]) << " m: adjustment "
+    out << "  " << event["kind"].get<std::string>() << " at t=" << Number(event["t_s"])
+        << " s, x=" << Number(event["x_m"]) << " m: adjustment "
         << (event["settled"].get<bool>() ? Number(event["adjustment_time_s"]) + " s" : "unsettled") << ", overshoot "
         << Number(event["overshoot_m"]) << " m\n";
   }
@@ -54,8 +54,8 @@ constexpr OptionSpec kFlyOptions[] = {
 
 const CommandSpec kFlySpec{
     "fly", "SPEC [--variant V] [options]",
-    "Fly one flight of a campaign spec and print its events, adjustment times and minimum clearance.",
-    kFlyOptions, "ridgeline fly campaigns/specs/carton_box.json --variant cascade --flight 3 --json"};
+    "Fly one flight of a campaign spec and print its events, adjustment times and minimum clearance.", kFlyOptions,
+    "ridgeline fly campaigns/specs/carton_box.json --variant cascade --flight 3 --json"};
 
 int FlyCommand(const std::vector<std::string>& arguments) {
   const CommandLine line(arguments, kFlySpec);
@@ -63,8 +63,10 @@ int FlyCommand(const std::vector<std::string>& arguments) {
   const campaigns::CampaignSpec spec = campaigns::LoadCampaignSpec(spec_path);
   const campaigns::VariantSpec& variant = ChooseVariant(spec, line.Value("variant"), "fly");
   sim::FlightSeed seed;
-  seed.campaign_seed = line.Value("seed") ? static_cast<std::uint64_t>(line.Integer("seed", 0, 0, (1LL << 62))) : spec.seed;
-  seed.flight_index = static_cast<std::uint64_t>(line.Integer("flight", 0, 0, campaigns::CampaignSpec::kMaxFlights - 1));
+  seed.campaign_seed =
+      line.Value("seed") ? static_cast<std::uint64_t>(line.Integer("seed", 0, 0, (1LL << 62))) : spec.seed;
+  seed.flight_index =
+      static_cast<std::uint64_t>(line.Integer("flight", 0, 0, campaigns::CampaignSpec::kMaxFlights - 1));
 
   results::FlightTrace trace;
   const auto trace_path = line.Value("trace");
@@ -76,11 +78,11 @@ int FlyCommand(const std::vector<std::string>& arguments) {
     }
   }
   // Flight K flies its drawn dispersions (of the spec's seed), as in `run`.
-  const campaigns::FlightSetup setup = campaigns::PrepareFlight(
-      spec, variant, static_cast<int>(seed.flight_index), campaigns::DrawParameters(spec, static_cast<int>(seed.flight_index)));
+  const campaigns::FlightSetup setup =
+      campaigns::PrepareFlight(spec, variant, static_cast<int>(seed.flight_index),
+                               campaigns::DrawParameters(spec, static_cast<int>(seed.flight_index)));
   if (!setup.problems.empty()) throw campaigns::SpecError(setup.problems);
-  const sim::FlightSummary summary =
-      sim::FlyFlight(setup.scenario, seed, trace_path ? &trace : nullptr);
+  const sim::FlightSummary summary = sim::FlyFlight(setup.scenario, seed, trace_path ? &trace : nullptr);
   nlohmann::json json = sim::SummaryToJson(summary);
   json["variant"] = variant.name;
   json["seed"] = seed.campaign_seed;

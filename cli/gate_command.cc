@@ -3,9 +3,9 @@
 
 #include "campaigns/atomic_file.h"
 #include "cli/command_line.h"
+#include "cli/commands.h"
 #include "cli/output_guard.h"
 #include "cli/table_options.h"
-#include "cli/commands.h"
 #include "results/flight_table_loader.h"
 #include "results/gates.h"
 
@@ -26,8 +26,8 @@ constexpr OptionSpec kGateOptions[] = {
 
 const CommandSpec kGateSpec{
     "gate", "DIR [options]",
-    "Judge a campaign's release gates on their confidence bounds: exit 0 pass, 1 fail, 2 inconclusive.",
-    kGateOptions, "ridgeline gate out/carton_box --junit out/gates.xml"};
+    "Judge a campaign's release gates on their confidence bounds: exit 0 pass, 1 fail, 2 inconclusive.", kGateOptions,
+    "ridgeline gate out/carton_box --junit out/gates.xml"};
 
 int GateCommand(const std::vector<std::string>& arguments) {
   const CommandLine line(arguments, kGateSpec);
@@ -64,7 +64,8 @@ int GateCommand(const std::vector<std::string>& arguments) {
         return kExitCannotCreate;
       }
     }
-    if (const int status = WriteOutputFile(junit, results::GatesJUnitXml(evaluated, "ridgeline." + table.campaign), junit_force);
+    if (const int status =
+            WriteOutputFile(junit, results::GatesJUnitXml(evaluated, "ridgeline." + table.campaign), junit_force);
         status != 0) {
       return status;
     }

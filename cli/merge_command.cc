@@ -3,9 +3,9 @@
 #include <iostream>
 
 #include "campaigns/campaign_merge.h"
+#include "campaigns/record_store.h"
 #include "cli/command_line.h"
 #include "cli/output_guard.h"
-#include "campaigns/record_store.h"
 
 namespace ridgeline::cli {
 
@@ -18,10 +18,9 @@ constexpr OptionSpec kMergeOptions[] = {
 
 }  // namespace
 
-const CommandSpec kMergeSpec{
-    "merge", "DIR... --out DIR [--force]",
-    "Merge the directories of a sharded run into one byte-identical to an unsharded run.",
-    kMergeOptions, "ridgeline merge out/shard_0 out/shard_1 --out out/merged"};
+const CommandSpec kMergeSpec{"merge", "DIR... --out DIR [--force]",
+                             "Merge the directories of a sharded run into one byte-identical to an unsharded run.",
+                             kMergeOptions, "ridgeline merge out/shard_0 out/shard_1 --out out/merged"};
 
 int MergeCommand(const std::vector<std::string>& arguments) {
   const CommandLine line(arguments, kMergeSpec);

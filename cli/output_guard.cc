@@ -5,8 +5,8 @@
 #include <stdexcept>
 
 #include "campaigns/atomic_file.h"
-#include "cli/commands.h"
 #include "campaigns/directory_lock.h"
+#include "cli/commands.h"
 
 namespace ridgeline::cli {
 

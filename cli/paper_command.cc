@@ -14,12 +14,12 @@
 #include "cli/command_line.h"
 #include "cli/commands.h"
 #include "cli/tuning_json.h"
-#include "sim/platform_step.h"
-#include "sim/flight_simulation.h"
-#include "sim/nonlinear_loop_tuning.h"
 #include "gnc/cascade_height_controller.h"
 #include "gnc/height_loop_analysis.h"
 #include "gnc/single_loop_height_controller.h"
+#include "sim/flight_simulation.h"
+#include "sim/nonlinear_loop_tuning.h"
+#include "sim/platform_step.h"
 
 namespace ridgeline::cli {
 
@@ -44,8 +44,7 @@ AdjustmentRange FlyVariant(const campaigns::CampaignSpec& spec, const std::strin
   AdjustmentRange range;
   double sum = 0.0;
   for (int k = 0; k < flights; ++k) {
-    const sim::FlightSummary summary =
-        sim::FlyFlight(variant->scenario, {spec.seed, static_cast<std::uint64_t>(k)});
+    const sim::FlightSummary summary = sim::FlyFlight(variant->scenario, {spec.seed, static_cast<std::uint64_t>(k)});
     if (summary.outcome == results::FlightOutcome::kCrashed) ++range.crashed;
     range.min_clearance_m = std::min(range.min_clearance_m, summary.metrics.min_clearance_m);
     for (const auto& event : summary.metrics.events) {
@@ -112,10 +111,9 @@ constexpr OptionSpec kPaperOptions[] = {
 
 }  // namespace
 
-const CommandSpec kPaperSpec{
-    "paper", "[options]",
-    "The paper's Table 3 and carton-box experiment recomputed beside the published values.",
-    kPaperOptions, "ridgeline paper --no-flights"};
+const CommandSpec kPaperSpec{"paper", "[options]",
+                             "The paper's Table 3 and carton-box experiment recomputed beside the published values.",
+                             kPaperOptions, "ridgeline paper --no-flights"};
 
 int PaperCommand(const std::vector<std::string>& arguments) {
   const CommandLine line(arguments, kPaperSpec);
@@ -165,7 +163,8 @@ int PaperCommand(const std::vector<std::string>& arguments) {
   if (line.Has("json")) {
     nlohmann::json out;
     out["table3"]["definitions"] = {
-        {"model", "G_h(s) = (K/m) / (s^2 (Tm s + 1)), K 1542 N, m 1.2 kg, Tm 0.153 s; unit step (linear: 3 m scales out)"},
+        {"model",
+         "G_h(s) = (K/m) / (s^2 (Tm s + 1)), K 1542 N, m 1.2 kg, Tm 0.153 s; unit step (linear: 3 m scales out)"},
         {"overshoot", "100 (max y - y_f) / y_f"},
         {"rise", "10-90% and 0-100% (first reach of y_f)"},
         {"peak", "time of max y"},
@@ -185,36 +184,46 @@ int PaperCommand(const std::vector<std::string>& arguments) {
     }
     if (fly) {
       const auto range_json = [](const AdjustmentRange& r, double paper_min, double paper_max) {
-        return nlohmann::json{{"events", r.events}, {"settled", r.settled}, {"crashed_flights", r.crashed},
-                              {"adjustment_min_s", NumberOrNull(r.min_s)}, {"adjustment_max_s", NumberOrNull(r.max_s)},
-                              {"adjustment_mean_s", NumberOrNull(r.mean_s)}, {"min_clearance_m", NumberOrNull(r.min_clearance_m)},
-                              {"paper_min_s", paper_min}, {"paper_max_s", paper_max}};
+        return nlohmann::json{{"events", r.events},
+                              {"settled", r.settled},
+                              {"crashed_flights", r.crashed},
+                              {"adjustment_min_s", NumberOrNull(r.min_s)},
+                              {"adjustment_max_s", NumberOrNull(r.max_s)},
+                              {"adjustment_mean_s", NumberOrNull(r.mean_s)},
+                              {"min_clearance_m", NumberOrNull(r.min_clearance_m)},
+                              {"paper_min_s", paper_min},
+                              {"paper_max_s", paper_max}};
       };
       out["table3_nonlinear"] = {
-          {"definitions", "full simulation flown off a 3 m platform at 3 m set clearance; y = (c + 3 - clearance) / 3, y_f = 1"},
+          {"definitions",
+           "full simulation flown off a 3 m platform at 3 m set clearance; y = (c + 3 - clearance) / 3, y_f = 1"},
           {"pid", StepMetricsJson(pid_nonlinear)},
           {"cascade", StepMetricsJson(cascade_nonlinear)}};
       const auto& inner = vehicle_tuning.inner;
       const auto& outer = vehicle_tuning.outer;
       out["tuning_on_vehicle"] = {
-          {"definitions", "P-only experiments on the 6-DOF vehicle of the cascade variant (true feedback, 1 kHz, "
-                          "step with a 2% thrust kick); linear = G_v, G_h with the vehicle's m, Tm and K"},
-          {"inner_attenuation", {{"found", inner.tuning.found},
-                                 {"reason", inner.tuning.reason},
-                                 {"proportional_gain", inner.tuning.proportional_gain},
-                                 {"decay_ratio", NumberOrNull(inner.tuning.decay_ratio)},
-                                 {"period_s", inner.tuning.period_s},
-                                 {"pid", {{"kp", inner.tuning.pid.kp}, {"ti_s", inner.tuning.pid.ti_s}, {"td_s", inner.tuning.pid.td_s}}},
-                                 {"linear_proportional_gain", inner.linear.proportional_gain},
-                                 {"linear_period_s", inner.linear.period_s}}},
-          {"outer_ziegler_nichols", {{"found", outer.tuning.found},
-                                     {"reason", outer.tuning.reason},
-                                     {"ultimate_gain", outer.tuning.ultimate_gain},
-                                     {"ultimate_period_s", outer.tuning.ultimate_period_s},
-                                     {"pid", {{"kp", outer.tuning.pid.kp}, {"ti_s", outer.tuning.pid.ti_s}, {"td_s", outer.tuning.pid.td_s}}},
-                                     {"linear_ultimate_gain", outer.linear.ultimate_gain},
-                                     {"linear_ultimate_period_s", outer.linear.ultimate_period_s}}}};
-      out["carton_box"] = {{"spec", spec_path}, {"flights_per_controller", flights},
+          {"definitions",
+           "P-only experiments on the 6-DOF vehicle of the cascade variant (true feedback, 1 kHz, "
+           "step with a 2% thrust kick); linear = G_v, G_h with the vehicle's m, Tm and K"},
+          {"inner_attenuation",
+           {{"found", inner.tuning.found},
+            {"reason", inner.tuning.reason},
+            {"proportional_gain", inner.tuning.proportional_gain},
+            {"decay_ratio", NumberOrNull(inner.tuning.decay_ratio)},
+            {"period_s", inner.tuning.period_s},
+            {"pid", {{"kp", inner.tuning.pid.kp}, {"ti_s", inner.tuning.pid.ti_s}, {"td_s", inner.tuning.pid.td_s}}},
+            {"linear_proportional_gain", inner.linear.proportional_gain},
+            {"linear_period_s", inner.linear.period_s}}},
+          {"outer_ziegler_nichols",
+           {{"found", outer.tuning.found},
+            {"reason", outer.tuning.reason},
+            {"ultimate_gain", outer.tuning.ultimate_gain},
+            {"ultimate_period_s", outer.tuning.ultimate_period_s},
+            {"pid", {{"kp", outer.tuning.pid.kp}, {"ti_s", outer.tuning.pid.ti_s}, {"td_s", outer.tuning.pid.td_s}}},
+            {"linear_ultimate_gain", outer.linear.ultimate_gain},
+            {"linear_ultimate_period_s", outer.linear.ultimate_period_s}}}};
+      out["carton_box"] = {{"spec", spec_path},
+                           {"flights_per_controller", flights},
                            {"pid", range_json(pid_range, 1.13, 1.66)},
                            {"cascade", range_json(cascade_range, 0.43, 0.75)}};
     }
@@ -288,8 +297,8 @@ int PaperCommand(const std::vector<std::string>& arguments) {
     std::printf("%-34s %11s %11s %11s\n", "outer ultimate period T_u [s]", Cell(outer.tuning.ultimate_period_s).c_str(),
                 Cell(outer.linear.ultimate_period_s).c_str(), "-");
     std::cout << "\nCarton box (" << spec_path << ", " << flights << " flights per controller, one crossing each)\n";
-    std::printf("%-9s %7s %8s %18s %8s %18s %8s\n", "control", "events", "settled", "adjustment [s]", "mean", "paper [s]",
-                "crashed");
+    std::printf("%-9s %7s %8s %18s %8s %18s %8s\n", "control", "events", "settled", "adjustment [s]", "mean",
+                "paper [s]", "crashed");
     const auto print = [](const char* name, const AdjustmentRange& r, const char* paper) {
       std::printf("%-9s %7d %8d %8s - %-7s %8s %18s %8d\n", name, r.events, r.settled, Cell(r.min_s).c_str(),
                   Cell(r.max_s).c_str(), Cell(r.mean_s).c_str(), paper, r.crashed);

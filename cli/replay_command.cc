@@ -1,13 +1,13 @@
 #include "cli/commands.h"
 
 #include <fstream>
-#include <sstream>
 #include <iostream>
+#include <sstream>
 
-#include "cli/command_line.h"
-#include "cli/output_guard.h"
 #include "campaigns/flight_replay.h"
 #include "campaigns/record_store.h"
+#include "cli/command_line.h"
+#include "cli/output_guard.h"
 
 namespace ridgeline::cli {
 
@@ -25,8 +25,8 @@ constexpr OptionSpec kReplayOptions[] = {
 
 const CommandSpec kReplaySpec{
     "replay", "DIR --variant V --flight K [options]",
-    "Re-fly one recorded flight and check it reproduces its record bit for bit (exit 1 if it differs).",
-    kReplayOptions, "ridgeline replay out/carton_box --variant cascade --flight 3"};
+    "Re-fly one recorded flight and check it reproduces its record bit for bit (exit 1 if it differs).", kReplayOptions,
+    "ridgeline replay out/carton_box --variant cascade --flight 3"};
 
 int ReplayCommand(const std::vector<std::string>& arguments) {
   const CommandLine line(arguments, kReplaySpec);

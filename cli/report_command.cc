@@ -6,18 +6,18 @@
 
 #include "campaigns/atomic_file.h"
 #include "campaigns/campaign_spec.h"
+#include "campaigns/directory_lock.h"
+#include "campaigns/input_files.h"
 #include "cli/command_line.h"
+#include "cli/commands.h"
 #include "cli/output_guard.h"
 #include "cli/table_options.h"
-#include "cli/commands.h"
-#include "campaigns/directory_lock.h"
-#include "sim/flight_simulation.h"
-#include "campaigns/input_files.h"
 #include "results/campaign_statistics.h"
 #include "results/flight_table_loader.h"
 #include "results/gates.h"
 #include "results/paired_comparison.h"
 #include "results/report_html.h"
+#include "sim/flight_simulation.h"
 
 #ifndef RIDGELINE_REPORT_ASSETS_DIR
 #define RIDGELINE_REPORT_ASSETS_DIR ""
@@ -63,8 +63,8 @@ constexpr OptionSpec kReportOptions[] = {
 
 const CommandSpec kReportSpec{
     "report", "DIR [options]",
-    "Write summary.json, flights.csv and a self-contained, offline report.html of a campaign.",
-    kReportOptions, "ridgeline report out/carton_box --worst 3"};
+    "Write summary.json, flights.csv and a self-contained, offline report.html of a campaign.", kReportOptions,
+    "ridgeline report out/carton_box --worst 3"};
 
 int ReportCommand(const std::vector<std::string>& arguments) {
   const CommandLine line(arguments, kReportSpec);
@@ -86,8 +86,8 @@ int ReportCommand(const std::vector<std::string>& arguments) {
     const results::FlightTable table = results::LoadFlightTable(directory, options);
     const results::CampaignStatistics statistics = results::ComputeCampaignStatistics(table);
 
-    nlohmann::json gates_json = line.Value("gates") ? results::ReadJsonFile(*line.Value("gates"))
-                                                    : results::LoadCampaignGates(directory);
+    nlohmann::json gates_json =
+        line.Value("gates") ? results::ReadJsonFile(*line.Value("gates")) : results::LoadCampaignGates(directory);
     nlohmann::json gate_results;
     if (!gates_json.is_null()) {
       const std::string source = line.Value("gates").value_or(directory + "/manifest.json /spec/gates");

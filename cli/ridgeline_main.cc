@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "cli/command_line.h"
-#include "cli/commands.h"
 #include "campaigns/spec_json.h"
 #include "campaigns/version.h"
+#include "cli/command_line.h"
+#include "cli/commands.h"
 
 namespace ridgeline::cli {
 namespace {
@@ -29,15 +29,17 @@ const CommandEntry kCommands[] = {
 };
 
 std::string Usage() {
-  std::string text = "usage: ridgeline <command> [options]   (ridgeline <command> --help for its options)\n\ncommands:\n";
+  std::string text =
+      "usage: ridgeline <command> [options]   (ridgeline <command> --help for its options)\n\ncommands:\n";
   for (const CommandEntry& entry : kCommands) {
     std::string summary = entry.spec->summary;
     summary.resize(std::min(summary.size(), summary.find('\n')));
     text += std::string("  ") + entry.spec->name + " " + entry.spec->synopsis + "\n      " + summary + "\n";
   }
   text += "  version\n      print the version and git revision\n";
-  text += "\nexit codes: 0 success, 1 gate failed (or a replay differs), 2 gates inconclusive, 64 usage error,\n"
-          "65 input refused, 70 internal error, 73 output cannot be created or is in use, 130 interrupted\n";
+  text +=
+      "\nexit codes: 0 success, 1 gate failed (or a replay differs), 2 gates inconclusive, 64 usage error,\n"
+      "65 input refused, 70 internal error, 73 output cannot be created or is in use, 130 interrupted\n";
   return text;
 }
 
@@ -72,8 +74,7 @@ int Main(int argc, char** argv) {
     return 0;
   } catch (const UsageError& error) {
     const CommandEntry* entry = FindCommand(command);
-    std::cerr << "ridgeline: " << error.what() << "\n\n"
-              << (entry != nullptr ? HelpText(*entry->spec) : Usage());
+    std::cerr << "ridgeline: " << error.what() << "\n\n" << (entry != nullptr ? HelpText(*entry->spec) : Usage());
     return kExitUsage;
   } catch (const campaigns::SpecError& error) {
     std::cerr << "ridgeline: spec refused:\n" << error.what() << "\n";

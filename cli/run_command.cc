@@ -9,8 +9,8 @@
 
 #include "campaigns/campaign_runner.h"
 #include "campaigns/campaign_spec.h"
-#include "cli/command_line.h"
 #include "campaigns/shard_selection.h"
+#include "cli/command_line.h"
 #include "results/number_format.h"
 
 namespace ridgeline::cli {
@@ -72,8 +72,9 @@ int RunCommand(const std::vector<std::string>& arguments) {
   options.flight_wall_time_limit_s = static_cast<double>(line.Integer("flight-time-limit", 0, 0, 1'000'000));
   options.progress = !line.Has("no-progress");
   try {
-    options.shard = campaigns::SelectShard(line.Value("shard"), static_cast<int>(line.Integer("shard-count", 0, 1, 1'000'000)),
-                                           campaigns::ProcessEnvironment);
+    options.shard =
+        campaigns::SelectShard(line.Value("shard"), static_cast<int>(line.Integer("shard-count", 0, 1, 1'000'000)),
+                               campaigns::ProcessEnvironment);
   } catch (const std::invalid_argument& error) {
     throw UsageError(error.what());
   }
@@ -112,8 +113,7 @@ int RunCommand(const std::vector<std::string>& arguments) {
   std::cout << " (" << run.variants << " variants x " << run.flights_per_variant << " flights";
   if (options.shard.count > 1) std::cout << ", shard " << options.shard.index << "/" << options.shard.count;
   std::cout << "), " << run.crashed << " crashed, " << run.diverged << " diverged, " << run.left_world
-            << " left the world, " << run.infrastructure_errors
-            << " infrastructure errors\n";
+            << " left the world, " << run.infrastructure_errors << " infrastructure errors\n";
   if (run.interrupted) {
     std::cout << "interrupted: finished flights are kept; continue with: ridgeline run " << spec_path << " --out "
               << *out << " --resume\n";

@@ -14,9 +14,9 @@
 #include "cli/commands.h"
 #include "cli/tuning_json.h"
 #include "cli/variant_choice.h"
+#include "gnc/height_loop_analysis.h"
 #include "sim/nonlinear_loop_tuning.h"
 #include "sim/scenario_spec.h"
-#include "gnc/height_loop_analysis.h"
 
 namespace ridgeline::cli {
 namespace {
@@ -103,7 +103,8 @@ int TuneOnVehicle(const CommandLine& line, const std::string& method, const std:
   plant.cascade.inner.kp = NumberOption(line, "inner-kp", plant.cascade.inner.kp);
   plant.cascade.inner.ti_s = NumberOption(line, "inner-ti-s", plant.cascade.inner.ti_s);
   plant.cascade.inner.td_s = NumberOption(line, "inner-td-s", plant.cascade.inner.td_s);
-  for (const FieldError& error : plant.cascade.inner.Validate()) throw UsageError("inner gains " + error.path + ": " + error.message);
+  for (const FieldError& error : plant.cascade.inner.Validate())
+    throw UsageError("inner gains " + error.path + ": " + error.message);
   sim::NonlinearTuningConfig config;
   config.step_size = NumberOption(line, "step", config.step_size);
   config.hover_clearance_m = NumberOption(line, "clearance-m", config.hover_clearance_m);
@@ -118,23 +119,24 @@ int TuneOnVehicle(const CommandLine& line, const std::string& method, const std:
   const gnc::VerticalPlantParameters linearised = plant.Linearised();
   out["plant"] = {{"model", "nonlinear"},
                   {"source", source},
-                    {"thrust_gain_n", linearised.thrust_gain_n},
-                    {"mass_kg", linearised.mass_kg},
-                    {"motor_time_constant_s", linearised.motor_time_constant_s},
-                    {"ground_effect", plant.vehicle.ground_effect}};
+                  {"thrust_gain_n", linearised.thrust_gain_n},
+                  {"mass_kg", linearised.mass_kg},
+                  {"motor_time_constant_s", linearised.motor_time_constant_s},
+                  {"ground_effect", plant.vehicle.ground_effect}};
   out["experiment"] = {{"feedback", "true height, vertical velocity and acceleration (no sensor noise, no estimator)"},
                        {"hover_clearance_m", config.hover_clearance_m},
                        {"step", config.step_size > 0.0 ? nlohmann::json(config.step_size) : nlohmann::json("auto")},
                        {"step_unit", loop == gnc::TuningLoop::kInner ? "m/s" : "m"},
-                       {"thrust_step_fraction", config.step_size > 0.0 ? nlohmann::json(nullptr)
-                                                                       : nlohmann::json(config.thrust_step_fraction)},
+                       {"thrust_step_fraction",
+                        config.step_size > 0.0 ? nlohmann::json(nullptr) : nlohmann::json(config.thrust_step_fraction)},
                        {"control_rate_hz", plant.vehicle.integration_rate_hz}};
   if (loop == gnc::TuningLoop::kOuter) out["inner_gains"] = GainsJson(plant.cascade.inner);
   const std::string path = SpecPath(loop);
   const bool rise = time_base == "rise";
-  nlohmann::json linear = {{"plant", {{"thrust_gain_n", linearised.thrust_gain_n},
-                                      {"mass_kg", linearised.mass_kg},
-                                      {"motor_time_constant_s", linearised.motor_time_constant_s}}}};
+  nlohmann::json linear = {{"plant",
+                            {{"thrust_gain_n", linearised.thrust_gain_n},
+                             {"mass_kg", linearised.mass_kg},
+                             {"motor_time_constant_s", linearised.motor_time_constant_s}}}};
   bool found = false;
   std::string reason;
   gnc::PidGains gains;
@@ -189,7 +191,8 @@ constexpr OptionSpec kTuneOptions[] = {
     {"plant", "P", "linear (default) or nonlinear: experiments on the 6-DOF vehicle"},
     {"spec", "FILE", "nonlinear plant: campaign spec whose vehicle is tuned"},
     {"variant", "V", "nonlinear plant: variant of --spec"},
-    {"step", "U", "nonlinear plant: setpoint step, [m/s] inner loop, [m] single/outer (default 0: sized per experiment)"},
+    {"step", "U",
+     "nonlinear plant: setpoint step, [m/s] inner loop, [m] single/outer (default 0: sized per experiment)"},
     {"clearance-m", "H", "nonlinear plant: hover height of the experiments [m] (default 5)"},
 };
 
@@ -250,7 +253,9 @@ int TuneCommand(const std::vector<std::string>& arguments) {
   out["method"] = method;
   out["loop"] = loop_name;
   out["controller"] = controller;
-  out["plant"] = {{"model", "linear"}, {"thrust_gain_n", plant.thrust_gain_n}, {"mass_kg", plant.mass_kg},
+  out["plant"] = {{"model", "linear"},
+                  {"thrust_gain_n", plant.thrust_gain_n},
+                  {"mass_kg", plant.mass_kg},
                   {"motor_time_constant_s", plant.motor_time_constant_s}};
   if (loop == gnc::TuningLoop::kOuter) {
     out["inner_gains"] = GainsJson(inner);
@@ -270,7 +275,7 @@ int TuneCommand(const std::vector<std::string>& arguments) {
                      {"first_peak_time_s", tuning.first_peak_time_s}};
     out["time_base"] = time_base;
     const bool rise = time_base == "rise";
-    gains = controller == "p" ? tuning.p
+    gains = controller == "p"    ? tuning.p
             : controller == "pi" ? (rise ? tuning.pi_from_rise : tuning.pi)
                                  : (rise ? tuning.pid_from_rise : tuning.pid);
   } else {

@@ -4,7 +4,9 @@
 
 namespace ridgeline::cli {
 
-nlohmann::json NumberOrNull(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr); }
+nlohmann::json NumberOrNull(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
 
 nlohmann::json GainsJson(const gnc::PidGains& gains) {
   return {{"kp", gains.kp}, {"ti_s", gains.ti_s}, {"td_s", gains.td_s}};

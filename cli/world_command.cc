@@ -5,11 +5,11 @@
 
 #include "campaigns/atomic_file.h"
 #include "campaigns/campaign_spec.h"
+#include "campaigns/directory_lock.h"
+#include "campaigns/input_files.h"
+#include "campaigns/spec_json.h"
 #include "cli/command_line.h"
 #include "cli/commands.h"
-#include "campaigns/input_files.h"
-#include "campaigns/directory_lock.h"
-#include "campaigns/spec_json.h"
 #include "results/json_input.h"
 #include "world/collision_world.h"
 #include "world/occupancy_map.h"
@@ -53,7 +53,8 @@ world::WorldSpec LoadWorld(const std::string& path, std::uint64_t* campaign_seed
   if (base_directory.empty()) base_directory = ".";
   world.terrain.dem_file = campaigns::ResolveInputPath(world.terrain.dem_file, base_directory);
   world.terrain.octomap_file = campaigns::ResolveInputPath(world.terrain.octomap_file, base_directory);
-  if (!world.terrain.dem_file.empty()) campaigns::ReadInputFile(world.terrain.dem_file, "/terrain/dem_file", &diagnostics);
+  if (!world.terrain.dem_file.empty())
+    campaigns::ReadInputFile(world.terrain.dem_file, "/terrain/dem_file", &diagnostics);
   if (!world.terrain.octomap_file.empty()) {
     campaigns::ReadInputFile(world.terrain.octomap_file, "/terrain/octomap_file", &diagnostics);
   }
@@ -126,25 +127,32 @@ int WorldCommand(const std::vector<std::string>& arguments) {
     record["content_hash"] = FormatContentHash(geometry->summary.content_hash);
     record["world_key"] = geometry->world_key;
     record["spec"] = campaigns::ToJson(spec);
-    record["heightfield"] = {{"nx", geometry->terrain.nx()},
-                             {"ny", geometry->terrain.ny()},
-                             {"resolution_m", geometry->terrain.resolution_m()},
-                             {"origin_xy_m", {geometry->terrain.origin_xy_m().x(), geometry->terrain.origin_xy_m().y()}},
-                             {"min_height_m", geometry->terrain.min_height_m()},
-                             {"max_height_m", geometry->terrain.max_height_m()}};
-    record["heightmap_png"] = {{"file", "heightmap.png"}, {"min_height_m", min_height}, {"max_height_m", max_height},
-                               {"meaning", "z = min_height_m + value * (max_height_m - min_height_m) / 65535; row 0 is north (y max)"}};
+    record["heightfield"] = {
+        {"nx", geometry->terrain.nx()},
+        {"ny", geometry->terrain.ny()},
+        {"resolution_m", geometry->terrain.resolution_m()},
+        {"origin_xy_m", {geometry->terrain.origin_xy_m().x(), geometry->terrain.origin_xy_m().y()}},
+        {"min_height_m", geometry->terrain.min_height_m()},
+        {"max_height_m", geometry->terrain.max_height_m()}};
+    record["heightmap_png"] = {
+        {"file", "heightmap.png"},
+        {"min_height_m", min_height},
+        {"max_height_m", max_height},
+        {"meaning", "z = min_height_m + value * (max_height_m - min_height_m) / 65535; row 0 is north (y max)"}};
     nlohmann::json obstacles = nlohmann::json::array();
     for (const world::Prism& prism : geometry->obstacles) {
       nlohmann::json polygon = nlohmann::json::array();
       for (const auto& p : prism.polygon_xy_m) polygon.push_back({p.x(), p.y()});
-      obstacles.push_back({{"kind", prism.kind}, {"base_z_m", prism.base_z_m}, {"top_z_m", prism.top_z_m},
+      obstacles.push_back({{"kind", prism.kind},
+                           {"base_z_m", prism.base_z_m},
+                           {"top_z_m", prism.top_z_m},
                            {"footprint_xy_m", polygon}});
     }
     record["obstacles"] = obstacles;
     record["random_obstacles"] = {{"requested", geometry->summary.random_obstacles_requested},
                                   {"placed", geometry->summary.random_obstacles_placed}};
-    record["octomap"] = {{"file", "map.bt"}, {"resolution_m", map.summary().resolution_m},
+    record["octomap"] = {{"file", "map.bt"},
+                         {"resolution_m", map.summary().resolution_m},
                          {"occupied_voxels", map.summary().occupied_voxels}};
     if (!spec.terrain.dem_file.empty()) {
       record["dem"] = {{"file", spec.terrain.dem_file},

@@ -31,11 +31,10 @@ void RequireNonNegative(const std::string& path, double value, FieldErrors* erro
   }
 }
 
-void RequireInRange(const std::string& path, double value, double low, double high,
-                    FieldErrors* errors) {
+void RequireInRange(const std::string& path, double value, double low, double high, FieldErrors* errors) {
   if (!(std::isfinite(value) && value >= low && value <= high)) {
-    errors->push_back({path, "expected a number in [" + FormatValue(low) + ", " +
-                                 FormatValue(high) + "], found " + FormatValue(value)});
+    errors->push_back({path, "expected a number in [" + FormatValue(low) + ", " + FormatValue(high) + "], found " +
+                                 FormatValue(value)});
   }
 }
 

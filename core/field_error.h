@@ -29,8 +29,7 @@ void RequirePositive(const std::string& path, double value, FieldErrors* errors)
 /// Adds an error unless `value` is finite and >= 0.
 void RequireNonNegative(const std::string& path, double value, FieldErrors* errors);
 /// Adds an error unless `value` is finite and in [low, high].
-void RequireInRange(const std::string& path, double value, double low, double high,
-                    FieldErrors* errors);
+void RequireInRange(const std::string& path, double value, double low, double high, FieldErrors* errors);
 /// Adds an error unless `value` is finite.
 void RequireFinite(const std::string& path, double value, FieldErrors* errors);
 

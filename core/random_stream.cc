@@ -30,9 +30,9 @@ struct ZigguratTables {
   static constexpr int kLayers = 256;
   static constexpr double kTailStart = 3.6541528853610087963519472518;  // r
   static constexpr double kLayerArea = 4.92867323399e-3;                // v
-  std::int64_t accept_below[kLayers];   // ki: magnitudes below this lie under the density
-  double width[kLayers];                // wi: magnitude (52-bit integer) -> x
-  double density[kLayers];              // fi: f at the layer's outer edge
+  std::int64_t accept_below[kLayers];  // ki: magnitudes below this lie under the density
+  double width[kLayers];               // wi: magnitude (52-bit integer) -> x
+  double density[kLayers];             // fi: f at the layer's outer edge
 
   ZigguratTables() {
     constexpr double kScale = 0x1.0p52;
@@ -62,9 +62,7 @@ const ZigguratTables& Ziggurat() {
 
 }  // namespace
 
-
-std::uint64_t StreamKey(std::uint64_t campaign_seed, std::uint64_t flight_index,
-                        std::string_view stream_name) {
+std::uint64_t StreamKey(std::uint64_t campaign_seed, std::uint64_t flight_index, std::string_view stream_name) {
   std::uint64_t key = Mix(campaign_seed ^ 0x52494447454C494EULL);  // "RIDGELIN"
   key = Mix(key ^ Mix(flight_index + 0x632BE59BD9B4E019ULL));
   key = Mix(key ^ Fnv1a64Hash(stream_name));
@@ -72,8 +70,7 @@ std::uint64_t StreamKey(std::uint64_t campaign_seed, std::uint64_t flight_index,
 }
 
 // cppcheck-suppress uninitMemberVar ; delegates to the constructor below, which fills state_
-RandomStream::RandomStream(std::uint64_t campaign_seed, std::uint64_t flight_index,
-                           std::string_view stream_name)
+RandomStream::RandomStream(std::uint64_t campaign_seed, std::uint64_t flight_index, std::string_view stream_name)
     : RandomStream(StreamKey(campaign_seed, flight_index, stream_name)) {}
 
 // cppcheck-suppress uninitMemberVar ; the loop fills all four words of state_ (cppcheck does not follow it)
@@ -94,9 +91,7 @@ std::uint64_t RandomStream::NextU64() {
   return result;
 }
 
-double RandomStream::Uniform() {
-  return static_cast<double>(NextU64() >> 11) * 0x1.0p-53;
-}
+double RandomStream::Uniform() { return static_cast<double>(NextU64() >> 11) * 0x1.0p-53; }
 
 double RandomStream::Uniform(double low, double high) { return low + (high - low) * Uniform(); }
 
@@ -142,8 +137,6 @@ double RandomStream::NormalTail(bool negative) {
   }
 }
 
-double RandomStream::Normal(double mean, double standard_deviation) {
-  return mean + standard_deviation * Normal();
-}
+double RandomStream::Normal(double mean, double standard_deviation) { return mean + standard_deviation * Normal(); }
 
 }  // namespace ridgeline

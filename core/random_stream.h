@@ -17,15 +17,13 @@
 namespace ridgeline {
 
 /// Key of the stream (campaign seed, flight index, stream name).
-std::uint64_t StreamKey(std::uint64_t campaign_seed, std::uint64_t flight_index,
-                        std::string_view stream_name);
+std::uint64_t StreamKey(std::uint64_t campaign_seed, std::uint64_t flight_index, std::string_view stream_name);
 
 /// A xoshiro256** generator owning its state; copyable, not thread-safe.
 class RandomStream {
  public:
   /// Stream for (campaign seed, flight index, stream name).
-  RandomStream(std::uint64_t campaign_seed, std::uint64_t flight_index,
-               std::string_view stream_name);
+  RandomStream(std::uint64_t campaign_seed, std::uint64_t flight_index, std::string_view stream_name);
   /// Stream for an already derived key (see StreamKey).
   explicit RandomStream(std::uint64_t key);
 

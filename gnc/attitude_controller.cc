@@ -22,8 +22,7 @@ FieldErrors AttitudeControllerConfig::Validate() const {
 
 AttitudeController::AttitudeController(const AttitudeControllerConfig& config) : config_(config) {}
 
-Eigen::Vector3d AttitudeController::Update(const Eigen::Quaterniond& setpoint,
-                                           const Eigen::Quaterniond& attitude,
+Eigen::Vector3d AttitudeController::Update(const Eigen::Quaterniond& setpoint, const Eigen::Quaterniond& attitude,
                                            const Eigen::Vector3d& rate_rad_s, double dt_s) {
   const Eigen::Quaterniond error = attitude.conjugate() * setpoint;
   const double sign = error.w() >= 0.0 ? 1.0 : -1.0;
@@ -39,8 +38,8 @@ Eigen::Vector3d AttitudeController::Update(const Eigen::Quaterniond& setpoint,
 
   Eigen::Vector3d torque;
   for (int axis = 0; axis < 3; ++axis) {
-    const double rate_setpoint = std::clamp(config_.angle_gain_1_s[axis] * angle_error[axis],
-                                            -config_.max_rate_rad_s, config_.max_rate_rad_s);
+    const double rate_setpoint =
+        std::clamp(config_.angle_gain_1_s[axis] * angle_error[axis], -config_.max_rate_rad_s, config_.max_rate_rad_s);
     torque[axis] = config_.rate_gain_n_m_s[axis] * (rate_setpoint - rate_rad_s[axis]) -
                    config_.rate_damping_n_m_s2[axis] * filtered_rate_derivative_[axis];
   }

@@ -19,11 +19,11 @@
 namespace ridgeline::gnc {
 
 struct AttitudeControllerConfig {
-  std::array<double, 3> angle_gain_1_s{5.0, 5.0, 2.5};           ///< K_angle per body axis [1/s].
-  std::array<double, 3> rate_gain_n_m_s{0.32, 0.303, 0.185};     ///< K_rate [N m s/rad].
+  std::array<double, 3> angle_gain_1_s{5.0, 5.0, 2.5};              ///< K_angle per body axis [1/s].
+  std::array<double, 3> rate_gain_n_m_s{0.32, 0.303, 0.185};        ///< K_rate [N m s/rad].
   std::array<double, 3> rate_damping_n_m_s2{0.099, 0.0934, 0.018};  ///< K_damp [N m s^2/rad].
-  double rate_derivative_cutoff_hz = 30.0;  ///< Low-pass on d(omega)/dt [Hz].
-  double max_rate_rad_s = 3.0;              ///< Clamp on each rate setpoint [rad/s].
+  double rate_derivative_cutoff_hz = 30.0;                          ///< Low-pass on d(omega)/dt [Hz].
+  double max_rate_rad_s = 3.0;                                      ///< Clamp on each rate setpoint [rad/s].
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {

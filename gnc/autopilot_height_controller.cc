@@ -32,8 +32,8 @@ PidGains VelocityGains(const AutopilotHeightConfig& config) {
 
 }  // namespace
 
-AutopilotHeightController::AutopilotHeightController(const AutopilotHeightConfig& config,
-                                                     const ThrustLimits& limits, double gravity_m_s2)
+AutopilotHeightController::AutopilotHeightController(const AutopilotHeightConfig& config, const ThrustLimits& limits,
+                                                     double gravity_m_s2)
     : config_(config),
       limits_(limits),
       gravity_m_s2_(gravity_m_s2),
@@ -43,8 +43,7 @@ AutopilotHeightController::AutopilotHeightController(const AutopilotHeightConfig
       hover_(config.hover_thrust, limits.hover_thrust_n, gravity_m_s2),
       last_thrust_n_(limits.hover_thrust_n) {}
 
-HeightCommand AutopilotHeightController::Update(double height_setpoint_m, const HeightEstimate& estimate,
-                                                double dt_s) {
+HeightCommand AutopilotHeightController::Update(double height_setpoint_m, const HeightEstimate& estimate, double dt_s) {
   if (config_.estimate_hover_thrust) {
     hover_.Update(last_thrust_n_, estimate.cos_tilt, estimate.vertical_acceleration_m_s2, dt_s);
   }
@@ -54,8 +53,8 @@ HeightCommand AutopilotHeightController::Update(double height_setpoint_m, const 
   const double velocity_setpoint =
       std::clamp(config_.height_gain_1_s * (height_setpoint_m - estimate.height_above_ground_m),
                  -config_.max_descent_rate_m_s, config_.max_climb_rate_m_s);
-  const double acceleration_setpoint = velocity_pid_.Update(
-      velocity_setpoint - estimate.vertical_velocity_m_s, filtered_acceleration_m_s2_, dt_s);
+  const double acceleration_setpoint =
+      velocity_pid_.Update(velocity_setpoint - estimate.vertical_velocity_m_s, filtered_acceleration_m_s2_, dt_s);
   const double hover = config_.estimate_hover_thrust ? hover_.hover_thrust_n() : limits_.hover_thrust_n;
   const double cos_tilt = std::max(estimate.cos_tilt, config_.min_cos_tilt);
   double thrust = hover * (1.0 + acceleration_setpoint / gravity_m_s2_) / cos_tilt;
@@ -66,8 +65,8 @@ HeightCommand AutopilotHeightController::Update(double height_setpoint_m, const 
   const bool saturated = thrust > limits_.max_thrust_n || thrust < limits_.min_thrust_n || velocity_pid_.saturated();
   thrust = std::clamp(thrust, limits_.min_thrust_n, limits_.max_thrust_n);
   last_thrust_n_ = thrust;
-  HeightCommand command =
-      MakeHeightCommand(limits_, (thrust - limits_.hover_thrust_n) / limits_.thrust_gain_n, saturated, velocity_setpoint);
+  HeightCommand command = MakeHeightCommand(limits_, (thrust - limits_.hover_thrust_n) / limits_.thrust_gain_n,
+                                            saturated, velocity_setpoint);
   return command;
 }
 

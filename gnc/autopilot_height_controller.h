@@ -19,16 +19,16 @@
 namespace ridgeline::gnc {
 
 struct AutopilotHeightConfig {
-  double height_gain_1_s = 1.0;          ///< Kh (PX4 MPC_Z_P 1.0) [1/s].
-  double velocity_p_1_s = 4.0;           ///< P of the velocity loop (PX4 MPC_Z_VEL_P_ACC 4.0) [1/s].
-  double velocity_i_1_s2 = 2.0;          ///< I (PX4 MPC_Z_VEL_I_ACC 2.0) [1/s^2].
-  double velocity_d = 0.0;               ///< D on measured acceleration (PX4 MPC_Z_VEL_D_ACC 0.0) [-].
-  double acceleration_filter_hz = 5.0;   ///< Low-pass of the D term's acceleration [Hz].
-  double max_climb_rate_m_s = 3.0;       ///< PX4 MPC_Z_VEL_MAX_UP [m/s].
-  double max_descent_rate_m_s = 1.5;     ///< PX4 MPC_Z_VEL_MAX_DN [m/s].
-  double min_cos_tilt = 0.5;             ///< Tilt compensation stops growing beyond 60 degrees [-].
-  double max_thrust_rate_n_s = 0.0;      ///< Slew limit of the thrust command; 0 = none [N/s].
-  bool estimate_hover_thrust = true;     ///< Run the hover-thrust estimator (else T_h = m g).
+  double height_gain_1_s = 1.0;         ///< Kh (PX4 MPC_Z_P 1.0) [1/s].
+  double velocity_p_1_s = 4.0;          ///< P of the velocity loop (PX4 MPC_Z_VEL_P_ACC 4.0) [1/s].
+  double velocity_i_1_s2 = 2.0;         ///< I (PX4 MPC_Z_VEL_I_ACC 2.0) [1/s^2].
+  double velocity_d = 0.0;              ///< D on measured acceleration (PX4 MPC_Z_VEL_D_ACC 0.0) [-].
+  double acceleration_filter_hz = 5.0;  ///< Low-pass of the D term's acceleration [Hz].
+  double max_climb_rate_m_s = 3.0;      ///< PX4 MPC_Z_VEL_MAX_UP [m/s].
+  double max_descent_rate_m_s = 1.5;    ///< PX4 MPC_Z_VEL_MAX_DN [m/s].
+  double min_cos_tilt = 0.5;            ///< Tilt compensation stops growing beyond 60 degrees [-].
+  double max_thrust_rate_n_s = 0.0;     ///< Slew limit of the thrust command; 0 = none [N/s].
+  bool estimate_hover_thrust = true;    ///< Run the hover-thrust estimator (else T_h = m g).
   HoverThrustEstimatorConfig hover_thrust;
 
   template <class Visitor>

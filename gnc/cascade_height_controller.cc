@@ -14,8 +14,7 @@ FieldErrors CascadeHeightConfig::Validate() const {
   return errors;
 }
 
-CascadeHeightController::CascadeHeightController(const CascadeHeightConfig& config,
-                                                 const ThrustLimits& limits)
+CascadeHeightController::CascadeHeightController(const CascadeHeightConfig& config, const ThrustLimits& limits)
     : limits_(limits),
       max_increment_rate_1_s_(config.max_thrust_rate_n_s / limits.thrust_gain_n),
       outer_(config.outer, -config.max_descent_rate_m_s, config.max_climb_rate_m_s),
@@ -30,8 +29,7 @@ double CascadeHeightController::SlewLimit(double u, double dt_s) {
   return u;
 }
 
-HeightCommand CascadeHeightController::Update(double height_setpoint_m,
-                                              const HeightEstimate& estimate, double dt_s) {
+HeightCommand CascadeHeightController::Update(double height_setpoint_m, const HeightEstimate& estimate, double dt_s) {
   const double height_error = height_setpoint_m - estimate.height_above_ground_m;
   const double velocity_setpoint = outer_.Update(height_error, estimate.vertical_velocity_m_s, dt_s);
   const double velocity_error = velocity_setpoint - estimate.vertical_velocity_m_s;

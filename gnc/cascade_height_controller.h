@@ -14,11 +14,11 @@ namespace ridgeline::gnc {
 
 /// Defaults: the paper's published gains (section 4.1).
 struct CascadeHeightConfig {
-  PidGains outer{3.8235, 5.1282, 0.04875};   ///< Height loop: Kp2 [1/s], Ti2 [s], Td2 [s].
-  PidGains inner{0.037975, 0.117, 0.039};    ///< Velocity loop: Kp1 [s/m], Ti1 [s], Td1 [s].
-  double max_climb_rate_m_s = 3.0;    ///< Upper limit on w_set [m/s] (PX4's default climb limit).
-  double max_descent_rate_m_s = 3.0;  ///< Lower limit on w_set is minus this [m/s].
-  double max_thrust_rate_n_s = 0.0;   ///< Slew limit of the thrust command; 0 = none [N/s].
+  PidGains outer{3.8235, 5.1282, 0.04875};  ///< Height loop: Kp2 [1/s], Ti2 [s], Td2 [s].
+  PidGains inner{0.037975, 0.117, 0.039};   ///< Velocity loop: Kp1 [s/m], Ti1 [s], Td1 [s].
+  double max_climb_rate_m_s = 3.0;          ///< Upper limit on w_set [m/s] (PX4's default climb limit).
+  double max_descent_rate_m_s = 3.0;        ///< Lower limit on w_set is minus this [m/s].
+  double max_thrust_rate_n_s = 0.0;         ///< Slew limit of the thrust command; 0 = none [N/s].
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {

@@ -17,8 +17,8 @@
 #include <array>
 #include <string>
 
-#include "vehicle/vehicle_model.h"
 #include "core/field_error.h"
+#include "vehicle/vehicle_model.h"
 
 namespace ridgeline::gnc {
 
@@ -40,7 +40,7 @@ struct MixerConfig {
 /// Result of one allocation.
 struct AllocationResult {
   std::array<double, 4> motor_speed_command_rad_s{};  ///< Rotor speed commands [rad/s].
-  bool saturated = false;  ///< True when any rotor hit its speed limit.
+  bool saturated = false;                             ///< True when any rotor hit its speed limit.
   /// Fraction of the requested torque delivered (1 unless thrust priority scaled it).
   double torque_scale = 1.0;
 };

@@ -38,8 +38,7 @@ FieldErrors GncConfig::Validate() const {
   return errors;
 }
 
-std::unique_ptr<HeightController> MakeHeightController(const HeightControlConfig& config,
-                                                       const ThrustLimits& limits,
+std::unique_ptr<HeightController> MakeHeightController(const HeightControlConfig& config, const ThrustLimits& limits,
                                                        double gravity_m_s2) {
   if (config.controller == "pid") return std::make_unique<SingleLoopHeightController>(config.pid, limits);
   if (config.controller == "cascade") return std::make_unique<CascadeHeightController>(config.cascade, limits);

@@ -13,8 +13,8 @@
 #include "gnc/height_estimator.h"
 #include "gnc/height_setpoint_generator.h"
 #include "gnc/navigation_ekf.h"
-#include "gnc/raw_range_estimator.h"
 #include "gnc/paper_vertical_velocity_ekf.h"
+#include "gnc/raw_range_estimator.h"
 #include "gnc/single_loop_height_controller.h"
 #include "gnc/track_controller.h"
 
@@ -78,8 +78,7 @@ struct GncConfig {
 
 /// Builds the height controller `config.controller` names; the caller owns it.
 /// @throws std::invalid_argument for an unknown controller name.
-std::unique_ptr<HeightController> MakeHeightController(const HeightControlConfig& config,
-                                                       const ThrustLimits& limits,
+std::unique_ptr<HeightController> MakeHeightController(const HeightControlConfig& config, const ThrustLimits& limits,
                                                        double gravity_m_s2 = 9.81);
 
 /// Builds the estimator `config.name` names; the caller owns it.

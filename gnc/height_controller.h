@@ -16,7 +16,7 @@ namespace ridgeline::gnc {
 
 /// One height-controller output.
 struct HeightCommand {
-  double thrust_increment = 0.0;  ///< u, dimensionless; thrust = m g + K u.
+  double thrust_increment = 0.0;     ///< u, dimensionless; thrust = m g + K u.
   double collective_thrust_n = 0.0;  ///< m g + K u, clamped to the thrust limits [N].
   /// Inner-loop vertical-velocity setpoint [m/s]; NaN for single-loop controllers.
   double vertical_velocity_setpoint_m_s = 0.0;
@@ -25,9 +25,9 @@ struct HeightCommand {
 
 /// Thrust envelope the controller works in.
 struct ThrustLimits {
-  double hover_thrust_n = 0.0;  ///< m g used for gravity compensation [N].
-  double min_thrust_n = 0.0;    ///< Lowest collective thrust [N].
-  double max_thrust_n = 0.0;    ///< Highest collective thrust [N].
+  double hover_thrust_n = 0.0;    ///< m g used for gravity compensation [N].
+  double min_thrust_n = 0.0;      ///< Lowest collective thrust [N].
+  double max_thrust_n = 0.0;      ///< Highest collective thrust [N].
   double thrust_gain_n = 1542.0;  ///< K: thrust per unit u [N].
 
   /// Range of u that keeps m g + K u inside [min_thrust_n, max_thrust_n].
@@ -51,8 +51,7 @@ class HeightController {
   virtual ~HeightController() = default;
   /// One control step: hold `height_setpoint_m` above ground given the
   /// estimator's `estimate`, `dt_s` after the previous call.
-  virtual HeightCommand Update(double height_setpoint_m, const HeightEstimate& estimate,
-                               double dt_s) = 0;
+  virtual HeightCommand Update(double height_setpoint_m, const HeightEstimate& estimate, double dt_s) = 0;
   /// Name as selected in a spec ("pid", "cascade").
   virtual std::string name() const = 0;
 };

@@ -9,11 +9,11 @@ namespace ridgeline::gnc {
 
 /// Vertical-channel estimate, world ENU (up positive).
 struct HeightEstimate {
-  double height_above_ground_m = 0.0;      ///< Estimated clearance below the vehicle [m].
-  bool height_valid = false;               ///< False until the first valid range sample.
-  double vertical_velocity_m_s = 0.0;      ///< Estimated d(z)/dt, world up [m/s].
-  double vertical_acceleration_m_s2 = 0.0; ///< Low-passed d2(z)/dt2 from the accelerometer [m/s^2].
-  double vertical_velocity_variance = 0.0; ///< Filter variance of the velocity [m^2/s^2].
+  double height_above_ground_m = 0.0;       ///< Estimated clearance below the vehicle [m].
+  bool height_valid = false;                ///< False until the first valid range sample.
+  double vertical_velocity_m_s = 0.0;       ///< Estimated d(z)/dt, world up [m/s].
+  double vertical_acceleration_m_s2 = 0.0;  ///< Low-passed d2(z)/dt2 from the accelerometer [m/s^2].
+  double vertical_velocity_variance = 0.0;  ///< Filter variance of the velocity [m^2/s^2].
   /// cos(tilt) = body z . world z at the estimate (for tilt compensation) [-].
   double cos_tilt = 1.0;
   /// Estimated altitude, world z [m], when the estimator has one (nav_ekf).
@@ -33,12 +33,12 @@ struct NavigationEstimate {
 
 /// Per-aid-source fusion diagnostics (PX4 EKF2's estimator_aid_source style).
 struct AidSourceStatus {
-  double innovation = 0.0;            ///< Last measurement minus prediction.
-  double innovation_variance = 0.0;   ///< Its predicted variance.
-  double test_ratio = 0.0;            ///< innovation^2 / (gate^2 variance); > 1 rejects.
-  bool rejected = false;              ///< True when the last sample was gated out.
-  long fused_count = 0;               ///< Samples fused so far.
-  long rejected_count = 0;            ///< Samples rejected so far.
+  double innovation = 0.0;           ///< Last measurement minus prediction.
+  double innovation_variance = 0.0;  ///< Its predicted variance.
+  double test_ratio = 0.0;           ///< innovation^2 / (gate^2 variance); > 1 rejects.
+  bool rejected = false;             ///< True when the last sample was gated out.
+  long fused_count = 0;              ///< Samples fused so far.
+  long rejected_count = 0;           ///< Samples rejected so far.
 };
 
 }  // namespace ridgeline::gnc

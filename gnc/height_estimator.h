@@ -28,7 +28,7 @@ struct EstimatorStatus {
   AidSourceStatus barometer;
   AidSourceStatus gnss;
   AidSourceStatus magnetometer;
-  long terrain_resets = 0;      ///< Terrain-state resets (accepted terrain steps).
+  long terrain_resets = 0;          ///< Terrain-state resets (accepted terrain steps).
   long range_stuck_rejections = 0;  ///< Range samples rejected as stuck (unchanged while moving).
   /// Kinematic consistency of range rate against the vertical velocity
   /// (low-passed test ratio, 1 s time constant); > 1 flags inconsistency.

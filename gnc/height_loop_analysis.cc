@@ -69,8 +69,7 @@ FieldErrors VerticalPlantParameters::Validate() const {
 
 TransferFunction VerticalPlantParameters::VelocityPlant() const {
   // (K/m) / (s (Tm s + 1)) = (K/(m Tm)) / (s^2 + s/Tm).
-  return TransferFunction{{thrust_gain_n / (mass_kg * motor_time_constant_s)},
-                          {0.0, 1.0 / motor_time_constant_s, 1.0}};
+  return TransferFunction{{thrust_gain_n / (mass_kg * motor_time_constant_s)}, {0.0, 1.0 / motor_time_constant_s, 1.0}};
 }
 
 TransferFunction VerticalPlantParameters::HeightPlant() const {
@@ -112,14 +111,14 @@ void PidTransferFunctions(const PidGains& gains, DerivativeForm form, double der
     *feedback = gains.td_s == 0.0 ? TransferFunction{{0.0}, {1.0}} : derivative;
     return;
   }
-  forward->numerator = Add(Multiply(pi.numerator, derivative.denominator),
-                           Multiply(derivative.numerator, pi.denominator));
+  forward->numerator =
+      Add(Multiply(pi.numerator, derivative.denominator), Multiply(derivative.numerator, pi.denominator));
   forward->denominator = Multiply(pi.denominator, derivative.denominator);
   *feedback = TransferFunction{{0.0}, {1.0}};
 }
 
-TransferFunction SingleLoopClosedLoop(const VerticalPlantParameters& plant, const PidGains& gains,
-                                      DerivativeForm form, double derivative_filter_s) {
+TransferFunction SingleLoopClosedLoop(const VerticalPlantParameters& plant, const PidGains& gains, DerivativeForm form,
+                                      double derivative_filter_s) {
   TransferFunction forward, feedback;
   PidTransferFunctions(gains, form, derivative_filter_s, &forward, &feedback);
   return CloseLoop(plant.HeightPlant(), forward, feedback);
@@ -132,9 +131,8 @@ TransferFunction CascadeInnerClosedLoop(const VerticalPlantParameters& plant, co
   return CloseLoop(plant.VelocityPlant(), forward, feedback);
 }
 
-TransferFunction CascadeClosedLoop(const VerticalPlantParameters& plant, const PidGains& inner,
-                                   const PidGains& outer, DerivativeForm form,
-                                   double derivative_filter_s) {
+TransferFunction CascadeClosedLoop(const VerticalPlantParameters& plant, const PidGains& inner, const PidGains& outer,
+                                   DerivativeForm form, double derivative_filter_s) {
   TransferFunction outer_plant = CascadeInnerClosedLoop(plant, inner, form, derivative_filter_s);
   outer_plant.denominator = Multiply(outer_plant.denominator, {0.0, 1.0});
   TransferFunction forward, feedback;
@@ -142,11 +140,13 @@ TransferFunction CascadeClosedLoop(const VerticalPlantParameters& plant, const P
   return CloseLoop(outer_plant, forward, feedback);
 }
 
-TransferFunction TuningPlant(const VerticalPlantParameters& plant, TuningLoop loop,
-                             const PidGains& inner, DerivativeForm form) {
+TransferFunction TuningPlant(const VerticalPlantParameters& plant, TuningLoop loop, const PidGains& inner,
+                             DerivativeForm form) {
   switch (loop) {
-    case TuningLoop::kSingle: return plant.HeightPlant();
-    case TuningLoop::kInner: return plant.VelocityPlant();
+    case TuningLoop::kSingle:
+      return plant.HeightPlant();
+    case TuningLoop::kInner:
+      return plant.VelocityPlant();
     case TuningLoop::kOuter: {
       TransferFunction outer_plant = CascadeInnerClosedLoop(plant, inner, form);
       outer_plant.denominator = Multiply(outer_plant.denominator, {0.0, 1.0});
@@ -185,14 +185,15 @@ AttenuationTuning TuneByAttenuation(const TransferFunction& plant, double target
     below = gain;
   }
   if (!any_stable) {
-    tuning.reason = "the P-only loop is unstable for every K in [1e-7, 1e7] (e.g. G_h = b / (s^2 (s + a)): "
-                    "characteristic s^3 + a s^2 + K b has no s term, unstable for all K > 0 by Routh), "
-                    "so no decay ratio exists";
+    tuning.reason =
+        "the P-only loop is unstable for every K in [1e-7, 1e7] (e.g. G_h = b / (s^2 (s + a)): "
+        "characteristic s^3 + a s^2 + K b has no s term, unstable for all K > 0 by Routh), "
+        "so no decay ratio exists";
     return tuning;
   }
   if (above == 0.0) {
-    tuning.reason = "the decay ratio of the P-only loop stays below " + FormatValue(target_decay_ratio) +
-                    " for every K up to 1e7";
+    tuning.reason =
+        "the decay ratio of the P-only loop stays below " + FormatValue(target_decay_ratio) + " for every K up to 1e7";
     return tuning;
   }
   if (below == 0.0) below = above / kFactor;
@@ -213,9 +214,9 @@ AttenuationTuning TuneByAttenuation(const TransferFunction& plant, double target
   if (std::abs(m.decay_ratio - target_decay_ratio) > 0.05 * target_decay_ratio) {
     const DecayMeasurement low = MeasureDecay(plant, below);
     const DecayMeasurement high = MeasureDecay(plant, above);
-    tuning.reason = "the decay ratio of the P-only loop jumps from " + FormatValue(low.decay_ratio) + " at K = " +
-                    FormatValue(below) + " to " + FormatValue(high.decay_ratio) + " at K = " + FormatValue(above) +
-                    " (a new excursion above the final value appears): no K gives " +
+    tuning.reason = "the decay ratio of the P-only loop jumps from " + FormatValue(low.decay_ratio) +
+                    " at K = " + FormatValue(below) + " to " + FormatValue(high.decay_ratio) +
+                    " at K = " + FormatValue(above) + " (a new excursion above the final value appears): no K gives " +
                     FormatValue(target_decay_ratio) + " within 5%";
     return tuning;
   }
@@ -225,9 +226,7 @@ AttenuationTuning TuneByAttenuation(const TransferFunction& plant, double target
 
 ZieglerNicholsTuning TuneByZieglerNichols(const TransferFunction& plant) {
   ZieglerNicholsTuning tuning;
-  const auto characteristic = [&plant](double gain) {
-    return Add(plant.denominator, Scale(plant.numerator, gain));
-  };
+  const auto characteristic = [&plant](double gain) { return Add(plant.denominator, Scale(plant.numerator, gain)); };
   // Gains 1e-7 x 1.25^k for k = 0..144 (the last 9.0e6: up to 1e7).
   constexpr double kLowest = 1e-7, kFactor = 1.25;
   constexpr int kSteps = 145;
@@ -242,13 +241,15 @@ ZieglerNicholsTuning TuneByZieglerNichols(const TransferFunction& plant) {
     }
   }
   if (stable_gain == 0.0) {
-    tuning.reason = "the P-only loop is unstable for every K in [1e-7, 1e7]: no ultimate gain "
-                    "(K_u = 0; e.g. G_h's s^3 + a s^2 + K b)";
+    tuning.reason =
+        "the P-only loop is unstable for every K in [1e-7, 1e7]: no ultimate gain "
+        "(K_u = 0; e.g. G_h's s^3 + a s^2 + K b)";
     return tuning;
   }
   if (unstable_gain == 0.0) {
-    tuning.reason = "the P-only loop is stable for every K in [1e-7, 1e7]: no finite ultimate gain "
-                    "(e.g. G_v's s^2 + a s + K b; phase never reaches -180 degrees)";
+    tuning.reason =
+        "the P-only loop is stable for every K in [1e-7, 1e7]: no finite ultimate gain "
+        "(e.g. G_v's s^2 + a s + K b; phase never reaches -180 degrees)";
     return tuning;
   }
   for (int i = 0; i < 80 && unstable_gain / stable_gain > 1.0 + 1e-10; ++i) {
@@ -271,8 +272,8 @@ ZieglerNicholsTuning TuneByZieglerNichols(const TransferFunction& plant) {
   return tuning;
 }
 
-void ApplyAttenuationRules(double proportional_gain, double decay_ratio, double period_s,
-                           double first_peak_time_s, AttenuationTuning* tuning) {
+void ApplyAttenuationRules(double proportional_gain, double decay_ratio, double period_s, double first_peak_time_s,
+                           AttenuationTuning* tuning) {
   const double ks = proportional_gain;
   tuning->found = true;
   tuning->proportional_gain = ks;

@@ -13,17 +13,17 @@
 
 #include <string>
 
+#include "core/field_error.h"
 #include "gnc/pid_controller.h"
 #include "gnc/transfer_function.h"
-#include "core/field_error.h"
 
 namespace ridgeline::gnc {
 
 /// Parameters of G_v, G_h. Defaults: the paper's Table 4.
 struct VerticalPlantParameters {
-  double thrust_gain_n = 1542.0;        ///< K: thrust per unit u [N].
-  double mass_kg = 1.2;                 ///< m used by the transfer functions [kg].
-  double motor_time_constant_s = 0.153; ///< Tm [s].
+  double thrust_gain_n = 1542.0;         ///< K: thrust per unit u [N].
+  double mass_kg = 1.2;                  ///< m used by the transfer functions [kg].
+  double motor_time_constant_s = 0.153;  ///< Tm [s].
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
@@ -55,15 +55,14 @@ void PidTransferFunctions(const PidGains& gains, DerivativeForm form, double der
                           TransferFunction* forward, TransferFunction* feedback);
 
 /// h/r of the paper's single-loop PID on G_h.
-TransferFunction SingleLoopClosedLoop(const VerticalPlantParameters& plant, const PidGains& gains,
-                                      DerivativeForm form, double derivative_filter_s = 0.0);
+TransferFunction SingleLoopClosedLoop(const VerticalPlantParameters& plant, const PidGains& gains, DerivativeForm form,
+                                      double derivative_filter_s = 0.0);
 /// w/w_set of the cascade's inner loop on G_v.
 TransferFunction CascadeInnerClosedLoop(const VerticalPlantParameters& plant, const PidGains& inner,
                                         DerivativeForm form, double derivative_filter_s = 0.0);
 /// h/r of the cascade: outer PID on (inner closed loop) / s.
-TransferFunction CascadeClosedLoop(const VerticalPlantParameters& plant, const PidGains& inner,
-                                   const PidGains& outer, DerivativeForm form,
-                                   double derivative_filter_s = 0.0);
+TransferFunction CascadeClosedLoop(const VerticalPlantParameters& plant, const PidGains& inner, const PidGains& outer,
+                                   DerivativeForm form, double derivative_filter_s = 0.0);
 
 /// Loop a tuning method acts on.
 enum class TuningLoop {
@@ -76,23 +75,23 @@ TuningLoop ParseTuningLoop(const std::string& text);
 
 /// The plant seen by the loop being tuned (`inner` and `form` only matter
 /// for the outer loop).
-TransferFunction TuningPlant(const VerticalPlantParameters& plant, TuningLoop loop,
-                             const PidGains& inner, DerivativeForm form);
+TransferFunction TuningPlant(const VerticalPlantParameters& plant, TuningLoop loop, const PidGains& inner,
+                             DerivativeForm form);
 
 /// Result of the attenuation-curve (decay-ratio) method, paper Table 2.
 struct AttenuationTuning {
-  bool found = false;          ///< False when no P gain gives the decay ratio.
-  std::string reason;          ///< Why not, when !found.
+  bool found = false;  ///< False when no P gain gives the decay ratio.
+  std::string reason;  ///< Why not, when !found.
   double target_decay_ratio = 0.25;
   double proportional_gain = 0.0;  ///< K_s = 1 / delta_s giving the decay ratio.
   double decay_ratio = 0.0;        ///< Decay ratio of the P-only loop at K_s.
   double period_s = 0.0;           ///< T_s: time between the first two peaks [s].
   double first_peak_time_s = 0.0;  ///< t_r: time to the first peak [s] (textbook 10:1 rule's rise time).
-  PidGains p;                  ///< delta = delta_s.
-  PidGains pi;                 ///< delta = 1.2 delta_s, Ti = 0.5 T_s.
-  PidGains pid;                ///< delta = 0.8 delta_s, Ti = 0.3 T_s, Td = 0.1 T_s.
-  PidGains pi_from_rise;       ///< Ti = 2 t_r.
-  PidGains pid_from_rise;      ///< Ti = 1.2 t_r, Td = 0.4 t_r.
+  PidGains p;                      ///< delta = delta_s.
+  PidGains pi;                     ///< delta = 1.2 delta_s, Ti = 0.5 T_s.
+  PidGains pid;                    ///< delta = 0.8 delta_s, Ti = 0.3 T_s, Td = 0.1 T_s.
+  PidGains pi_from_rise;           ///< Ti = 2 t_r.
+  PidGains pid_from_rise;          ///< Ti = 1.2 t_r, Td = 0.4 t_r.
 };
 
 /// Lowers the proportional band (raises K) of the P-only loop around
@@ -104,18 +103,18 @@ AttenuationTuning TuneByAttenuation(const TransferFunction& plant, double target
 /// Fills `tuning`'s K_s, T_s, t_r and the Table 2 gains from a measured P-only
 /// experiment (delta = 1/K): P delta_s; PI 1.2 delta_s, Ti 0.5 T_s (or 2 t_r);
 /// PID 0.8 delta_s, Ti 0.3 T_s (or 1.2 t_r), Td 0.1 T_s (or 0.4 t_r). Sets found.
-void ApplyAttenuationRules(double proportional_gain, double decay_ratio, double period_s,
-                           double first_peak_time_s, AttenuationTuning* tuning);
+void ApplyAttenuationRules(double proportional_gain, double decay_ratio, double period_s, double first_peak_time_s,
+                           AttenuationTuning* tuning);
 
 /// Result of the Ziegler-Nichols ultimate-sensitivity method.
 struct ZieglerNicholsTuning {
   bool found = false;
   std::string reason;
-  double ultimate_gain = 0.0;    ///< K_u: P gain at which the loop is marginally stable.
-  double ultimate_period_s = 0.0;///< T_u = 2 pi / omega of the imaginary-axis pair [s].
-  PidGains p;    ///< 0.5 K_u.
-  PidGains pi;   ///< 0.45 K_u, Ti = T_u / 1.2.
-  PidGains pid;  ///< 0.6 K_u, Ti = 0.5 T_u, Td = 0.125 T_u.
+  double ultimate_gain = 0.0;      ///< K_u: P gain at which the loop is marginally stable.
+  double ultimate_period_s = 0.0;  ///< T_u = 2 pi / omega of the imaginary-axis pair [s].
+  PidGains p;                      ///< 0.5 K_u.
+  PidGains pi;                     ///< 0.45 K_u, Ti = T_u / 1.2.
+  PidGains pid;                    ///< 0.6 K_u, Ti = 0.5 T_u, Td = 0.125 T_u.
 };
 
 /// Finds K_u by bisection on the largest real part of the P-only

@@ -9,8 +9,8 @@ namespace ridgeline::gnc {
 FieldErrors HeightSetpointConfig::Validate() const {
   FieldErrors errors;
   if (mode != "constant_clearance" && mode != "altitude_hold" && mode != "terrain_hold") {
-    errors.push_back({"mode", "expected \"constant_clearance\", \"altitude_hold\" or \"terrain_hold\", found \"" +
-                                  mode + "\""});
+    errors.push_back(
+        {"mode", "expected \"constant_clearance\", \"altitude_hold\" or \"terrain_hold\", found \"" + mode + "\""});
   }
   RequirePositive("smoothing_time_constant_s", smoothing_time_constant_s, &errors);
   RequireNonNegative("max_climb_rate_m_s", max_climb_rate_m_s, &errors);
@@ -37,11 +37,14 @@ double HeightSetpointGenerator::Update(double altitude_m, double clearance_m, do
   if (mode_ == Mode::kAltitudeHold) {
     target = hold_altitude_m_;
   } else if (mode_ == Mode::kTerrainHold) {
-    smoothed_terrain_m_ += (1.0 - std::exp(-dt_s / config_.smoothing_time_constant_s)) * (terrain - smoothed_terrain_m_);
+    smoothed_terrain_m_ +=
+        (1.0 - std::exp(-dt_s / config_.smoothing_time_constant_s)) * (terrain - smoothed_terrain_m_);
     target = smoothed_terrain_m_ + set_clearance_m_;
   }
-  const double up = config_.max_climb_rate_m_s > 0.0 ? config_.max_climb_rate_m_s * dt_s : std::numeric_limits<double>::infinity();
-  const double down = config_.max_descent_rate_m_s > 0.0 ? config_.max_descent_rate_m_s * dt_s : std::numeric_limits<double>::infinity();
+  const double up =
+      config_.max_climb_rate_m_s > 0.0 ? config_.max_climb_rate_m_s * dt_s : std::numeric_limits<double>::infinity();
+  const double down = config_.max_descent_rate_m_s > 0.0 ? config_.max_descent_rate_m_s * dt_s
+                                                         : std::numeric_limits<double>::infinity();
   altitude_setpoint_m_ = std::clamp(target, altitude_setpoint_m_ - down, altitude_setpoint_m_ + up);
   // Exactly c when nothing limits it (no rounding through z_sp - z + h).
   if (altitude_setpoint_m_ == target && mode_ == Mode::kConstantClearance) return set_clearance_m_;

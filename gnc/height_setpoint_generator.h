@@ -48,9 +48,9 @@ class HeightSetpointGenerator {
   Mode mode_;  ///< config_.mode parsed once (no string compare per step).
   double set_clearance_m_;
   bool started_ = false;
-  double hold_altitude_m_ = 0.0;     ///< z_0 of altitude_hold [m].
-  double smoothed_terrain_m_ = 0.0;  ///< t_f of terrain_hold [m].
-  double altitude_setpoint_m_ = 0.0; ///< Rate-limited z_sp [m].
+  double hold_altitude_m_ = 0.0;      ///< z_0 of altitude_hold [m].
+  double smoothed_terrain_m_ = 0.0;   ///< t_f of terrain_hold [m].
+  double altitude_setpoint_m_ = 0.0;  ///< Rate-limited z_sp [m].
 };
 
 }  // namespace ridgeline::gnc

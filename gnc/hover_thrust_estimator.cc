@@ -14,8 +14,8 @@ FieldErrors HoverThrustEstimatorConfig::Validate() const {
   return errors;
 }
 
-HoverThrustEstimator::HoverThrustEstimator(const HoverThrustEstimatorConfig& config,
-                                           double initial_hover_thrust_n, double gravity_m_s2)
+HoverThrustEstimator::HoverThrustEstimator(const HoverThrustEstimatorConfig& config, double initial_hover_thrust_n,
+                                           double gravity_m_s2)
     : config_(config),
       nominal_n_(initial_hover_thrust_n),
       gravity_m_s2_(gravity_m_s2),
@@ -23,13 +23,13 @@ HoverThrustEstimator::HoverThrustEstimator(const HoverThrustEstimatorConfig& con
       variance_(std::pow(config.initial_std_fraction * initial_hover_thrust_n, 2)),
       modelled_thrust_n_(initial_hover_thrust_n) {}
 
-void HoverThrustEstimator::Update(double thrust_n, double cos_tilt, double vertical_acceleration_m_s2,
-                                  double dt_s) {
+void HoverThrustEstimator::Update(double thrust_n, double cos_tilt, double vertical_acceleration_m_s2, double dt_s) {
   variance_ += std::pow(config_.process_noise_per_sqrt_s * nominal_n_, 2) * dt_s;
   // The thrust the motors make now: the command held over dt_s through the lag (exact for a held input).
-  modelled_thrust_n_ = config_.thrust_time_constant_s > 0.0
-                           ? thrust_n + (modelled_thrust_n_ - thrust_n) * std::exp(-dt_s / config_.thrust_time_constant_s)
-                           : thrust_n;
+  modelled_thrust_n_ =
+      config_.thrust_time_constant_s > 0.0
+          ? thrust_n + (modelled_thrust_n_ - thrust_n) * std::exp(-dt_s / config_.thrust_time_constant_s)
+          : thrust_n;
   const double vertical_thrust = modelled_thrust_n_ * cos_tilt;
   const double predicted = gravity_m_s2_ * (vertical_thrust / hover_thrust_n_ - 1.0);
   const double h = -gravity_m_s2_ * vertical_thrust / (hover_thrust_n_ * hover_thrust_n_);

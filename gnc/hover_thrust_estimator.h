@@ -23,8 +23,8 @@ struct HoverThrustEstimatorConfig {
   double process_noise_per_sqrt_s = 0.0036;
   /// Vertical-acceleration measurement noise [m/s^2] (covers motor-lag transients).
   double acceleration_noise_m_s2 = 1.0;
-  double innovation_gate_sigma = 3.0;      ///< Gate on |innovation| / sqrt(S) (PX4 HTE_ACC_GATE 3).
-  double initial_std_fraction = 0.1;       ///< sqrt(P0) relative to the initial T_h [-].
+  double innovation_gate_sigma = 3.0;  ///< Gate on |innovation| / sqrt(S) (PX4 HTE_ACC_GATE 3).
+  double initial_std_fraction = 0.1;   ///< sqrt(P0) relative to the initial T_h [-].
   /// Motor lag between the thrust command and the thrust (paper Table 4 Tm);
   /// 0 = use the command as the thrust [s].
   double thrust_time_constant_s = 0.153;
@@ -43,8 +43,7 @@ struct HoverThrustEstimatorConfig {
 class HoverThrustEstimator {
  public:
   /// Starts at `initial_hover_thrust_n` (e.g. the nominal m g) [N].
-  HoverThrustEstimator(const HoverThrustEstimatorConfig& config, double initial_hover_thrust_n,
-                       double gravity_m_s2);
+  HoverThrustEstimator(const HoverThrustEstimatorConfig& config, double initial_hover_thrust_n, double gravity_m_s2);
   /// One step: `thrust_n` collective thrust commanded over the last `dt_s`,
   /// `cos_tilt`, `vertical_acceleration_m_s2` measured now (world up,
   /// gravity removed).
@@ -60,8 +59,8 @@ class HoverThrustEstimator {
   HoverThrustEstimatorConfig config_;
   double nominal_n_;
   double gravity_m_s2_;
-  double hover_thrust_n_;  ///< T_h estimate [N].
-  double variance_;        ///< Its variance [N^2].
+  double hover_thrust_n_;     ///< T_h estimate [N].
+  double variance_;           ///< Its variance [N^2].
   double modelled_thrust_n_;  ///< Command through the motor lag [N].
   long rejected_count_ = 0;
 };

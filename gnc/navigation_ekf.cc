@@ -7,9 +7,9 @@
 namespace ridgeline::gnc {
 namespace {
 
-constexpr int kZ = NavigationEkf::kPosition + 2;       // p_z in the error state
-constexpr int kVz = NavigationEkf::kVelocity + 2;      // v_z
-constexpr int kYaw = NavigationEkf::kAttitude + 2;     // dtheta_z (world)
+constexpr int kZ = NavigationEkf::kPosition + 2;    // p_z in the error state
+constexpr int kVz = NavigationEkf::kVelocity + 2;   // v_z
+constexpr int kYaw = NavigationEkf::kAttitude + 2;  // dtheta_z (world)
 
 Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
   Eigen::Matrix3d m;
@@ -320,8 +320,8 @@ void NavigationEkf::FuseRange(const vehicle::RangeSample& range, double cos_tilt
     pending_rejections_ = 0;
   } else {
     // Reset: consecutive agreeing rejections are a terrain step.
-    if (pending_rejections_ == 0 || std::max(pending_max_m_, height) - std::min(pending_min_m_, height) >
-                                        config_.terrain_reset_spread_m) {
+    if (pending_rejections_ == 0 ||
+        std::max(pending_max_m_, height) - std::min(pending_min_m_, height) > config_.terrain_reset_spread_m) {
       pending_rejections_ = 0;
       pending_min_m_ = pending_max_m_ = height;
     }

@@ -45,8 +45,8 @@
 #include <array>
 #include <limits>
 
-#include "gnc/height_estimator.h"
 #include "core/field_error.h"
+#include "gnc/height_estimator.h"
 
 namespace ridgeline::gnc {
 
@@ -177,7 +177,7 @@ class NavigationEkf final : public HeightEstimator {
  private:
   struct HistoryEntry {
     double time_s = 0.0;
-    Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  ///< p minus the corrections so far.
+    Eigen::Vector3d position_m = Eigen::Vector3d::Zero();    ///< p minus the corrections so far.
     Eigen::Vector3d velocity_m_s = Eigen::Vector3d::Zero();  ///< v minus the corrections so far.
   };
 
@@ -212,26 +212,26 @@ class NavigationEkf final : public HeightEstimator {
   Eigen::Vector3d position_correction_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity_correction_ = Eigen::Vector3d::Zero();
   std::array<HistoryEntry, kHistorySamples> history_{};
-  int history_head_ = -1;   ///< Newest entry.
+  int history_head_ = -1;  ///< Newest entry.
   int history_count_ = 0;
-  double time_s_ = 0.0;     ///< Time of the last IMU sample [s].
+  double time_s_ = 0.0;  ///< Time of the last IMU sample [s].
   Eigen::Vector3d last_rate_ = Eigen::Vector3d::Zero();
   NavigationEstimate navigation_;
   HeightEstimate estimate_;
   EstimatorStatus status_;
   bool attitude_initialised_ = false;
-  bool heading_aligned_ = false;     ///< Yaw from a launch state or the magnetometer.
-  bool horizontal_aided_ = false;    ///< Horizontal position from a launch state or GNSS.
+  bool heading_aligned_ = false;   ///< Yaw from a launch state or the magnetometer.
+  bool horizontal_aided_ = false;  ///< Horizontal position from a launch state or GNSS.
   bool terrain_initialised_ = false;
-  bool altitude_aided_ = false;      ///< An altitude aid (baro, GNSS, reset) has been fused.
-  int pending_rejections_ = 0;       ///< Consecutive gated-out range samples.
-  double pending_min_m_ = 0.0;       ///< Their smallest height [m].
-  double pending_max_m_ = 0.0;       ///< Their largest height [m].
+  bool altitude_aided_ = false;  ///< An altitude aid (baro, GNSS, reset) has been fused.
+  int pending_rejections_ = 0;   ///< Consecutive gated-out range samples.
+  double pending_min_m_ = 0.0;   ///< Their smallest height [m].
+  double pending_max_m_ = 0.0;   ///< Their largest height [m].
   bool has_previous_range_ = false;
   double previous_height_m_ = 0.0;
   double previous_range_time_s_ = 0.0;
-  int unchanged_count_ = 0;          ///< Readings equal to unchanged_range_m_ within the resolution.
-  double unchanged_range_m_ = -1.0;  ///< First reading of the current unchanged run [m].
+  int unchanged_count_ = 0;            ///< Readings equal to unchanged_range_m_ within the resolution.
+  double unchanged_range_m_ = -1.0;    ///< First reading of the current unchanged run [m].
   double unchanged_altitude_m_ = 0.0;  ///< Altitude estimate at its start [m].
   double last_acceleration_m_s2_ = 0.0;
   double filter_alpha_ = 0.0;  ///< Smoothing factor of the last_acceleration_m_s2_ filter at filter_alpha_dt_s_.

@@ -28,15 +28,14 @@ void PaperVerticalVelocityEkf::Reset(double vertical_velocity_m_s) {
   estimate_.vertical_velocity_variance = variance_;
 }
 
-void PaperVerticalVelocityEkf::Predict(const vehicle::ImuSample& imu,
-                                       const Eigen::Matrix3d& body_to_world, double dt_s) {
+void PaperVerticalVelocityEkf::Predict(const vehicle::ImuSample& imu, const Eigen::Matrix3d& body_to_world,
+                                       double dt_s) {
   const double acceleration_up = body_to_world.row(2).dot(imu.specific_force_m_s2) - gravity_m_s2_;
   estimate_.vertical_velocity_m_s += acceleration_up * dt_s;
   const double q = config_.velocity_process_noise_m_s2_sqrt_hz;
   variance_ += q * q * dt_s;
   estimate_.vertical_velocity_variance = variance_;
-  const double alpha =
-      1.0 - std::exp(-2.0 * std::numbers::pi * config_.acceleration_filter_cutoff_hz * dt_s);
+  const double alpha = 1.0 - std::exp(-2.0 * std::numbers::pi * config_.acceleration_filter_cutoff_hz * dt_s);
   estimate_.vertical_acceleration_m_s2 += alpha * (acceleration_up - estimate_.vertical_acceleration_m_s2);
 }
 
@@ -85,8 +84,8 @@ void PaperVerticalVelocityEkf::FuseBarometer(const vehicle::BarometerSample& sam
   if (has_previous_baro_ && sample.time_s > previous_baro_time_s_) {
     const double interval = sample.time_s - previous_baro_time_s_;
     const double sigma = config_.barometer_noise_std_m;
-    FuseVelocity((sample.altitude_m - previous_baro_altitude_m_) / interval, 2.0 * sigma * sigma / (interval * interval),
-                 &status_.barometer);
+    FuseVelocity((sample.altitude_m - previous_baro_altitude_m_) / interval,
+                 2.0 * sigma * sigma / (interval * interval), &status_.barometer);
   }
   has_previous_baro_ = true;
   previous_baro_altitude_m_ = sample.altitude_m;

@@ -20,21 +20,21 @@
 
 #include <Eigen/Core>
 
+#include "core/field_error.h"
 #include "gnc/height_estimate.h"
 #include "gnc/height_estimator.h"
 #include "vehicle/imu.h"
 #include "vehicle/rangefinder.h"
-#include "core/field_error.h"
 
 namespace ridgeline::gnc {
 
 struct PaperEkfConfig {
   /// Process noise density of the velocity random walk q [m/s^2/sqrt(Hz)].
   double velocity_process_noise_m_s2_sqrt_hz = 0.01;
-  double range_noise_std_m = 0.025;        ///< Assumed range noise sigma_r [m].
-  double range_resolution_m = 0.01;        ///< Assumed range quantisation [m].
-  double innovation_gate_sigma = 5.0;      ///< Gate on |innovation| / sqrt(S).
-  double barometer_noise_std_m = 0.08;     ///< Assumed baro altitude noise sigma_b [m] (MS5611 class, 1 Pa).
+  double range_noise_std_m = 0.025;     ///< Assumed range noise sigma_r [m].
+  double range_resolution_m = 0.01;     ///< Assumed range quantisation [m].
+  double innovation_gate_sigma = 5.0;   ///< Gate on |innovation| / sqrt(S).
+  double barometer_noise_std_m = 0.08;  ///< Assumed baro altitude noise sigma_b [m] (MS5611 class, 1 Pa).
   /// Fuse barometer differentials (off by default: the paper's flight code
   /// used range and accelerometer only).
   bool use_barometer = false;
@@ -43,7 +43,7 @@ struct PaperEkfConfig {
   /// filter has no delay compensation, so during a climb it pulls the
   /// velocity toward a stale value).
   bool use_gnss = false;
-  double initial_velocity_std_m_s = 0.1;   ///< Initial sqrt(P) [m/s].
+  double initial_velocity_std_m_s = 0.1;  ///< Initial sqrt(P) [m/s].
   /// Cut-off of the first-order low-pass on the vertical acceleration used by
   /// the cascade's inner derivative term [Hz].
   double acceleration_filter_cutoff_hz = 20.0;

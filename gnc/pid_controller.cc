@@ -15,9 +15,7 @@ FieldErrors PidGains::Validate() const {
 PidController::PidController(const PidGains& gains, double output_min, double output_max)
     : gains_(gains), output_min_(output_min), output_max_(output_max) {}
 
-double PidController::integral_output() const {
-  return gains_.ti_s > 0.0 ? gains_.kp * integral_ / gains_.ti_s : 0.0;
-}
+double PidController::integral_output() const { return gains_.ti_s > 0.0 ? gains_.kp * integral_ / gains_.ti_s : 0.0; }
 
 void PidController::ResetIntegral(double integral_output) {
   integral_ = (gains_.ti_s > 0.0 && gains_.kp > 0.0) ? integral_output * gains_.ti_s / gains_.kp : 0.0;
@@ -28,8 +26,7 @@ double PidController::Update(double error, double measurement_rate, double dt_s)
   const double derivative = -gains_.kp * gains_.td_s * measurement_rate;
   double candidate_integral = integral_;
   if (gains_.ti_s > 0.0) candidate_integral += error * dt_s;
-  const double integral_term =
-      gains_.ti_s > 0.0 ? gains_.kp * candidate_integral / gains_.ti_s : 0.0;
+  const double integral_term = gains_.ti_s > 0.0 ? gains_.kp * candidate_integral / gains_.ti_s : 0.0;
   const double unclamped = proportional + integral_term + derivative;
   const bool above = unclamped > output_max_;
   const bool below = unclamped < output_min_;

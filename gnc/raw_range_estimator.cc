@@ -31,7 +31,8 @@ void RawRangeEstimator::FuseRange(const vehicle::RangeSample& range, double cos_
     const double acceleration_alpha =
         1.0 - std::exp(-2.0 * std::numbers::pi * config_.acceleration_filter_cutoff_hz * dt);
     estimate_.vertical_acceleration_m_s2 +=
-        acceleration_alpha * ((estimate_.vertical_velocity_m_s - previous_velocity) / dt - estimate_.vertical_acceleration_m_s2);
+        acceleration_alpha *
+        ((estimate_.vertical_velocity_m_s - previous_velocity) / dt - estimate_.vertical_acceleration_m_s2);
   }
   status_.range.innovation = height - estimate_.height_above_ground_m;
   status_.range.rejected = false;

@@ -9,8 +9,8 @@
 /// No gate, no accelerometer: a glitch or a box edge goes straight into h
 /// and w. Invalid samples (dropouts) hold the last h and set w to 0.
 
-#include "gnc/height_estimator.h"
 #include "core/field_error.h"
+#include "gnc/height_estimator.h"
 
 namespace ridgeline::gnc {
 

@@ -26,14 +26,12 @@ Eigen::Quaterniond TrackController::Update(const Track& track, const Eigen::Vect
   const Eigen::Vector2d& along = along_;
   const Eigen::Vector2d left(-along.y(), along.x());
   const double cross_track = (position_m - track.start_m).head<2>().dot(left);
-  const Eigen::Vector2d velocity_setpoint =
-      track.speed_m_s * along - config_.cross_track_gain_1_s * cross_track * left;
-  const Eigen::Vector2d acceleration =
-      config_.velocity_gain_1_s * (velocity_setpoint - velocity_m_s.head<2>());
-  const double pitch = std::clamp(std::atan(acceleration.dot(along) / gravity_m_s2_),
-                                  -config_.max_tilt_rad, config_.max_tilt_rad);
-  const double roll = std::clamp(-std::atan(acceleration.dot(left) / gravity_m_s2_),
-                                 -config_.max_tilt_rad, config_.max_tilt_rad);
+  const Eigen::Vector2d velocity_setpoint = track.speed_m_s * along - config_.cross_track_gain_1_s * cross_track * left;
+  const Eigen::Vector2d acceleration = config_.velocity_gain_1_s * (velocity_setpoint - velocity_m_s.head<2>());
+  const double pitch =
+      std::clamp(std::atan(acceleration.dot(along) / gravity_m_s2_), -config_.max_tilt_rad, config_.max_tilt_rad);
+  const double roll =
+      std::clamp(-std::atan(acceleration.dot(left) / gravity_m_s2_), -config_.max_tilt_rad, config_.max_tilt_rad);
   return heading_rotation_ * Eigen::Quaterniond(Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY())) *
          Eigen::Quaterniond(Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()));
 }

@@ -36,8 +36,8 @@ struct TrackControllerConfig {
 /// The straight, constant-speed track to fly.
 struct Track {
   Eigen::Vector3d start_m = Eigen::Vector3d::Zero();  ///< Start point, world ENU [m].
-  double heading_rad = 0.0;   ///< Track direction from world +x toward +y [rad].
-  double speed_m_s = 0.5;     ///< Ground speed along the track [m/s].
+  double heading_rad = 0.0;                           ///< Track direction from world +x toward +y [rad].
+  double speed_m_s = 0.5;                             ///< Ground speed along the track [m/s].
 };
 
 /// Not thread-safe (it caches the track heading's trigonometry): one per flight.

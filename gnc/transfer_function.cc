@@ -129,13 +129,11 @@ TransferFunction CloseLoop(const TransferFunction& plant, const TransferFunction
   const Polynomial& dd = feedback.denominator;
   TransferFunction closed;
   closed.numerator = Multiply(Multiply(gn, cn), dd);
-  closed.denominator = Add(Multiply(Multiply(gd, cd), dd),
-                           Multiply(gn, Add(Multiply(cn, dd), Multiply(dn, cd))));
+  closed.denominator = Add(Multiply(Multiply(gd, cd), dd), Multiply(gn, Add(Multiply(cn, dd), Multiply(dn, cd))));
   return closed;
 }
 
-StepResponse ComputeStepResponse(const TransferFunction& system, double duration_s,
-                                 double time_step_s) {
+StepResponse ComputeStepResponse(const TransferFunction& system, double duration_s, double time_step_s) {
   const Polynomial den = Trimmed(system.denominator);
   Polynomial num = Trimmed(system.numerator);
   const std::size_t order = den.size() - 1;

@@ -44,10 +44,10 @@ TransferFunction CloseLoop(const TransferFunction& plant, const TransferFunction
 
 /// Samples of a unit-step response.
 struct StepResponse {
-  double time_step_s = 0.0;  ///< Sample spacing [s]; sample k is at t = k dt.
+  double time_step_s = 0.0;    ///< Sample spacing [s]; sample k is at t = k dt.
   std::vector<double> output;  ///< y(k dt) for a unit step applied at t = 0.
-  double final_value = 0.0;  ///< Analytic steady state G(0) (NaN when unstable).
-  bool stable = false;       ///< All poles strictly in the left half plane.
+  double final_value = 0.0;    ///< Analytic steady state G(0) (NaN when unstable).
+  bool stable = false;         ///< All poles strictly in the left half plane.
 };
 
 /// Exact step response at the sample instants (zero-order-hold
@@ -56,24 +56,23 @@ struct StepResponse {
 /// min(1 ms, 0.02 / fastest pole); `duration_s` 0 picks 12 / slowest pole's
 /// decay rate, between 5 s and 400 s. Requires a proper G.
 /// @throws std::invalid_argument for an improper G or a zero denominator.
-StepResponse ComputeStepResponse(const TransferFunction& system, double duration_s = 0.0,
-                                 double time_step_s = 0.0);
+StepResponse ComputeStepResponse(const TransferFunction& system, double duration_s = 0.0, double time_step_s = 0.0);
 
 /// Step-response metrics (MATLAB stepinfo conventions unless noted). All
 /// relative to the final value y_f; times in seconds; NaN when undefined.
 struct StepResponseMetrics {
-  double final_value = 0.0;          ///< y_f.
-  double overshoot_percent = 0.0;    ///< 100 (max y - y_f) / y_f, 0 if never above.
-  double peak_time_s = 0.0;          ///< Time of max y (NaN without overshoot).
-  double rise_time_10_90_s = 0.0;    ///< First 10% crossing to first 90% crossing.
-  double rise_time_0_100_s = 0.0;    ///< First time y reaches y_f (NaN if never).
+  double final_value = 0.0;                ///< y_f.
+  double overshoot_percent = 0.0;          ///< 100 (max y - y_f) / y_f, 0 if never above.
+  double peak_time_s = 0.0;                ///< Time of max y (NaN without overshoot).
+  double rise_time_10_90_s = 0.0;          ///< First 10% crossing to first 90% crossing.
+  double rise_time_0_100_s = 0.0;          ///< First time y reaches y_f (NaN if never).
   double settling_time_2_percent_s = 0.0;  ///< After this |y - y_f| <= 2% y_f.
   double settling_time_5_percent_s = 0.0;  ///< After this |y - y_f| <= 5% y_f.
   /// Ratio of the second to the first overshoot above y_f (the attenuation
   /// method's decay ratio; 0 when there is no second peak above y_f).
   double decay_ratio = 0.0;
-  double first_peak_time_s = 0.0;    ///< Time of the first local maximum above y_f.
-  double oscillation_period_s = 0.0; ///< Time between the first two such maxima.
+  double first_peak_time_s = 0.0;     ///< Time of the first local maximum above y_f.
+  double oscillation_period_s = 0.0;  ///< Time between the first two such maxima.
 };
 
 /// Metrics of `response` (crossing times interpolated linearly between samples).

@@ -34,8 +34,7 @@ CampaignStatistics ComputeCampaignStatistics(const FlightTable& table, double co
         const auto found = row->failures.find(failure);
         if (found != row->failures.end() && found->second) ++count;
       }
-      variant_statistics.rates.push_back(
-          SummariseRate(failure, count, trials, confidence));
+      variant_statistics.rates.push_back(SummariseRate(failure, count, trials, confidence));
     }
     variant_statistics.wilks = SummariseWilks(wilks_gamma, confidence, static_cast<long>(rows.size()));
     statistics.variants.push_back(variant_statistics);
@@ -104,9 +103,9 @@ nlohmann::json ToJson(const MetricSummary& summary) {
 }
 
 nlohmann::json ToJson(const RateSummary& summary) {
-  return {{"failures", summary.failures},     {"trials", summary.trials},
-          {"rate", summary.rate},             {"upper_bound", summary.upper_bound},
-          {"lower_bound", summary.lower_bound}, {"confidence", summary.confidence}};
+  return {
+      {"failures", summary.failures},       {"trials", summary.trials},           {"rate", summary.rate},
+      {"upper_bound", summary.upper_bound}, {"lower_bound", summary.lower_bound}, {"confidence", summary.confidence}};
 }
 
 nlohmann::json ToJson(const CampaignStatistics& statistics) {
@@ -135,8 +134,12 @@ nlohmann::json ToJson(const CampaignStatistics& statistics) {
   for (const BinnedMetric& binned : statistics.binned) {
     nlohmann::json bins = nlohmann::json::array();
     for (const ParameterBin& bin : binned.bins) {
-      bins.push_back({{"lower", bin.lower}, {"upper", bin.upper}, {"count", bin.count},
-                      {"mean", JsonNumber(bin.mean)}, {"median", JsonNumber(bin.median)}, {"max", JsonNumber(bin.max)}});
+      bins.push_back({{"lower", bin.lower},
+                      {"upper", bin.upper},
+                      {"count", bin.count},
+                      {"mean", JsonNumber(bin.mean)},
+                      {"median", JsonNumber(bin.median)},
+                      {"max", JsonNumber(bin.max)}});
     }
     json["binned"].push_back(
         {{"variant", binned.variant}, {"parameter", binned.parameter}, {"metric", binned.metric}, {"bins", bins}});

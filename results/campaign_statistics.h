@@ -25,8 +25,8 @@ struct VariantStatistics {
 struct ParameterBin {
   double lower = 0.0;  ///< Parameter range of the bin.
   double upper = 0.0;
-  long count = 0;      ///< Flights in the bin with a finite metric.
-  double mean = 0.0;   ///< Of the metric; NaN when count == 0.
+  long count = 0;     ///< Flights in the bin with a finite metric.
+  double mean = 0.0;  ///< Of the metric; NaN when count == 0.
   double median = 0.0;
   double max = 0.0;
 };

@@ -102,8 +102,8 @@ std::vector<EventSpan> FindSteps(const FlightTrace& trace, const FlightMetricsCo
 
 }  // namespace
 
-FlightMetrics ComputeFlightMetrics(const FlightTrace& trace, double set_clearance_m,
-                                   const FlightMetricsConfig& config, TraceEnd end) {
+FlightMetrics ComputeFlightMetrics(const FlightTrace& trace, double set_clearance_m, const FlightMetricsConfig& config,
+                                   TraceEnd end) {
   FlightMetrics metrics;
   if (trace.empty()) return metrics;
 

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "results/flight_trace.h"
 #include "core/field_error.h"
+#include "results/flight_trace.h"
 
 namespace ridgeline::results {
 
@@ -50,17 +50,17 @@ struct FlightMetricsConfig {
 
 /// One terrain step under the track.
 struct TerrainStepEvent {
-  std::string kind;             ///< "step_up" (terrain rises) or "step_down".
-  double time_s = 0.0;          ///< First sample at which the terrain change exceeded the threshold [s].
-  double x_m = 0.0;             ///< Vehicle x at that time, world [m].
-  double step_m = 0.0;          ///< Signed terrain change over the whole event [m] (> 0 up).
+  std::string kind;     ///< "step_up" (terrain rises) or "step_down".
+  double time_s = 0.0;  ///< First sample at which the terrain change exceeded the threshold [s].
+  double x_m = 0.0;     ///< Vehicle x at that time, world [m].
+  double step_m = 0.0;  ///< Signed terrain change over the whole event [m] (> 0 up).
   /// The clearance entered the band for the last time before the next event
   /// (or the end of the flight) and stayed in it for at least settle_hold_s.
   bool settled = false;
   /// Adjustment time: from time_s to that last entry into the band [s];
   /// empty when not settled.
   std::optional<double> adjustment_time_s;
-  double overshoot_m = 0.0;     ///< Largest excursion past the set clearance in the step's direction [m], >= 0.
+  double overshoot_m = 0.0;  ///< Largest excursion past the set clearance in the step's direction [m], >= 0.
   /// Rise time: from 10% to 90% recovery of the tracking error at time_s
   /// (recovery r = 1 - error / error at time_s) [s]; empty when 90% is not
   /// reached before the next event or the error at time_s is inside the band.
@@ -95,7 +95,7 @@ enum class TraceEnd {
 /// With TraceEnd::kContact the last sample counts with vertical and 3D
 /// clearance 0 in every clearance and tracking-error metric (the vehicle
 /// touched the world there), so a crashed flight's minimum clearances are 0.
-FlightMetrics ComputeFlightMetrics(const FlightTrace& trace, double set_clearance_m,
-                                   const FlightMetricsConfig& config, TraceEnd end = TraceEnd::kFlown);
+FlightMetrics ComputeFlightMetrics(const FlightTrace& trace, double set_clearance_m, const FlightMetricsConfig& config,
+                                   TraceEnd end = TraceEnd::kFlown);
 
 }  // namespace ridgeline::results

@@ -36,9 +36,9 @@ long MissingEvidence(const std::vector<const FlightRow*>& rows);
 
 /// All flights of a campaign.
 struct FlightTable {
-  std::string campaign;               ///< Campaign name.
-  std::uint64_t seed = 0;             ///< Campaign seed.
-  std::string spec_json;              ///< Resolved spec, canonical JSON text (for same-spec checks).
+  std::string campaign;    ///< Campaign name.
+  std::uint64_t seed = 0;  ///< Campaign seed.
+  std::string spec_json;   ///< Resolved spec, canonical JSON text (for same-spec checks).
   /// {JSON path: content hash} of every input file the manifest lists
   /// (manifest.json /inputs), canonical JSON text (for same-input checks).
   std::string inputs_json = "{}";

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <cstdio>
 #include <limits>
 #include <utility>
 
@@ -106,16 +106,17 @@ FlightRow FlightRowFromRecord(const nlohmann::json& record, const std::string& s
     if (result.contains("events")) {
       if (!result["events"].is_array()) throw InputError(source + ": /result/events: expected an array of events");
       for (const nlohmann::json& event : result["events"]) {
-        if (!event.is_object()) throw InputError(source + ": /result/events/" + std::to_string(events) + ": expected an object");
+        if (!event.is_object())
+          throw InputError(source + ": /result/events/" + std::to_string(events) + ": expected an object");
         ++events;
         const bool settled = event.value("settled", false);
-        const double adjustment =
-            event.contains("adjustment_time_s") ? NumberOrNaN(event["adjustment_time_s"]) : kNaN;
+        const double adjustment = event.contains("adjustment_time_s") ? NumberOrNaN(event["adjustment_time_s"]) : kNaN;
         if (!settled) ++unsettled;
         if (std::isfinite(adjustment)) {
           adjustment_max = std::isfinite(adjustment_max) ? std::max(adjustment_max, adjustment) : adjustment;
         }
-        overshoot_max = std::max(overshoot_max, event.contains("overshoot_m") ? NumberOrNaN(event["overshoot_m"]) : 0.0);
+        overshoot_max =
+            std::max(overshoot_max, event.contains("overshoot_m") ? NumberOrNaN(event["overshoot_m"]) : 0.0);
         if (event.contains("rise_time_s") && event["rise_time_s"].is_number()) {
           const double rise = event["rise_time_s"].get<double>();
           rise_max = std::isfinite(rise_max) ? std::max(rise_max, rise) : rise;
@@ -178,7 +179,8 @@ FlightTable LoadFlightTable(const std::string& directory, const FlightTableOptio
   FlightTable table;
   try {
     table.campaign = Field(manifest, "campaign", manifest_path.string(), "").get<std::string>();
-    table.seed = Integer<std::uint64_t>(Field(manifest, "seed", manifest_path.string(), ""), manifest_path.string(), "/seed");
+    table.seed =
+        Integer<std::uint64_t>(Field(manifest, "seed", manifest_path.string(), ""), manifest_path.string(), "/seed");
     nlohmann::json spec = Field(manifest, "spec", manifest_path.string(), "");
     if (spec.is_object()) spec.erase("gates");  // gates may differ between runs of one spec
     table.spec_json = spec.dump();
@@ -192,7 +194,8 @@ FlightTable LoadFlightTable(const std::string& directory, const FlightTableOptio
     table.inputs_json = inputs.dump();
     table.variants = Field(manifest, "variants", manifest_path.string(), "").get<std::vector<std::string>>();
     if (manifest.contains("flights_per_variant")) {
-      const long flights = Integer<long>(manifest["flights_per_variant"], manifest_path.string(), "/flights_per_variant");
+      const long flights =
+          Integer<long>(manifest["flights_per_variant"], manifest_path.string(), "/flights_per_variant");
       long shard_index = 0;
       long shard_count = 1;
       if (manifest.contains("shard")) {
@@ -214,7 +217,8 @@ FlightTable LoadFlightTable(const std::string& directory, const FlightTableOptio
   for (const std::string& variant : table.variants) {
     const std::string problem = UnsafeNameProblem(variant);
     if (!problem.empty()) {
-      throw InputError(manifest_path.string() + ": /variants: variant name " + EchoJson(nlohmann::json(variant)) + " " + problem);
+      throw InputError(manifest_path.string() + ": /variants: variant name " + EchoJson(nlohmann::json(variant)) + " " +
+                       problem);
     }
     const fs::path folder = root / "flights" / variant;
     std::vector<fs::path> files;

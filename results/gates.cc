@@ -174,8 +174,8 @@ void DecideOnMissingEvidence(long not_evidence, long left_world, GateResult* res
     prefix += std::to_string(left_world) + " flights left their world (no evidence; fix the spec's extent or track); ";
   }
   if (not_flown > 0) {
-    prefix += std::to_string(not_flown) + " of " + std::to_string(declared) +
-              " declared flights did not fly (no evidence); ";
+    prefix +=
+        std::to_string(not_flown) + " of " + std::to_string(declared) + " declared flights did not fly (no evidence); ";
   }
   result->detail = prefix + result->detail;
   if (result->verdict == Verdict::kPass) {
@@ -209,9 +209,12 @@ std::string NotFlownLines(const std::vector<GateResult>& results, const char* pr
 
 const char* VerdictName(Verdict verdict) {
   switch (verdict) {
-    case Verdict::kPass: return "PASS";
-    case Verdict::kFail: return "FAIL";
-    case Verdict::kInconclusive: return "INCONCLUSIVE";
+    case Verdict::kPass:
+      return "PASS";
+    case Verdict::kFail:
+      return "FAIL";
+    case Verdict::kInconclusive:
+      return "INCONCLUSIVE";
   }
   return "?";
 }
@@ -227,8 +230,8 @@ std::vector<GateSpec> ParseGates(const nlohmann::json& document, const std::stri
   }
   if (!list->is_array()) throw InputError(source + ": " + (base.empty() ? "/" : base) + ": expected an array of gates");
   std::vector<GateSpec> gates;
-  static const std::set<std::string> kKnown = {"name", "variant", "metric", "statistic", "comparison", "threshold",
-                                                "confidence"};
+  static const std::set<std::string> kKnown = {"name",       "variant",   "metric",    "statistic",
+                                               "comparison", "threshold", "confidence"};
   for (std::size_t i = 0; i < list->size(); ++i) {
     const nlohmann::json& node = (*list)[i];
     const std::string path = base + "/" + std::to_string(i);
@@ -240,8 +243,9 @@ std::vector<GateSpec> ParseGates(const nlohmann::json& document, const std::stri
     }
     for (const auto& [key, value] : node.items()) {
       if (kKnown.count(key) == 0) {
-        errors.push_back(path + "/" + key +
-                         ": unknown field (expected one of: comparison, confidence, metric, name, statistic, threshold, variant)");
+        errors.push_back(
+            path + "/" + key +
+            ": unknown field (expected one of: comparison, confidence, metric, name, statistic, threshold, variant)");
       }
     }
     auto string_field = [&](const char* key, bool required, std::string* out) {
@@ -261,7 +265,8 @@ std::vector<GateSpec> ParseGates(const nlohmann::json& document, const std::stri
     string_field("statistic", true, &gate.statistic);
     string_field("comparison", true, &gate.comparison);
     if (!node.contains("threshold") || !node["threshold"].is_number()) {
-      errors.push_back(path + "/threshold: " + (node.contains("threshold") ? "expected a number" : "missing (expected a number)"));
+      errors.push_back(
+          path + "/threshold: " + (node.contains("threshold") ? "expected a number" : "missing (expected a number)"));
     } else {
       gate.threshold = node["threshold"].get<double>();
     }
@@ -373,11 +378,20 @@ std::string XmlEscape(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -433,8 +447,8 @@ std::string GatesJUnitXml(const std::vector<GateResult>& results, const std::str
     if (result.verdict == Verdict::kFail) {
       out << "      <failure message=\"" << XmlEscape(message) << "\" type=\"FAIL\"/>\n";
     } else if (result.verdict == Verdict::kInconclusive) {
-      out << "      <skipped message=\"INCONCLUSIVE: " << XmlEscape(message) << "; flights needed: "
-          << XmlEscape(Needed(result)) << "\"/>\n";
+      out << "      <skipped message=\"INCONCLUSIVE: " << XmlEscape(message)
+          << "; flights needed: " << XmlEscape(Needed(result)) << "\"/>\n";
     }
     out << "      <system-out>" << XmlEscape(message) << "</system-out>\n";
     out << "    </testcase>\n";

@@ -16,14 +16,14 @@
 namespace ridgeline::results {
 
 struct GateSpec {
-  std::string name;         ///< Label; defaults to "<metric> <statistic> <comparison> <threshold>".
-  std::string variant;      ///< Variant to gate; empty = every variant (one result each).
-  std::string metric;       ///< Metric name, or a failure mode for statistic "rate".
-  std::string statistic;    ///< "mean", "pNN[.N]" (a quantile, e.g. "p95", "p99.73") or "rate".
-  std::string comparison;   ///< "<=" or ">=": the requirement is statistic <comparison> threshold.
-  double threshold = 0.0;   ///< In the metric's unit (a probability for "rate").
-  double confidence = 0.95; ///< Of the one-sided bound, in (0, 1).
-  std::string source_path;  ///< JSON pointer of the gate in its file (for messages).
+  std::string name;          ///< Label; defaults to "<metric> <statistic> <comparison> <threshold>".
+  std::string variant;       ///< Variant to gate; empty = every variant (one result each).
+  std::string metric;        ///< Metric name, or a failure mode for statistic "rate".
+  std::string statistic;     ///< "mean", "pNN[.N]" (a quantile, e.g. "p95", "p99.73") or "rate".
+  std::string comparison;    ///< "<=" or ">=": the requirement is statistic <comparison> threshold.
+  double threshold = 0.0;    ///< In the metric's unit (a probability for "rate").
+  double confidence = 0.95;  ///< Of the one-sided bound, in (0, 1).
+  std::string source_path;   ///< JSON pointer of the gate in its file (for messages).
 };
 
 /// Parses `document`: either {"gates": [...]} or a bare array of gate objects.
@@ -35,15 +35,15 @@ const char* VerdictName(Verdict verdict);
 
 struct GateResult {
   GateSpec gate;
-  std::string variant;          ///< The variant this result is about.
+  std::string variant;  ///< The variant this result is about.
   Verdict verdict = Verdict::kInconclusive;
-  double estimate = 0.0;        ///< Point estimate of the statistic (NaN if none).
-  double bound = 0.0;           ///< One-sided bound at gate.confidence (+-inf when the data cannot bound it).
-  long flights = 0;             ///< Flights used (finite values).
-  long flights_needed = 0;      ///< For INCONCLUSIVE: flights that would decide it; else 0.
-  long not_flown = 0;           ///< Declared flights of the variant that are no evidence (FlightTable::NotFlown).
-  long left_world = 0;          ///< Of not_flown, the flights that left their world (outcome left_world).
-  std::string detail;           ///< One-line explanation.
+  double estimate = 0.0;    ///< Point estimate of the statistic (NaN if none).
+  double bound = 0.0;       ///< One-sided bound at gate.confidence (+-inf when the data cannot bound it).
+  long flights = 0;         ///< Flights used (finite values).
+  long flights_needed = 0;  ///< For INCONCLUSIVE: flights that would decide it; else 0.
+  long not_flown = 0;       ///< Declared flights of the variant that are no evidence (FlightTable::NotFlown).
+  long left_world = 0;      ///< Of not_flown, the flights that left their world (outcome left_world).
+  std::string detail;       ///< One-line explanation.
 };
 
 /// Evaluates every gate on every variant it names, on the flights that are

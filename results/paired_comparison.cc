@@ -82,8 +82,7 @@ ComparisonReport ComparePaired(const std::vector<const FlightRow*>& baseline,
   for (const FlightRow* row : candidate) {
     const auto found = baseline_by_flight.find(row->flight);
     // A pair with a flight that is no evidence (left its world) compares nothing.
-    if (found != baseline_by_flight.end() && IsEvidence(found->second->outcome) &&
-        IsEvidence(row->outcome)) {
+    if (found != baseline_by_flight.end() && IsEvidence(found->second->outcome) && IsEvidence(row->outcome)) {
       pairs.emplace_back(found->second, row);
     }
   }
@@ -170,8 +169,8 @@ std::vector<ComparisonReport> CompareCampaigns(const FlightTable& baseline, cons
   }
   std::vector<ComparisonReport> reports;
   for (const std::string& variant : baseline.variants) {
-    reports.push_back(ComparePaired(baseline.RowsOf(variant), candidate.RowsOf(variant), "A:" + variant,
-                                    "B:" + variant, baseline.seed, options));
+    reports.push_back(ComparePaired(baseline.RowsOf(variant), candidate.RowsOf(variant), "A:" + variant, "B:" + variant,
+                                    baseline.seed, options));
   }
   return reports;
 }
@@ -179,8 +178,10 @@ std::vector<ComparisonReport> CompareCampaigns(const FlightTable& baseline, cons
 nlohmann::json ToJson(const std::vector<ComparisonReport>& reports) {
   nlohmann::json json = nlohmann::json::array();
   for (const ComparisonReport& report : reports) {
-    nlohmann::json entry = {{"baseline", report.baseline}, {"candidate", report.candidate},
-                            {"confidence", report.confidence}, {"resamples", report.resamples}};
+    nlohmann::json entry = {{"baseline", report.baseline},
+                            {"candidate", report.candidate},
+                            {"confidence", report.confidence},
+                            {"resamples", report.resamples}};
     entry["metrics"] = nlohmann::json::object();
     for (const MetricComparison& m : report.metrics) {
       entry["metrics"][m.metric] = {
@@ -191,13 +192,19 @@ nlohmann::json ToJson(const std::vector<ComparisonReport>& reports) {
           {"mean_difference_interval", {JsonNumber(m.mean_interval.lower), JsonNumber(m.mean_interval.upper)}},
           {"median_difference", JsonNumber(m.median_difference)},
           {"median_difference_interval", {JsonNumber(m.median_interval.lower), JsonNumber(m.median_interval.upper)}},
-          {"wilcoxon", {{"n", m.wilcoxon.n}, {"w_plus", m.wilcoxon.w_plus}, {"w_minus", m.wilcoxon.w_minus},
-                        {"p_value", m.wilcoxon.p_value}, {"exact", m.wilcoxon.exact}}}};
+          {"wilcoxon",
+           {{"n", m.wilcoxon.n},
+            {"w_plus", m.wilcoxon.w_plus},
+            {"w_minus", m.wilcoxon.w_minus},
+            {"p_value", m.wilcoxon.p_value},
+            {"exact", m.wilcoxon.exact}}}};
     }
     entry["failures"] = nlohmann::json::object();
     for (const FailureComparison& f : report.failures) {
-      entry["failures"][f.failure] = {{"both_pass", f.both_pass}, {"baseline_only", f.baseline_only},
-                                      {"candidate_only", f.candidate_only}, {"both_fail", f.both_fail},
+      entry["failures"][f.failure] = {{"both_pass", f.both_pass},
+                                      {"baseline_only", f.baseline_only},
+                                      {"candidate_only", f.candidate_only},
+                                      {"both_fail", f.both_fail},
                                       {"mcnemar_p", f.mcnemar_p}};
     }
     json.push_back(entry);
@@ -229,8 +236,8 @@ std::string ToMarkdown(const std::vector<ComparisonReport>& reports) {
     out << "\n| failure | both pass | baseline only | candidate only | both fail | McNemar p |\n";
     out << "|---|---|---|---|---|---|\n";
     for (const FailureComparison& f : report.failures) {
-      out << "| " << f.failure << " | " << f.both_pass << " | " << f.baseline_only << " | " << f.candidate_only
-          << " | " << f.both_fail << " | " << Format(f.mcnemar_p) << " |\n";
+      out << "| " << f.failure << " | " << f.both_pass << " | " << f.baseline_only << " | " << f.candidate_only << " | "
+          << f.both_fail << " | " << Format(f.mcnemar_p) << " |\n";
     }
     out << "\n";
   }

@@ -17,10 +17,10 @@ namespace ridgeline::results {
 /// average ranks for ties). Exact null distribution when n <= 50 and no ties,
 /// else the normal approximation with tie correction and continuity correction.
 struct WilcoxonResult {
-  long n = 0;                   ///< Non-zero differences.
-  double w_plus = 0.0;          ///< Sum of ranks of positive differences.
-  double w_minus = 0.0;         ///< Sum of ranks of negative differences.
-  double p_value = 1.0;         ///< Two-sided.
+  long n = 0;            ///< Non-zero differences.
+  double w_plus = 0.0;   ///< Sum of ranks of positive differences.
+  double w_minus = 0.0;  ///< Sum of ranks of negative differences.
+  double p_value = 1.0;  ///< Two-sided.
   bool exact = false;
 };
 WilcoxonResult WilcoxonSignedRank(const std::vector<double>& differences);
@@ -32,13 +32,13 @@ double McNemarExactP(long b, long c);
 
 struct MetricComparison {
   std::string metric;
-  long pairs = 0;                 ///< Flights with a finite value in both.
+  long pairs = 0;  ///< Flights with a finite value in both.
   double baseline_mean = 0.0;
   double candidate_mean = 0.0;
-  double mean_difference = 0.0;   ///< Mean of the paired differences.
-  Interval mean_interval;         ///< Percentile bootstrap of the mean difference.
-  double median_difference = 0.0; ///< Median of the paired differences.
-  Interval median_interval;       ///< Percentile bootstrap of the median difference.
+  double mean_difference = 0.0;    ///< Mean of the paired differences.
+  Interval mean_interval;          ///< Percentile bootstrap of the mean difference.
+  double median_difference = 0.0;  ///< Median of the paired differences.
+  Interval median_interval;        ///< Percentile bootstrap of the median difference.
   WilcoxonResult wilcoxon;
 };
 
@@ -52,7 +52,7 @@ struct FailureComparison {
 };
 
 struct ComparisonReport {
-  std::string baseline;    ///< Label, e.g. "pid" or "A:pid".
+  std::string baseline;  ///< Label, e.g. "pid" or "A:pid".
   std::string candidate;
   double confidence = 0.95;
   int resamples = 0;

@@ -4,9 +4,7 @@
 
 namespace ridgeline::results {
 
-std::string ContentHash(const std::string& text) {
-  return FormatContentHash(Fnv1a64Hash(text));
-}
+std::string ContentHash(const std::string& text) { return FormatContentHash(Fnv1a64Hash(text)); }
 
 nlohmann::json Seal(nlohmann::json document, const char* key) {
   document.erase(key);

@@ -271,7 +271,8 @@ const char* const kPageScript = R"JS(
 
 ReportAssets LoadReportAssets(const std::string& node_modules_directory) {
   const std::filesystem::path root(node_modules_directory);
-  return {ReadText(root / "vega" / "build" / "vega.min.js"), ReadText(root / "vega-lite" / "build" / "vega-lite.min.js"),
+  return {ReadText(root / "vega" / "build" / "vega.min.js"),
+          ReadText(root / "vega-lite" / "build" / "vega-lite.min.js"),
           ReadText(root / "vega-embed" / "build" / "vega-embed.min.js")};
 }
 
@@ -349,8 +350,12 @@ nlohmann::json ReportData(const FlightTable& table, const CampaignStatistics& st
     for (const auto& [name, value] : row.metrics) {
       metrics[name] = std::isinf(value) ? nlohmann::json(value > 0.0 ? "inf" : "-inf") : JsonNumber(value);
     }
-    flights.push_back({{"variant", row.variant}, {"flight", row.flight}, {"outcome", row.outcome},
-                       {"world_hash", row.world_hash}, {"parameters", row.parameters}, {"metrics", metrics}});
+    flights.push_back({{"variant", row.variant},
+                       {"flight", row.flight},
+                       {"outcome", row.outcome},
+                       {"world_hash", row.world_hash},
+                       {"parameters", row.parameters},
+                       {"metrics", metrics}});
   }
   data["flights"] = flights;
   // Charted metrics: every metric with a value (finite or infinite) somewhere;
@@ -385,8 +390,10 @@ std::string BuildReportHtml(const nlohmann::json& data, const ReportAssets& asse
   page << "<script>" << LibrarySafe(assets.vega_embed, "vega-embed.min.js") << "</script>\n";
   page << "</head>\n<body>\n<h1 id=\"title\"></h1>\n<p id=\"subtitle\" class=\"note\"></p>\n"
        << "<h2>Gates</h2>\n<div id=\"gates\"></div>\n"
-       << "<h2>Statistics</h2>\n<p class=\"note\">Quantiles with distribution-free (order-statistic) confidence intervals; "
-          "failure rates with one-sided Clopper-Pearson bounds (docs/statistics.md).</p>\n<div id=\"statistics\"></div>\n"
+       << "<h2>Statistics</h2>\n<p class=\"note\">Quantiles with distribution-free (order-statistic) confidence "
+          "intervals; "
+          "failure rates with one-sided Clopper-Pearson bounds (docs/statistics.md).</p>\n<div "
+          "id=\"statistics\"></div>\n"
        << "<h2>Paired comparisons</h2>\n<div id=\"comparisons\"></div>\n"
        << "<h2>Distributions</h2>\n<div id=\"distributions\"></div>\n"
        << "<h2>Metrics against dispersed parameters</h2>\n<div id=\"scatter\"></div>\n"

@@ -37,9 +37,8 @@ std::string FlightsCsv(const FlightTable& table);
 nlohmann::json TraceForReport(const FlightTrace& trace, std::size_t max_points);
 
 /// Everything the page draws.
-nlohmann::json ReportData(const FlightTable& table, const CampaignStatistics& statistics,
-                          const nlohmann::json& gates, const nlohmann::json& comparisons,
-                          const nlohmann::json& traces);
+nlohmann::json ReportData(const FlightTable& table, const CampaignStatistics& statistics, const nlohmann::json& gates,
+                          const nlohmann::json& comparisons, const nlohmann::json& traces);
 
 /// The report page with `data` and `assets` inlined.
 std::string BuildReportHtml(const nlohmann::json& data, const ReportAssets& assets);

@@ -22,8 +22,8 @@ void RequireProbability(double value, const char* what) {
 
 void RequireCounts(long failures, long trials) {
   if (trials < 1 || failures < 0 || failures > trials) {
-    throw std::invalid_argument("need 0 <= failures <= trials and trials >= 1, got " +
-                                std::to_string(failures) + " of " + std::to_string(trials));
+    throw std::invalid_argument("need 0 <= failures <= trials and trials >= 1, got " + std::to_string(failures) +
+                                " of " + std::to_string(trials));
   }
 }
 
@@ -46,8 +46,7 @@ double ClopperPearsonUpper(long failures, long trials, double confidence) {
   RequireCounts(failures, trials);
   RequireProbability(confidence, "confidence");
   if (failures == trials) return 1.0;
-  return IncompleteBetaInverse(static_cast<double>(failures + 1), static_cast<double>(trials - failures),
-                               confidence);
+  return IncompleteBetaInverse(static_cast<double>(failures + 1), static_cast<double>(trials - failures), confidence);
 }
 
 double ClopperPearsonLower(long failures, long trials, double confidence) {
@@ -110,15 +109,13 @@ double OrderStatistic(const std::vector<double>& sorted, long index) {
 }
 
 Interval QuantileConfidenceInterval(const std::vector<double>& sorted, double p, double confidence) {
-  const OrderStatisticIndices indices =
-      QuantileConfidenceIndices(static_cast<long>(sorted.size()), p, confidence);
+  const OrderStatisticIndices indices = QuantileConfidenceIndices(static_cast<long>(sorted.size()), p, confidence);
   return {OrderStatistic(sorted, indices.lower), OrderStatistic(sorted, indices.upper)};
 }
 
 Interval BootstrapInterval(const std::vector<double>& values,
-                           const std::function<double(const std::vector<double>&)>& statistic,
-                           double confidence, int resamples, std::uint64_t seed,
-                           const std::string& stream_name) {
+                           const std::function<double(const std::vector<double>&)>& statistic, double confidence,
+                           int resamples, std::uint64_t seed, const std::string& stream_name) {
   RequireProbability(confidence, "confidence");
   if (values.empty() || resamples < 1) throw std::invalid_argument("bootstrap needs values and resamples");
   RandomStream stream(seed, 0, stream_name);
@@ -156,8 +153,7 @@ double Median(std::vector<double> values) {
   return SampleQuantile(values, 0.5);
 }
 
-MetricSummary SummariseMetric(const std::string& metric, const std::vector<double>& values,
-                              double confidence) {
+MetricSummary SummariseMetric(const std::string& metric, const std::vector<double>& values, double confidence) {
   MetricSummary summary;
   summary.metric = metric;
   summary.confidence = confidence;

@@ -67,9 +67,8 @@ double OrderStatistic(const std::vector<double>& sorted, long index);
 /// `resamples` resamples drawn with replacement from `values`, from the
 /// seeded stream (campaign_seed, 0, stream_name). Deterministic.
 Interval BootstrapInterval(const std::vector<double>& values,
-                           const std::function<double(const std::vector<double>&)>& statistic,
-                           double confidence, int resamples, std::uint64_t seed,
-                           const std::string& stream_name);
+                           const std::function<double(const std::vector<double>&)>& statistic, double confidence,
+                           int resamples, std::uint64_t seed, const std::string& stream_name);
 
 double Mean(const std::vector<double>& values);
 /// Sample standard deviation (n - 1 denominator); 0 for fewer than 2 values.
@@ -79,15 +78,15 @@ double Median(std::vector<double> values);
 
 /// One quantile of a metric with its two-sided confidence interval.
 struct QuantileSummary {
-  double p = 0.0;         ///< Probability level, e.g. 0.95.
-  double value = 0.0;     ///< Type-7 sample quantile.
-  Interval interval;      ///< Order-statistic interval at the summary's confidence.
+  double p = 0.0;      ///< Probability level, e.g. 0.95.
+  double value = 0.0;  ///< Type-7 sample quantile.
+  Interval interval;   ///< Order-statistic interval at the summary's confidence.
 };
 
 /// Count, moments and quantiles of one metric of one variant.
 struct MetricSummary {
   std::string metric;
-  long count = 0;          ///< Values that are not NaN (+inf, e.g. never settled, counts and sorts last).
+  long count = 0;  ///< Values that are not NaN (+inf, e.g. never settled, counts and sorts last).
   double mean = 0.0;
   double standard_deviation = 0.0;
   double min = 0.0;
@@ -99,8 +98,7 @@ struct MetricSummary {
 /// Levels reported for every metric.
 inline const std::vector<double> kReportedQuantiles = {0.01, 0.05, 0.50, 0.95, 0.99};
 
-MetricSummary SummariseMetric(const std::string& metric, const std::vector<double>& values,
-                              double confidence);
+MetricSummary SummariseMetric(const std::string& metric, const std::vector<double>& values, double confidence);
 
 /// A failure rate with its one-sided Clopper-Pearson bounds.
 struct RateSummary {
@@ -122,7 +120,7 @@ struct WilksSummary {
   long flights_needed_second = 0;  ///< Order 2.
   long flights_needed_third = 0;   ///< Order 3.
   long flights_available = 0;
-  bool enough = false;             ///< flights_available >= flights_needed_worst.
+  bool enough = false;  ///< flights_available >= flights_needed_worst.
 };
 WilksSummary SummariseWilks(double gamma, double beta, long flights_available);
 

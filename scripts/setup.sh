@@ -9,11 +9,12 @@ packages=(cmake ninja-build g++ git
           libgdal-dev libpng-dev
           gdal-bin)  # gdal_translate, for scripts/make-example-terrain.py
 # Checks (docs/reliability.md): clang 14 with libFuzzer and the sanitizer
-# runtimes, clang-tidy, cppcheck; dpkg-source (dpkg-dev) unpacks Debian's
+# runtimes, clang-tidy, clang-format, cppcheck; dpkg-source (dpkg-dev) unpacks Debian's
 # onetbb source package for the TSan-instrumented TBB (scripts/build-tbb-tsan.sh).
 packages+=(clang-14
            libclang-rt-14-dev
            clang-tidy-14
+           clang-format-14
            cppcheck
            dpkg-dev)
 # The report's charting libraries and browser-test driver come from npm;

@@ -20,17 +20,17 @@
 #include <array>
 #include <string>
 
+#include "core/field_error.h"
 #include "vehicle/vehicle_model.h"
 #include "vehicle/vehicle_state.h"
-#include "core/field_error.h"
 
 namespace ridgeline::sim {
 
 /// The scenario's "divergence" section: when a flight counts as diverged.
 struct DivergenceLimits {
-  double max_tilt_deg = 90.0;             ///< Largest tilt of body z from world up [deg], (0, 180].
-  double max_angular_rate_rad_s = 35.0;   ///< Largest body rate, about a MEMS gyro's 2000 deg/s full scale [rad/s].
-  double max_motor_pinned_s = 5.0;        ///< Longest a rotor command may stay at its min or max [s]; 0 = no check.
+  double max_tilt_deg = 90.0;            ///< Largest tilt of body z from world up [deg], (0, 180].
+  double max_angular_rate_rad_s = 35.0;  ///< Largest body rate, about a MEMS gyro's 2000 deg/s full scale [rad/s].
+  double max_motor_pinned_s = 5.0;       ///< Longest a rotor command may stay at its min or max [s]; 0 = no check.
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {

@@ -25,8 +25,8 @@ gnc::Track MakeTrack(const MissionSpec& mission, const world::CollisionWorld& co
   track.heading_rad = mission.heading_deg * std::numbers::pi / 180.0;
   track.speed_m_s = mission.speed_m_s;
   const double start_surface = collision.SurfaceHeightAt(mission.start_xy_m.x(), mission.start_xy_m.y());
-  track.start_m = Eigen::Vector3d(mission.start_xy_m.x(), mission.start_xy_m.y(),
-                                  start_surface + mission.set_clearance_m);
+  track.start_m =
+      Eigen::Vector3d(mission.start_xy_m.x(), mission.start_xy_m.y(), start_surface + mission.set_clearance_m);
   return track;
 }
 
@@ -146,9 +146,9 @@ FlightSummary Flight::Finish(results::FlightTrace* trace) {
   while (Step()) {
   }
   FlightSummary& summary = data_.summary;
-  summary.metrics = results::ComputeFlightMetrics(
-      data_.trace, model_.scenario.mission.set_clearance_m, model_.scenario.metrics,
-      summary.crash ? results::TraceEnd::kContact : results::TraceEnd::kFlown);
+  summary.metrics =
+      results::ComputeFlightMetrics(data_.trace, model_.scenario.mission.set_clearance_m, model_.scenario.metrics,
+                                    summary.crash ? results::TraceEnd::kContact : results::TraceEnd::kFlown);
   const gnc::EstimatorStatus& status = data_.estimator->status();
   summary.range_samples_fused = status.range.fused_count;
   summary.range_samples_rejected = status.range.rejected_count;
@@ -222,12 +222,12 @@ void Flight::Guidance() {
 }
 
 void Flight::Attitude() {
-  data_.torque_n_m = loop_feedback_ == LoopFeedback::kEstimate
-                         ? data_.attitude_controller.Update(data_.attitude_setpoint, navigation_->attitude,
-                                                            navigation_->angular_velocity_rad_s, data_.imu_dt_s)
-                         : data_.attitude_controller.Update(data_.attitude_setpoint, data_.state.attitude,
-                                                            data_.sensors.imu_sample.angular_velocity_rad_s,
-                                                            data_.imu_dt_s);
+  data_.torque_n_m =
+      loop_feedback_ == LoopFeedback::kEstimate
+          ? data_.attitude_controller.Update(data_.attitude_setpoint, navigation_->attitude,
+                                             navigation_->angular_velocity_rad_s, data_.imu_dt_s)
+          : data_.attitude_controller.Update(data_.attitude_setpoint, data_.state.attitude,
+                                             data_.sensors.imu_sample.angular_velocity_rad_s, data_.imu_dt_s);
 }
 
 void Flight::Height() {

@@ -76,12 +76,12 @@ struct FlightModel {
   const ScenarioSpec& scenario;
   const FlightWorld& world;
   FlightSeed seed;
-  double dt_s;                                   ///< Physics step [s].
-  long steps;                                    ///< Last step index: round(duration / dt) [-].
-  gnc::ThrustLimits thrust_limits;               ///< Hover, minimum and maximum collective thrust [N].
-  gnc::Track track;                              ///< The mission's straight track from its start [m, rad, m/s].
-  Eigen::Vector3d collision_half_extents_m;      ///< The vehicle's collision box [m].
-  FlyableRegion flyable;                         ///< Where the truth and the rangefinder's map agree.
+  double dt_s;                               ///< Physics step [s].
+  long steps;                                ///< Last step index: round(duration / dt) [-].
+  gnc::ThrustLimits thrust_limits;           ///< Hover, minimum and maximum collective thrust [N].
+  gnc::Track track;                          ///< The mission's straight track from its start [m, rad, m/s].
+  Eigen::Vector3d collision_half_extents_m;  ///< The vehicle's collision box [m].
+  FlyableRegion flyable;                     ///< Where the truth and the rangefinder's map agree.
 };
 
 /// The five sensors of the vehicle, each with the delay line of its latency,
@@ -99,12 +99,12 @@ struct SensorSuite {
   vehicle::SampleDelay<vehicle::BarometerSample> barometer_delay;
   vehicle::SampleDelay<vehicle::MagnetometerSample> magnetometer_delay;
   vehicle::SampleDelay<vehicle::GnssSample> gnss_delay;
-  vehicle::RangeSample range;                ///< Latest delivered range sample.
-  vehicle::BarometerSample barometer_sample;  ///< Latest delivered barometer sample.
+  vehicle::RangeSample range;                       ///< Latest delivered range sample.
+  vehicle::BarometerSample barometer_sample;        ///< Latest delivered barometer sample.
   vehicle::MagnetometerSample magnetometer_sample;  ///< Latest delivered magnetometer sample.
-  vehicle::GnssSample gnss_fix;              ///< Latest delivered GNSS fix.
-  vehicle::ImuSample imu_sample;             ///< IMU sample delivered this step (valid when imu_delivered).
-  bool imu_delivered = false;                ///< Samples delivered in the current step, per sensor.
+  vehicle::GnssSample gnss_fix;                     ///< Latest delivered GNSS fix.
+  vehicle::ImuSample imu_sample;                    ///< IMU sample delivered this step (valid when imu_delivered).
+  bool imu_delivered = false;                       ///< Samples delivered in the current step, per sensor.
   bool range_delivered = false;
   bool barometer_delivered = false;
   bool magnetometer_delivered = false;
@@ -115,9 +115,9 @@ struct SensorSuite {
 struct FlightData {
   explicit FlightData(const FlightModel& model);
 
-  long step = 0;                                   ///< Index of the next step to take [-].
-  vehicle::VehicleState state;                     ///< True vehicle state at the current step.
-  vehicle::VehicleInputs inputs;                   ///< Rotor commands, wind and ground effect heights.
+  long step = 0;                  ///< Index of the next step to take [-].
+  vehicle::VehicleState state;    ///< True vehicle state at the current step.
+  vehicle::VehicleInputs inputs;  ///< Rotor commands, wind and ground effect heights.
   SensorSuite sensors;
   vehicle::WindModel wind;
   std::unique_ptr<gnc::HeightEstimator> estimator;
@@ -131,7 +131,7 @@ struct FlightData {
   // Values carried from one stage or one IMU sample to the next.
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();        ///< True attitude of the step.
   Eigen::Matrix3d flown_rotation = Eigen::Matrix3d::Identity();  ///< Attitude the estimator and height loop use.
-  double imu_dt_s = 0.0;                             ///< Time since the previous IMU sample [s].
+  double imu_dt_s = 0.0;                                         ///< Time since the previous IMU sample [s].
   double last_imu_time_s = 0.0;
   bool have_imu = false;
   Eigen::Quaterniond attitude_setpoint = Eigen::Quaterniond::Identity();
@@ -139,10 +139,10 @@ struct FlightData {
   double height_setpoint_m = 0.0;
   gnc::HeightCommand height_command;
   bool allocation_saturated = false;
-  results::TraceSample sample;                     ///< The step's trace sample (Record).
-  results::FlightTrace trace;                      ///< Every recorded sample so far.
-  FlightSummary summary;                           ///< Outcome so far; metrics once finished.
-  bool ended = false;                              ///< A check ended the flight.
+  results::TraceSample sample;  ///< The step's trace sample (Record).
+  results::FlightTrace trace;   ///< Every recorded sample so far.
+  FlightSummary summary;        ///< Outcome so far; metrics once finished.
+  bool ended = false;           ///< A check ended the flight.
 };
 
 /// One flight of a scenario. Build it, Step() it (or RunUntil a time), read

@@ -17,8 +17,8 @@ namespace ridgeline::sim {
 /// Flies `scenario` (which must be valid) with the random streams of `seed`.
 /// When `trace` is not null it receives the full-rate trace (moved out).
 /// @throws FlightDeadlineExceeded, FlightStopped as `options` asks.
-FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed,
-                        results::FlightTrace* trace = nullptr, const FlightOptions& options = {});
+FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed, results::FlightTrace* trace = nullptr,
+                        const FlightOptions& options = {});
 
 /// The same flight in a world built beforehand (FlightWorld(scenario, seed);
 /// the result is identical). For benchmarks that exclude the world build.

@@ -11,14 +11,15 @@ nlohmann::json SummaryToJson(const FlightSummary& summary) {
   json["flown_s"] = summary.flown_s;
   if (summary.outcome == FlightOutcome::kDiverged) json["divergence"] = summary.divergence;
   if (summary.world_exit) {
-    json["left_world"] = {{"t_s", summary.world_exit->time_s},
-                          {"position_m", {summary.world_exit->position_m.x(), summary.world_exit->position_m.y(),
-                                          summary.world_exit->position_m.z()}}};
+    json["left_world"] = {
+        {"t_s", summary.world_exit->time_s},
+        {"position_m",
+         {summary.world_exit->position_m.x(), summary.world_exit->position_m.y(), summary.world_exit->position_m.z()}}};
   }
   if (summary.crash) {
-    json["crash"] = {{"t_s", summary.crash->time_s},
-                     {"position_m", {summary.crash->position_m.x(), summary.crash->position_m.y(),
-                                     summary.crash->position_m.z()}}};
+    json["crash"] = {
+        {"t_s", summary.crash->time_s},
+        {"position_m", {summary.crash->position_m.x(), summary.crash->position_m.y(), summary.crash->position_m.z()}}};
   } else {
     json["crash"] = nullptr;
   }
@@ -30,7 +31,8 @@ nlohmann::json SummaryToJson(const FlightSummary& summary) {
     item["x_m"] = event.x_m;
     item["step_m"] = event.step_m;
     item["settled"] = event.settled;
-    item["adjustment_time_s"] = event.adjustment_time_s ? nlohmann::json(*event.adjustment_time_s) : nlohmann::json(nullptr);
+    item["adjustment_time_s"] =
+        event.adjustment_time_s ? nlohmann::json(*event.adjustment_time_s) : nlohmann::json(nullptr);
     item["overshoot_m"] = event.overshoot_m;
     item["rise_time_s"] = event.rise_time_s ? nlohmann::json(*event.rise_time_s) : nlohmann::json(nullptr);
     events.push_back(item);

@@ -15,14 +15,14 @@ namespace ridgeline::sim {
 
 /// Where and when a flight ended by touching the world.
 struct CrashInfo {
-  double time_s = 0.0;                ///< Simulation time of first contact [s].
+  double time_s = 0.0;                                   ///< Simulation time of first contact [s].
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  ///< Centre of mass then, world ENU [m].
 };
 
 /// Where and when a flight ended by leaving its world's flyable region
 /// (sim/world_extent.h).
 struct WorldExitInfo {
-  double time_s = 0.0;                ///< Simulation time of the first sample outside [s].
+  double time_s = 0.0;                                   ///< Simulation time of the first sample outside [s].
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  ///< Centre of mass then, world ENU [m].
 };
 
@@ -34,17 +34,17 @@ using results::FlightOutcome;
 /// Outcome and metrics of one flight (Ceres-Summary style).
 struct FlightSummary {
   FlightOutcome outcome = FlightOutcome::kCompleted;
-  std::string divergence;                ///< Why it diverged: non_finite | motor_runaway | angular_rate | tilt; "" otherwise.
-  double flown_s = 0.0;                  ///< Simulated time actually flown [s].
-  std::optional<CrashInfo> crash;        ///< Set when outcome is kCrashed.
+  std::string divergence;          ///< Why it diverged: non_finite | motor_runaway | angular_rate | tilt; "" otherwise.
+  double flown_s = 0.0;            ///< Simulated time actually flown [s].
+  std::optional<CrashInfo> crash;  ///< Set when outcome is kCrashed.
   std::optional<WorldExitInfo> world_exit;  ///< Set when outcome is kLeftWorld.
-  results::FlightMetrics metrics;        ///< Metrics of the flown trace.
-  long range_samples_fused = 0;          ///< Range differentials fused by the estimator.
-  long range_samples_rejected = 0;       ///< Range differentials gated out.
-  std::string estimator_name;            ///< Estimator flown ("paper_ekf", "raw_range", "nav_ekf").
-  long barometer_samples_fused = 0;      ///< Barometer samples fused by the estimator.
-  long barometer_samples_rejected = 0;   ///< Barometer samples gated out.
-  long terrain_resets = 0;               ///< Terrain-state resets (nav_ekf's accepted terrain steps).
+  results::FlightMetrics metrics;           ///< Metrics of the flown trace.
+  long range_samples_fused = 0;             ///< Range differentials fused by the estimator.
+  long range_samples_rejected = 0;          ///< Range differentials gated out.
+  std::string estimator_name;               ///< Estimator flown ("paper_ekf", "raw_range", "nav_ekf").
+  long barometer_samples_fused = 0;         ///< Barometer samples fused by the estimator.
+  long barometer_samples_rejected = 0;      ///< Barometer samples gated out.
+  long terrain_resets = 0;                  ///< Terrain-state resets (nav_ekf's accepted terrain steps).
 };
 
 /// JSON form of a summary (the per-flight record body and `fly --json`).

@@ -22,9 +22,8 @@ FlightTruth::FlightTruth(const world::CollisionWorld& collision, const Eigen::Ve
 
 double FlightTruth::Clearance(const Eigen::Vector3d& position_m) {
   const world::WorldGeometry& geometry = collision_.geometry();
-  const bool over_surface =
-      geometry.flat || (position_m.x() > grid_low_m_.x() && position_m.x() < grid_high_m_.x() &&
-                        position_m.y() > grid_low_m_.y() && position_m.y() < grid_high_m_.y());
+  const bool over_surface = geometry.flat || (position_m.x() > grid_low_m_.x() && position_m.x() < grid_high_m_.x() &&
+                                              position_m.y() > grid_low_m_.y() && position_m.y() < grid_high_m_.y());
   if (over_surface) {
     const double clearance = position_m.z() - SurfaceHeightNear(position_m.x(), position_m.y());
     if (clearance > 0.0 && clearance < kTruthRayRange_m) return clearance;
@@ -61,8 +60,8 @@ double FlightTruth::SurfaceBound(double x_low, double y_low, double x_high, doub
   }
   for (const world::Prism& prism : geometry.obstacles) {
     const double r = prism.bounding_radius_m;
-    if (prism.center_xy_m.x() + r < x_low || prism.center_xy_m.x() - r > x_high ||
-        prism.center_xy_m.y() + r < y_low || prism.center_xy_m.y() - r > y_high) {
+    if (prism.center_xy_m.x() + r < x_low || prism.center_xy_m.x() - r > x_high || prism.center_xy_m.y() + r < y_low ||
+        prism.center_xy_m.y() - r > y_high) {
       continue;
     }
     bound = std::max(bound, prism.top_z_m);
@@ -126,7 +125,8 @@ double FlightTruth::SurfaceHeightNear(double x_m, double y_m) {
   return height;
 }
 
-std::array<double, 4> FlightTruth::RotorHeights(const vehicle::VehicleModel& model, const vehicle::VehicleState& state) {
+std::array<double, 4> FlightTruth::RotorHeights(const vehicle::VehicleModel& model,
+                                                const vehicle::VehicleState& state) {
   const std::array<Eigen::Vector3d, 4> rotors = vehicle::RotorPositionsBody(model);
   std::array<double, 4> heights{};
   for (std::size_t i = 0; i < 4; ++i) {

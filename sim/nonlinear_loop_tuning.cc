@@ -86,10 +86,12 @@ FieldErrors NonlinearTuningConfig::Validate() const {
   RequirePositive("periods", periods, &errors);
   RequirePositive("min_duration_s", min_duration_s, &errors);
   RequirePositive("max_duration_s", max_duration_s, &errors);
-  if (max_duration_s < min_duration_s) errors.push_back({"max_duration_s", "expected >= min_duration_s, found " + FormatValue(max_duration_s)});
+  if (max_duration_s < min_duration_s)
+    errors.push_back({"max_duration_s", "expected >= min_duration_s, found " + FormatValue(max_duration_s)});
   RequirePositive("lowest_gain", lowest_gain, &errors);
   RequirePositive("highest_gain", highest_gain, &errors);
-  if (highest_gain <= lowest_gain) errors.push_back({"highest_gain", "expected > lowest_gain, found " + FormatValue(highest_gain)});
+  if (highest_gain <= lowest_gain)
+    errors.push_back({"highest_gain", "expected > lowest_gain, found " + FormatValue(highest_gain)});
   RequireInRange("gain_tolerance", gain_tolerance, 1e-9, 0.1, &errors);
   return errors;
 }
@@ -106,14 +108,13 @@ gnc::TransferFunction NonlinearTuningPlant::LinearTuningPlant() const {
   return gnc::TuningPlant(Linearised(), loop, cascade.inner, gnc::DerivativeForm::kOnMeasurement);
 }
 
-ProportionalExperiment RunProportionalExperiment(const NonlinearTuningPlant& plant,
-                                                 const NonlinearTuningConfig& config, double gain) {
+ProportionalExperiment RunProportionalExperiment(const NonlinearTuningPlant& plant, const NonlinearTuningConfig& config,
+                                                 double gain) {
   const vehicle::VehicleModel& model = plant.vehicle;
   ProportionalExperiment experiment;
   experiment.gain = gain;
   const double linear_period = LinearOscillationPeriod(plant.LinearTuningPlant(), gain);
-  experiment.duration_s =
-      std::clamp(config.periods * linear_period, config.min_duration_s, config.max_duration_s);
+  experiment.duration_s = std::clamp(config.periods * linear_period, config.min_duration_s, config.max_duration_s);
 
   // Trimmed at the hover height: the commanded thrust that carries the weight
   // there (ground effect scales every rotor's thrust by the same factor when level).
@@ -147,9 +148,9 @@ ProportionalExperiment RunProportionalExperiment(const NonlinearTuningPlant& pla
   const bool velocity_loop = plant.loop == gnc::TuningLoop::kInner;
   // u(0+) per unit step: K (inner, single) or Kp1 K (outer, through the inner P).
   const double kick_per_step = plant.loop == gnc::TuningLoop::kOuter ? plant.cascade.inner.kp * gain : gain;
-  experiment.step = config.step_size > 0.0 ? config.step_size
-                                           : config.thrust_step_fraction * limits.hover_thrust_n /
-                                                 (plant.thrust_gain_n * kick_per_step);
+  experiment.step = config.step_size > 0.0
+                        ? config.step_size
+                        : config.thrust_step_fraction * limits.hover_thrust_n / (plant.thrust_gain_n * kick_per_step);
   const double step = experiment.step;
   const double setpoint = velocity_loop ? step : config.hover_clearance_m + step;
 
@@ -161,7 +162,8 @@ ProportionalExperiment RunProportionalExperiment(const NonlinearTuningPlant& pla
     state.time_s = static_cast<double>(k) * dt;
     const Eigen::Matrix3d rotation = state.attitude.toRotationMatrix();
     if (model.ground_effect) {
-      for (int i = 0; i < 4; ++i) inputs.rotor_height_above_surface_m[i] = (state.position_m + rotation * rotors[i]).z();
+      for (int i = 0; i < 4; ++i)
+        inputs.rotor_height_above_surface_m[i] = (state.position_m + rotation * rotors[i]).z();
     }
     const Eigen::Vector3d acceleration = vehicle::ComputeAcceleration(model, inputs, state);
     gnc::HeightEstimate truth;
@@ -170,7 +172,8 @@ ProportionalExperiment RunProportionalExperiment(const NonlinearTuningPlant& pla
     truth.vertical_velocity_m_s = state.velocity_m_s.z();
     truth.vertical_acceleration_m_s2 = acceleration.z();
     truth.cos_tilt = rotation(2, 2);
-    const double output = velocity_loop ? truth.vertical_velocity_m_s : truth.height_above_ground_m - config.hover_clearance_m;
+    const double output =
+        velocity_loop ? truth.vertical_velocity_m_s : truth.height_above_ground_m - config.hover_clearance_m;
     const double y = output / step;
     experiment.response.output.push_back(y);
     if (!std::isfinite(y) || std::abs(y) > 50.0 || state.position_m.z() < 0.5) {
@@ -182,12 +185,17 @@ ProportionalExperiment RunProportionalExperiment(const NonlinearTuningPlant& pla
     gnc::HeightCommand command;
     switch (plant.loop) {
       case gnc::TuningLoop::kInner: {
-        const double u = velocity_p.Update(setpoint - truth.vertical_velocity_m_s, truth.vertical_acceleration_m_s2, dt);
+        const double u =
+            velocity_p.Update(setpoint - truth.vertical_velocity_m_s, truth.vertical_acceleration_m_s2, dt);
         command = gnc::MakeHeightCommand(limits, u, velocity_p.saturated(), setpoint);
         break;
       }
-      case gnc::TuningLoop::kOuter: command = cascade.Update(setpoint, truth, dt); break;
-      case gnc::TuningLoop::kSingle: command = single.Update(setpoint, truth, dt); break;
+      case gnc::TuningLoop::kOuter:
+        command = cascade.Update(setpoint, truth, dt);
+        break;
+      case gnc::TuningLoop::kSingle:
+        command = single.Update(setpoint, truth, dt);
+        break;
     }
     const Eigen::Vector3d torque = attitude.Update(level, state.attitude, state.angular_velocity_rad_s, dt);
     const gnc::AllocationResult allocation = allocator.Allocate(command.collective_thrust_n, torque);
@@ -205,8 +213,7 @@ ProportionalExperiment RunProportionalExperiment(const NonlinearTuningPlant& pla
 }
 
 NonlinearAttenuationResult TuneByAttenuationOnVehicle(const NonlinearTuningPlant& plant,
-                                                      const NonlinearTuningConfig& config,
-                                                      double target_decay_ratio) {
+                                                      const NonlinearTuningConfig& config, double target_decay_ratio) {
   NonlinearAttenuationResult result;
   result.linear = gnc::TuneByAttenuation(plant.LinearTuningPlant(), target_decay_ratio);
   gnc::AttenuationTuning& tuning = result.tuning;
@@ -242,8 +249,8 @@ NonlinearAttenuationResult TuneByAttenuationOnVehicle(const NonlinearTuningPlant
     return result;
   }
   if (above == 0.0) {
-    tuning.reason = "the decay ratio of the P-only loop on the vehicle stays below " +
-                    FormatValue(target_decay_ratio) + " for every K up to " + FormatValue(config.highest_gain);
+    tuning.reason = "the decay ratio of the P-only loop on the vehicle stays below " + FormatValue(target_decay_ratio) +
+                    " for every K up to " + FormatValue(config.highest_gain);
     return result;
   }
   if (below == 0.0) {
@@ -270,8 +277,8 @@ NonlinearAttenuationResult TuneByAttenuationOnVehicle(const NonlinearTuningPlant
     tuning.reason = "the decay ratio of the P-only loop on the vehicle jumps from " +
                     FormatValue(low.metrics.decay_ratio) + " at K = " + FormatValue(below) + " to " +
                     FormatValue(high.metrics.decay_ratio) + " at K = " + FormatValue(above) +
-                    " (a new excursion above the final value appears): no K gives " +
-                    FormatValue(target_decay_ratio) + " within 5%";
+                    " (a new excursion above the final value appears): no K gives " + FormatValue(target_decay_ratio) +
+                    " within 5%";
     return result;
   }
   gnc::ApplyAttenuationRules(ks, e.metrics.decay_ratio, e.metrics.oscillation_period_s, e.metrics.first_peak_time_s,
@@ -318,8 +325,8 @@ NonlinearZieglerNicholsResult TuneByZieglerNicholsOnVehicle(const NonlinearTunin
   result.motor_saturated = just_below.motor_saturated;
   const double ku = std::sqrt(stable_gain * unstable_gain);
   if (just_below.cycle_period_s <= 0.0) {
-    tuning.reason = "the loop on the vehicle loses stability at K = " + FormatValue(ku) +
-                    " without an oscillation: no period";
+    tuning.reason =
+        "the loop on the vehicle loses stability at K = " + FormatValue(ku) + " without an oscillation: no period";
     return result;
   }
   if (just_below.motor_saturated) {

@@ -27,13 +27,13 @@
 
 #include <vector>
 
+#include "core/field_error.h"
 #include "gnc/attitude_controller.h"
 #include "gnc/cascade_height_controller.h"
 #include "gnc/control_allocator.h"
 #include "gnc/height_loop_analysis.h"
 #include "gnc/transfer_function.h"
 #include "vehicle/vehicle_model.h"
-#include "core/field_error.h"
 
 namespace ridgeline::sim {
 
@@ -75,10 +75,10 @@ struct NonlinearTuningConfig {
 
 /// The vehicle and the fixed parts of the GNC the experiments fly.
 struct NonlinearTuningPlant {
-  vehicle::VehicleModel vehicle;             ///< 6-DOF model (a spec's `vehicle`).
-  gnc::AttitudeControllerConfig attitude;    ///< Attitude loop holding level.
+  vehicle::VehicleModel vehicle;           ///< 6-DOF model (a spec's `vehicle`).
+  gnc::AttitudeControllerConfig attitude;  ///< Attitude loop holding level.
   gnc::SaturationPriority mixer = gnc::SaturationPriority::kClip;
-  double thrust_gain_n = 1542.0;             ///< K: thrust per unit u [N].
+  double thrust_gain_n = 1542.0;  ///< K: thrust per unit u [N].
   gnc::TuningLoop loop = gnc::TuningLoop::kInner;
   /// Inner gains and velocity-setpoint limits used when tuning the outer loop.
   gnc::CascadeHeightConfig cascade;
@@ -92,33 +92,33 @@ struct NonlinearTuningPlant {
 
 /// One P-only step experiment.
 struct ProportionalExperiment {
-  double gain = 0.0;                ///< K flown [-].
-  double duration_s = 0.0;          ///< Simulated time after the step [s].
-  double step = 0.0;                ///< Setpoint step flown [m/s or m].
-  gnc::StepResponse response;       ///< y = output / step at 1 / integration_rate_hz, y_f = 1.
-  gnc::StepResponseMetrics metrics; ///< gnc::ComputeStepMetrics(response) (decay ratio as the linear method).
+  double gain = 0.0;                 ///< K flown [-].
+  double duration_s = 0.0;           ///< Simulated time after the step [s].
+  double step = 0.0;                 ///< Setpoint step flown [m/s or m].
+  gnc::StepResponse response;        ///< y = output / step at 1 / integration_rate_hz, y_f = 1.
+  gnc::StepResponseMetrics metrics;  ///< gnc::ComputeStepMetrics(response) (decay ratio as the linear method).
   /// Per-cycle ratio of successive peak-to-peak amplitudes, geometric mean
   /// over the experiment (< 1 decaying, 1 sustained, > 1 growing); 0 when
   /// the response has fewer than three extrema (no oscillation).
   double cycle_amplitude_ratio = 0.0;
-  double cycle_period_s = 0.0;      ///< Mean time between successive maxima [s]; 0 without.
+  double cycle_period_s = 0.0;  ///< Mean time between successive maxima [s]; 0 without.
   /// True when the thrust command hit the controller's limits or a rotor its
   /// speed limit (the loop was not linear).
   bool motor_saturated = false;
-  bool diverged = false;            ///< |y| exceeded 50 or the vehicle fell below 0.5 m: stopped early.
+  bool diverged = false;  ///< |y| exceeded 50 or the vehicle fell below 0.5 m: stopped early.
 };
 
 /// Flies one P-only experiment at gain `gain` (duration from the linear
 /// model's least-damped oscillation, see NonlinearTuningConfig::periods).
-ProportionalExperiment RunProportionalExperiment(const NonlinearTuningPlant& plant,
-                                                 const NonlinearTuningConfig& config, double gain);
+ProportionalExperiment RunProportionalExperiment(const NonlinearTuningPlant& plant, const NonlinearTuningConfig& config,
+                                                 double gain);
 
 /// Attenuation-curve method on the nonlinear vehicle.
 struct NonlinearAttenuationResult {
-  gnc::AttenuationTuning tuning;   ///< K_s, decay ratio, T_s, t_r and Table 2 gains, as the linear method.
-  gnc::AttenuationTuning linear;   ///< The same method on LinearTuningPlant().
-  int experiments = 0;             ///< Experiments flown.
-  bool motor_saturated = false;    ///< The experiment at K_s saturated a rotor.
+  gnc::AttenuationTuning tuning;  ///< K_s, decay ratio, T_s, t_r and Table 2 gains, as the linear method.
+  gnc::AttenuationTuning linear;  ///< The same method on LinearTuningPlant().
+  int experiments = 0;            ///< Experiments flown.
+  bool motor_saturated = false;   ///< The experiment at K_s saturated a rotor.
 };
 
 /// Scans K upwards (from half the linear K_s, else from lowest_gain, by

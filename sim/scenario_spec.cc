@@ -37,18 +37,19 @@ FieldErrors ScenarioSpec::Validate() const {
                        mission.duration_s * vehicle.integration_rate_hz, limits::kMaxStepsPerFlight,
                        "kMaxStepsPerFlight", &errors);
     const Eigen::Vector2d& start = mission.start_xy_m;
-    if (start.x() < world.x_range_m[0] || start.x() > world.x_range_m[1] ||
-        start.y() < world.y_range_m[0] || start.y() > world.y_range_m[1]) {
+    if (start.x() < world.x_range_m[0] || start.x() > world.x_range_m[1] || start.y() < world.y_range_m[0] ||
+        start.y() > world.y_range_m[1]) {
       errors.push_back({"mission/start_xy_m", "expected a point inside the world's x_range_m and y_range_m"});
     }
     if (!wind.Calm() && !vehicle::HasAirframeDrag(vehicle)) {
-      errors.push_back({"wind", "expected vehicle drag (vehicle/drag_linear_n_s_m, drag_quadratic_n_s2_m2 or "
-                                "rotor_drag_coefficient) for the wind to act on, found all zero"});
+      errors.push_back({"wind",
+                        "expected vehicle drag (vehicle/drag_linear_n_s_m, drag_quadratic_n_s2_m2 or "
+                        "rotor_drag_coefficient) for the wind to act on, found all zero"});
     }
     if (mission.set_clearance_m >= sensors.rangefinder.max_range_m) {
       errors.push_back({"mission/set_clearance_m", "expected less than the rangefinder's max_range_m (" +
-                                                       FormatValue(sensors.rangefinder.max_range_m) +
-                                                       "), found " + FormatValue(mission.set_clearance_m)});
+                                                       FormatValue(sensors.rangefinder.max_range_m) + "), found " +
+                                                       FormatValue(mission.set_clearance_m)});
     }
   }
   return errors;

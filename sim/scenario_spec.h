@@ -5,9 +5,9 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
-#include "sim/divergence_monitor.h"
 #include "gnc/gnc_config.h"
 #include "results/flight_metrics.h"
+#include "sim/divergence_monitor.h"
 #include "vehicle/barometer.h"
 #include "vehicle/gnss.h"
 #include "vehicle/imu.h"
@@ -66,7 +66,7 @@ struct ScenarioSpec {
   MissionSpec mission;
   gnc::GncConfig gnc;
   results::FlightMetricsConfig metrics;
-  vehicle::WindConfig wind;  ///< Mean wind, turbulence, gusts (aero coefficients live in `vehicle`).
+  vehicle::WindConfig wind;     ///< Mean wind, turbulence, gusts (aero coefficients live in `vehicle`).
   DivergenceLimits divergence;  ///< When the flight counts as diverged (sim/divergence_monitor.h).
 
   template <class Visitor>

@@ -43,8 +43,7 @@ std::optional<TrackExit> PlannedTrackExit(const ScenarioSpec& scenario) {
   return TrackExit{exit_s, start + velocity * exit_s};
 }
 
-void LeavingTracks::Check(int first_flight, int last_flight, const std::string& variant,
-                          const ScenarioSpec& scenario) {
+void LeavingTracks::Check(int first_flight, int last_flight, const std::string& variant, const ScenarioSpec& scenario) {
   const std::optional<TrackExit> track_exit = PlannedTrackExit(scenario);
   if (!track_exit) return;
   count_ += last_flight - first_flight + 1;
@@ -59,9 +58,9 @@ void LeavingTracks::Check(int first_flight, int last_flight, const std::string& 
     std::ostringstream text;
     text.precision(4);
     text << "flight " << first_flight << " of " << variant << " leaves x in [" << region.low_m.x() << ", "
-         << region.high_m.x() << "], y in [" << region.low_m.y() << ", " << region.high_m.y() << "] m at t = "
-         << track_exit->time_s << " s, (" << track_exit->position_m.x() << ", " << track_exit->position_m.y()
-         << ") m";
+         << region.high_m.x() << "], y in [" << region.low_m.y() << ", " << region.high_m.y()
+         << "] m at t = " << track_exit->time_s << " s, (" << track_exit->position_m.x() << ", "
+         << track_exit->position_m.y() << ") m";
     first_ = text.str();
   }
 }

@@ -26,7 +26,8 @@ namespace ridgeline::sim {
 /// both the exact world and the rangefinder's map hold.
 struct FlyableRegion {
   Eigen::Vector2d low_m = Eigen::Vector2d::Zero();   ///< Lower corner, world x/y [m].
-  Eigen::Vector2d high_m = Eigen::Vector2d::Zero();  ///< Upper corner, world x/y [m] (below low_m when the world is narrower than twice the margin).
+  Eigen::Vector2d high_m = Eigen::Vector2d::Zero();  ///< Upper corner, world x/y [m] (below low_m when the world is
+                                                     ///< narrower than twice the margin).
   double margin_m = 0.0;                             ///< Inset from the world's extent [m].
 
   /// True when the vehicle's centre (x, y) lies inside the region (edges included).
@@ -65,7 +66,7 @@ class LeavingTracks {
  private:
   long count_ = 0;
   std::map<std::string, std::vector<std::pair<int, int>>> flights_;  // variant -> [first, last] ranges, ascending
-  std::string first_;  // description of the first exit recorded
+  std::string first_;                                                // description of the first exit recorded
 };
 
 }  // namespace ridgeline::sim

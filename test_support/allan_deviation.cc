@@ -1,7 +1,7 @@
 #include "test_support/allan_deviation.h"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 
 namespace ridgeline::vehicle {

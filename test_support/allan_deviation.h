@@ -24,8 +24,8 @@ std::vector<AllanPoint> OverlappingAllanDeviation(const std::vector<double>& rat
 
 /// Coefficients of sigma^2(tau) = N^2 / tau + K^2 tau / 3.
 struct AllanFit {
-  double noise_density = 0.0;       ///< N [unit sqrt(s)], i.e. unit/sqrt(Hz).
-  double bias_random_walk = 0.0;    ///< K [unit / sqrt(s)].
+  double noise_density = 0.0;     ///< N [unit sqrt(s)], i.e. unit/sqrt(Hz).
+  double bias_random_walk = 0.0;  ///< K [unit / sqrt(s)].
 };
 
 /// Least-squares fit of N^2 and K^2 to the points with tau in [tau_min_s,

@@ -38,8 +38,7 @@ inline CommandResult Ridgeline(const std::string& arguments) { return Run(Ridgel
 class TempPath {
  public:
   explicit TempPath(const std::string& name)
-      : path_(std::filesystem::temp_directory_path() /
-              ("ridgeline_test_" + name + "_" + std::to_string(::getpid()))) {
+      : path_(std::filesystem::temp_directory_path() / ("ridgeline_test_" + name + "_" + std::to_string(::getpid()))) {
     std::filesystem::remove_all(path_);
   }
   ~TempPath() { std::filesystem::remove_all(path_); }

@@ -33,29 +33,30 @@ std::vector<Ray> MakeSweepRays(const WorldGeometry& world, std::size_t count, st
   std::vector<Ray> rays;
   rays.reserve(count);
   for (std::size_t n = 0; n < count; ++n) {
-   while (true) {  // redraw rays that would start inside an obstacle
-    Eigen::Vector2d target;
-    if (!world.obstacles.empty() && n % 3 == 0) {
-      const Prism& prism = world.obstacles[n / 3 % world.obstacles.size()];
-      const std::size_t edge = static_cast<std::size_t>(random.Uniform(0.0, static_cast<double>(prism.polygon_xy_m.size())));
-      const Eigen::Vector2d& a = prism.polygon_xy_m[std::min(edge, prism.polygon_xy_m.size() - 1)];
-      const Eigen::Vector2d& b = prism.polygon_xy_m[(edge + 1) % prism.polygon_xy_m.size()];
-      target = a + (b - a) * random.Uniform() + Eigen::Vector2d(random.Uniform(-0.1, 0.1), random.Uniform(-0.1, 0.1));
-    } else {
-      target = Eigen::Vector2d(random.Uniform(spec.x_range_m[0] + 1.0, spec.x_range_m[1] - 1.0),
-                               random.Uniform(spec.y_range_m[0] + 1.0, spec.y_range_m[1] - 1.0));
+    while (true) {  // redraw rays that would start inside an obstacle
+      Eigen::Vector2d target;
+      if (!world.obstacles.empty() && n % 3 == 0) {
+        const Prism& prism = world.obstacles[n / 3 % world.obstacles.size()];
+        const std::size_t edge =
+            static_cast<std::size_t>(random.Uniform(0.0, static_cast<double>(prism.polygon_xy_m.size())));
+        const Eigen::Vector2d& a = prism.polygon_xy_m[std::min(edge, prism.polygon_xy_m.size() - 1)];
+        const Eigen::Vector2d& b = prism.polygon_xy_m[(edge + 1) % prism.polygon_xy_m.size()];
+        target = a + (b - a) * random.Uniform() + Eigen::Vector2d(random.Uniform(-0.1, 0.1), random.Uniform(-0.1, 0.1));
+      } else {
+        target = Eigen::Vector2d(random.Uniform(spec.x_range_m[0] + 1.0, spec.x_range_m[1] - 1.0),
+                                 random.Uniform(spec.y_range_m[0] + 1.0, spec.y_range_m[1] - 1.0));
+      }
+      const double tilt = random.Uniform(0.0, std::numbers::pi / 4.0);
+      const Eigen::Vector3d direction = TiltedDown(tilt, random.Uniform(0.0, 2.0 * std::numbers::pi));
+      Ray ray;
+      const Eigen::Vector3d surface(target.x(), target.y(), world.SurfaceHeightAt(target.x(), target.y()));
+      ray.origin_m = surface - direction * (random.Uniform(0.5, 3.0) / std::cos(tilt));
+      ray.direction = direction;
+      ray.max_range_m = 10.0;
+      if (ray.origin_m.z() <= world.SurfaceHeightAt(ray.origin_m.x(), ray.origin_m.y()) + 0.01) continue;
+      rays.push_back(ray);
+      break;
     }
-    const double tilt = random.Uniform(0.0, std::numbers::pi / 4.0);
-    const Eigen::Vector3d direction = TiltedDown(tilt, random.Uniform(0.0, 2.0 * std::numbers::pi));
-    Ray ray;
-    const Eigen::Vector3d surface(target.x(), target.y(), world.SurfaceHeightAt(target.x(), target.y()));
-    ray.origin_m = surface - direction * (random.Uniform(0.5, 3.0) / std::cos(tilt));
-    ray.direction = direction;
-    ray.max_range_m = 10.0;
-    if (ray.origin_m.z() <= world.SurfaceHeightAt(ray.origin_m.x(), ray.origin_m.y()) + 0.01) continue;
-    rays.push_back(ray);
-    break;
-   }
   }
   return rays;
 }
@@ -118,7 +119,8 @@ SweepSummary CompareRays(const CollisionWorld& exact, const OccupancyMap& map, c
     if (with_stock) {
       const RayHit stock = map.CastRayStock(ray);
       count(truth, stock, &summary.stock);
-      stock_errors.push_back(stock.hit ? std::abs(stock.range_m - truth.range_m) : std::numeric_limits<double>::infinity());
+      stock_errors.push_back(stock.hit ? std::abs(stock.range_m - truth.range_m)
+                                       : std::numeric_limits<double>::infinity());
     }
   }
   Summarise(&ours_errors, &summary.ours);

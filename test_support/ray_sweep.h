@@ -25,24 +25,24 @@ std::vector<Ray> MakeFlightLoopRays(const WorldGeometry& world, std::size_t coun
 
 /// Errors of one ray query against the exact geometry, over a sweep.
 struct SweepErrors {
-  std::size_t compared = 0;   ///< Rays with an exact hit and not grazing.
-  std::size_t leaks = 0;      ///< Exact hit, but the query missed or read more than one voxel long.
+  std::size_t compared = 0;        ///< Rays with an exact hit and not grazing.
+  std::size_t leaks = 0;           ///< Exact hit, but the query missed or read more than one voxel long.
   std::size_t over_one_voxel = 0;  ///< |range - exact| > voxel edge (leaks included).
-  double p50_m = 0.0;         ///< Median |range - exact| [m].
-  double p99_m = 0.0;         ///< 99th percentile [m].
-  double max_m = 0.0;         ///< Largest [m].
+  double p50_m = 0.0;              ///< Median |range - exact| [m].
+  double p99_m = 0.0;              ///< 99th percentile [m].
+  double max_m = 0.0;              ///< Largest [m].
 };
 
 /// Result of comparing the map's queries with Bullet's on one ray set.
 struct SweepSummary {
-  std::size_t rays = 0;         ///< Rays cast.
-  std::size_t exact_hits = 0;   ///< Rays on which Bullet reports a hit.
+  std::size_t rays = 0;        ///< Rays cast.
+  std::size_t exact_hits = 0;  ///< Rays on which Bullet reports a hit.
   /// Rays on which ours and Bullet disagree by more than a voxel but agree
   /// once the origin moves by 50 um: rays grazing an edge within Bullet's own
   /// triangle edge tolerance (see collision_world.cc). Excluded from errors.
   std::size_t grazing = 0;
-  SweepErrors ours;             ///< OccupancyMap::CastRay.
-  SweepErrors stock;            ///< OccupancyMap::CastRayStock (OcTree::castRay); only when requested.
+  SweepErrors ours;   ///< OccupancyMap::CastRay.
+  SweepErrors stock;  ///< OccupancyMap::CastRayStock (OcTree::castRay); only when requested.
 };
 
 /// Casts every ray through Bullet, our query and (when `with_stock`) the

@@ -18,10 +18,7 @@ FieldErrors BarometerConfig::Validate(double physics_rate_hz) const {
 }
 
 Barometer::Barometer(const BarometerConfig& config, RandomStream noise)
-    : config_(config),
-      noise_(noise),
-      drift_noise_(DeriveStream(noise, "drift")),
-      clock_(config.rate_hz) {
+    : config_(config), noise_(noise), drift_noise_(DeriveStream(noise, "drift")), clock_(config.rate_hz) {
   if (config.drift_std_m > 0.0) {
     drift_ = GaussMarkov::FromStationary(config.drift_std_m, config.drift_time_constant_s, 1.0 / config.rate_hz);
     drift_.set_value(drift_noise_.Normal(0.0, config.drift_std_m));  // start in the stationary distribution

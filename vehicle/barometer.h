@@ -10,11 +10,11 @@
 /// for height above ground h < H = ground_effect_height_m, else 0 (prop wash
 /// raises the static pressure under a low vehicle; negative = reads low).
 
+#include "core/field_error.h"
+#include "core/random_stream.h"
 #include "vehicle/gauss_markov.h"
 #include "vehicle/sample_clock.h"
 #include "vehicle/vehicle_state.h"
-#include "core/field_error.h"
-#include "core/random_stream.h"
 
 namespace ridgeline::vehicle {
 
@@ -23,9 +23,9 @@ namespace ridgeline::vehicle {
 /// ground-effect band is the autopilots' 0.5 m. Drift and ground-effect
 /// magnitude default to 0 (off): no published figure to default to.
 struct BarometerConfig {
-  double rate_hz = 50.0;       ///< Sample rate [Hz].
-  double noise_std_m = 0.08;   ///< White altitude noise, 1 sigma [m].
-  double drift_std_m = 0.0;    ///< Stationary 1 sigma of the slow drift [m] (0 = off).
+  double rate_hz = 50.0;                 ///< Sample rate [Hz].
+  double noise_std_m = 0.08;             ///< White altitude noise, 1 sigma [m].
+  double drift_std_m = 0.0;              ///< Stationary 1 sigma of the slow drift [m] (0 = off).
   double drift_time_constant_s = 600.0;  ///< Correlation time of the drift [s].
   double ground_effect_height_m = 0.5;   ///< Height above ground below which ground effect acts [m].
   double ground_effect_error_m = 0.0;    ///< Altitude error at touchdown, ramping to 0 at the band top [m].

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <string_view>
 
-#include "core/random_stream.h"
 #include "core/content_hash.h"
+#include "core/random_stream.h"
 
 namespace ridgeline::vehicle {
 

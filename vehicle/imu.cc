@@ -46,8 +46,8 @@ Imu::Imu(const ImuConfig& config, RandomStream noise)
     accel_bias_[axis] = GaussMarkov::FromRandomWalk(config.accel_bias_random_walk_m_s3_sqrt_hz,
                                                     config.accel_bias_correlation_time_s, dt);
   }
-  bias_processes_on_ = config.gyro_bias_random_walk_rad_s2_sqrt_hz > 0.0 ||
-                       config.accel_bias_random_walk_m_s3_sqrt_hz > 0.0;
+  bias_processes_on_ =
+      config.gyro_bias_random_walk_rad_s2_sqrt_hz > 0.0 || config.accel_bias_random_walk_m_s3_sqrt_hz > 0.0;
   RandomStream turn_on = DeriveStream(noise, "turn_on_bias");
   for (int axis = 0; axis < 3; ++axis) {
     gyro_turn_on_bias_[axis] = turn_on.Normal(0.0, config.gyro_turn_on_bias_std_rad_s);
@@ -56,13 +56,11 @@ Imu::Imu(const ImuConfig& config, RandomStream noise)
 }
 
 Eigen::Vector3d Imu::gyro_bias_rad_s() const {
-  return gyro_turn_on_bias_ +
-         Eigen::Vector3d(gyro_bias_[0].value(), gyro_bias_[1].value(), gyro_bias_[2].value());
+  return gyro_turn_on_bias_ + Eigen::Vector3d(gyro_bias_[0].value(), gyro_bias_[1].value(), gyro_bias_[2].value());
 }
 
 Eigen::Vector3d Imu::accel_bias_m_s2() const {
-  return accel_turn_on_bias_ +
-         Eigen::Vector3d(accel_bias_[0].value(), accel_bias_[1].value(), accel_bias_[2].value());
+  return accel_turn_on_bias_ + Eigen::Vector3d(accel_bias_[0].value(), accel_bias_[1].value(), accel_bias_[2].value());
 }
 
 ImuSample Imu::Measure(double time_s, const Eigen::Vector3d& angular_velocity_rad_s,

@@ -15,11 +15,11 @@
 
 #include <array>
 
+#include "core/field_error.h"
+#include "core/random_stream.h"
 #include "vehicle/gauss_markov.h"
 #include "vehicle/quadrotor_dynamics.h"
 #include "vehicle/sample_clock.h"
-#include "core/field_error.h"
-#include "core/random_stream.h"
 
 namespace ridgeline::vehicle {
 
@@ -32,22 +32,22 @@ namespace ridgeline::vehicle {
 /// 16-bit quantisation (gyro 1.0653e-3 rad/s, accel 4.7884e-3 m/s^2 per LSB).
 /// docs/vehicle.md lists a JSON block that switches them all on.
 struct ImuConfig {
-  double rate_hz = 1000.0;                           ///< Sample rate [Hz].
+  double rate_hz = 1000.0;                            ///< Sample rate [Hz].
   double gyro_noise_density_rad_s_sqrt_hz = 1.75e-4;  ///< Gyro white noise [rad/s/sqrt(Hz)].
   double accel_noise_density_m_s2_sqrt_hz = 2.9e-3;   ///< Accelerometer white noise [m/s^2/sqrt(Hz)].
   double gyro_bias_random_walk_rad_s2_sqrt_hz = 0.0;  ///< Gyro bias random walk K (PX4: 3.8785e-5) [rad/s^2/sqrt(Hz)].
   double accel_bias_random_walk_m_s3_sqrt_hz = 0.0;   ///< Accel bias random walk K (PX4: 6e-3) [m/s^3/sqrt(Hz)].
-  double gyro_bias_correlation_time_s = 1000.0;   ///< Gyro bias correlation time; 0 = pure random walk [s].
-  double accel_bias_correlation_time_s = 300.0;   ///< Accel bias correlation time; 0 = pure random walk [s].
-  double gyro_turn_on_bias_std_rad_s = 0.0;       ///< Per-flight constant gyro bias, 1 sigma per axis [rad/s].
-  double accel_turn_on_bias_std_m_s2 = 0.0;       ///< Per-flight constant accel bias, 1 sigma per axis [m/s^2].
-  double gyro_scale_factor_error = 0.0;           ///< Gyro scale-factor error s (output (1 + s) x) [-].
-  double accel_scale_factor_error = 0.0;          ///< Accel scale-factor error s [-].
-  double gyro_range_rad_s = 34.906585;            ///< Gyro saturation, +-2000 deg/s [rad/s].
-  double accel_range_m_s2 = 156.9064;             ///< Accel saturation, +-16 g [m/s^2].
-  double gyro_resolution_rad_s = 0.0;             ///< Gyro LSB; 0 = none (16-bit at 2000 deg/s: 1.0653e-3) [rad/s].
-  double accel_resolution_m_s2 = 0.0;             ///< Accel LSB; 0 = none (16-bit at 16 g: 4.7884e-3) [m/s^2].
-  double latency_s = 0.0;                         ///< Delay from measurement to delivery [s].
+  double gyro_bias_correlation_time_s = 1000.0;       ///< Gyro bias correlation time; 0 = pure random walk [s].
+  double accel_bias_correlation_time_s = 300.0;       ///< Accel bias correlation time; 0 = pure random walk [s].
+  double gyro_turn_on_bias_std_rad_s = 0.0;           ///< Per-flight constant gyro bias, 1 sigma per axis [rad/s].
+  double accel_turn_on_bias_std_m_s2 = 0.0;           ///< Per-flight constant accel bias, 1 sigma per axis [m/s^2].
+  double gyro_scale_factor_error = 0.0;               ///< Gyro scale-factor error s (output (1 + s) x) [-].
+  double accel_scale_factor_error = 0.0;              ///< Accel scale-factor error s [-].
+  double gyro_range_rad_s = 34.906585;                ///< Gyro saturation, +-2000 deg/s [rad/s].
+  double accel_range_m_s2 = 156.9064;                 ///< Accel saturation, +-16 g [m/s^2].
+  double gyro_resolution_rad_s = 0.0;                 ///< Gyro LSB; 0 = none (16-bit at 2000 deg/s: 1.0653e-3) [rad/s].
+  double accel_resolution_m_s2 = 0.0;                 ///< Accel LSB; 0 = none (16-bit at 16 g: 4.7884e-3) [m/s^2].
+  double latency_s = 0.0;                             ///< Delay from measurement to delivery [s].
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
@@ -74,7 +74,7 @@ struct ImuConfig {
 
 /// One IMU output, body FLU.
 struct ImuSample {
-  double time_s = 0.0;                                          ///< Sample time [s].
+  double time_s = 0.0;                                               ///< Sample time [s].
   Eigen::Vector3d angular_velocity_rad_s = Eigen::Vector3d::Zero();  ///< Gyro [rad/s].
   Eigen::Vector3d specific_force_m_s2 = Eigen::Vector3d::Zero();     ///< Accelerometer [m/s^2]; +g on z at rest.
 };

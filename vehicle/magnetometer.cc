@@ -10,8 +10,10 @@ FieldErrors MagnetometerConfig::Validate(double physics_rate_hz) const {
   RequireInRange("rate_hz", rate_hz, 1e-3, physics_rate_hz, &errors);
   RequireNonNegative("noise_density_gauss_sqrt_hz", noise_density_gauss_sqrt_hz, &errors);
   for (int axis = 0; axis < 3; ++axis) {
-    RequireInRange("earth_field_world_gauss/" + std::to_string(axis), earth_field_world_gauss[axis], -2.0, 2.0, &errors);
-    RequireInRange("hard_iron_offset_body_gauss/" + std::to_string(axis), hard_iron_offset_body_gauss[axis], -10.0, 10.0, &errors);
+    RequireInRange("earth_field_world_gauss/" + std::to_string(axis), earth_field_world_gauss[axis], -2.0, 2.0,
+                   &errors);
+    RequireInRange("hard_iron_offset_body_gauss/" + std::to_string(axis), hard_iron_offset_body_gauss[axis], -10.0,
+                   10.0, &errors);
   }
   RequireInRange("latency_s", latency_s, 0.0, 1.0, &errors);
   return errors;

@@ -8,16 +8,16 @@
 #include <Eigen/Core>
 #include <array>
 
-#include "vehicle/sample_clock.h"
-#include "vehicle/vehicle_state.h"
 #include "core/field_error.h"
 #include "core/random_stream.h"
+#include "vehicle/sample_clock.h"
+#include "vehicle/vehicle_state.h"
 
 namespace ridgeline::vehicle {
 
 /// One magnetometer sample.
 struct MagnetometerSample {
-  double time_s = 0.0;                                     ///< Sample time [s].
+  double time_s = 0.0;                                         ///< Sample time [s].
   Eigen::Vector3d field_body_gauss = Eigen::Vector3d::Zero();  ///< Measured field, body FLU [gauss].
 };
 
@@ -25,11 +25,11 @@ struct MagnetometerSample {
 /// a mid-latitude one (0.48 gauss, 66 degrees inclination, no declination),
 /// chosen.
 struct MagnetometerConfig {
-  double rate_hz = 100.0;                            ///< Sample rate [Hz].
-  double noise_density_gauss_sqrt_hz = 4.0e-4;       ///< White noise density [gauss/sqrt(Hz)].
+  double rate_hz = 100.0;                                             ///< Sample rate [Hz].
+  double noise_density_gauss_sqrt_hz = 4.0e-4;                        ///< White noise density [gauss/sqrt(Hz)].
   std::array<double, 3> earth_field_world_gauss{0.0, 0.195, -0.438};  ///< Field, world ENU [gauss].
   std::array<double, 3> hard_iron_offset_body_gauss{0.0, 0.0, 0.0};   ///< Constant offset, body FLU [gauss].
-  double latency_s = 0.0;                            ///< Delay from measurement to delivery [s].
+  double latency_s = 0.0;                                             ///< Delay from measurement to delivery [s].
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {

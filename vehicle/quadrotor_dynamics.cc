@@ -14,8 +14,7 @@ FlatState Flatten(const VehicleState& state) {
   FlatState flat;
   flat.segment<3>(0) = state.position_m;
   flat.segment<3>(3) = state.velocity_m_s;
-  flat.segment<4>(6) << state.attitude.w(), state.attitude.x(), state.attitude.y(),
-      state.attitude.z();
+  flat.segment<4>(6) << state.attitude.w(), state.attitude.x(), state.attitude.y(), state.attitude.z();
   flat.segment<3>(10) = state.angular_velocity_rad_s;
   for (int i = 0; i < 4; ++i) flat[13 + i] = state.motor_speed_rad_s[i];
   return flat;
@@ -88,15 +87,14 @@ VehicleStateDerivative ComputeDerivative(const VehicleModel& model, const Vehicl
   const Eigen::Quaterniond q_dot = state.attitude * omega_quaternion;
   derivative.attitude_rate << 0.5 * q_dot.w(), 0.5 * q_dot.x(), 0.5 * q_dot.y(), 0.5 * q_dot.z();
 
-  const Eigen::Vector3d inertia(model.inertia_xx_kg_m2, model.inertia_yy_kg_m2,
-                                model.inertia_zz_kg_m2);
+  const Eigen::Vector3d inertia(model.inertia_xx_kg_m2, model.inertia_yy_kg_m2, model.inertia_zz_kg_m2);
   const Eigen::Vector3d momentum = inertia.cwiseProduct(omega);
   const Eigen::Vector3d torque = wrench.tail<3>() + inputs.external_torque_n_m - omega.cross(momentum);
   derivative.angular_acceleration_rad_s2 = torque.cwiseQuotient(inertia);
 
   for (int i = 0; i < 4; ++i) {
-    const double command = std::clamp(inputs.motor_speed_command_rad_s[i],
-                                      model.motor_speed_min_rad_s, model.motor_speed_max_rad_s);
+    const double command =
+        std::clamp(inputs.motor_speed_command_rad_s[i], model.motor_speed_min_rad_s, model.motor_speed_max_rad_s);
     const bool slowing = command < state.motor_speed_rad_s[i] && model.motor_spin_down_time_constant_s > 0.0;
     const double time_constant = slowing ? model.motor_spin_down_time_constant_s : model.motor_time_constant_s;
     derivative.motor_acceleration_rad_s2[i] = (command - state.motor_speed_rad_s[i]) / time_constant;
@@ -104,8 +102,8 @@ VehicleStateDerivative ComputeDerivative(const VehicleModel& model, const Vehicl
   return derivative;
 }
 
-FlatState FlatDerivative(const VehicleModel& model, const VehicleInputs& inputs,
-                         const StepConstants& constants, const FlatState& flat, double time_s) {
+FlatState FlatDerivative(const VehicleModel& model, const VehicleInputs& inputs, const StepConstants& constants,
+                         const FlatState& flat, double time_s) {
   VehicleState state;
   Unflatten(flat, &state);
   state.time_s = time_s;
@@ -127,15 +125,11 @@ Eigen::Matrix4d AllocationMatrix(const VehicleModel& model) {
   const double ct = model.thrust_coefficient;
   const double cm = model.drag_torque_coefficient;
   Eigen::Matrix4d allocation;
-  allocation << ct, ct, ct, ct,
-                -a * ct, a * ct, a * ct, -a * ct,
-                -a * ct, a * ct, -a * ct, a * ct,
-                -cm, -cm, cm, cm;
+  allocation << ct, ct, ct, ct, -a * ct, a * ct, a * ct, -a * ct, -a * ct, a * ct, -a * ct, a * ct, -cm, -cm, cm, cm;
   return allocation;
 }
 
-Eigen::Vector4d RotorWrench(const VehicleModel& model,
-                            const std::array<double, 4>& motor_speed_rad_s) {
+Eigen::Vector4d RotorWrench(const VehicleModel& model, const std::array<double, 4>& motor_speed_rad_s) {
   Eigen::Vector4d squared;
   for (int i = 0; i < 4; ++i) squared[i] = motor_speed_rad_s[i] * motor_speed_rad_s[i];
   return AllocationMatrix(model) * squared;
@@ -155,8 +149,8 @@ bool HasAirframeDrag(const VehicleModel& model) {
   return model.rotor_drag_coefficient != 0.0;
 }
 
-Eigen::Vector3d AirframeDragBody(const VehicleModel& model, const VehicleInputs& inputs,
-                                 const VehicleState& state, const Eigen::Matrix3d& rotation) {
+Eigen::Vector3d AirframeDragBody(const VehicleModel& model, const VehicleInputs& inputs, const VehicleState& state,
+                                 const Eigen::Matrix3d& rotation) {
   const Eigen::Vector3d air_body = rotation.transpose() * (state.velocity_m_s - inputs.wind_velocity_m_s);
   Eigen::Vector3d force;
   for (int axis = 0; axis < 3; ++axis) {
@@ -188,16 +182,14 @@ VehicleStateDerivative ComputeDerivative(const VehicleModel& model, const Vehicl
   return ComputeDerivative(model, inputs, ComputeStepConstants(model, inputs), state);
 }
 
-Eigen::Vector3d ComputeAcceleration(const VehicleModel& model, const VehicleInputs& inputs,
-                                    const VehicleState& state) {
+Eigen::Vector3d ComputeAcceleration(const VehicleModel& model, const VehicleInputs& inputs, const VehicleState& state) {
   const StepConstants constants = ComputeStepConstants(model, inputs);
   const Eigen::Matrix3d rotation = state.attitude.normalized().toRotationMatrix();
   const Eigen::Vector4d wrench = RotorWrenchWithEffects(model, constants, state);
   return Acceleration(model, inputs, constants, state, rotation, wrench[0]);
 }
 
-void StepWithTimeStep(const VehicleModel& model, const VehicleInputs& inputs, double dt_s,
-                      VehicleState* state) {
+void StepWithTimeStep(const VehicleModel& model, const VehicleInputs& inputs, double dt_s, VehicleState* state) {
   const FlatState x = Flatten(*state);
   const double t = state->time_s;
   const StepConstants constants = ComputeStepConstants(model, inputs);

@@ -42,8 +42,8 @@ bool HasAirframeDrag(const VehicleModel& model);
 
 /// Body-frame drag force [N] from the air-relative velocity v_air = R^T (v - wind):
 /// f_i = -D1_i v_i - D2_i |v_i| v_i, plus rotor drag -k (sum Omega) (v_x, v_y, 0).
-Eigen::Vector3d AirframeDragBody(const VehicleModel& model, const VehicleInputs& inputs,
-                                 const VehicleState& state, const Eigen::Matrix3d& rotation);
+Eigen::Vector3d AirframeDragBody(const VehicleModel& model, const VehicleInputs& inputs, const VehicleState& state,
+                                 const Eigen::Matrix3d& rotation);
 
 /// Rotor wrench with the failed motor's scale and each rotor's ground effect
 /// (thrust only; drag torque scales with the failure, not with ground effect).
@@ -61,8 +61,7 @@ VehicleStateDerivative ComputeDerivative(const VehicleModel& model, const Vehicl
 /// ComputeDerivative(model, inputs, state).acceleration_m_s2 alone, bit for
 /// bit, without the rotational and motor terms (the IMU's truth every step):
 /// v' = (R e_z T + f_ext + R f_drag) / m - g e_z [m/s^2], world frame.
-Eigen::Vector3d ComputeAcceleration(const VehicleModel& model, const VehicleInputs& inputs,
-                                    const VehicleState& state);
+Eigen::Vector3d ComputeAcceleration(const VehicleModel& model, const VehicleInputs& inputs, const VehicleState& state);
 
 /// Advances `state` by one fixed step dt = model.TimeStep() with classical
 /// RK4 (inputs held over the step), then renormalises the attitude
@@ -70,8 +69,7 @@ Eigen::Vector3d ComputeAcceleration(const VehicleModel& model, const VehicleInpu
 void Step(const VehicleModel& model, const VehicleInputs& inputs, VehicleState* state);
 
 /// Same as Step with an explicit step `dt_s` [s] (for convergence studies).
-void StepWithTimeStep(const VehicleModel& model, const VehicleInputs& inputs, double dt_s,
-                      VehicleState* state);
+void StepWithTimeStep(const VehicleModel& model, const VehicleInputs& inputs, double dt_s, VehicleState* state);
 
 /// Specific force the accelerometer senses, body FLU [m/s^2]:
 /// R^T (v' + g e_z). Equals [0, 0, g] at hover.

@@ -16,8 +16,8 @@ FieldErrors RangefinderConfig::Validate(double physics_rate_hz) const {
   RequireNonNegative("min_range_m", min_range_m, &errors);
   RequirePositive("max_range_m", max_range_m, &errors);
   if (errors.empty() && max_range_m <= min_range_m) {
-    errors.push_back({"max_range_m", "expected more than min_range_m (" + FormatValue(min_range_m) +
-                                         "), found " + FormatValue(max_range_m)});
+    errors.push_back({"max_range_m", "expected more than min_range_m (" + FormatValue(min_range_m) + "), found " +
+                                         FormatValue(max_range_m)});
   }
   for (int axis = 0; axis < 3; ++axis) {
     RequireFinite("mount_position_body_m/" + std::to_string(axis), mount_position_body_m[axis], &errors);
@@ -64,8 +64,8 @@ Rangefinder::Rangefinder(const RangefinderConfig& config, RandomStream noise)
   for (int i = 0; i < ring; ++i) {
     const double phi = 2.0 * std::numbers::pi * i / ring;
     directions_body_[static_cast<std::size_t>(i) + 1] =
-        (std::cos(half_angle) * axis +
-         std::sin(half_angle) * (std::cos(phi) * across_1 + std::sin(phi) * across_2)).normalized();
+        (std::cos(half_angle) * axis + std::sin(half_angle) * (std::cos(phi) * across_1 + std::sin(phi) * across_2))
+            .normalized();
   }
   ray_count_ = 1 + ring;
   if (config.out_of_range_report == "zero") out_of_range_ = OutOfRange::kZero;
@@ -77,8 +77,7 @@ world::Ray Rangefinder::BeamRay(const VehicleState& state) const {
   ray.origin_m = state.position_m + state.attitude * mount_body_;
   ray.direction = state.attitude * directions_body_[0];
   // Search a little past the limit so noise can carry a far return either way.
-  ray.max_range_m = config_.max_range_m + 5.0 * config_.noise_std_m + config_.resolution_m +
-                    std::abs(config_.offset_m);
+  ray.max_range_m = config_.max_range_m + 5.0 * config_.noise_std_m + config_.resolution_m + std::abs(config_.offset_m);
   return ray;
 }
 

@@ -5,12 +5,12 @@
 #include <array>
 #include <string>
 
+#include "core/field_error.h"
+#include "core/random_stream.h"
 #include "vehicle/sample_clock.h"
 #include "vehicle/sensor_fault.h"
 #include "vehicle/vehicle_state.h"
-#include "core/field_error.h"
 #include "world/occupancy_map.h"
-#include "core/random_stream.h"
 
 namespace ridgeline::vehicle {
 
@@ -29,25 +29,25 @@ namespace ridgeline::vehicle {
 /// moves a reading by under 1 cm at the paper's 2 m and costs a ray cast per
 /// extra ray; set beam_ring_rays to trace it).
 struct RangefinderConfig {
-  double rate_hz = 400.0;          ///< Sample rate [Hz].
-  double noise_std_m = 0.025;      ///< White range noise, 1 sigma [m].
-  double resolution_m = 0.01;      ///< Output quantisation step [m] (0 = none).
-  double min_range_m = 0.05;       ///< Shorter returns are flagged invalid [m].
-  double max_range_m = 40.0;       ///< Longer (or no) returns are flagged invalid [m].
+  double rate_hz = 400.0;      ///< Sample rate [Hz].
+  double noise_std_m = 0.025;  ///< White range noise, 1 sigma [m].
+  double resolution_m = 0.01;  ///< Output quantisation step [m] (0 = none).
+  double min_range_m = 0.05;   ///< Shorter returns are flagged invalid [m].
+  double max_range_m = 40.0;   ///< Longer (or no) returns are flagged invalid [m].
   /// Sensor position in the body frame FLU [m]; it points along body -z.
   std::array<double, 3> mount_position_body_m{0.0, 0.0, 0.0};
-  double latency_s = 0.0;          ///< Delay from measurement to delivery [s].
-  double noise_std_per_m = 0.0;    ///< Extra noise sigma per metre of range [m/m].
-  double beam_divergence_rad = 0.008;  ///< Full cone angle of the beam [rad].
-  int beam_ring_rays = 0;          ///< Rays on the cone besides the central one (0..16) [-].
-  double mount_pitch_deg = 0.0;    ///< Beam axis tilt from body -z toward body +x [deg].
+  double latency_s = 0.0;                       ///< Delay from measurement to delivery [s].
+  double noise_std_per_m = 0.0;                 ///< Extra noise sigma per metre of range [m/m].
+  double beam_divergence_rad = 0.008;           ///< Full cone angle of the beam [rad].
+  int beam_ring_rays = 0;                       ///< Rays on the cone besides the central one (0..16) [-].
+  double mount_pitch_deg = 0.0;                 ///< Beam axis tilt from body -z toward body +x [deg].
   std::string out_of_range_report = "invalid";  ///< "invalid", "zero" or "max".
-  FaultSchedule dropout;           ///< Missing return (reported as out of range).
-  FaultSchedule spurious;          ///< Return at a uniformly random range in [min, max].
-  FaultSchedule stuck;             ///< Output frozen (at the last value, or 0 per stuck_at_zero).
-  bool stuck_at_zero = false;      ///< Stuck state reports 0 (Lidar-Lite's stuck-zero) instead of the last value.
-  FaultSchedule offset;            ///< Constant offset offset_m added to the range.
-  double offset_m = 9.0;           ///< Offset while the offset fault is active (about 9 m, as reported on real units) [m].
+  FaultSchedule dropout;                        ///< Missing return (reported as out of range).
+  FaultSchedule spurious;                       ///< Return at a uniformly random range in [min, max].
+  FaultSchedule stuck;                          ///< Output frozen (at the last value, or 0 per stuck_at_zero).
+  bool stuck_at_zero = false;  ///< Stuck state reports 0 (Lidar-Lite's stuck-zero) instead of the last value.
+  FaultSchedule offset;        ///< Constant offset offset_m added to the range.
+  double offset_m = 9.0;       ///< Offset while the offset fault is active (about 9 m, as reported on real units) [m].
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {

@@ -14,8 +14,8 @@ FieldErrors FaultSchedule::Validate(double sample_rate_hz) const {
     RequireNonNegative(path + "/0", windows_s[i][0], &errors);
     RequireFinite(path + "/1", windows_s[i][1], &errors);
     if (windows_s[i][1] < windows_s[i][0]) {
-      errors.push_back({path + "/1", "expected an end no earlier than the start (" +
-                                         FormatValue(windows_s[i][0]) + "), found " + FormatValue(windows_s[i][1])});
+      errors.push_back({path + "/1", "expected an end no earlier than the start (" + FormatValue(windows_s[i][0]) +
+                                         "), found " + FormatValue(windows_s[i][1])});
     }
   }
   return errors;

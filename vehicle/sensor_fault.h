@@ -18,8 +18,8 @@ namespace ridgeline::vehicle {
 /// lasts duration_s (0 = that one sample). The fault is also active inside
 /// every scheduled window [start, end]. Default: never.
 struct FaultSchedule {
-  double rate_per_s = 0.0;    ///< Random onsets per second of fault-free time [1/s].
-  double duration_s = 0.0;    ///< Length of each random episode; 0 = a single sample [s].
+  double rate_per_s = 0.0;                       ///< Random onsets per second of fault-free time [1/s].
+  double duration_s = 0.0;                       ///< Length of each random episode; 0 = a single sample [s].
   std::vector<std::array<double, 2>> windows_s;  ///< Scheduled [start, end] windows, flight time [s].
 
   template <class Visitor>

@@ -5,9 +5,7 @@
 
 namespace ridgeline::vehicle {
 
-double VehicleModel::HoverMotorSpeed() const {
-  return std::sqrt(mass_kg * gravity_m_s2 / (4.0 * thrust_coefficient));
-}
+double VehicleModel::HoverMotorSpeed() const { return std::sqrt(mass_kg * gravity_m_s2 / (4.0 * thrust_coefficient)); }
 
 FieldErrors VehicleModel::Validate() const {
   FieldErrors errors;
@@ -24,8 +22,7 @@ FieldErrors VehicleModel::Validate() const {
   RequirePositive("motor_speed_max_rad_s", motor_speed_max_rad_s, &errors);
   RequireInRange("integration_rate_hz", integration_rate_hz, 50.0, limits::kMaxIntegrationRateHz, &errors);
   for (int axis = 0; axis < 3; ++axis) {
-    RequirePositive("collision_half_extents_m/" + std::to_string(axis),
-                    collision_half_extents_m[axis], &errors);
+    RequirePositive("collision_half_extents_m/" + std::to_string(axis), collision_half_extents_m[axis], &errors);
   }
   RequireNonNegative("motor_spin_down_time_constant_s", motor_spin_down_time_constant_s, &errors);
   if (failed_motor < 0 || failed_motor > 4) {
@@ -43,13 +40,12 @@ FieldErrors VehicleModel::Validate() const {
   if (errors.empty()) {
     if (motor_speed_max_rad_s <= motor_speed_min_rad_s) {
       errors.push_back({"motor_speed_max_rad_s", "expected more than motor_speed_min_rad_s (" +
-                                                     FormatValue(motor_speed_min_rad_s) +
-                                                     "), found " + FormatValue(motor_speed_max_rad_s)});
+                                                     FormatValue(motor_speed_min_rad_s) + "), found " +
+                                                     FormatValue(motor_speed_max_rad_s)});
     } else if (motor_speed_max_rad_s <= HoverMotorSpeed()) {
       errors.push_back({"motor_speed_max_rad_s",
-                        "expected more than the hover speed sqrt(m g / (4 cT)) = " +
-                            FormatValue(HoverMotorSpeed()) + " rad/s, found " +
-                            FormatValue(motor_speed_max_rad_s)});
+                        "expected more than the hover speed sqrt(m g / (4 cT)) = " + FormatValue(HoverMotorSpeed()) +
+                            " rad/s, found " + FormatValue(motor_speed_max_rad_s)});
     }
   }
   return errors;

@@ -27,15 +27,15 @@ namespace ridgeline::vehicle {
 
 /// Quadrotor parameters; defaults are the paper's Table 1.
 struct VehicleModel {
-  double mass_kg = 1.12;                    ///< Total mass m [kg].
-  double gravity_m_s2 = 9.81;               ///< Gravitational acceleration g [m/s^2].
-  double arm_length_m = 0.225;              ///< Centre to rotor axis l [m].
-  double thrust_coefficient = 1.394e-7;     ///< cT: rotor thrust = cT Omega^2 [N s^2/rad^2].
+  double mass_kg = 1.12;                      ///< Total mass m [kg].
+  double gravity_m_s2 = 9.81;                 ///< Gravitational acceleration g [m/s^2].
+  double arm_length_m = 0.225;                ///< Centre to rotor axis l [m].
+  double thrust_coefficient = 1.394e-7;       ///< cT: rotor thrust = cT Omega^2 [N s^2/rad^2].
   double drag_torque_coefficient = 2.857e-9;  ///< cM: rotor drag torque = cM Omega^2 [N m s^2/rad^2].
-  double inertia_xx_kg_m2 = 0.0093;         ///< Ixx about body x [kg m^2].
-  double inertia_yy_kg_m2 = 0.0088;         ///< Iyy about body y [kg m^2].
-  double inertia_zz_kg_m2 = 0.0189;         ///< Izz about body z [kg m^2].
-  double motor_time_constant_s = 0.153;     ///< Tm of the first-order motor lag (paper Table 4) [s].
+  double inertia_xx_kg_m2 = 0.0093;           ///< Ixx about body x [kg m^2].
+  double inertia_yy_kg_m2 = 0.0088;           ///< Iyy about body y [kg m^2].
+  double inertia_zz_kg_m2 = 0.0189;           ///< Izz about body z [kg m^2].
+  double motor_time_constant_s = 0.153;       ///< Tm of the first-order motor lag (paper Table 4) [s].
   /// Lowest commandable rotor speed [rad/s] (idle; chosen, the paper gives none).
   double motor_speed_min_rad_s = 1000.0;
   /// Highest rotor speed [rad/s]: 6500 rad/s gives a thrust-to-weight ratio of
@@ -45,12 +45,12 @@ struct VehicleModel {
   /// arm plus propeller radius (0.225 + 0.127 m for 10-inch props) and a 6 cm
   /// tall body.
   std::array<double, 3> collision_half_extents_m{0.352, 0.352, 0.06};
-  double integration_rate_hz = 1000.0;      ///< Fixed RK4 step rate [Hz].
+  double integration_rate_hz = 1000.0;  ///< Fixed RK4 step rate [Hz].
   /// Motor lag when slowing down [s]; 0 = motor_time_constant_s for both
   /// directions (small-quad simulators use 0.0125 s up, 0.025 s down).
   double motor_spin_down_time_constant_s = 0.0;
-  int failed_motor = 0;                     ///< Motor (1..4) that fails; 0 = none.
-  double motor_failure_time_s = 0.0;        ///< Flight time from which the failed motor is weak [s].
+  int failed_motor = 0;               ///< Motor (1..4) that fails; 0 = none.
+  double motor_failure_time_s = 0.0;  ///< Flight time from which the failed motor is weak [s].
   /// Thrust (and drag torque) of the failed motor as a fraction of nominal [-].
   double failed_motor_thrust_scale = 0.0;
   /// Body drag, linear term per body axis FLU: f = -D1 v_air [N s/m]; 0 = off (the paper gives none).
@@ -63,7 +63,7 @@ struct VehicleModel {
   double rotor_drag_coefficient = 0.0;
   /// Cheeseman-Bennett ground effect on each rotor: T / T_inf = 1 / (1 - (R / (4 z))^2).
   bool ground_effect = true;
-  double rotor_radius_m = 0.127;            ///< Propeller radius R (10-inch props) [m].
+  double rotor_radius_m = 0.127;  ///< Propeller radius R (10-inch props) [m].
   /// Lowest z / R used in the ground-effect factor (the form is singular at 1/4) [-].
   double ground_effect_min_height_ratio = 0.5;
 

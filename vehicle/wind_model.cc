@@ -17,7 +17,8 @@ FieldErrors GustSpec::Validate() const {
   RequireNonNegative("start_s", start_s, &errors);
   RequirePositive("duration_s", duration_s, &errors);
   for (int axis = 0; axis < 3; ++axis) {
-    RequireInRange("amplitude_m_s/" + std::to_string(axis), amplitude_m_s[static_cast<std::size_t>(axis)], -50.0, 50.0, &errors);
+    RequireInRange("amplitude_m_s/" + std::to_string(axis), amplitude_m_s[static_cast<std::size_t>(axis)], -50.0, 50.0,
+                   &errors);
   }
   return errors;
 }
@@ -29,9 +30,11 @@ FieldErrors WindConfig::Validate(double physics_rate_hz) const {
   RequireInRange("turbulence_w20_m_s", turbulence_w20_m_s, 0.0, 50.0, &errors);
   RequireInRange("turbulence_min_height_m", turbulence_min_height_m, 0.1, 300.0, &errors);
   RequirePositive("turbulence_min_airspeed_m_s", turbulence_min_airspeed_m_s, &errors);
-  RequireWithinLimit("gusts", "gives gusts:", static_cast<double>(gusts.size()), limits::kMaxGusts, "kMaxGusts", &errors);
+  RequireWithinLimit("gusts", "gives gusts:", static_cast<double>(gusts.size()), limits::kMaxGusts, "kMaxGusts",
+                     &errors);
   if (gusts.size() > static_cast<std::size_t>(limits::kMaxGusts)) return errors;
-  for (std::size_t i = 0; i < gusts.size(); ++i) AppendNested("gusts/" + std::to_string(i), gusts[i].Validate(), &errors);
+  for (std::size_t i = 0; i < gusts.size(); ++i)
+    AppendNested("gusts/" + std::to_string(i), gusts[i].Validate(), &errors);
   RequireInRange("random_gust_rate_per_s", random_gust_rate_per_s, 0.0, physics_rate_hz, &errors);
   RequireInRange("random_gust_max_speed_m_s", random_gust_max_speed_m_s, 0.0, 50.0, &errors);
   RequirePositive("random_gust_duration_s", random_gust_duration_s, &errors);
@@ -95,8 +98,7 @@ Eigen::Vector3d WindModel::Update(double time_s, double height_m, const Eigen::V
   Eigen::Vector3d wind = mean_;
   if (config_.turbulence_w20_m_s > 0.0) {
     const DrydenParameters p = LowAltitudeDryden(config_, height_m);
-    const double airspeed =
-        std::max((vehicle_velocity_m_s - mean_).norm(), config_.turbulence_min_airspeed_m_s);
+    const double airspeed = std::max((vehicle_velocity_m_s - mean_).norm(), config_.turbulence_min_airspeed_m_s);
     // u: exact Gauss-Markov with correlation time L_u / V, unit variance.
     const double a_u = std::exp(-dt_s_ * airspeed / p.length_u_m);
     const double b_u = std::sqrt(1.0 - a_u * a_u);

@@ -32,8 +32,8 @@ namespace ridgeline::vehicle {
 
 /// One scheduled 1-cosine gust.
 struct GustSpec {
-  double start_s = 0.0;                           ///< Gust start, flight time [s].
-  double duration_s = 1.0;                        ///< Rise and fall time T [s].
+  double start_s = 0.0;                                ///< Gust start, flight time [s].
+  double duration_s = 1.0;                             ///< Rise and fall time T [s].
   std::array<double, 3> amplitude_m_s{1.0, 0.0, 0.0};  ///< Peak gust velocity A, world ENU [m/s].
 
   template <class Visitor>
@@ -47,17 +47,18 @@ struct GustSpec {
 
 /// Wind configuration; everything defaults to calm (the paper flew indoors).
 struct WindConfig {
-  double mean_speed_m_s = 0.0;       ///< Mean horizontal wind speed [m/s].
-  double mean_direction_deg = 0.0;   ///< Direction the wind blows toward, from world +x toward +y [deg].
+  double mean_speed_m_s = 0.0;      ///< Mean horizontal wind speed [m/s].
+  double mean_direction_deg = 0.0;  ///< Direction the wind blows toward, from world +x toward +y [deg].
   /// Dryden W20, the wind speed at 20 ft (6.1 m) setting the intensities
   /// (MIL-F-8785C: 15 kn light, 30 kn moderate, 45 kn severe) [m/s]; 0 = no turbulence.
   double turbulence_w20_m_s = 0.0;
-  double turbulence_min_height_m = 3.048;   ///< Height floor of the low-altitude form (10 ft) [m].
-  double turbulence_min_airspeed_m_s = 1.0; ///< Airspeed floor V for the time scales L / V [m/s].
-  std::vector<GustSpec> gusts;              ///< Scheduled gusts.
-  double random_gust_rate_per_s = 0.0;      ///< Random gust onsets per second (Poisson) [1/s].
-  double random_gust_max_speed_m_s = 3.0;   ///< Random gust peak, uniform in [0, max], random horizontal direction [m/s].
-  double random_gust_duration_s = 2.0;      ///< Random gust duration T [s].
+  double turbulence_min_height_m = 3.048;    ///< Height floor of the low-altitude form (10 ft) [m].
+  double turbulence_min_airspeed_m_s = 1.0;  ///< Airspeed floor V for the time scales L / V [m/s].
+  std::vector<GustSpec> gusts;               ///< Scheduled gusts.
+  double random_gust_rate_per_s = 0.0;       ///< Random gust onsets per second (Poisson) [1/s].
+  double random_gust_max_speed_m_s =
+      3.0;                              ///< Random gust peak, uniform in [0, max], random horizontal direction [m/s].
+  double random_gust_duration_s = 2.0;  ///< Random gust duration T [s].
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {

@@ -1,12 +1,12 @@
 #include "world/collision_world.h"
 
-#include <btBulletCollisionCommon.h>
 #include <BulletCollision/CollisionShapes/btHeightfieldTerrainShape.h>
 #include <BulletCollision/CollisionShapes/btTriangleShape.h>
 #include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
 #include <BulletCollision/NarrowPhaseCollision/btGjkPairDetector.h>
 #include <BulletCollision/NarrowPhaseCollision/btPointCollector.h>
 #include <BulletCollision/NarrowPhaseCollision/btVoronoiSimplexSolver.h>
+#include <btBulletCollisionCommon.h>
 
 #include <algorithm>
 #include <cmath>
@@ -55,14 +55,12 @@ struct DistanceCallback : btTriangleCallback {
 CollisionWorld::CollisionWorld(const WorldSpec& spec)
     : CollisionWorld(BuildWorldGeometry(spec, WorldKey(spec, 0, 0))) {}
 
-CollisionWorld::CollisionWorld(std::shared_ptr<const WorldGeometry> geometry)
-    : geometry_(std::move(geometry)) {
+CollisionWorld::CollisionWorld(std::shared_ptr<const WorldGeometry> geometry) : geometry_(std::move(geometry)) {
   const WorldGeometry& world = *geometry_;
   configuration_ = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher_ = std::make_unique<btCollisionDispatcher>(configuration_.get());
   broadphase_ = std::make_unique<btDbvtBroadphase>();
-  world_ = std::make_unique<btCollisionWorld>(dispatcher_.get(), broadphase_.get(),
-                                              configuration_.get());
+  world_ = std::make_unique<btCollisionWorld>(dispatcher_.get(), broadphase_.get(), configuration_.get());
 
   auto add = [this](std::unique_ptr<btCollisionShape> shape, const btTransform& transform) {
     auto object = std::make_unique<btCollisionObject>();
@@ -84,8 +82,8 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const WorldGeometry> geometry)
     const HeightGrid& grid = world.terrain;
     const double low = grid.min_height_m();
     const double high = grid.max_height_m();
-    auto shape = std::make_unique<btHeightfieldTerrainShape>(grid.nx(), grid.ny(), grid.heights().data(),
-                                                             low, high, /*upAxis=*/2, /*flipQuadEdges=*/false);
+    auto shape = std::make_unique<btHeightfieldTerrainShape>(grid.nx(), grid.ny(), grid.heights().data(), low, high,
+                                                             /*upAxis=*/2, /*flipQuadEdges=*/false);
     shape->setLocalScaling(btVector3(grid.resolution_m(), grid.resolution_m(), 1.0));
     shape->setMargin(0.0);
     const Eigen::Vector2d middle = 0.5 * (grid.origin_xy_m() + grid.max_xy_m());
@@ -107,8 +105,10 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const WorldGeometry> geometry)
   auto add_quad = [](btTriangleMesh* mesh, const btVector3& a, const btVector3& b, const btVector3& c,
                      const btVector3& d) {
     // Bilinear patch a-b-c-d (planar here) in n x m sub-quads.
-    const int n = std::max(1, static_cast<int>(std::ceil(std::max((b - a).length(), (c - d).length()) / kMaxTriangleEdge)));
-    const int m = std::max(1, static_cast<int>(std::ceil(std::max((d - a).length(), (c - b).length()) / kMaxTriangleEdge)));
+    const int n =
+        std::max(1, static_cast<int>(std::ceil(std::max((b - a).length(), (c - d).length()) / kMaxTriangleEdge)));
+    const int m =
+        std::max(1, static_cast<int>(std::ceil(std::max((d - a).length(), (c - b).length()) / kMaxTriangleEdge)));
     auto point = [&](int i, int j) {
       const double s = static_cast<double>(i) / n;
       const double t = static_cast<double>(j) / m;
@@ -159,9 +159,7 @@ RayHit CollisionWorld::CastRay(const Ray& ray) const {
   return {true, callback.m_closestHitFraction * ray.max_range_m};
 }
 
-double CollisionWorld::SurfaceHeightAt(double x_m, double y_m) const {
-  return geometry_->SurfaceHeightAt(x_m, y_m);
-}
+double CollisionWorld::SurfaceHeightAt(double x_m, double y_m) const { return geometry_->SurfaceHeightAt(x_m, y_m); }
 
 bool CollisionWorld::Touches(const Eigen::Vector3d& center_m, const Eigen::Matrix3d& rotation,
                              const Eigen::Vector3d& half_extents_m) const {
@@ -169,9 +167,8 @@ bool CollisionWorld::Touches(const Eigen::Vector3d& center_m, const Eigen::Matri
   shape.setMargin(0.0);
   btCollisionObject probe;
   probe.setCollisionShape(&shape);
-  btMatrix3x3 basis(rotation(0, 0), rotation(0, 1), rotation(0, 2), rotation(1, 0),
-                    rotation(1, 1), rotation(1, 2), rotation(2, 0), rotation(2, 1),
-                    rotation(2, 2));
+  btMatrix3x3 basis(rotation(0, 0), rotation(0, 1), rotation(0, 2), rotation(1, 0), rotation(1, 1), rotation(1, 2),
+                    rotation(2, 0), rotation(2, 1), rotation(2, 2));
   probe.setWorldTransform(btTransform(basis, ToBullet(center_m)));
   TouchCallback callback;
   world_->contactTest(&probe, callback);
@@ -182,9 +179,8 @@ double CollisionWorld::ClosestDistance(const Eigen::Vector3d& center_m, const Ei
                                        const Eigen::Vector3d& half_extents_m, double max_distance_m) const {
   btBoxShape box(ToBullet(half_extents_m));
   box.setMargin(0.0);
-  const btMatrix3x3 basis(rotation(0, 0), rotation(0, 1), rotation(0, 2), rotation(1, 0),
-                          rotation(1, 1), rotation(1, 2), rotation(2, 0), rotation(2, 1),
-                          rotation(2, 2));
+  const btMatrix3x3 basis(rotation(0, 0), rotation(0, 1), rotation(0, 2), rotation(1, 0), rotation(1, 1),
+                          rotation(1, 2), rotation(2, 0), rotation(2, 1), rotation(2, 2));
   DistanceCallback callback;
   callback.box = &box;
   callback.box_transform = btTransform(basis, ToBullet(center_m));

@@ -53,7 +53,8 @@ void CheckAsciiGrid(const std::string& path) {
   file.read(start.data(), static_cast<std::streamsize>(start.size()));
   start.resize(static_cast<std::size_t>(file.gcount()));
   const auto lower = [](std::string text) {
-    std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::transform(text.begin(), text.end(), text.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     return text;
   };
   static constexpr std::array<std::string_view, 10> kKeywords{
@@ -97,20 +98,23 @@ void CheckAsciiGrid(const std::string& path) {
   }
   if (!(has("xllcorner") || has("xllcenter")) || !(has("yllcorner") || has("yllcenter")) ||
       !(has("cellsize") || (has("dx") && has("dy")))) {
-    Fail(path, "ESRI ASCII grid header needs xllcorner or xllcenter, yllcorner or yllcenter, and cellsize (or dx and dy)");
+    Fail(path,
+         "ESRI ASCII grid header needs xllcorner or xllcenter, yllcorner or yllcenter, and cellsize (or dx and dy)");
   }
   const double declared = header["ncols"] * header["nrows"];
   std::error_code error;
   const auto bytes = static_cast<double>(std::filesystem::file_size(path, error));
   if (!error && 2.0 * declared - 1.0 > bytes) {
-    Fail(path, "ESRI ASCII grid header declares " + FormatValue(header["ncols"]) + " x " + FormatValue(header["nrows"]) +
-                   " cells, more than its " + std::to_string(static_cast<long long>(bytes)) + " bytes can hold");
+    Fail(path, "ESRI ASCII grid header declares " + FormatValue(header["ncols"]) + " x " +
+                   FormatValue(header["nrows"]) + " cells, more than its " +
+                   std::to_string(static_cast<long long>(bytes)) + " bytes can hold");
   }
   double values = 0.0;
   for (; have_token; have_token = static_cast<bool>(file >> token)) {
     double value = 0.0;
     if (!number(token, &value)) {
-      Fail(path, "ESRI ASCII grid: value " + FormatValue(values + 1.0) + " is not a number: \"" + token.substr(0, 32) + "\"");
+      Fail(path,
+           "ESRI ASCII grid: value " + FormatValue(values + 1.0) + " is not a number: \"" + token.substr(0, 32) + "\"");
     }
     values += 1.0;
   }
@@ -159,7 +163,8 @@ std::vector<double> ReadWindow(const Raster& raster, int column, int row, int co
   const std::size_t cells = static_cast<std::size_t>(columns) * static_cast<std::size_t>(rows);
   if (cells > kMaxDemWindowCells) {
     Fail(raster.path, "the corridor covers " + std::to_string(columns) + " x " + std::to_string(rows) +
-                          " raster cells, more than " + std::to_string(kMaxDemWindowCells) + "; resample the DEM coarser");
+                          " raster cells, more than " + std::to_string(kMaxDemWindowCells) +
+                          "; resample the DEM coarser");
   }
   std::vector<double> values(cells);
   if (GDALRasterIO(raster.band, GF_Read, column, row, columns, rows, values.data(), columns, rows, GDT_Float64, 0, 0) !=
@@ -216,7 +221,8 @@ std::vector<double> SampleProjected(const Raster& raster, const HeightGrid& grid
   // Only the window under the corridor is read (a DEM may be far larger).
   const int window_column = LowerCentre(*column_low, raster.columns);
   const int window_row = LowerCentre(*row_low, raster.rows);
-  const int window_columns = std::min(LowerCentre(*column_high, raster.columns) + 1, raster.columns - 1) - window_column + 1;
+  const int window_columns =
+      std::min(LowerCentre(*column_high, raster.columns) + 1, raster.columns - 1) - window_column + 1;
   const int window_rows = std::min(LowerCentre(*row_high, raster.rows) + 1, raster.rows - 1) - window_row + 1;
   const std::vector<double> values = ReadWindow(raster, window_column, window_row, window_columns, window_rows, gdal);
   auto value = [&](int c, int r) {
@@ -264,7 +270,8 @@ std::vector<double> SampleGeographic(const Raster& raster, OGRSpatialReferenceH 
   auto* local_srs = static_cast<OGRSpatialReferenceH>(local.get());
   OSRSetAxisMappingStrategy(local_srs, OAMS_TRADITIONAL_GIS_ORDER);
   if (OSRSetProjCS(local_srs, "Ridgeline local transverse Mercator") != OGRERR_NONE ||
-      OSRCopyGeogCSFrom(local_srs, raster_srs) != OGRERR_NONE || OSRSetTM(local_srs, lat0, lon0, 1.0, 0.0, 0.0) != OGRERR_NONE ||
+      OSRCopyGeogCSFrom(local_srs, raster_srs) != OGRERR_NONE ||
+      OSRSetTM(local_srs, lat0, lon0, 1.0, 0.0, 0.0) != OGRERR_NONE ||
       OSRSetLinearUnits(local_srs, SRS_UL_METER, 1.0) != OGRERR_NONE) {
     Fail(raster.path, "cannot set up the local transverse Mercator projection for its geographic CRS" + gdal.Suffix());
   }
@@ -277,7 +284,8 @@ std::vector<double> SampleGeographic(const Raster& raster, OGRSpatialReferenceH 
   GDALDriverH memory = GDALGetDriverByName("MEM");
   if (memory == nullptr) Fail(raster.path, "GDAL's MEM driver is not available");
   const double h = grid.resolution_m();
-  const std::unique_ptr<void, DatasetCloser> target(GDALCreate(memory, "", grid.nx(), grid.ny(), 1, GDT_Float64, nullptr));
+  const std::unique_ptr<void, DatasetCloser> target(
+      GDALCreate(memory, "", grid.nx(), grid.ny(), 1, GDT_Float64, nullptr));
   if (!target) Fail(raster.path, "cannot create the warp target" + gdal.Suffix());
   auto* target_dataset = static_cast<GDALDatasetH>(target.get());
   double target_transform[6] = {grid.origin_xy_m().x() - 0.5 * h, h, 0.0, grid.max_xy_m().y() + 0.5 * h, 0.0, -h};
@@ -306,7 +314,8 @@ std::vector<double> SampleGeographic(const Raster& raster, OGRSpatialReferenceH 
     px[k] = boundary[k].first + 0.5;
     py[k] = (grid.ny() - 1 - boundary[k].second) + 0.5;
   }
-  GDALGenImgProjTransform(transformer, TRUE, static_cast<int>(boundary.size()), px.data(), py.data(), pz.data(), ok.data());
+  GDALGenImgProjTransform(transformer, TRUE, static_cast<int>(boundary.size()), px.data(), py.data(), pz.data(),
+                          ok.data());
   GDALDestroyGenImgProjTransformer(transformer);
   constexpr double kSlack = 1e-7;
   double column_low = std::numeric_limits<double>::infinity();
@@ -316,8 +325,10 @@ std::vector<double> SampleGeographic(const Raster& raster, OGRSpatialReferenceH 
   for (std::size_t k = 0; k < boundary.size(); ++k) {
     const double pc = px[k] - 0.5;  // relative to cell centres
     const double pr = py[k] - 0.5;
-    if (ok[k] == 0 || !(pc >= -kSlack && pc <= raster.columns - 1 + kSlack && pr >= -kSlack && pr <= raster.rows - 1 + kSlack)) {
-      Outside(raster.path, grid.origin_xy_m().x() + boundary[k].first * h, grid.origin_xy_m().y() + boundary[k].second * h);
+    if (ok[k] == 0 ||
+        !(pc >= -kSlack && pc <= raster.columns - 1 + kSlack && pr >= -kSlack && pr <= raster.rows - 1 + kSlack)) {
+      Outside(raster.path, grid.origin_xy_m().x() + boundary[k].first * h,
+              grid.origin_xy_m().y() + boundary[k].second * h);
     }
     column_low = std::min(column_low, pc);
     column_high = std::max(column_high, pc);
@@ -326,9 +337,11 @@ std::vector<double> SampleGeographic(const Raster& raster, OGRSpatialReferenceH 
   }
   const int window_column = LowerCentre(column_low, raster.columns);
   const int window_row = LowerCentre(row_low, raster.rows);
-  const int window_columns = std::min(LowerCentre(column_high, raster.columns) + 1, raster.columns - 1) - window_column + 1;
-  const std::vector<double> window = ReadWindow(raster, window_column, window_row, window_columns,
-                                                std::min(LowerCentre(row_high, raster.rows) + 1, raster.rows - 1) - window_row + 1, gdal);
+  const int window_columns =
+      std::min(LowerCentre(column_high, raster.columns) + 1, raster.columns - 1) - window_column + 1;
+  const std::vector<double> window =
+      ReadWindow(raster, window_column, window_row, window_columns,
+                 std::min(LowerCentre(row_high, raster.rows) + 1, raster.rows - 1) - window_row + 1, gdal);
   for (std::size_t k = 0; k < window.size(); ++k) {
     RequireData(raster, window[k], window_column + static_cast<int>(k % static_cast<std::size_t>(window_columns)),
                 window_row + static_cast<int>(k / static_cast<std::size_t>(window_columns)));
@@ -355,7 +368,8 @@ std::vector<double> SampleGeographic(const Raster& raster, OGRSpatialReferenceH 
     const auto source_row = static_cast<std::size_t>(grid.ny() - 1 - j);
     for (std::size_t i = 0; i < nx; ++i) {
       const double v = rows_north_first[source_row * nx + i];
-      if (!std::isfinite(v)) Outside(raster.path, grid.origin_xy_m().x() + static_cast<double>(i) * h, grid.origin_xy_m().y() + j * h);
+      if (!std::isfinite(v))
+        Outside(raster.path, grid.origin_xy_m().x() + static_cast<double>(i) * h, grid.origin_xy_m().y() + j * h);
       sampled[static_cast<std::size_t>(j) * nx + i] = v;
     }
   }
@@ -399,15 +413,18 @@ DemSampling AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid) {
   auto* raster_srs = static_cast<OGRSpatialReferenceH>(srs.get());
   const bool geographic = raster_srs != nullptr && OSRIsGeographic(raster_srs) != 0;
   double horizontal_to_m = 1.0;
-  if (raster_srs != nullptr && !geographic && OSRIsProjected(raster_srs)) horizontal_to_m = OSRGetLinearUnits(raster_srs, nullptr);
-  if (!std::isfinite(horizontal_to_m) || horizontal_to_m <= 0.0) Fail(path, "has a CRS whose linear unit is not a positive length");
+  if (raster_srs != nullptr && !geographic && OSRIsProjected(raster_srs))
+    horizontal_to_m = OSRGetLinearUnits(raster_srs, nullptr);
+  if (!std::isfinite(horizontal_to_m) || horizontal_to_m <= 0.0)
+    Fail(path, "has a CRS whose linear unit is not a positive length");
 
   // The corridor origin (world x/y = 0) in the raster's coordinates.
   Eigen::Vector2d origin = terrain.dem_origin_xy;
   if (!terrain.dem_origin_lat_lon_deg.empty()) {
     if (raster_srs == nullptr) {
-      Fail(path, "has no CRS, so terrain.dem_origin_lat_lon_deg cannot be placed on it; give terrain.dem_origin_xy "
-                 "in the raster's coordinates instead");
+      Fail(path,
+           "has no CRS, so terrain.dem_origin_lat_lon_deg cannot be placed on it; give terrain.dem_origin_xy "
+           "in the raster's coordinates instead");
     }
     const Srs wgs84(OSRNewSpatialReference(nullptr));
     auto* wgs84_srs = static_cast<OGRSpatialReferenceH>(wgs84.get());
@@ -434,9 +451,9 @@ DemSampling AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid) {
   if (grid->nx() < 1 || grid->ny() < 1) return sampling;
   sampling.reprojected = geographic;
   sampling.origin_in_raster_crs = origin;
-  const std::vector<double> sampled = geographic
-                                          ? SampleGeographic(raster, raster_srs, *grid, origin, &sampling.local_crs, gdal)
-                                          : SampleProjected(raster, *grid, origin, horizontal_to_m, gdal);
+  const std::vector<double> sampled =
+      geographic ? SampleGeographic(raster, raster_srs, *grid, origin, &sampling.local_crs, gdal)
+                 : SampleProjected(raster, *grid, origin, horizontal_to_m, gdal);
   std::vector<double> metres(sampled.size());
   double lowest = std::numeric_limits<double>::infinity();
   const double h = grid->resolution_m();
@@ -446,15 +463,18 @@ DemSampling AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid) {
       const auto nx = static_cast<std::size_t>(grid->nx());
       const std::size_t column = k % nx;
       const std::size_t row = k / nx;
-      Fail(path, "height at world point (" + FormatValue(grid->origin_xy_m().x() + static_cast<double>(column) * h) + ", " +
-                     FormatValue(grid->origin_xy_m().y() + static_cast<double>(row) * h) + ") is not finite after scaling");
+      Fail(path, "height at world point (" + FormatValue(grid->origin_xy_m().x() + static_cast<double>(column) * h) +
+                     ", " + FormatValue(grid->origin_xy_m().y() + static_cast<double>(row) * h) +
+                     ") is not finite after scaling");
     }
     lowest = std::min(lowest, metres[k]);
   }
   const double shift = terrain.dem_subtract_minimum ? lowest : 0.0;
   for (int j = 0; j < grid->ny(); ++j) {
     for (int i = 0; i < grid->nx(); ++i) {
-      grid->Node(i, j) += metres[static_cast<std::size_t>(j) * static_cast<std::size_t>(grid->nx()) + static_cast<std::size_t>(i)] - shift;
+      grid->Node(i, j) +=
+          metres[static_cast<std::size_t>(j) * static_cast<std::size_t>(grid->nx()) + static_cast<std::size_t>(i)] -
+          shift;
     }
   }
   return sampling;

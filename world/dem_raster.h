@@ -18,7 +18,8 @@ inline constexpr std::size_t kMaxDemWindowCells = 16'000'000;
 struct DemSampling {
   bool reprojected = false;  ///< True for a geographic raster, warped to local_crs.
   std::string local_crs;     ///< PROJ string of the local transverse Mercator (reprojected only).
-  Eigen::Vector2d origin_in_raster_crs = Eigen::Vector2d::Zero();  ///< World x/y = 0 in the raster's CRS units (x: easting or longitude).
+  Eigen::Vector2d origin_in_raster_crs =
+      Eigen::Vector2d::Zero();  ///< World x/y = 0 in the raster's CRS units (x: easting or longitude).
 };
 
 /// Adds terrain.dem_file, resampled bilinearly at every node of `grid`, to

@@ -70,8 +70,8 @@ double CastPrism(const Ray& ray, const Prism& prism, double t_max) {
 /// x/y projection crosses for t in [t_begin, t_end]; calls visit(i, j,
 /// t_low, t_high) in order until it returns true.
 template <class Visit>
-void WalkGrid(const Ray& ray, const Eigen::Vector2d& origin, double size, int count_x, int count_y,
-              double t_begin, double t_end, Visit&& visit) {
+void WalkGrid(const Ray& ray, const Eigen::Vector2d& origin, double size, int count_x, int count_y, double t_begin,
+              double t_end, Visit&& visit) {
   const double dx = ray.direction.x();
   const double dy = ray.direction.y();
   const double px = ray.origin_m.x() + dx * t_begin;
@@ -104,8 +104,7 @@ void WalkGrid(const Ray& ray, const Eigen::Vector2d& origin, double size, int co
 
 }  // namespace
 
-OccupancyMap::OccupancyMap(const WorldSpec& spec)
-    : OccupancyMap(BuildWorldGeometry(spec, WorldKey(spec, 0, 0))) {}
+OccupancyMap::OccupancyMap(const WorldSpec& spec) : OccupancyMap(BuildWorldGeometry(spec, WorldKey(spec, 0, 0))) {}
 
 OccupancyMap::OccupancyMap(std::shared_ptr<const WorldGeometry> geometry) : geometry_(std::move(geometry)) {
   const WorldGeometry& world = *geometry_;
@@ -123,7 +122,8 @@ OccupancyMap::OccupancyMap(std::shared_ptr<const WorldGeometry> geometry) : geom
   block_obstacles_.resize(block_top_m_.size());
   for (int j = 0; j < cells_y_; ++j) {
     for (int i = 0; i < cells_x_; ++i) {
-      const double top = voxel_top(std::max({grid.Node(i, j), grid.Node(i + 1, j), grid.Node(i, j + 1), grid.Node(i + 1, j + 1)}));
+      const double top =
+          voxel_top(std::max({grid.Node(i, j), grid.Node(i + 1, j), grid.Node(i, j + 1), grid.Node(i + 1, j + 1)}));
       cell_top_m_[static_cast<std::size_t>(j) * static_cast<std::size_t>(cells_x_) + static_cast<std::size_t>(i)] = top;
       double& block = block_top_m_[static_cast<std::size_t>(j / kBlockCells) * static_cast<std::size_t>(blocks_x_) +
                                    static_cast<std::size_t>(i / kBlockCells)];
@@ -139,13 +139,18 @@ OccupancyMap::OccupancyMap(std::shared_ptr<const WorldGeometry> geometry) : geom
       low = low.cwiseMin(p);
       high = high.cwiseMax(p);
     }
-    const int bi0 = std::clamp(static_cast<int>(std::floor((low.x() - grid.origin_xy_m().x()) / block_size)), 0, blocks_x_ - 1);
-    const int bi1 = std::clamp(static_cast<int>(std::floor((high.x() - grid.origin_xy_m().x()) / block_size)), 0, blocks_x_ - 1);
-    const int bj0 = std::clamp(static_cast<int>(std::floor((low.y() - grid.origin_xy_m().y()) / block_size)), 0, blocks_y_ - 1);
-    const int bj1 = std::clamp(static_cast<int>(std::floor((high.y() - grid.origin_xy_m().y()) / block_size)), 0, blocks_y_ - 1);
+    const int bi0 =
+        std::clamp(static_cast<int>(std::floor((low.x() - grid.origin_xy_m().x()) / block_size)), 0, blocks_x_ - 1);
+    const int bi1 =
+        std::clamp(static_cast<int>(std::floor((high.x() - grid.origin_xy_m().x()) / block_size)), 0, blocks_x_ - 1);
+    const int bj0 =
+        std::clamp(static_cast<int>(std::floor((low.y() - grid.origin_xy_m().y()) / block_size)), 0, blocks_y_ - 1);
+    const int bj1 =
+        std::clamp(static_cast<int>(std::floor((high.y() - grid.origin_xy_m().y()) / block_size)), 0, blocks_y_ - 1);
     for (int bj = bj0; bj <= bj1; ++bj) {
       for (int bi = bi0; bi <= bi1; ++bi) {
-        const std::size_t b = static_cast<std::size_t>(bj) * static_cast<std::size_t>(blocks_x_) + static_cast<std::size_t>(bi);
+        const std::size_t b =
+            static_cast<std::size_t>(bj) * static_cast<std::size_t>(blocks_x_) + static_cast<std::size_t>(bi);
         block_top_m_[b] = std::max(block_top_m_[b], voxel_top(prism.top_z_m));
         block_obstacles_[b].push_back(static_cast<int>(k));
       }
@@ -222,7 +227,8 @@ bool OccupancyMap::CastTerrainCell(const Ray& ray, int i, int j, double t_low, d
       const double t = -c / k;
       const double u = u0 + du * t;
       const double v = v0 + dv * t;
-      if (t >= t_low - t_slack && t <= t_high + t_slack && u + v >= 1.0 - kEdge && u <= 1.0 + kEdge && v <= 1.0 + kEdge) {
+      if (t >= t_low - t_slack && t <= t_high + t_slack && u + v >= 1.0 - kEdge && u <= 1.0 + kEdge &&
+          v <= 1.0 + kEdge) {
         best = std::min(best, t);
       }
     }
@@ -258,48 +264,50 @@ RayHit OccupancyMap::CastRay(const Ray& ray) const {
 
   double best = kInfinity;
   const double block_size = kBlockCells * grid.resolution_m();
-  WalkGrid(ray, grid.origin_xy_m(), block_size, blocks_x_, blocks_y_, t_begin, t_end,
-           [&](int bi, int bj, double tb_low, double tb_high) {
-             if (tb_low > best) return true;
-             const std::size_t b = static_cast<std::size_t>(bj) * static_cast<std::size_t>(blocks_x_) + static_cast<std::size_t>(bi);
-             const double lowest_z = o.z() + d.z() * (d.z() < 0.0 ? tb_high : tb_low);
-             if (lowest_z > block_top_m_[b]) return false;
-             for (const int k : block_obstacles_[b]) {
-               best = std::min(best, CastPrism(ray, geometry_->obstacles[static_cast<std::size_t>(k)], std::min(best, ray.max_range_m)));
-             }
-             const Eigen::Vector2d block_origin = grid.origin_xy_m() + block_size * Eigen::Vector2d(bi, bj);
-             const int count_x = std::min(kBlockCells, cells_x_ - bi * kBlockCells);
-             const int count_y = std::min(kBlockCells, cells_y_ - bj * kBlockCells);
-             bool terrain_hit = false;
-             WalkGrid(ray, block_origin, grid.resolution_m(), count_x, count_y, tb_low, std::min(tb_high, best),
-                      [&](int ci, int cj, double tc_low, double tc_high) {
-                        const int i = bi * kBlockCells + ci;
-                        const int j = bj * kBlockCells + cj;
-                        const double cell_lowest_z = o.z() + d.z() * (d.z() < 0.0 ? tc_high : tc_low);
-                        if (cell_lowest_z > cell_top_m_[static_cast<std::size_t>(j) * static_cast<std::size_t>(cells_x_) + static_cast<std::size_t>(i)]) {
-                          return false;
-                        }
-                        double t = 0.0;
-                        if (CastTerrainCell(ray, i, j, tc_low, tc_high, &t) && t < best) {
-                          best = t;
-                          terrain_hit = true;
-                          return true;
-                        }
-                        return false;
-                      });
-             return terrain_hit || best <= tb_high;
-           });
+  WalkGrid(
+      ray, grid.origin_xy_m(), block_size, blocks_x_, blocks_y_, t_begin, t_end,
+      [&](int bi, int bj, double tb_low, double tb_high) {
+        if (tb_low > best) return true;
+        const std::size_t b =
+            static_cast<std::size_t>(bj) * static_cast<std::size_t>(blocks_x_) + static_cast<std::size_t>(bi);
+        const double lowest_z = o.z() + d.z() * (d.z() < 0.0 ? tb_high : tb_low);
+        if (lowest_z > block_top_m_[b]) return false;
+        for (const int k : block_obstacles_[b]) {
+          best = std::min(
+              best, CastPrism(ray, geometry_->obstacles[static_cast<std::size_t>(k)], std::min(best, ray.max_range_m)));
+        }
+        const Eigen::Vector2d block_origin = grid.origin_xy_m() + block_size * Eigen::Vector2d(bi, bj);
+        const int count_x = std::min(kBlockCells, cells_x_ - bi * kBlockCells);
+        const int count_y = std::min(kBlockCells, cells_y_ - bj * kBlockCells);
+        bool terrain_hit = false;
+        WalkGrid(ray, block_origin, grid.resolution_m(), count_x, count_y, tb_low, std::min(tb_high, best),
+                 [&](int ci, int cj, double tc_low, double tc_high) {
+                   const int i = bi * kBlockCells + ci;
+                   const int j = bj * kBlockCells + cj;
+                   const double cell_lowest_z = o.z() + d.z() * (d.z() < 0.0 ? tc_high : tc_low);
+                   if (cell_lowest_z > cell_top_m_[static_cast<std::size_t>(j) * static_cast<std::size_t>(cells_x_) +
+                                                   static_cast<std::size_t>(i)]) {
+                     return false;
+                   }
+                   double t = 0.0;
+                   if (CastTerrainCell(ray, i, j, tc_low, tc_high, &t) && t < best) {
+                     best = t;
+                     terrain_hit = true;
+                     return true;
+                   }
+                   return false;
+                 });
+        return terrain_hit || best <= tb_high;
+      });
   if (!(best <= ray.max_range_m)) return {false, kInfinity};
   return {true, best};
 }
 
 RayHit OccupancyMap::CastRayStock(const Ray& ray) const {
   const octomap::OcTree& map = tree();
-  const octomap::point3d origin(static_cast<float>(ray.origin_m.x()),
-                                static_cast<float>(ray.origin_m.y()),
+  const octomap::point3d origin(static_cast<float>(ray.origin_m.x()), static_cast<float>(ray.origin_m.y()),
                                 static_cast<float>(ray.origin_m.z()));
-  const octomap::point3d direction(static_cast<float>(ray.direction.x()),
-                                   static_cast<float>(ray.direction.y()),
+  const octomap::point3d direction(static_cast<float>(ray.direction.x()), static_cast<float>(ray.direction.y()),
                                    static_cast<float>(ray.direction.z()));
   octomap::point3d end;
   if (!map.castRay(origin, direction, end, /*ignoreUnknownCells=*/true, ray.max_range_m)) {
@@ -339,15 +347,18 @@ void OccupancyMap::BuildTree() const {
   for (long cy = 0; cy < columns_y; ++cy) {
     const double y_low = static_cast<double>(ky0 + cy) * resolution;
     const int j0 = std::clamp(static_cast<int>(std::floor((y_low - grid.origin_xy_m().y()) / h)), 0, cells_y_ - 1);
-    const int j1 = std::clamp(static_cast<int>(std::floor((y_low + resolution - grid.origin_xy_m().y()) / h)), 0, cells_y_ - 1);
+    const int j1 =
+        std::clamp(static_cast<int>(std::floor((y_low + resolution - grid.origin_xy_m().y()) / h)), 0, cells_y_ - 1);
     for (long cx = 0; cx < columns_x; ++cx) {
       const double x_low = static_cast<double>(kx0 + cx) * resolution;
       const int i0 = std::clamp(static_cast<int>(std::floor((x_low - grid.origin_xy_m().x()) / h)), 0, cells_x_ - 1);
-      const int i1 = std::clamp(static_cast<int>(std::floor((x_low + resolution - grid.origin_xy_m().x()) / h)), 0, cells_x_ - 1);
+      const int i1 =
+          std::clamp(static_cast<int>(std::floor((x_low + resolution - grid.origin_xy_m().x()) / h)), 0, cells_x_ - 1);
       double surface = -std::numeric_limits<double>::infinity();
       for (int j = j0; j <= j1; ++j) {
         for (int i = i0; i <= i1; ++i) {
-          surface = std::max({surface, grid.Node(i, j), grid.Node(i + 1, j), grid.Node(i, j + 1), grid.Node(i + 1, j + 1)});
+          surface =
+              std::max({surface, grid.Node(i, j), grid.Node(i + 1, j), grid.Node(i, j + 1), grid.Node(i + 1, j + 1)});
         }
       }
       if (world.flat) surface = world.spec.ground_height_m;
@@ -373,7 +384,8 @@ void OccupancyMap::BuildTree() const {
           meets = prism.Contains(x_low + (c & 1) * resolution, y_low + (c >> 1) * resolution);
         }
         for (const auto& p : prism.polygon_xy_m) {
-          meets = meets || (p.x() >= x_low && p.x() <= x_low + resolution && p.y() >= y_low && p.y() <= y_low + resolution);
+          meets =
+              meets || (p.x() >= x_low && p.x() <= x_low + resolution && p.y() >= y_low && p.y() <= y_low + resolution);
         }
         if (!meets) continue;
         long& column = top[static_cast<std::size_t>((ky - ky0) * columns_x + (kx - kx0))];

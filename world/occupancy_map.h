@@ -80,10 +80,10 @@ class OccupancyMap {
   int cells_y_ = 0;
   int blocks_x_ = 0;
   int blocks_y_ = 0;
-  double top_of_world_m_ = 0.0;    // highest voxel top anywhere [m]
-  double bottom_of_world_m_ = 0.0; // lowest terrain node [m]
-  std::vector<double> cell_top_m_;   // top of each cell's highest voxel [m]
-  std::vector<double> block_top_m_;  // top of each block's highest voxel, obstacles included [m]
+  double top_of_world_m_ = 0.0;                    // highest voxel top anywhere [m]
+  double bottom_of_world_m_ = 0.0;                 // lowest terrain node [m]
+  std::vector<double> cell_top_m_;                 // top of each cell's highest voxel [m]
+  std::vector<double> block_top_m_;                // top of each block's highest voxel, obstacles included [m]
   std::vector<std::vector<int>> block_obstacles_;  // obstacle indices whose footprint box meets the block
 
   mutable std::once_flag tree_built_;

@@ -104,7 +104,8 @@ CheckedOctomapBinary ReadCheckedOctomapBinary(const std::string& path) {
       if (value.empty() || *end != '\0' || !std::isfinite(resolution) || resolution < kOctomapMinResolution_m ||
           resolution > kOctomapMaxResolution_m) {
         Fail(path, "\"res " + value.substr(0, 40) + "\" (expected a voxel edge in [" +
-                       std::to_string(kOctomapMinResolution_m) + ", " + std::to_string(kOctomapMaxResolution_m) + "] m)");
+                       std::to_string(kOctomapMinResolution_m) + ", " + std::to_string(kOctomapMaxResolution_m) +
+                       "] m)");
       }
       have_resolution = true;
     } else {

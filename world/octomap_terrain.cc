@@ -29,7 +29,8 @@ void DistanceTransform1d(const std::vector<double>& f, std::vector<double>* d, s
     double s = -kInfinity;
     while (k >= 0) {
       const int p = v[static_cast<std::size_t>(k)];
-      s = ((f[static_cast<std::size_t>(q)] + 1.0 * q * q) - (f[static_cast<std::size_t>(p)] + 1.0 * p * p)) / (2.0 * (q - p));
+      s = ((f[static_cast<std::size_t>(q)] + 1.0 * q * q) - (f[static_cast<std::size_t>(p)] + 1.0 * p * p)) /
+          (2.0 * (q - p));
       if (s > z[static_cast<std::size_t>(k)]) break;
       --k;
     }
@@ -55,7 +56,8 @@ void DistanceTransform1d(const std::vector<double>& f, std::vector<double>* d, s
 std::size_t FillHoles(const TerrainSpec& terrain, const HeightGrid& grid, std::vector<double>* top) {
   const auto nx = static_cast<std::size_t>(grid.nx());
   const auto ny = static_cast<std::size_t>(grid.ny());
-  const std::size_t holes = static_cast<std::size_t>(std::count_if(top->begin(), top->end(), [](double v) { return !std::isfinite(v); }));
+  const std::size_t holes =
+      static_cast<std::size_t>(std::count_if(top->begin(), top->end(), [](double v) { return !std::isfinite(v); }));
   if (holes == 0) return 0;
   const double h = grid.resolution_m();
   const Eigen::Vector2d& origin = grid.origin_xy_m();
@@ -97,9 +99,9 @@ std::size_t FillHoles(const TerrainSpec& terrain, const HeightGrid& grid, std::v
       if (arg[j] < 0 || !(distance_m <= terrain.octomap_fill_radius_m * (1.0 + 1e-12))) {
         throw std::runtime_error(
             "OctoMap " + terrain.octomap_file + ": no occupied voxel under world point (" +
-            FormatValue(origin.x() + static_cast<double>(i) * h) + ", " + FormatValue(origin.y() + static_cast<double>(j) * h) +
-            ") nor within terrain/octomap_fill_radius_m = " + FormatValue(terrain.octomap_fill_radius_m) +
-            " m of it; the scan does not cover the corridor");
+            FormatValue(origin.x() + static_cast<double>(i) * h) + ", " +
+            FormatValue(origin.y() + static_cast<double>(j) * h) + ") nor within terrain/octomap_fill_radius_m = " +
+            FormatValue(terrain.octomap_fill_radius_m) + " m of it; the scan does not cover the corridor");
       }
       const auto source_row = static_cast<std::size_t>(arg[j]);
       const auto source_column = static_cast<std::size_t>(row_nearest[source_row * nx + i]);
@@ -134,7 +136,8 @@ std::size_t AddOctomapLayer(const TerrainSpec& terrain, HeightGrid* grid) {
     const double voxel_top = it.getZ() + half;
     for (int j = j0; j <= j1; ++j) {
       for (int i = i0; i <= i1; ++i) {
-        double& value = top[static_cast<std::size_t>(j) * static_cast<std::size_t>(grid->nx()) + static_cast<std::size_t>(i)];
+        double& value =
+            top[static_cast<std::size_t>(j) * static_cast<std::size_t>(grid->nx()) + static_cast<std::size_t>(i)];
         value = std::max(value, voxel_top);
       }
     }
@@ -142,7 +145,8 @@ std::size_t AddOctomapLayer(const TerrainSpec& terrain, HeightGrid* grid) {
   const std::size_t filled = FillHoles(terrain, *grid, &top);
   for (int j = 0; j < grid->ny(); ++j) {
     for (int i = 0; i < grid->nx(); ++i) {
-      grid->Node(i, j) += top[static_cast<std::size_t>(j) * static_cast<std::size_t>(grid->nx()) + static_cast<std::size_t>(i)];
+      grid->Node(i, j) +=
+          top[static_cast<std::size_t>(j) * static_cast<std::size_t>(grid->nx()) + static_cast<std::size_t>(i)];
     }
   }
   return filled;

@@ -8,9 +8,9 @@ namespace ridgeline::world {
 
 /// A ray from `origin_m` along the unit vector `direction`, world frame.
 struct Ray {
-  Eigen::Vector3d origin_m = Eigen::Vector3d::Zero();      ///< Start point, world ENU [m].
+  Eigen::Vector3d origin_m = Eigen::Vector3d::Zero();     ///< Start point, world ENU [m].
   Eigen::Vector3d direction = -Eigen::Vector3d::UnitZ();  ///< Unit direction, world ENU.
-  double max_range_m = 40.0;                               ///< Longest distance searched [m].
+  double max_range_m = 40.0;                              ///< Longest distance searched [m].
 };
 
 /// Result of a ray query. `hit == false` means nothing within max_range_m;

@@ -35,8 +35,8 @@ void WritePng(const std::string& path, int width, int height, int bit_depth, int
     throw std::runtime_error("cannot write " + path + ": libpng error");
   }
   png_init_io(png, file.get());
-  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), bit_depth,
-               color_type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), bit_depth, color_type,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
   for (const auto& row : rows) png_write_row(png, row.data());
   png_write_end(png, nullptr);
@@ -79,11 +79,13 @@ void WriteShadedReliefPng(const WorldGeometry& world, const std::string& path) {
     pixels.resize(static_cast<std::size_t>(nx) * 3);
     for (int i = 0; i < nx; ++i) {
       const double h = grid.resolution_m();
-      const Eigen::Vector3d normal = Eigen::Vector3d(-(at(i + 1, j) - at(i - 1, j)) / (2.0 * h),
-                                                     -(at(i, j + 1) - at(i, j - 1)) / (2.0 * h), 1.0).normalized();
+      const Eigen::Vector3d normal =
+          Eigen::Vector3d(-(at(i + 1, j) - at(i - 1, j)) / (2.0 * h), -(at(i, j + 1) - at(i, j - 1)) / (2.0 * h), 1.0)
+              .normalized();
       const double shade = 0.25 + 0.75 * std::max(0.0, normal.dot(light));
       const double fraction = (at(i, j) - low) / span;
-      const Eigen::Vector3d color = Eigen::Vector3d(70, 140, 60) * (1.0 - fraction) + Eigen::Vector3d(150, 110, 70) * fraction;
+      const Eigen::Vector3d color =
+          Eigen::Vector3d(70, 140, 60) * (1.0 - fraction) + Eigen::Vector3d(150, 110, 70) * fraction;
       for (int c = 0; c < 3; ++c) {
         pixels[static_cast<std::size_t>(i) * 3 + static_cast<std::size_t>(c)] =
             static_cast<unsigned char>(std::clamp(color[c] * shade * 1.4, 0.0, 255.0));
@@ -107,7 +109,8 @@ void WriteHeightmapPng(const WorldGeometry& world, const std::string& path, doub
     auto& pixels = rows[static_cast<std::size_t>(row)];
     pixels.resize(static_cast<std::size_t>(grid.nx()) * 2);
     for (int i = 0; i < grid.nx(); ++i) {
-      const double z = surface[static_cast<std::size_t>(j) * static_cast<std::size_t>(grid.nx()) + static_cast<std::size_t>(i)];
+      const double z =
+          surface[static_cast<std::size_t>(j) * static_cast<std::size_t>(grid.nx()) + static_cast<std::size_t>(i)];
       const auto value = static_cast<std::uint16_t>(std::lround((z - *low_it) / span * 65535.0));
       pixels[static_cast<std::size_t>(i) * 2] = static_cast<unsigned char>(value >> 8);  // PNG is big-endian
       pixels[static_cast<std::size_t>(i) * 2 + 1] = static_cast<unsigned char>(value & 0xFF);
@@ -133,7 +136,8 @@ void WriteMeshPly(const WorldGeometry& world, const std::string& path) {
   };
   for (int j = 0; j < grid.ny(); ++j) {
     for (int i = 0; i < grid.nx(); ++i) {
-      vertex(grid.origin_xy_m().x() + i * grid.resolution_m(), grid.origin_xy_m().y() + j * grid.resolution_m(), grid.Node(i, j));
+      vertex(grid.origin_xy_m().x() + i * grid.resolution_m(), grid.origin_xy_m().y() + j * grid.resolution_m(),
+             grid.Node(i, j));
     }
   }
   auto index = [&](int i, int j) { return static_cast<std::uint32_t>(j * grid.nx() + i); };
@@ -162,7 +166,8 @@ void WriteMeshPly(const WorldGeometry& world, const std::string& path) {
       << faces.size() / 3 << "\nproperty list uchar uint vertex_indices\nend_header\n";
   // The PLY header declares binary_little_endian floats: the bytes are written as they are in memory.
   // cppcheck-suppress invalidPointerCast
-  out.write(reinterpret_cast<const char*>(vertices.data()), static_cast<std::streamsize>(vertices.size() * sizeof(float)));
+  out.write(reinterpret_cast<const char*>(vertices.data()),
+            static_cast<std::streamsize>(vertices.size() * sizeof(float)));
   for (std::size_t f = 0; f < faces.size(); f += 3) {
     const unsigned char three = 3;
     out.write(reinterpret_cast<const char*>(&three), 1);

@@ -22,8 +22,7 @@ void WriteShadedReliefPng(const WorldGeometry& world, const std::string& path);
 /// A 16-bit grayscale PNG of the surface heights, north up; value v maps to
 /// z = min + v (max - min) / 65535 (min, max as returned).
 /// @throws std::runtime_error when the file cannot be written.
-void WriteHeightmapPng(const WorldGeometry& world, const std::string& path, double* min_height_m,
-                       double* max_height_m);
+void WriteHeightmapPng(const WorldGeometry& world, const std::string& path, double* min_height_m, double* max_height_m);
 
 /// A binary little-endian PLY mesh: the heightfield's triangles (Bullet's
 /// split) and every obstacle prism, world ENU metres.

@@ -10,9 +10,9 @@
 #include <utility>
 
 #include "core/content_hash.h"
+#include "core/random_stream.h"
 #include "world/dem_raster.h"
 #include "world/octomap_terrain.h"
-#include "core/random_stream.h"
 
 namespace ridgeline::world {
 namespace {
@@ -41,9 +41,7 @@ const std::array<Eigen::Vector2d, 16>& Gradients() {
 
 double Fade(double t) { return t * t * t * (t * (t * 6.0 - 15.0) + 10.0); }
 
-Eigen::Vector2d Direction(double degrees) {
-  return {std::cos(degrees * kDegToRad), std::sin(degrees * kDegToRad)};
-}
+Eigen::Vector2d Direction(double degrees) { return {std::cos(degrees * kDegToRad), std::sin(degrees * kDegToRad)}; }
 
 /// Piecewise-linear 0 -> 1 over [-width/2, width/2]; a unit step at 0 when width is 0.
 double Ramp(double s, double width) {
@@ -52,15 +50,17 @@ double Ramp(double s, double width) {
 }
 
 /// Footprint of a box of edges (sx, sy) centred at c, rotated by yaw, CCW.
-std::vector<Eigen::Vector2d> RectangleFootprint(const Eigen::Vector2d& center, double size_x,
-                                                double size_y, double yaw_rad) {
+std::vector<Eigen::Vector2d> RectangleFootprint(const Eigen::Vector2d& center, double size_x, double size_y,
+                                                double yaw_rad) {
   const Eigen::Vector2d ax(std::cos(yaw_rad), std::sin(yaw_rad));
   const Eigen::Vector2d ay(-ax.y(), ax.x());
   const double hx = 0.5 * size_x;
   const double hy = 0.5 * size_y;
   if (yaw_rad == 0.0) {  // exact corners for axis-aligned boxes
-    return {{center.x() - hx, center.y() - hy}, {center.x() + hx, center.y() - hy},
-            {center.x() + hx, center.y() + hy}, {center.x() - hx, center.y() + hy}};
+    return {{center.x() - hx, center.y() - hy},
+            {center.x() + hx, center.y() - hy},
+            {center.x() + hx, center.y() + hy},
+            {center.x() - hx, center.y() + hy}};
   }
   return {center - hx * ax - hy * ay, center + hx * ax - hy * ay, center + hx * ax + hy * ay,
           center - hx * ax + hy * ay};
@@ -109,8 +109,7 @@ double LowestUnder(const HeightGrid& grid, const Prism& prism) {
   return lowest;
 }
 
-Prism MakePrism(std::string kind, std::vector<Eigen::Vector2d> polygon, double height,
-                const HeightGrid& grid) {
+Prism MakePrism(std::string kind, std::vector<Eigen::Vector2d> polygon, double height, const HeightGrid& grid) {
   Prism prism;
   prism.kind = std::move(kind);
   prism.polygon_xy_m = std::move(polygon);
@@ -143,7 +142,8 @@ double LayerSum(const TerrainSpec& terrain, const std::vector<std::uint64_t>& fb
     double frequency = 1.0 / layer.base_wavelength_m;
     double amplitude = layer.amplitude_m;
     for (int o = 0; o < layer.octaves; ++o) {
-      const double ridge = 1.0 - std::abs(GradientNoise(x * frequency, y * frequency, ridged_seeds[l] + static_cast<std::uint64_t>(o)));
+      const double ridge =
+          1.0 - std::abs(GradientNoise(x * frequency, y * frequency, ridged_seeds[l] + static_cast<std::uint64_t>(o)));
       height += amplitude * ridge * ridge;
       frequency *= layer.lacunarity;
       amplitude *= layer.persistence;
@@ -151,7 +151,8 @@ double LayerSum(const TerrainSpec& terrain, const std::vector<std::uint64_t>& fb
   }
   for (const SinusoidLayer& layer : terrain.sinusoids) {
     const double s = Eigen::Vector2d(x, y).dot(Direction(layer.direction_deg));
-    height += layer.amplitude_m * std::sin(2.0 * std::numbers::pi * s / layer.wavelength_m + layer.phase_deg * kDegToRad);
+    height +=
+        layer.amplitude_m * std::sin(2.0 * std::numbers::pi * s / layer.wavelength_m + layer.phase_deg * kDegToRad);
   }
   for (const SlopeLayer& layer : terrain.slopes) {
     const double s = (Eigen::Vector2d(x, y) - layer.origin_xy_m).dot(Direction(layer.direction_deg));
@@ -177,8 +178,8 @@ double LayerSum(const TerrainSpec& terrain, const std::vector<std::uint64_t>& fb
   return height;
 }
 
-void PlaceRandom(const WorldSpec& spec, std::uint64_t world_key, const HeightGrid& grid,
-                 std::vector<Prism>* obstacles, WorldGeometrySummary* summary) {
+void PlaceRandom(const WorldSpec& spec, std::uint64_t world_key, const HeightGrid& grid, std::vector<Prism>* obstacles,
+                 WorldGeometrySummary* summary) {
   for (std::size_t set_index = 0; set_index < spec.random_obstacles.size(); ++set_index) {
     const RandomObstacles& set = spec.random_obstacles[set_index];
     RandomStream random(StreamKey(world_key, set_index, "world.random_obstacles"));
@@ -203,8 +204,8 @@ void PlaceRandom(const WorldSpec& spec, std::uint64_t world_key, const HeightGri
         bool inside = true;
         for (const auto& p : polygon) {
           radius = std::max(radius, (p - center).norm());
-          inside = inside && p.x() >= spec.x_range_m[0] && p.x() <= spec.x_range_m[1] &&
-                   p.y() >= spec.y_range_m[0] && p.y() <= spec.y_range_m[1];
+          inside = inside && p.x() >= spec.x_range_m[0] && p.x() <= spec.x_range_m[1] && p.y() >= spec.y_range_m[0] &&
+                   p.y() <= spec.y_range_m[1];
         }
         if (!inside) continue;
         if ((center - spec.start_pad_xy_m).norm() < spec.start_pad_radius_m + radius) continue;
@@ -253,7 +254,10 @@ double GradientNoise(double x, double y, std::uint64_t seed) {
 }
 
 HeightGrid::HeightGrid(const Eigen::Vector2d& origin_xy_m, double resolution_m, int nx, int ny, double height_m)
-    : origin_xy_m_(origin_xy_m), resolution_m_(resolution_m), nx_(nx), ny_(ny),
+    : origin_xy_m_(origin_xy_m),
+      resolution_m_(resolution_m),
+      nx_(nx),
+      ny_(ny),
       heights_(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny), height_m) {}
 
 double HeightGrid::HeightAt(double x_m, double y_m) const {
@@ -296,8 +300,7 @@ double WorldGeometry::SurfaceHeightAt(double x_m, double y_m) const {
 }
 
 std::uint64_t WorldKey(const WorldSpec& spec, std::uint64_t campaign_seed, std::uint64_t flight_index) {
-  return spec.seed_per_flight ? StreamKey(campaign_seed, flight_index, "world")
-                              : StreamKey(spec.seed, 0, "world");
+  return spec.seed_per_flight ? StreamKey(campaign_seed, flight_index, "world") : StreamKey(spec.seed, 0, "world");
 }
 
 std::shared_ptr<const WorldGeometry> BuildWorldGeometry(const WorldSpec& spec, std::uint64_t world_key) {
@@ -314,8 +317,10 @@ std::shared_ptr<const WorldGeometry> BuildWorldGeometry(const WorldSpec& spec, s
   if (!geometry->flat) {
     std::vector<std::uint64_t> fbm_seeds;
     std::vector<std::uint64_t> ridged_seeds;
-    for (std::size_t l = 0; l < spec.terrain.fbm.size(); ++l) fbm_seeds.push_back(StreamKey(world_key, l, "world.terrain.fbm"));
-    for (std::size_t l = 0; l < spec.terrain.ridged.size(); ++l) ridged_seeds.push_back(StreamKey(world_key, l, "world.terrain.ridged"));
+    for (std::size_t l = 0; l < spec.terrain.fbm.size(); ++l)
+      fbm_seeds.push_back(StreamKey(world_key, l, "world.terrain.fbm"));
+    for (std::size_t l = 0; l < spec.terrain.ridged.size(); ++l)
+      ridged_seeds.push_back(StreamKey(world_key, l, "world.terrain.ridged"));
     for (int j = 0; j < grid.ny(); ++j) {
       const double y = origin.y() + j * h;
       for (int i = 0; i < grid.nx(); ++i) {
@@ -331,14 +336,20 @@ std::shared_ptr<const WorldGeometry> BuildWorldGeometry(const WorldSpec& spec, s
   }
 
   for (const BoxObstacle& box : spec.boxes) {
-    geometry->obstacles.push_back(MakePrism("box", RectangleFootprint(box.center_xy_m, box.size_m.x(), box.size_m.y(), box.yaw_deg * kDegToRad), box.size_m.z(), grid));
+    geometry->obstacles.push_back(
+        MakePrism("box", RectangleFootprint(box.center_xy_m, box.size_m.x(), box.size_m.y(), box.yaw_deg * kDegToRad),
+                  box.size_m.z(), grid));
   }
   for (const WallObstacle& wall : spec.walls) {
     const Eigen::Vector2d line = wall.end_xy_m - wall.start_xy_m;
-    geometry->obstacles.push_back(MakePrism("wall", RectangleFootprint(0.5 * (wall.start_xy_m + wall.end_xy_m), line.norm(), wall.thickness_m, std::atan2(line.y(), line.x())), wall.height_m, grid));
+    geometry->obstacles.push_back(MakePrism("wall",
+                                            RectangleFootprint(0.5 * (wall.start_xy_m + wall.end_xy_m), line.norm(),
+                                                               wall.thickness_m, std::atan2(line.y(), line.x())),
+                                            wall.height_m, grid));
   }
   for (const CylinderObstacle& cylinder : spec.cylinders) {
-    geometry->obstacles.push_back(MakePrism("cylinder", CircleFootprint(cylinder.center_xy_m, cylinder.radius_m, cylinder.sides), cylinder.height_m, grid));
+    geometry->obstacles.push_back(MakePrism(
+        "cylinder", CircleFootprint(cylinder.center_xy_m, cylinder.radius_m, cylinder.sides), cylinder.height_m, grid));
   }
   PlaceRandom(spec, world_key, grid, &geometry->obstacles, &geometry->summary);
 

@@ -26,15 +26,17 @@ class HeightGrid {
   /// Height of the triangulated surface at (x, y) [m]; points outside the
   /// grid take the height of the nearest edge cell's plane.
   double HeightAt(double x_m, double y_m) const;
-  double Node(int i, int j) const { return heights_[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i)]; }
-  double& Node(int i, int j) { return heights_[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i)]; }
+  double Node(int i, int j) const {
+    return heights_[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i)];
+  }
+  double& Node(int i, int j) {
+    return heights_[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i)];
+  }
   int nx() const { return nx_; }
   int ny() const { return ny_; }
   double resolution_m() const { return resolution_m_; }
   const Eigen::Vector2d& origin_xy_m() const { return origin_xy_m_; }
-  Eigen::Vector2d max_xy_m() const {
-    return origin_xy_m_ + resolution_m_ * Eigen::Vector2d(nx_ - 1, ny_ - 1);
-  }
+  Eigen::Vector2d max_xy_m() const { return origin_xy_m_ + resolution_m_ * Eigen::Vector2d(nx_ - 1, ny_ - 1); }
   const std::vector<double>& heights() const { return heights_; }
   double min_height_m() const;
   double max_height_m() const;
@@ -51,12 +53,12 @@ class HeightGrid {
 /// x/y extruded from base_z_m to top_z_m. Boxes and walls have 4 sides,
 /// cylinders `sides` sides.
 struct Prism {
-  std::string kind;                        ///< "box", "wall" or "cylinder".
+  std::string kind;                           ///< "box", "wall" or "cylinder".
   std::vector<Eigen::Vector2d> polygon_xy_m;  ///< Footprint vertices, CCW, world x/y [m].
-  double base_z_m = 0.0;                   ///< Bottom, at the lowest terrain under the footprint, world z [m].
-  double top_z_m = 0.0;                    ///< Top face, world z [m].
+  double base_z_m = 0.0;                      ///< Bottom, at the lowest terrain under the footprint, world z [m].
+  double top_z_m = 0.0;                       ///< Top face, world z [m].
   Eigen::Vector2d center_xy_m = Eigen::Vector2d::Zero();  ///< Footprint centroid [m].
-  double bounding_radius_m = 0.0;          ///< Radius of a circle about center holding the footprint [m].
+  double bounding_radius_m = 0.0;  ///< Radius of a circle about center holding the footprint [m].
 
   /// True when (x, y) lies inside or on the footprint.
   bool Contains(double x_m, double y_m) const;
@@ -67,18 +69,19 @@ struct WorldGeometrySummary {
   std::size_t random_obstacles_requested = 0;  ///< Sum of the random sets' counts.
   std::size_t random_obstacles_placed = 0;     ///< Placed without overlap (<= requested).
   std::uint64_t content_hash = 0;              ///< FNV-1a over grid, heights and obstacles.
-  std::size_t scan_nodes_filled = 0;           ///< Heightfield nodes under no occupied voxel of terrain.octomap_file, filled from the nearest covered node.
-  bool dem_reprojected = false;                ///< terrain.dem_file was geographic and warped to dem_local_crs.
-  std::string dem_local_crs;                   ///< PROJ string of that local transverse Mercator; empty when not reprojected.
+  std::size_t scan_nodes_filled =
+      0;  ///< Heightfield nodes under no occupied voxel of terrain.octomap_file, filled from the nearest covered node.
+  bool dem_reprojected = false;  ///< terrain.dem_file was geographic and warped to dem_local_crs.
+  std::string dem_local_crs;     ///< PROJ string of that local transverse Mercator; empty when not reprojected.
 };
 
 /// The resolved world. Immutable once built; shared by CollisionWorld and OccupancyMap.
 struct WorldGeometry {
-  WorldSpec spec;                  ///< The spec it was built from.
-  std::uint64_t world_key = 0;     ///< RandomStream key the layers and placements drew from.
-  bool flat = true;                ///< True when the terrain is the plane z = ground_height_m.
-  HeightGrid terrain;              ///< Heightfield over the corridor (constant when flat).
-  std::vector<Prism> obstacles;    ///< Explicit then random obstacles.
+  WorldSpec spec;                ///< The spec it was built from.
+  std::uint64_t world_key = 0;   ///< RandomStream key the layers and placements drew from.
+  bool flat = true;              ///< True when the terrain is the plane z = ground_height_m.
+  HeightGrid terrain;            ///< Heightfield over the corridor (constant when flat).
+  std::vector<Prism> obstacles;  ///< Explicit then random obstacles.
   WorldGeometrySummary summary;
 
   /// Highest of the terrain and any obstacle top at (x, y), world z [m].
@@ -93,7 +96,6 @@ std::uint64_t WorldKey(const WorldSpec& spec, std::uint64_t campaign_seed, std::
 /// @throws std::runtime_error when terrain.dem_file or terrain.octomap_file cannot be read,
 /// cannot be reprojected or does not cover the corridor (world/dem_raster.h, world/octomap_terrain.h).
 std::shared_ptr<const WorldGeometry> BuildWorldGeometry(const WorldSpec& spec, std::uint64_t world_key);
-
 
 /// 2-D gradient (Perlin) noise in about [-1, 1], 0 on integer lattice points,
 /// seeded by `seed`.

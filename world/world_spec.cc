@@ -9,15 +9,15 @@ namespace {
 
 void RequireIntInRange(const std::string& path, int value, int low, int high, FieldErrors* errors) {
   if (value < low || value > high) {
-    errors->push_back({path, "expected an integer in [" + std::to_string(low) + ", " +
-                                 std::to_string(high) + "], found " + std::to_string(value)});
+    errors->push_back({path, "expected an integer in [" + std::to_string(low) + ", " + std::to_string(high) +
+                                 "], found " + std::to_string(value)});
   }
 }
 
 void RequireInterval(const std::string& path, const Eigen::Vector2d& range, FieldErrors* errors) {
   if (!(range.allFinite() && range[1] >= range[0])) {
-    errors->push_back({path, "expected [min, max] with max >= min, found [" + FormatValue(range[0]) +
-                                 ", " + FormatValue(range[1]) + "]"});
+    errors->push_back({path, "expected [min, max] with max >= min, found [" + FormatValue(range[0]) + ", " +
+                                 FormatValue(range[1]) + "]"});
   }
 }
 
@@ -140,8 +140,8 @@ FieldErrors DitchLayer::Validate() const {
 }
 
 bool TerrainSpec::IsFlat() const {
-  return fbm.empty() && ridged.empty() && sinusoids.empty() && slopes.empty() && steps.empty() &&
-         ditches.empty() && dem_file.empty() && octomap_file.empty();
+  return fbm.empty() && ridged.empty() && sinusoids.empty() && slopes.empty() && steps.empty() && ditches.empty() &&
+         dem_file.empty() && octomap_file.empty();
 }
 
 FieldErrors TerrainSpec::Validate() const {
@@ -151,13 +151,14 @@ FieldErrors TerrainSpec::Validate() const {
       fbm.size() + ridged.size() + sinusoids.size() + slopes.size() + steps.size() + ditches.size();
   if (layers > static_cast<std::size_t>(limits::kMaxTerrainLayers)) {
     std::pair<std::size_t, const char*> longest{fbm.size(), "fbm"};
-    for (const auto& list : {std::pair{ridged.size(), "ridged"}, std::pair{sinusoids.size(), "sinusoids"},
-                             std::pair{slopes.size(), "slopes"}, std::pair{steps.size(), "steps"},
-                             std::pair{ditches.size(), "ditches"}}) {
+    for (const auto& list :
+         {std::pair{ridged.size(), "ridged"}, std::pair{sinusoids.size(), "sinusoids"},
+          std::pair{slopes.size(), "slopes"}, std::pair{steps.size(), "steps"}, std::pair{ditches.size(), "ditches"}}) {
       if (list.first > longest.first) longest = list;
     }
-    RequireWithinLimit(longest.second, "fbm + ridged + sinusoids + slopes + steps + ditches give layers:",
-                       static_cast<double>(layers), limits::kMaxTerrainLayers, "kMaxTerrainLayers", &errors);
+    RequireWithinLimit(longest.second,
+                       "fbm + ridged + sinusoids + slopes + steps + ditches give layers:", static_cast<double>(layers),
+                       limits::kMaxTerrainLayers, "kMaxTerrainLayers", &errors);
     return errors;  // do not validate (or build) an unbounded list
   }
   ValidateEach("fbm", fbm, &errors);
@@ -167,7 +168,8 @@ FieldErrors TerrainSpec::Validate() const {
   ValidateEach("steps", steps, &errors);
   ValidateEach("ditches", ditches, &errors);
   if (!(std::isfinite(dem_vertical_scale) && dem_vertical_scale != 0.0)) {
-    errors.push_back({"dem_vertical_scale", "expected a finite non-zero number, found " + FormatValue(dem_vertical_scale)});
+    errors.push_back(
+        {"dem_vertical_scale", "expected a finite non-zero number, found " + FormatValue(dem_vertical_scale)});
   }
   RequireFinite("dem_vertical_offset_m", dem_vertical_offset_m, &errors);
   RequireFinite("dem_origin_xy/0", dem_origin_xy.x(), &errors);
@@ -181,7 +183,8 @@ FieldErrors TerrainSpec::Validate() const {
       RequireInRange("dem_origin_lat_lon_deg/1", dem_origin_lat_lon_deg[1], -180.0, 180.0, &errors);
     }
     if (dem_origin_xy != Eigen::Vector2d::Zero()) {
-      errors.push_back({"dem_origin_lat_lon_deg", "give the corridor origin once: dem_origin_xy or dem_origin_lat_lon_deg, not both"});
+      errors.push_back({"dem_origin_lat_lon_deg",
+                        "give the corridor origin once: dem_origin_xy or dem_origin_lat_lon_deg, not both"});
     }
   }
   RequireInRange("octomap_fill_radius_m", octomap_fill_radius_m, 0.0, 100.0, &errors);
@@ -195,40 +198,44 @@ FieldErrors WorldSpec::Validate() const {
   RequireInRange("octomap_resolution_m", octomap_resolution_m, 0.005, 1.0, &errors);
   for (const auto& [name, range] : {std::pair{"x_range_m", x_range_m}, std::pair{"y_range_m", y_range_m}}) {
     if (!(range.allFinite() && range[1] > range[0])) {
-      errors.push_back({name, "expected [min, max] with max > min, found [" + FormatValue(range[0]) +
-                                  ", " + FormatValue(range[1]) + "]"});
+      errors.push_back({name, "expected [min, max] with max > min, found [" + FormatValue(range[0]) + ", " +
+                                  FormatValue(range[1]) + "]"});
     }
   }
   if (!(std::isfinite(ceiling_m) && ceiling_m > ground_height_m)) {
-    errors.push_back({"ceiling_m", "expected a number above ground_height_m (" +
-                                       FormatValue(ground_height_m) + "), found " +
-                                       FormatValue(ceiling_m)});
+    errors.push_back({"ceiling_m", "expected a number above ground_height_m (" + FormatValue(ground_height_m) +
+                                       "), found " + FormatValue(ceiling_m)});
   }
   AppendNested("terrain", terrain.Validate(), &errors);
   if (errors.empty()) {
-    RequireWithinLimit("x_range_m", "[" + FormatValue(x_range_m[0]) + ", " + FormatValue(x_range_m[1]) + "] gives an extent [m]:",
+    RequireWithinLimit("x_range_m",
+                       "[" + FormatValue(x_range_m[0]) + ", " + FormatValue(x_range_m[1]) + "] gives an extent [m]:",
                        x_range_m[1] - x_range_m[0], limits::kMaxWorldExtentM, "kMaxWorldExtentM", &errors);
-    RequireWithinLimit("y_range_m", "[" + FormatValue(y_range_m[0]) + ", " + FormatValue(y_range_m[1]) + "] gives an extent [m]:",
+    RequireWithinLimit("y_range_m",
+                       "[" + FormatValue(y_range_m[0]) + ", " + FormatValue(y_range_m[1]) + "] gives an extent [m]:",
                        y_range_m[1] - y_range_m[0], limits::kMaxWorldExtentM, "kMaxWorldExtentM", &errors);
-    const double columns = (x_range_m[1] - x_range_m[0]) * (y_range_m[1] - y_range_m[0]) /
-                           (octomap_resolution_m * octomap_resolution_m);
+    const double columns =
+        (x_range_m[1] - x_range_m[0]) * (y_range_m[1] - y_range_m[0]) / (octomap_resolution_m * octomap_resolution_m);
     RequireWithinLimit("octomap_resolution_m",
-                       FormatValue(octomap_resolution_m) + " over the corridor gives voxel columns (coarsen the map "
-                       "or shrink the extent):", columns, kMaxVoxelColumns, "kMaxVoxelColumns", &errors);
+                       FormatValue(octomap_resolution_m) +
+                           " over the corridor gives voxel columns (coarsen the map "
+                           "or shrink the extent):",
+                       columns, kMaxVoxelColumns, "kMaxVoxelColumns", &errors);
     const double nodes = ((x_range_m[1] - x_range_m[0]) / terrain.resolution_m + 2.0) *
                          ((y_range_m[1] - y_range_m[0]) / terrain.resolution_m + 2.0);
     RequireWithinLimit("terrain/resolution_m",
-                       FormatValue(terrain.resolution_m) + " over the corridor gives heightfield nodes (coarsen or "
-                       "shrink):", nodes, kMaxTerrainNodes, "kMaxTerrainNodes", &errors);
+                       FormatValue(terrain.resolution_m) +
+                           " over the corridor gives heightfield nodes (coarsen or "
+                           "shrink):",
+                       nodes, kMaxTerrainNodes, "kMaxTerrainNodes", &errors);
     const double reach = kMaxVoxelsFromOrigin * octomap_resolution_m;
-    for (const auto& [name, value] : {std::pair{"x_range_m", x_range_m.cwiseAbs().maxCoeff()},
-                                      std::pair{"y_range_m", y_range_m.cwiseAbs().maxCoeff()},
-                                      std::pair{"ceiling_m", std::abs(ceiling_m)},
-                                      std::pair{"ground_height_m", std::abs(ground_height_m)}}) {
+    for (const auto& [name, value] :
+         {std::pair{"x_range_m", x_range_m.cwiseAbs().maxCoeff()},
+          std::pair{"y_range_m", y_range_m.cwiseAbs().maxCoeff()}, std::pair{"ceiling_m", std::abs(ceiling_m)},
+          std::pair{"ground_height_m", std::abs(ground_height_m)}}) {
       if (value > reach) {
         errors.push_back({name, "expected |value| <= " + FormatValue(reach) +
-                                    " m (the OctoMap's key range at this resolution), found " +
-                                    FormatValue(value)});
+                                    " m (the OctoMap's key range at this resolution), found " + FormatValue(value)});
       }
     }
   }

@@ -19,9 +19,10 @@ namespace ridgeline::world {
 
 /// An axis-aligned box resting on the ground (the paper's carton is one).
 struct BoxObstacle {
-  Eigen::Vector2d center_xy_m{0.0, 0.0};      ///< Centre of the footprint, world x/y [m].
-  Eigen::Vector3d size_m{1.2, 0.8, 0.48};     ///< Edge lengths along x, y, z [m] (z above the footprint's lowest terrain point).
-  double yaw_deg = 0.0;                       ///< Rotation of the footprint about world z, from +x toward +y [deg].
+  Eigen::Vector2d center_xy_m{0.0, 0.0};  ///< Centre of the footprint, world x/y [m].
+  Eigen::Vector3d size_m{1.2, 0.8,
+                         0.48};  ///< Edge lengths along x, y, z [m] (z above the footprint's lowest terrain point).
+  double yaw_deg = 0.0;          ///< Rotation of the footprint about world z, from +x toward +y [deg].
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
@@ -77,15 +78,15 @@ struct CylinderObstacle {
 /// plus `min_gap_m`) or the start pad are redrawn, up to 100 tries each; the
 /// number actually placed is in the world summary.
 struct RandomObstacles {
-  std::string kind = "box";                 ///< "box", "cylinder" or "wall" (a wall spans across track).
-  double per_100m = 10.0;                   ///< Density along the track [obstacles per 100 m].
-  Eigen::Vector2d along_range_m{0.0, 0.0};  ///< World x interval used [m]; (0, 0) means the corridor.
-  Eigen::Vector2d across_range_m{0.0, 0.0}; ///< World y interval used [m]; (0, 0) means the corridor.
+  std::string kind = "box";                  ///< "box", "cylinder" or "wall" (a wall spans across track).
+  double per_100m = 10.0;                    ///< Density along the track [obstacles per 100 m].
+  Eigen::Vector2d along_range_m{0.0, 0.0};   ///< World x interval used [m]; (0, 0) means the corridor.
+  Eigen::Vector2d across_range_m{0.0, 0.0};  ///< World y interval used [m]; (0, 0) means the corridor.
   /// Minimum size: box (x, y, z) edges; cylinder (radius, -, height); wall (thickness, length, height) [m].
   Eigen::Vector3d size_min_m{0.3, 0.3, 0.2};
   Eigen::Vector3d size_max_m{1.2, 1.2, 0.8};  ///< Maximum size, same layout [m].
-  double max_yaw_deg = 0.0;                 ///< Boxes and walls get a yaw uniform in +-max_yaw_deg [deg].
-  double min_gap_m = 0.3;                   ///< Least horizontal gap between footprint circles [m].
+  double max_yaw_deg = 0.0;                   ///< Boxes and walls get a yaw uniform in +-max_yaw_deg [deg].
+  double min_gap_m = 0.3;                     ///< Least horizontal gap between footprint circles [m].
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
@@ -106,11 +107,11 @@ struct RandomObstacles {
 ///   ridged: h = amplitude_m * sum_o persistence^o * (1 - |n(...)|)^2
 /// with n a 2-D gradient (Perlin) noise in about [-1, 1], one seed per octave.
 struct NoiseLayer {
-  double amplitude_m = 0.5;          ///< Height scale of the first octave [m].
-  double base_wavelength_m = 10.0;   ///< Feature size of the first octave [m].
-  int octaves = 4;                   ///< Number of octaves [-], 1..16.
-  double persistence = 0.5;          ///< Amplitude ratio between octaves [-], (0, 1].
-  double lacunarity = 2.0;           ///< Frequency ratio between octaves [-], [1, 4].
+  double amplitude_m = 0.5;         ///< Height scale of the first octave [m].
+  double base_wavelength_m = 10.0;  ///< Feature size of the first octave [m].
+  int octaves = 4;                  ///< Number of octaves [-], 1..16.
+  double persistence = 0.5;         ///< Amplitude ratio between octaves [-], (0, 1].
+  double lacunarity = 2.0;          ///< Frequency ratio between octaves [-], [1, 4].
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
@@ -125,10 +126,10 @@ struct NoiseLayer {
 
 /// h = amplitude_m sin(2 pi s / wavelength_m + phase), s = p . (cos a, sin a).
 struct SinusoidLayer {
-  double amplitude_m = 0.2;   ///< Peak height [m].
-  double wavelength_m = 5.0;  ///< Wavelength along the direction [m].
-  double direction_deg = 0.0; ///< Direction a of propagation from +x toward +y [deg].
-  double phase_deg = 0.0;     ///< Phase at the origin [deg].
+  double amplitude_m = 0.2;    ///< Peak height [m].
+  double wavelength_m = 5.0;   ///< Wavelength along the direction [m].
+  double direction_deg = 0.0;  ///< Direction a of propagation from +x toward +y [deg].
+  double phase_deg = 0.0;      ///< Phase at the origin [deg].
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
@@ -143,10 +144,10 @@ struct SinusoidLayer {
 /// Planar slope or ramp along direction a: with s = (p - origin) . (cos a, sin a),
 /// h = grade * clamp(s, start_m, end_m) (start/end +-infinity when absent: a plane).
 struct SlopeLayer {
-  double grade = 0.1;                      ///< Rise over run [-].
-  double direction_deg = 0.0;              ///< Uphill direction from +x toward +y [deg].
-  Eigen::Vector2d origin_xy_m{0.0, 0.0};   ///< Where s = 0, world x/y [m].
-  Eigen::Vector2d extent_m{-1e9, 1e9};     ///< [start, end] of the rising part along s [m]; flat outside.
+  double grade = 0.1;                     ///< Rise over run [-].
+  double direction_deg = 0.0;             ///< Uphill direction from +x toward +y [deg].
+  Eigen::Vector2d origin_xy_m{0.0, 0.0};  ///< Where s = 0, world x/y [m].
+  Eigen::Vector2d extent_m{-1e9, 1e9};    ///< [start, end] of the rising part along s [m]; flat outside.
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
@@ -199,9 +200,9 @@ struct DitchLayer {
 
 /// Terrain: layers that add to ground_height_m, sampled on a square grid.
 struct TerrainSpec {
-  double resolution_m = 0.1;  ///< Heightfield grid spacing [m], [0.01, 10].
-  std::vector<NoiseLayer> fbm;         ///< Fractal gradient-noise layers.
-  std::vector<NoiseLayer> ridged;      ///< Ridged gradient-noise layers.
+  double resolution_m = 0.1;       ///< Heightfield grid spacing [m], [0.01, 10].
+  std::vector<NoiseLayer> fbm;     ///< Fractal gradient-noise layers.
+  std::vector<NoiseLayer> ridged;  ///< Ridged gradient-noise layers.
   std::vector<SinusoidLayer> sinusoids;
   std::vector<SlopeLayer> slopes;      ///< Planar slopes and ramps.
   std::vector<StepLayer> steps;        ///< Steps and cliffs.
@@ -210,11 +211,15 @@ struct TerrainSpec {
   double dem_vertical_scale = 1.0;     ///< Multiplies DEM values into metres (e.g. 0.3048 for feet) [-].
   double dem_vertical_offset_m = 0.0;  ///< Added after scaling: datum shift to the world's z = 0 [m].
   bool dem_subtract_minimum = true;    ///< Shift the cropped DEM so its lowest point is at 0 [-].
-  Eigen::Vector2d dem_origin_xy = {0.0, 0.0};  ///< DEM coordinate placed at world x/y = 0 (DEM CRS units; longitude, latitude for a geographic DEM).
-  std::vector<double> dem_origin_lat_lon_deg;  ///< WGS 84 latitude, longitude placed at world x/y = 0 [deg]; empty: dem_origin_xy.
-  std::string octomap_file;            ///< A scanned OctoMap (.bt) whose top surface is added as a layer; empty: none.
-  double octomap_fill_radius_m = 1.0;  ///< A node under no occupied voxel takes the nearest covered node's height within this distance [m].
-  double octomap_max_hole_fraction = 0.05;  ///< Most heightfield nodes under no occupied voxel, as a fraction of all [-], [0, 1].
+  Eigen::Vector2d dem_origin_xy = {
+      0.0, 0.0};  ///< DEM coordinate placed at world x/y = 0 (DEM CRS units; longitude, latitude for a geographic DEM).
+  std::vector<double>
+      dem_origin_lat_lon_deg;  ///< WGS 84 latitude, longitude placed at world x/y = 0 [deg]; empty: dem_origin_xy.
+  std::string octomap_file;    ///< A scanned OctoMap (.bt) whose top surface is added as a layer; empty: none.
+  double octomap_fill_radius_m =
+      1.0;  ///< A node under no occupied voxel takes the nearest covered node's height within this distance [m].
+  double octomap_max_hole_fraction =
+      0.05;  ///< Most heightfield nodes under no occupied voxel, as a fraction of all [-], [0, 1].
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
@@ -247,20 +252,20 @@ struct TerrainSpec {
 /// StreamKey(campaign seed, flight index, "world") so that every flight of a
 /// campaign gets its own terrain (see WorldKey in world_geometry.h).
 struct WorldSpec {
-  double ground_height_m = 0.0;            ///< Base height of the terrain, world z [m].
-  std::vector<BoxObstacle> boxes;          ///< Obstacles standing on the ground.
-  Eigen::Vector2d x_range_m{-5.0, 25.0};   ///< Corridor extent along world x [m] (min, max).
-  Eigen::Vector2d y_range_m{-5.0, 5.0};    ///< Corridor extent along world y [m] (min, max).
-  double ceiling_m = 20.0;                 ///< Top of the mapped volume, world z [m].
-  double octomap_resolution_m = 0.05;      ///< Voxel edge of the rangefinder's OctoMap [m].
-  std::uint64_t seed = 0;                  ///< World seed [-].
-  bool seed_per_flight = false;            ///< Derive the world seed from (campaign seed, flight index).
-  TerrainSpec terrain;                     ///< Terrain layers (none: flat ground).
-  std::vector<WallObstacle> walls;         ///< Walls standing on the terrain.
-  std::vector<CylinderObstacle> cylinders; ///< Poles and trunks standing on the terrain.
+  double ground_height_m = 0.0;                   ///< Base height of the terrain, world z [m].
+  std::vector<BoxObstacle> boxes;                 ///< Obstacles standing on the ground.
+  Eigen::Vector2d x_range_m{-5.0, 25.0};          ///< Corridor extent along world x [m] (min, max).
+  Eigen::Vector2d y_range_m{-5.0, 5.0};           ///< Corridor extent along world y [m] (min, max).
+  double ceiling_m = 20.0;                        ///< Top of the mapped volume, world z [m].
+  double octomap_resolution_m = 0.05;             ///< Voxel edge of the rangefinder's OctoMap [m].
+  std::uint64_t seed = 0;                         ///< World seed [-].
+  bool seed_per_flight = false;                   ///< Derive the world seed from (campaign seed, flight index).
+  TerrainSpec terrain;                            ///< Terrain layers (none: flat ground).
+  std::vector<WallObstacle> walls;                ///< Walls standing on the terrain.
+  std::vector<CylinderObstacle> cylinders;        ///< Poles and trunks standing on the terrain.
   std::vector<RandomObstacles> random_obstacles;  ///< Randomly placed obstacle sets.
-  Eigen::Vector2d start_pad_xy_m{0.0, 0.0};  ///< Centre of the area kept clear of random obstacles [m].
-  double start_pad_radius_m = 2.0;           ///< Radius of that area [m].
+  Eigen::Vector2d start_pad_xy_m{0.0, 0.0};       ///< Centre of the area kept clear of random obstacles [m].
+  double start_pad_radius_m = 2.0;                ///< Radius of that area [m].
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {

@@ -41,7 +41,8 @@ int CountRecords(const std::filesystem::path& root) {
 pid_t Spawn(const std::vector<std::string>& args) {
   const pid_t child = ::fork();
   if (child == 0) {
-    if (std::freopen("/dev/null", "w", stdout) == nullptr || std::freopen("/dev/null", "w", stderr) == nullptr) ::_exit(127);
+    if (std::freopen("/dev/null", "w", stdout) == nullptr || std::freopen("/dev/null", "w", stderr) == nullptr)
+      ::_exit(127);
     std::vector<char*> argv;
     const std::string binary = test::RidgelineBinary();
     argv.push_back(const_cast<char*>(binary.c_str()));
@@ -82,7 +83,9 @@ TEST(CampaignEngineTest, ShardSplitsOfOneThreeAndSevenMergeToTheUnshardedRun) {
     std::string directories;
     for (int index = 0; index < count; ++index) {
       shards.push_back(std::make_unique<TempPath>("shard" + std::to_string(index) + "of" + std::to_string(count)));
-      ASSERT_EQ(RunSmall(shards.back()->str(), "--threads 2 --shard " + std::to_string(index) + "/" + std::to_string(count)), "");
+      ASSERT_EQ(
+          RunSmall(shards.back()->str(), "--threads 2 --shard " + std::to_string(index) + "/" + std::to_string(count)),
+          "");
       directories += " " + shards.back()->str();
     }
     const TempPath& merged = count == 1 ? merged1 : count == 3 ? merged3 : merged7;
@@ -108,7 +111,8 @@ TEST(CampaignEngineTest, MergeRefusesMissingAndDuplicatedFlightsAndDifferentSpec
   ASSERT_EQ(RunSmall(shard1.str(), "--shard 1/2"), "");
   auto missing = Ridgeline("merge " + shard0.str() + " --out " + out.str());
   EXPECT_EQ(missing.exit_code, 65);
-  EXPECT_NE(missing.output.find("6 flight(s) missing: cascade/1 cascade/3 cascade/5 pid/1"), std::string::npos) << missing.output;
+  EXPECT_NE(missing.output.find("6 flight(s) missing: cascade/1 cascade/3 cascade/5 pid/1"), std::string::npos)
+      << missing.output;
   auto twice = Ridgeline("merge " + shard0.str() + " " + shard1.str() + " " + shard0.str() + " --out " + out.str());
   EXPECT_EQ(twice.exit_code, 65);
   EXPECT_NE(twice.output.find("present twice: cascade/0"), std::string::npos) << twice.output;
@@ -122,7 +126,8 @@ TEST(CampaignEngineTest, MergeRefusesMissingAndDuplicatedFlightsAndDifferentSpec
 TEST(CampaignEngineTest, GivenRunKilledThenInterruptedWhenResumedThenFilesEqualAnUninterruptedRun) {
   const TempPath reference("resume_reference"), resumed("resume_resumed");
   ASSERT_EQ(RunSmall(reference.str(), "--threads 2 --flights 20"), "");
-  const std::vector<std::string> args = {"run", SmallCampaign(), "--out", resumed.str(), "--threads", "1", "--flights", "20"};
+  const std::vector<std::string> args = {"run", SmallCampaign(), "--out", resumed.str(), "--threads",
+                                         "1",   "--flights",     "20"};
   // Given a run killed with SIGKILL after a few flights,
   const pid_t killed = Spawn(args);
   ASSERT_TRUE(WaitForRecords(killed, resumed.path(), 3)) << "run ended before it could be killed";
@@ -136,21 +141,24 @@ TEST(CampaignEngineTest, GivenRunKilledThenInterruptedWhenResumedThenFilesEqualA
   std::vector<std::string> resume_args = args;
   resume_args.emplace_back("--resume");
   const pid_t interrupted = Spawn(resume_args);
-  ASSERT_TRUE(WaitForRecords(interrupted, resumed.path(), after_kill + 3)) << "run ended before it could be interrupted";
+  ASSERT_TRUE(WaitForRecords(interrupted, resumed.path(), after_kill + 3))
+      << "run ended before it could be interrupted";
   ::kill(interrupted, SIGINT);
   ::waitpid(interrupted, &status, 0);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130);
   EXPECT_GE(CountRecords(resumed.path()), after_kill + 3);  // finished flights kept
   // when resumed to the end,
-  const auto result = Ridgeline("run " + SmallCampaign() + " --out " + resumed.str() + " --threads 2 --flights 20 --resume");
+  const auto result =
+      Ridgeline("run " + SmallCampaign() + " --out " + resumed.str() + " --threads 2 --flights 20 --resume");
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_NE(result.output.find("kept from before"), std::string::npos) << result.output;
   // then every file equals the uninterrupted run's, byte for byte (no temporaries left).
   EXPECT_EQ(TreeDifference(reference.path(), resumed.path()), "");
 }
 
-TEST(CampaignEngineTest, GivenARunKilledWhileWritingItsManifestWhenResumedThenItStartsAfreshAndEqualsAnUninterruptedRun) {
+TEST(CampaignEngineTest,
+     GivenARunKilledWhileWritingItsManifestWhenResumedThenItStartsAfreshAndEqualsAnUninterruptedRun) {
   const TempPath reference("manifest_kill_reference"), killed("manifest_kill_resumed");
   ASSERT_EQ(RunSmall(reference.str(), "--flights 3"), "");
   // Given the directory a SIGKILL during the manifest's atomic write leaves: a
@@ -186,7 +194,8 @@ TEST(CampaignEngineTest, InvalidDrawnScenariosAreRecordedAsInfrastructureErrorsA
   std::filesystem::create_directories(specs.path());
   nlohmann::json spec = nlohmann::json::parse(test::ReadFile(SmallCampaign()));
   spec["dispersions"].erase("mission.heading_deg");
-  spec["dispersions"]["mission.speed_m_s"] = {{"kind", "uniform"}, {"low", -1.0}, {"high", 2.0}};  // a third are negative
+  spec["dispersions"]["mission.speed_m_s"] = {
+      {"kind", "uniform"}, {"low", -1.0}, {"high", 2.0}};  // a third are negative
   const std::string path = (specs.path() / "spec.json").string();
   std::ofstream(path) << spec.dump(2);
   const auto validate = Ridgeline("validate " + path);
@@ -196,7 +205,7 @@ TEST(CampaignEngineTest, InvalidDrawnScenariosAreRecordedAsInfrastructureErrorsA
   // A flight that did not fly is no evidence: the run fails, and its summary line says so first.
   ASSERT_EQ(result.exit_code, 70) << result.output;
   EXPECT_TRUE(std::regex_search(result.output, std::regex("(^|\n)campaign small: [1-9][0-9]* flights did not fly "
-                                                           "\\(infrastructure errors")))
+                                                          "\\(infrastructure errors")))
       << result.output;
   const nlohmann::json summary = nlohmann::json::parse(test::ReadFile(out.path() / "summary.json"));
   const nlohmann::json& pid = summary["variants"]["pid"];
@@ -205,7 +214,8 @@ TEST(CampaignEngineTest, InvalidDrawnScenariosAreRecordedAsInfrastructureErrorsA
   EXPECT_EQ(pid["infrastructure_errors"].get<int>() + pid["completed"].get<int>() + pid["crashed"].get<int>() +
                 pid["diverged"].get<int>(),
             12);
-  EXPECT_NE(result.output.find("progress: 12/12 flights"), std::string::npos) << result.output;  // plain lines off a terminal
+  EXPECT_NE(result.output.find("progress: 12/12 flights"), std::string::npos)
+      << result.output;  // plain lines off a terminal
 }
 
 TEST(CampaignEngineTest, ResumeRefusesADirectoryOfADifferentRun) {
@@ -258,21 +268,31 @@ TEST(CampaignEngineTest, GivenMalformedSpecsThenRunRefusesNamingFileAndPathAndWr
     std::string expected;
   };
   const std::vector<Case> cases = {
-      {"unknown_path", [](nlohmann::json& s) { s["dispersions"]["mission.sped_m_s"] = {{"kind", "uniform"}, {"low", 1}, {"high", 2}}; },
+      {"unknown_path",
+       [](nlohmann::json& s) {
+         s["dispersions"]["mission.sped_m_s"] = {{"kind", "uniform"}, {"low", 1}, {"high", 2}};
+       },
        ": /dispersions/mission.sped_m_s: unknown scenario path (no field /scenario/mission/sped_m_s"},
-      {"wrong_type", [](nlohmann::json& s) { s["dispersions"]["gnc.height.controller"] = {{"kind", "uniform"}, {"low", 1}, {"high", 2}}; },
+      {"wrong_type",
+       [](nlohmann::json& s) {
+         s["dispersions"]["gnc.height.controller"] = {{"kind", "uniform"}, {"low", 1}, {"high", 2}};
+       },
        ": /dispersions/gnc.height.controller: kind uniform needs a numeric scenario field, found string \"cascade\""},
       {"wrong_bound_type", [](nlohmann::json& s) { s["dispersions"]["mission.speed_m_s"]["low"] = "slow"; },
        ": /dispersions/mission.speed_m_s/low: expected a number, found string \"slow\""},
       {"negative_count", [](nlohmann::json& s) { s["flights"] = -3; },
        ": /flights: expected an integer in [1, 10000000], found number -3"},
       {"bad_kind", [](nlohmann::json& s) { s["dispersions"]["mission.speed_m_s"]["kind"] = "gaussian"; },
-       ": /dispersions/mission.speed_m_s/kind: expected one of choice, csv, integer_uniform, log_uniform, normal, truncated_normal, uniform, found string \"gaussian\""},
+       ": /dispersions/mission.speed_m_s/kind: expected one of choice, csv, integer_uniform, log_uniform, normal, "
+       "truncated_normal, uniform, found string \"gaussian\""},
       {"variant_overrides_dispersed", [](nlohmann::json& s) { s["variants"]["pid"]["mission.speed_m_s"] = 1.0; },
        ": /variants/pid/mission.speed_m_s: this path is also dispersed"},
       // Found by the spec fuzzer: an empty token at an array made nlohmann's
       // contains() throw out_of_range.404, which escaped the reader.
-      {"empty_array_index_dispersed", [](nlohmann::json& s) { s["dispersions"]["world.boxes..size_m"] = {{"kind", "uniform"}, {"low", 1}, {"high", 2}}; },
+      {"empty_array_index_dispersed",
+       [](nlohmann::json& s) {
+         s["dispersions"]["world.boxes..size_m"] = {{"kind", "uniform"}, {"low", 1}, {"high", 2}};
+       },
        ": /dispersions/world.boxes..size_m: unknown scenario path (no field /scenario/world/boxes//size_m"},
       {"empty_array_index_overridden", [](nlohmann::json& s) { s["variants"]["pid"]["world.boxes..size_m"] = 1.0; },
        ": /variants/pid/world.boxes..size_m: unknown scenario path (no field /scenario/world/boxes//size_m"},
@@ -291,7 +311,8 @@ TEST(CampaignEngineTest, GivenMalformedSpecsThenRunRefusesNamingFileAndPathAndWr
       EXPECT_FALSE(std::filesystem::exists(out.path())) << c.name;
     }
   }
-  const auto bad_json = Ridgeline("run " + test::SourcePath("tests/campaigns/data/bad_json.json") + " --out " + out.str());
+  const auto bad_json =
+      Ridgeline("run " + test::SourcePath("tests/campaigns/data/bad_json.json") + " --out " + out.str());
   EXPECT_EQ(bad_json.exit_code, 65);
   EXPECT_NE(bad_json.output.find("bad_json.json: invalid JSON"), std::string::npos) << bad_json.output;
   EXPECT_FALSE(std::filesystem::exists(out.path()));

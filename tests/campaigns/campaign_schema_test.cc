@@ -17,7 +17,8 @@ namespace {
 const std::string kSchema = test::SourcePath("campaigns/schema/campaign.schema.json");
 
 test::CommandResult SchemaCheck(const std::string& files) {
-  return test::Run("/usr/bin/python3 " + test::SourcePath("campaigns/schema/check_schema.py") + " " + kSchema + " " + files);
+  return test::Run("/usr/bin/python3 " + test::SourcePath("campaigns/schema/check_schema.py") + " " + kSchema + " " +
+                   files);
 }
 
 std::vector<std::string> ShippedSpecs() {
@@ -60,13 +61,19 @@ TEST(CampaignSchemaTest, MalformedSpecsFailTheSchemaAndTheReaderAtTheSamePath) {
       {"negative_count", [](nlohmann::json& s) { s["flights"] = -1; }, "/flights"},
       {"string_seed", [](nlohmann::json& s) { s["seed"] = "x"; }, "/seed"},
       {"unknown_top_level", [](nlohmann::json& s) { s["flight"] = 3; }, "/"},  // the schema names the parent
-      {"bad_kind", [](nlohmann::json& s) { s["dispersions"]["mission.speed_m_s"]["kind"] = "gauss"; }, "/dispersions/mission.speed_m_s"},
-      {"missing_bound", [](nlohmann::json& s) { s["dispersions"]["mission.speed_m_s"].erase("high"); }, "/dispersions/mission.speed_m_s"},
-      {"string_bound", [](nlohmann::json& s) { s["dispersions"]["mission.speed_m_s"]["low"] = "1"; }, "/dispersions/mission.speed_m_s"},
-      {"extra_key", [](nlohmann::json& s) { s["dispersions"]["mission.speed_m_s"]["mean"] = 1; }, "/dispersions/mission.speed_m_s"},
-      {"negative_sigma", [](nlohmann::json& s) { s["dispersions"]["vehicle.mass_kg"]["standard_deviation"] = -1; }, "/dispersions/vehicle.mass_kg"},
+      {"bad_kind", [](nlohmann::json& s) { s["dispersions"]["mission.speed_m_s"]["kind"] = "gauss"; },
+       "/dispersions/mission.speed_m_s"},
+      {"missing_bound", [](nlohmann::json& s) { s["dispersions"]["mission.speed_m_s"].erase("high"); },
+       "/dispersions/mission.speed_m_s"},
+      {"string_bound", [](nlohmann::json& s) { s["dispersions"]["mission.speed_m_s"]["low"] = "1"; },
+       "/dispersions/mission.speed_m_s"},
+      {"extra_key", [](nlohmann::json& s) { s["dispersions"]["mission.speed_m_s"]["mean"] = 1; },
+       "/dispersions/mission.speed_m_s"},
+      {"negative_sigma", [](nlohmann::json& s) { s["dispersions"]["vehicle.mass_kg"]["standard_deviation"] = -1; },
+       "/dispersions/vehicle.mass_kg"},
       {"missing_mission", [](nlohmann::json& s) { s["scenario"].erase("mission"); }, "/scenario"},
-      {"bad_variant_name", [](nlohmann::json& s) { s["variants"]["no spaces"] = nlohmann::json::object(); }, "/variants"},
+      {"bad_variant_name", [](nlohmann::json& s) { s["variants"]["no spaces"] = nlohmann::json::object(); },
+       "/variants"},
   };
   std::string files;
   for (const Case& c : cases) {
@@ -80,22 +87,27 @@ TEST(CampaignSchemaTest, MalformedSpecsFailTheSchemaAndTheReaderAtTheSamePath) {
   EXPECT_EQ(schema.exit_code, 1) << schema.output;
   for (const Case& c : cases) {
     const std::string path = (dir.path() / (c.name + ".json")).string();
-    EXPECT_NE(schema.output.find(path + ": " + c.path), std::string::npos) << c.name << ": the schema accepted it: " << schema.output;
+    EXPECT_NE(schema.output.find(path + ": " + c.path), std::string::npos)
+        << c.name << ": the schema accepted it: " << schema.output;
     try {
       campaigns::LoadCampaignSpec(path);
       ADD_FAILURE() << c.name << ": the reader accepted it";
     } catch (const campaigns::SpecError& error) {
-      EXPECT_NE(std::string(error.what()).find(path + ": " + c.path), std::string::npos) << c.name << ": " << error.what();
+      EXPECT_NE(std::string(error.what()).find(path + ": " + c.path), std::string::npos)
+          << c.name << ": " << error.what();
     }
   }
 }
 
 /// Every property the schema lists under `schema_node` exists in `resolved` (recursively for objects).
-void ExpectSchemaFieldsKnown(const nlohmann::json& schema_node, const nlohmann::json& resolved, const std::string& where) {
+void ExpectSchemaFieldsKnown(const nlohmann::json& schema_node, const nlohmann::json& resolved,
+                             const std::string& where) {
   if (!schema_node.contains("properties")) return;
   for (const auto& [key, child] : schema_node["properties"].items()) {
-    ASSERT_TRUE(resolved.contains(key)) << "the schema names " << where << "/" << key << ", the reader does not know it";
-    if (child.is_object() && child.value("type", "") == "object") ExpectSchemaFieldsKnown(child, resolved[key], where + "/" + key);
+    ASSERT_TRUE(resolved.contains(key)) << "the schema names " << where << "/" << key
+                                        << ", the reader does not know it";
+    if (child.is_object() && child.value("type", "") == "object")
+      ExpectSchemaFieldsKnown(child, resolved[key], where + "/" + key);
   }
 }
 
@@ -112,7 +124,8 @@ TEST(CampaignSchemaTest, EveryScenarioFieldTheSchemaNamesIsOneTheReaderKnows) {
     try {
       campaigns::ParseCampaignSpec(document, "spec.json");
     } catch (const campaigns::SpecError& error) {
-      EXPECT_EQ(std::string(error.what()).find("/kind: expected one of"), std::string::npos) << kind << ": " << error.what();
+      EXPECT_EQ(std::string(error.what()).find("/kind: expected one of"), std::string::npos)
+          << kind << ": " << error.what();
     }
   }
 }

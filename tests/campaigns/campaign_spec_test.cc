@@ -118,7 +118,8 @@ TEST(CampaignSpecTest, GivenVariantNamingUnknownControllerThenRefused) {
   const auto problems = Problems(document);
   ASSERT_EQ(problems.size(), 1u);
   EXPECT_NE(problems[0].find("/variants/pid: makes the scenario invalid"), std::string::npos);
-  EXPECT_NE(problems[0].find("/scenario/gnc/height/controller: expected \"pid\", \"cascade\" or \"autopilot\", found \"pdi\""),
+  EXPECT_NE(problems[0].find(
+                "/scenario/gnc/height/controller: expected \"pid\", \"cascade\" or \"autopilot\", found \"pdi\""),
             std::string::npos);
 }
 

@@ -10,10 +10,10 @@
 #include <cstdio>
 #include <iostream>
 
-#include "test_support/campaign_test_support.h"
 #include "campaigns/campaign_spec.h"
-#include "sim/flight_simulation.h"
 #include "results/record_checksum.h"
+#include "sim/flight_simulation.h"
+#include "test_support/campaign_test_support.h"
 
 namespace ridgeline {
 namespace {

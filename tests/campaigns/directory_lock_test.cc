@@ -6,9 +6,9 @@
 #include "campaigns/directory_lock.h"
 
 #include <gtest/gtest.h>
-#include <csignal>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <csignal>
 
 #include <chrono>
 #include <filesystem>
@@ -83,7 +83,8 @@ class FlockHolder : public Child {
 };
 
 std::string RunSmall(const fs::path& out, const std::string& options) {
-  return "run " + test::SmallCampaign() + " --out " + out.string() + " --flights 2 --threads 1 --no-progress " + options;
+  return "run " + test::SmallCampaign() + " --out " + out.string() + " --flights 2 --threads 1 --no-progress " +
+         options;
 }
 
 void ExpectInUse(const test::CommandResult& result, long pid) {
@@ -166,14 +167,22 @@ TEST(DirectoryLockTest, GivenARunInProgressThenASecondResumeOfItsDirectoryIsRefu
   const fs::path campaign = scratch.path() / "campaign";
   // Long enough (10,000 flights per variant on one thread) to be running
   // however loaded the machine is; killed once the second run has answered.
-  const std::vector<std::string> run = {test::RidgelineBinary(), "run", test::SmallCampaign(), "--out",
-                                        campaign.string(), "--flights", "10000", "--threads", "1", "--no-progress"};
+  const std::vector<std::string> run = {test::RidgelineBinary(),
+                                        "run",
+                                        test::SmallCampaign(),
+                                        "--out",
+                                        campaign.string(),
+                                        "--flights",
+                                        "10000",
+                                        "--threads",
+                                        "1",
+                                        "--no-progress"};
   Child first(run);
   ASSERT_EQ(WaitForPid(campaign / campaigns::kLockFileName, first.pid()), first.pid());
   // `timeout`: before the lock, the second run flew the remaining flights beside the first.
-  const test::CommandResult second = test::Run(
-      "timeout 120 " + test::RidgelineBinary() + " run " + test::SmallCampaign() + " --out " + campaign.string() +
-      " --flights 10000 --threads 1 --no-progress --resume");
+  const test::CommandResult second =
+      test::Run("timeout 120 " + test::RidgelineBinary() + " run " + test::SmallCampaign() + " --out " +
+                campaign.string() + " --flights 10000 --threads 1 --no-progress --resume");
   ExpectInUse(second, first.pid());
   first.Kill();
 }

@@ -29,7 +29,8 @@ DispersionSpec Dispersion(const std::string& path, const nlohmann::json& body) {
 std::vector<double> Draws(const DispersionSpec& dispersion, int count) {
   std::vector<double> values;
   values.reserve(static_cast<std::size_t>(count));
-  for (int flight = 0; flight < count; ++flight) values.push_back(DrawDispersion(dispersion, 7, static_cast<std::uint64_t>(flight)).get<double>());
+  for (int flight = 0; flight < count; ++flight)
+    values.push_back(DrawDispersion(dispersion, 7, static_cast<std::uint64_t>(flight)).get<double>());
   return values;
 }
 
@@ -49,7 +50,8 @@ double Variance(const std::vector<double>& values) {
 constexpr int kDraws = 20000;
 
 TEST(DispersionTest, UniformStaysInBoundsWithMeanAndVarianceOfTheUniformLaw) {
-  const auto values = Draws(Dispersion("mission.speed_m_s", {{"kind", "uniform"}, {"low", 1.0}, {"high", 3.0}}), kDraws);
+  const auto values =
+      Draws(Dispersion("mission.speed_m_s", {{"kind", "uniform"}, {"low", 1.0}, {"high", 3.0}}), kDraws);
   for (const double v : values) ASSERT_TRUE(v >= 1.0 && v < 3.0) << v;
   // U(a, b): mean (a+b)/2 = 2, variance (b-a)^2/12 = 1/3; 5-sigma tolerances for n = 20000.
   EXPECT_NEAR(Mean(values), 2.0, 5 * std::sqrt(1.0 / 3.0 / kDraws));
@@ -57,21 +59,26 @@ TEST(DispersionTest, UniformStaysInBoundsWithMeanAndVarianceOfTheUniformLaw) {
 }
 
 TEST(DispersionTest, NormalHasTheGivenMeanAndStandardDeviation) {
-  const auto values = Draws(Dispersion("vehicle.mass_kg", {{"kind", "normal"}, {"mean", 1.1}, {"standard_deviation", 0.05}}), kDraws);
+  const auto values =
+      Draws(Dispersion("vehicle.mass_kg", {{"kind", "normal"}, {"mean", 1.1}, {"standard_deviation", 0.05}}), kDraws);
   EXPECT_NEAR(Mean(values), 1.1, 5 * 0.05 / std::sqrt(kDraws));
   EXPECT_NEAR(std::sqrt(Variance(values)), 0.05, 0.002);
 }
 
 TEST(DispersionTest, TruncatedNormalStaysInsideAndMatchesTheHalfNormalMean) {
   // Truncated to [mean, +inf) in effect: the half-normal's mean is mean + sigma * sqrt(2/pi).
-  const auto values = Draws(Dispersion("vehicle.mass_kg", {{"kind", "truncated_normal"}, {"mean", 1.0}, {"standard_deviation", 0.1},
-                                                          {"low", 1.0}, {"high", 2.0}}), kDraws);
+  const auto values = Draws(
+      Dispersion(
+          "vehicle.mass_kg",
+          {{"kind", "truncated_normal"}, {"mean", 1.0}, {"standard_deviation", 0.1}, {"low", 1.0}, {"high", 2.0}}),
+      kDraws);
   for (const double v : values) ASSERT_TRUE(v >= 1.0 && v <= 2.0) << v;
   EXPECT_NEAR(Mean(values), 1.0 + 0.1 * std::sqrt(2.0 / M_PI), 0.002);
 }
 
 TEST(DispersionTest, LogUniformHasAUniformLogarithm) {
-  const auto values = Draws(Dispersion("vehicle.mass_kg", {{"kind", "log_uniform"}, {"low", 0.1}, {"high", 10.0}}), kDraws);
+  const auto values =
+      Draws(Dispersion("vehicle.mass_kg", {{"kind", "log_uniform"}, {"low", 0.1}, {"high", 10.0}}), kDraws);
   int below_one = 0;
   for (const double v : values) {
     ASSERT_TRUE(v >= 0.1 && v <= 10.0) << v;
@@ -93,7 +100,8 @@ TEST(DispersionTest, IntegerUniformHitsEveryIntegerOfTheClosedRangeEquallyAndNot
   ASSERT_EQ(counts.size(), 5u);
   EXPECT_EQ(counts.begin()->first, 398);
   EXPECT_EQ(counts.rbegin()->first, 402);
-  for (const auto& [value, count] : counts) EXPECT_NEAR(count, kDraws * 0.2, 5 * std::sqrt(kDraws * 0.2 * 0.8)) << value;
+  for (const auto& [value, count] : counts)
+    EXPECT_NEAR(count, kDraws * 0.2, 5 * std::sqrt(kDraws * 0.2 * 0.8)) << value;
 }
 
 TEST(DispersionTest, WeightedChoiceFollowsTheWeights) {
@@ -107,13 +115,15 @@ TEST(DispersionTest, WeightedChoiceFollowsTheWeights) {
 }
 
 TEST(DispersionTest, CsvColumnGivesRowFlightModRowsOrARandomRow) {
-  const DispersionSpec by_flight = Dispersion("mission.heading_deg", {{"kind", "csv"}, {"file", "headings.csv"}, {"column", "heading_deg"}});
+  const DispersionSpec by_flight =
+      Dispersion("mission.heading_deg", {{"kind", "csv"}, {"file", "headings.csv"}, {"column", "heading_deg"}});
   ASSERT_EQ(by_flight.values.size(), 3u);
   EXPECT_EQ(DrawDispersion(by_flight, 7, 0).get<double>(), 0.0);
   EXPECT_EQ(DrawDispersion(by_flight, 7, 1).get<double>(), 2.5);
   EXPECT_EQ(DrawDispersion(by_flight, 7, 5).get<double>(), -2.5);
-  const DispersionSpec random = Dispersion(
-      "mission.heading_deg", {{"kind", "csv"}, {"file", "headings.csv"}, {"column", "heading_deg"}, {"pick", "random"}});
+  const DispersionSpec random =
+      Dispersion("mission.heading_deg",
+                 {{"kind", "csv"}, {"file", "headings.csv"}, {"column", "heading_deg"}, {"pick", "random"}});
   std::map<double, int> counts;
   for (const double v : Draws(random, 3000)) ++counts[v];
   EXPECT_EQ(counts.size(), 3u);
@@ -126,7 +136,8 @@ TEST(DispersionTest, GivenCsvProblemsThenErrorsNameFileColumnAndLine) {
     SmallSpec(document);
     FAIL() << "accepted a missing column";
   } catch (const SpecError& error) {
-    EXPECT_NE(std::string(error.what()).find("/dispersions/mission.heading_deg/column: "), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("/dispersions/mission.heading_deg/column: "), std::string::npos)
+        << error.what();
     EXPECT_NE(std::string(error.what()).find("headings.csv: no column \"nope\""), std::string::npos) << error.what();
   }
 }
@@ -135,7 +146,8 @@ TEST(DispersionTest, AddingADispersionLeavesEveryOtherParameterOfEveryFlightUnch
   const CampaignSpec before = SmallSpec(SmallSpecJson());
   nlohmann::json document = SmallSpecJson();
   document["dispersions"]["mission.duration_s"] = {{"kind", "uniform"}, {"low", 3.5}, {"high", 4.5}};
-  document["dispersions"]["world.boxes.0.center_xy_m.0"] = {{"kind", "normal"}, {"mean", 3.0}, {"standard_deviation", 0.2}};
+  document["dispersions"]["world.boxes.0.center_xy_m.0"] = {
+      {"kind", "normal"}, {"mean", 3.0}, {"standard_deviation", 0.2}};
   const CampaignSpec after = SmallSpec(document);
   ASSERT_EQ(after.dispersions.size(), before.dispersions.size() + 2);
   for (int flight = 0; flight < 200; ++flight) {
@@ -172,7 +184,8 @@ TEST(InverseNormalCdfTest, InvertsTheNormalCdfAtTabulatedQuantiles) {
   EXPECT_NEAR(InverseNormalCdf(0.975), 1.959963984540054, 1e-13);
   EXPECT_NEAR(InverseNormalCdf(0.001), -3.090232306167814, 1e-13);
   EXPECT_NEAR(InverseNormalCdf(0.5), 0.0, 1e-15);
-  // NOLINTNEXTLINE(clang-analyzer-security.FloatLoopCounter): probabilities visited geometrically to 1; their number is not significant
+  // NOLINTNEXTLINE(clang-analyzer-security.FloatLoopCounter): probabilities visited geometrically to 1; their number is
+  // not significant
   for (double p = 1e-10; p < 1.0; p = p < 0.5 ? p * 3 : p + (1 - p) * 0.5) {
     EXPECT_NEAR(0.5 * std::erfc(-InverseNormalCdf(p) / std::sqrt(2.0)), p, 1e-14 * std::max(1.0, p / 1e-3)) << p;
     if (1 - p < 1e-9) break;
@@ -217,16 +230,22 @@ TEST(CorrelationTest, GroupedNormalsHaveTheGivenCorrelationAndUniformMarginalsSt
 
 TEST(CorrelationTest, GivenBadGroupsThenErrorsNameThePath) {
   nlohmann::json document = SmallSpecJson();
-  document["correlations"] = {{{"paths", {"mission.speed_m_s", "vehicle.mas_kg"}}, {"matrix", {{1.0, 0.5}, {0.5, 1.0}}}},
-                              {{"paths", {"mission.set_clearance_m", "vehicle.mass_kg"}}, {"matrix", {{1.0, 1.5}, {1.5, 1.0}}}},
-                              {{"paths", {"vehicle.thrust_coefficient", "world.boxes.0.size_m.2"}}, {"matrix", {{1.0, 0.99}, {0.9, 1.0}}}}};
+  document["correlations"] = {
+      {{"paths", {"mission.speed_m_s", "vehicle.mas_kg"}}, {"matrix", {{1.0, 0.5}, {0.5, 1.0}}}},
+      {{"paths", {"mission.set_clearance_m", "vehicle.mass_kg"}}, {"matrix", {{1.0, 1.5}, {1.5, 1.0}}}},
+      {{"paths", {"vehicle.thrust_coefficient", "world.boxes.0.size_m.2"}}, {"matrix", {{1.0, 0.99}, {0.9, 1.0}}}}};
   try {
     SmallSpec(document);
     FAIL() << "accepted bad correlation groups";
   } catch (const SpecError& error) {
     const std::string text = error.what();
-    EXPECT_NE(text.find("/correlations/0/paths/1: expected the path of a dispersion, found \"vehicle.mas_kg\""), std::string::npos) << text;
-    EXPECT_NE(text.find("/correlations/1/matrix/0/1: expected a symmetric matrix of correlations in [-1, 1], found 1.5"), std::string::npos) << text;
+    EXPECT_NE(text.find("/correlations/0/paths/1: expected the path of a dispersion, found \"vehicle.mas_kg\""),
+              std::string::npos)
+        << text;
+    EXPECT_NE(
+        text.find("/correlations/1/matrix/0/1: expected a symmetric matrix of correlations in [-1, 1], found 1.5"),
+        std::string::npos)
+        << text;
     EXPECT_NE(text.find("/correlations/2/matrix/0/1: expected a symmetric matrix"), std::string::npos) << text;
   }
 }
@@ -234,7 +253,8 @@ TEST(CorrelationTest, GivenBadGroupsThenErrorsNameThePath) {
 TEST(CorrelationTest, AGroupChangesOnlyItsMembers) {
   const CampaignSpec before = SmallSpec(SmallSpecJson());
   nlohmann::json document = SmallSpecJson();
-  document["correlations"] = {{{"paths", {"mission.speed_m_s", "vehicle.mass_kg"}}, {"matrix", {{1.0, 0.3}, {0.3, 1.0}}}}};
+  document["correlations"] = {
+      {{"paths", {"mission.speed_m_s", "vehicle.mass_kg"}}, {"matrix", {{1.0, 0.3}, {0.3, 1.0}}}}};
   const CampaignSpec after = SmallSpec(document);
   for (int flight = 0; flight < 100; ++flight) {
     nlohmann::json old_parameters = DrawParameters(before, flight), new_parameters = DrawParameters(after, flight);
@@ -249,7 +269,8 @@ TEST(CorrelationTest, AGroupChangesOnlyItsMembers) {
 
 TEST(FlightRecordTest, ExceptionsAndWallTimeLimitsBecomeInfrastructureErrorsAfterTheRetries) {
   const CampaignSpec spec = SmallSpec(SmallSpecJson());
-  const nlohmann::json record = FlyRecord(spec, *spec.FindVariant("pid"), 0, /*max_attempts=*/2, /*wall_time_limit_s=*/1e-9);
+  const nlohmann::json record =
+      FlyRecord(spec, *spec.FindVariant("pid"), 0, /*max_attempts=*/2, /*wall_time_limit_s=*/1e-9);
   EXPECT_EQ(record["result"]["outcome"], "infrastructure_error");
   EXPECT_EQ(record["result"]["attempts"], 2);
   EXPECT_NE(record["result"]["error"].get<std::string>().find("wall-time limit"), std::string::npos);
@@ -266,7 +287,8 @@ TEST(FlightRecordTest, ADeterministicExceptionIsRecordedAtOnceWithoutRetry) {
   const nlohmann::json record = FlyRecord(spec, variant, 0, /*max_attempts=*/3);
   EXPECT_EQ(record["result"]["outcome"], "infrastructure_error");
   EXPECT_EQ(record["result"]["attempts"], 1);
-  EXPECT_NE(record["result"]["error"].get<std::string>().find("vanished.asc"), std::string::npos) << record["result"]["error"];
+  EXPECT_NE(record["result"]["error"].get<std::string>().find("vanished.asc"), std::string::npos)
+      << record["result"]["error"];
 }
 
 TEST(FlightRecordTest, InvalidDrawnScenarioIsRecordedNotThrown) {
@@ -290,8 +312,12 @@ TEST(RecordStoreTest, CorruptRecordFailsItsChecksum) {
 
 TEST(RecordStoreTest, ReaderIteratesRecordsInVariantThenFlightOrder) {
   const test::TempPath out("store_order");
-  ASSERT_EQ(test::Ridgeline("run " + test::SmallCampaign() + " --out " + out.str() + " --flights 3 --variants pid,cascade").exit_code, 0);
-  // cppcheck-suppress redundantCopyLocalConst ; constructed from a path, not a copy (cppcheck misreads the explicit constructor)
+  ASSERT_EQ(
+      test::Ridgeline("run " + test::SmallCampaign() + " --out " + out.str() + " --flights 3 --variants pid,cascade")
+          .exit_code,
+      0);
+  // cppcheck-suppress redundantCopyLocalConst ; constructed from a path, not a copy (cppcheck misreads the explicit
+  // constructor)
   const RecordStore store(out.path());
   std::vector<std::string> order;
   store.ForEach([&](const nlohmann::json& record) {

@@ -96,8 +96,8 @@ TEST_F(HostileInputTest, GivenADeepRecordThenReadersRefuseItAndResumeFliesItAgai
   ExpectRefused(test::Ridgeline("gate " + campaign().string() + " --gates " + gates), record);
   ExpectRefused(test::Ridgeline("replay " + campaign().string() + " --variant pid --flight 1"), record);
   ExpectRefused(test::Ridgeline("merge " + campaign().string() + " --out " + file("merged").string()), record);
-  const test::CommandResult resume = test::Ridgeline("run " + test::SmallCampaign() + " --out " +
-                                                     campaign().string() + " --flights 2 --resume --no-progress");
+  const test::CommandResult resume = test::Ridgeline("run " + test::SmallCampaign() + " --out " + campaign().string() +
+                                                     " --flights 2 --resume --no-progress");
   ASSERT_EQ(resume.exit_code, 0) << resume.output;
   EXPECT_EQ(test::ReadFile(record), original);
 }

@@ -8,11 +8,11 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "test_support/campaign_test_support.h"
 #include "campaigns/record_store.h"
 #include "results/flight_table_loader.h"
 #include "results/record_checksum.h"
 #include "results/safe_name.h"
+#include "test_support/campaign_test_support.h"
 
 namespace ridgeline {
 namespace {
@@ -26,7 +26,8 @@ class OutputSafetyTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     campaign_ = new TempPath("safety_campaign");
-    const auto result = Ridgeline("run " + SmallCampaign() + " --out " + campaign_->str() + " --flights 3 --no-progress");
+    const auto result =
+        Ridgeline("run " + SmallCampaign() + " --out " + campaign_->str() + " --flights 3 --no-progress");
     ASSERT_EQ(result.exit_code, 0) << result.output;
     gates_ = test::SourcePath("tests/campaigns/data/small_gates.json");
   }
@@ -55,7 +56,8 @@ TEST_F(OutputSafetyTest, GivenAnExistingTraceFileThenFlyRefusesWithoutForceAndKe
   std::ofstream(trace) << "precious";
   const auto refused = Ridgeline("fly " + SmallCampaign() + " --variant pid --trace " + trace.string());
   EXPECT_EQ(refused.exit_code, 73) << refused.output;
-  EXPECT_NE(refused.output.find(trace.string() + ": exists (use --force to overwrite it)"), std::string::npos) << refused.output;
+  EXPECT_NE(refused.output.find(trace.string() + ": exists (use --force to overwrite it)"), std::string::npos)
+      << refused.output;
   EXPECT_EQ(test::ReadFile(trace), "precious");
   const auto forced = Ridgeline("fly " + SmallCampaign() + " --variant pid --trace " + trace.string() + " --force");
   EXPECT_EQ(forced.exit_code, 0) << forced.output;
@@ -76,7 +78,9 @@ TEST_F(OutputSafetyTest, GivenExistingGateFilesThenGivenPathsNeedForceAndDefault
   EXPECT_LE(Ridgeline("gate " + directory.str() + " --gates " + gates_).exit_code, 2);
   EXPECT_TRUE(std::filesystem::exists(directory.path() / "gates.md"));
   EXPECT_LE(Ridgeline("gate " + directory.str() + " --gates " + gates_).exit_code, 2);
-  EXPECT_LE(Ridgeline("gate " + directory.str() + " --gates " + gates_ + " --junit " + junit.string() + " --force").exit_code, 2);
+  EXPECT_LE(
+      Ridgeline("gate " + directory.str() + " --gates " + gates_ + " --junit " + junit.string() + " --force").exit_code,
+      2);
   EXPECT_NE(test::ReadFile(junit).find("<testsuites"), std::string::npos);
 }
 
@@ -86,7 +90,8 @@ TEST_F(OutputSafetyTest, GivenANonEmptyDirectoryThenReportMergeAndWorldRefuseWit
   std::ofstream(directory.path() / "keep.txt") << "precious";
   const auto report = Ridgeline("report " + campaign_->str() + " --worst 0 --out " + directory.str());
   EXPECT_EQ(report.exit_code, 73) << report.output;
-  EXPECT_NE(report.output.find("output directory is not empty (use --force to overwrite it)"), std::string::npos) << report.output;
+  EXPECT_NE(report.output.find("output directory is not empty (use --force to overwrite it)"), std::string::npos)
+      << report.output;
   const auto merge = Ridgeline("merge " + campaign_->str() + " --out " + directory.str());
   EXPECT_EQ(merge.exit_code, 73) << merge.output;
   const auto world = Ridgeline("world " + SmallCampaign() + " --out " + directory.str());
@@ -97,10 +102,13 @@ TEST_F(OutputSafetyTest, GivenANonEmptyDirectoryThenReportMergeAndWorldRefuseWit
 
 TEST_F(OutputSafetyTest, GivenRunForceThenTheDerivedFilesGoAndReportCanBeWrittenAgain) {
   const TempPath directory("safety_force");
-  ASSERT_EQ(Ridgeline("run " + SmallCampaign() + " --out " + directory.str() + " --flights 2 --no-progress").exit_code, 0);
+  ASSERT_EQ(Ridgeline("run " + SmallCampaign() + " --out " + directory.str() + " --flights 2 --no-progress").exit_code,
+            0);
   ASSERT_EQ(Ridgeline("report " + directory.str() + " --worst 0").exit_code, 0);
   EXPECT_EQ(Ridgeline("report " + directory.str() + " --worst 0").exit_code, 73);  // DIR/report holds the first one
-  ASSERT_EQ(Ridgeline("run " + SmallCampaign() + " --out " + directory.str() + " --flights 2 --no-progress --force").exit_code, 0);
+  ASSERT_EQ(Ridgeline("run " + SmallCampaign() + " --out " + directory.str() + " --flights 2 --no-progress --force")
+                .exit_code,
+            0);
   EXPECT_FALSE(std::filesystem::exists(directory.path() / "report"));
   EXPECT_EQ(Ridgeline("report " + directory.str() + " --worst 0").exit_code, 0);
 }
@@ -110,10 +118,9 @@ TEST_F(OutputSafetyTest, GivenATamperedRecordThenGateCompareReportAndReplayRefus
   CopyCampaign(directory);
   const auto record = directory.path() / "flights/pid/000001.json";
   EditJson(record, [](nlohmann::json& d) { d["result"]["min_clearance_m"] = 9.0; });
-  for (const std::string& command :
-       {"gate " + directory.str() + " --gates " + gates_, "compare " + directory.str(),
-        "report " + directory.str() + " --worst 0 --out " + directory.str() + "/report",
-        "replay " + directory.str() + " --variant pid --flight 1"}) {
+  for (const std::string& command : {"gate " + directory.str() + " --gates " + gates_, "compare " + directory.str(),
+                                     "report " + directory.str() + " --worst 0 --out " + directory.str() + "/report",
+                                     "replay " + directory.str() + " --variant pid --flight 1"}) {
     const auto result = Ridgeline(command);
     EXPECT_EQ(result.exit_code, 65) << command << "\n" << result.output;
     EXPECT_NE(result.output.find(record.string()), std::string::npos) << command << "\n" << result.output;
@@ -128,10 +135,10 @@ TEST_F(OutputSafetyTest, GivenATamperedManifestThenEveryReaderRefusesNamingIt) {
   CopyCampaign(directory);
   const auto manifest = directory.path() / "manifest.json";
   EditJson(manifest, [](nlohmann::json& d) { d["flights_per_variant"] = 2; });
-  for (const std::string& command :
-       {"gate " + directory.str() + " --gates " + gates_, "compare " + directory.str(),
-        "report " + directory.str() + " --worst 0 --out " + directory.str() + "/report",
-        "replay " + directory.str() + " --variant pid --flight 1", "merge " + directory.str() + " --out " + merged.str()}) {
+  for (const std::string& command : {"gate " + directory.str() + " --gates " + gates_, "compare " + directory.str(),
+                                     "report " + directory.str() + " --worst 0 --out " + directory.str() + "/report",
+                                     "replay " + directory.str() + " --variant pid --flight 1",
+                                     "merge " + directory.str() + " --out " + merged.str()}) {
     const auto result = Ridgeline(command);
     EXPECT_EQ(result.exit_code, 65) << command << "\n" << result.output;
     EXPECT_NE(result.output.find(manifest.string()), std::string::npos) << command << "\n" << result.output;
@@ -154,7 +161,8 @@ TEST_F(OutputSafetyTest, GivenASealedManifestNamingAnEscapingVariantThenReadersR
     results::LoadFlightTable(directory.str());
     FAIL() << "expected InputError";
   } catch (const results::InputError& error) {
-    EXPECT_NE(std::string(error.what()).find("\"../../escaped\" contains a path separator"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("\"../../escaped\" contains a path separator"), std::string::npos)
+        << error.what();
   }
   const auto merge = Ridgeline("merge " + directory.str() + " --out " + merged.str());
   EXPECT_EQ(merge.exit_code, 65) << merge.output;
@@ -167,9 +175,12 @@ TEST_F(OutputSafetyTest, GivenSpecNamesThatLeaveTheDirectoryThenValidateRefusesE
   std::filesystem::create_directories(directory.path());
   const nlohmann::json base = nlohmann::json::parse(test::ReadFile(SmallCampaign()));
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"../x", "contains a path separator"},     {"/etc", "is an absolute path"},
-      {"a/b", "contains a path separator"},      {"..", "a relative path component"},
-      {std::string("a\0b", 3), "contains a NUL byte"}, {"a b", "contains \" \""},
+      {"../x", "contains a path separator"},
+      {"/etc", "is an absolute path"},
+      {"a/b", "contains a path separator"},
+      {"..", "a relative path component"},
+      {std::string("a\0b", 3), "contains a NUL byte"},
+      {"a b", "contains \" \""},
       {std::string(65, 'a'), "has 65 characters (at most 64)"}};
   for (const auto& [name, reason] : cases) {
     nlohmann::json spec = base;

@@ -46,7 +46,8 @@ TEST(RecordStoreTest, GivenAManifestFlightCountThatIsNotAnIntThenRefusedNamingTh
     ADD_FAILURE() << "accepted";
   } catch (const RecordError& error) {
     EXPECT_NE(std::string(error.what()).find("manifest.json: /flights_per_variant: expected an integer, found 1e+30"),
-              std::string::npos) << error.what();
+              std::string::npos)
+        << error.what();
   }
   std::filesystem::remove_all(directory);
 }
@@ -58,7 +59,8 @@ TEST(RecordStoreTest, GivenOneChangedByteThenTheChecksumMismatchIsReported) {
     ParseRecord(text, "r.json");
     ADD_FAILURE() << "accepted";
   } catch (const RecordError& error) {
-    EXPECT_NE(std::string(error.what()).find("r.json: flight record refused: checksum mismatch"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("r.json: flight record refused: checksum mismatch"), std::string::npos)
+        << error.what();
   }
 }
 

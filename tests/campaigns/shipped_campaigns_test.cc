@@ -6,13 +6,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <map>
-#include <sstream>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -35,7 +35,6 @@ nlohmann::json ReadJson(const std::filesystem::path& path) {
   std::ifstream file(path);
   return nlohmann::json::parse(file);
 }
-
 
 /// flights.csv of `ridgeline report`: header -> column, one map per row
 /// (cells as written: "" undefined, "inf" never settled).
@@ -101,7 +100,8 @@ double ClopperPearson(int k, int n, double c, bool upper) {
 /// the last), estimate type 7; mean: percentile bootstrap, which for n <= 2
 /// and c > 0.75 is exactly the worst value (a resample is all-worst with
 /// probability 1 / n^n >= 1/4).
-std::string ExpectedVerdict(const nlohmann::json& gate, const std::vector<const std::map<std::string, std::string>*>& rows) {
+std::string ExpectedVerdict(const nlohmann::json& gate,
+                            const std::vector<const std::map<std::string, std::string>*>& rows) {
   const std::string statistic = gate.at("statistic"), metric = gate.at("metric");
   const bool upper = gate.at("comparison") == "<=";
   const double threshold = gate.at("threshold"), c = gate.value("confidence", 0.95);
@@ -150,8 +150,8 @@ std::string ExpectedVerdict(const nlohmann::json& gate, const std::vector<const 
   const double h = (n - 1) * level;
   const auto below = static_cast<std::size_t>(std::floor(h));
   const double estimate = below + 1 >= values.size() || values[below] == values[below + 1]  // +inf twice: +inf
-                             ? values[below]
-                             : values[below] + (h - std::floor(h)) * (values[below + 1] - values[below]);
+                              ? values[below]
+                              : values[below] + (h - std::floor(h)) * (values[below + 1] - values[below]);
   return decide_signed(bound, estimate);
 }
 
@@ -171,7 +171,8 @@ TEST(ShippedCampaignsTest, TheFourCampaignsOfIssueSixAreShippedWithPidCascadeAnd
   for (const std::string& name : expected) EXPECT_EQ(names.count(name), 1u) << "missing shipped campaign " << name;
 }
 
-TEST(ShippedCampaignsTest, GivenEachShippedSpecWhenTwoFlightsPerVariantFlyThenNoInfrastructureErrorAndTheGatesGiveAVerdict) {
+TEST(ShippedCampaignsTest,
+     GivenEachShippedSpecWhenTwoFlightsPerVariantFlyThenNoInfrastructureErrorAndTheGatesGiveAVerdict) {
   for (const std::string& spec_path : ShippedCampaignSpecs()) {
     SCOPED_TRACE(spec_path);
     const nlohmann::json spec = ReadJson(spec_path);
@@ -194,7 +195,8 @@ TEST(ShippedCampaignsTest, GivenEachShippedSpecWhenTwoFlightsPerVariantFlyThenNo
         ASSERT_TRUE(std::filesystem::exists(record_path)) << record_path;
         const nlohmann::json record = ReadJson(record_path);
         const std::string outcome = record.at("result").at("outcome").get<std::string>();
-        EXPECT_NE(outcome, "infrastructure_error") << variant << " flight " << flight << ": " << record["result"].value("error", "");
+        EXPECT_NE(outcome, "infrastructure_error")
+            << variant << " flight " << flight << ": " << record["result"].value("error", "");
         EXPECT_GT(record["result"].at("flown_s").get<double>(), 0.0) << variant << " flight " << flight;
         ++records;
       }
@@ -210,7 +212,8 @@ TEST(ShippedCampaignsTest, GivenEachShippedSpecWhenTwoFlightsPerVariantFlyThenNo
     ASSERT_EQ(report.exit_code, 0) << report.output;
     const FlightsCsv csv = ReadFlightsCsv(out.path() / "report" / "flights.csv");
     ASSERT_EQ(csv.rows.size(), records);
-    const test::CommandResult gate = test::Run("(" + test::RidgelineBinary() + " gate " + out.str() + " --json 2>/dev/null)");
+    const test::CommandResult gate =
+        test::Run("(" + test::RidgelineBinary() + " gate " + out.str() + " --json 2>/dev/null)");
     const nlohmann::json verdicts = nlohmann::json::parse(gate.output);
     std::size_t expected_results = 0;
     bool any_fail = false, any_inconclusive = false;

@@ -11,9 +11,9 @@
 #include <fstream>
 #include <functional>
 
-#include "test_support/campaign_test_support.h"
 #include "campaigns/campaign_spec.h"
 #include "campaigns/spec_json.h"
+#include "test_support/campaign_test_support.h"
 
 namespace ridgeline::campaigns {
 namespace {
@@ -50,9 +50,9 @@ struct LimitCase {
   const char* name;
   std::function<void(nlohmann::json&)> exceed;  ///< Edits MinimalSpec() beyond the limit.
   // cppcheck-suppress unusedStructMember ; read through GetParam()
-  const char* path;                             ///< JSON path of the refusal.
+  const char* path;  ///< JSON path of the refusal.
   // cppcheck-suppress unusedStructMember ; read through GetParam()
-  const char* expected;                         ///< Text the message must hold (the limit, its name).
+  const char* expected;  ///< Text the message must hold (the limit, its name).
 };
 
 void PrintTo(const LimitCase& limit_case, std::ostream* out) { *out << limit_case.name; }
@@ -82,7 +82,8 @@ INSTANTIATE_TEST_SUITE_P(
                   "[1, 10000000]"},
         LimitCase{"variants",
                   [](nlohmann::json& d) {
-                    for (int i = 0; i <= limits::kMaxVariants; ++i) d["variants"]["v" + std::to_string(i)] = nlohmann::json::object();
+                    for (int i = 0; i <= limits::kMaxVariants; ++i)
+                      d["variants"]["v" + std::to_string(i)] = nlohmann::json::object();
                   },
                   "/variants", "257 variants; the limit is 256 (limits::kMaxVariants"},
         LimitCase{"duration", [](nlohmann::json& d) { d["scenario"]["mission"]["duration_s"] = 3601; },
@@ -92,11 +93,19 @@ INSTANTIATE_TEST_SUITE_P(
                     d["scenario"]["mission"]["duration_s"] = 3600;
                     d["scenario"]["vehicle"] = {{"integration_rate_hz", 20000}};
                   },
-                  "/scenario/mission/duration_s", "gives physics steps: 72000000; the limit is 36000000 (limits::kMaxStepsPerFlight"},
-        LimitCase{"integration_rate", [](nlohmann::json& d) { d["scenario"]["vehicle"] = {{"integration_rate_hz", 200000}}; },
+                  "/scenario/mission/duration_s",
+                  "gives physics steps: 72000000; the limit is 36000000 (limits::kMaxStepsPerFlight"},
+        LimitCase{"integration_rate",
+                  [](nlohmann::json& d) {
+                    d["scenario"]["vehicle"] = {{"integration_rate_hz", 200000}};
+                  },
                   "/scenario/vehicle/integration_rate_hz", "[50, 1e+05]"},
-        LimitCase{"world_extent", [](nlohmann::json& d) { d["scenario"]["world"]["x_range_m"] = {-2, 20000}; },
-                  "/scenario/world/x_range_m", "gives an extent [m]: 20002; the limit is 20000 (limits::kMaxWorldExtentM"},
+        LimitCase{"world_extent",
+                  [](nlohmann::json& d) {
+                    d["scenario"]["world"]["x_range_m"] = {-2, 20000};
+                  },
+                  "/scenario/world/x_range_m",
+                  "gives an extent [m]: 20002; the limit is 20000 (limits::kMaxWorldExtentM"},
         LimitCase{"voxel_columns",
                   [](nlohmann::json& d) {
                     // 300 m x 6 m at 5 mm voxels: 7.2e7 columns.
@@ -114,11 +123,13 @@ INSTANTIATE_TEST_SUITE_P(
                     d["scenario"]["world"]["terrain"] = {{"resolution_m", 0.01}};
                   },
                   // (1002 / 0.01 + 2) (100 / 0.01 + 2) = 100202 * 10002 nodes
-                  "/scenario/world/terrain/resolution_m", "nodes (coarsen or shrink): 1002220404; the limit is 16000000 (limits::kMaxTerrainNodes"},
+                  "/scenario/world/terrain/resolution_m",
+                  "nodes (coarsen or shrink): 1002220404; the limit is 16000000 (limits::kMaxTerrainNodes"},
         LimitCase{"terrain_layers",
                   [](nlohmann::json& d) {
                     d["scenario"]["world"]["terrain"] = {
-                        {"sinusoids", Repeated({{"amplitude_m", 0.1}, {"wavelength_m", 5.0}}, limits::kMaxTerrainLayers + 1)}};
+                        {"sinusoids",
+                         Repeated({{"amplitude_m", 0.1}, {"wavelength_m", 5.0}}, limits::kMaxTerrainLayers + 1)}};
                   },
                   "/scenario/world/terrain/sinusoids", "give layers: 65; the limit is 64 (limits::kMaxTerrainLayers"},
         LimitCase{"noise_octaves",
@@ -129,8 +140,8 @@ INSTANTIATE_TEST_SUITE_P(
                   "/scenario/world/terrain/fbm/0/octaves", "[1, 16]"},
         LimitCase{"listed_obstacles",
                   [](nlohmann::json& d) {
-                    d["scenario"]["world"]["boxes"] =
-                        Repeated({{"center_xy_m", {5.0, 0.0}}, {"size_m", {0.2, 0.2, 0.2}}}, limits::kMaxListedObstacles + 1);
+                    d["scenario"]["world"]["boxes"] = Repeated(
+                        {{"center_xy_m", {5.0, 0.0}}, {"size_m", {0.2, 0.2, 0.2}}}, limits::kMaxListedObstacles + 1);
                   },
                   "/scenario/world/boxes", "obstacles: 10001; the limit is 10000 (limits::kMaxListedObstacles"},
         LimitCase{"random_obstacle_sets",
@@ -138,7 +149,8 @@ INSTANTIATE_TEST_SUITE_P(
                     d["scenario"]["world"]["random_obstacles"] =
                         Repeated({{"kind", "box"}, {"per_100m", 1.0}}, limits::kMaxRandomObstacleSets + 1);
                   },
-                  "/scenario/world/random_obstacles", "gives sets: 65; the limit is 64 (limits::kMaxRandomObstacleSets"},
+                  "/scenario/world/random_obstacles",
+                  "gives sets: 65; the limit is 64 (limits::kMaxRandomObstacleSets"},
         LimitCase{"random_obstacles",
                   [](nlohmann::json& d) {
                     d["scenario"]["world"]["x_range_m"] = {-2, 19998};
@@ -146,25 +158,36 @@ INSTANTIATE_TEST_SUITE_P(
                     d["scenario"]["world"]["terrain"] = {{"resolution_m", 10.0}};
                     d["scenario"]["world"]["random_obstacles"] = {{{"kind", "box"}, {"per_100m", 600.0}}};
                   },
-                  "/scenario/world/random_obstacles", "expected obstacles: 120000; the limit is 100000 (limits::kMaxRandomObstacles"},
+                  "/scenario/world/random_obstacles",
+                  "expected obstacles: 120000; the limit is 100000 (limits::kMaxRandomObstacles"},
         LimitCase{"rays_per_sample",
-                  [](nlohmann::json& d) { d["scenario"]["sensors"] = {{"rangefinder", {{"beam_ring_rays", 17}}}}; },
-                  "/scenario/sensors/rangefinder/beam_ring_rays", "rays per sample on the cone: 17; the limit is 16 (limits::kMaxRingRays"},
+                  [](nlohmann::json& d) {
+                    d["scenario"]["sensors"] = {{"rangefinder", {{"beam_ring_rays", 17}}}};
+                  },
+                  "/scenario/sensors/rangefinder/beam_ring_rays",
+                  "rays per sample on the cone: 17; the limit is 16 (limits::kMaxRingRays"},
         LimitCase{"gusts",
-                  [](nlohmann::json& d) { d["scenario"]["wind"] = {{"gusts", Repeated(nlohmann::json::object(), limits::kMaxGusts + 1)}}; },
+                  [](nlohmann::json& d) {
+                    d["scenario"]["wind"] = {{"gusts", Repeated(nlohmann::json::object(), limits::kMaxGusts + 1)}};
+                  },
                   "/scenario/wind/gusts", "gives gusts: 1001; the limit is 1000 (limits::kMaxGusts"},
         LimitCase{"fault_windows",
                   [](nlohmann::json& d) {
-                    d["scenario"]["sensors"] = {{"rangefinder", {{"dropout", {{"windows_s", Repeated({1.0, 2.0}, limits::kMaxFaultWindows + 1)}}}}}};
+                    d["scenario"]["sensors"] = {
+                        {"rangefinder",
+                         {{"dropout", {{"windows_s", Repeated({1.0, 2.0}, limits::kMaxFaultWindows + 1)}}}}}};
                   },
-                  "/scenario/sensors/rangefinder/dropout/windows_s", "gives windows: 1001; the limit is 1000 (limits::kMaxFaultWindows"},
+                  "/scenario/sensors/rangefinder/dropout/windows_s",
+                  "gives windows: 1001; the limit is 1000 (limits::kMaxFaultWindows"},
         LimitCase{"choice_values",
                   [](nlohmann::json& d) {
-                    d["dispersions"] = {{"mission.speed_m_s",
-                                         {{"kind", "choice"},
-                                          {"values", Repeated(0.5, static_cast<int>(limits::kMaxDispersionValues) + 1)}}}};
+                    d["dispersions"] = {
+                        {"mission.speed_m_s",
+                         {{"kind", "choice"},
+                          {"values", Repeated(0.5, static_cast<int>(limits::kMaxDispersionValues) + 1)}}}};
                   },
-                  "/dispersions/mission.speed_m_s/values", "1000001 values; the limit is 1000000 (limits::kMaxDispersionValues"}),
+                  "/dispersions/mission.speed_m_s/values",
+                  "1000001 values; the limit is 1000000 (limits::kMaxDispersionValues"}),
     [](const ::testing::TestParamInfo<LimitCase>& case_info) { return std::string(case_info.param.name); });
 
 TEST(SpecLimitTest, GivenAWorldExactlyAtTheExtentAndColumnLimitsThenItIsAccepted) {

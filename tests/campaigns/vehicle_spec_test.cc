@@ -2,8 +2,8 @@
 #include <gtest/gtest.h>
 
 #include "campaigns/campaign_spec.h"
-#include "sim/flight_simulation.h"
 #include "campaigns/spec_json.h"
+#include "sim/flight_simulation.h"
 
 namespace ridgeline::campaigns {
 namespace {
@@ -68,14 +68,17 @@ TEST(VehicleSpecTest, GivenWindWithoutAnyDragThenSpecIsRefusedBecauseTheWindCoul
 TEST(VehicleSpecTest, GivenCrosswindGustAndDragWhenFlyingThenTheVehicleIsBlownDownwind) {
   const CampaignSpec calm = ParseCampaignSpec(SpecWith(nlohmann::json::parse(R"({
     "vehicle": {"drag_quadratic_n_s2_m2": [0.03, 0.03, 0.06], "drag_linear_n_s_m": [0.2, 0.2, 0.2]}
-  })")), "spec.json");
+  })")),
+                                              "spec.json");
   const CampaignSpec gusty = ParseCampaignSpec(SpecWith(nlohmann::json::parse(R"({
     "vehicle": {"drag_quadratic_n_s2_m2": [0.03, 0.03, 0.06], "drag_linear_n_s_m": [0.2, 0.2, 0.2]},
     "wind": {"gusts": [{"start_s": 0.5, "duration_s": 1.0, "amplitude_m_s": [0.0, 4.0, 0.0]}]}
-  })")), "spec.json");
+  })")),
+                                               "spec.json");
   results::FlightTrace calm_trace, gusty_trace;
   const sim::FlightSummary calm_summary = sim::FlyFlight(calm.variants[0].scenario, sim::FlightSeed{1, 0}, &calm_trace);
-  const sim::FlightSummary gusty_summary = sim::FlyFlight(gusty.variants[0].scenario, sim::FlightSeed{1, 0}, &gusty_trace);
+  const sim::FlightSummary gusty_summary =
+      sim::FlyFlight(gusty.variants[0].scenario, sim::FlightSeed{1, 0}, &gusty_trace);
   EXPECT_EQ(calm_summary.outcome, results::FlightOutcome::kCompleted);
   EXPECT_EQ(gusty_summary.outcome, results::FlightOutcome::kCompleted);
   double push = 0.0;

@@ -17,7 +17,8 @@ namespace ridgeline {
 namespace {
 
 std::filesystem::path TempDir(const std::string& name) {
-  auto path = std::filesystem::temp_directory_path() / ("ridgeline_terrain_files_test_" + name + "_" + std::to_string(::getpid()));
+  auto path = std::filesystem::temp_directory_path() /
+              ("ridgeline_terrain_files_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(path);
   return path;
 }
@@ -29,8 +30,8 @@ nlohmann::json ReadJsonFile(const std::filesystem::path& path) {
 
 /// `ridgeline world SPEC --out OUT`, run in the spec's folder (the data paths are relative to it).
 test::CommandResult World(const std::string& spec, const std::filesystem::path& out) {
-  return test::Run("cd " + std::filesystem::path(spec).parent_path().string() + " && " + test::RidgelineBinary() + " world " +
-                   spec + " --out " + out.string());
+  return test::Run("cd " + std::filesystem::path(spec).parent_path().string() + " && " + test::RidgelineBinary() +
+                   " world " + spec + " --out " + out.string());
 }
 
 TEST(WorldTerrainFilesTest, GivenTheShippedScanThenItsHolesAreFilledAndTheFilledFractionIsInWorldJson) {
@@ -60,7 +61,8 @@ TEST(WorldTerrainFilesTest, GivenTheShippedGeographicDemThenItIsReprojectedToThe
   const std::string crs = record["dem"].at("local_crs").get<std::string>();
   EXPECT_NE(crs.find("+proj=tmerc +lat_0=46.52 +lon_0=6.63 +k=1 +x_0=0 +y_0=0"), std::string::npos) << crs;
   // The hills (about 2 m of relief over the 44 m corridor) are there.
-  const double relief = record["heightfield"].at("max_height_m").get<double>() - record["heightfield"].at("min_height_m").get<double>();
+  const double relief =
+      record["heightfield"].at("max_height_m").get<double>() - record["heightfield"].at("min_height_m").get<double>();
   EXPECT_GT(relief, 1.0);
   EXPECT_LT(relief, 6.0);
   std::filesystem::remove_all(out);
@@ -75,12 +77,15 @@ TEST(WorldTerrainFilesTest, GivenAScanWithMoreHolesThanTheSpecAllowsThenRefusedW
   spec["scenario"]["world"]["terrain"]["octomap_max_hole_fraction"] = 0.01;
   const auto spec_path = dir / "strict.json";
   std::ofstream(spec_path) << spec.dump(2);
-  const test::CommandResult result = test::Ridgeline("world " + spec_path.string() + " --out " + (dir / "out").string());
+  const test::CommandResult result =
+      test::Ridgeline("world " + spec_path.string() + " --out " + (dir / "out").string());
   EXPECT_EQ(result.exit_code, 65) << result.output;
-  EXPECT_NE(result.output.find(spec_path.string() + ": /scenario/world/terrain/octomap_file: OctoMap " + scan + ": "), std::string::npos)
+  EXPECT_NE(result.output.find(spec_path.string() + ": /scenario/world/terrain/octomap_file: OctoMap " + scan + ": "),
+            std::string::npos)
       << result.output;
   EXPECT_NE(result.output.find("heightfield nodes (fraction 0.0"), std::string::npos) << result.output;
-  EXPECT_NE(result.output.find("more than terrain/octomap_max_hole_fraction = 0.01"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("more than terrain/octomap_max_hole_fraction = 0.01"), std::string::npos)
+      << result.output;
   std::filesystem::remove_all(dir);
 }
 

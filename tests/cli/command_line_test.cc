@@ -121,7 +121,8 @@ TEST(CommandLineTest, GivenMalformedOptionsThenUsageErrorsNamingTheOption) {
     std::string arguments, message;
   };
   const std::vector<Case> cases = {
-      {"fly " + spec + " --variant pid --json=yes", "option --json is a switch and takes no value (found \"--json=yes\")"},
+      {"fly " + spec + " --variant pid --json=yes",
+       "option --json is a switch and takes no value (found \"--json=yes\")"},
       {"run " + spec + " --out --force", "option --out needs a value (--out DIR)"},
       {"run " + spec + " --out= --flights 1", "option --out needs a value (--out DIR)"},
       {"fly " + spec + " --variant pid --seed 1 --seed 2", "option --seed given twice"},
@@ -129,7 +130,8 @@ TEST(CommandLineTest, GivenMalformedOptionsThenUsageErrorsNamingTheOption) {
       {"run " + spec + " --out x --threads 0", "--threads expects an integer in [1, 1024], found \"0\""},
   };
   for (const Case& c : cases) {
-    const test::CommandResult result = test::Run("cd " + scratch.str() + " && " + test::RidgelineBinary() + " " + c.arguments);
+    const test::CommandResult result =
+        test::Run("cd " + scratch.str() + " && " + test::RidgelineBinary() + " " + c.arguments);
     EXPECT_EQ(result.exit_code, 64) << c.arguments << "\n" << result.output;
     EXPECT_NE(result.output.find("ridgeline: " + c.message + "\n"), std::string::npos) << c.arguments << "\n"
                                                                                        << result.output;

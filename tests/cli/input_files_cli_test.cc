@@ -40,7 +40,11 @@ nlohmann::json DemSpec(const nlohmann::json& terrain) {
       {"scenario",
        {{"world", {{"x_range_m", {-2.0, 12.0}}, {"y_range_m", {-3.0, 3.0}}, {"ceiling_m", 6.0}, {"terrain", terrain}}},
         {"mission",
-         {{"start_xy_m", {0.0, 0.0}}, {"heading_deg", 0.0}, {"speed_m_s", 1.5}, {"set_clearance_m", 1.5}, {"duration_s", 3.0}}}}},
+         {{"start_xy_m", {0.0, 0.0}},
+          {"heading_deg", 0.0},
+          {"speed_m_s", 1.5},
+          {"set_clearance_m", 1.5},
+          {"duration_s", 3.0}}}}},
       {"variants", {{"pid", {{"gnc.height.controller", "pid"}}}, {"cascade", {{"gnc.height.controller", "cascade"}}}}}};
   return spec;
 }
@@ -59,15 +63,16 @@ CommandResult RidgelineIn(const std::filesystem::path& cwd, const std::string& a
 
 /// Every command that reads the spec refuses it with exit 65, the spec file,
 /// the JSON path and `expected` in the message, and writes nothing.
-void ExpectRefusedEverywhere(const std::string& spec, const std::filesystem::path& scratch, const std::string& json_path,
-                             const std::string& expected) {
+void ExpectRefusedEverywhere(const std::string& spec, const std::filesystem::path& scratch,
+                             const std::string& json_path, const std::string& expected) {
   const std::filesystem::path out = scratch / "out";
   for (const std::string& command :
        {"run " + spec + " --out " + out.string() + " --no-progress", "fly " + spec + " --variant pid",
         "validate " + spec, "world " + spec + " --out " + out.string()}) {
     const CommandResult result = Ridgeline(command);
     EXPECT_EQ(result.exit_code, 65) << command << "\n" << result.output;
-    EXPECT_NE(result.output.find(spec + ": " + json_path + ": "), std::string::npos) << command << "\n" << result.output;
+    EXPECT_NE(result.output.find(spec + ": " + json_path + ": "), std::string::npos) << command << "\n"
+                                                                                     << result.output;
     EXPECT_NE(result.output.find(expected), std::string::npos) << command << "\n" << result.output;
     EXPECT_FALSE(std::filesystem::exists(out)) << command << " left " << out;
   }
@@ -98,7 +103,8 @@ TEST(InputFilesCliTest, GivenADemThatIsADirectoryOrUnreadableThenRefusedUpFront)
   if (::geteuid() == 0) GTEST_SKIP() << "root reads a file of mode 000";
   WriteDem(scratch.path() / "specs" / "locked.asc", 0.01);
   std::filesystem::permissions(scratch.path() / "specs" / "locked.asc", std::filesystem::perms::none);
-  const std::string locked_spec = WriteSpec(scratch.path() / "locked_specs", DemSpec({{"dem_file", "../specs/locked.asc"}}));
+  const std::string locked_spec =
+      WriteSpec(scratch.path() / "locked_specs", DemSpec({{"dem_file", "../specs/locked.asc"}}));
   ExpectRefusedEverywhere(locked_spec, scratch.path(), "/scenario/world/terrain/dem_file", "cannot be read");
 }
 
@@ -109,8 +115,8 @@ TEST(InputFilesCliTest, GivenAGeographicDemWhoseOriginIsNoPointOnTheGlobeThenRef
   std::ofstream(scratch.path() / "specs" / "dem.prj")
       << R"(GEOGCS["WGS 84",DATUM["WGS_1984",SPHEROID["WGS 84",6378137,298.257223563]],PRIMEM["Greenwich",0],UNIT["degree",0.0174532925199433]])";
   // A geographic DEM is reprojected (DemRasterGeographicTest); latitude 95 cannot be.
-  const std::string spec = WriteSpec(scratch.path() / "specs",
-                                     DemSpec({{"dem_file", "dem.asc"}, {"dem_origin_xy", {0.0, 95.0}}}));
+  const std::string spec =
+      WriteSpec(scratch.path() / "specs", DemSpec({{"dem_file", "dem.asc"}, {"dem_origin_xy", {0.0, 95.0}}}));
   ExpectRefusedEverywhere(spec, scratch.path(), "/scenario/world/terrain/dem_file", "is not a point on the globe");
 }
 
@@ -133,7 +139,8 @@ TEST(InputFilesCliTest, GivenAMissingOrTruncatedDispersionCsvThenRefusedUpFront)
   const TempPath scratch("missing_csv");
   std::filesystem::create_directories(scratch.path() / "specs");
   nlohmann::json document = DemSpec(nlohmann::json::object());
-  document["dispersions"] = {{"mission.heading_deg", {{"kind", "csv"}, {"file", "headings.csv"}, {"column", "heading_deg"}}}};
+  document["dispersions"] = {
+      {"mission.heading_deg", {{"kind", "csv"}, {"file", "headings.csv"}, {"column", "heading_deg"}}}};
   const std::string spec = WriteSpec(scratch.path() / "specs", document);
   ExpectRefusedEverywhere(spec, scratch.path(), "/dispersions/mission.heading_deg/file", "headings.csv");
   std::ofstream(scratch.path() / "specs" / "headings.csv") << "index,heading_deg\n0,1.5\n1,";
@@ -148,13 +155,15 @@ TEST(InputFilesCliTest, GivenRelativeFilesThenEveryCommandWorksFromAnyDirectoryA
   WriteDem(scratch.path() / "specs" / "terrain" / "dem.asc", 0.02);
   std::ofstream(scratch.path() / "specs" / "headings.csv") << "index,heading_deg\n0,0.0\n1,1.0\n";
   nlohmann::json document = DemSpec({{"dem_file", "terrain/dem.asc"}});
-  document["dispersions"] = {{"mission.heading_deg", {{"kind", "csv"}, {"file", "headings.csv"}, {"column", "heading_deg"}}}};
+  document["dispersions"] = {
+      {"mission.heading_deg", {{"kind", "csv"}, {"file", "headings.csv"}, {"column", "heading_deg"}}}};
   WriteSpec(scratch.path() / "specs", document);
   const std::string out = (scratch.path() / "out").string();
   // The spec named relative to the working directory, the folder of neither file.
   const CommandResult run = RidgelineIn(scratch.path(), "run specs/spec.json --out " + out + " --no-progress");
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  const CommandResult fly = RidgelineIn(scratch.path() / "elsewhere", "fly ../specs/spec.json --variant pid --flight 1 --json");
+  const CommandResult fly =
+      RidgelineIn(scratch.path() / "elsewhere", "fly ../specs/spec.json --variant pid --flight 1 --json");
   ASSERT_EQ(fly.exit_code, 0) << fly.output;
   const nlohmann::json record = nlohmann::json::parse(ReadFile(scratch.path() / "out/flights/pid/000001.json"));
   EXPECT_EQ(nlohmann::json::parse(fly.output)["min_clearance_m"], record["result"]["min_clearance_m"]);
@@ -202,7 +211,8 @@ TEST(InputFilesCliTest, GivenADifferentDemUnderTheSameNameThenWorldHashDiffersAn
   EXPECT_EQ(replay.exit_code, 65) << replay.output;
   EXPECT_NE(replay.output.find("changed since the run"), std::string::npos) << replay.output;
 
-  const CommandResult merge = Ridgeline("merge " + shard0 + " " + shard1 + " --out " + (scratch.path() / "merged").string());
+  const CommandResult merge =
+      Ridgeline("merge " + shard0 + " " + shard1 + " --out " + (scratch.path() / "merged").string());
   EXPECT_EQ(merge.exit_code, 65) << merge.output;
   EXPECT_NE(merge.output.find("/scenario/world/terrain/dem_file"), std::string::npos) << merge.output;
   EXPECT_FALSE(std::filesystem::exists(scratch.path() / "merged"));

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "test_support/campaign_test_support.h"
 #include "campaigns/campaign_spec.h"
+#include "test_support/campaign_test_support.h"
 #include "test_support/test_paths.h"
 
 namespace ridgeline {
@@ -58,7 +58,8 @@ TEST(LeftWorldCliTest, ValidateWarnsWithTheFlightsWhoseTrackLeavesTheWorld) {
   EXPECT_NE(result.output.find("warning: " + kSpec + ": the planned track"), std::string::npos) << result.output;
   EXPECT_NE(result.output.find(std::to_string(2 * leaving.size()) + " (flight, variant) pairs"), std::string::npos)
       << result.output;
-  EXPECT_NE(result.output.find("variant cascade: flights " + Ranges(leaving) + ";"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("variant cascade: flights " + Ranges(leaving) + ";"), std::string::npos)
+      << result.output;
   EXPECT_NE(result.output.find("variant pid: flights " + Ranges(leaving) + ";"), std::string::npos) << result.output;
   // A spec whose flights stay inside gets no such warning.
   const auto carton = test::Ridgeline("validate " + test::SourcePath("campaigns/specs/carton_box.json"));
@@ -71,10 +72,10 @@ TEST(LeftWorldCliTest, DryRunListsTheLeavingVariantsOfEveryFlightAndWarns) {
   const test::TempPath out("left_world_dry");
   const auto result = test::Ridgeline("run " + kSpec + " --out " + out.str() + " --dry-run --no-progress");
   ASSERT_EQ(result.exit_code, 0) << result.output;
-  EXPECT_NE(result.output.find(std::to_string(2 * leaving.size()) + " whose track leaves the world"),
-            std::string::npos)
+  EXPECT_NE(result.output.find(std::to_string(2 * leaving.size()) + " whose track leaves the world"), std::string::npos)
       << result.output;
-  EXPECT_NE(result.output.find("variant cascade: flights " + Ranges(leaving) + ";"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("variant cascade: flights " + Ranges(leaving) + ";"), std::string::npos)
+      << result.output;
   std::istringstream csv(test::ReadFile(out.path() / "parameters.csv"));
   std::string line;
   std::getline(csv, line);
@@ -148,7 +149,8 @@ TEST(LeftWorldCliTest, FlyPrintsWhereTheFlightLeftItsWorld) {
   ASSERT_EQ(human.exit_code, 0) << human.output;
   EXPECT_EQ(human.output.rfind("outcome: left_world", 0), 0u) << human.output;
   EXPECT_NE(human.output.find("left the world's flyable region at t="), std::string::npos) << human.output;
-  const auto json = test::Ridgeline("fly " + kSpec + " --variant cascade --flight " + std::to_string(flight) + " --json");
+  const auto json =
+      test::Ridgeline("fly " + kSpec + " --variant cascade --flight " + std::to_string(flight) + " --json");
   ASSERT_EQ(json.exit_code, 0) << json.output;
   const nlohmann::json summary = nlohmann::json::parse(json.output);
   EXPECT_EQ(summary["outcome"], "left_world");

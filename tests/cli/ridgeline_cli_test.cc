@@ -18,7 +18,8 @@ namespace {
 test::CommandResult RunRidgeline(const std::string& arguments) { return test::Ridgeline(arguments); }
 
 std::filesystem::path TempDir(const std::string& name) {
-  auto path = std::filesystem::temp_directory_path() / ("ridgeline_cli_test_" + name + "_" + std::to_string(::getpid()));
+  auto path =
+      std::filesystem::temp_directory_path() / ("ridgeline_cli_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(path);
   return path;
 }
@@ -64,7 +65,8 @@ TEST(RidgelineCliTest, RunWritesOneRecordPerFlightAndSummaryIdenticalForOneAndTw
       const auto relative = std::filesystem::path("flights") / variant / record;
       ASSERT_TRUE(std::filesystem::exists(one / relative)) << relative;
       std::ifstream a(one / relative), b(two / relative);
-      const std::string text_a((std::istreambuf_iterator<char>(a)), {}), text_b((std::istreambuf_iterator<char>(b)), {});
+      const std::string text_a((std::istreambuf_iterator<char>(a)), {}),
+          text_b((std::istreambuf_iterator<char>(b)), {});
       EXPECT_EQ(text_a, text_b) << relative;
     }
   }

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <Eigen/Dense>
 #include <algorithm>
 #include <array>
@@ -11,7 +12,6 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <sys/wait.h>
 #include <vector>
 
 namespace {
@@ -22,7 +22,8 @@ struct Result {
 };
 
 Result RunTool(const std::string& arguments, bool with_stderr = false) {
-  const std::string command = std::string(RIDGELINE_BINARY) + " " + arguments + (with_stderr ? " 2>&1" : " 2>/dev/null");
+  const std::string command =
+      std::string(RIDGELINE_BINARY) + " " + arguments + (with_stderr ? " 2>&1" : " 2>/dev/null");
   Result result;
   FILE* pipe = popen(command.c_str(), "r");
   std::array<char, 4096> buffer{};
@@ -63,8 +64,8 @@ TEST(TunePaperCommandsTest, TuneOnTheVehicleRefusesLinearOnlyOptionsAndUnknownVa
   EXPECT_EQ(RunTool("tune --plant nonlinear --derivative error").exit_code, 64);
   EXPECT_EQ(RunTool("tune --plant sideways").exit_code, 64);
   EXPECT_EQ(RunTool("tune --spec x.json").exit_code, 64);
-  const Result unknown = RunTool("tune --plant nonlinear --spec " RIDGELINE_SOURCE_DIR
-                                 "/campaigns/specs/carton_box.json --variant nope", true);
+  const Result unknown = RunTool(
+      "tune --plant nonlinear --spec " RIDGELINE_SOURCE_DIR "/campaigns/specs/carton_box.json --variant nope", true);
   EXPECT_EQ(unknown.exit_code, 64);
   EXPECT_NE(unknown.out.find("unknown variant \"nope\""), std::string::npos) << unknown.out;
 }
@@ -140,7 +141,8 @@ struct Table3Cells {
 Table3Cells StepCells(const ClosedLoop& loop) {
   Polynomial derivative;
   derivative.reserve(loop.denominator.size());
-  for (std::size_t i = 1; i < loop.denominator.size(); ++i) derivative.push_back(static_cast<double>(i) * loop.denominator[i]);
+  for (std::size_t i = 1; i < loop.denominator.size(); ++i)
+    derivative.push_back(static_cast<double>(i) * loop.denominator[i]);
   const std::vector<std::complex<double>> poles = Roots(loop.denominator);
   std::vector<std::complex<double>> residues;
   residues.reserve(poles.size());
@@ -153,12 +155,14 @@ Table3Cells StepCells(const ClosedLoop& loop) {
   std::vector<double> y(samples + 1);
   for (std::size_t k = 0; k <= samples; ++k) {
     std::complex<double> sum = final_value;
-    for (std::size_t i = 0; i < poles.size(); ++i) sum += residues[i] * std::exp(poles[i] * (static_cast<double>(k) * dt));
+    for (std::size_t i = 0; i < poles.size(); ++i)
+      sum += residues[i] * std::exp(poles[i] * (static_cast<double>(k) * dt));
     y[k] = sum.real() / final_value;
   }
   const auto crossing = [&](double level) {
     for (std::size_t k = 1; k < y.size(); ++k) {
-      if (y[k] >= level && y[k - 1] < level) return (static_cast<double>(k - 1) + (level - y[k - 1]) / (y[k] - y[k - 1])) * dt;
+      if (y[k] >= level && y[k - 1] < level)
+        return (static_cast<double>(k - 1) + (level - y[k - 1]) / (y[k] - y[k - 1])) * dt;
     }
     return std::nan("");
   };
@@ -169,8 +173,12 @@ Table3Cells StepCells(const ClosedLoop& loop) {
     return (static_cast<double>(k) + (e0 - band) / (e0 - e1)) * dt;
   };
   const auto peak = std::max_element(y.begin(), y.end());
-  return {100.0 * (*peak - 1.0), static_cast<double>(peak - y.begin()) * dt, crossing(0.9) - crossing(0.1),
-          crossing(1.0), settling(0.02), settling(0.05)};
+  return {100.0 * (*peak - 1.0),
+          static_cast<double>(peak - y.begin()) * dt,
+          crossing(0.9) - crossing(0.1),
+          crossing(1.0),
+          settling(0.02),
+          settling(0.05)};
 }
 
 struct Gains {
@@ -192,9 +200,11 @@ ClosedLoop SingleLoop(bool derivative_on_error) {
 }
 
 ClosedLoop Cascade(bool derivative_on_error) {
-  const Polynomial inner_den = Add(Multiply({0.0, 0.0, kInner.ti}, {kPlantC, 1.0}), Multiply({kPlantB}, ForwardZeros(kInner, true)));
+  const Polynomial inner_den =
+      Add(Multiply({0.0, 0.0, kInner.ti}, {kPlantC, 1.0}), Multiply({kPlantB}, ForwardZeros(kInner, true)));
   const Polynomial inner_num = Multiply({kPlantB}, ForwardZeros(kInner, derivative_on_error));
-  const Polynomial den = Add(Multiply({0.0, 0.0, kOuter.ti}, inner_den), Multiply(ForwardZeros(kOuter, true), inner_num));
+  const Polynomial den =
+      Add(Multiply({0.0, 0.0, kOuter.ti}, inner_den), Multiply(ForwardZeros(kOuter, true), inner_num));
   return {Multiply(ForwardZeros(kOuter, derivative_on_error), inner_num), den};
 }
 
@@ -243,10 +253,12 @@ TEST(TunePaperCommandsTest, PaperTable3EveryCellMatchesAnIndependentPartialFract
   for (const std::complex<double> pole : {std::complex<double>(-0.118, 0.0), {-0.250, 0.0}, {-3.08, 14.19}}) {
     EXPECT_TRUE(has_pole(SingleLoop(true), pole, 0.006)) << pole;
   }
-  for (const std::complex<double> pole : {std::complex<double>(-0.209, 0.0), {-2.97, 0.0}, {-3.41, 16.71}, {-11.29, 0.0}}) {
+  for (const std::complex<double> pole :
+       {std::complex<double>(-0.209, 0.0), {-2.97, 0.0}, {-3.41, 16.71}, {-11.29, 0.0}}) {
     EXPECT_TRUE(has_pole(Cascade(true), pole, 0.006)) << pole;
   }
-  for (const std::complex<double> pole : {std::complex<double>(-0.209, 0.0), {-1.89, 16.73}, {-2.83, 0.0}, {-12.15, 0.0}}) {
+  for (const std::complex<double> pole :
+       {std::complex<double>(-0.209, 0.0), {-1.89, 16.73}, {-2.83, 0.0}, {-12.15, 0.0}}) {
     EXPECT_TRUE(has_pole(Cascade(false), pole, 0.006)) << pole;
   }
 }

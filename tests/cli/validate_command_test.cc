@@ -19,7 +19,8 @@ using test::Ridgeline;
 using test::TempPath;
 
 /// The small campaign with its terrain read from `octomap_file`.
-std::filesystem::path WriteSpec(const std::filesystem::path& directory, const std::string& octomap_file, bool in_variant) {
+std::filesystem::path WriteSpec(const std::filesystem::path& directory, const std::string& octomap_file,
+                                bool in_variant) {
   std::ifstream in(test::SmallCampaign());
   nlohmann::json spec = nlohmann::json::parse(in);
   spec.erase("dispersions");
@@ -56,7 +57,8 @@ TEST(ValidateCommandTest, GivenAnEmptyOrMissingBtFileThenValidateRefusesItNaming
 TEST(ValidateCommandTest, GivenAnExportedBtFileThenValidateAcceptsTheSpec) {
   const TempPath directory("validate_bt_good");
   const std::string world_dir = (directory.path() / "world").string();
-  const auto exported = Ridgeline("world " + test::SourcePath("tests/world/data/rough_corridor.json") + " --out " + world_dir);
+  const auto exported =
+      Ridgeline("world " + test::SourcePath("tests/world/data/rough_corridor.json") + " --out " + world_dir);
   ASSERT_EQ(exported.exit_code, 0) << exported.output;
   const auto accepted = Ridgeline("validate " + WriteSpec(directory.path(), world_dir + "/map.bt", false).string());
   EXPECT_EQ(accepted.exit_code, 0) << accepted.output;

@@ -20,7 +20,8 @@ namespace {
 test::CommandResult RunRidgeline(const std::string& arguments) { return test::Ridgeline(arguments); }
 
 std::filesystem::path TempDir(const std::string& name) {
-  auto path = std::filesystem::temp_directory_path() / ("ridgeline_world_test_" + name + "_" + std::to_string(::getpid()));
+  auto path =
+      std::filesystem::temp_directory_path() / ("ridgeline_world_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(path);
   return path;
 }
@@ -72,7 +73,8 @@ TEST(WorldCommandTest, GivenAnotherSeedThenTheHashDiffers) {
 
 TEST(WorldCommandTest, GivenCampaignSpecThenItsWorldIsBuilt) {
   const auto out = TempDir("carton");
-  const test::CommandResult result = RunRidgeline("world " + test::SourcePath("campaigns/specs/carton_box.json") + " --out " + out.string());
+  const test::CommandResult result =
+      RunRidgeline("world " + test::SourcePath("campaigns/specs/carton_box.json") + " --out " + out.string());
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const nlohmann::json record = ReadJsonFile(out / "world.json");
   ASSERT_EQ(record["obstacles"].size(), 1u);
@@ -84,15 +86,19 @@ TEST(WorldCommandTest, GivenBadWorldThenRefusedWithPathAndRange) {
   const auto dir = TempDir("bad");
   std::filesystem::create_directories(dir);
   const auto spec = dir / "bad.json";
-  std::ofstream(spec) << R"({"terrain": {"resolution_m": -1, "fbm": [{"amplitude_m": 1, "base_wavelength_m": 5, "octaves": 0}]}})";
+  std::ofstream(spec)
+      << R"({"terrain": {"resolution_m": -1, "fbm": [{"amplitude_m": 1, "base_wavelength_m": 5, "octaves": 0}]}})";
   const test::CommandResult result = RunRidgeline("world " + spec.string() + " --out " + (dir / "out").string());
   EXPECT_EQ(result.exit_code, 65);
-  EXPECT_NE(result.output.find("/terrain/resolution_m: expected a number in [0.01, 10], found -1"), std::string::npos) << result.output;
-  EXPECT_NE(result.output.find("/terrain/fbm/0/octaves: expected an integer in [1, 16], found 0"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("/terrain/resolution_m: expected a number in [0.01, 10], found -1"), std::string::npos)
+      << result.output;
+  EXPECT_NE(result.output.find("/terrain/fbm/0/octaves: expected an integer in [1, 16], found 0"), std::string::npos)
+      << result.output;
   std::ofstream(spec) << R"({"terrain": {"dem_file": "/nonexistent/dem.tif"}})";
   const test::CommandResult missing = RunRidgeline("world " + spec.string() + " --out " + (dir / "out2").string());
   EXPECT_EQ(missing.exit_code, 65);
-  EXPECT_NE(missing.output.find(spec.string() + ": /terrain/dem_file: /nonexistent/dem.tif: no such file"), std::string::npos)
+  EXPECT_NE(missing.output.find(spec.string() + ": /terrain/dem_file: /nonexistent/dem.tif: no such file"),
+            std::string::npos)
       << missing.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "out2"));
   std::filesystem::remove_all(dir);

@@ -141,9 +141,9 @@ TEST(RandomStreamTest, GivenManyNormalDrawsThenTheTailsBeyondTheZigguratBaseHave
     const double expected = probability * static_cast<double>(n);
     EXPECT_NEAR(static_cast<double>(count), expected, 5.0 * std::sqrt(expected)) << "P = " << probability;
   };
-  expect_count(beyond_base, std::erfc(base_edge / std::numbers::sqrt2));            // 2.58e-4
+  expect_count(beyond_base, std::erfc(base_edge / std::numbers::sqrt2));  // 2.58e-4
   expect_count(negative_beyond_base, 0.5 * std::erfc(base_edge / std::numbers::sqrt2));
-  expect_count(beyond_far, std::erfc(4.5 / std::numbers::sqrt2));                    // 6.8e-6
+  expect_count(beyond_far, std::erfc(4.5 / std::numbers::sqrt2));  // 6.8e-6
 }
 
 // The same sampler in 200 bins of width 0.05 on [-5, 5] plus the two tails,

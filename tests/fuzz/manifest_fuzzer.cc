@@ -23,10 +23,17 @@ const std::filesystem::path& CampaignDirectory() {
     for (const char* variant : {"pid", "cascade"}) {
       std::filesystem::create_directories(path / "flights" / variant);
       const nlohmann::json record = {
-          {"variant", variant}, {"flight", 0}, {"seed", 7}, {"world_hash", "fnv1a64:0000000000000001"},
+          {"variant", variant},
+          {"flight", 0},
+          {"seed", 7},
+          {"world_hash", "fnv1a64:0000000000000001"},
           {"parameters", {{"mission.speed_mps", 0.5}}},
-          {"result", {{"outcome", "completed"}, {"min_clearance_m", 1.5}, {"time_below_floor_s", 0.0},
-                      {"events", {{{"kind", "step_up"}, {"settled", true}, {"adjustment_time_s", 0.6}, {"overshoot_m", 0.02}}}}}}};
+          {"result",
+           {{"outcome", "completed"},
+            {"min_clearance_m", 1.5},
+            {"time_below_floor_s", 0.0},
+            {"events",
+             {{{"kind", "step_up"}, {"settled", true}, {"adjustment_time_s", 0.6}, {"overshoot_m", 0.02}}}}}}};
       std::ofstream(path / ridgeline::campaigns::RecordRelativePath(variant, 0))
           << ridgeline::campaigns::RecordFileText(ridgeline::campaigns::SealRecord(record));
     }

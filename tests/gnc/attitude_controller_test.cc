@@ -50,7 +50,8 @@ TEST(AttitudeControllerTest, GivenSmallErrorAboutOneAxisWhenAtRestThenTorqueIsTh
     for (const double sign : {1.0, -1.0}) {
       const Eigen::Vector3d torque =
           controller.Update(About(unit, sign * angle), Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(), 0.001);
-      const double expected = sign * config.rate_gain_n_m_s[axis] * config.angle_gain_1_s[axis] * 2.0 * std::sin(angle / 2.0);
+      const double expected =
+          sign * config.rate_gain_n_m_s[axis] * config.angle_gain_1_s[axis] * 2.0 * std::sin(angle / 2.0);
       EXPECT_NEAR(torque[axis], expected, 1e-12) << "axis " << axis;
       EXPECT_NEAR((torque - torque[axis] * unit).norm(), 0.0, 1e-15) << "axis " << axis;
     }
@@ -77,9 +78,8 @@ TEST(AttitudeControllerTest, GivenSetpointBeyondHalfTurnOrNegatedQuaternionThenT
   const double expected = config.rate_gain_n_m_s[2] * config.angle_gain_1_s[2] * 2.0 * std::sin(short_way / 2.0);
   {
     AttitudeController controller(config);
-    const Eigen::Vector3d torque =
-        controller.Update(About(z, 2.0 * std::numbers::pi + short_way), Eigen::Quaterniond::Identity(),
-                          Eigen::Vector3d::Zero(), 0.001);
+    const Eigen::Vector3d torque = controller.Update(About(z, 2.0 * std::numbers::pi + short_way),
+                                                     Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(), 0.001);
     EXPECT_NEAR(torque.z(), expected, 1e-12);
   }
   {
@@ -140,8 +140,8 @@ TEST(AttitudeControllerTest, GivenConstantAngularAccelerationThenDampingFollowsF
     }
     const double response = 1.0 - std::exp(-static_cast<double>(taus));
     for (int axis = 0; axis < 3; ++axis) {
-      const double expected = -config.rate_gain_n_m_s[axis] * rate[axis] -
-                              config.rate_damping_n_m_s2[axis] * acceleration[axis] * response;
+      const double expected =
+          -config.rate_gain_n_m_s[axis] * rate[axis] - config.rate_damping_n_m_s2[axis] * acceleration[axis] * response;
       EXPECT_NEAR(torque[axis], expected, 1e-9) << "axis " << axis << " at " << taus << " tau";
     }
   }

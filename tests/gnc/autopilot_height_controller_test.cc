@@ -30,7 +30,8 @@ void Fly(AutopilotHeightController* controller, double true_mass_kg, double setp
     estimate.vertical_velocity_m_s = flight->velocity;
     estimate.vertical_acceleration_m_s2 = flight->acceleration;
     const HeightCommand command = controller->Update(setpoint_m, estimate, dt);
-    if (max_velocity_setpoint) *max_velocity_setpoint = std::max(*max_velocity_setpoint, command.vertical_velocity_setpoint_m_s);
+    if (max_velocity_setpoint)
+      *max_velocity_setpoint = std::max(*max_velocity_setpoint, command.vertical_velocity_setpoint_m_s);
     flight->acceleration = command.collective_thrust_n / true_mass_kg - 9.81;
     flight->velocity += flight->acceleration * dt;
     flight->height += flight->velocity * dt;

@@ -74,8 +74,8 @@ TEST(HeightLoopAnalysisTest, GivenFlightPidControllersWhenSteppedOnPlantThenThey
   const double dt = 1e-4;
   const VerticalPlantParameters plant;
   {
-    const StepResponse exact = ComputeStepResponse(
-        SingleLoopClosedLoop(plant, kPaperSingle, DerivativeForm::kOnMeasurement), 30.0, dt);
+    const StepResponse exact =
+        ComputeStepResponse(SingleLoopClosedLoop(plant, kPaperSingle, DerivativeForm::kOnMeasurement), 30.0, dt);
     PidController pid(kPaperSingle, -kInf, kInf);
     PlantState state;
     double worst = 0.0;
@@ -110,7 +110,8 @@ TEST(HeightLoopAnalysisTest, GivenInnerLoopWhenAttenuationTunedThenDecayIsFourTo
   // Independent check: the P-only loop s^2 + a s + K b is second order, so a
   // decay ratio of 1/4 means zeta = ln 4 / sqrt(4 pi^2 + ln^2 4) and K b = (a / (2 zeta))^2.
   const double a = 1.0 / 0.153, b = 1542.0 / (1.2 * 0.153);
-  const double zeta = std::log(4.0) / std::sqrt(4.0 * std::numbers::pi * std::numbers::pi + std::log(4.0) * std::log(4.0));
+  const double zeta =
+      std::log(4.0) / std::sqrt(4.0 * std::numbers::pi * std::numbers::pi + std::log(4.0) * std::log(4.0));
   const double ks = std::pow(a / (2.0 * zeta), 2) / b;
   EXPECT_NEAR(tuning.proportional_gain, ks, 1e-3 * ks);
   const double wd = (a / (2.0 * zeta)) * std::sqrt(1.0 - zeta * zeta);

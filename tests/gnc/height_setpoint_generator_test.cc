@@ -46,7 +46,7 @@ TEST(HeightSetpointGeneratorTest, GivenClimbRateLimitThenAltitudeSetpointRamps) 
   HeightSetpointGenerator generator(config, 1.9);
   generator.Update(1.9, 1.9, 1e-3);
   for (int k = 0; k < 500; ++k) generator.Update(1.9, 1.42, 1e-3);  // 0.48 m box appeared
-  EXPECT_NEAR(generator.altitude_setpoint_m(), 1.9 + 0.25, 1e-9);  // 0.5 m/s for 0.5 s
+  EXPECT_NEAR(generator.altitude_setpoint_m(), 1.9 + 0.25, 1e-9);   // 0.5 m/s for 0.5 s
 }
 
 }  // namespace

@@ -141,8 +141,8 @@ TEST(HoverThrustEstimatorTest, GivenInnovationAtTheGateThenFusedInsideAndRejecte
   const double p = std::pow(config.initial_std_fraction * kNominalN, 2) +
                    std::pow(config.process_noise_per_sqrt_s * kNominalN, 2) * dt;
   const double h = -kGravity / kNominalN;  // at T = T_h = T0 the predicted acceleration is 0
-  const double gate = config.innovation_gate_sigma * std::sqrt(h * p * h + config.acceleration_noise_m_s2 *
-                                                                              config.acceleration_noise_m_s2);
+  const double gate = config.innovation_gate_sigma *
+                      std::sqrt(h * p * h + config.acceleration_noise_m_s2 * config.acceleration_noise_m_s2);
   for (const double sign : {1.0, -1.0}) {
     HoverThrustEstimator inside(config, kNominalN, kGravity);
     inside.Update(kNominalN, 1.0, sign * 0.99 * gate, dt);
@@ -161,13 +161,15 @@ TEST(HoverThrustEstimatorTest, GivenNonFiniteMeasurementThenRejectedAndEstimateK
   for (const double bad : {std::nan(""), std::numeric_limits<double>::infinity()}) {
     HoverThrustEstimator estimator(WithoutLag(), kNominalN, kGravity);
     const double true_hover = 1.05 * kNominalN;
-    for (int k = 0; k < 2500; ++k) estimator.Update(kNominalN, 1.0, TrueAcceleration(kNominalN, 1.0, true_hover), 0.004);
+    for (int k = 0; k < 2500; ++k)
+      estimator.Update(kNominalN, 1.0, TrueAcceleration(kNominalN, 1.0, true_hover), 0.004);
     const double learnt = estimator.hover_thrust_n();
     estimator.Update(kNominalN, 1.0, bad, 0.004);
     EXPECT_EQ(estimator.rejected_count(), 1) << bad;
     EXPECT_EQ(estimator.hover_thrust_n(), learnt) << bad;
     EXPECT_TRUE(std::isfinite(estimator.variance())) << bad;
-    for (int k = 0; k < 2500; ++k) estimator.Update(kNominalN, 1.0, TrueAcceleration(kNominalN, 1.0, true_hover), 0.004);
+    for (int k = 0; k < 2500; ++k)
+      estimator.Update(kNominalN, 1.0, TrueAcceleration(kNominalN, 1.0, true_hover), 0.004);
     EXPECT_NEAR(estimator.hover_thrust_n(), true_hover, 1e-3 * true_hover) << bad;
   }
 }

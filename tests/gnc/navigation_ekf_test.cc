@@ -5,17 +5,17 @@
 #include <array>
 #include <cmath>
 #include <functional>
-#include <numbers>
 #include <iostream>
-#include <vector>
 #include <limits>
 #include <memory>
+#include <numbers>
+#include <vector>
 
+#include "core/random_stream.h"
 #include "gnc/cascade_height_controller.h"
 #include "gnc/paper_vertical_velocity_ekf.h"
 #include "gnc/raw_range_estimator.h"
 #include "vehicle/vehicle_state.h"
-#include "core/random_stream.h"
 
 namespace ridgeline::gnc {
 namespace {
@@ -104,14 +104,15 @@ TEST(NavigationEkfTest, GivenManySeededRunsThenNeesStaysInsideChiSquareBounds) {
     ++checked;
   }
   mean /= checked;
-  std::cout << "ANEES bounds [" << low << ", " << high << "], inside " << inside << "/" << checked << ", mean " << mean << "\n";
+  std::cout << "ANEES bounds [" << low << ", " << high << "], inside " << inside << "/" << checked << ", mean " << mean
+            << "\n";
   EXPECT_GE(static_cast<double>(inside) / checked, 0.90) << "low " << low << " high " << high << " mean " << mean;
   EXPECT_NEAR(mean, 4.0, 0.5);
 }
 
 /// Hovering at 1.9 m over flat ground with a 0.48 m box between t = 2 s and 4.4 s.
 struct EdgeRun {
-  double max_abs_velocity_m_s = 0.0;  ///< Over [1, 6] s.
+  double max_abs_velocity_m_s = 0.0;           ///< Over [1, 6] s.
   double terrain_after_up_m = std::nan("");    ///< Terrain estimate 0.1 s after the up edge.
   double terrain_after_down_m = std::nan("");  ///< ... after the down edge.
   long terrain_resets = 0;
@@ -135,7 +136,9 @@ EdgeRun FlyOverEdge(HeightEstimator* estimator, const NavigationEkf* nav, double
     if (k % 5 == 0 || k % 5 == 2) {  // 400 Hz
       estimator->FuseRange(Range(t, 1.9 - terrain + random.Normal(0.0, 0.025)), 1.0);
     }
-    if (t >= 1.0) result.max_abs_velocity_m_s = std::max(result.max_abs_velocity_m_s, std::abs(estimator->estimate().vertical_velocity_m_s));
+    if (t >= 1.0)
+      result.max_abs_velocity_m_s =
+          std::max(result.max_abs_velocity_m_s, std::abs(estimator->estimate().vertical_velocity_m_s));
     if (nav != nullptr && k == 2100) result.terrain_after_up_m = nav->terrain_m();
     if (nav != nullptr && k == 4500) result.terrain_after_down_m = nav->terrain_m();
   }
@@ -199,9 +202,12 @@ double WorstClearanceError(HeightEstimator* estimator) {
       const bool dropout = std::fmod(t, 3.0) > 2.7;
       double range = z + random.Normal(0.0, 0.025);
       const double draw = random.Uniform();
-      if (draw < 0.01) range = 0.0;
-      else if (draw < 0.02) range += 9.0;
-      else if (draw < 0.03) range = random.Uniform(0.0, 20.0);
+      if (draw < 0.01)
+        range = 0.0;
+      else if (draw < 0.02)
+        range += 9.0;
+      else if (draw < 0.03)
+        range = random.Uniform(0.0, 20.0);
       estimator->FuseRange(Range(t, range, !dropout && range >= 0.05), 1.0);
     }
     command = controller.Update(1.9, estimator->estimate(), dt).collective_thrust_n;
@@ -224,7 +230,6 @@ TEST(NavigationEkfTest, GivenRangeGlitchesAndDropoutsThenNavEkfHoldsClearanceWhi
   std::cout << "worst |z - 1.9|: nav_ekf " << nav_worst << " m, raw_range " << raw_worst << " m\n";
 }
 
-
 // ---------------------------------------------------------------------------
 // Full navigation filter: a truth trajectory with its IMU, GNSS (late by
 // `gnss_latency_s`), barometer, magnetometer and range, all drawn from the
@@ -237,19 +242,18 @@ struct TruthConfig {
   double gnss_latency_s = 0.12;
   double gnss_position_std_m = 0.5;
   double gnss_velocity_std_m_s = 0.2;
-  double rate_amplitude_rad_s = 0.3;     ///< Body-rate sinusoid amplitude.
-  double accel_amplitude_m_s2 = 1.0;     ///< World acceleration sinusoid amplitude.
+  double rate_amplitude_rad_s = 0.3;                                ///< Body-rate sinusoid amplitude.
+  double accel_amplitude_m_s2 = 1.0;                                ///< World acceleration sinusoid amplitude.
   Eigen::Vector3d constant_velocity_m_s = Eigen::Vector3d::Zero();  ///< Used when both amplitudes are 0.
-  bool draw_initial_error = true;        ///< Filter starts at truth + a draw from its initial P.
-  bool static_vehicle = false;           ///< No motion; the filter aligns itself (no launch state).
+  bool draw_initial_error = true;  ///< Filter starts at truth + a draw from its initial P.
+  bool static_vehicle = false;     ///< No motion; the filter aligns itself (no launch state).
   Eigen::Quaterniond static_attitude = Eigen::Quaterniond::Identity();
 };
 
 /// Error of `filter` against the truth, in the order of the error state.
 NavigationEkf::Vector StateError(const NavigationEkf& filter, const Eigen::Quaterniond& attitude,
                                  const Eigen::Vector3d& velocity, const Eigen::Vector3d& position,
-                                 const Eigen::Vector3d& gyro_bias, const Eigen::Vector3d& accel_bias,
-                                 double terrain) {
+                                 const Eigen::Vector3d& gyro_bias, const Eigen::Vector3d& accel_bias, double terrain) {
   NavigationEkf::Vector error;
   // q_true = Exp(dtheta) q_est.
   const Eigen::AngleAxisd rotation(attitude * filter.attitude().inverse());
@@ -268,15 +272,15 @@ NavigationEkf::Vector StateError(const NavigationEkf& filter, const Eigen::Quate
 /// Called every 0.1 s with the filter and its error.
 using Observer = std::function<void(double time_s, const NavigationEkf& filter, const NavigationEkf::Vector& error)>;
 
-void FlyTruth(const NavigationEkfConfig& config, const TruthConfig& truth, RandomStream random,
-              NavigationEkf* filter, const Observer& observe) {
+void FlyTruth(const NavigationEkfConfig& config, const TruthConfig& truth, RandomStream random, NavigationEkf* filter,
+              const Observer& observe) {
   const double dt = 1e-3;
   const int steps = static_cast<int>(std::lround(truth.duration_s / dt));
   const double gyro_sigma = config.gyro_noise_rad_s_sqrt_hz / std::sqrt(dt);
   const double accel_sigma = config.accel_noise_m_s2_sqrt_hz / std::sqrt(dt);
-  Eigen::Quaterniond q = truth.static_vehicle ? truth.static_attitude
-                                              : Eigen::Quaterniond(Eigen::AngleAxisd(random.Uniform(-3.0, 3.0),
-                                                                                    Eigen::Vector3d::UnitZ()));
+  Eigen::Quaterniond q =
+      truth.static_vehicle ? truth.static_attitude
+                           : Eigen::Quaterniond(Eigen::AngleAxisd(random.Uniform(-3.0, 3.0), Eigen::Vector3d::UnitZ()));
   Eigen::Vector3d v = truth.constant_velocity_m_s, p(0.0, 0.0, 5.0);
   Eigen::Vector3d gyro_bias, accel_bias;
   for (int i = 0; i < 3; ++i) {
@@ -316,8 +320,9 @@ void FlyTruth(const NavigationEkfConfig& config, const TruthConfig& truth, Rando
         acceleration[i] = truth.accel_amplitude_m_s2 * std::sin(0.3 * (i + 1) * t + accel_phase[i]);
       }
     }
-    const Eigen::Quaterniond q_mid = q * Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * rate.norm() * dt,
-                                                                             rate.norm() > 0 ? rate.normalized() : Eigen::Vector3d::UnitZ()));
+    const Eigen::Quaterniond q_mid =
+        q * Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * rate.norm() * dt,
+                                                 rate.norm() > 0 ? rate.normalized() : Eigen::Vector3d::UnitZ()));
     vehicle::ImuSample imu;
     imu.time_s = t;
     imu.angular_velocity_rad_s = rate + gyro_bias;
@@ -344,8 +349,8 @@ void FlyTruth(const NavigationEkfConfig& config, const TruthConfig& truth, Rando
       vehicle::MagnetometerSample mag;
       mag.time_s = t;
       mag.field_body_gauss =
-          q.inverse() * (Eigen::AngleAxisd(random.Normal(0.0, config.heading_noise_rad), Eigen::Vector3d::UnitZ()) *
-                         kEarthField);
+          q.inverse() *
+          (Eigen::AngleAxisd(random.Normal(0.0, config.heading_noise_rad), Eigen::Vector3d::UnitZ()) * kEarthField);
       filter->FuseMagnetometer(mag);
     }
     if (k % 20 == 0) {
@@ -406,14 +411,17 @@ TEST(NavigationEkfTest, GivenManySeededManoeuvringRunsThenNeesOfEveryBlockStaysW
   TruthConfig truth;
   const int runs = 100;
   const std::size_t checks = static_cast<std::size_t>(truth.duration_s * 10.0);
-  struct Block { const char* name; int first; int size; std::vector<double> sum; };
-  std::vector<Block> blocks{{"attitude", NavigationEkf::kAttitude, 3, {}},
-                            {"velocity", NavigationEkf::kVelocity, 3, {}},
-                            {"position", NavigationEkf::kPosition, 3, {}},
-                            {"gyro bias", NavigationEkf::kGyroBias, 3, {}},
-                            {"accel bias", NavigationEkf::kAccelBias, 3, {}},
-                            {"terrain", NavigationEkf::kTerrain, 1, {}},
-                            {"full", 0, NavigationEkf::kStates, {}}};
+  struct Block {
+    const char* name;
+    int first;
+    int size;
+    std::vector<double> sum;
+  };
+  std::vector<Block> blocks{
+      {"attitude", NavigationEkf::kAttitude, 3, {}},    {"velocity", NavigationEkf::kVelocity, 3, {}},
+      {"position", NavigationEkf::kPosition, 3, {}},    {"gyro bias", NavigationEkf::kGyroBias, 3, {}},
+      {"accel bias", NavigationEkf::kAccelBias, 3, {}}, {"terrain", NavigationEkf::kTerrain, 1, {}},
+      {"full", 0, NavigationEkf::kStates, {}}};
   for (Block& block : blocks) block.sum.assign(checks + 1, 0.0);
   for (int run = 0; run < runs; ++run) {
     NavigationEkf filter(config, kG);
@@ -457,7 +465,8 @@ TEST(NavigationEkfTest, GivenManySeededManoeuvringRunsThenNeesOfEveryBlockStaysW
   }
 }
 
-TEST(NavigationEkfTest, GivenStaticTiltedVehicleWithoutLaunchStateThenAttitudeLevelsFromAccelerometerAndHeadingFromMagnetometer) {
+TEST(NavigationEkfTest,
+     GivenStaticTiltedVehicleWithoutLaunchStateThenAttitudeLevelsFromAccelerometerAndHeadingFromMagnetometer) {
   // Given a vehicle at rest, rolled 0.2 rad, pitched -0.1 rad and yawed
   // 2.0 rad, with gyro and accelerometer biases, and a filter that knows
   // nothing (levels on the first IMU sample, aligns yaw on the first field),
@@ -534,7 +543,8 @@ double MeanAlongTrackError(bool compensate) {
   return sum / count;
 }
 
-TEST(NavigationEkfTest, GivenGnssLate120msInConstantVelocityFlightThenCompensatedPositionHasNoBiasAndUncompensatedLags) {
+TEST(NavigationEkfTest,
+     GivenGnssLate120msInConstantVelocityFlightThenCompensatedPositionHasNoBiasAndUncompensatedLags) {
   // Given 5 m/s along x: a fix 120 ms old is 0.6 m behind the vehicle.
   const double compensated = MeanAlongTrackError(true);
   const double uncompensated = MeanAlongTrackError(false);
@@ -550,7 +560,8 @@ TEST(NavigationEkfTest, GivenStuckRangeWhileClimbingThenSamplesAreRejectedAndTer
   // Given a vehicle climbing at 1 m/s over flat ground whose rangefinder
   // freezes at t = 2 s for 1 s.
   NavigationEkf nav(NavigationEkfConfig{}, kG);
-  nav.InitialiseNavigation(Eigen::Vector3d(0.0, 0.0, 2.0), Eigen::Vector3d(0.0, 0.0, 1.0), Eigen::Quaterniond::Identity());
+  nav.InitialiseNavigation(Eigen::Vector3d(0.0, 0.0, 2.0), Eigen::Vector3d(0.0, 0.0, 1.0),
+                           Eigen::Quaterniond::Identity());
   RandomStream random(29, 0, "test.nav_ekf.stuck");
   const double dt = 1e-3;
   double frozen = 0.0;

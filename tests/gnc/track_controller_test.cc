@@ -59,8 +59,7 @@ TEST(TrackControllerTest, GivenZeroErrorThenLevelWithYawOnTrackHeading) {
     const Eigen::Vector3d velocity = Planar(track.speed_m_s * AlongUnit(heading), -0.3);
     const Eigen::Quaterniond q = controller.Update(track, position, velocity);
     EXPECT_NEAR((q * Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ()).norm(), 0.0, 1e-12) << heading;
-    EXPECT_NEAR(q.angularDistance(Eigen::Quaterniond(Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()))), 0.0,
-                1e-12)
+    EXPECT_NEAR(q.angularDistance(Eigen::Quaterniond(Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()))), 0.0, 1e-12)
         << heading;
   }
 }
@@ -126,8 +125,7 @@ TEST(TrackControllerTest, GivenAlongAndCrossTrackErrorsThenZyxAnglesAreTheDocume
   const Track track = MakeTrack(heading);
   const double left_by = -0.5, along_velocity = 1.3, left_velocity = 0.1;
   const Eigen::Vector3d position = track.start_m + Planar(left_by * LeftUnit(heading), 0.0);
-  const Eigen::Vector3d velocity =
-      Planar(along_velocity * AlongUnit(heading) + left_velocity * LeftUnit(heading), 0.2);
+  const Eigen::Vector3d velocity = Planar(along_velocity * AlongUnit(heading) + left_velocity * LeftUnit(heading), 0.2);
   const double a_forward = config.velocity_gain_1_s * (track.speed_m_s - along_velocity);
   const double a_left = config.velocity_gain_1_s * (-config.cross_track_gain_1_s * left_by - left_velocity);
   const Euler euler = ZyxAngles(controller.Update(track, position, velocity));

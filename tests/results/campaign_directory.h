@@ -33,7 +33,8 @@ inline nlohmann::json Result(double min_clearance_m, const std::string& outcome,
   return {{"outcome", outcome},
           {"crashed", outcome == "crashed"},
           {"flown_s", 18.0},
-          {"crash", outcome == "crashed" ? nlohmann::json{{"t_s", 3.0}, {"position_m", {1.0, 0.0, 0.1}}} : nlohmann::json()},
+          {"crash",
+           outcome == "crashed" ? nlohmann::json{{"t_s", 3.0}, {"position_m", {1.0, 0.0, 0.1}}} : nlohmann::json()},
           {"events", events},
           {"min_clearance_m", min_clearance_m},
           {"rms_tracking_error_m", 0.1},
@@ -47,18 +48,22 @@ inline nlohmann::json Result(double min_clearance_m, const std::string& outcome,
 inline void WriteCampaign(const std::string& directory, const std::vector<std::string>& variants, int flights,
                           std::uint64_t seed, const std::function<nlohmann::json(const std::string&, int)>& result,
                           const nlohmann::json& spec = {{"name", "synthetic"}}) {
-  WriteJson(std::filesystem::path(directory) / "manifest.json",
-            Seal({{"campaign", "synthetic"}, {"seed", seed}, {"flights_per_variant", flights}, {"variants", variants},
-                  {"spec", spec}},
-                 kManifestChecksumKey));
+  WriteJson(std::filesystem::path(directory) / "manifest.json", Seal({{"campaign", "synthetic"},
+                                                                      {"seed", seed},
+                                                                      {"flights_per_variant", flights},
+                                                                      {"variants", variants},
+                                                                      {"spec", spec}},
+                                                                     kManifestChecksumKey));
   for (const std::string& variant : variants) {
     for (int k = 0; k < flights; ++k) {
       char name[32];
       std::snprintf(name, sizeof(name), "%06d.json", k);
-      WriteJson(std::filesystem::path(directory) / "flights" / variant / name,
-                Seal({{"campaign", "synthetic"}, {"variant", variant}, {"flight", k}, {"seed", seed},
-                      {"result", result(variant, k)}},
-                     kRecordChecksumKey));
+      WriteJson(std::filesystem::path(directory) / "flights" / variant / name, Seal({{"campaign", "synthetic"},
+                                                                                     {"variant", variant},
+                                                                                     {"flight", k},
+                                                                                     {"seed", seed},
+                                                                                     {"result", result(variant, k)}},
+                                                                                    kRecordChecksumKey));
     }
   }
 }

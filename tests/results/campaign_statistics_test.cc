@@ -43,7 +43,8 @@ TEST(CampaignStatisticsTest, GivenADispersedParameterThenMetricsAreBinnedAgainst
   const nlohmann::json json = ToJson(statistics);
   EXPECT_EQ(json["variants"]["v"]["metrics"]["adjustment_time_s"]["count"], 10);
   EXPECT_EQ(json["variants"]["v"]["wilks"]["flights_needed_worst"], 59);
-  EXPECT_TRUE(json["variants"]["v"]["metrics"]["adjustment_time_s"]["quantiles"][4]["upper"].is_null());  // p99 of 10: unbounded
+  EXPECT_TRUE(json["variants"]["v"]["metrics"]["adjustment_time_s"]["quantiles"][4]["upper"]
+                  .is_null());  // p99 of 10: unbounded
 }
 
 TEST(CampaignStatisticsTest, FlightsThatLeftTheirWorldAreCountedApartAndInNoRate) {

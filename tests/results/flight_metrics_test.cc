@@ -222,7 +222,8 @@ TEST(FlightMetricsTest, GivenATraceEndingInContactThenClearanceMetricsIncludeThe
   // Given a flight at 1.9 m clearance whose box touched a wall at its last sample (the ray
   // straight down still reads 1.9 m), when its metrics count the contact, then both
   // minimum clearances are 0 and the contact step is time below the floor.
-  FlightTrace trace = AlongProfile(1.9, 0.5, 3.0, [](double) { return 0.0; }, [](double) { return 0.0; });
+  FlightTrace trace = AlongProfile(
+      1.9, 0.5, 3.0, [](double) { return 0.0; }, [](double) { return 0.0; });
   for (TraceSample& sample : trace) sample.clearance_3d_m = sample.time_s > 2.5 ? 0.3 : std::nan("");
   const FlightMetrics flown = ComputeFlightMetrics(trace, 1.9, FlightMetricsConfig{}, TraceEnd::kFlown);
   EXPECT_NEAR(flown.min_clearance_m, 1.9, 1e-12);

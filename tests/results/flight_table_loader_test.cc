@@ -18,8 +18,10 @@ using testing::WriteCampaign;
 
 TEST(FlightTableLoaderTest, GivenRecordsWhenLoadedThenRowsCarryMetricsEventsAndFailures) {
   const std::string directory = FreshDirectory("loader");
-  const nlohmann::json settled = {{"kind", "step_up"}, {"t_s", 5.0}, {"settled", true}, {"adjustment_time_s", 0.6}, {"overshoot_m", 0.02}};
-  const nlohmann::json unsettled = {{"kind", "step_down"}, {"t_s", 8.0}, {"settled", false}, {"adjustment_time_s", nullptr}, {"overshoot_m", 0.07}};
+  const nlohmann::json settled = {
+      {"kind", "step_up"}, {"t_s", 5.0}, {"settled", true}, {"adjustment_time_s", 0.6}, {"overshoot_m", 0.02}};
+  const nlohmann::json unsettled = {
+      {"kind", "step_down"}, {"t_s", 8.0}, {"settled", false}, {"adjustment_time_s", nullptr}, {"overshoot_m", 0.07}};
   WriteCampaign(directory, {"a"}, 3, 9, [&](const std::string&, int k) {
     if (k == 0) return Result(1.5, "completed", nlohmann::json::array({settled}));
     if (k == 1) return Result(0.8, "completed", nlohmann::json::array({settled, unsettled}));
@@ -50,7 +52,8 @@ TEST(FlightTableLoaderTest, GivenRecordsWhenLoadedThenRowsCarryMetricsEventsAndF
 // clearance, an errored flight's zeros) would pass the old tests.
 TEST(FlightTableLoaderTest, GivenDivergedAndErroredRecordsThenTheirMetricsAreUndefinedAndTheOutcomeIsKept) {
   const std::string directory = FreshDirectory("loader_diverged");
-  const nlohmann::json settled = {{"kind", "step_up"}, {"t_s", 5.0}, {"settled", true}, {"adjustment_time_s", 0.6}, {"overshoot_m", 0.02}};
+  const nlohmann::json settled = {
+      {"kind", "step_up"}, {"t_s", 5.0}, {"settled", true}, {"adjustment_time_s", 0.6}, {"overshoot_m", 0.02}};
   WriteCampaign(directory, {"a"}, 4, 9, [&](const std::string&, int k) {
     nlohmann::json result = Result(1.5, "completed", nlohmann::json::array({settled}));
     if (k == 1) {
@@ -59,8 +62,11 @@ TEST(FlightTableLoaderTest, GivenDivergedAndErroredRecordsThenTheirMetricsAreUnd
     } else if (k == 2) {
       result = Result(0.0, "diverged", nlohmann::json::array());  // a record without its reason
     } else if (k == 3) {
-      result = {{"outcome", "infrastructure_error"}, {"error", "world build failed"}, {"attempts", 2},
-                {"flown_s", 0.0}, {"min_clearance_m", 0.0}};
+      result = {{"outcome", "infrastructure_error"},
+                {"error", "world build failed"},
+                {"attempts", 2},
+                {"flown_s", 0.0},
+                {"min_clearance_m", 0.0}};
     }
     return result;
   });
@@ -85,7 +91,8 @@ TEST(FlightTableLoaderTest, GivenDivergedAndErroredRecordsThenTheirMetricsAreUnd
 }
 
 TEST(FlightTableLoaderTest, RecordedTimeBelowFloorDecidesUnlessAFloorIsGiven) {
-  nlohmann::json record = {{"variant", "a"}, {"flight", 0}, {"seed", 1}, {"result", Result(1.2, "completed", nlohmann::json::array())}};
+  nlohmann::json record = {
+      {"variant", "a"}, {"flight", 0}, {"seed", 1}, {"result", Result(1.2, "completed", nlohmann::json::array())}};
   record["result"]["time_below_floor_s"] = 0.25;  // the spec's floor was above 1.2 m
   EXPECT_TRUE(FlightRowFromRecord(record, "r.json", {}).failures.at("floor_breach"));
   FlightTableOptions options;
@@ -95,8 +102,12 @@ TEST(FlightTableLoaderTest, RecordedTimeBelowFloorDecidesUnlessAFloorIsGiven) {
 }
 
 TEST(FlightTableLoaderTest, ParametersAndWorldHashOfNewerRecordsAreRead) {
-  nlohmann::json record = {{"variant", "a"}, {"flight", 4}, {"seed", 1}, {"world_hash", "abc"},
-                           {"parameters", {{"world.boxes.0.size_m.2", 0.5}}}, {"result", Result(1.2, "completed", nlohmann::json::array())}};
+  nlohmann::json record = {{"variant", "a"},
+                           {"flight", 4},
+                           {"seed", 1},
+                           {"world_hash", "abc"},
+                           {"parameters", {{"world.boxes.0.size_m.2", 0.5}}},
+                           {"result", Result(1.2, "completed", nlohmann::json::array())}};
   const FlightRow row = FlightRowFromRecord(record, "r.json", {});
   EXPECT_EQ(row.world_hash, "abc");
   EXPECT_DOUBLE_EQ(row.parameters.at("world.boxes.0.size_m.2"), 0.5);
@@ -105,7 +116,8 @@ TEST(FlightTableLoaderTest, ParametersAndWorldHashOfNewerRecordsAreRead) {
 TEST(FlightTableLoaderTest, BadInputIsRefusedNamingFileAndPath) {
   const std::string directory = FreshDirectory("loader_bad");
   EXPECT_THROW(LoadFlightTable(directory), InputError);  // no manifest
-  WriteCampaign(directory, {"a"}, 1, 1, [](const std::string&, int) { return Result(1.0, "completed", nlohmann::json::array()); });
+  WriteCampaign(directory, {"a"}, 1, 1,
+                [](const std::string&, int) { return Result(1.0, "completed", nlohmann::json::array()); });
   nlohmann::json broken = {{"variant", "a"}, {"flight", 0}, {"seed", 1}, {"result", {{"min_clearance_m", 1.0}}}};
   testing::WriteJson(std::filesystem::path(directory) / "flights/a/000000.json", Seal(broken, kRecordChecksumKey));
   try {
@@ -136,7 +148,8 @@ nlohmann::json ReadBack(const std::filesystem::path& path) {
 TEST(FlightTableLoaderTest, GivenATamperedRecordWhenLoadedThenItIsRefusedNamingTheFile) {
   // Given a sealed campaign whose flight 1 has had its clearance edited after writing
   const std::string directory = FreshDirectory("loader_tampered_record");
-  WriteCampaign(directory, {"a"}, 3, 1, [](const std::string&, int) { return Result(1.0, "completed", nlohmann::json::array()); });
+  WriteCampaign(directory, {"a"}, 3, 1,
+                [](const std::string&, int) { return Result(1.0, "completed", nlohmann::json::array()); });
   const std::filesystem::path record_path = std::filesystem::path(directory) / "flights/a/000001.json";
   ASSERT_EQ(LoadError(directory), "");
   nlohmann::json record = ReadBack(record_path);
@@ -150,7 +163,8 @@ TEST(FlightTableLoaderTest, GivenATamperedRecordWhenLoadedThenItIsRefusedNamingT
 
 TEST(FlightTableLoaderTest, GivenARecordWithoutChecksumWhenLoadedThenItIsRefused) {
   const std::string directory = FreshDirectory("loader_unsealed_record");
-  WriteCampaign(directory, {"a"}, 2, 1, [](const std::string&, int) { return Result(1.0, "completed", nlohmann::json::array()); });
+  WriteCampaign(directory, {"a"}, 2, 1,
+                [](const std::string&, int) { return Result(1.0, "completed", nlohmann::json::array()); });
   const std::filesystem::path record_path = std::filesystem::path(directory) / "flights/a/000000.json";
   nlohmann::json record = ReadBack(record_path);
   record.erase(kRecordChecksumKey);
@@ -162,7 +176,8 @@ TEST(FlightTableLoaderTest, GivenARecordWithoutChecksumWhenLoadedThenItIsRefused
 
 TEST(FlightTableLoaderTest, GivenATamperedManifestWhenLoadedThenItIsRefusedNamingTheFile) {
   const std::string directory = FreshDirectory("loader_tampered_manifest");
-  WriteCampaign(directory, {"a"}, 2, 1, [](const std::string&, int) { return Result(1.0, "completed", nlohmann::json::array()); });
+  WriteCampaign(directory, {"a"}, 2, 1,
+                [](const std::string&, int) { return Result(1.0, "completed", nlohmann::json::array()); });
   const std::filesystem::path manifest_path = std::filesystem::path(directory) / "manifest.json";
   nlohmann::json manifest = ReadBack(manifest_path);
   manifest["seed"] = 2;  // another seed would pair the wrong streams
@@ -177,7 +192,8 @@ TEST(FlightTableLoaderTest, GivenATamperedManifestWhenLoadedThenItIsRefusedNamin
 TEST(FlightTableLoaderTest, GivenARecordCopiedUnderAnotherIndexWhenLoadedThenItIsRefused) {
   // A sealed record copied over another flight's file would count one flight twice.
   const std::string directory = FreshDirectory("loader_duplicated_record");
-  WriteCampaign(directory, {"a"}, 2, 1, [](const std::string&, int) { return Result(1.0, "completed", nlohmann::json::array()); });
+  WriteCampaign(directory, {"a"}, 2, 1,
+                [](const std::string&, int) { return Result(1.0, "completed", nlohmann::json::array()); });
   const std::filesystem::path flights = std::filesystem::path(directory) / "flights/a";
   std::filesystem::copy_file(flights / "000000.json", flights / "000001.json",
                              std::filesystem::copy_options::overwrite_existing);

@@ -73,7 +73,8 @@ TEST(GateCommandTest, GivenTooFewFlightsThenExitTwoAndSkippedWithFlightsNeeded) 
   // 0 crashes in 60 flights bound the rate by 4.9%, not 1%: need ln(0.05) / ln(0.99) -> 299 flights.
   WriteGates(directory + "/gates.json", R"([
       {"name": "crash rate 1%", "metric": "crash", "statistic": "rate", "comparison": "<=", "threshold": 0.01}])");
-  EXPECT_EQ(RunRidgeline("gate " + directory + " --gates " + directory + "/gates.json --junit " + directory + "/j.xml"), 2);
+  EXPECT_EQ(RunRidgeline("gate " + directory + " --gates " + directory + "/gates.json --junit " + directory + "/j.xml"),
+            2);
   const std::string junit = Read(directory + "/j.xml");
   EXPECT_NE(junit.find("skipped=\"1\""), std::string::npos) << junit;
   EXPECT_NE(junit.find("flights needed: 299"), std::string::npos) << junit;
@@ -81,14 +82,16 @@ TEST(GateCommandTest, GivenTooFewFlightsThenExitTwoAndSkippedWithFlightsNeeded) 
 
 TEST(GateCommandTest, GatesFromTheSpecAndInputErrors) {
   const std::string directory = FreshDirectory("gate_spec");
-  WriteCampaign(directory, {"v"}, 5, 3, [](const std::string&, int) { return Result(1.5, "completed", nlohmann::json::array()); },
-                {{"name", "synthetic"},
-                 {"gates", {{{"metric", "min_clearance_m"}, {"statistic", "p50"}, {"comparison", ">="}, {"threshold", 1.0}}}}});
+  WriteCampaign(
+      directory, {"v"}, 5, 3, [](const std::string&, int) { return Result(1.5, "completed", nlohmann::json::array()); },
+      {{"name", "synthetic"},
+       {"gates", {{{"metric", "min_clearance_m"}, {"statistic", "p50"}, {"comparison", ">="}, {"threshold", 1.0}}}}});
   EXPECT_EQ(RunRidgeline("gate " + directory), 0);
   EXPECT_EQ(RunRidgeline("gate"), 64);
   EXPECT_EQ(RunRidgeline("gate " + directory + " --gates /nonexistent.json"), 65);
   EXPECT_EQ(RunRidgeline("gate /nonexistent_campaign_dir"), 65);
-  WriteGates(directory + "/bad.json", R"([{"metric": "nope", "statistic": "mean", "comparison": "<=", "threshold": 1}])");
+  WriteGates(directory + "/bad.json",
+             R"([{"metric": "nope", "statistic": "mean", "comparison": "<=", "threshold": 1}])");
   EXPECT_EQ(RunRidgeline("gate " + directory + " --gates " + directory + "/bad.json"), 65);
 }
 
@@ -143,10 +146,12 @@ TEST(GateCommandTest, CompareRefusesCampaignsOfDifferentSeedsAndWritesBothFormat
   const std::string a = Campaign("compare_a", false);
   const std::string b = Campaign("compare_b", true);
   EXPECT_EQ(RunRidgeline("compare " + a + " " + b), 0);
-  EXPECT_NE(Read(b + "/comparison.md").find("| crash | 59 | 0 | 1 | 0 | 1 |"), std::string::npos) << Read(b + "/comparison.md");
+  EXPECT_NE(Read(b + "/comparison.md").find("| crash | 59 | 0 | 1 | 0 | 1 |"), std::string::npos)
+      << Read(b + "/comparison.md");
   EXPECT_TRUE(nlohmann::json::parse(Read(b + "/comparison.json")).is_array());
   const std::string c = FreshDirectory("compare_c");
-  WriteCampaign(c, {"v"}, 60, 4, [](const std::string&, int) { return Result(1.5, "completed", nlohmann::json::array()); });
+  WriteCampaign(c, {"v"}, 60, 4,
+                [](const std::string&, int) { return Result(1.5, "completed", nlohmann::json::array()); });
   EXPECT_EQ(RunRidgeline("compare " + a + " " + c), 65);
 }
 

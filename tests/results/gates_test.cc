@@ -26,9 +26,7 @@ FlightTable Table(long n, long crashes, double scale = 1.0) {
   return table;
 }
 
-std::vector<GateSpec> Gates(const std::string& text) {
-  return ParseGates(nlohmann::json::parse(text), "test.json");
-}
+std::vector<GateSpec> Gates(const std::string& text) { return ParseGates(nlohmann::json::parse(text), "test.json"); }
 
 TEST(GatesTest, GivenZeroCrashesIn59FlightsWhenGatingAt5PercentThenPass) {
   const auto results = EvaluateGates(Table(59, 0), Gates(R"([
@@ -157,10 +155,14 @@ TEST(GatesTest, BadGatesAreRefusedWithTheirJsonPath) {
     EXPECT_NE(message.find("/0/threshold"), std::string::npos) << message;
     EXPECT_NE(message.find("/0/colour: unknown field"), std::string::npos) << message;
   }
-  EXPECT_THROW(EvaluateGates(Table(5, 0), Gates(R"([{"metric": "nope", "statistic": "mean", "comparison": "<=", "threshold": 1}])")),
+  EXPECT_THROW(EvaluateGates(Table(5, 0),
+                             Gates(R"([{"metric": "nope", "statistic": "mean", "comparison": "<=", "threshold": 1}])")),
                InputError);
-  EXPECT_THROW(EvaluateGates(Table(5, 0), Gates(R"([{"variant": "w", "metric": "error_m", "statistic": "mean", "comparison": "<=", "threshold": 1}])")),
-               InputError);
+  EXPECT_THROW(
+      EvaluateGates(
+          Table(5, 0),
+          Gates(R"([{"variant": "w", "metric": "error_m", "statistic": "mean", "comparison": "<=", "threshold": 1}])")),
+      InputError);
 }
 
 /// `table` plus `count` flights of variant "v" that left their world.
@@ -239,8 +241,8 @@ TEST(GatesTest, GivenNoFlownFlightThenTheRateGateIsInconclusive) {
   errored.outcome = "infrastructure_error";
   errored.failures["crash"] = false;
   table.rows.push_back(errored);
-  const auto results =
-      EvaluateGates(table, Gates(R"([{"metric": "crash", "statistic": "rate", "comparison": "<=", "threshold": 0.5}])"));
+  const auto results = EvaluateGates(
+      table, Gates(R"([{"metric": "crash", "statistic": "rate", "comparison": "<=", "threshold": 0.5}])"));
   ASSERT_EQ(results.size(), 1u);
   EXPECT_EQ(results[0].verdict, Verdict::kInconclusive);
   EXPECT_EQ(results[0].flights, 0);

@@ -84,7 +84,7 @@ TEST(ReportHtmlTest, PageInlinesLibrariesAndKeepsDataInsideItsScript) {
   const std::string page = BuildReportHtml(data, {"var vega=1;", "var vegaLite=2;", "var vegaEmbed=3;"});
   EXPECT_NE(page.find("<script>var vega=1;</script>"), std::string::npos);
   EXPECT_NE(page.find("<script>var vegaEmbed=3;</script>"), std::string::npos);
-  EXPECT_EQ(page.find("</script><b>"), std::string::npos);   // escaped as <\/script>
+  EXPECT_EQ(page.find("</script><b>"), std::string::npos);  // escaped as <\/script>
   EXPECT_NE(page.find("<\\/script><b>"), std::string::npos);
   EXPECT_EQ(page.find("http"), page.find("https://vega.github.io/schema"));  // no URL but the schema id
   EXPECT_THROW(BuildReportHtml(data, {"x='</script>'", "", ""}), InputError);

@@ -171,8 +171,7 @@ TEST(StatisticsTest, BootstrapIsDeterministicForASeed) {
 }
 
 TEST(StatisticsTest, SummariesLeaveOutNaNAndBoundRates) {
-  const MetricSummary summary =
-      SummariseMetric("x", {3.0, 1.0, std::numeric_limits<double>::quiet_NaN(), 2.0}, 0.95);
+  const MetricSummary summary = SummariseMetric("x", {3.0, 1.0, std::numeric_limits<double>::quiet_NaN(), 2.0}, 0.95);
   EXPECT_EQ(summary.count, 3);
   EXPECT_DOUBLE_EQ(summary.mean, 2.0);
   EXPECT_DOUBLE_EQ(summary.min, 1.0);

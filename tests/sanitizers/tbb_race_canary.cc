@@ -115,8 +115,8 @@ int Clean() {
   const long expected = static_cast<long>(kRounds) * static_cast<long>(kJobs) *
                         (static_cast<long>(kRounds) * static_cast<long>(kJobs) - 1) / 2;
   if (threads_seen.size() != 2 || total != expected) {
-    std::fprintf(stderr, "tbb_race_canary: %zu threads, total %ld (expected 2 threads, %ld)\n",
-                 threads_seen.size(), total, expected);
+    std::fprintf(stderr, "tbb_race_canary: %zu threads, total %ld (expected 2 threads, %ld)\n", threads_seen.size(),
+                 total, expected);
     return 3;
   }
   std::printf("tbb_race_canary clean: 2 threads, total %ld\n", total);

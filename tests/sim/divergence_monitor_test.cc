@@ -11,13 +11,13 @@
 #include <fstream>
 #include <numbers>
 
-#include "test_support/campaign_test_support.h"
 #include "campaigns/campaign_runner.h"
 #include "campaigns/campaign_spec.h"
 #include "campaigns/record_store.h"
+#include "core/spec_limits.h"
 #include "results/campaign_statistics.h"
 #include "results/flight_table_loader.h"
-#include "core/spec_limits.h"
+#include "test_support/campaign_test_support.h"
 
 namespace ridgeline::campaigns {
 namespace {
@@ -154,7 +154,8 @@ std::string WriteMotorFailureSpec(const std::filesystem::path& directory) {
   return path;
 }
 
-TEST(DivergenceCampaignTest, GivenAVariantThatLosesAMotorWhenTheCampaignRunsThenItCompletesAndTheOtherStatisticsAreUnaffected) {
+TEST(DivergenceCampaignTest,
+     GivenAVariantThatLosesAMotorWhenTheCampaignRunsThenItCompletesAndTheOtherStatisticsAreUnaffected) {
   const TempPath specs("divergence_spec"), both("divergence_both"), alone("divergence_alone");
   const CampaignSpec spec = LoadCampaignSpec(WriteMotorFailureSpec(specs.path()));
   // Given a campaign of a healthy variant and one that loses motor 1 at t = 1 s,
@@ -180,7 +181,8 @@ TEST(DivergenceCampaignTest, GivenAVariantThatLosesAMotorWhenTheCampaignRunsThen
   EXPECT_EQ(classified, failing["diverged"].get<int>());
   EXPECT_GT(classified, 0) << failing.dump();
   for (int flight = 0; flight < 4; ++flight) {
-    const nlohmann::json record = nlohmann::json::parse(test::ReadFile(both.path() / RecordRelativePath("motor_out", flight)));
+    const nlohmann::json record =
+        nlohmann::json::parse(test::ReadFile(both.path() / RecordRelativePath("motor_out", flight)));
     if (record["result"]["outcome"] == "diverged") {
       // Caught soon after the failure, not at the end of the 4 s flight.
       EXPECT_LT(record["result"]["flown_s"].get<double>(), 3.0);
@@ -200,7 +202,8 @@ TEST(DivergenceCampaignTest, GivenAVariantThatLosesAMotorWhenTheCampaignRunsThen
   // The failing variant counts its diverged flights in the rate and keeps
   // their numbers out of the clearance distribution.
   const nlohmann::json failing_statistics = results::ToJson(statistics)["variants"]["motor_out"];
-  EXPECT_EQ(failing_statistics["failure_rates"]["diverged"]["failures"], failing["diverged"]) << failing_statistics.dump();
+  EXPECT_EQ(failing_statistics["failure_rates"]["diverged"]["failures"], failing["diverged"])
+      << failing_statistics.dump();
   EXPECT_EQ(failing_statistics["metrics"]["min_clearance_m"]["count"], failing["crashed"]) << failing_statistics.dump();
 }
 
@@ -215,11 +218,12 @@ TEST(DivergenceCampaignTest, GivenAStuckFlightThenTheWallTimeLimitStopsItAndTheC
   // (well under a second even under a sanitizer on a loaded machine). The
   // margins on both sides of the 2 s limit keep the test independent of load.
   document["variants"] = {{"pid", {{"gnc.height.controller", "pid"}}},
-                          {"stuck", {{"gnc.height.controller", "pid"},
-                                     {"mission.duration_s", limits::kMaxDurationS},
-                                     {"mission.speed_m_s", 0.0},
-                                     {"sensors.rangefinder.rate_hz", 1000.0},
-                                     {"sensors.rangefinder.beam_ring_rays", limits::kMaxRingRays}}}};
+                          {"stuck",
+                           {{"gnc.height.controller", "pid"},
+                            {"mission.duration_s", limits::kMaxDurationS},
+                            {"mission.speed_m_s", 0.0},
+                            {"sensors.rangefinder.rate_hz", 1000.0},
+                            {"sensors.rangefinder.beam_ring_rays", limits::kMaxRingRays}}}};
   document["dispersions"].erase("mission.speed_m_s");
   document["dispersions"].erase("sensors.rangefinder.rate_hz");
   const std::string path = (specs.path() / "spec.json").string();

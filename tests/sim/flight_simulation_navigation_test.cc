@@ -22,8 +22,8 @@ const CampaignSpec& CartonBox() {
 }
 
 struct EdgeFigures {
-  double worst_velocity_error_m_s = 0.0;   ///< max |w_est - w_true| within [edge - 0.05, edge + 0.5] s.
-  double worst_height_error_after_m = 0.0; ///< max |h_est - clearance| within [edge + 0.2, edge + 0.5] s.
+  double worst_velocity_error_m_s = 0.0;    ///< max |w_est - w_true| within [edge - 0.05, edge + 0.5] s.
+  double worst_height_error_after_m = 0.0;  ///< max |h_est - clearance| within [edge + 0.2, edge + 0.5] s.
   int events = 0;
   long terrain_resets = 0;
   int crashes = 0;
@@ -33,8 +33,9 @@ EdgeFigures FlyEdges(const std::string& variant) {
   EdgeFigures figures;
   for (int flight = 0; flight < kFlights; ++flight) {
     results::FlightTrace trace;
-    const sim::FlightSummary summary = sim::FlyFlight(CartonBox().FindVariant(variant)->scenario,
-                                            sim::FlightSeed{CartonBox().seed, static_cast<std::uint64_t>(flight)}, &trace);
+    const sim::FlightSummary summary =
+        sim::FlyFlight(CartonBox().FindVariant(variant)->scenario,
+                       sim::FlightSeed{CartonBox().seed, static_cast<std::uint64_t>(flight)}, &trace);
     figures.crashes += summary.outcome == results::FlightOutcome::kCrashed ? 1 : 0;
     figures.terrain_resets += summary.terrain_resets;
     for (const results::TerrainStepEvent& event : summary.metrics.events) {
@@ -60,9 +61,10 @@ TEST(FlightSimulationNavigationTest, GivenCartonBoxUnderNavEkfThenTerrainEstimat
   // Given the shipped carton-box flights with nav_ekf flying attitude, track and height.
   const EdgeFigures nav = FlyEdges("cascade_nav_ekf");
   const EdgeFigures raw = FlyEdges("cascade_raw_range");
-  std::cout << "edges: nav_ekf worst |w_est - w| " << nav.worst_velocity_error_m_s << " m/s, worst |h_est - h| 0.2-0.5 s after "
-            << nav.worst_height_error_after_m << " m, terrain resets " << nav.terrain_resets << " over " << nav.events
-            << " edges; raw_range worst |w_est - w| " << raw.worst_velocity_error_m_s << " m/s\n";
+  std::cout << "edges: nav_ekf worst |w_est - w| " << nav.worst_velocity_error_m_s
+            << " m/s, worst |h_est - h| 0.2-0.5 s after " << nav.worst_height_error_after_m << " m, terrain resets "
+            << nav.terrain_resets << " over " << nav.events << " edges; raw_range worst |w_est - w| "
+            << raw.worst_velocity_error_m_s << " m/s\n";
   // Then every box edge is crossed (two per flight), nothing touches,
   ASSERT_EQ(nav.events, 2 * kFlights);
   EXPECT_EQ(nav.crashes, 0);
@@ -80,10 +82,10 @@ TEST(FlightSimulationNavigationTest, GivenCartonBoxUnderNavEkfThenTerrainEstimat
 /// The carton box with the rangefinder faults of the vehicle model switched on.
 sim::ScenarioSpec WithRangefinderFaults(sim::ScenarioSpec scenario) {
   vehicle::RangefinderConfig& rangefinder = scenario.sensors.rangefinder;
-  rangefinder.spurious.rate_per_s = 4.0;    // single wild returns, uniform in [0.05, 40] m
-  rangefinder.dropout.rate_per_s = 1.0;     // missing returns for 0.3 s
+  rangefinder.spurious.rate_per_s = 4.0;  // single wild returns, uniform in [0.05, 40] m
+  rangefinder.dropout.rate_per_s = 1.0;   // missing returns for 0.3 s
   rangefinder.dropout.duration_s = 0.3;
-  rangefinder.stuck.rate_per_s = 0.3;       // output frozen for 0.2 s
+  rangefinder.stuck.rate_per_s = 0.3;  // output frozen for 0.2 s
   rangefinder.stuck.duration_s = 0.2;
   return scenario;
 }
@@ -112,7 +114,8 @@ FaultFigures FlyWithFaults(const std::string& variant, bool faults) {
   return figures;
 }
 
-TEST(FlightSimulationNavigationTest, GivenRangefinderGlitchesDropoutsAndStuckOutputThenNavEkfHoldsClearanceAndRawRangeDoesNot) {
+TEST(FlightSimulationNavigationTest,
+     GivenRangefinderGlitchesDropoutsAndStuckOutputThenNavEkfHoldsClearanceAndRawRangeDoesNot) {
   // Given the carton-box flights with spurious returns (4/s), dropouts
   // (1/s x 0.3 s) and a frozen output (0.3/s x 0.2 s) from the rangefinder model.
   ASSERT_TRUE(WithRangefinderFaults(CartonBox().FindVariant("cascade_nav_ekf")->scenario).Validate().empty());
@@ -120,8 +123,8 @@ TEST(FlightSimulationNavigationTest, GivenRangefinderGlitchesDropoutsAndStuckOut
   const FaultFigures nav = FlyWithFaults("cascade_nav_ekf", true);
   const FaultFigures raw = FlyWithFaults("cascade_raw_range", true);
   std::cout << "faults: nav_ekf min clearance " << nav.min_clearance_m << " m, max tracking error "
-            << nav.max_tracking_error_m << " m, worst rms " << nav.max_rms_tracking_error_m << " m (no faults: "
-            << nav_clean.min_clearance_m << ", " << nav_clean.max_tracking_error_m << ", "
+            << nav.max_tracking_error_m << " m, worst rms " << nav.max_rms_tracking_error_m
+            << " m (no faults: " << nav_clean.min_clearance_m << ", " << nav_clean.max_tracking_error_m << ", "
             << nav_clean.max_rms_tracking_error_m << "); raw_range min clearance " << raw.min_clearance_m
             << " m, max tracking error " << raw.max_tracking_error_m << " m, worst rms " << raw.max_rms_tracking_error_m
             << " m, crashes " << raw.crashes << "\n";

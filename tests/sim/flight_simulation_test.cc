@@ -65,8 +65,8 @@ struct CartonResults {
 CartonResults FlyCarton(const CampaignSpec& spec, const std::string& variant) {
   CartonResults results;
   for (int flight = 0; flight < spec.flights; ++flight) {
-    const sim::FlightSummary summary =
-        sim::FlyFlight(spec.FindVariant(variant)->scenario, sim::FlightSeed{spec.seed, static_cast<std::uint64_t>(flight)});
+    const sim::FlightSummary summary = sim::FlyFlight(spec.FindVariant(variant)->scenario,
+                                                      sim::FlightSeed{spec.seed, static_cast<std::uint64_t>(flight)});
     results.crashes += summary.outcome == results::FlightOutcome::kCrashed;
     results.min_clearance = std::min(results.min_clearance, summary.metrics.min_clearance_m);
     for (const auto& event : summary.metrics.events) {
@@ -81,7 +81,8 @@ CartonResults FlyCarton(const CampaignSpec& spec, const std::string& variant) {
   return results;
 }
 
-TEST(FlightSimulationTest, GivenCartonBoxWithNoiseWhenBothControllersFlyTenPassesThenNoneTouchesAndCascadeAdjustsFaster) {
+TEST(FlightSimulationTest,
+     GivenCartonBoxWithNoiseWhenBothControllersFlyTenPassesThenNoneTouchesAndCascadeAdjustsFaster) {
   const CampaignSpec spec = LoadCampaignSpec(test::SourcePath("campaigns/specs/carton_box.json"));
   const CartonResults pid = FlyCarton(spec, "pid");
   const CartonResults cascade = FlyCarton(spec, "cascade");

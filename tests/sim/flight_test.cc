@@ -74,9 +74,9 @@ TEST(FlightTest, GivenAFlightSteppedToFiveSecondsAndInspectedWhenFlownOnThenItsR
 
 TEST(FlightTest, GivenTheEstimatorWhenBuiltThenTheLoopsFlyOnItsNavigationEstimateOnlyWhenItHasOne) {
   const FlightSeed seed{CartonBox().seed, 0};
-  for (const auto& [variant, feedback] : {std::pair{"cascade", LoopFeedback::kTruth},
-                                          std::pair{"cascade_raw_range", LoopFeedback::kTruth},
-                                          std::pair{"cascade_nav_ekf", LoopFeedback::kEstimate}}) {
+  for (const auto& [variant, feedback] :
+       {std::pair{"cascade", LoopFeedback::kTruth}, std::pair{"cascade_raw_range", LoopFeedback::kTruth},
+        std::pair{"cascade_nav_ekf", LoopFeedback::kEstimate}}) {
     const ScenarioSpec& scenario = CartonBox().FindVariant(variant)->scenario;
     const FlightWorld world(scenario, seed);
     const Flight flight(scenario, seed, world);

@@ -9,9 +9,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/random_stream.h"
 #include "sim/flight_truth.h"
 #include "test_support/rotor_terrain.h"
-#include "core/random_stream.h"
 #include "world/world_geometry.h"
 
 namespace ridgeline::campaigns {
@@ -206,7 +206,8 @@ TEST(FlightTruthTest, GivenRandomPosesWhenRotorHeightsAreAskedThenTheyAreRotorHe
     } else {
       state.position_m += Eigen::Vector3d(random.Uniform(-0.01, 0.03), random.Uniform(-0.02, 0.02), 0.0);
     }
-    state.position_m.z() = geometry->SurfaceHeightAt(state.position_m.x(), state.position_m.y()) + random.Uniform(0.0, 2.0);
+    state.position_m.z() =
+        geometry->SurfaceHeightAt(state.position_m.x(), state.position_m.y()) + random.Uniform(0.0, 2.0);
     state.attitude = Eigen::Quaterniond(RandomAttitude(&random, 0.5));
     const std::array<double, 4> expected = vehicle::RotorHeightsAboveSurface(model, state, collision);
     const std::array<double, 4> actual = truth.RotorHeights(model, state);

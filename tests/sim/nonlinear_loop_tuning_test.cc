@@ -83,7 +83,8 @@ TEST(NonlinearLoopTuningTest, InnerLoopAttenuationGainDecaysFourToOneWhenReflown
   ASSERT_TRUE(result.tuning.found) << result.tuning.reason;
   ASSERT_TRUE(result.linear.found) << result.linear.reason;
   // when the found K_s is flown again (a fresh experiment),
-  const sim::ProportionalExperiment again = sim::RunProportionalExperiment(plant, config, result.tuning.proportional_gain);
+  const sim::ProportionalExperiment again =
+      sim::RunProportionalExperiment(plant, config, result.tuning.proportional_gain);
   // then successive peaks decay 4:1 within 5%,
   EXPECT_NEAR(again.metrics.decay_ratio, 0.25, 0.05 * 0.25);
   // and K_s and T_s agree with the linear model of the same vehicle: within

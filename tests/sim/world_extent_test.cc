@@ -38,7 +38,8 @@ TEST(WorldExtentTest, TheRegionIsTheExtentLessTheBoxReachAndTheBeamFootprint) {
   scenario.sensors.rangefinder.mount_pitch_deg = -10.0;
   scenario.vehicle.collision_half_extents_m = {0.5, 0.1, 0.05};
   region = sim::MakeFlyableRegion(scenario);
-  EXPECT_NEAR(region.margin_m, std::hypot(0.5, 0.1) + 0.3 + 1.9 * std::tan(10.0 * std::numbers::pi / 180.0 + 0.004), 1e-12);
+  EXPECT_NEAR(region.margin_m, std::hypot(0.5, 0.1) + 0.3 + 1.9 * std::tan(10.0 * std::numbers::pi / 180.0 + 0.004),
+              1e-12);
 }
 
 TEST(WorldExtentTest, APlannedTrackLeavesWhereItCrossesTheRegionsEdge) {

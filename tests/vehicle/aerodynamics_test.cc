@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "vehicle/quadrotor_dynamics.h"
 #include "test_support/rotor_terrain.h"
+#include "vehicle/quadrotor_dynamics.h"
 
 namespace ridgeline::vehicle {
 namespace {

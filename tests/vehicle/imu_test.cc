@@ -139,9 +139,7 @@ TEST(ImuTest, GivenStationaryImuWhenComputingAllanDeviationThenNoiseDensityAndBi
   ExpectAllanRecovers(config, 600.0, 11);
 }
 
-TEST(ImuTest, GivenLongRecordThenPx4GyroBiasWalkIsRecovered) {
-  ExpectAllanRecovers(AllanConfig(), 7200.0, 11);
-}
+TEST(ImuTest, GivenLongRecordThenPx4GyroBiasWalkIsRecovered) { ExpectAllanRecovers(AllanConfig(), 7200.0, 11); }
 
 TEST(ImuTest, GivenScaleFactorSaturationAndQuantisationThenOutputFollowsTheMeasurementModel) {
   ImuConfig config;
@@ -155,13 +153,12 @@ TEST(ImuTest, GivenScaleFactorSaturationAndQuantisationThenOutputFollowsTheMeasu
   config.gyro_resolution_rad_s = 0.001;
   config.accel_resolution_m_s2 = 0.01;
   Imu imu(config, RandomStream(1));
-  const ImuSample sample = imu.Measure(0.0, Eigen::Vector3d(1.0, -9.0, 0.00049),
-                                       Eigen::Vector3d(0.0, 2.0, 9.81));
-  EXPECT_NEAR(sample.angular_velocity_rad_s.x(), 1.02, 1e-12);   // (1 + 0.02) x 1
-  EXPECT_NEAR(sample.angular_velocity_rad_s.y(), -5.0, 1e-12);   // saturated
-  EXPECT_NEAR(sample.angular_velocity_rad_s.z(), 0.0, 1e-12);    // 0.0005 rounds to one LSB below half
-  EXPECT_NEAR(sample.specific_force_m_s2.y(), 1.98, 1e-12);      // 0.99 x 2
-  EXPECT_NEAR(sample.specific_force_m_s2.z(), 9.71, 1e-12);      // 0.99 x 9.81 = 9.7119 -> 9.71
+  const ImuSample sample = imu.Measure(0.0, Eigen::Vector3d(1.0, -9.0, 0.00049), Eigen::Vector3d(0.0, 2.0, 9.81));
+  EXPECT_NEAR(sample.angular_velocity_rad_s.x(), 1.02, 1e-12);  // (1 + 0.02) x 1
+  EXPECT_NEAR(sample.angular_velocity_rad_s.y(), -5.0, 1e-12);  // saturated
+  EXPECT_NEAR(sample.angular_velocity_rad_s.z(), 0.0, 1e-12);   // 0.0005 rounds to one LSB below half
+  EXPECT_NEAR(sample.specific_force_m_s2.y(), 1.98, 1e-12);     // 0.99 x 2
+  EXPECT_NEAR(sample.specific_force_m_s2.z(), 9.71, 1e-12);     // 0.99 x 9.81 = 9.7119 -> 9.71
 }
 
 TEST(ImuTest, GivenTurnOnBiasSigmaThenBiasesAcrossFlightsHaveThatSpread) {

@@ -62,7 +62,7 @@ TEST(QuadrotorDynamicsTest, GivenMotorStepWhenLaggingThenSpeedFollowsFirstOrderR
 /// Paper-form 12-state derivative [phi theta psi p q r u v w x y z] under the
 /// rotor wrench [f_t, tau_x, tau_y, tau_z], evaluated through the nonlinear model.
 Eigen::Matrix<double, 12, 1> PaperFormDerivative(const VehicleModel& model, const Eigen::Matrix<double, 12, 1>& x,
-                                                  const Eigen::Vector4d& wrench) {
+                                                 const Eigen::Vector4d& wrench) {
   VehicleState state;
   state.attitude = FromEulerAngles(x.segment<3>(0));
   state.angular_velocity_rad_s = x.segment<3>(3);
@@ -82,7 +82,8 @@ Eigen::Matrix<double, 12, 1> PaperFormDerivative(const VehicleModel& model, cons
   const Eigen::Vector4d q(state.attitude.w(), state.attitude.x(), state.attitude.y(), state.attitude.z());
   const Eigen::Vector4d plus = q + h * d.attitude_rate, minus = q - h * d.attitude_rate;
   dx.segment<3>(0) = (EulerAngles(Eigen::Quaterniond(plus[0], plus[1], plus[2], plus[3])) -
-                      EulerAngles(Eigen::Quaterniond(minus[0], minus[1], minus[2], minus[3]))) / (2 * h);
+                      EulerAngles(Eigen::Quaterniond(minus[0], minus[1], minus[2], minus[3]))) /
+                     (2 * h);
   dx.segment<3>(3) = d.angular_acceleration_rad_s2;
   dx.segment<3>(6) = rotation.transpose() * d.acceleration_m_s2 - state.angular_velocity_rad_s.cross(body_velocity);
   dx.segment<3>(9) = d.velocity_m_s;
@@ -178,7 +179,8 @@ TEST(QuadrotorDynamicsTest, GivenTorqueFreeTumbleWhenHalvingTheStepThenErrorShri
   EXPECT_LT((momentum(end) - momentum(start)).norm() / momentum(start).norm(), 1e-7);
 }
 
-TEST(QuadrotorDynamicsTest, GivenTiltedDraggedStateInGroundEffectWhenComputingAccelerationThenItEqualsTheDerivativesBitForBit) {
+TEST(QuadrotorDynamicsTest,
+     GivenTiltedDraggedStateInGroundEffectWhenComputingAccelerationThenItEqualsTheDerivativesBitForBit) {
   // Given: every term of the translational equation switched on (drag, rotor
   // drag, wind, an external force, ground effect per rotor, a failed motor),
   // a tilted, unnormalised attitude and unequal rotor speeds.

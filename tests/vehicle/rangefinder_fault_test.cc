@@ -73,8 +73,8 @@ TEST(RangefinderConeTest, GivenNoiseGrowingWithRangeThenSigmaIsConstantPlusSlope
 
 TEST(RangefinderReportTest, GivenNoReturnThenReportFollowsTheConfiguredConvention) {
   const world::OccupancyMap map(FlatWorld());
-  for (const auto& [mode, valid, range] : {std::tuple{"invalid", false, 0.0}, std::tuple{"zero", true, 0.0},
-                                           std::tuple{"max", true, 40.0}}) {
+  for (const auto& [mode, valid, range] :
+       {std::tuple{"invalid", false, 0.0}, std::tuple{"zero", true, 0.0}, std::tuple{"max", true, 40.0}}) {
     RangefinderConfig config = Noiseless();
     config.out_of_range_report = mode;
     Rangefinder rangefinder(config, RandomStream(1));
@@ -88,7 +88,7 @@ TEST(RangefinderReportTest, GivenNoReturnThenReportFollowsTheConfiguredConventio
 struct FaultRun {
   double seconds = 0.0;
   long invalid = 0;
-  long far_off = 0;     ///< Readings more than 1 m from the truth.
+  long far_off = 0;  ///< Readings more than 1 m from the truth.
   Rangefinder::FaultCounts counts;
 };
 
@@ -163,7 +163,7 @@ TEST(RangefinderFaultTest, GivenStuckScheduleThenTheLastValueIsHeldInsideTheWind
     VehicleState state = At(2.0 + 0.001 * k);  // climbing 0.4 m/s at 400 Hz
     state.time_s = k / 400.0;
     const RangeSample sample = rangefinder.Sample(state, map);
-    const double held = 2.0 + 0.001 * 399;   // last reading before t = 1 s
+    const double held = 2.0 + 0.001 * 399;  // last reading before t = 1 s
     if (state.time_s >= 1.0 && state.time_s <= 2.0) {
       EXPECT_NEAR(sample.range_m, held, 1e-5) << state.time_s;
     } else {

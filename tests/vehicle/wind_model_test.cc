@@ -81,7 +81,8 @@ double MilF8785cSpectrum(int channel, double w20_m_s, double height_m, double ai
   const double sigma = channel == 1 ? sigma_uv : sigma_w;
   const double length = channel == 1 ? length_uv : length_w;
   const double x = length * omega_rad_s / airspeed_m_s;
-  return sigma * sigma * length / (std::numbers::pi * airspeed_m_s) * (1.0 + 3.0 * x * x) / ((1.0 + x * x) * (1.0 + x * x));
+  return sigma * sigma * length / (std::numbers::pi * airspeed_m_s) * (1.0 + 3.0 * x * x) /
+         ((1.0 + x * x) * (1.0 + x * x));
 }
 
 TEST(DrydenTest, GivenLowAltitudeFormThenIntensitiesAndScalesMatchHandValuesAt50Feet) {
@@ -91,7 +92,7 @@ TEST(DrydenTest, GivenLowAltitudeFormThenIntensitiesAndScalesMatchHandValuesAt50
   EXPECT_NEAR(p.sigma_w_m_s, 1.0, 1e-12);
   EXPECT_NEAR(p.sigma_u_m_s, 1.8386451185, 1e-9);  // 1 / (0.177 + 0.000823 x 50)^0.4
   EXPECT_NEAR(p.length_w_m, 15.24, 1e-9);
-  EXPECT_NEAR(p.length_u_m, 94.728073748, 1e-6);    // 50 ft / (0.21815)^1.2
+  EXPECT_NEAR(p.length_u_m, 94.728073748, 1e-6);  // 50 ft / (0.21815)^1.2
   // Below 10 ft the form is held at 10 ft.
   const DrydenParameters low = LowAltitudeDryden(config, 0.5);
   EXPECT_NEAR(low.length_w_m, 3.048, 1e-9);
@@ -154,8 +155,8 @@ TEST(GustTest, GivenScheduledGustThenWindFollowsOneMinusCosineShape) {
     const double shape = (t >= 2.0 && t <= 3.0) ? 0.5 * (1.0 - std::cos(2.0 * std::numbers::pi * (t - 2.0))) : 0.0;
     EXPECT_NEAR((value - shape * Eigen::Vector3d(3.0, -1.0, 0.5)).norm(), 0.0, 1e-12) << t;
   }
-  EXPECT_NEAR(wind.ScheduledGust(2.5).x(), 3.0, 1e-12);  // peak mid-gust
-  EXPECT_NEAR(wind.ScheduledGust(2.25).x(), 1.5, 1e-12); // half amplitude a quarter in
+  EXPECT_NEAR(wind.ScheduledGust(2.5).x(), 3.0, 1e-12);   // peak mid-gust
+  EXPECT_NEAR(wind.ScheduledGust(2.25).x(), 1.5, 1e-12);  // half amplitude a quarter in
 }
 
 TEST(GustTest, GivenMeanWindThenItBlowsTowardTheConfiguredDirection) {

@@ -57,10 +57,10 @@ TEST(CollisionWorldTest, TouchesDetectsContactWithBoxAndGroundOnly) {
   const Eigen::Vector3d half(0.35, 0.35, 0.06);
   const Eigen::Matrix3d level = Eigen::Matrix3d::Identity();
   EXPECT_FALSE(world.Touches(Eigen::Vector3d(0.0, 0.0, 1.0), level, half));
-  EXPECT_TRUE(world.Touches(Eigen::Vector3d(0.0, 0.0, 0.05), level, half));        // in the ground
-  EXPECT_TRUE(world.Touches(Eigen::Vector3d(4.6, 0.0, 0.5), level, half));         // on the box top
-  EXPECT_FALSE(world.Touches(Eigen::Vector3d(4.6, 0.0, 0.6), level, half));        // 6 cm above it
-  EXPECT_TRUE(world.Touches(Eigen::Vector3d(3.7, 0.0, 0.3), level, half));         // arm into the side
+  EXPECT_TRUE(world.Touches(Eigen::Vector3d(0.0, 0.0, 0.05), level, half));  // in the ground
+  EXPECT_TRUE(world.Touches(Eigen::Vector3d(4.6, 0.0, 0.5), level, half));   // on the box top
+  EXPECT_FALSE(world.Touches(Eigen::Vector3d(4.6, 0.0, 0.6), level, half));  // 6 cm above it
+  EXPECT_TRUE(world.Touches(Eigen::Vector3d(3.7, 0.0, 0.3), level, half));   // arm into the side
 }
 
 }  // namespace

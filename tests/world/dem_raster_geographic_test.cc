@@ -23,7 +23,8 @@ namespace ridgeline::world {
 namespace {
 
 std::filesystem::path TempDir(const std::string& name) {
-  auto path = std::filesystem::temp_directory_path() / ("ridgeline_dem_geo_test_" + name + "_" + std::to_string(::getpid()));
+  auto path =
+      std::filesystem::temp_directory_path() / ("ridgeline_dem_geo_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(path);
   std::filesystem::create_directories(path);
   return path;
@@ -49,19 +50,23 @@ struct GeoRaster {
     const int r0 = static_cast<int>(std::floor(pr));
     const double fc = pc - c0;
     const double fr = pr - r0;
-    auto v = [&](int c, int r) { return values[static_cast<std::size_t>(r) * static_cast<std::size_t>(columns) + static_cast<std::size_t>(c)]; };
+    auto v = [&](int c, int r) {
+      return values[static_cast<std::size_t>(r) * static_cast<std::size_t>(columns) + static_cast<std::size_t>(c)];
+    };
     const double top = v(c0, r0) + fc * (v(c0 + 1, r0) - v(c0, r0));
     const double bottom = v(c0, r0 + 1) + fc * (v(c0 + 1, r0 + 1) - v(c0, r0 + 1));
     return top + fr * (bottom - top);
   }
 };
 
-GeoRaster WriteGeoTiff(const std::filesystem::path& path, double west, double north, double dlon, double dlat, int columns,
-                       int rows, const std::function<double(double, double)>& height, bool with_crs = true) {
+GeoRaster WriteGeoTiff(const std::filesystem::path& path, double west, double north, double dlon, double dlat,
+                       int columns, int rows, const std::function<double(double, double)>& height,
+                       bool with_crs = true) {
   GDALAllRegister();
   GeoRaster raster{west, north, dlon, dlat, columns, rows, {}};
   for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < columns; ++c) raster.values.push_back(height(west + (c + 0.5) * dlon, north - (r + 0.5) * dlat));
+    for (int c = 0; c < columns; ++c)
+      raster.values.push_back(height(west + (c + 0.5) * dlon, north - (r + 0.5) * dlat));
   }
   GDALDatasetH dataset = GDALCreate(GDALGetDriverByName("GTiff"), path.c_str(), columns, rows, 1, GDT_Float64, nullptr);
   double transform[6] = {west, dlon, 0.0, north, 0.0, -dlat};
@@ -75,8 +80,8 @@ GeoRaster WriteGeoTiff(const std::filesystem::path& path, double west, double no
     CPLFree(wkt);
     OSRDestroySpatialReference(srs);
   }
-  EXPECT_EQ(GDALRasterIO(GDALGetRasterBand(dataset, 1), GF_Write, 0, 0, columns, rows, raster.values.data(), columns, rows,
-                         GDT_Float64, 0, 0),
+  EXPECT_EQ(GDALRasterIO(GDALGetRasterBand(dataset, 1), GF_Write, 0, 0, columns, rows, raster.values.data(), columns,
+                         rows, GDT_Float64, 0, 0),
             CE_None);
   GDALClose(dataset);
   return raster;
@@ -136,7 +141,8 @@ TEST(DemRasterGeographicTest, GivenRoughTerrainThenEveryNodeIsTheSourceSampledAt
   // corridor origin) gives for the node.
   const auto dir = TempDir("rough");
   const auto height = [](double lon, double lat) {
-    return 400.0 + 30.0 * std::sin(lon * 4000.0) * std::cos(lat * 3000.0) + 5.0 * std::sin(lon * 21000.0 + lat * 17000.0);
+    return 400.0 + 30.0 * std::sin(lon * 4000.0) * std::cos(lat * 3000.0) +
+           5.0 * std::sin(lon * 21000.0 + lat * 17000.0);
   };
   const double lat0 = 46.5201;
   const double lon0 = 6.6302;
@@ -191,17 +197,20 @@ TEST(DemRasterGeographicTest, GivenAGeographicRasterThatMissesTheCorridorOrHasNo
   terrain.dem_origin_lat_lon_deg = {45.0, 7.0};
   const HeightGrid grid(Eigen::Vector2d(-10.0, -10.0), 5.0, 5, 5, 0.0);
   // (7, 45) is the raster's south-east corner: the corridor leaves it.
-  EXPECT_NE(RefusalOf(terrain, grid).find(terrain.dem_file + ": does not cover the corridor: world point ("), std::string::npos)
+  EXPECT_NE(RefusalOf(terrain, grid).find(terrain.dem_file + ": does not cover the corridor: world point ("),
+            std::string::npos)
       << RefusalOf(terrain, grid);
   // The default origin dem_origin_xy = (0, 0) is longitude 0, latitude 0.
   terrain.dem_origin_lat_lon_deg.clear();
-  EXPECT_NE(RefusalOf(terrain, grid).find("does not cover the corridor"), std::string::npos) << RefusalOf(terrain, grid);
+  EXPECT_NE(RefusalOf(terrain, grid).find("does not cover the corridor"), std::string::npos)
+      << RefusalOf(terrain, grid);
   // Latitude and longitude cannot be placed on a raster without a CRS.
   WriteGeoTiff(dir / "no_crs.tif", 6.99, 45.01, 1e-4, 1e-4, 20, 20, flat, false);
   terrain.dem_file = (dir / "no_crs.tif").string();
   terrain.dem_origin_lat_lon_deg = {45.005, 6.995};
-  EXPECT_NE(RefusalOf(terrain, grid).find("has no CRS, so terrain.dem_origin_lat_lon_deg cannot be placed on it; give "
-                                          "terrain.dem_origin_xy"),
+  EXPECT_NE(RefusalOf(terrain, grid)
+                .find("has no CRS, so terrain.dem_origin_lat_lon_deg cannot be placed on it; give "
+                      "terrain.dem_origin_xy"),
             std::string::npos)
       << RefusalOf(terrain, grid);
   std::filesystem::remove_all(dir);
@@ -209,8 +218,9 @@ TEST(DemRasterGeographicTest, GivenAGeographicRasterThatMissesTheCorridorOrHasNo
 
 TEST(DemRasterGeographicTest, GivenNoDataUnderTheCorridorThenRefusedNamingTheCell) {
   const auto dir = TempDir("nodata");
-  WriteGeoTiff(dir / "holes.tif", 6.99, 45.01, 1e-4, 1e-4, 200, 200,
-               [](double lon, double lat) { return std::abs(lon - 7.00005) < 4e-5 && std::abs(lat - 45.00005) < 4e-5 ? -9999.0 : 5.0; });
+  WriteGeoTiff(dir / "holes.tif", 6.99, 45.01, 1e-4, 1e-4, 200, 200, [](double lon, double lat) {
+    return std::abs(lon - 7.00005) < 4e-5 && std::abs(lat - 45.00005) < 4e-5 ? -9999.0 : 5.0;
+  });
   GDALDatasetH dataset = GDALOpen((dir / "holes.tif").c_str(), GA_Update);
   GDALSetRasterNoDataValue(GDALGetRasterBand(dataset, 1), -9999.0);
   GDALClose(dataset);
@@ -219,7 +229,8 @@ TEST(DemRasterGeographicTest, GivenNoDataUnderTheCorridorThenRefusedNamingTheCel
   terrain.dem_origin_lat_lon_deg = {45.0, 7.0};
   const HeightGrid grid(Eigen::Vector2d(-20.0, -20.0), 5.0, 9, 9, 0.0);
   // Cell (100, 99): longitude 7.00005, latitude 45.00005 at its centre.
-  EXPECT_NE(RefusalOf(terrain, grid).find("has a no-data cell at column 100, row 99 inside the corridor"), std::string::npos)
+  EXPECT_NE(RefusalOf(terrain, grid).find("has a no-data cell at column 100, row 99 inside the corridor"),
+            std::string::npos)
       << RefusalOf(terrain, grid);
   std::filesystem::remove_all(dir);
 }

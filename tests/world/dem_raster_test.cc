@@ -18,7 +18,8 @@ namespace ridgeline::world {
 namespace {
 
 std::filesystem::path TempDir(const std::string& name) {
-  auto path = std::filesystem::temp_directory_path() / ("ridgeline_dem_test_" + name + "_" + std::to_string(::getpid()));
+  auto path =
+      std::filesystem::temp_directory_path() / ("ridgeline_dem_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(path);
   std::filesystem::create_directories(path);
   return path;
@@ -61,7 +62,7 @@ WorldSpec DemWorld(const std::string& file) {
   spec.terrain.dem_file = file;
   spec.terrain.dem_origin_xy = Eigen::Vector2d(1000.5, 5000.5);  // world (0, 0) on the centre of cell (0, 0)
   spec.terrain.dem_subtract_minimum = false;
-  spec.terrain.dem_vertical_offset_m = -100.0;                   // datum shift to world z
+  spec.terrain.dem_vertical_offset_m = -100.0;  // datum shift to world z
   return spec;
 }
 
@@ -182,7 +183,8 @@ TEST(DemRasterTest, GivenAnAsciiGridHeaderDeclaringMoreCellsThanTheFileHoldsThen
   const auto path = dir / "short.asc";
   std::ofstream(path, std::ios::binary) << "ncols 2\nnrows 444\nxllcorner -1\nyllcorner -1\ncellsize 2\n1 2\n3 4\n";
   const std::string refusal = RefusalOf(path);
-  EXPECT_NE(refusal.find(path.string() + ": ESRI ASCII grid header declares 2 x 444 cells"), std::string::npos) << refusal;
+  EXPECT_NE(refusal.find(path.string() + ": ESRI ASCII grid header declares 2 x 444 cells"), std::string::npos)
+      << refusal;
   std::filesystem::remove_all(dir);
 }
 
@@ -192,9 +194,11 @@ TEST(DemRasterTest, GivenAnAsciiGridHeaderDeclaringNrowsTwiceThenRefusedBeforeGd
   const auto dir = TempDir("twice_grid");
   const auto path = dir / "twice.asc";
   std::ofstream(path, std::ios::binary) << "ncols 8\nnrows 88\nnrows 8\nxllcorner -1\nyllcorner -1\ncellsize 0.5\n"
-                                           "NODATA_value -9999\n" << std::string(8 * 8 * 2, '1');
+                                           "NODATA_value -9999\n"
+                                        << std::string(8 * 8 * 2, '1');
   const std::string refusal = RefusalOf(path);
-  EXPECT_NE(refusal.find(path.string() + ": ESRI ASCII grid header declares nrows twice"), std::string::npos) << refusal;
+  EXPECT_NE(refusal.find(path.string() + ": ESRI ASCII grid header declares nrows twice"), std::string::npos)
+      << refusal;
   std::filesystem::remove_all(dir);
 }
 
@@ -205,9 +209,12 @@ TEST(DemRasterTest, GivenAGridWhoseFirstTokenIsMangledThenItsHeaderIsStillReadAs
   // grid without a well-formed ncols line.
   const auto dir = TempDir("mangled_grid");
   const auto path = dir / "mangled.asc";
-  std::ofstream(path, std::ios::binary) << "ncols\x8f" "8\nNROWS 88\nncols 8\nxllcorner -1\nyllcorner -1\ncellsize 0.5\n1 2 3 4\n";
+  std::ofstream(path, std::ios::binary) << "ncols\x8f"
+                                           "8\nNROWS 88\nncols 8\nxllcorner -1\nyllcorner -1\ncellsize 0.5\n1 2 3 4\n";
   const std::string refusal = RefusalOf(path);
-  EXPECT_NE(refusal.find(path.string() + ": ESRI ASCII grid header: ncols must be a positive integer and is missing"), std::string::npos) << refusal;
+  EXPECT_NE(refusal.find(path.string() + ": ESRI ASCII grid header: ncols must be a positive integer and is missing"),
+            std::string::npos)
+      << refusal;
   std::filesystem::remove_all(dir);
 }
 
@@ -241,7 +248,8 @@ TEST(DemRasterTest, GivenAScaleThatOverflowsThenRefusedNamingThePoint) {
     AddDemLayer(terrain, &grid);
     ADD_FAILURE() << "an infinite height was accepted";
   } catch (const std::runtime_error& error) {
-    EXPECT_NE(std::string(error.what()).find("height at world point (0, 0) is not finite after scaling"), std::string::npos)
+    EXPECT_NE(std::string(error.what()).find("height at world point (0, 0) is not finite after scaling"),
+              std::string::npos)
         << error.what();
   }
   std::filesystem::remove_all(dir);
@@ -260,7 +268,8 @@ TEST(DemRasterTest, GivenARasterMuchLargerThanTheCorridorThenOnlyItsWindowIsRead
   HeightGrid grid(Eigen::Vector2d::Zero(), 0.5, 5, 5, 0.0);
   AddDemLayer(terrain, &grid);
   for (int j = 0; j < 5; ++j) {
-    for (int i = 0; i < 5; ++i) EXPECT_NEAR(grid.Node(i, j), 0.5 * (8 + 0.5 * i) + 0.25 * (4 + 0.5 * j), 1e-9) << i << "," << j;
+    for (int i = 0; i < 5; ++i)
+      EXPECT_NEAR(grid.Node(i, j), 0.5 * (8 + 0.5 * i) + 0.25 * (4 + 0.5 * j), 1e-9) << i << "," << j;
   }
   std::filesystem::remove_all(dir);
 }

@@ -47,8 +47,9 @@ TEST(GdalErrorCaptureTest, GivenATruncatedGeoTiffThenTheRefusalCarriesGdalsReaso
   double transform[6] = {0.0, 1.0, 0.0, 200.0, 0.0, -1.0};
   GDALSetGeoTransform(dataset, transform);
   std::vector<double> values(200 * 200, 3.0);
-  ASSERT_EQ(GDALRasterIO(GDALGetRasterBand(dataset, 1), GF_Write, 0, 0, 200, 200, values.data(), 200, 200, GDT_Float64, 0, 0),
-            CE_None);
+  ASSERT_EQ(
+      GDALRasterIO(GDALGetRasterBand(dataset, 1), GF_Write, 0, 0, 200, 200, values.data(), 200, 200, GDT_Float64, 0, 0),
+      CE_None);
   GDALClose(dataset);
   std::filesystem::resize_file(path, std::filesystem::file_size(path) / 3);
   // When a corridor over its south half is built.

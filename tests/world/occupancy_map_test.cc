@@ -5,9 +5,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "world/collision_world.h"
-#include "test_support/ray_sweep.h"
 #include "core/random_stream.h"
+#include "test_support/ray_sweep.h"
+#include "world/collision_world.h"
 
 namespace ridgeline::world {
 namespace {
@@ -70,8 +70,10 @@ WorldSpec SteepWorld() {
     set.kind = kind;
     set.per_100m = 20.0;
     set.max_yaw_deg = 30.0;
-    if (set.kind == "wall") set.size_min_m = Eigen::Vector3d(0.1, 1.0, 0.5), set.size_max_m = Eigen::Vector3d(0.3, 3.0, 1.5);
-    if (set.kind == "cylinder") set.size_min_m = Eigen::Vector3d(0.05, 0.0, 0.5), set.size_max_m = Eigen::Vector3d(0.3, 0.0, 3.0);
+    if (set.kind == "wall")
+      set.size_min_m = Eigen::Vector3d(0.1, 1.0, 0.5), set.size_max_m = Eigen::Vector3d(0.3, 3.0, 1.5);
+    if (set.kind == "cylinder")
+      set.size_min_m = Eigen::Vector3d(0.05, 0.0, 0.5), set.size_max_m = Eigen::Vector3d(0.3, 0.0, 3.0);
     spec.random_obstacles.push_back(set);
   }
   return spec;
@@ -97,8 +99,8 @@ TEST(OccupancyMapTest, GivenSteepTerrainAndObstaclesWhenSweepingThenEveryRayIsWi
 TEST(OccupancyMapTest, GivenFlightLoopRaysThenOursMatchesBulletExactly) {
   const WorldSpec spec = SteepWorld();
   const auto geometry = BuildWorldGeometry(spec, WorldKey(spec, 0, 0));
-  const SweepSummary result = CompareRays(CollisionWorld(geometry), OccupancyMap(geometry),
-                                          MakeFlightLoopRays(*geometry, 20000, 4), false);
+  const SweepSummary result =
+      CompareRays(CollisionWorld(geometry), OccupancyMap(geometry), MakeFlightLoopRays(*geometry, 20000, 4), false);
   EXPECT_EQ(result.exact_hits, 20000u);
   EXPECT_EQ(result.ours.over_one_voxel, 0u);
   EXPECT_LT(result.ours.p99_m, 1e-9);

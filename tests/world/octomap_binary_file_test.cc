@@ -31,7 +31,8 @@ std::string Chain(int inner_levels) {
 }
 
 std::string Write(const std::string& name, const std::string& bytes) {
-  const auto path = std::filesystem::temp_directory_path() / ("ridgeline_bt_test_" + std::to_string(::getpid()) + "_" + name);
+  const auto path =
+      std::filesystem::temp_directory_path() / ("ridgeline_bt_test_" + std::to_string(::getpid()) + "_" + name);
   std::ofstream(path, std::ios::binary) << bytes;
   return path.string();
 }
@@ -79,7 +80,8 @@ TEST(OctomapBinaryFileTest, GivenHeaderSizeOrResolutionThatDoNotMatchTheDataThen
             std::string::npos);
   EXPECT_NE(Refusal(Write("zero.bt", Header("0") + Chain(15))).find("\"size 0\""), std::string::npos);
   EXPECT_NE(Refusal(Write("nan.bt", Header("24", "nan") + Chain(15))).find("\"res nan\""), std::string::npos);
-  EXPECT_NE(Refusal(Write("tiny.bt", Header("24", "0") + Chain(15))).find("expected a voxel edge in"), std::string::npos);
+  EXPECT_NE(Refusal(Write("tiny.bt", Header("24", "0") + Chain(15))).find("expected a voxel edge in"),
+            std::string::npos);
   EXPECT_NE(Refusal(Write("trailing.bt", Header("24") + Chain(15) + "x")).find("1 bytes after the end"),
             std::string::npos);
   EXPECT_NE(Refusal(Write("magic.bt", "# Octomap OcTree file\n" + Chain(1))).find("the first line is not"),

@@ -41,7 +41,8 @@ std::string WriteScan(const std::string& name, const std::set<std::pair<int, int
                       true);
     }
   }
-  const auto path = std::filesystem::temp_directory_path() / ("ridgeline_octomap_terrain_" + std::to_string(::getpid()) + name);
+  const auto path =
+      std::filesystem::temp_directory_path() / ("ridgeline_octomap_terrain_" + std::to_string(::getpid()) + name);
   EXPECT_TRUE(tree.writeBinary(path.string()));
   return path.string();
 }
@@ -93,7 +94,8 @@ TEST(OctomapTerrainTest, GivenAScanWithThreePercentHolesThenEachIsFilledFromItsN
             nearest = d;
             heights_at_nearest.clear();
           }
-          if (std::abs(d - nearest) <= 1e-12) heights_at_nearest.insert(std::lround(ScanTop(nn - 11, mm - 11) / kVoxel));
+          if (std::abs(d - nearest) <= 1e-12)
+            heights_at_nearest.insert(std::lround(ScanTop(nn - 11, mm - 11) / kVoxel));
         }
       }
       EXPECT_TRUE(heights_at_nearest.contains(std::lround(grid.Node(n, m) / kVoxel)))
@@ -112,14 +114,16 @@ TEST(OctomapTerrainTest, GivenMoreHolesThanTheStatedFractionThenRefusedNamingThe
   const std::string file = WriteScan("eight.bt", holes);
   HeightGrid grid = CorridorGrid();
   char fraction[32];
-  std::snprintf(fraction, sizeof fraction, "%.4g", static_cast<double>(holes.size()) / static_cast<double>(grid.heights().size()));
+  std::snprintf(fraction, sizeof fraction, "%.4g",
+                static_cast<double>(holes.size()) / static_cast<double>(grid.heights().size()));
   try {
     AddOctomapLayer(ScanTerrain(file), &grid);
     ADD_FAILURE() << "8 % holes accepted under the default limit 0.05";
   } catch (const std::runtime_error& error) {
     const std::string what = error.what();
     EXPECT_NE(what.find("OctoMap " + file + ": "), std::string::npos) << what;
-    EXPECT_NE(what.find(std::to_string(holes.size()) + " of the corridor's 1281 heightfield nodes (fraction " + fraction + ")"),
+    EXPECT_NE(what.find(std::to_string(holes.size()) + " of the corridor's 1281 heightfield nodes (fraction " +
+                        fraction + ")"),
               std::string::npos)
         << what;
     EXPECT_NE(what.find("more than terrain/octomap_max_hole_fraction = 0.05"), std::string::npos) << what;
@@ -147,8 +151,10 @@ TEST(OctomapTerrainTest, GivenAHoleWiderThanTheFillRadiusThenRefusedAsNotCovered
     AddOctomapLayer(terrain, &grid);
     ADD_FAILURE() << "a hole 0.5 m from any scanned column filled within 0.45 m";
   } catch (const std::runtime_error& error) {
-    EXPECT_NE(std::string(error.what()).find("nor within terrain/octomap_fill_radius_m = 0.45 m of it; the scan does not cover the corridor"),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(error.what())
+            .find("nor within terrain/octomap_fill_radius_m = 0.45 m of it; the scan does not cover the corridor"),
+        std::string::npos)
         << error.what();
   }
   terrain.octomap_fill_radius_m = 0.5;

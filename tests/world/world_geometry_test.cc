@@ -7,8 +7,8 @@
 #include <thread>
 
 #include "core/content_hash.h"
-#include "world/collision_world.h"
 #include "core/random_stream.h"
+#include "world/collision_world.h"
 
 namespace ridgeline::world {
 namespace {
@@ -150,12 +150,12 @@ TEST(WorldGeometryTest, GivenBoxAboveGroundThenClosestDistanceIsTheGap) {
   // Plane z = x / 2; the box's lowest downhill-facing corner is (x - 0.3, z - 0.05)
   // relative to its centre: distance = (z - x/2 - 0.05 + 0.15) / sqrt(1.25).
   const Eigen::Vector3d center(10.0, 0.0, 6.0);
-  EXPECT_NEAR(slope.ClosestDistance(center, level, half, 5.0),
-              (6.0 - 5.0 - 0.05 - 0.15) / std::sqrt(1.25), 1e-6);
+  EXPECT_NEAR(slope.ClosestDistance(center, level, half, 5.0), (6.0 - 5.0 - 0.05 - 0.15) / std::sqrt(1.25), 1e-6);
 }
 
 TEST(WorldGeometryTest, GivenSameSpecAndSeedThenSameHashOnEveryThreadAndRun) {
-  const std::uint64_t reference = BuildWorldGeometry(RoughWorld(11), WorldKey(RoughWorld(11), 0, 0))->summary.content_hash;
+  const std::uint64_t reference =
+      BuildWorldGeometry(RoughWorld(11), WorldKey(RoughWorld(11), 0, 0))->summary.content_hash;
   std::vector<std::uint64_t> hashes(4);
   std::vector<std::thread> threads;
   for (std::size_t t = 0; t < hashes.size(); ++t) {
