@@ -23,7 +23,6 @@ void FlyHover(benchmark::State& bench) {
   Estimator estimator(Config{}, g);
   estimator.InitialiseNavigation(Eigen::Vector3d(0.0, 0.0, 1.9), Eigen::Vector3d(0.5, 0.0, 0.0),
                                  Eigen::Quaterniond::Identity());
-  const Eigen::Matrix3d level = Eigen::Matrix3d::Identity();
   long k = 0;
   for (auto _ : bench) {
     ++k;
@@ -34,7 +33,7 @@ void FlyHover(benchmark::State& bench) {
     imu.time_s = t;
     imu.angular_velocity_rad_s = Eigen::Vector3d(1e-3 * wiggle, -1e-3 * wiggle, 5e-4 * wiggle);
     imu.specific_force_m_s2 = Eigen::Vector3d(0.01 * wiggle, -0.01 * wiggle, g + 0.05 * wiggle);
-    estimator.Predict(imu, level, dt);
+    estimator.Predict(imu, dt);
     if (k % 5 == 0 || k % 5 == 2) {
       vehicle::RangeSample range;
       range.time_s = t;

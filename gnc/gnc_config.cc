@@ -48,7 +48,7 @@ std::unique_ptr<HeightController> MakeHeightController(const HeightControlConfig
   throw std::invalid_argument("unknown height controller \"" + config.controller + "\"");
 }
 
-std::unique_ptr<HeightEstimator> MakeHeightEstimator(const EstimatorConfig& config, double gravity_m_s2) {
+std::unique_ptr<StateEstimator> MakeStateEstimator(const EstimatorConfig& config, double gravity_m_s2) {
   if (config.name == "paper_ekf") return std::make_unique<PaperVerticalVelocityEkf>(config.paper_ekf, gravity_m_s2);
   if (config.name == "raw_range") return std::make_unique<RawRangeEstimator>(config.raw_range);
   if (config.name == "nav_ekf") return std::make_unique<NavigationEkf>(config.nav_ekf, gravity_m_s2);

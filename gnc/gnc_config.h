@@ -10,12 +10,12 @@
 #include "gnc/cascade_height_controller.h"
 #include "gnc/control_allocator.h"
 #include "gnc/height_controller.h"
-#include "gnc/height_estimator.h"
 #include "gnc/height_setpoint_generator.h"
 #include "gnc/navigation_ekf.h"
 #include "gnc/paper_vertical_velocity_ekf.h"
 #include "gnc/raw_range_estimator.h"
 #include "gnc/single_loop_height_controller.h"
+#include "gnc/state_estimator.h"
 #include "gnc/track_controller.h"
 
 namespace ridgeline::gnc {
@@ -83,6 +83,6 @@ std::unique_ptr<HeightController> MakeHeightController(const HeightControlConfig
 
 /// Builds the estimator `config.name` names; the caller owns it.
 /// @throws std::invalid_argument for an unknown estimator name.
-std::unique_ptr<HeightEstimator> MakeHeightEstimator(const EstimatorConfig& config, double gravity_m_s2);
+std::unique_ptr<StateEstimator> MakeStateEstimator(const EstimatorConfig& config, double gravity_m_s2);
 
 }  // namespace ridgeline::gnc

@@ -125,7 +125,7 @@ void NavigationEkf::ResetVertical(double altitude_m, double altitude_std_m, doub
   Publish();
 }
 
-void NavigationEkf::Predict(const vehicle::ImuSample& imu, const Eigen::Matrix3d& /*body_to_world*/, double dt_s) {
+void NavigationEkf::Predict(const vehicle::ImuSample& imu, double dt_s) {
   if (!attitude_initialised_) {
     // Levelling: roll and pitch from the specific force (at rest or in
     // unaccelerated flight it is gravity's reaction); yaw waits for the magnetometer.

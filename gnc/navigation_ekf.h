@@ -46,7 +46,7 @@
 #include <limits>
 
 #include "core/field_error.h"
-#include "gnc/height_estimator.h"
+#include "gnc/state_estimator.h"
 
 namespace ridgeline::gnc {
 
@@ -126,7 +126,7 @@ struct NavigationEkfConfig {
   FieldErrors Validate() const;
 };
 
-class NavigationEkf final : public HeightEstimator {
+class NavigationEkf final : public StateEstimator {
  public:
   static constexpr int kStates = 16;
   using Vector = Eigen::Matrix<double, kStates, 1>;
@@ -147,7 +147,7 @@ class NavigationEkf final : public HeightEstimator {
   /// Strapdown of the nominal state; `body_to_world` is not used (the
   /// filter's own attitude rotates the specific force). Without a launch
   /// state, the first sample levels the attitude from the accelerometer.
-  void Predict(const vehicle::ImuSample& imu, const Eigen::Matrix3d& body_to_world, double dt_s) override;
+  void Predict(const vehicle::ImuSample& imu, double dt_s) override;
   void FuseRange(const vehicle::RangeSample& range, double cos_tilt) override;
   void FuseBarometer(const vehicle::BarometerSample& sample) override;
   /// Latency: the innovation is formed against the state at the fix's time

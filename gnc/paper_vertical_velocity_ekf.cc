@@ -28,9 +28,8 @@ void PaperVerticalVelocityEkf::Reset(double vertical_velocity_m_s) {
   estimate_.vertical_velocity_variance = variance_;
 }
 
-void PaperVerticalVelocityEkf::Predict(const vehicle::ImuSample& imu, const Eigen::Matrix3d& body_to_world,
-                                       double dt_s) {
-  const double acceleration_up = body_to_world.row(2).dot(imu.specific_force_m_s2) - gravity_m_s2_;
+void PaperVerticalVelocityEkf::Predict(const vehicle::ImuSample& imu, double dt_s) {
+  const double acceleration_up = body_to_world_.row(2).dot(imu.specific_force_m_s2) - gravity_m_s2_;
   estimate_.vertical_velocity_m_s += acceleration_up * dt_s;
   const double q = config_.velocity_process_noise_m_s2_sqrt_hz;
   variance_ += q * q * dt_s;

@@ -22,7 +22,7 @@
 
 #include "core/field_error.h"
 #include "gnc/height_estimate.h"
-#include "gnc/height_estimator.h"
+#include "gnc/state_estimator.h"
 #include "vehicle/imu.h"
 #include "vehicle/rangefinder.h"
 
@@ -63,16 +63,17 @@ struct PaperEkfConfig {
   FieldErrors Validate() const;
 };
 
-class PaperVerticalVelocityEkf final : public HeightEstimator {
+class PaperVerticalVelocityEkf final : public StateEstimator {
  public:
   PaperVerticalVelocityEkf(const PaperEkfConfig& config, double gravity_m_s2);
 
   /// Starts from a known vertical velocity [m/s].
   void Reset(double vertical_velocity_m_s);
 
-  /// Prediction step with one IMU sample; `body_to_world` is the attitude
-  /// used to rotate the specific force; `dt_s` the time since the last one.
-  void Predict(const vehicle::ImuSample& imu, const Eigen::Matrix3d& body_to_world, double dt_s) override;
+  /// The attitude (body -> world) the next Predict rotates the specific force by.
+  void SetExternalAttitude(const Eigen::Matrix3d& body_to_world) override { body_to_world_ = body_to_world; }
+  /// Prediction step with one IMU sample; `dt_s` the time since the last one.
+  void Predict(const vehicle::ImuSample& imu, double dt_s) override;
 
   /// Range aid: height reference and differential-velocity update.
   /// `cos_tilt` = body z . world z at the sample.
@@ -92,6 +93,7 @@ class PaperVerticalVelocityEkf final : public HeightEstimator {
  private:
   PaperEkfConfig config_;
   double gravity_m_s2_;
+  Eigen::Matrix3d body_to_world_ = Eigen::Matrix3d::Identity();
   HeightEstimate estimate_;
   EstimatorStatus status_;
   /// Scalar update of the velocity with measurement `z`, variance `r`.

@@ -10,7 +10,7 @@
 /// and w. Invalid samples (dropouts) hold the last h and set w to 0.
 
 #include "core/field_error.h"
-#include "gnc/height_estimator.h"
+#include "gnc/state_estimator.h"
 
 namespace ridgeline::gnc {
 
@@ -26,10 +26,10 @@ struct RawRangeConfig {
   FieldErrors Validate() const;
 };
 
-class RawRangeEstimator final : public HeightEstimator {
+class RawRangeEstimator final : public StateEstimator {
  public:
   explicit RawRangeEstimator(const RawRangeConfig& config);
-  void Predict(const vehicle::ImuSample&, const Eigen::Matrix3d&, double) override {}
+  void Predict(const vehicle::ImuSample&, double) override {}
   void FuseRange(const vehicle::RangeSample& range, double cos_tilt) override;
   const HeightEstimate& estimate() const override { return estimate_; }
   const EstimatorStatus& status() const override { return status_; }

@@ -72,7 +72,7 @@ SensorSuite::SensorSuite(const ScenarioSpec& scenario, const FlightSeed& seed)
 FlightData::FlightData(const FlightModel& model)
     : sensors(model.scenario, model.seed),
       wind(model.scenario.wind, model.dt_s, Stream(model.seed, "wind")),
-      estimator(gnc::MakeHeightEstimator(model.scenario.gnc.estimator, model.scenario.vehicle.gravity_m_s2)),
+      estimator(gnc::MakeStateEstimator(model.scenario.gnc.estimator, model.scenario.vehicle.gravity_m_s2)),
       height_controller(gnc::MakeHeightController(model.scenario.gnc.height, model.thrust_limits,
                                                   model.scenario.vehicle.gravity_m_s2)),
       setpoint_generator(model.scenario.gnc.height.setpoint, model.scenario.mission.set_clearance_m),
@@ -198,7 +198,8 @@ void Flight::SampleSensors() {
 void Flight::Estimate() {
   const double time = data_.state.time_s;
   data_.imu_dt_s = data_.have_imu ? time - data_.last_imu_time_s : data_.sensors.imu.period_s();
-  data_.estimator->Predict(data_.sensors.imu_sample, data_.flown_rotation, data_.imu_dt_s);
+  if (loop_feedback_ == LoopFeedback::kTruth) data_.estimator->SetExternalAttitude(data_.flown_rotation);
+  data_.estimator->Predict(data_.sensors.imu_sample, data_.imu_dt_s);
   FuseAids();
   data_.last_imu_time_s = time;
   data_.have_imu = true;
@@ -206,7 +207,7 @@ void Flight::Estimate() {
 
 void Flight::FuseAids() {
   const SensorSuite& s = data_.sensors;
-  gnc::HeightEstimator& estimator = *data_.estimator;
+  gnc::StateEstimator& estimator = *data_.estimator;
   if (s.barometer_delivered) estimator.FuseBarometer(s.barometer_sample);
   if (s.gnss_delivered && s.gnss_fix.valid) estimator.FuseGnss(s.gnss_fix);
   if (s.magnetometer_delivered) estimator.FuseMagnetometer(s.magnetometer_sample);

@@ -37,8 +37,8 @@
 #include "gnc/control_allocator.h"
 #include "gnc/gnc_config.h"
 #include "gnc/height_controller.h"
-#include "gnc/height_estimator.h"
 #include "gnc/height_setpoint_generator.h"
+#include "gnc/state_estimator.h"
 #include "gnc/track_controller.h"
 #include "results/flight_trace.h"
 #include "sim/divergence_monitor.h"
@@ -120,7 +120,7 @@ struct FlightData {
   vehicle::VehicleInputs inputs;  ///< Rotor commands, wind and ground effect heights.
   SensorSuite sensors;
   vehicle::WindModel wind;
-  std::unique_ptr<gnc::HeightEstimator> estimator;
+  std::unique_ptr<gnc::StateEstimator> estimator;
   std::unique_ptr<gnc::HeightController> height_controller;
   gnc::HeightSetpointGenerator setpoint_generator;
   gnc::AttitudeController attitude_controller;

@@ -21,7 +21,6 @@ namespace ridgeline::gnc {
 namespace {
 
 constexpr double kG = 9.81;
-const Eigen::Matrix3d kLevel = Eigen::Matrix3d::Identity();
 
 vehicle::ImuSample Imu(double time, double specific_force_z) {
   vehicle::ImuSample sample;
@@ -65,7 +64,7 @@ TEST(NavigationEkfTest, GivenManySeededRunsThenNeesStaysInsideChiSquareBounds) {
       w += a_true * dt;
       bias += random.Normal(0.0, config.accel_bias_noise_m_s3_sqrt_hz * std::sqrt(dt));
       terrain += random.Normal(0.0, config.terrain_noise_m_sqrt_s * std::sqrt(dt));
-      filter.Predict(Imu(t, f), kLevel, dt);
+      filter.Predict(Imu(t, f), dt);
       if (k % 2 == 0) filter.FuseRange(Range(t, z - terrain + random.Normal(0.0, config.range_noise_std_m)), 1.0);
       if (k % 20 == 0) {
         vehicle::BarometerSample baro;
@@ -118,7 +117,7 @@ struct EdgeRun {
   long terrain_resets = 0;
 };
 
-EdgeRun FlyOverEdge(HeightEstimator* estimator, const NavigationEkf* nav, double box_height_m = 0.48,
+EdgeRun FlyOverEdge(StateEstimator* estimator, const NavigationEkf* nav, double box_height_m = 0.48,
                     std::uint64_t seed = 11) {
   RandomStream random(seed, 0, "test.nav_ekf.edge");
   const double dt = 1e-3, accel_sigma = 2.9e-3 / std::sqrt(dt);
@@ -126,7 +125,7 @@ EdgeRun FlyOverEdge(HeightEstimator* estimator, const NavigationEkf* nav, double
   for (int k = 1; k <= 6000; ++k) {
     const double t = k * dt;
     const double terrain = (t >= 2.0 && t < 4.4) ? box_height_m : 0.0;
-    estimator->Predict(Imu(t, kG + random.Normal(0.0, accel_sigma)), kLevel, dt);
+    estimator->Predict(Imu(t, kG + random.Normal(0.0, accel_sigma)), dt);
     if (k % 20 == 0) {
       vehicle::BarometerSample baro;
       baro.time_s = t;
@@ -176,7 +175,7 @@ TEST(NavigationEkfTest, GivenBoxEdgeThenTerrainStepsAndVerticalVelocityDoesNotSp
 /// the motor lag, fed by `estimator` from a rangefinder with glitches
 /// (3% of samples: 0 m, +9 m offset, or uniform 0-20 m) and dropouts
 /// (0.3 s of invalid samples every 3 s). Returns the worst |z - 1.9| after 1 s.
-double WorstClearanceError(HeightEstimator* estimator) {
+double WorstClearanceError(StateEstimator* estimator) {
   RandomStream random(13, 0, "test.nav_ekf.glitch");
   const double dt = 1e-3, mass = 1.2, motor_lag = 0.153;
   ThrustLimits limits;
@@ -191,7 +190,7 @@ double WorstClearanceError(HeightEstimator* estimator) {
     const double a = thrust / mass - kG;
     z += w * dt + 0.5 * a * dt * dt;
     w += a * dt;
-    estimator->Predict(Imu(t, a + kG + random.Normal(0.0, 2.9e-3 / std::sqrt(dt))), kLevel, dt);
+    estimator->Predict(Imu(t, a + kG + random.Normal(0.0, 2.9e-3 / std::sqrt(dt))), dt);
     if (k % 20 == 0) {
       vehicle::BarometerSample baro;
       baro.time_s = t;
@@ -344,7 +343,7 @@ void FlyTruth(const NavigationEkfConfig& config, const TruthConfig& truth, Rando
     position_history[static_cast<std::size_t>(k)] = p;
     velocity_history[static_cast<std::size_t>(k)] = v;
 
-    filter->Predict(imu, Eigen::Matrix3d::Identity(), dt);
+    filter->Predict(imu, dt);
     if (k % 10 == 0) {  // magnetometer 100 Hz: heading noise as a turn of the field about world z
       vehicle::MagnetometerSample mag;
       mag.time_s = t;
@@ -568,7 +567,7 @@ TEST(NavigationEkfTest, GivenStuckRangeWhileClimbingThenSamplesAreRejectedAndTer
   double worst_height_error = 0.0;
   for (int k = 1; k <= 5000; ++k) {
     const double t = k * dt, z = 2.0 + t;
-    nav.Predict(Imu(t, kG + random.Normal(0.0, 2.9e-3 / std::sqrt(dt))), kLevel, dt);
+    nav.Predict(Imu(t, kG + random.Normal(0.0, 2.9e-3 / std::sqrt(dt))), dt);
     if (k % 20 == 0) {
       vehicle::BarometerSample baro;
       baro.time_s = t;

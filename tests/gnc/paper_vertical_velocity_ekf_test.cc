@@ -24,7 +24,7 @@ TEST(PaperEkfTest, GivenBiasedStartWhenClimbingSteadilyThenRangeDifferentialsCor
   RandomStream noise(5, 0, "range");
   for (int k = 0; k < 20000; ++k) {
     const double t = k * 0.001;
-    ekf.Predict(LevelImu(t, 0.0), Eigen::Matrix3d::Identity(), 0.001);
+    ekf.Predict(LevelImu(t, 0.0), 0.001);
     if (k % 5 == 0) {
       vehicle::RangeSample range{t, true, 1.0 + 0.1 * t + noise.Normal(0.0, 0.025)};
       ekf.FuseRange(range, 1.0);
@@ -38,7 +38,7 @@ TEST(PaperEkfTest, GivenBoxEdgeStepInRangeThenDifferentialIsRejectedAndVelocityI
   PaperVerticalVelocityEkf ekf(PaperEkfConfig{}, 9.81);
   for (int k = 0; k < 2000; ++k) {
     const double t = k * 0.0025;
-    ekf.Predict(LevelImu(t, 0.0), Eigen::Matrix3d::Identity(), 0.0025);
+    ekf.Predict(LevelImu(t, 0.0), 0.0025);
     const double range = k < 1000 ? 1.9 : 1.42;  // a 0.48 m box appears under the sensor
     ekf.FuseRange(vehicle::RangeSample{t, true, range}, 1.0);
   }
@@ -49,7 +49,7 @@ TEST(PaperEkfTest, GivenBoxEdgeStepInRangeThenDifferentialIsRejectedAndVelocityI
 
 TEST(PaperEkfTest, PredictionIntegratesTheAccelerometerExactly) {
   PaperVerticalVelocityEkf ekf(PaperEkfConfig{}, 9.81);
-  for (int k = 0; k < 1000; ++k) ekf.Predict(LevelImu(k * 0.001, 0.7), Eigen::Matrix3d::Identity(), 0.001);
+  for (int k = 0; k < 1000; ++k) ekf.Predict(LevelImu(k * 0.001, 0.7), 0.001);
   EXPECT_NEAR(ekf.estimate().vertical_velocity_m_s, 0.7, 1e-12);
 }
 
@@ -70,7 +70,7 @@ TEST(PaperEkfAidSourcesTest, GivenSteadyClimbWhenOnlyBaroAndGnssIncrementsThenVe
   imu.specific_force_m_s2 = Eigen::Vector3d(0.0, 0.0, 9.81);  // climbing at constant 1 m/s
   for (int k = 1; k <= 20000; ++k) {
     const double t = k * 1e-3;
-    filter.Predict(imu, Eigen::Matrix3d::Identity(), 1e-3);
+    filter.Predict(imu, 1e-3);
     if (k % 20 == 0) {
       vehicle::BarometerSample baro;
       baro.time_s = t;

@@ -1,6 +1,8 @@
 #pragma once
 /// @file
-/// Interface of the height estimators (`paper_ekf`, `raw_range`, `nav_ekf`).
+/// Interface of the state estimators (`paper_ekf`, `raw_range`, `nav_ekf`):
+/// the height estimate every one gives the height loop, and the navigation
+/// estimate of those with navigation states (nav_ekf).
 ///
 /// One call per aid source, PX4 EKF2 aid_sources style: each Fuse* runs the
 /// same steps for its source: control (is the sample usable: valid, in
@@ -35,12 +37,16 @@ struct EstimatorStatus {
   double range_kinematic_test_ratio = 0.0;
 };
 
-class HeightEstimator {
+class StateEstimator {
  public:
-  virtual ~HeightEstimator() = default;
-  /// Prediction from one IMU sample; `body_to_world` rotates the specific
-  /// force of estimators without an attitude state (nav_ekf uses its own).
-  virtual void Predict(const vehicle::ImuSample& imu, const Eigen::Matrix3d& body_to_world, double dt_s) = 0;
+  virtual ~StateEstimator() = default;
+  /// The attitude (body -> world) the next Predict rotates the specific force
+  /// by, for an estimator without attitude states (paper_ekf): the flight
+  /// controller's attitude; identity until set. Estimators with navigation
+  /// states (nav_ekf) and without a prediction (raw_range) ignore it.
+  virtual void SetExternalAttitude(const Eigen::Matrix3d& /*body_to_world*/) {}
+  /// Prediction from one IMU sample, `dt_s` [s] after the previous one.
+  virtual void Predict(const vehicle::ImuSample& imu, double dt_s) = 0;
   /// Range aid; `cos_tilt` = body z . world z at the sample (the caller
   /// passes the estimator's own tilt when it has a navigation estimate).
   virtual void FuseRange(const vehicle::RangeSample& range, double cos_tilt) = 0;
