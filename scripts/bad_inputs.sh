@@ -34,8 +34,13 @@ row() {
   local category=$1 input=$2
   shift 2
   local output code=0
-  output=$("$@" 2>&1 >/dev/null) || code=$?
-  if [ "$code" -eq 0 ]; then output=$("$@" 2>&1 | tail -1); fi
+  # One run: its stderr on failure, else its last line of output.
+  "$@" > "$scratch/.row-out" 2> "$scratch/.row-err" || code=$?
+  if [ "$code" -eq 0 ]; then
+    output=$(cat "$scratch/.row-out" "$scratch/.row-err" | sed '/^$/d' | tail -1)
+  else
+    output=$(cat "$scratch/.row-err")
+  fi
   # The message: stderr without the usage text, lines joined, pipes escaped.
   local message
   message=$(printf '%s\n' "$output" | sed '/^usage: ridgeline/,$d' | sed '/^$/d' | head -4 | sed 's/|/\\|/g' |
