@@ -164,3 +164,11 @@ write("spec", "regression_deep_nesting.json", '{"flights": ' + "[" * DEEP + "]" 
 write("spec", "regression_long_string.json", '{"name": "' + "x" * 200000 + '", "flights": 1}\n')
 write("record", "regression_deep_nesting.json", '{"variant": "pid", "flight": 0, "result": ' + "[" * DEEP + "]" * DEEP + "}\n")
 write("manifest", "regression_deep_nesting.json", '{"variants": ["pid"], "spec": ' + "[" * DEEP + "]" * DEEP + "}\n")
+
+# --- The empty file, once committed at the repository root as the libFuzzer
+# artifact crash-da39a3ee5e6b4b0d3255bfef95601890afd80709 (the SHA-1 of no
+# bytes): every reader must refuse it with its documented error.
+for target, extension in [("spec", "json"), ("record", "json"), ("manifest", "json"), ("dem", "asc"),
+                          ("heightmap", "png"), ("octomap", "bt")]:
+    write(target, "regression_empty_file." + extension, b"")
+

@@ -234,6 +234,42 @@ TEST(GatesTest, GivenADeclaredFlightThatIsNoEvidenceThenAPassIsInconclusiveAndAF
   EXPECT_EQ(GateExitCode(results), 1);
 }
 
+// Too few clean flights plus an errored flight and one that left its world:
+// both are declared flights that are no evidence (results/gates.h), so each
+// gate reports not_flown 2 (left_world 1 of them), uses the 20 clean flights
+// only, and the left-world flight's crash mark is nobody's failure. Catches a
+// gate that drops errored or left-world rows silently (not_flown 0), counts
+// them as flights of the metric, or counts the left-world crash as a failure.
+TEST(GatesTest, GivenTooFewCleanFlightsPlusAnErroredAndALeftWorldFlightThenTheyAreCountedAsMissingEvidence) {
+  FlightTable table = WithLeftWorld(Table(20, 0), 1);
+  FlightRow errored;
+  errored.variant = "v";
+  errored.flight = 21;
+  errored.outcome = "infrastructure_error";
+  errored.failures["crash"] = false;
+  errored.metrics["error_m"] = std::nan("");
+  table.rows.push_back(errored);
+  const auto results = EvaluateGates(table, Gates(R"([
+      {"metric": "crash", "statistic": "rate", "comparison": "<=", "threshold": 0.05},
+      {"metric": "error_m", "statistic": "p95", "comparison": "<=", "threshold": 1.0},
+      {"metric": "error_m", "statistic": "mean", "comparison": "<=", "threshold": 1.0}])"));
+  ASSERT_EQ(results.size(), 3u);
+  for (const GateResult& result : results) {
+    EXPECT_EQ(result.verdict, Verdict::kInconclusive) << result.gate.name << ": " << result.detail;
+    EXPECT_EQ(result.flights, 20) << result.gate.name;
+    EXPECT_EQ(result.not_flown, 2) << result.gate.name;
+    EXPECT_EQ(result.left_world, 1) << result.gate.name;
+    EXPECT_NE(result.detail.find("1 flights left their world"), std::string::npos) << result.detail;
+  }
+  EXPECT_EQ(results[0].estimate, 0.0);  // 0 crashes in the 20 clean flights
+  // Zero failures in 20: Clopper-Pearson upper bound 1 - 0.05^(1/20).
+  EXPECT_NEAR(results[0].bound, 1.0 - std::pow(0.05, 1.0 / 20.0), 1e-12);
+  EXPECT_TRUE(std::isinf(results[1].bound));  // Wilks 95/95 needs 59 flights
+  EXPECT_EQ(GateExitCode(results), 2);
+  const std::string table_text = GatesTable(results);
+  EXPECT_NE(table_text.find("NOT EVIDENCE: "), std::string::npos) << table_text;
+}
+
 TEST(GatesTest, GivenNoFlownFlightThenTheRateGateIsInconclusive) {
   FlightTable table = Table(0, 0);
   FlightRow errored;
