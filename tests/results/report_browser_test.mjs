@@ -122,6 +122,18 @@ try {
     external.push(url);
     return route.abort();
   });
+  // Keep each chart's Vega view (keyed by its div id) so that the plotted
+  // marks can be read back through the chart's own scales.
+  await context.addInitScript(() => {
+    window.plottedViews = {};
+    let embed;
+    Object.defineProperty(window, 'vegaEmbed', {configurable: true, get: () => embed, set: (original) => {
+      embed = Object.assign((div, spec, options) => original(div, spec, options).then((result) => {
+        window.plottedViews[div.id] = result.view;
+        return result;
+      }), original);
+    }});
+  });
   const page = await context.newPage();
   page.on('console', (message) => { if (message.type() === 'error') consoleErrors.push(message.text()); });
   page.on('pageerror', (error) => consoleErrors.push(String(error)));
@@ -146,6 +158,72 @@ try {
     const expectedVerdict = expectedVerdicts[variant + '/' + gate];
     check(verdict === expectedVerdict, `gate ${gate} / ${variant}: ${verdict}, expected ${expectedVerdict} from flights.csv`);
   }
+  // Plotted points against flights.csv: each symbol of a chart decoded through
+  // the chart's x and y scales must be the flights.csv value of its flight.
+  // Scatter: (parameter, metric); CDF of the adjustment time: (value, the
+  // fraction of the variant's flights at or below it, recomputed here); an
+  // infinite value (a flight that never settled) is drawn at the edge of the
+  // finite range, 10 % of the span beyond it (docs/report.md). Catches a chart
+  // plotting another flight's value or parameter, a CDF ranked by something
+  // other than the value or across variants, and an edge on the wrong side.
+  const plottedPoints = (id) => page.evaluate((chartId) => {
+    const view = window.plottedViews[chartId];
+    if (!view) return null;
+    const x = view.scale('x'), y = view.scale('y'), points = [];
+    const walk = (node) => {
+      if (node.marktype === 'symbol' && node.role === 'mark') {
+        node.items.forEach((item) => points.push({x: x.invert(item.x), y: y.invert(item.y), datum: item.datum}));
+      }
+      (node.items || []).forEach(walk);
+    };
+    walk(view.scenegraph().root);
+    return points.map((p) => ({x: p.x, y: p.y, variant: p.datum.variant, flight: p.datum.flight, text: p.datum.value_text}));
+  }, id);
+  const near = (a, b, what) => check(Math.abs(a - b) <= 1e-6 * Math.max(1, Math.abs(b)), `${what}: plotted ${a}, flights.csv gives ${b}`);
+  const edgeOf = (metric) => {
+    const finite = rows.map((r) => numberOf(cell(r, metric))).filter((v) => Number.isFinite(v));
+    const low = Math.min(...finite), high = Math.max(...finite);
+    const margin = 0.1 * ((high - low) || Math.abs(high) || 1);
+    return {low: low - margin, high: high + margin};
+  };
+  const drawnAt = (metric, value) => Number.isFinite(value) ? value : (value > 0 ? edgeOf(metric).high : edgeOf(metric).low);
+  const parameterColumn = 'parameter:world.boxes.0.size_m.2';
+  for (const metric of ['min_clearance_m', 'adjustment_time_max_s'].filter((m) => metrics.includes(m))) {
+    const points = await plottedPoints('scatter-world_boxes_0_size_m_2-' + safe(metric));
+    if (!points) { failures.push('no view for the scatter of ' + metric); continue; }
+    for (const row of rows.filter((r) => !Number.isNaN(numberOf(cell(r, metric))))) {
+      const what = `scatter ${metric}, ${cell(row, 'variant')} flight ${cell(row, 'flight')}`;
+      const point = points.find((p) => p.variant === cell(row, 'variant') && String(p.flight) === cell(row, 'flight'));
+      if (!point) { failures.push(what + ': not plotted'); continue; }
+      const value = numberOf(cell(row, metric));
+      near(point.x, Number(cell(row, parameterColumn)), what + ' parameter');
+      near(point.y, drawnAt(metric, value), what + ' value');
+      if (!Number.isFinite(value)) check(point.text === (value > 0 ? '+inf' : '-inf'), what + ': infinite value labelled ' + point.text);
+    }
+  }
+  const cdfMetric = metrics.includes('adjustment_time_max_s') ? 'adjustment_time_max_s' : 'min_clearance_m';
+  const cdfPoints = await plottedPoints('cdf-' + safe(cdfMetric));
+  if (!cdfPoints) failures.push('no view for the CDF of ' + cdfMetric);
+  for (const variant of cdfPoints ? ['pid', 'cascade'] : []) {
+    const mine = rows.filter((r) => cell(r, 'variant') === variant && !Number.isNaN(numberOf(cell(r, cdfMetric))));
+    for (const row of mine) {
+      const what = `CDF ${cdfMetric}, ${variant} flight ${cell(row, 'flight')}`;
+      const point = cdfPoints.find((p) => p.variant === variant && String(p.flight) === cell(row, 'flight'));
+      if (!point) { failures.push(what + ': not plotted'); continue; }
+      const value = numberOf(cell(row, cdfMetric));
+      const atOrBelow = mine.filter((r) => numberOf(cell(r, cdfMetric)) <= value).length;
+      const below = mine.filter((r) => numberOf(cell(r, cdfMetric)) < value).length;
+      near(point.x, drawnAt(cdfMetric, value), what + ' value');
+      // Tied values (e.g. every never-settled flight at the edge) are stacked
+      // from just above the fraction below the tie up to the fraction at it.
+      check(point.y > below / mine.length + 1e-9 && point.y <= atOrBelow / mine.length + 1e-9,
+            `${what} fraction: plotted ${point.y}, flights.csv gives (${below}, ${atOrBelow}] of ${mine.length}`);
+      const tied = cdfPoints.filter((p) => p.variant === variant && Math.abs(p.x - point.x) <= 1e-9 * Math.max(1, Math.abs(point.x)));
+      near(Math.max(...tied.map((p) => p.y)), atOrBelow / mine.length, what + ' fraction at the tie');
+    }
+  }
+  check(rows.some((r) => numberOf(cell(r, 'adjustment_time_max_s')) === Infinity),
+        'no never-settled flight in flights.csv: the +inf edge is not exercised');
   const statisticsTables = (await page.$$('#statistics table')).length;
   check(statisticsTables === 4, 'statistics tables: ' + statisticsTables + ', expected 4 (metrics + rates per variant)');
   await page.screenshot({path: path.join(workDir, 'report_screenshot.png'), fullPage: true});
