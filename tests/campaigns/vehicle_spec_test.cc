@@ -138,7 +138,7 @@ TEST(VehicleSpecTest, GivenSteadyCrosswindOnAHoveringVehicleThenTheDriftFollowsT
   EXPECT_NEAR(state.velocity_m_s.x(), DriftSpeedInSteadyWind(m, 0.2, 0.03, 3.0, 2.0), 1e-6);
   EXPECT_NEAR(state.velocity_m_s.y(), DriftSpeedInSteadyWind(m, 0.35, 0.05, -4.0, 2.0), 1e-6);
   EXPECT_NEAR(state.position_m.z(), 20.0, 1e-6);  // thrust still carries the weight
-  EXPECT_LT(state.position_m.y(), -2.7);  // the closed form gives -2.724 m
+  EXPECT_LT(state.position_m.y(), -2.7);          // the closed form gives -2.724 m
 }
 
 // Hover speed from thrust balance in the dynamics, not from the production
