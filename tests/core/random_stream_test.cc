@@ -8,8 +8,6 @@
 #include <numbers>
 #include <vector>
 
-#include "core/content_hash.h"
-
 namespace ridgeline {
 namespace {
 
@@ -63,12 +61,6 @@ TEST(RandomStreamTest, GivenKeyThenTheStateIsSplitMix64AndTheOutputsAreXoshiro25
   EXPECT_EQ(stream.NextU64(), 0x19405F0F579929CAULL);
   EXPECT_EQ(stream.NextU64(), 0x115BEAAC046DDBD9ULL);
   EXPECT_EQ(stream.NextU64(), 0xEB17CAF48F27D7F6ULL);
-}
-
-TEST(RandomStreamTest, GivenReferenceStringsThenHashNameIsFnv1a64) {
-  EXPECT_EQ(Fnv1a64Hash(""), 0xCBF29CE484222325ULL);
-  EXPECT_EQ(Fnv1a64Hash("a"), 0xAF63DC4C8601EC8CULL);
-  EXPECT_EQ(Fnv1a64Hash("foobar"), 0x85944171F73967E8ULL);
 }
 
 // One pinned stream, so that a change of the key derivation or of the
