@@ -184,8 +184,8 @@ CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string
   if (document.contains("gates")) spec.gates = document["gates"];
   const nlohmann::json* scenario_node = required("scenario");
   if (scenario_node == nullptr) ThrowIfAny(diagnostics);  // required() recorded the problem: this throws
-  // cppcheck-suppress nullPointerRedundantCheck ; ThrowIfAny above always throws for a null node (cppcheck cannot see
-  // it)
+  // ThrowIfAny above always throws for a null node (cppcheck cannot see it).
+  // cppcheck-suppress nullPointerRedundantCheck
   const sim::ScenarioSpec base = ParseScenario(*scenario_node, "/scenario", &diagnostics);
   ThrowIfAny(diagnostics);
   spec.scenario_json = ToJson(base);

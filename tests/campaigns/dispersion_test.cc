@@ -184,8 +184,8 @@ TEST(InverseNormalCdfTest, InvertsTheNormalCdfAtTabulatedQuantiles) {
   EXPECT_NEAR(InverseNormalCdf(0.975), 1.959963984540054, 1e-13);
   EXPECT_NEAR(InverseNormalCdf(0.001), -3.090232306167814, 1e-13);
   EXPECT_NEAR(InverseNormalCdf(0.5), 0.0, 1e-15);
-  // NOLINTNEXTLINE(clang-analyzer-security.FloatLoopCounter): probabilities visited geometrically to 1; their number is
-  // not significant
+  // Probabilities visited geometrically to 1; their number is not significant.
+  // NOLINTNEXTLINE(clang-analyzer-security.FloatLoopCounter)
   for (double p = 1e-10; p < 1.0; p = p < 0.5 ? p * 3 : p + (1 - p) * 0.5) {
     EXPECT_NEAR(0.5 * std::erfc(-InverseNormalCdf(p) / std::sqrt(2.0)), p, 1e-14 * std::max(1.0, p / 1e-3)) << p;
     if (1 - p < 1e-9) break;
@@ -316,8 +316,8 @@ TEST(RecordStoreTest, ReaderIteratesRecordsInVariantThenFlightOrder) {
       test::Ridgeline("run " + test::SmallCampaign() + " --out " + out.str() + " --flights 3 --variants pid,cascade")
           .exit_code,
       0);
-  // cppcheck-suppress redundantCopyLocalConst ; constructed from a path, not a copy (cppcheck misreads the explicit
-  // constructor)
+  // Constructed from a path, not a copy (cppcheck misreads the explicit constructor).
+  // cppcheck-suppress redundantCopyLocalConst
   const RecordStore store(out.path());
   std::vector<std::string> order;
   store.ForEach([&](const nlohmann::json& record) {
