@@ -26,8 +26,8 @@
 ///   - CheckDivergence: non-finite or runaway state (diverged).
 ///
 /// The attitude and track loops fly on the estimator's navigation estimate or
-/// on the truth (FlightModel::loop_feedback); the height loop always flies on
-/// the estimator's HeightEstimate.
+/// on the truth (Flight::loop_feedback(), decided when the flight is built);
+/// the height loop always flies on the estimator's HeightEstimate.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -104,7 +104,8 @@ struct SensorSuite {
   vehicle::MagnetometerSample magnetometer_sample;  ///< Latest delivered magnetometer sample.
   vehicle::GnssSample gnss_fix;                     ///< Latest delivered GNSS fix.
   vehicle::ImuSample imu_sample;                    ///< IMU sample delivered this step (valid when imu_delivered).
-  bool imu_delivered = false;                       ///< Samples delivered in the current step, per sensor.
+  // Whether each sensor delivered a sample in the current step.
+  bool imu_delivered = false;
   bool range_delivered = false;
   bool barometer_delivered = false;
   bool magnetometer_delivered = false;
