@@ -5,6 +5,22 @@
 
 namespace ridgeline::sim {
 
+const char* DivergenceReasonName(DivergenceReason reason) {
+  switch (reason) {
+    case DivergenceReason::kNone:
+      return "";
+    case DivergenceReason::kNonFinite:
+      return "non_finite";
+    case DivergenceReason::kMotorRunaway:
+      return "motor_runaway";
+    case DivergenceReason::kAngularRate:
+      return "angular_rate";
+    case DivergenceReason::kTilt:
+      return "tilt";
+  }
+  return "";
+}
+
 FieldErrors DivergenceLimits::Validate() const {
   FieldErrors errors;
   if (!(std::isfinite(max_tilt_deg) && max_tilt_deg > 0.0 && max_tilt_deg <= 180.0)) {
@@ -25,30 +41,31 @@ DivergenceMonitor::DivergenceMonitor(const DivergenceLimits& limits, const vehic
       speed_min_rad_s_(model.motor_speed_min_rad_s),
       speed_max_rad_s_(model.motor_speed_max_rad_s) {}
 
-std::string DivergenceMonitor::Check(const vehicle::VehicleState& state, const std::array<double, 4>& command_rad_s) {
+DivergenceReason DivergenceMonitor::Check(const vehicle::VehicleState& state,
+                                          const std::array<double, 4>& command_rad_s) {
   if (!(state.position_m.allFinite() && state.velocity_m_s.allFinite() && state.attitude.coeffs().allFinite() &&
         state.angular_velocity_rad_s.allFinite())) {
-    return "non_finite";
+    return DivergenceReason::kNonFinite;
   }
   // Relative tolerance: the allocator's sqrt(clamp(w^2)) may differ from the limit in the last bit.
   const double tolerance = 1e-9 * speed_max_rad_s_;
   for (std::size_t i = 0; i < command_rad_s.size(); ++i) {
     if (!std::isfinite(command_rad_s[i]) || !std::isfinite(state.motor_speed_rad_s[i]) ||
         state.motor_speed_rad_s[i] > speed_max_rad_s_ + tolerance) {
-      return "motor_runaway";
+      return DivergenceReason::kMotorRunaway;
     }
     const bool pinned =
         command_rad_s[i] >= speed_max_rad_s_ - tolerance || command_rad_s[i] <= speed_min_rad_s_ + tolerance;
     pinned_steps_[i] = pinned ? pinned_steps_[i] + 1 : 0;
-    if (max_pinned_steps_ >= 0 && pinned_steps_[i] > max_pinned_steps_) return "motor_runaway";
+    if (max_pinned_steps_ >= 0 && pinned_steps_[i] > max_pinned_steps_) return DivergenceReason::kMotorRunaway;
   }
-  if (state.angular_velocity_rad_s.squaredNorm() > max_rate_squared_) return "angular_rate";
+  if (state.angular_velocity_rad_s.squaredNorm() > max_rate_squared_) return DivergenceReason::kAngularRate;
   const Eigen::Quaterniond& q = state.attitude;
   const double norm_squared = q.squaredNorm();
   // R(2,2) of the normalised quaternion: 1 - 2 (x^2 + y^2) / |q|^2.
   const double cos_tilt = 1.0 - 2.0 * (q.x() * q.x() + q.y() * q.y()) / norm_squared;
-  if (cos_tilt < cos_max_tilt_) return "tilt";
-  return "";
+  if (cos_tilt < cos_max_tilt_) return DivergenceReason::kTilt;
+  return DivergenceReason::kNone;
 }
 
 }  // namespace ridgeline::sim

@@ -1,13 +1,14 @@
 #pragma once
 /// @file
-/// Divergence of a flight, checked after every physics step (campaigns/
-/// flight_simulation.cc): the flight ends with outcome "diverged" and a
+/// Divergence of a flight, checked after every physics step (the
+/// CheckDivergence stage of sim/flight.h): the flight ends with outcome "diverged" and a
 /// reason (docs/reliability.md, "Divergent flights") instead of flying on in
 /// a non-physical state, aborting the campaign, or poisoning the statistics
 /// (results/flight_table_loader.h keeps a diverged flight's outcome in the
 /// rates and drops its metrics).
 ///
-/// Reasons, tested in this order after each step:
+/// Reasons (DivergenceReason; their record names in quotes), tested in this
+/// order after each step:
 ///   "non_finite"     a state component (position, velocity, attitude, rate) is NaN or inf;
 ///   "motor_runaway"  a rotor command is non-finite, a rotor speed exceeds the
 ///                    model's motor_speed_max_rad_s, or a rotor command has stayed
@@ -25,6 +26,18 @@
 #include "vehicle/vehicle_state.h"
 
 namespace ridgeline::sim {
+
+/// Why a flight diverged.
+enum class DivergenceReason {
+  kNone,          ///< Not diverged.
+  kNonFinite,     ///< "non_finite".
+  kMotorRunaway,  ///< "motor_runaway".
+  kAngularRate,   ///< "angular_rate".
+  kTilt,          ///< "tilt".
+};
+
+/// The record name of `reason` ("" for kNone).
+const char* DivergenceReasonName(DivergenceReason reason);
 
 /// The scenario's "divergence" section: when a flight counts as diverged.
 struct DivergenceLimits {
@@ -47,9 +60,9 @@ class DivergenceMonitor {
   DivergenceMonitor(const DivergenceLimits& limits, const vehicle::VehicleModel& model);
 
   /// The divergence reason of the state just stepped to with rotor commands
-  /// `command_rad_s` held over the step, or "" when the flight may go on.
+  /// `command_rad_s` held over the step, or kNone when the flight may go on.
   /// Call once per physics step (pinned time is counted in steps of the model's time step).
-  std::string Check(const vehicle::VehicleState& state, const std::array<double, 4>& command_rad_s);
+  DivergenceReason Check(const vehicle::VehicleState& state, const std::array<double, 4>& command_rad_s);
 
  private:
   double cos_max_tilt_;

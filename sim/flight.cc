@@ -309,7 +309,7 @@ void Flight::Advance() {
 void Flight::CheckDivergence() {
   FlightSummary& summary = data_.summary;
   summary.divergence = data_.divergence.Check(data_.state, data_.inputs.motor_speed_command_rad_s);
-  if (!summary.divergence.empty()) {
+  if (summary.divergence != DivergenceReason::kNone) {
     summary.outcome = FlightOutcome::kDiverged;
     data_.ended = true;
   }

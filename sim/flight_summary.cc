@@ -9,7 +9,7 @@ nlohmann::json SummaryToJson(const FlightSummary& summary) {
   json["outcome"] = results::OutcomeName(summary.outcome);
   json["crashed"] = summary.outcome == FlightOutcome::kCrashed;
   json["flown_s"] = summary.flown_s;
-  if (summary.outcome == FlightOutcome::kDiverged) json["divergence"] = summary.divergence;
+  if (summary.outcome == FlightOutcome::kDiverged) json["divergence"] = DivergenceReasonName(summary.divergence);
   if (summary.world_exit) {
     json["left_world"] = {
         {"t_s", summary.world_exit->time_s},

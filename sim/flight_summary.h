@@ -10,6 +10,7 @@
 
 #include "results/flight_metrics.h"
 #include "results/flight_outcome.h"
+#include "sim/divergence_monitor.h"
 
 namespace ridgeline::sim {
 
@@ -34,17 +35,17 @@ using results::FlightOutcome;
 /// Outcome and metrics of one flight (Ceres-Summary style).
 struct FlightSummary {
   FlightOutcome outcome = FlightOutcome::kCompleted;
-  std::string divergence;          ///< Why it diverged: non_finite | motor_runaway | angular_rate | tilt; "" otherwise.
-  double flown_s = 0.0;            ///< Simulated time actually flown [s].
-  std::optional<CrashInfo> crash;  ///< Set when outcome is kCrashed.
-  std::optional<WorldExitInfo> world_exit;  ///< Set when outcome is kLeftWorld.
-  results::FlightMetrics metrics;           ///< Metrics of the flown trace.
-  long range_samples_fused = 0;             ///< Range differentials fused by the estimator.
-  long range_samples_rejected = 0;          ///< Range differentials gated out.
-  std::string estimator_name;               ///< Estimator flown ("paper_ekf", "raw_range", "nav_ekf").
-  long barometer_samples_fused = 0;         ///< Barometer samples fused by the estimator.
-  long barometer_samples_rejected = 0;      ///< Barometer samples gated out.
-  long terrain_resets = 0;                  ///< Terrain-state resets (nav_ekf's accepted terrain steps).
+  DivergenceReason divergence = DivergenceReason::kNone;  ///< Why it diverged; kNone otherwise.
+  double flown_s = 0.0;                                   ///< Simulated time actually flown [s].
+  std::optional<CrashInfo> crash;                         ///< Set when outcome is kCrashed.
+  std::optional<WorldExitInfo> world_exit;                ///< Set when outcome is kLeftWorld.
+  results::FlightMetrics metrics;                         ///< Metrics of the flown trace.
+  long range_samples_fused = 0;                           ///< Range differentials fused by the estimator.
+  long range_samples_rejected = 0;                        ///< Range differentials gated out.
+  std::string estimator_name;                             ///< Estimator flown ("paper_ekf", "raw_range", "nav_ekf").
+  long barometer_samples_fused = 0;                       ///< Barometer samples fused by the estimator.
+  long barometer_samples_rejected = 0;                    ///< Barometer samples gated out.
+  long terrain_resets = 0;                                ///< Terrain-state resets (nav_ekf's accepted terrain steps).
 };
 
 /// JSON form of a summary (the per-flight record body and `fly --json`).

@@ -44,7 +44,8 @@ Eigen::Quaterniond Roll(double degrees) {
 TEST(DivergenceMonitorTest, GivenHoverThenNothingIsReported) {
   const vehicle::VehicleModel model;
   sim::DivergenceMonitor monitor({}, model);
-  for (int step = 0; step < 10000; ++step) EXPECT_EQ(monitor.Check(Hover(model), HoverCommand(model)), "");
+  for (int step = 0; step < 10000; ++step)
+    EXPECT_EQ(monitor.Check(Hover(model), HoverCommand(model)), sim::DivergenceReason::kNone);
 }
 
 TEST(DivergenceMonitorTest, GivenTiltBeyondTheLimitThenTiltIsReportedAndJustBelowItIsNot) {
@@ -52,17 +53,17 @@ TEST(DivergenceMonitorTest, GivenTiltBeyondTheLimitThenTiltIsReportedAndJustBelo
   sim::DivergenceMonitor monitor({}, model);  // 90 deg
   vehicle::VehicleState state = Hover(model);
   state.attitude = Roll(89.9);
-  EXPECT_EQ(monitor.Check(state, HoverCommand(model)), "");
+  EXPECT_EQ(monitor.Check(state, HoverCommand(model)), sim::DivergenceReason::kNone);
   state.attitude = Roll(90.1);
-  EXPECT_EQ(monitor.Check(state, HoverCommand(model)), "tilt");
+  EXPECT_EQ(monitor.Check(state, HoverCommand(model)), sim::DivergenceReason::kTilt);
   // A non-unit quaternion of the same rotation gives the same answer.
   state.attitude.coeffs() *= 3.0;
-  EXPECT_EQ(monitor.Check(state, HoverCommand(model)), "tilt");
+  EXPECT_EQ(monitor.Check(state, HoverCommand(model)), sim::DivergenceReason::kTilt);
   sim::DivergenceLimits tight;
   tight.max_tilt_deg = 30.0;
   sim::DivergenceMonitor tight_monitor(tight, model);
   state.attitude = Roll(31.0);
-  EXPECT_EQ(tight_monitor.Check(state, HoverCommand(model)), "tilt");
+  EXPECT_EQ(tight_monitor.Check(state, HoverCommand(model)), sim::DivergenceReason::kTilt);
 }
 
 TEST(DivergenceMonitorTest, GivenABodyRateBeyondTheLimitThenAngularRateIsReported) {
@@ -70,9 +71,9 @@ TEST(DivergenceMonitorTest, GivenABodyRateBeyondTheLimitThenAngularRateIsReporte
   sim::DivergenceMonitor monitor({}, model);  // 35 rad/s
   vehicle::VehicleState state = Hover(model);
   state.angular_velocity_rad_s = Eigen::Vector3d(20.0, 20.0, 20.0);  // |w| = 34.6
-  EXPECT_EQ(monitor.Check(state, HoverCommand(model)), "");
+  EXPECT_EQ(monitor.Check(state, HoverCommand(model)), sim::DivergenceReason::kNone);
   state.angular_velocity_rad_s = Eigen::Vector3d(21.0, 20.0, 20.0);  // |w| = 35.2
-  EXPECT_EQ(monitor.Check(state, HoverCommand(model)), "angular_rate");
+  EXPECT_EQ(monitor.Check(state, HoverCommand(model)), sim::DivergenceReason::kAngularRate);
 }
 
 TEST(DivergenceMonitorTest, GivenANonFiniteStateThenNonFiniteIsReportedFirst) {
@@ -81,7 +82,7 @@ TEST(DivergenceMonitorTest, GivenANonFiniteStateThenNonFiniteIsReportedFirst) {
   vehicle::VehicleState state = Hover(model);
   state.velocity_m_s.z() = std::nan("");
   state.attitude = Roll(120.0);  // also tilted: non_finite wins
-  EXPECT_EQ(monitor.Check(state, HoverCommand(model)), "non_finite");
+  EXPECT_EQ(monitor.Check(state, HoverCommand(model)), sim::DivergenceReason::kNonFinite);
 }
 
 TEST(DivergenceMonitorTest, GivenRunawayMotorsThenMotorRunawayIsReported) {
@@ -90,13 +91,13 @@ TEST(DivergenceMonitorTest, GivenRunawayMotorsThenMotorRunawayIsReported) {
     sim::DivergenceMonitor monitor({}, model);
     std::array<double, 4> command = HoverCommand(model);
     command[2] = std::numeric_limits<double>::infinity();
-    EXPECT_EQ(monitor.Check(Hover(model), command), "motor_runaway");
+    EXPECT_EQ(monitor.Check(Hover(model), command), sim::DivergenceReason::kMotorRunaway);
   }
   {
     sim::DivergenceMonitor monitor({}, model);
     vehicle::VehicleState state = Hover(model);
     state.motor_speed_rad_s[1] = model.motor_speed_max_rad_s * 1.01;  // beyond the physical maximum
-    EXPECT_EQ(monitor.Check(state, HoverCommand(model)), "motor_runaway");
+    EXPECT_EQ(monitor.Check(state, HoverCommand(model)), sim::DivergenceReason::kMotorRunaway);
   }
 }
 
@@ -108,22 +109,24 @@ TEST(DivergenceMonitorTest, GivenACommandPinnedAtItsLimitThenMotorRunawayAfterTh
   std::array<double, 4> command = HoverCommand(model);
   command[0] = model.motor_speed_max_rad_s;
   // 500 steps of 1 ms = 0.5 s pinned: allowed; the 501st step exceeds it.
-  for (int step = 0; step < 500; ++step) ASSERT_EQ(monitor.Check(Hover(model), command), "") << step;
-  EXPECT_EQ(monitor.Check(Hover(model), command), "motor_runaway");
+  for (int step = 0; step < 500; ++step)
+    ASSERT_EQ(monitor.Check(Hover(model), command), sim::DivergenceReason::kNone) << step;
+  EXPECT_EQ(monitor.Check(Hover(model), command), sim::DivergenceReason::kMotorRunaway);
   // A command that leaves the limit restarts the count.
   sim::DivergenceMonitor again(limits, model);
-  for (int step = 0; step < 400; ++step) ASSERT_EQ(again.Check(Hover(model), command), "");
-  ASSERT_EQ(again.Check(Hover(model), HoverCommand(model)), "");
-  for (int step = 0; step < 400; ++step) ASSERT_EQ(again.Check(Hover(model), command), "");
+  for (int step = 0; step < 400; ++step) ASSERT_EQ(again.Check(Hover(model), command), sim::DivergenceReason::kNone);
+  ASSERT_EQ(again.Check(Hover(model), HoverCommand(model)), sim::DivergenceReason::kNone);
+  for (int step = 0; step < 400; ++step) ASSERT_EQ(again.Check(Hover(model), command), sim::DivergenceReason::kNone);
   // Pinned at the minimum counts too (a monitor watching only the maximum
   // passes the 501st step here); 0 turns the check off.
   command[0] = model.motor_speed_min_rad_s;
   sim::DivergenceMonitor at_minimum(limits, model);
-  for (int step = 0; step < 500; ++step) ASSERT_EQ(at_minimum.Check(Hover(model), command), "") << step;
-  EXPECT_EQ(at_minimum.Check(Hover(model), command), "motor_runaway");
+  for (int step = 0; step < 500; ++step)
+    ASSERT_EQ(at_minimum.Check(Hover(model), command), sim::DivergenceReason::kNone) << step;
+  EXPECT_EQ(at_minimum.Check(Hover(model), command), sim::DivergenceReason::kMotorRunaway);
   limits.max_motor_pinned_s = 0.0;
   sim::DivergenceMonitor off(limits, model);
-  for (int step = 0; step < 5000; ++step) ASSERT_EQ(off.Check(Hover(model), command), "");
+  for (int step = 0; step < 5000; ++step) ASSERT_EQ(off.Check(Hover(model), command), sim::DivergenceReason::kNone);
 }
 
 TEST(DivergenceMonitorTest, LimitsAreValidated) {
