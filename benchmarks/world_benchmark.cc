@@ -37,13 +37,13 @@ WorldSpec Corridor() {
   spec.terrain.fbm.push_back({1.0, 12.0, 4, 0.5, 2.0});
   spec.terrain.ridged.push_back({0.2, 4.0, 2, 0.5, 2.0});
   const struct {
-    const char* kind;
+    ObstacleKind kind;
     double per_100m;
     Eigen::Vector3d min;
     Eigen::Vector3d max;
-  } sets[] = {{"box", 4.0, {0.3, 0.3, 0.2}, {1.2, 1.2, 0.8}},
-              {"wall", 3.0, {0.1, 1.0, 0.5}, {0.3, 4.0, 1.5}},
-              {"cylinder", 3.0, {0.05, 0.0, 0.5}, {0.3, 0.0, 3.0}}};
+  } sets[] = {{ObstacleKind::kBox, 4.0, {0.3, 0.3, 0.2}, {1.2, 1.2, 0.8}},
+              {ObstacleKind::kWall, 3.0, {0.1, 1.0, 0.5}, {0.3, 4.0, 1.5}},
+              {ObstacleKind::kCylinder, 3.0, {0.05, 0.0, 0.5}, {0.3, 0.0, 3.0}}};
   for (const auto& set : sets) {
     RandomObstacles obstacles;
     obstacles.kind = set.kind;

@@ -91,7 +91,7 @@ void ReadInputFiles(const nlohmann::json& document, const std::string& base_dire
     // A csv dispersion read from its file (a manifest inlines the rows instead).
     const bool inlined = written != nullptr && written->contains(dispersion.path) &&
                          (*written)[dispersion.path].is_object() && (*written)[dispersion.path].contains("values");
-    if (dispersion.kind == "csv" && !dispersion.file.empty() && !inlined) {
+    if (dispersion.kind == DispersionKind::kCsv && !dispersion.file.empty() && !inlined) {
       add(ResolveInputPath(dispersion.file, base_directory), path + "/file");
     }
   }

@@ -166,14 +166,15 @@ std::vector<DispersionSpec> ParseDispersions(const nlohmann::json& node, const n
     }
     DispersionSpec dispersion;
     dispersion.path = dotted;
-    dispersion.kind = body["kind"].get<std::string>();
-    const std::set<std::string>& keys = KeysByKind().at(dispersion.kind);
+    const std::string kind_name = body["kind"].get<std::string>();
+    dispersion.kind = *ParseEnum<DispersionKind>(kind_name);
+    const std::set<std::string>& keys = KeysByKind().at(kind_name);
     for (const auto& [key, unused] : body.items()) {
       if (key != "kind" && !keys.contains(key)) {
         std::string expected = "kind";
         for (const std::string& name : keys) expected += ", " + name;
         diagnostics->Add(path + "/" + key,
-                         "unknown field for kind " + dispersion.kind + " (expected one of: " + expected + ")");
+                         "unknown field for kind " + kind_name + " (expected one of: " + expected + ")");
       }
     }
     auto number = [&](const char* key, double* value) {
@@ -184,21 +185,22 @@ std::vector<DispersionSpec> ParseDispersions(const nlohmann::json& node, const n
         if (!std::isfinite(*value)) diagnostics->Add(path + "/" + key, "expected a finite number");
       }
     };
-    const bool numeric_kind = dispersion.kind != "choice";
+    const bool numeric_kind = dispersion.kind != DispersionKind::kChoice;
     if (numeric_kind && !target.is_number()) {
-      diagnostics->Add(path, "kind " + dispersion.kind + " needs a numeric scenario field, found " +
-                                 DescribeJson(target) + " at /scenario" + pointer.to_string());
+      diagnostics->Add(path, "kind " + kind_name + " needs a numeric scenario field, found " + DescribeJson(target) +
+                                 " at /scenario" + pointer.to_string());
       continue;
     }
     const bool integer_target = target.is_number_integer();
-    if (integer_target && (dispersion.kind == "uniform" || dispersion.kind == "normal" ||
-                           dispersion.kind == "truncated_normal" || dispersion.kind == "log_uniform")) {
+    if (integer_target &&
+        (dispersion.kind == DispersionKind::kUniform || dispersion.kind == DispersionKind::kNormal ||
+         dispersion.kind == DispersionKind::kTruncatedNormal || dispersion.kind == DispersionKind::kLogUniform)) {
       diagnostics->Add(path + "/kind", "expected integer_uniform, choice or csv for the integer field /scenario" +
-                                           pointer.to_string() + ", found " + dispersion.kind);
+                                           pointer.to_string() + ", found " + kind_name);
       continue;
     }
-    if (dispersion.kind == "uniform" || dispersion.kind == "log_uniform" || dispersion.kind == "integer_uniform" ||
-        dispersion.kind == "truncated_normal") {
+    if (dispersion.kind == DispersionKind::kUniform || dispersion.kind == DispersionKind::kLogUniform ||
+        dispersion.kind == DispersionKind::kIntegerUniform || dispersion.kind == DispersionKind::kTruncatedNormal) {
       number("low", &dispersion.low);
       number("high", &dispersion.high);
       if (diagnostics->messages().size() == problems_before) {
@@ -206,17 +208,17 @@ std::vector<DispersionSpec> ParseDispersions(const nlohmann::json& node, const n
           diagnostics->Add(path + "/high", "expected high >= low (" + FormatValue(dispersion.low) + "), found " +
                                                FormatValue(dispersion.high));
         }
-        if (dispersion.kind == "log_uniform" && !(dispersion.low > 0.0)) {
+        if (dispersion.kind == DispersionKind::kLogUniform && !(dispersion.low > 0.0)) {
           diagnostics->Add(path + "/low", "expected > 0 for log_uniform, found " + FormatValue(dispersion.low));
         }
-        if (dispersion.kind == "integer_uniform" &&
+        if (dispersion.kind == DispersionKind::kIntegerUniform &&
             (std::floor(dispersion.low) != dispersion.low || std::floor(dispersion.high) != dispersion.high ||
              std::fabs(dispersion.low) > 1e15 || std::fabs(dispersion.high) > 1e15)) {
           diagnostics->Add(path, "expected integer low and high for integer_uniform");
         }
       }
     }
-    if (dispersion.kind == "normal" || dispersion.kind == "truncated_normal") {
+    if (dispersion.kind == DispersionKind::kNormal || dispersion.kind == DispersionKind::kTruncatedNormal) {
       number("mean", &dispersion.mean);
       number("standard_deviation", &dispersion.standard_deviation);
       if (body.contains("standard_deviation") && body["standard_deviation"].is_number() &&
@@ -224,7 +226,7 @@ std::vector<DispersionSpec> ParseDispersions(const nlohmann::json& node, const n
         diagnostics->Add(path + "/standard_deviation",
                          "expected >= 0, found " + DescribeJson(body["standard_deviation"]));
       }
-      if (dispersion.kind == "truncated_normal" && diagnostics->messages().size() == problems_before &&
+      if (dispersion.kind == DispersionKind::kTruncatedNormal && diagnostics->messages().size() == problems_before &&
           dispersion.standard_deviation > 0.0) {
         const double z_low = (dispersion.low - dispersion.mean) / dispersion.standard_deviation;
         const double z_high = (dispersion.high - dispersion.mean) / dispersion.standard_deviation;
@@ -235,7 +237,7 @@ std::vector<DispersionSpec> ParseDispersions(const nlohmann::json& node, const n
         }
       }
     }
-    if (dispersion.kind == "choice") {
+    if (dispersion.kind == DispersionKind::kChoice) {
       if (!body.contains("values") || !body["values"].is_array() || body["values"].empty()) {
         diagnostics->Add(path + "/values",
                          "expected a non-empty array of candidate values, found " +
@@ -273,7 +275,7 @@ std::vector<DispersionSpec> ParseDispersions(const nlohmann::json& node, const n
         }
       }
     }
-    if (dispersion.kind == "csv") {
+    if (dispersion.kind == DispersionKind::kCsv) {
       if (!body.contains("column")) {
         diagnostics->Add(path + "/column", "missing required field");
       } else {
@@ -320,25 +322,26 @@ std::vector<DispersionSpec> ParseDispersions(const nlohmann::json& node, const n
 
 nlohmann::json DispersionToJson(const DispersionSpec& dispersion) {
   nlohmann::json json;
-  json["kind"] = dispersion.kind;
-  const std::string& kind = dispersion.kind;
-  if (kind == "uniform" || kind == "log_uniform" || kind == "truncated_normal") {
+  json["kind"] = EnumName(dispersion.kind);
+  const DispersionKind kind = dispersion.kind;
+  if (kind == DispersionKind::kUniform || kind == DispersionKind::kLogUniform ||
+      kind == DispersionKind::kTruncatedNormal) {
     json["low"] = dispersion.low;
     json["high"] = dispersion.high;
   }
-  if (kind == "integer_uniform") {
+  if (kind == DispersionKind::kIntegerUniform) {
     json["low"] = static_cast<long long>(dispersion.low);
     json["high"] = static_cast<long long>(dispersion.high);
   }
-  if (kind == "normal" || kind == "truncated_normal") {
+  if (kind == DispersionKind::kNormal || kind == DispersionKind::kTruncatedNormal) {
     json["mean"] = dispersion.mean;
     json["standard_deviation"] = dispersion.standard_deviation;
   }
-  if (kind == "choice") {
+  if (kind == DispersionKind::kChoice) {
     json["values"] = dispersion.values;
     if (!dispersion.weights.empty()) json["weights"] = dispersion.weights;
   }
-  if (kind == "csv") {
+  if (kind == DispersionKind::kCsv) {
     if (!dispersion.file.empty()) json["file"] = dispersion.file;
     json["column"] = dispersion.column;
     json["pick"] = dispersion.pick;
@@ -350,10 +353,10 @@ nlohmann::json DispersionToJson(const DispersionSpec& dispersion) {
 nlohmann::json DrawDispersion(const DispersionSpec& dispersion, std::uint64_t campaign_seed,
                               std::uint64_t flight_index) {
   RandomStream stream(campaign_seed, flight_index, DispersionStreamName(dispersion.path));
-  const std::string& kind = dispersion.kind;
-  if (kind == "uniform") return dispersion.low + (dispersion.high - dispersion.low) * stream.Uniform();
-  if (kind == "normal") return dispersion.mean + dispersion.standard_deviation * stream.Normal();
-  if (kind == "truncated_normal") {
+  const DispersionKind kind = dispersion.kind;
+  if (kind == DispersionKind::kUniform) return dispersion.low + (dispersion.high - dispersion.low) * stream.Uniform();
+  if (kind == DispersionKind::kNormal) return dispersion.mean + dispersion.standard_deviation * stream.Normal();
+  if (kind == DispersionKind::kTruncatedNormal) {
     if (dispersion.standard_deviation == 0.0) return dispersion.mean;
     for (int attempt = 0; attempt < 1'000'000; ++attempt) {
       const double value = dispersion.mean + dispersion.standard_deviation * stream.Normal();
@@ -361,16 +364,16 @@ nlohmann::json DrawDispersion(const DispersionSpec& dispersion, std::uint64_t ca
     }
     throw std::runtime_error("dispersion " + dispersion.path + ": no truncated-normal value in 10^6 draws");
   }
-  if (kind == "log_uniform") {
+  if (kind == DispersionKind::kLogUniform) {
     const double log_low = std::log(dispersion.low), log_high = std::log(dispersion.high);
     return std::exp(log_low + (log_high - log_low) * stream.Uniform());
   }
-  if (kind == "integer_uniform") {
+  if (kind == DispersionKind::kIntegerUniform) {
     const auto low = static_cast<long long>(dispersion.low);
     const auto count = static_cast<std::uint64_t>(static_cast<long long>(dispersion.high) - low) + 1;
     return low + static_cast<long long>(stream.NextU64() % count);
   }
-  if (kind == "choice") {
+  if (kind == DispersionKind::kChoice) {
     if (dispersion.weights.empty()) {
       return dispersion.values[static_cast<std::size_t>(stream.NextU64() % dispersion.values.size())];
     }
@@ -386,13 +389,13 @@ nlohmann::json DrawDispersion(const DispersionSpec& dispersion, std::uint64_t ca
       if (dispersion.weights[i] > 0.0) return dispersion.values[i];
     }
   }
-  if (kind == "csv") {
+  if (kind == DispersionKind::kCsv) {
     const std::size_t rows = dispersion.values.size();
     const std::size_t row = dispersion.pick == "random" ? static_cast<std::size_t>(stream.NextU64() % rows)
                                                         : static_cast<std::size_t>(flight_index % rows);
     return dispersion.values[row];
   }
-  throw std::logic_error("unknown dispersion kind " + kind);
+  throw std::logic_error("unknown dispersion kind " + std::string(EnumName(kind)));
 }
 
 double InverseNormalCdf(double p) {
@@ -429,10 +432,10 @@ double InverseNormalCdf(double p) {
 }
 
 nlohmann::json DispersionQuantile(const DispersionSpec& dispersion, double u, double z, std::uint64_t flight_index) {
-  const std::string& kind = dispersion.kind;
-  if (kind == "uniform") return dispersion.low + (dispersion.high - dispersion.low) * u;
-  if (kind == "normal") return dispersion.mean + dispersion.standard_deviation * z;
-  if (kind == "truncated_normal") {
+  const DispersionKind kind = dispersion.kind;
+  if (kind == DispersionKind::kUniform) return dispersion.low + (dispersion.high - dispersion.low) * u;
+  if (kind == DispersionKind::kNormal) return dispersion.mean + dispersion.standard_deviation * z;
+  if (kind == DispersionKind::kTruncatedNormal) {
     if (dispersion.standard_deviation == 0.0) return dispersion.mean;
     auto phi = [](double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); };
     const double p_low = phi((dispersion.low - dispersion.mean) / dispersion.standard_deviation);
@@ -441,16 +444,16 @@ nlohmann::json DispersionQuantile(const DispersionSpec& dispersion, double u, do
         dispersion.mean + dispersion.standard_deviation * InverseNormalCdf(p_low + u * (p_high - p_low));
     return std::clamp(value, dispersion.low, dispersion.high);
   }
-  if (kind == "log_uniform") {
+  if (kind == DispersionKind::kLogUniform) {
     const double log_low = std::log(dispersion.low), log_high = std::log(dispersion.high);
     return std::exp(log_low + (log_high - log_low) * u);
   }
-  if (kind == "integer_uniform") {
+  if (kind == DispersionKind::kIntegerUniform) {
     const auto low = static_cast<long long>(dispersion.low);
     const auto count = static_cast<long long>(dispersion.high) - low + 1;
     return low + std::min(count - 1, static_cast<long long>(std::floor(u * static_cast<double>(count))));
   }
-  if (kind == "choice") {
+  if (kind == DispersionKind::kChoice) {
     std::vector<double> weights = dispersion.weights;
     if (weights.empty()) weights.assign(dispersion.values.size(), 1.0);
     double total = 0.0;
@@ -464,12 +467,12 @@ nlohmann::json DispersionQuantile(const DispersionSpec& dispersion, double u, do
       if (weights[i] > 0.0) return dispersion.values[i];
     }
   }
-  if (kind == "csv") {
+  if (kind == DispersionKind::kCsv) {
     const std::size_t rows = dispersion.values.size();
     if (dispersion.pick != "random") return dispersion.values[static_cast<std::size_t>(flight_index % rows)];
     return dispersion.values[std::min(rows - 1, static_cast<std::size_t>(std::floor(u * static_cast<double>(rows))))];
   }
-  throw std::logic_error("unknown dispersion kind " + kind);
+  throw std::logic_error("unknown dispersion kind " + std::string(EnumName(kind)));
 }
 
 std::vector<CorrelationGroup> ParseCorrelations(const nlohmann::json& node,
@@ -508,7 +511,7 @@ std::vector<CorrelationGroup> ParseCorrelations(const nlohmann::json& node,
                                       [&](const DispersionSpec& d) { return d.path == group.paths[i]; });
       if (found == dispersions.end()) {
         diagnostics->Add(member_path, "expected the path of a dispersion, found \"" + group.paths[i] + "\"");
-      } else if (found->kind == "csv" && found->pick != "random") {
+      } else if (found->kind == DispersionKind::kCsv && found->pick != "random") {
         diagnostics->Add(member_path, "a csv dispersion with pick \"flight\" is not random and cannot be correlated");
       }
       if (!used.insert(group.paths[i]).second)

@@ -16,19 +16,45 @@
 /// or reordering a dispersion changes no other value, and every variant flies
 /// the same drawn values (common random numbers).
 
+#include <array>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "campaigns/spec_json.h"
+#include "core/enum_names.h"
 
 namespace ridgeline::campaigns {
 
+/// Marginal law of a dispersion, named in the spec by its "kind".
+enum class DispersionKind {
+  kUniform,          ///< "uniform": U(low, high).
+  kNormal,           ///< "normal": N(mean, standard_deviation^2).
+  kTruncatedNormal,  ///< "truncated_normal": the normal restricted to [low, high].
+  kLogUniform,       ///< "log_uniform": exp(U(ln low, ln high)).
+  kIntegerUniform,   ///< "integer_uniform": equally likely integers low..high.
+  kChoice,           ///< "choice": one of `values`, by `weights`.
+  kCsv,              ///< "csv": a row of a CSV column.
+};
+
+/// Spec names of DispersionKind (core/enum_names.h).
+constexpr std::array<std::pair<DispersionKind, std::string_view>, 7> EnumNames(DispersionKind /*unused*/) {
+  return {{{DispersionKind::kUniform, "uniform"},
+           {DispersionKind::kNormal, "normal"},
+           {DispersionKind::kTruncatedNormal, "truncated_normal"},
+           {DispersionKind::kLogUniform, "log_uniform"},
+           {DispersionKind::kIntegerUniform, "integer_uniform"},
+           {DispersionKind::kChoice, "choice"},
+           {DispersionKind::kCsv, "csv"}}};
+}
+
 /// One dispersion, validated.
 struct DispersionSpec {
-  std::string path;   ///< Dotted scenario path, e.g. "mission.speed_m_s".
-  std::string kind;   ///< uniform | normal | truncated_normal | log_uniform | integer_uniform | choice | csv.
+  std::string path;                                ///< Dotted scenario path, e.g. "mission.speed_m_s".
+  DispersionKind kind = DispersionKind::kUniform;  ///< Marginal law.
   double low = 0.0;   ///< Lower bound (uniform, truncated_normal, log_uniform, integer_uniform) [field unit].
   double high = 0.0;  ///< Upper bound, inclusive for integer_uniform [field unit].
   double mean = 0.0;  ///< Mean (normal, truncated_normal) [field unit].

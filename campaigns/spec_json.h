@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "core/enum_names.h"
 #include "core/field_error.h"
 
 namespace ridgeline::campaigns {
@@ -76,6 +77,8 @@ void ReadJson(const nlohmann::json& node, const std::string& path, SpecDiagnosti
               Eigen::Vector2d& value);
 void ReadJson(const nlohmann::json& node, const std::string& path, SpecDiagnostics* diagnostics,
               Eigen::Vector3d& value);
+template <NamedEnum E>
+void ReadJson(const nlohmann::json& node, const std::string& path, SpecDiagnostics* diagnostics, E& value);
 template <std::size_t N>
 void ReadJson(const nlohmann::json& node, const std::string& path, SpecDiagnostics* diagnostics,
               std::array<double, N>& value);
@@ -120,6 +123,17 @@ class JsonFieldReader {
   std::set<std::string> known_;
 };
 
+/// An enum is one of its names (core/enum_names.h).
+template <NamedEnum E>
+void ReadJson(const nlohmann::json& node, const std::string& path, SpecDiagnostics* diagnostics, E& value) {
+  const std::optional<E> parsed = node.is_string() ? ParseEnum<E>(node.get<std::string>()) : std::optional<E>();
+  if (!parsed) {
+    diagnostics->Add(path, "expected one of " + EnumNameList<E>() + ", found " + DescribeJson(node));
+    return;
+  }
+  value = *parsed;
+}
+
 template <std::size_t N>
 void ReadJson(const nlohmann::json& node, const std::string& path, SpecDiagnostics* diagnostics,
               std::array<double, N>& value) {
@@ -161,6 +175,10 @@ nlohmann::json ToJson(bool value);
 nlohmann::json ToJson(const std::string& value);
 nlohmann::json ToJson(const Eigen::Vector2d& value);
 nlohmann::json ToJson(const Eigen::Vector3d& value);
+template <NamedEnum E>
+nlohmann::json ToJson(E value) {
+  return std::string(EnumName(value));
+}
 template <std::size_t N>
 nlohmann::json ToJson(const std::array<double, N>& value) {
   return nlohmann::json(value);

@@ -23,7 +23,7 @@ int ValidateCommand(const std::vector<std::string>& arguments) {
   if (!spec.dispersions.empty()) {
     std::cout << ", " << spec.dispersions.size() << " dispersions (";
     for (std::size_t i = 0; i < spec.dispersions.size(); ++i) {
-      std::cout << (i ? ", " : "") << spec.dispersions[i].path << ": " << spec.dispersions[i].kind;
+      std::cout << (i ? ", " : "") << spec.dispersions[i].path << ": " << EnumName(spec.dispersions[i].kind);
     }
     std::cout << ")";
   }

@@ -143,7 +143,7 @@ int WorldCommand(const std::vector<std::string>& arguments) {
     for (const world::Prism& prism : geometry->obstacles) {
       nlohmann::json polygon = nlohmann::json::array();
       for (const auto& p : prism.polygon_xy_m) polygon.push_back({p.x(), p.y()});
-      obstacles.push_back({{"kind", prism.kind},
+      obstacles.push_back({{"kind", std::string(EnumName(prism.kind))},
                            {"base_z_m", prism.base_z_m},
                            {"top_z_m", prism.top_z_m},
                            {"footprint_xy_m", polygon}});

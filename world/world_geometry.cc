@@ -109,9 +109,9 @@ double LowestUnder(const HeightGrid& grid, const Prism& prism) {
   return lowest;
 }
 
-Prism MakePrism(std::string kind, std::vector<Eigen::Vector2d> polygon, double height, const HeightGrid& grid) {
+Prism MakePrism(ObstacleKind kind, std::vector<Eigen::Vector2d> polygon, double height, const HeightGrid& grid) {
   Prism prism;
-  prism.kind = std::move(kind);
+  prism.kind = kind;
   prism.polygon_xy_m = std::move(polygon);
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();
   for (const auto& p : prism.polygon_xy_m) sum += p;
@@ -195,7 +195,7 @@ void PlaceRandom(const WorldSpec& spec, std::uint64_t world_key, const HeightGri
         const Eigen::Vector2d center(random.Uniform(along[0], along[1]), random.Uniform(across[0], across[1]));
         const double yaw = random.Uniform(-set.max_yaw_deg, set.max_yaw_deg) * kDegToRad;
         std::vector<Eigen::Vector2d> polygon;
-        if (set.kind == "cylinder") {
+        if (set.kind == ObstacleKind::kCylinder) {
           polygon = CircleFootprint(center, size.x(), 32);
         } else {  // "box" and "wall" are both rectangles (a wall is a thin box)
           polygon = RectangleFootprint(center, size.x(), size.y(), yaw);
@@ -337,19 +337,21 @@ std::shared_ptr<const WorldGeometry> BuildWorldGeometry(const WorldSpec& spec, s
 
   for (const BoxObstacle& box : spec.boxes) {
     geometry->obstacles.push_back(
-        MakePrism("box", RectangleFootprint(box.center_xy_m, box.size_m.x(), box.size_m.y(), box.yaw_deg * kDegToRad),
+        MakePrism(ObstacleKind::kBox,
+                  RectangleFootprint(box.center_xy_m, box.size_m.x(), box.size_m.y(), box.yaw_deg * kDegToRad),
                   box.size_m.z(), grid));
   }
   for (const WallObstacle& wall : spec.walls) {
     const Eigen::Vector2d line = wall.end_xy_m - wall.start_xy_m;
-    geometry->obstacles.push_back(MakePrism("wall",
+    geometry->obstacles.push_back(MakePrism(ObstacleKind::kWall,
                                             RectangleFootprint(0.5 * (wall.start_xy_m + wall.end_xy_m), line.norm(),
                                                                wall.thickness_m, std::atan2(line.y(), line.x())),
                                             wall.height_m, grid));
   }
   for (const CylinderObstacle& cylinder : spec.cylinders) {
-    geometry->obstacles.push_back(MakePrism(
-        "cylinder", CircleFootprint(cylinder.center_xy_m, cylinder.radius_m, cylinder.sides), cylinder.height_m, grid));
+    geometry->obstacles.push_back(MakePrism(ObstacleKind::kCylinder,
+                                            CircleFootprint(cylinder.center_xy_m, cylinder.radius_m, cylinder.sides),
+                                            cylinder.height_m, grid));
   }
   PlaceRandom(spec, world_key, grid, &geometry->obstacles, &geometry->summary);
 

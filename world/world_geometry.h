@@ -53,7 +53,7 @@ class HeightGrid {
 /// x/y extruded from base_z_m to top_z_m. Boxes and walls have 4 sides,
 /// cylinders `sides` sides.
 struct Prism {
-  std::string kind;                           ///< "box", "wall" or "cylinder".
+  ObstacleKind kind = ObstacleKind::kBox;     ///< Shape it was made from.
   std::vector<Eigen::Vector2d> polygon_xy_m;  ///< Footprint vertices, CCW, world x/y [m].
   double base_z_m = 0.0;                      ///< Bottom, at the lowest terrain under the footprint, world z [m].
   double top_z_m = 0.0;                       ///< Top face, world z [m].

@@ -67,15 +67,12 @@ FieldErrors CylinderObstacle::Validate() const {
 
 FieldErrors RandomObstacles::Validate() const {
   FieldErrors errors;
-  if (kind != "box" && kind != "cylinder" && kind != "wall") {
-    errors.push_back({"kind", "expected one of \"box\", \"cylinder\", \"wall\", found \"" + kind + "\""});
-  }
   RequireInRange("per_100m", per_100m, 0.0, 1000.0, &errors);
   RequireInterval("along_range_m", along_range_m, &errors);
   RequireInterval("across_range_m", across_range_m, &errors);
   for (int axis = 0; axis < 3; ++axis) {
     const std::string index = std::to_string(axis);
-    if (kind == "cylinder" && axis == 1) continue;
+    if (kind == ObstacleKind::kCylinder && axis == 1) continue;
     RequirePositive("size_min_m/" + index, size_min_m[axis], &errors);
     if (!(std::isfinite(size_max_m[axis]) && size_max_m[axis] >= size_min_m[axis])) {
       errors.push_back({"size_max_m/" + index, "expected a number >= size_min_m/" + index + " (" +

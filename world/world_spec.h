@@ -8,8 +8,11 @@
 /// no layers). Obstacles stand on the terrain.
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/field_error.h"
@@ -70,6 +73,18 @@ struct CylinderObstacle {
   FieldErrors Validate() const;
 };
 
+/// Shape of an obstacle.
+enum class ObstacleKind {
+  kBox,       ///< "box": a rectangular footprint.
+  kCylinder,  ///< "cylinder": a circular footprint (a polygon of many sides).
+  kWall,      ///< "wall": a thin rectangular footprint.
+};
+
+/// Spec names of ObstacleKind (core/enum_names.h).
+constexpr std::array<std::pair<ObstacleKind, std::string_view>, 3> EnumNames(ObstacleKind /*unused*/) {
+  return {{{ObstacleKind::kBox, "box"}, {ObstacleKind::kCylinder, "cylinder"}, {ObstacleKind::kWall, "wall"}}};
+}
+
 /// Randomly placed obstacles of one kind, drawn from the world's seed.
 ///
 /// Count = round(per_100m * along extent / 100). Positions are uniform in
@@ -78,7 +93,7 @@ struct CylinderObstacle {
 /// plus `min_gap_m`) or the start pad are redrawn, up to 100 tries each; the
 /// number actually placed is in the world summary.
 struct RandomObstacles {
-  std::string kind = "box";                  ///< "box", "cylinder" or "wall" (a wall spans across track).
+  ObstacleKind kind = ObstacleKind::kBox;    ///< Shape (a wall spans across track).
   double per_100m = 10.0;                    ///< Density along the track [obstacles per 100 m].
   Eigen::Vector2d along_range_m{0.0, 0.0};   ///< World x interval used [m]; (0, 0) means the corridor.
   Eigen::Vector2d across_range_m{0.0, 0.0};  ///< World y interval used [m]; (0, 0) means the corridor.

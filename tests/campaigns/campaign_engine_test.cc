@@ -285,6 +285,12 @@ TEST(CampaignEngineTest, GivenMalformedSpecsThenRunRefusesNamingFileAndPathAndWr
       {"bad_kind", [](nlohmann::json& s) { s["dispersions"]["mission.speed_m_s"]["kind"] = "gaussian"; },
        ": /dispersions/mission.speed_m_s/kind: expected one of choice, csv, integer_uniform, log_uniform, normal, "
        "truncated_normal, uniform, found string \"gaussian\""},
+      {"bad_obstacle_kind",
+       [](nlohmann::json& s) {
+         s["scenario"]["world"]["random_obstacles"] = {{{"kind", "tree"}, {"per_100m", 1}}};
+       },
+       ": /scenario/world/random_obstacles/0/kind: expected one of \"box\", \"cylinder\", \"wall\", found string "
+       "\"tree\""},
       {"variant_overrides_dispersed", [](nlohmann::json& s) { s["variants"]["pid"]["mission.speed_m_s"] = 1.0; },
        ": /variants/pid/mission.speed_m_s: this path is also dispersed"},
       // Found by the spec fuzzer: an empty token at an array made nlohmann's

@@ -28,12 +28,12 @@ world::WorldSpec RoughWorld() {
   spec.terrain.fbm.push_back({1.0, 6.0, 4, 0.5, 2.0});
   spec.terrain.ridged.push_back({0.3, 2.0, 2, 0.5, 2.0});
   const struct {
-    const char* kind;
+    world::ObstacleKind kind;
     Eigen::Vector3d min;
     Eigen::Vector3d max;
-  } sets[] = {{"box", {0.3, 0.3, 0.2}, {1.2, 1.2, 0.8}},
-              {"wall", {0.1, 1.0, 0.5}, {0.3, 4.0, 1.5}},
-              {"cylinder", {0.05, 0.0, 0.5}, {0.3, 0.0, 3.0}}};
+  } sets[] = {{world::ObstacleKind::kBox, {0.3, 0.3, 0.2}, {1.2, 1.2, 0.8}},
+              {world::ObstacleKind::kWall, {0.1, 1.0, 0.5}, {0.3, 4.0, 1.5}},
+              {world::ObstacleKind::kCylinder, {0.05, 0.0, 0.5}, {0.3, 0.0, 3.0}}};
   for (const auto& set : sets) {
     world::RandomObstacles obstacles;
     obstacles.kind = set.kind;

@@ -65,14 +65,14 @@ WorldSpec SteepWorld() {
   spec.terrain.ridged.push_back({0.3, 3.0, 3, 0.5, 2.0});
   spec.terrain.steps.push_back({15.0, 0.6, 0.0, 0.0});
   spec.terrain.ditches.push_back({Eigen::Vector2d(25.0, 0.0), 80.0, 0.4, 0.4, 0.05});
-  for (const char* kind : {"box", "wall", "cylinder"}) {
+  for (const ObstacleKind kind : {ObstacleKind::kBox, ObstacleKind::kWall, ObstacleKind::kCylinder}) {
     RandomObstacles set;
     set.kind = kind;
     set.per_100m = 20.0;
     set.max_yaw_deg = 30.0;
-    if (set.kind == "wall")
+    if (set.kind == ObstacleKind::kWall)
       set.size_min_m = Eigen::Vector3d(0.1, 1.0, 0.5), set.size_max_m = Eigen::Vector3d(0.3, 3.0, 1.5);
-    if (set.kind == "cylinder")
+    if (set.kind == ObstacleKind::kCylinder)
       set.size_min_m = Eigen::Vector3d(0.05, 0.0, 0.5), set.size_max_m = Eigen::Vector3d(0.3, 0.0, 3.0);
     spec.random_obstacles.push_back(set);
   }

@@ -34,7 +34,7 @@ WorldSpec RoughWorld(std::uint64_t seed) {
   boxes.per_100m = 40.0;
   spec.random_obstacles.push_back(boxes);
   RandomObstacles poles;
-  poles.kind = "cylinder";
+  poles.kind = ObstacleKind::kCylinder;
   poles.per_100m = 30.0;
   poles.size_min_m = Eigen::Vector3d(0.05, 0.0, 0.5);
   poles.size_max_m = Eigen::Vector3d(0.2, 0.0, 2.0);
@@ -226,7 +226,7 @@ TEST(WorldGeometryTest, GivenBadParametersThenErrorsNameThePathAndTheAcceptedRan
   spec.terrain.resolution_m = -0.1;
   spec.terrain.fbm.push_back({0.5, 10.0, 0, 0.5, 2.0});
   spec.random_obstacles.push_back(RandomObstacles{});
-  spec.random_obstacles[0].kind = "tree";
+  spec.random_obstacles[0].size_min_m.x() = 0.0;
   const FieldErrors errors = spec.Validate();
   auto message = [&](const std::string& path) {
     for (const auto& error : errors) {
@@ -236,7 +236,7 @@ TEST(WorldGeometryTest, GivenBadParametersThenErrorsNameThePathAndTheAcceptedRan
   };
   EXPECT_EQ(message("terrain/resolution_m"), "expected a number in [0.01, 10], found -0.1");
   EXPECT_EQ(message("terrain/fbm/0/octaves"), "expected an integer in [1, 16], found 0");
-  EXPECT_NE(message("random_obstacles/0/kind").find("\"box\", \"cylinder\", \"wall\""), std::string::npos);
+  EXPECT_EQ(message("random_obstacles/0/size_min_m/0"), "expected a finite number > 0, found 0");
 
   WorldSpec huge = Corridor();
   huge.x_range_m = Eigen::Vector2d(0.0, 1000.0);
