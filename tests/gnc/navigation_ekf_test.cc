@@ -41,8 +41,8 @@ TEST(NavigationEkfTest, GivenManySeededRunsThenNeesStaysInsideChiSquareBounds) {
   // Truth drawn from the filter's own model: accelerometer white noise q_a,
   // bias and terrain random walks, range and baro white noise.
   NavigationEkfConfig config;
-  config.range_resolution_m = 0.0;
-  config.range_scale_error = 0.0;
+  config.range.range_resolution_m = 0.0;
+  config.range.range_scale_error = 0.0;
   const int runs = 50;
   const double dt = 1e-3, duration = 20.0;
   const int steps = static_cast<int>(duration / dt);
@@ -51,25 +51,25 @@ TEST(NavigationEkfTest, GivenManySeededRunsThenNeesStaysInsideChiSquareBounds) {
   for (int run = 0; run < runs; ++run) {
     RandomStream random(7, static_cast<std::uint64_t>(run), "test.nav_ekf.nees");
     NavigationEkf filter(config, kG);
-    double z = 5.0, w = 0.0, bias = random.Normal(0.0, config.initial_bias_std_m_s2), terrain = 1.0;
+    double z = 5.0, w = 0.0, bias = random.Normal(0.0, config.core.initial_bias_std_m_s2), terrain = 1.0;
     const double phase = random.Uniform(0.0, 6.28);
     filter.InitialiseNavigation(Eigen::Vector3d(0.0, 0.0, z), Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
     filter.ResetVertical(z + random.Normal(0.0, 0.5), 0.5, w + random.Normal(0.0, 0.1), 0.1);
-    const double accel_sigma = config.accel_noise_m_s2_sqrt_hz / std::sqrt(dt);
+    const double accel_sigma = config.core.accel_noise_m_s2_sqrt_hz / std::sqrt(dt);
     for (int k = 1; k <= steps; ++k) {
       const double t = k * dt;
       const double a_true = 0.5 * std::sin(0.7 * t + phase);
       const double f = a_true + kG + bias + random.Normal(0.0, accel_sigma);
       z += w * dt + 0.5 * a_true * dt * dt;
       w += a_true * dt;
-      bias += random.Normal(0.0, config.accel_bias_noise_m_s3_sqrt_hz * std::sqrt(dt));
-      terrain += random.Normal(0.0, config.terrain_noise_m_sqrt_s * std::sqrt(dt));
+      bias += random.Normal(0.0, config.core.accel_bias_noise_m_s3_sqrt_hz * std::sqrt(dt));
+      terrain += random.Normal(0.0, config.core.terrain_noise_m_sqrt_s * std::sqrt(dt));
       filter.Predict(Imu(t, f), dt);
-      if (k % 2 == 0) filter.FuseRange(Range(t, z - terrain + random.Normal(0.0, config.range_noise_std_m)), 1.0);
+      if (k % 2 == 0) filter.FuseRange(Range(t, z - terrain + random.Normal(0.0, config.range.range_noise_std_m)), 1.0);
       if (k % 20 == 0) {
         vehicle::BarometerSample baro;
         baro.time_s = t;
-        baro.altitude_m = z + random.Normal(0.0, config.barometer_noise_std_m);
+        baro.altitude_m = z + random.Normal(0.0, config.barometer.barometer_noise_std_m);
         filter.FuseBarometer(baro);
       }
       if (k % check_every == 0) {
@@ -275,16 +275,16 @@ void FlyTruth(const NavigationEkfConfig& config, const TruthConfig& truth, Rando
               const Observer& observe) {
   const double dt = 1e-3;
   const int steps = static_cast<int>(std::lround(truth.duration_s / dt));
-  const double gyro_sigma = config.gyro_noise_rad_s_sqrt_hz / std::sqrt(dt);
-  const double accel_sigma = config.accel_noise_m_s2_sqrt_hz / std::sqrt(dt);
+  const double gyro_sigma = config.core.gyro_noise_rad_s_sqrt_hz / std::sqrt(dt);
+  const double accel_sigma = config.core.accel_noise_m_s2_sqrt_hz / std::sqrt(dt);
   Eigen::Quaterniond q =
       truth.static_vehicle ? truth.static_attitude
                            : Eigen::Quaterniond(Eigen::AngleAxisd(random.Uniform(-3.0, 3.0), Eigen::Vector3d::UnitZ()));
   Eigen::Vector3d v = truth.constant_velocity_m_s, p(0.0, 0.0, 5.0);
   Eigen::Vector3d gyro_bias, accel_bias;
   for (int i = 0; i < 3; ++i) {
-    gyro_bias[i] = random.Normal(0.0, config.initial_gyro_bias_std_rad_s);
-    accel_bias[i] = random.Normal(0.0, config.initial_bias_std_m_s2);
+    gyro_bias[i] = random.Normal(0.0, config.core.initial_gyro_bias_std_rad_s);
+    accel_bias[i] = random.Normal(0.0, config.core.initial_bias_std_m_s2);
   }
   double terrain = 0.0;
   std::array<double, 3> rate_phase{}, accel_phase{};
@@ -295,11 +295,11 @@ void FlyTruth(const NavigationEkfConfig& config, const TruthConfig& truth, Rando
   if (!truth.static_vehicle) {
     Eigen::Vector3d dtheta, dv, dp;
     for (int i = 0; i < 3; ++i) {
-      dtheta[i] = truth.draw_initial_error
-                      ? random.Normal(0.0, i < 2 ? config.initial_tilt_std_rad : config.initial_heading_std_rad)
-                      : 0.0;
-      dv[i] = truth.draw_initial_error ? random.Normal(0.0, config.initial_velocity_std_m_s) : 0.0;
-      dp[i] = truth.draw_initial_error ? random.Normal(0.0, config.initial_position_std_m) : 0.0;
+      dtheta[i] = truth.draw_initial_error ? random.Normal(0.0, i < 2 ? config.core.initial_tilt_std_rad
+                                                                      : config.core.initial_heading_std_rad)
+                                           : 0.0;
+      dv[i] = truth.draw_initial_error ? random.Normal(0.0, config.core.initial_velocity_std_m_s) : 0.0;
+      dp[i] = truth.draw_initial_error ? random.Normal(0.0, config.core.initial_position_std_m) : 0.0;
     }
     // Filter = truth - error, with q_true = Exp(dtheta) q_est.
     const Eigen::Quaterniond q_est =
@@ -336,10 +336,10 @@ void FlyTruth(const NavigationEkfConfig& config, const TruthConfig& truth, Rando
     p += v * dt + 0.5 * acceleration * dt * dt;
     v += acceleration * dt;
     for (int i = 0; i < 3; ++i) {
-      gyro_bias[i] += random.Normal(0.0, config.gyro_bias_noise_rad_s2_sqrt_hz * std::sqrt(dt));
-      accel_bias[i] += random.Normal(0.0, config.accel_bias_noise_m_s3_sqrt_hz * std::sqrt(dt));
+      gyro_bias[i] += random.Normal(0.0, config.core.gyro_bias_noise_rad_s2_sqrt_hz * std::sqrt(dt));
+      accel_bias[i] += random.Normal(0.0, config.core.accel_bias_noise_m_s3_sqrt_hz * std::sqrt(dt));
     }
-    terrain += random.Normal(0.0, config.terrain_noise_m_sqrt_s * std::sqrt(dt));
+    terrain += random.Normal(0.0, config.core.terrain_noise_m_sqrt_s * std::sqrt(dt));
     position_history[static_cast<std::size_t>(k)] = p;
     velocity_history[static_cast<std::size_t>(k)] = v;
 
@@ -347,15 +347,15 @@ void FlyTruth(const NavigationEkfConfig& config, const TruthConfig& truth, Rando
     if (k % 10 == 0) {  // magnetometer 100 Hz: heading noise as a turn of the field about world z
       vehicle::MagnetometerSample mag;
       mag.time_s = t;
-      mag.field_body_gauss =
-          q.inverse() *
-          (Eigen::AngleAxisd(random.Normal(0.0, config.heading_noise_rad), Eigen::Vector3d::UnitZ()) * kEarthField);
+      mag.field_body_gauss = q.inverse() * (Eigen::AngleAxisd(random.Normal(0.0, config.magnetometer.heading_noise_rad),
+                                                              Eigen::Vector3d::UnitZ()) *
+                                            kEarthField);
       filter->FuseMagnetometer(mag);
     }
     if (k % 20 == 0) {
       vehicle::BarometerSample baro;
       baro.time_s = t;
-      baro.altitude_m = p.z() + random.Normal(0.0, config.barometer_noise_std_m);
+      baro.altitude_m = p.z() + random.Normal(0.0, config.barometer.barometer_noise_std_m);
       filter->FuseBarometer(baro);
     }
     const int latency_steps = static_cast<int>(std::lround(truth.gnss_latency_s / dt));
@@ -377,7 +377,7 @@ void FlyTruth(const NavigationEkfConfig& config, const TruthConfig& truth, Rando
     if (k % 5 == 0 || k % 5 == 2) {  // 400 Hz, straight down in the body frame
       const double cos_tilt = (q * Eigen::Vector3d::UnitZ()).z();
       const double estimated_cos_tilt = filter->estimate().cos_tilt;
-      filter->FuseRange(Range(t, (p.z() - terrain + random.Normal(0.0, config.range_noise_std_m)) / cos_tilt),
+      filter->FuseRange(Range(t, (p.z() - terrain + random.Normal(0.0, config.range.range_noise_std_m)) / cos_tilt),
                         estimated_cos_tilt);
     }
     if (k % 100 == 0) observe(t, *filter, StateError(*filter, q, v, p, gyro_bias, accel_bias, terrain));
@@ -396,9 +396,9 @@ std::pair<double, double> AneesBounds(int dof, int runs) {
 
 NavigationEkfConfig ConsistentConfig() {
   NavigationEkfConfig config;
-  config.range_resolution_m = 0.0;
-  config.range_scale_error = 0.0;
-  config.terrain_gradient = 0.0;
+  config.range.range_resolution_m = 0.0;
+  config.range.range_scale_error = 0.0;
+  config.core.terrain_gradient = 0.0;
   return config;
 }
 
@@ -519,7 +519,7 @@ TEST(NavigationEkfTest,
 /// five level flights at 5 m/s along x with GNSS 120 ms late.
 double MeanAlongTrackError(bool compensate) {
   NavigationEkfConfig config = ConsistentConfig();
-  config.gnss_latency_compensation = compensate;
+  config.gnss.gnss_latency_compensation = compensate;
   TruthConfig truth;
   truth.rate_amplitude_rad_s = 0.0;
   truth.accel_amplitude_m_s2 = 0.0;
