@@ -1,30 +1,77 @@
 #include "gnc/gnc_config.h"
 
+#include <array>
 #include <stdexcept>
+#include <string>
 
 namespace ridgeline::gnc {
+namespace {
+
+/// One selectable height controller: its config section's validation and its factory.
+struct HeightControllerEntry {
+  HeightControllerKind kind;
+  FieldErrors (*validate)(const HeightControlConfig& config);
+  std::unique_ptr<HeightController> (*make)(const HeightControlConfig& config, const ThrustLimits& limits,
+                                            double gravity_m_s2);
+};
+
+/// The height controller registry, in EnumNames(HeightControllerKind) order.
+const std::array<HeightControllerEntry, 3> kHeightControllers = {{
+    {HeightControllerKind::kPid, [](const HeightControlConfig& c) { return c.pid.Validate(); },
+     [](const HeightControlConfig& c, const ThrustLimits& limits, double) -> std::unique_ptr<HeightController> {
+       return std::make_unique<SingleLoopHeightController>(c.pid, limits);
+     }},
+    {HeightControllerKind::kCascade, [](const HeightControlConfig& c) { return c.cascade.Validate(); },
+     [](const HeightControlConfig& c, const ThrustLimits& limits, double) -> std::unique_ptr<HeightController> {
+       return std::make_unique<CascadeHeightController>(c.cascade, limits);
+     }},
+    {HeightControllerKind::kAutopilot, [](const HeightControlConfig& c) { return c.autopilot.Validate(); },
+     [](const HeightControlConfig& c, const ThrustLimits& limits,
+        double gravity_m_s2) -> std::unique_ptr<HeightController> {
+       return std::make_unique<AutopilotHeightController>(c.autopilot, limits, gravity_m_s2);
+     }},
+}};
+
+/// One selectable estimator: its config section's validation and its factory.
+struct EstimatorEntry {
+  EstimatorKind kind;
+  FieldErrors (*validate)(const EstimatorConfig& config);
+  std::unique_ptr<StateEstimator> (*make)(const EstimatorConfig& config, double gravity_m_s2);
+};
+
+/// The estimator registry, in EnumNames(EstimatorKind) order.
+const std::array<EstimatorEntry, 3> kEstimators = {{
+    {EstimatorKind::kPaperEkf, [](const EstimatorConfig& c) { return c.paper_ekf.Validate(); },
+     [](const EstimatorConfig& c, double gravity_m_s2) -> std::unique_ptr<StateEstimator> {
+       return std::make_unique<PaperVerticalVelocityEkf>(c.paper_ekf, gravity_m_s2);
+     }},
+    {EstimatorKind::kRawRange, [](const EstimatorConfig& c) { return c.raw_range.Validate(); },
+     [](const EstimatorConfig& c, double) -> std::unique_ptr<StateEstimator> {
+       return std::make_unique<RawRangeEstimator>(c.raw_range);
+     }},
+    {EstimatorKind::kNavEkf, [](const EstimatorConfig& c) { return c.nav_ekf.Validate(); },
+     [](const EstimatorConfig& c, double gravity_m_s2) -> std::unique_ptr<StateEstimator> {
+       return std::make_unique<NavigationEkf>(c.nav_ekf, gravity_m_s2);
+     }},
+}};
+
+}  // namespace
 
 FieldErrors HeightControlConfig::Validate() const {
   FieldErrors errors;
-  if (controller != "pid" && controller != "cascade" && controller != "autopilot") {
-    errors.push_back({"controller", "expected \"pid\", \"cascade\" or \"autopilot\", found \"" + controller + "\""});
-  }
   RequirePositive("thrust_gain_n", thrust_gain_n, &errors);
-  AppendNested("pid", pid.Validate(), &errors);
-  AppendNested("cascade", cascade.Validate(), &errors);
-  AppendNested("autopilot", autopilot.Validate(), &errors);
+  for (const HeightControllerEntry& entry : kHeightControllers) {
+    AppendNested(std::string(EnumName(entry.kind)), entry.validate(*this), &errors);
+  }
   AppendNested("setpoint", setpoint.Validate(), &errors);
   return errors;
 }
 
 FieldErrors EstimatorConfig::Validate() const {
   FieldErrors errors;
-  if (name != "paper_ekf" && name != "raw_range" && name != "nav_ekf") {
-    errors.push_back({"name", "expected \"paper_ekf\", \"raw_range\" or \"nav_ekf\", found \"" + name + "\""});
+  for (const EstimatorEntry& entry : kEstimators) {
+    AppendNested(std::string(EnumName(entry.kind)), entry.validate(*this), &errors);
   }
-  AppendNested("paper_ekf", paper_ekf.Validate(), &errors);
-  AppendNested("raw_range", raw_range.Validate(), &errors);
-  AppendNested("nav_ekf", nav_ekf.Validate(), &errors);
   return errors;
 }
 
@@ -40,19 +87,17 @@ FieldErrors GncConfig::Validate() const {
 
 std::unique_ptr<HeightController> MakeHeightController(const HeightControlConfig& config, const ThrustLimits& limits,
                                                        double gravity_m_s2) {
-  if (config.controller == "pid") return std::make_unique<SingleLoopHeightController>(config.pid, limits);
-  if (config.controller == "cascade") return std::make_unique<CascadeHeightController>(config.cascade, limits);
-  if (config.controller == "autopilot") {
-    return std::make_unique<AutopilotHeightController>(config.autopilot, limits, gravity_m_s2);
+  for (const HeightControllerEntry& entry : kHeightControllers) {
+    if (entry.kind == config.controller) return entry.make(config, limits, gravity_m_s2);
   }
-  throw std::invalid_argument("unknown height controller \"" + config.controller + "\"");
+  throw std::invalid_argument("height controller kind without a registry entry");
 }
 
 std::unique_ptr<StateEstimator> MakeStateEstimator(const EstimatorConfig& config, double gravity_m_s2) {
-  if (config.name == "paper_ekf") return std::make_unique<PaperVerticalVelocityEkf>(config.paper_ekf, gravity_m_s2);
-  if (config.name == "raw_range") return std::make_unique<RawRangeEstimator>(config.raw_range);
-  if (config.name == "nav_ekf") return std::make_unique<NavigationEkf>(config.nav_ekf, gravity_m_s2);
-  throw std::invalid_argument("unknown estimator \"" + config.name + "\"");
+  for (const EstimatorEntry& entry : kEstimators) {
+    if (entry.kind == config.name) return entry.make(config, gravity_m_s2);
+  }
+  throw std::invalid_argument("estimator kind without a registry entry");
 }
 
 }  // namespace ridgeline::gnc

@@ -2,9 +2,13 @@
 /// @file
 /// Selection and configuration of the whole GNC stack of one flight.
 
+#include <array>
 #include <memory>
 #include <string>
+#include <string_view>
+#include <utility>
 
+#include "core/enum_names.h"
 #include "gnc/attitude_controller.h"
 #include "gnc/autopilot_height_controller.h"
 #include "gnc/cascade_height_controller.h"
@@ -20,14 +24,42 @@
 
 namespace ridgeline::gnc {
 
+/// The height controllers a spec can select.
+enum class HeightControllerKind {
+  kPid,        ///< "pid": single-loop height PID (SingleLoopHeightController).
+  kCascade,    ///< "cascade": height loop around a vertical-velocity loop (CascadeHeightController).
+  kAutopilot,  ///< "autopilot": PX4-style position/velocity/acceleration chain (AutopilotHeightController).
+};
+
+/// Spec names of HeightControllerKind, each also the name of its config section.
+constexpr std::array<std::pair<HeightControllerKind, std::string_view>, 3> EnumNames(HeightControllerKind /*unused*/) {
+  return {{{HeightControllerKind::kPid, "pid"},
+           {HeightControllerKind::kCascade, "cascade"},
+           {HeightControllerKind::kAutopilot, "autopilot"}}};
+}
+
+/// The state estimators a spec can select.
+enum class EstimatorKind {
+  kPaperEkf,  ///< "paper_ekf": the paper's vertical-velocity EKF (PaperVerticalVelocityEkf).
+  kRawRange,  ///< "raw_range": tilt-corrected range, no filter (RawRangeEstimator).
+  kNavEkf,    ///< "nav_ekf": the 16-state navigation EKF (NavigationEkf).
+};
+
+/// Spec names of EstimatorKind, each also the name of its config section.
+constexpr std::array<std::pair<EstimatorKind, std::string_view>, 3> EnumNames(EstimatorKind /*unused*/) {
+  return {{{EstimatorKind::kPaperEkf, "paper_ekf"},
+           {EstimatorKind::kRawRange, "raw_range"},
+           {EstimatorKind::kNavEkf, "nav_ekf"}}};
+}
+
 /// Height controller selection; `controller` names one of the sections.
 struct HeightControlConfig {
-  std::string controller = "cascade";  ///< "pid", "cascade" or "autopilot".
-  double thrust_gain_n = 1542.0;       ///< K of G_v(s): thrust per unit u (paper Table 4) [N].
-  SingleLoopHeightConfig pid;          ///< Used when controller == "pid".
-  CascadeHeightConfig cascade;         ///< Used when controller == "cascade".
-  AutopilotHeightConfig autopilot;     ///< Used when controller == "autopilot".
-  HeightSetpointConfig setpoint;       ///< Terrain-following setpoint mode and climb-rate limit.
+  HeightControllerKind controller = HeightControllerKind::kCascade;  ///< The controller flown.
+  double thrust_gain_n = 1542.0;    ///< K of G_v(s): thrust per unit u (paper Table 4) [N].
+  SingleLoopHeightConfig pid;       ///< Used when controller is kPid.
+  CascadeHeightConfig cascade;      ///< Used when controller is kCascade.
+  AutopilotHeightConfig autopilot;  ///< Used when controller is kAutopilot.
+  HeightSetpointConfig setpoint;    ///< Terrain-following setpoint mode and climb-rate limit.
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
@@ -43,10 +75,10 @@ struct HeightControlConfig {
 
 /// Estimator selection; `name` names one of the sections.
 struct EstimatorConfig {
-  std::string name = "paper_ekf";  ///< "paper_ekf", "raw_range" or "nav_ekf".
-  PaperEkfConfig paper_ekf;        ///< Used when name == "paper_ekf".
-  RawRangeConfig raw_range;        ///< Used when name == "raw_range".
-  NavigationEkfConfig nav_ekf;     ///< Used when name == "nav_ekf".
+  EstimatorKind name = EstimatorKind::kPaperEkf;  ///< The estimator flown.
+  PaperEkfConfig paper_ekf;                       ///< Used when name is kPaperEkf.
+  RawRangeConfig raw_range;                       ///< Used when name is kRawRange.
+  NavigationEkfConfig nav_ekf;                    ///< Used when name is kNavEkf.
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
@@ -76,13 +108,15 @@ struct GncConfig {
   FieldErrors Validate() const;
 };
 
-/// Builds the height controller `config.controller` names; the caller owns it.
-/// @throws std::invalid_argument for an unknown controller name.
+/// Builds the height controller `config.controller` selects (the registry in
+/// gnc_config.cc: kind -> config section -> factory); the caller owns it.
+/// @throws std::invalid_argument for a kind the registry lacks (a programming error).
 std::unique_ptr<HeightController> MakeHeightController(const HeightControlConfig& config, const ThrustLimits& limits,
                                                        double gravity_m_s2 = 9.81);
 
-/// Builds the estimator `config.name` names; the caller owns it.
-/// @throws std::invalid_argument for an unknown estimator name.
+/// Builds the estimator `config.name` selects (the registry in gnc_config.cc);
+/// the caller owns it.
+/// @throws std::invalid_argument for a kind the registry lacks (a programming error).
 std::unique_ptr<StateEstimator> MakeStateEstimator(const EstimatorConfig& config, double gravity_m_s2);
 
 }  // namespace ridgeline::gnc

@@ -55,8 +55,8 @@ TEST(CampaignSpecTest, ShippedCartonBoxSpecIsValidWithBothPaperControllers) {
   EXPECT_EQ(spec.flights, 10);
   ASSERT_NE(spec.FindVariant("pid"), nullptr);
   ASSERT_NE(spec.FindVariant("cascade"), nullptr);
-  EXPECT_EQ(spec.FindVariant("pid")->scenario.gnc.height.controller, "pid");
-  EXPECT_EQ(spec.FindVariant("cascade")->scenario.gnc.height.controller, "cascade");
+  EXPECT_EQ(spec.FindVariant("pid")->scenario.gnc.height.controller, gnc::HeightControllerKind::kPid);
+  EXPECT_EQ(spec.FindVariant("cascade")->scenario.gnc.height.controller, gnc::HeightControllerKind::kCascade);
   EXPECT_DOUBLE_EQ(spec.FindVariant("pid")->scenario.vehicle.mass_kg, 1.12);
 }
 
@@ -119,7 +119,8 @@ TEST(CampaignSpecTest, GivenVariantNamingUnknownControllerThenRefused) {
   ASSERT_EQ(problems.size(), 1u);
   EXPECT_NE(problems[0].find("/variants/pid: makes the scenario invalid"), std::string::npos);
   EXPECT_NE(problems[0].find(
-                "/scenario/gnc/height/controller: expected \"pid\", \"cascade\" or \"autopilot\", found \"pdi\""),
+                "/scenario/gnc/height/controller: expected one of \"pid\", \"cascade\", \"autopilot\", found string "
+                "\"pdi\""),
             std::string::npos);
 }
 

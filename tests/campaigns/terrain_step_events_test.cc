@@ -27,7 +27,7 @@ sim::ScenarioSpec Plateau() {
   scenario.world.y_range_m = Eigen::Vector2d(-3.0, 3.0);
   scenario.world.ceiling_m = 6.0;
   scenario.mission.duration_s = 16.0;
-  scenario.gnc.height.controller = "cascade";
+  scenario.gnc.height.controller = gnc::HeightControllerKind::kCascade;
   return scenario;
 }
 

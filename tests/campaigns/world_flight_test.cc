@@ -19,7 +19,7 @@ sim::ScenarioSpec RollingTerrain() {
   scenario.world.terrain.fbm.push_back({0.3, 8.0, 3, 0.5, 2.0});
   scenario.mission.speed_m_s = 1.0;
   scenario.mission.duration_s = 8.0;
-  scenario.gnc.height.controller = "cascade";
+  scenario.gnc.height.controller = gnc::HeightControllerKind::kCascade;
   return scenario;
 }
 

@@ -11,7 +11,7 @@
 namespace ridgeline::campaigns {
 namespace {
 
-sim::ScenarioSpec FlatHover(const std::string& controller) {
+sim::ScenarioSpec FlatHover(gnc::HeightControllerKind controller) {
   sim::ScenarioSpec scenario;
   scenario.world.x_range_m = Eigen::Vector2d(-5.0, 5.0);
   scenario.mission.speed_m_s = 0.0;
@@ -31,7 +31,8 @@ sim::ScenarioSpec FlatHover(const std::string& controller) {
 }
 
 TEST(FlightSimulationTest, GivenNoiseOffWhenHoveringTenSecondsUnderEitherControllerThenHeightHoldsWithinOneMillimetre) {
-  for (const std::string controller : {"pid", "cascade"}) {
+  for (const gnc::HeightControllerKind controller :
+       {gnc::HeightControllerKind::kPid, gnc::HeightControllerKind::kCascade}) {
     const sim::ScenarioSpec scenario = FlatHover(controller);
     ASSERT_TRUE(scenario.Validate().empty());
     results::FlightTrace trace;
@@ -39,7 +40,7 @@ TEST(FlightSimulationTest, GivenNoiseOffWhenHoveringTenSecondsUnderEitherControl
     EXPECT_EQ(summary.outcome, results::FlightOutcome::kCompleted);
     double worst = 0.0;
     for (const auto& sample : trace) worst = std::max(worst, std::abs(sample.clearance_m - 1.9));
-    EXPECT_LT(worst, 1e-3) << controller;
+    EXPECT_LT(worst, 1e-3) << EnumName(controller);
     EXPECT_NEAR(trace.back().time_s, 10.0, 1e-9);
   }
 }
