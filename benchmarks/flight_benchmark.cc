@@ -24,6 +24,8 @@
 
 #include "campaigns/campaign_runner.h"
 #include "campaigns/campaign_spec.h"
+#include "results/flight_outcome.h"
+#include "results/flight_record.h"
 #include "sim/flight_simulation.h"
 #include "vehicle/quadrotor_dynamics.h"
 
@@ -114,8 +116,8 @@ void BM_Campaign(benchmark::State& state) {
   for ([[maybe_unused]] auto _ : state) {
     arena.execute([&] {
       tbb::parallel_for(0, kFlights, [&](int index) {
-        const nlohmann::json record = campaigns::FlyRecord(spec, spec.variants[0], index);
-        if (record["result"]["crashed"].get<bool>()) ++crashed;
+        const results::FlightRecord record = campaigns::FlyRecord(spec, spec.variants[0], index);
+        if (record.outcome == results::FlightOutcome::kCrashed) ++crashed;
       });
     });
   }

@@ -8,6 +8,7 @@
 #include "campaigns/directory_lock.h"
 #include "campaigns/input_files.h"
 #include "campaigns/record_store.h"
+#include "results/flight_record.h"
 
 namespace ridgeline::campaigns {
 namespace fs = std::filesystem;
@@ -132,8 +133,8 @@ MergeSummary MergeShards(const std::vector<std::string>& shards, const std::stri
     const std::string& variant = stores[0].variants()[v];
     for (int flight = 0; flight < flights; ++flight) {
       const RecordStore& store = stores[static_cast<std::size_t>(owner[v][static_cast<std::size_t>(flight)])];
-      const fs::path relative = RecordRelativePath(variant, flight);
-      WriteFileAtomically((root / relative).string(), ReadWholeFile(store.directory() / relative));
+      WriteFileAtomically(results::RecordPath(root, variant, flight).string(),
+                          ReadWholeFile(results::RecordPath(store.directory(), variant, flight)));
       ++summary.records;
     }
   }

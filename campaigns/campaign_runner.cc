@@ -19,6 +19,7 @@
 #include "campaigns/record_store.h"
 #include "campaigns/version.h"
 #include "results/flight_outcome.h"
+#include "results/flight_record.h"
 #include "results/json_input.h"
 #include "sim/flight_deadline.h"
 #include "sim/flight_simulation.h"
@@ -28,13 +29,22 @@ namespace ridgeline::campaigns {
 namespace fs = std::filesystem;
 namespace {
 
-nlohmann::json ErrorResult(const std::string& message, int attempts) {
-  nlohmann::json result = sim::SummaryToJson(sim::FlightSummary{});
-  result["outcome"] = "infrastructure_error";
-  result["crashed"] = false;
-  result["error"] = message;
-  result["attempts"] = attempts;
-  return result;
+/// `record`'s result: `summary` (outcome typed, the rest as sim::SummaryToJson writes it).
+void SetResult(results::FlightRecord& record, const sim::FlightSummary& summary) {
+  nlohmann::json json = sim::SummaryToJson(summary);
+  json.erase("outcome");
+  record.outcome = summary.outcome;
+  record.summary = json.get<nlohmann::json::object_t>();
+}
+
+/// `record`'s result for a flight that did not fly: the summary of no flight,
+/// outcome infrastructure_error, why and after how many attempts.
+void SetNotFlown(results::FlightRecord& record, const std::string& message, int attempts) {
+  SetResult(record, sim::FlightSummary{});
+  record.outcome = results::FlightOutcome::kInfrastructureError;
+  record.summary["crashed"] = false;
+  record.error = message;
+  record.attempts = attempts;
 }
 
 /// Removes temporary files a killed run left behind in `directory`.
@@ -86,28 +96,26 @@ nlohmann::json MakeManifest(const CampaignSpec& spec, int flights, const std::ve
   return SealManifest(std::move(manifest));
 }
 
-nlohmann::json FlyRecord(const CampaignSpec& spec, const VariantSpec& variant, int index, int max_attempts,
-                         double wall_time_limit_s, results::FlightTrace* trace) {
-  nlohmann::json record;
-  record["campaign"] = spec.name;
-  record["variant"] = variant.name;
-  record["flight"] = index;
-  record["seed"] = spec.seed;
+results::FlightRecord FlyRecord(const CampaignSpec& spec, const VariantSpec& variant, int index, int max_attempts,
+                                double wall_time_limit_s, results::FlightTrace* trace) {
+  results::FlightRecord record;
+  record.campaign = spec.name;
+  record.variant = variant.name;
+  record.flight = index;
+  record.seed = spec.seed;
   FlightSetup setup;
   try {
     setup = PrepareFlight(spec, variant, index, DrawParameters(spec, index));
   } catch (const std::exception& error) {
-    record["parameters"] = nlohmann::json::object();
-    record["world_hash"] = nullptr;
-    record["result"] = ErrorResult(std::string("drawing the parameters failed: ") + error.what(), 1);
+    SetNotFlown(record, std::string("drawing the parameters failed: ") + error.what(), 1);
     return record;
   }
-  record["parameters"] = setup.parameters;
-  record["world_hash"] = WorldHash(setup.scenario_json["world"], spec.inputs);
+  record.parameters = setup.parameters.get<nlohmann::json::object_t>();
+  record.world_hash = WorldHash(setup.scenario_json["world"], spec.inputs);
   if (!setup.problems.empty()) {
     std::string message = "the drawn parameters make the scenario invalid:";
     for (const std::string& problem : setup.problems) message += " " + problem + ";";
-    record["result"] = ErrorResult(message, 1);
+    SetNotFlown(record, message, 1);
     return record;
   }
   // Only a transient fault is tried again: the wall-clock limit (a loaded
@@ -119,20 +127,19 @@ nlohmann::json FlyRecord(const CampaignSpec& spec, const VariantSpec& variant, i
     try {
       sim::FlightOptions options;
       options.wall_time_limit_s = wall_time_limit_s;
-      const sim::FlightSummary summary =
-          sim::FlyFlight(setup.scenario, sim::FlightSeed{spec.seed, static_cast<std::uint64_t>(index)}, trace, options);
-      record["result"] = sim::SummaryToJson(summary);
+      SetResult(record, sim::FlyFlight(setup.scenario, sim::FlightSeed{spec.seed, static_cast<std::uint64_t>(index)},
+                                       trace, options));
       return record;
     } catch (const sim::FlightDeadlineExceeded& error) {
       last_error = error.what();
     } catch (const std::bad_alloc& error) {
       last_error = std::string("out of memory: ") + error.what();
     } catch (const std::exception& error) {
-      record["result"] = ErrorResult(error.what(), attempt);
+      SetNotFlown(record, error.what(), attempt);
       return record;
     }
   }
-  record["result"] = ErrorResult(last_error, attempts);
+  SetNotFlown(record, last_error, attempts);
   return record;
 }
 
@@ -152,20 +159,19 @@ nlohmann::json VariantSummaryAccumulator::Range::ToJson() const {
   return {{"count", count}, {"min", min}, {"max", max}, {"mean", sum / static_cast<double>(count)}};
 }
 
-void VariantSummaryAccumulator::Add(const nlohmann::json& record) {
-  const nlohmann::json& result = record["result"];
-  const std::string outcome = result["outcome"];
+void VariantSummaryAccumulator::Add(const results::FlightRecord& record) {
+  using results::FlightOutcome;
   ++flights_;
-  completed_ += outcome == "completed";
-  crashed_ += outcome == "crashed";
-  diverged_ += outcome == "diverged";
-  left_world_ += outcome == "left_world";
-  errors_ += outcome == "infrastructure_error";
-  if (outcome == "diverged") ++divergence_reasons_[result.value("divergence", std::string("non_finite"))];
+  completed_ += record.outcome == FlightOutcome::kCompleted;
+  crashed_ += record.outcome == FlightOutcome::kCrashed;
+  diverged_ += record.outcome == FlightOutcome::kDiverged;
+  left_world_ += record.outcome == FlightOutcome::kLeftWorld;
+  errors_ += record.outcome == FlightOutcome::kInfrastructureError;
+  if (record.outcome == FlightOutcome::kDiverged) ++divergence_reasons_[record.Divergence()];
   // Counted above; a diverged or unflown flight's numbers are no statistic.
-  if (!results::IsEvidence(outcome) || outcome == "diverged") return;
-  if (result["min_clearance_m"].is_number()) min_clearance_.Add(result["min_clearance_m"].get<double>());
-  for (const nlohmann::json& event : result["events"]) {
+  if (!results::IsEvidence(record.outcome) || record.outcome == FlightOutcome::kDiverged) return;
+  if (const std::optional<double> clearance = record.MinClearance()) min_clearance_.Add(*clearance);
+  for (const nlohmann::json& event : record.Events()) {
     ++events_;
     if (!event["settled"].get<bool>()) {
       ++unsettled_;
@@ -374,10 +380,11 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
   long already = 0;
   if (resume) {
     for (std::size_t job = 0; job < total; ++job) {
-      const fs::path path = root / RecordRelativePath(variants[job % variant_count]->name, job_flight(job));
+      const std::string& variant = variants[job % variant_count]->name;
+      const fs::path path = results::RecordPath(root, variant, job_flight(job));
       if (!fs::exists(path, error)) continue;
       try {
-        ParseRecord(ReadWholeFile(path), path.string());
+        ReadRecordFile(root, variant, job_flight(job));
         stored[job] = 1;
         ++already;
       } catch (const RecordError&) {
@@ -399,11 +406,12 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
               if (options.stop != nullptr && options.stop->load()) return;
               const VariantSpec& variant = *variants[job % variant_count];
               const int flight = job_flight(job);
-              const nlohmann::json record =
-                  SealRecord(FlyRecord(spec, variant, flight, options.max_attempts, options.flight_wall_time_limit_s));
-              WriteFileAtomically((root / RecordRelativePath(variant.name, flight)).string(), RecordFileText(record));
+              const results::FlightRecord record =
+                  FlyRecord(spec, variant, flight, options.max_attempts, options.flight_wall_time_limit_s);
+              WriteFileAtomically(results::RecordPath(root, variant.name, flight).string(),
+                                  RecordFileText(SealRecord(record.ToJson())));
               flown.fetch_add(1);
-              progress.FlightDone(record["result"]["outcome"] != "completed");
+              progress.FlightDone(record.outcome != results::FlightOutcome::kCompleted);
             }
           },
           tbb::simple_partitioner());

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "campaigns/campaign_spec.h"
+#include "results/flight_record.h"
 #include "results/flight_trace.h"
 
 namespace ridgeline::campaigns {
@@ -75,22 +76,22 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
 nlohmann::json MakeManifest(const CampaignSpec& spec, int flights, const std::vector<std::string>& variants,
                             const ShardSpec& shard, bool dry_run);
 
-/// Flies flight `index` of `variant` and returns its unsealed record:
-/// campaign, variant, flight, seed, parameters, world_hash, result. A
+/// Flies flight `index` of `variant` and returns its record (unsealed). A
 /// transient fault (sim::FlightDeadlineExceeded, std::bad_alloc) is retried up to
-/// `max_attempts` times, then recorded as outcome "infrastructure_error";
+/// `max_attempts` times, then recorded as outcome kInfrastructureError with
+/// its error and attempts;
 /// any other exception, and an invalid drawn scenario, is recorded the same
 /// way at once (it would recur). `trace` (optional) receives the
 /// full-rate trace of the last attempt.
-nlohmann::json FlyRecord(const CampaignSpec& spec, const VariantSpec& variant, int index, int max_attempts = 3,
-                         double wall_time_limit_s = 0.0, results::FlightTrace* trace = nullptr);
+results::FlightRecord FlyRecord(const CampaignSpec& spec, const VariantSpec& variant, int index, int max_attempts = 3,
+                                double wall_time_limit_s = 0.0, results::FlightTrace* trace = nullptr);
 
 /// Streaming aggregate of one variant's records for summary.json: outcome
 /// counts over every flight (diverged ones also by reason); clearance and
 /// adjustment-time ranges over flights that completed or crashed only.
 class VariantSummaryAccumulator {
  public:
-  void Add(const nlohmann::json& record);
+  void Add(const results::FlightRecord& record);
   nlohmann::json ToJson() const;
 
  private:

@@ -7,6 +7,7 @@
 #include "campaigns/campaign_spec.h"
 #include "campaigns/input_files.h"
 #include "campaigns/record_store.h"
+#include "results/flight_record.h"
 
 namespace ridgeline::campaigns {
 
@@ -22,13 +23,11 @@ ReplayResult ReplayFlight(const std::string& directory, const std::string& varia
     throw std::invalid_argument(source + ": flight " + std::to_string(flight) + " outside [0, " +
                                 std::to_string(store.flights_per_variant()) + ")");
   }
-  const auto recorded = store.Read(variant_name, flight);
-  if (!recorded) {
-    throw RecordError((store.directory() / RecordRelativePath(variant_name, flight)).string() + ": no such record");
-  }
+  const std::filesystem::path path = results::RecordPath(store.directory(), variant_name, flight);
+  if (!store.Read(variant_name, flight)) throw RecordError(path.string() + ": no such record");
   ReplayResult result;
-  result.recorded = *recorded;
-  result.replayed = SealRecord(FlyRecord(spec, *variant, flight, 1, 0.0, trace));
+  result.recorded = ParseRecord(ReadWholeFile(path), path.string());
+  result.replayed = SealRecord(FlyRecord(spec, *variant, flight, 1, 0.0, trace).ToJson());
   result.identical = RecordFileText(result.replayed) == RecordFileText(result.recorded);
   for (const nlohmann::json& operation : nlohmann::json::diff(result.recorded, result.replayed)) {
     result.differences.push_back(operation["path"].get<std::string>());

@@ -1,22 +1,16 @@
 #include "campaigns/record_store.h"
 
 #include <cstdint>
-#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <sstream>
 #include <utility>
 
+#include "results/flight_table.h"
 #include "results/json_input.h"
 #include "results/safe_name.h"
 
 namespace ridgeline::campaigns {
-
-std::filesystem::path RecordRelativePath(const std::string& variant, int flight) {
-  char name[32];
-  std::snprintf(name, sizeof(name), "%06d.json", flight);
-  return std::filesystem::path("flights") / variant / name;
-}
 
 nlohmann::json SealRecord(nlohmann::json record) {
   return results::Seal(std::move(record), results::kRecordChecksumKey);
@@ -49,6 +43,29 @@ nlohmann::json ParseRecord(const std::string& text, const std::string& path) {
   }
   const std::string problem = results::ChecksumProblem(record, results::kRecordChecksumKey);
   if (!problem.empty()) throw RecordError(path + ": flight record refused: " + problem);
+  return record;
+}
+
+results::FlightRecord ReadRecord(const std::string& text, const std::string& path) {
+  const nlohmann::json record = ParseRecord(text, path);
+  try {
+    return results::FlightRecord::FromJson(record, path);
+  } catch (const results::InputError& error) {
+    throw RecordError(error.what());
+  }
+}
+
+results::FlightRecord ReadRecordFile(const std::filesystem::path& directory, const std::string& variant, int flight) {
+  const std::filesystem::path path = results::RecordPath(directory, variant, flight);
+  results::FlightRecord record = ReadRecord(ReadWholeFile(path), path.string());
+  if (record.variant != variant) {
+    throw RecordError(path.string() + ": /variant: " + results::EchoJson(record.variant) + " in the folder of " +
+                      results::EchoJson(variant));
+  }
+  if (record.flight != flight) {
+    throw RecordError(path.string() + ": /flight: " + std::to_string(record.flight) + " in a file not named " +
+                      results::RecordFileName(flight) + " (a copied or renamed record)");
+  }
   return record;
 }
 
@@ -99,17 +116,16 @@ RecordStore::RecordStore(std::filesystem::path directory) : directory_(std::move
 
 bool RecordStore::Has(const std::string& variant, int flight) const {
   std::error_code error;
-  return std::filesystem::exists(directory_ / RecordRelativePath(variant, flight), error);
+  return std::filesystem::exists(results::RecordPath(directory_, variant, flight), error);
 }
 
-std::optional<nlohmann::json> RecordStore::Read(const std::string& variant, int flight) const {
-  const std::filesystem::path path = directory_ / RecordRelativePath(variant, flight);
+std::optional<results::FlightRecord> RecordStore::Read(const std::string& variant, int flight) const {
   std::error_code error;
-  if (!std::filesystem::exists(path, error)) return std::nullopt;
-  return ParseRecord(ReadWholeFile(path), path.string());
+  if (!std::filesystem::exists(results::RecordPath(directory_, variant, flight), error)) return std::nullopt;
+  return ReadRecordFile(directory_, variant, flight);
 }
 
-void RecordStore::ForEach(const std::function<void(const nlohmann::json& record)>& visit) const {
+void RecordStore::ForEach(const std::function<void(const results::FlightRecord& record)>& visit) const {
   for (const std::string& variant : variants_) {
     for (int flight = shard_index_; flight < flights_per_variant_; flight += shard_count_) {
       if (const auto record = Read(variant, flight)) visit(*record);

@@ -3,8 +3,8 @@
 /// The per-flight records of a campaign directory: naming, sealing with a
 /// checksum, and a streaming reader for the results code.
 ///
-/// Layout (docs/campaigns.md):
-///   DIR/manifest.json                    campaign identity (campaign_manifest.h)
+/// Layout (docs/campaigns.md; the record and its path are results/flight_record.h's):
+///   DIR/manifest.json                    campaign identity (campaign_runner.h MakeManifest)
 ///   DIR/flights/<variant>/<index>.json   one record per flight, index zero-padded to 6
 /// A record is written once, atomically (temporary file, fsync, rename), so
 /// a kill at any moment leaves either no record or a complete one. Each
@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "results/flight_record.h"
 #include "results/record_checksum.h"
 
 namespace ridgeline::campaigns {
@@ -32,9 +33,6 @@ class RecordError : public std::runtime_error {
 /// "fnv1a64:<16 lowercase hex digits>" of `text` (not cryptographic; detects corruption).
 using results::ContentHash;
 
-/// Relative path of a record: flights/<variant>/<index>.json.
-std::filesystem::path RecordRelativePath(const std::string& variant, int flight);
-
 /// `record` with "record_checksum" set over the rest of it.
 nlohmann::json SealRecord(nlohmann::json record);
 
@@ -44,6 +42,16 @@ std::string RecordFileText(const nlohmann::json& sealed_record);
 /// Parses a record file's text and verifies its checksum.
 /// @throws RecordError naming `path` on bad JSON or a checksum mismatch.
 nlohmann::json ParseRecord(const std::string& text, const std::string& path);
+
+/// ParseRecord, then results::FlightRecord::FromJson.
+/// @throws RecordError naming `path` and the JSON path of a malformed field.
+results::FlightRecord ReadRecord(const std::string& text, const std::string& path);
+
+/// ReadRecord of the file of (variant, flight) in the campaign directory
+/// `directory` (results::RecordPath).
+/// @throws RecordError as ReadRecord, if unreadable, or if the record is
+///         another variant's or flight's (a copied or renamed record).
+results::FlightRecord ReadRecordFile(const std::filesystem::path& directory, const std::string& variant, int flight);
 
 /// `manifest` with "manifest_checksum" set over the rest of it (results/record_checksum.h).
 nlohmann::json SealManifest(nlohmann::json manifest);
@@ -78,11 +86,11 @@ class RecordStore {
   /// True if the record file of (variant, flight) exists (not verified).
   bool Has(const std::string& variant, int flight) const;
   /// The verified record of (variant, flight), or nullopt if it does not exist.
-  /// @throws RecordError if it exists but is corrupt.
-  std::optional<nlohmann::json> Read(const std::string& variant, int flight) const;
+  /// @throws RecordError if it exists but is corrupt or malformed.
+  std::optional<results::FlightRecord> Read(const std::string& variant, int flight) const;
   /// Calls `visit` with every existing record of this shard, verified, in
   /// (variant, flight) order. @throws RecordError at the first corrupt record.
-  void ForEach(const std::function<void(const nlohmann::json& record)>& visit) const;
+  void ForEach(const std::function<void(const results::FlightRecord& record)>& visit) const;
   /// (variant, flight) pairs of this shard without a record, in order.
   std::vector<std::pair<std::string, int>> Missing() const;
 

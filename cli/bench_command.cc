@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,7 @@
 #include "campaigns/record_store.h"
 #include "cli/command_line.h"
 #include "cli/commands.h"
+#include "results/flight_record.h"
 #include "sim/flight_simulation.h"
 #include "vehicle/quadrotor_dynamics.h"
 
@@ -166,7 +168,8 @@ int BenchCommand(const std::vector<std::string>& arguments) {
     const double cpu = watch.cpu();
     const campaigns::RecordStore store(options.output_directory);
     for (int flight = 0; flight < campaign_flights; ++flight) {
-      records[threads - 1].push_back(store.Read(variant->name, flight).value_or(nlohmann::json()).dump());
+      const std::optional<results::FlightRecord> record = store.Read(variant->name, flight);
+      records[threads - 1].push_back(record ? record->ToJson().dump() : std::string());
     }
     campaign[std::to_string(threads) + "_threads"] = {
         {"flights", run.flights_flown},

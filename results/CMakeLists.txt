@@ -4,6 +4,7 @@ add_library(ridgeline_results
   campaign_statistics.cc
   flight_metrics.cc
   flight_outcome.cc
+  flight_record.cc
   flight_table.cc
   flight_table_loader.cc
   flight_trace.cc

@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <utility>
 
 #include "results/flight_outcome.h"
+#include "results/flight_record.h"
 #include "results/json_input.h"
 #include "results/record_checksum.h"
 #include "results/safe_name.h"
@@ -71,21 +71,28 @@ double NumberOrNaN(const nlohmann::json& value) { return value.is_number() ? val
 
 FlightRow FlightRowFromRecord(const nlohmann::json& record, const std::string& source,
                               const FlightTableOptions& options) {
+  FlightRecord typed;
+  try {
+    typed = FlightRecord::FromJson(record, source);
+  } catch (const nlohmann::json::exception& error) {
+    throw InputError(source + ": malformed flight record (" + error.what() + ")");
+  }
+  return FlightRowFromRecord(typed, source, options);
+}
+
+FlightRow FlightRowFromRecord(const FlightRecord& record, const std::string& source,
+                              const FlightTableOptions& options) {
   FlightRow row;
   try {
-    row.variant = Field(record, "variant", source, "").get<std::string>();
-    row.flight = Integer<long>(Field(record, "flight", source, ""), source, "/flight");
-    row.seed = Integer<std::uint64_t>(Field(record, "seed", source, ""), source, "/seed");
-    const nlohmann::json& result = Field(record, "result", source, "");
-    row.outcome = Field(result, "outcome", source, "/result").get<std::string>();
-    if (record.contains("world_hash") && record["world_hash"].is_string()) {
-      row.world_hash = record["world_hash"].get<std::string>();
+    row.variant = record.variant;
+    row.flight = record.flight;
+    row.seed = record.seed;
+    row.outcome = OutcomeName(record.outcome);
+    if (record.world_hash) row.world_hash = *record.world_hash;
+    for (const auto& [path, value] : record.parameters) {
+      if (value.is_number()) row.parameters[path] = value.get<double>();
     }
-    if (record.contains("parameters") && record["parameters"].is_object()) {
-      for (const auto& [path, value] : record["parameters"].items()) {
-        if (value.is_number()) row.parameters[path] = value.get<double>();
-      }
-    }
+    const nlohmann::json result = record.ResultJson();
     for (const auto& [key, value] : result.items()) {
       if (value.is_number() || (value.is_null() && key != "crash")) row.metrics[key] = NumberOrNaN(value);
     }
@@ -103,32 +110,28 @@ FlightRow FlightRowFromRecord(const nlohmann::json& record, const std::string& s
     double first_down = kNaN;
     bool seen_up = false;
     bool seen_down = false;
-    if (result.contains("events")) {
-      if (!result["events"].is_array()) throw InputError(source + ": /result/events: expected an array of events");
-      for (const nlohmann::json& event : result["events"]) {
-        if (!event.is_object())
-          throw InputError(source + ": /result/events/" + std::to_string(events) + ": expected an object");
-        ++events;
-        const bool settled = event.value("settled", false);
-        const double adjustment = event.contains("adjustment_time_s") ? NumberOrNaN(event["adjustment_time_s"]) : kNaN;
-        if (!settled) ++unsettled;
-        if (std::isfinite(adjustment)) {
-          adjustment_max = std::isfinite(adjustment_max) ? std::max(adjustment_max, adjustment) : adjustment;
-        }
-        overshoot_max =
-            std::max(overshoot_max, event.contains("overshoot_m") ? NumberOrNaN(event["overshoot_m"]) : 0.0);
-        if (event.contains("rise_time_s") && event["rise_time_s"].is_number()) {
-          const double rise = event["rise_time_s"].get<double>();
-          rise_max = std::isfinite(rise_max) ? std::max(rise_max, rise) : rise;
-        }
-        const std::string kind = event.value("kind", "");
-        if (kind == "step_up" && !seen_up) {
-          seen_up = true;
-          first_up = adjustment;
-        } else if (kind == "step_down" && !seen_down) {
-          seen_down = true;
-          first_down = adjustment;
-        }
+    for (const nlohmann::json& event : record.Events()) {
+      if (!event.is_object())
+        throw InputError(source + ": /result/events/" + std::to_string(events) + ": expected an object");
+      ++events;
+      const bool settled = event.value("settled", false);
+      const double adjustment = event.contains("adjustment_time_s") ? NumberOrNaN(event["adjustment_time_s"]) : kNaN;
+      if (!settled) ++unsettled;
+      if (std::isfinite(adjustment)) {
+        adjustment_max = std::isfinite(adjustment_max) ? std::max(adjustment_max, adjustment) : adjustment;
+      }
+      overshoot_max = std::max(overshoot_max, event.contains("overshoot_m") ? NumberOrNaN(event["overshoot_m"]) : 0.0);
+      if (event.contains("rise_time_s") && event["rise_time_s"].is_number()) {
+        const double rise = event["rise_time_s"].get<double>();
+        rise_max = std::isfinite(rise_max) ? std::max(rise_max, rise) : rise;
+      }
+      const std::string kind = event.value("kind", "");
+      if (kind == "step_up" && !seen_up) {
+        seen_up = true;
+        first_up = adjustment;
+      } else if (kind == "step_down" && !seen_down) {
+        seen_down = true;
+        first_down = adjustment;
       }
     }
     row.metrics["events"] = static_cast<double>(events);
@@ -142,8 +145,8 @@ FlightRow FlightRowFromRecord(const nlohmann::json& record, const std::string& s
     row.metrics["adjustment_time_step_down_s"] = first_down;
     row.metrics["overshoot_max_m"] = overshoot_max;
     if (std::isfinite(rise_max)) row.metrics["rise_time_max_s"] = rise_max;
-    row.failures["crash"] = row.outcome == "crashed";
-    row.failures["diverged"] = row.outcome == "diverged";
+    row.failures["crash"] = record.outcome == FlightOutcome::kCrashed;
+    row.failures["diverged"] = record.outcome == FlightOutcome::kDiverged;
     const auto min_clearance = row.metrics.find("min_clearance_m");
     const auto below_floor = row.metrics.find("time_below_floor_s");
     if (!options.floor_given && below_floor != row.metrics.end() && !std::isnan(below_floor->second)) {
@@ -157,14 +160,14 @@ FlightRow FlightRowFromRecord(const nlohmann::json& record, const std::string& s
     // that never flew (infrastructure error) has no metrics worth a
     // statistic: it counts in the outcome rates above, not in the
     // clearance, tracking or adjustment-time distributions.
-    if (row.outcome == "diverged" || !IsEvidence(row.outcome)) {
+    if (record.outcome == FlightOutcome::kDiverged || !IsEvidence(record.outcome)) {
       for (auto& [name, value] : row.metrics) value = kNaN;
     }
     // Nor is a flight that is no evidence anyone's failure.
-    if (!IsEvidence(row.outcome)) {
+    if (!IsEvidence(record.outcome)) {
       for (auto& [name, failed] : row.failures) failed = false;
     }
-    if (row.outcome == "diverged") row.divergence = result.value("divergence", std::string("non_finite"));
+    row.divergence = record.Divergence();
   } catch (const nlohmann::json::exception& error) {
     throw InputError(source + ": malformed flight record (" + error.what() + ")");
   }
@@ -235,11 +238,9 @@ FlightTable LoadFlightTable(const std::string& directory, const FlightTableOptio
       if (row.variant != variant) {
         throw InputError(file.string() + ": /variant: \"" + row.variant + "\" in the folder of \"" + variant + "\"");
       }
-      char expected_name[32];
-      std::snprintf(expected_name, sizeof(expected_name), "%06ld.json", row.flight);
-      if (file.filename().string() != expected_name) {
+      if (ParseRecordFileName(file.filename().string()) != row.flight) {
         throw InputError(file.string() + ": /flight: " + std::to_string(row.flight) + " in a file not named " +
-                         expected_name + " (a copied or renamed record)");
+                         RecordFileName(static_cast<int>(row.flight)) + " (a copied or renamed record)");
       }
       table.rows.push_back(std::move(row));
     }

@@ -1,13 +1,13 @@
 #pragma once
 /// @file
 /// Loads a FlightTable from a campaign directory as campaigns/campaign_runner.cc
-/// writes it today (manifest.json + flights/<variant>/<index>.json). This is
-/// the only code that knows the layout; swap it for the campaign engine's
-/// record reader without touching the statistics.
+/// writes it (manifest.json + flights/<variant>/<index>.json); the record and
+/// its file names are results/flight_record.h's.
 
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "results/flight_record.h"
 #include "results/flight_table.h"
 
 namespace ridgeline::results {
@@ -35,9 +35,12 @@ struct FlightTableOptions {
 /// distributions); `divergence` holds the reason of a diverged one. A
 /// left_world flight (no evidence, IsEvidence) has every metric NaN
 /// and no failure.
-/// @throws InputError naming `source` and the JSON path of a missing field.
+/// @throws InputError naming `source` and the JSON path of a missing field
+///         (FlightRecord::FromJson).
 FlightRow FlightRowFromRecord(const nlohmann::json& record, const std::string& source,
                               const FlightTableOptions& options);
+/// The row of an already read record. @throws InputError naming `source` for a malformed event.
+FlightRow FlightRowFromRecord(const FlightRecord& record, const std::string& source, const FlightTableOptions& options);
 
 /// Reads `directory`, verifying the manifest's and every record's checksum
 /// (results/record_checksum.h). @throws InputError for a missing manifest,

@@ -11,6 +11,7 @@
 #include <regex>
 #include <thread>
 
+#include "results/flight_record.h"
 #include "test_support/campaign_test_support.h"
 
 namespace ridgeline {
@@ -31,8 +32,7 @@ int CountRecords(const std::filesystem::path& root) {
   std::error_code error;
   if (!std::filesystem::exists(root / "flights", error)) return 0;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(root / "flights", error)) {
-    const std::string name = entry.path().filename().string();
-    count += entry.is_regular_file() && name.size() == 11 && name.ends_with(".json");
+    count += entry.is_regular_file() && results::ParseRecordFileName(entry.path().filename().string()).has_value();
   }
   return count;
 }
@@ -187,6 +187,22 @@ TEST(CampaignEngineTest, GivenACorruptRecordWhenResumedThenItIsFlownAgainAndTheR
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_NE(result.output.find("1 flights flown, 5 kept from before"), std::string::npos) << result.output;
   EXPECT_EQ(TreeDifference(reference.path(), damaged.path()), "");
+}
+
+// A record copied under another flight's name verifies (its checksum covers
+// its content, not its name) but is not that flight's: resume flies it again.
+TEST(CampaignEngineTest, GivenARecordCopiedUnderAnotherIndexWhenResumedThenThatFlightIsFlownAgain) {
+  const TempPath reference("copied_reference"), copied("copied_copied");
+  ASSERT_EQ(RunSmall(reference.str(), "--flights 2 --variants pid"), "");
+  ASSERT_EQ(RunSmall(copied.str(), "--flights 2 --variants pid"), "");
+  std::filesystem::copy_file(copied.path() / "flights/pid/000000.json", copied.path() / "flights/pid/000001.json",
+                             std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::remove(copied.path() / "summary.json");
+  const auto result =
+      Ridgeline("run " + SmallCampaign() + " --out " + copied.str() + " --flights 2 --variants pid --resume");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("1 flights flown, 1 kept from before"), std::string::npos) << result.output;
+  EXPECT_EQ(TreeDifference(reference.path(), copied.path()), "");
 }
 
 TEST(CampaignEngineTest, InvalidDrawnScenariosAreRecordedAsInfrastructureErrorsAndTheRunSaysSoFirstAndFails) {

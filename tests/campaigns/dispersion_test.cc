@@ -9,6 +9,7 @@
 #include "campaigns/campaign_spec.h"
 #include "campaigns/record_store.h"
 #include "campaigns/shard_selection.h"
+#include "results/flight_record.h"
 #include "test_support/campaign_test_support.h"
 
 namespace ridgeline::campaigns {
@@ -269,12 +270,12 @@ TEST(CorrelationTest, AGroupChangesOnlyItsMembers) {
 
 TEST(FlightRecordTest, ExceptionsAndWallTimeLimitsBecomeInfrastructureErrorsAfterTheRetries) {
   const CampaignSpec spec = SmallSpec(SmallSpecJson());
-  const nlohmann::json record =
+  const results::FlightRecord record =
       FlyRecord(spec, *spec.FindVariant("pid"), 0, /*max_attempts=*/2, /*wall_time_limit_s=*/1e-9);
-  EXPECT_EQ(record["result"]["outcome"], "infrastructure_error");
-  EXPECT_EQ(record["result"]["attempts"], 2);
-  EXPECT_NE(record["result"]["error"].get<std::string>().find("wall-time limit"), std::string::npos);
-  EXPECT_TRUE(record["result"].contains("events"));  // the results code reads every record the same way
+  EXPECT_EQ(record.outcome, results::FlightOutcome::kInfrastructureError);
+  EXPECT_EQ(record.attempts, 2);
+  EXPECT_NE(record.error.value_or("").find("wall-time limit"), std::string::npos);
+  EXPECT_TRUE(record.summary.contains("events"));  // the results code reads every record the same way
 }
 
 TEST(FlightRecordTest, ADeterministicExceptionIsRecordedAtOnceWithoutRetry) {
@@ -284,21 +285,20 @@ TEST(FlightRecordTest, ADeterministicExceptionIsRecordedAtOnceWithoutRetry) {
   VariantSpec& variant = spec.variants.front();
   variant.scenario.world.terrain.dem_file = "/nonexistent/vanished.asc";
   variant.scenario_json["world"]["terrain"]["dem_file"] = "/nonexistent/vanished.asc";
-  const nlohmann::json record = FlyRecord(spec, variant, 0, /*max_attempts=*/3);
-  EXPECT_EQ(record["result"]["outcome"], "infrastructure_error");
-  EXPECT_EQ(record["result"]["attempts"], 1);
-  EXPECT_NE(record["result"]["error"].get<std::string>().find("vanished.asc"), std::string::npos)
-      << record["result"]["error"];
+  const results::FlightRecord record = FlyRecord(spec, variant, 0, /*max_attempts=*/3);
+  EXPECT_EQ(record.outcome, results::FlightOutcome::kInfrastructureError);
+  EXPECT_EQ(record.attempts, 1);
+  EXPECT_NE(record.error.value_or("").find("vanished.asc"), std::string::npos) << record.error.value_or("");
 }
 
 TEST(FlightRecordTest, InvalidDrawnScenarioIsRecordedNotThrown) {
   nlohmann::json document = SmallSpecJson();
   document["dispersions"]["mission.speed_m_s"] = {{"kind", "uniform"}, {"low", -2.0}, {"high", -1.0}};
   const CampaignSpec spec = SmallSpec(document);
-  const nlohmann::json record = FlyRecord(spec, *spec.FindVariant("pid"), 0);
-  EXPECT_EQ(record["result"]["outcome"], "infrastructure_error");
-  EXPECT_NE(record["result"]["error"].get<std::string>().find("/scenario/mission/speed_m_s"), std::string::npos)
-      << record["result"]["error"];
+  const results::FlightRecord record = FlyRecord(spec, *spec.FindVariant("pid"), 0);
+  EXPECT_EQ(record.outcome, results::FlightOutcome::kInfrastructureError);
+  EXPECT_NE(record.error.value_or("").find("/scenario/mission/speed_m_s"), std::string::npos)
+      << record.error.value_or("");
 }
 
 TEST(RecordStoreTest, CorruptRecordFailsItsChecksum) {
@@ -320,9 +320,9 @@ TEST(RecordStoreTest, ReaderIteratesRecordsInVariantThenFlightOrder) {
   // cppcheck-suppress redundantCopyLocalConst
   const RecordStore store(out.path());
   std::vector<std::string> order;
-  store.ForEach([&](const nlohmann::json& record) {
-    order.push_back(record["variant"].get<std::string>() + std::to_string(record["flight"].get<int>()));
-    EXPECT_EQ(record["world_hash"].get<std::string>().rfind("fnv1a64:", 0), 0u);
+  store.ForEach([&](const results::FlightRecord& record) {
+    order.push_back(record.variant + std::to_string(record.flight));
+    EXPECT_EQ(record.world_hash.value_or("").rfind("fnv1a64:", 0), 0u);
   });
   EXPECT_EQ(order, (std::vector<std::string>{"pid0", "pid1", "pid2", "cascade0", "cascade1", "cascade2"}));
   EXPECT_TRUE(store.Missing().empty());

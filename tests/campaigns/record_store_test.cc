@@ -6,6 +6,7 @@
 #include <fstream>
 #include <string>
 
+#include "results/flight_record.h"
 #include "results/record_checksum.h"
 
 namespace ridgeline::campaigns {
@@ -62,6 +63,54 @@ TEST(RecordStoreTest, GivenOneChangedByteThenTheChecksumMismatchIsReported) {
     EXPECT_NE(std::string(error.what()).find("r.json: flight record refused: checksum mismatch"), std::string::npos)
         << error.what();
   }
+}
+
+/// A campaign directory of `flights` completed flights of variant "pid", sealed as `run` writes them.
+std::filesystem::path WriteDirectory(const std::string& name, int flights) {
+  const std::filesystem::path directory = std::filesystem::path(::testing::TempDir()) / name;
+  std::filesystem::remove_all(directory);
+  std::filesystem::create_directories(directory / "flights" / "pid");
+  std::ofstream(directory / "manifest.json")
+      << SealManifest({{"variants", {"pid"}}, {"flights_per_variant", flights}}).dump(2) + "\n";
+  for (int flight = 0; flight < flights; ++flight) {
+    std::ofstream(results::RecordPath(directory, "pid", flight)) << RecordFileText(
+        SealRecord({{"variant", "pid"}, {"flight", flight}, {"seed", 7}, {"result", {{"outcome", "completed"}}}}));
+  }
+  return directory;
+}
+
+std::string ReadRefusal(const RecordStore& store, const std::string& variant, int flight) {
+  try {
+    store.Read(variant, flight);
+  } catch (const RecordError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST(RecordStoreTest, GivenARecordCopiedUnderAnotherIndexThenReadRefusesItNamingTheFileAndFlight) {
+  const std::filesystem::path directory = WriteDirectory("ridgeline_store_copied", 2);
+  std::filesystem::copy_file(results::RecordPath(directory, "pid", 0), results::RecordPath(directory, "pid", 1),
+                             std::filesystem::copy_options::overwrite_existing);
+  const RecordStore store(directory);
+  EXPECT_EQ(ReadRefusal(store, "pid", 0), "");
+  EXPECT_EQ(store.Read("pid", 0)->flight, 0);
+  EXPECT_EQ(ReadRefusal(store, "pid", 1),
+            results::RecordPath(directory, "pid", 1).string() +
+                ": /flight: 0 in a file not named 000001.json (a copied or renamed record)");
+  std::filesystem::remove_all(directory);
+}
+
+TEST(RecordStoreTest, GivenASealedRecordWithAnUnknownOutcomeThenReadRefusesItNamingTheJsonPath) {
+  const std::filesystem::path directory = WriteDirectory("ridgeline_store_outcome", 1);
+  std::ofstream(results::RecordPath(directory, "pid", 0)) << RecordFileText(
+      SealRecord({{"variant", "pid"}, {"flight", 0}, {"seed", 7}, {"result", {{"outcome", "landed"}}}}));
+  const RecordStore store(directory);
+  const std::string message = ReadRefusal(store, "pid", 0);
+  EXPECT_EQ(message.rfind(results::RecordPath(directory, "pid", 0).string() + ": /result/outcome: expected one of ", 0),
+            0u)
+      << message;
+  std::filesystem::remove_all(directory);
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "results/flight_record.h"
 #include "test_support/campaign_test_support.h"
 #include "test_support/test_paths.h"
 
@@ -189,9 +190,7 @@ TEST(ShippedCampaignsTest,
     std::size_t records = 0;
     for (const auto& [variant, overrides] : spec.at("variants").items()) {
       for (int flight = 0; flight < 2; ++flight) {
-        char index[16];
-        std::snprintf(index, sizeof index, "%06d", flight);
-        const auto record_path = out.path() / "flights" / variant / (std::string(index) + ".json");
+        const auto record_path = results::RecordPath(out.path(), variant, flight);
         ASSERT_TRUE(std::filesystem::exists(record_path)) << record_path;
         const nlohmann::json record = ReadJson(record_path);
         const std::string outcome = record.at("result").at("outcome").get<std::string>();

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "campaigns/campaign_spec.h"
+#include "results/flight_record.h"
 #include "test_support/campaign_test_support.h"
 #include "test_support/test_paths.h"
 
@@ -102,9 +103,8 @@ TEST(LeftWorldCliTest, FlightsThatLeaveEndAsLeftWorldAreCountedShownAndKeepGates
   }
   const campaigns::CampaignSpec spec = campaigns::LoadCampaignSpec(kSpec);
   for (int flight : leaving) {
-    char name[32];
-    std::snprintf(name, sizeof(name), "%06d.json", flight);
-    const nlohmann::json record = nlohmann::json::parse(test::ReadFile(out.path() / "flights/cascade" / name));
+    const nlohmann::json record =
+        nlohmann::json::parse(test::ReadFile(results::RecordPath(out.path(), "cascade", flight)));
     const nlohmann::json& result = record["result"];
     EXPECT_EQ(result["outcome"], "left_world") << flight;
     EXPECT_TRUE(result["crash"].is_null()) << flight;

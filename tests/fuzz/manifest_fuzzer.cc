@@ -12,6 +12,7 @@
 #include <string>
 
 #include "campaigns/record_store.h"
+#include "results/flight_record.h"
 #include "results/flight_table_loader.h"
 #include "tests/fuzz/fuzz_support.h"
 
@@ -34,7 +35,7 @@ const std::filesystem::path& CampaignDirectory() {
             {"time_below_floor_s", 0.0},
             {"events",
              {{{"kind", "step_up"}, {"settled", true}, {"adjustment_time_s", 0.6}, {"overshoot_m", 0.02}}}}}}};
-      std::ofstream(path / ridgeline::campaigns::RecordRelativePath(variant, 0))
+      std::ofstream(ridgeline::results::RecordPath(path, variant, 0))
           << ridgeline::campaigns::RecordFileText(ridgeline::campaigns::SealRecord(record));
     }
     return path;
@@ -53,7 +54,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     fuzz::Check(store.shard_count() >= 1 && store.shard_index() >= 0 && store.shard_index() < store.shard_count());
     if (store.flights_per_variant() <= 64 && store.variants().size() <= 8) {
       int visited = 0;
-      store.ForEach([&](const nlohmann::json& record) { visited += record.is_object() ? 1 : 0; });
+      store.ForEach([&](const results::FlightRecord& record) { visited += record.flight == 0 ? 1 : 0; });
       const auto missing = store.Missing();
       fuzz::Check(missing.size() <= store.variants().size() * 64u);
     }

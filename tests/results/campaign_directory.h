@@ -1,9 +1,9 @@
 #pragma once
 /// @file
 /// Writes synthetic campaign directories in today's record layout
-/// (manifest.json + flights/<variant>/<index>.json) for the results tests.
+/// (manifest.json + flights/<variant>/<index>.json, results/flight_record.h) for the
+/// results tests.
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "results/flight_record.h"
 #include "results/record_checksum.h"
 
 namespace ridgeline::results::testing {
@@ -56,14 +57,12 @@ inline void WriteCampaign(const std::string& directory, const std::vector<std::s
                                                                      kManifestChecksumKey));
   for (const std::string& variant : variants) {
     for (int k = 0; k < flights; ++k) {
-      char name[32];
-      std::snprintf(name, sizeof(name), "%06d.json", k);
-      WriteJson(std::filesystem::path(directory) / "flights" / variant / name, Seal({{"campaign", "synthetic"},
-                                                                                     {"variant", variant},
-                                                                                     {"flight", k},
-                                                                                     {"seed", seed},
-                                                                                     {"result", result(variant, k)}},
-                                                                                    kRecordChecksumKey));
+      WriteJson(RecordPath(directory, variant, k), Seal({{"campaign", "synthetic"},
+                                                         {"variant", variant},
+                                                         {"flight", k},
+                                                         {"seed", seed},
+                                                         {"result", result(variant, k)}},
+                                                        kRecordChecksumKey));
     }
   }
 }

@@ -16,6 +16,7 @@
 #include "campaigns/record_store.h"
 #include "core/spec_limits.h"
 #include "results/campaign_statistics.h"
+#include "results/flight_record.h"
 #include "results/flight_table_loader.h"
 #include "test_support/campaign_test_support.h"
 
@@ -182,7 +183,7 @@ TEST(DivergenceCampaignTest,
   EXPECT_GT(classified, 0) << failing.dump();
   for (int flight = 0; flight < 4; ++flight) {
     const nlohmann::json record =
-        nlohmann::json::parse(test::ReadFile(both.path() / RecordRelativePath("motor_out", flight)));
+        nlohmann::json::parse(test::ReadFile(results::RecordPath(both.path(), "motor_out", flight)));
     if (record["result"]["outcome"] == "diverged") {
       // Caught soon after the failure, not at the end of the 4 s flight.
       EXPECT_LT(record["result"]["flown_s"].get<double>(), 3.0);
@@ -242,7 +243,7 @@ TEST(DivergenceCampaignTest, GivenAStuckFlightThenTheWallTimeLimitStopsItAndTheC
   EXPECT_FALSE(run.interrupted);
   EXPECT_EQ(run.summary["variants"]["stuck"]["infrastructure_errors"], 2);
   EXPECT_EQ(run.summary["variants"]["pid"]["infrastructure_errors"], 0);
-  const nlohmann::json record = nlohmann::json::parse(test::ReadFile(out.path() / RecordRelativePath("stuck", 0)));
+  const nlohmann::json record = nlohmann::json::parse(test::ReadFile(results::RecordPath(out.path(), "stuck", 0)));
   EXPECT_EQ(record["result"]["outcome"], "infrastructure_error");
   EXPECT_NE(record["result"]["error"].get<std::string>().find("wall"), std::string::npos) << record.dump();
 }
