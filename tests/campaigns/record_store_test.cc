@@ -67,7 +67,7 @@ TEST(RecordStoreTest, GivenOneChangedByteThenTheChecksumMismatchIsReported) {
 
 /// A campaign directory of `flights` completed flights of variant "pid", sealed as `run` writes them.
 std::filesystem::path WriteDirectory(const std::string& name, int flights) {
-  const std::filesystem::path directory = std::filesystem::path(::testing::TempDir()) / name;
+  std::filesystem::path directory = std::filesystem::path(::testing::TempDir()) / name;
   std::filesystem::remove_all(directory);
   std::filesystem::create_directories(directory / "flights" / "pid");
   std::ofstream(directory / "manifest.json")

@@ -3,12 +3,14 @@
 // results::FlightRowFromRecord (the row LoadFlightTable makes of any JSON
 // record, checksum or not; gate, compare, report).
 // Contract checked: refusal only by RecordError / InputError; an accepted
-// record re-sealed and re-parsed is accepted again and equal (round trip).
+// record re-sealed and re-parsed is accepted again and equal (round trip),
+// and so is the JSON results::FlightRecord writes of an accepted record.
 #include <cstddef>
 #include <cstdint>
 #include <string>
 
 #include "campaigns/record_store.h"
+#include "results/flight_record.h"
 #include "results/flight_table_loader.h"
 #include "results/json_input.h"
 #include "tests/fuzz/fuzz_support.h"
@@ -32,6 +34,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const results::FlightRow row = results::FlightRowFromRecord(document, "flights/pid/000000.json", {});
     fuzz::Check(row.metrics.count("events") == 1 && row.failures.count("crash") == 1);
+    const results::FlightRecord record = results::FlightRecord::FromJson(document, "flights/pid/000000.json");
+    const nlohmann::json written = record.ToJson();
+    fuzz::Check(results::FlightRecord::FromJson(written, "rewritten").ToJson() == written);
   } catch (const results::InputError&) {
   }
   return 0;

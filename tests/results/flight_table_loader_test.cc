@@ -140,6 +140,22 @@ std::string LoadError(const std::string& directory) {
   return "";
 }
 
+// An outcome no build writes is no flight this loader can classify: it was
+// read as a row that was neither evidence nor anyone's failure.
+TEST(FlightTableLoaderTest, GivenAnUnknownOutcomeOrANegativeFlightThenTheRecordIsRefusedNamingThePath) {
+  const std::string directory = FreshDirectory("loader_unknown_outcome");
+  WriteCampaign(directory, {"a"}, 1, 1,
+                [](const std::string&, int) { return Result(1.0, "landed", nlohmann::json::array()); });
+  const std::string message = LoadError(directory);
+  EXPECT_NE(message.find("000000.json: /result/outcome: expected one of completed, crashed, diverged, "
+                         "infrastructure_error, left_world, found \"landed\""),
+            std::string::npos)
+      << message;
+  const nlohmann::json negative = {
+      {"variant", "a"}, {"flight", -1}, {"seed", 1}, {"result", Result(1.0, "completed", nlohmann::json::array())}};
+  EXPECT_THROW(FlightRowFromRecord(negative, "r.json", {}), InputError);
+}
+
 nlohmann::json ReadBack(const std::filesystem::path& path) {
   std::ifstream in(path);
   return nlohmann::json::parse(in);
