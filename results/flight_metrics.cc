@@ -21,8 +21,8 @@ namespace {
 
 /// Fills settled / adjustment_time_s / overshoot_m / rise_time_s for the event
 /// starting at sample `begin`, looking no further than sample `end` (exclusive).
-void AnalyseEvent(const FlightTrace& trace, const std::vector<double>& clearance, std::size_t begin, std::size_t end,
-                  double set_clearance_m, const FlightMetricsConfig& config, TerrainStepEvent* event) {
+void AnalyseEvent(const std::vector<double>& time_s, const std::vector<double>& clearance, std::size_t begin,
+                  std::size_t end, double set_clearance_m, const FlightMetricsConfig& config, TerrainStepEvent* event) {
   // A step up lowers the clearance, so the vehicle climbs: overshoot is clearance above the set value.
   const double direction = event->step_m > 0.0 ? 1.0 : -1.0;
   double overshoot = 0.0;
@@ -37,9 +37,9 @@ void AnalyseEvent(const FlightTrace& trace, const std::vector<double>& clearance
     std::optional<double> t10;
     for (std::size_t i = begin; i < end; ++i) {
       const double recovered = 1.0 - (clearance[i] - set_clearance_m) / initial_error;
-      if (!t10 && recovered >= 0.1) t10 = trace[i].time_s;
+      if (!t10 && recovered >= 0.1) t10 = time_s[i];
       if (t10 && recovered >= 0.9) {
-        event->rise_time_s = trace[i].time_s - *t10;
+        event->rise_time_s = time_s[i] - *t10;
         break;
       }
     }
@@ -53,9 +53,9 @@ void AnalyseEvent(const FlightTrace& trace, const std::vector<double>& clearance
       break;
     }
   }
-  if (settle < end && trace[end - 1].time_s - trace[settle].time_s >= config.settle_hold_s - 1e-9) {
+  if (settle < end && time_s[end - 1] - time_s[settle] >= config.settle_hold_s - 1e-9) {
     event->settled = true;
-    event->adjustment_time_s = trace[settle].time_s - event->time_s;
+    event->adjustment_time_s = time_s[settle] - event->time_s;
   }
 }
 
@@ -68,17 +68,19 @@ struct EventSpan {
 /// Terrain-step events: runs of samples whose terrain change over the
 /// preceding step_distance_m of track, within the current strictly monotone
 /// stretch of the terrain profile, exceeds step_threshold_m with one sign.
-std::vector<EventSpan> FindSteps(const FlightTrace& trace, const FlightMetricsConfig& config) {
+std::vector<EventSpan> FindSteps(const MetricsSeries& series, const FlightMetricsConfig& config) {
   std::vector<EventSpan> spans;
-  std::vector<double> along(trace.size(), 0.0);
+  const std::size_t count = series.size();
+  if (count < 2) return spans;
+  const std::vector<double>& terrain = series.terrain_height_m;
+  std::vector<double> along(count, 0.0);
   std::size_t stretch_start = 0;  // sample before the first change of the current monotone stretch
   int stretch_sign = 0;
   std::size_t base = 0;
   int run_sign = 0;
-  for (std::size_t i = 1; i < trace.size(); ++i) {
-    along[i] = along[i - 1] + std::hypot(trace[i].position_m[0] - trace[i - 1].position_m[0],
-                                         trace[i].position_m[1] - trace[i - 1].position_m[1]);
-    const double difference = trace[i].terrain_height_m - trace[i - 1].terrain_height_m;
+  for (std::size_t i = 1; i < count; ++i) {
+    along[i] = along[i - 1] + std::hypot(series.x_m[i] - series.x_m[i - 1], series.y_m[i] - series.y_m[i - 1]);
+    const double difference = terrain[i] - terrain[i - 1];
     int sign = 0;
     if (difference > 0.0) sign = 1;
     if (difference < 0.0) sign = -1;
@@ -88,7 +90,7 @@ std::vector<EventSpan> FindSteps(const FlightTrace& trace, const FlightMetricsCo
     }
     base = std::max(base, stretch_start);
     while (base + 1 < i && along[i] - along[base + 1] >= config.step_distance_m) ++base;
-    const double change = sign == 0 ? 0.0 : trace[i].terrain_height_m - trace[base].terrain_height_m;
+    const double change = sign == 0 ? 0.0 : terrain[i] - terrain[base];
     const int change_sign = std::abs(change) > config.step_threshold_m ? (change > 0.0 ? 1 : -1) : 0;
     if (change_sign != 0 && change_sign == run_sign) {
       spans.back().last = i;
@@ -102,14 +104,51 @@ std::vector<EventSpan> FindSteps(const FlightTrace& trace, const FlightMetricsCo
 
 }  // namespace
 
+void MetricsSeries::Append(const TraceSample& sample) {
+  time_s.push_back(sample.time_s);
+  x_m.push_back(sample.position_m[0]);
+  y_m.push_back(sample.position_m[1]);
+  terrain_height_m.push_back(sample.terrain_height_m);
+  clearance_m.push_back(sample.clearance_m);
+  clearance_3d_m.push_back(sample.clearance_3d_m);
+  height_estimate_m.push_back(sample.height_estimate_m);
+  range_valid.push_back(sample.range_valid);
+  motor_saturated.push_back(sample.motor_saturated);
+}
+
+void MetricsSeries::Reserve(std::size_t steps) {
+  time_s.reserve(steps);
+  x_m.reserve(steps);
+  y_m.reserve(steps);
+  terrain_height_m.reserve(steps);
+  clearance_m.reserve(steps);
+  clearance_3d_m.reserve(steps);
+  height_estimate_m.reserve(steps);
+  range_valid.reserve(steps);
+  motor_saturated.reserve(steps);
+}
+
+MetricsSeries MetricsSeries::FromTrace(const FlightTrace& trace) {
+  MetricsSeries series;
+  series.Reserve(trace.size());
+  for (const TraceSample& sample : trace) series.Append(sample);
+  return series;
+}
+
 FlightMetrics ComputeFlightMetrics(const FlightTrace& trace, double set_clearance_m, const FlightMetricsConfig& config,
                                    TraceEnd end) {
+  return ComputeFlightMetrics(MetricsSeries::FromTrace(trace), set_clearance_m, config, end);
+}
+
+FlightMetrics ComputeFlightMetrics(const MetricsSeries& series, double set_clearance_m,
+                                   const FlightMetricsConfig& config, TraceEnd end) {
   FlightMetrics metrics;
-  if (trace.empty()) return metrics;
+  if (series.empty()) return metrics;
+  const std::size_t count = series.size();
+  const std::vector<double>& time_s = series.time_s;
 
   // Clearance as the metrics count it: the contact of a crash is clearance 0.
-  std::vector<double> clearance(trace.size());
-  for (std::size_t i = 0; i < trace.size(); ++i) clearance[i] = trace[i].clearance_m;
+  std::vector<double> clearance = series.clearance_m;
   const bool contact = end == TraceEnd::kContact;
   if (contact) clearance.back() = 0.0;
 
@@ -117,13 +156,12 @@ FlightMetrics ComputeFlightMetrics(const FlightTrace& trace, double set_clearanc
   // of event e + 1 began (its base sample, included).
   std::vector<std::size_t> starts;
   std::vector<std::size_t> change_begins;
-  for (const EventSpan& span : FindSteps(trace, config)) {
-    const TraceSample& sample = trace[span.first];
+  for (const EventSpan& span : FindSteps(series, config)) {
     TerrainStepEvent event;
-    event.step_m = trace[span.last].terrain_height_m - trace[span.base].terrain_height_m;
+    event.step_m = series.terrain_height_m[span.last] - series.terrain_height_m[span.base];
     event.kind = event.step_m > 0.0 ? "step_up" : "step_down";
-    event.time_s = sample.time_s;
-    event.x_m = sample.position_m[0];
+    event.time_s = time_s[span.first];
+    event.x_m = series.x_m[span.first];
     metrics.events.push_back(event);
     starts.push_back(span.first);
     change_begins.push_back(span.base);
@@ -131,35 +169,33 @@ FlightMetrics ComputeFlightMetrics(const FlightTrace& trace, double set_clearanc
 
   metrics.min_clearance_m = std::numeric_limits<double>::infinity();
   double squared_error = 0.0;
-  for (std::size_t i = 0; i < trace.size(); ++i) {
-    const TraceSample& sample = trace[i];
+  for (std::size_t i = 0; i < count; ++i) {
     metrics.min_clearance_m = std::min(metrics.min_clearance_m, clearance[i]);
     const double error = clearance[i] - set_clearance_m;
     squared_error += error * error;
     metrics.max_tracking_error_m = std::max(metrics.max_tracking_error_m, std::abs(error));
-    if (i > 0 && sample.motor_saturated) metrics.motor_saturation_time_s += sample.time_s - trace[i - 1].time_s;
+    if (i > 0 && series.motor_saturated[i]) metrics.motor_saturation_time_s += time_s[i] - time_s[i - 1];
   }
-  metrics.rms_tracking_error_m = std::sqrt(squared_error / static_cast<double>(trace.size()));
+  metrics.rms_tracking_error_m = std::sqrt(squared_error / static_cast<double>(count));
 
   std::vector<double> absolute_errors;
-  absolute_errors.reserve(trace.size());
+  absolute_errors.reserve(count);
   double estimate_squared = 0.0;
   std::size_t estimate_samples = 0;
   bool estimator_running = false;
-  for (std::size_t i = 0; i < trace.size(); ++i) {
-    const TraceSample& sample = trace[i];
+  for (std::size_t i = 0; i < count; ++i) {
     absolute_errors.push_back(std::abs(clearance[i] - set_clearance_m));
     if (i > 0 && clearance[i] < config.floor_clearance_m) {
-      metrics.time_below_floor_s += sample.time_s - trace[i - 1].time_s;
+      metrics.time_below_floor_s += time_s[i] - time_s[i - 1];
     }
-    const double clearance_3d = contact && i + 1 == trace.size() ? 0.0 : sample.clearance_3d_m;
+    const double clearance_3d = contact && i + 1 == count ? 0.0 : series.clearance_3d_m[i];
     if (!std::isnan(clearance_3d)) {
       metrics.min_clearance_3d_m =
           std::isnan(metrics.min_clearance_3d_m) ? clearance_3d : std::min(metrics.min_clearance_3d_m, clearance_3d);
     }
-    estimator_running = estimator_running || sample.range_valid;
-    if (estimator_running && std::isfinite(sample.clearance_m)) {
-      const double error = sample.height_estimate_m - sample.clearance_m;
+    estimator_running = estimator_running || series.range_valid[i];
+    if (estimator_running && std::isfinite(series.clearance_m[i])) {
+      const double error = series.height_estimate_m[i] - series.clearance_m[i];
       estimate_squared += error * error;
       ++estimate_samples;
       metrics.height_estimate_error_max_m = std::max(metrics.height_estimate_error_max_m, std::abs(error));
@@ -179,8 +215,8 @@ FlightMetrics ComputeFlightMetrics(const FlightTrace& trace, double set_clearanc
   const double above_value = above == below ? below_value : *std::min_element(below_it + 1, absolute_errors.end());
   metrics.p95_tracking_error_m = below_value + (h - static_cast<double>(below)) * (above_value - below_value);
   for (std::size_t e = 0; e < metrics.events.size(); ++e) {
-    const std::size_t next = e + 1 < starts.size() ? std::max(starts[e] + 1, change_begins[e + 1] + 1) : trace.size();
-    AnalyseEvent(trace, clearance, starts[e], next, set_clearance_m, config, &metrics.events[e]);
+    const std::size_t next = e + 1 < starts.size() ? std::max(starts[e] + 1, change_begins[e + 1] + 1) : count;
+    AnalyseEvent(time_s, clearance, starts[e], next, set_clearance_m, config, &metrics.events[e]);
   }
   return metrics;
 }

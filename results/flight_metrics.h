@@ -90,6 +90,35 @@ enum class TraceEnd {
   kContact,  ///< The last sample is the first contact with the world (a crash).
 };
 
+/// The per-step values the metrics read, column by column: what a flight
+/// records when no trace is asked for (7 doubles and 2 bits a step; a
+/// TraceSample is 184 bytes).
+struct MetricsSeries {
+  std::vector<double> time_s;             ///< [s].
+  std::vector<double> x_m;                ///< World x of the centre of mass [m].
+  std::vector<double> y_m;                ///< World y of the centre of mass [m].
+  std::vector<double> terrain_height_m;   ///< True surface height under the centre of mass [m].
+  std::vector<double> clearance_m;        ///< True vertical clearance [m].
+  std::vector<double> clearance_3d_m;     ///< 3D clearance; NaN where not computed [m].
+  std::vector<double> height_estimate_m;  ///< Estimated height above ground [m].
+  std::vector<bool> range_valid;          ///< Latest range sample valid.
+  std::vector<bool> motor_saturated;      ///< Allocation hit a rotor limit.
+
+  /// Appends the columns of one step.
+  void Append(const TraceSample& sample);
+  void Reserve(std::size_t steps);
+  std::size_t size() const { return time_s.size(); }
+  bool empty() const { return time_s.empty(); }
+  /// The columns of every sample of `trace`.
+  static MetricsSeries FromTrace(const FlightTrace& trace);
+};
+
+/// Computes the metrics of the steps in `series` flown at set clearance
+/// `set_clearance_m`; the same as ComputeFlightMetrics of the trace they
+/// came from, bit for bit.
+FlightMetrics ComputeFlightMetrics(const MetricsSeries& series, double set_clearance_m,
+                                   const FlightMetricsConfig& config, TraceEnd end = TraceEnd::kFlown);
+
 /// Computes the metrics of `trace` flown at set clearance `set_clearance_m`.
 /// `trace` must be in time order with a fixed step; an empty trace gives zeros.
 /// With TraceEnd::kContact the last sample counts with vertical and 3D

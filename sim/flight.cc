@@ -93,17 +93,19 @@ FlightData::FlightData(const FlightModel& model)
   // An estimator with navigation states (nav_ekf) gets the launch state from
   // the mission (track start, speed, heading) and from then on only sensors.
   estimator->InitialiseNavigation(state.position_m, state.velocity_m_s, state.attitude);
-  trace.reserve(static_cast<std::size_t>(model.steps) + 1);
+  series.Reserve(static_cast<std::size_t>(model.steps) + 1);
 }
 
 Flight::Flight(const ScenarioSpec& scenario, const FlightSeed& seed, const FlightWorld& world,
-               const FlightOptions& options, bool full_trace)
+               const FlightOptions& options, FlightRecording recording)
     : model_(scenario, seed, world),
       data_(model_),
       deadline_(options),
-      full_trace_(full_trace),
+      recording_(recording),
       loop_feedback_(data_.estimator->navigation() != nullptr ? LoopFeedback::kEstimate : LoopFeedback::kTruth),
-      navigation_(data_.estimator->navigation()) {}
+      navigation_(data_.estimator->navigation()) {
+  if (recording_ == FlightRecording::kTrace) data_.trace.reserve(static_cast<std::size_t>(model_.steps) + 1);
+}
 
 bool Flight::Step() {
   if (data_.ended) return false;
@@ -147,7 +149,7 @@ FlightSummary Flight::Finish(results::FlightTrace* trace) {
   }
   FlightSummary& summary = data_.summary;
   summary.metrics =
-      results::ComputeFlightMetrics(data_.trace, model_.scenario.mission.set_clearance_m, model_.scenario.metrics,
+      results::ComputeFlightMetrics(data_.series, model_.scenario.mission.set_clearance_m, model_.scenario.metrics,
                                     summary.crash ? results::TraceEnd::kContact : results::TraceEnd::kFlown);
   const gnc::EstimatorStatus& status = data_.estimator->status();
   summary.range_samples_fused = status.range.fused_count;
@@ -255,7 +257,7 @@ void Flight::Record() {
   sample = results::TraceSample{};
   sample.time_s = state.time_s;
   sample.position_m = ToArray(state.position_m);
-  if (full_trace_) sample.euler_rad = ToArray(vehicle::EulerAngles(state.attitude));
+  if (recording_ == FlightRecording::kTrace) sample.euler_rad = ToArray(vehicle::EulerAngles(state.attitude));
   sample.vertical_velocity_m_s = state.velocity_m_s.z();
   sample.clearance_m = data_.truth.Clearance(state.position_m);
   sample.terrain_height_m = state.position_m.z() - sample.clearance_m;
@@ -274,7 +276,8 @@ void Flight::Record() {
     sample.clearance_3d_m = model_.world.collision.ClosestDistance(state.position_m, data_.rotation,
                                                                    model_.collision_half_extents_m, range_3d);
   }
-  data_.trace.push_back(sample);
+  data_.series.Append(sample);
+  if (recording_ == FlightRecording::kTrace) data_.trace.push_back(sample);
   data_.summary.flown_s = state.time_s;
 }
 

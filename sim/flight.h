@@ -19,7 +19,8 @@
 ///     (the allocator's rotor commands, held until the next IMU sample).
 ///     Without an IMU sample the delivered aid sources are fused alone.
 ///   - Record: the trace sample of the step (truth clearance and terrain,
-///     sensor, estimate and command values).
+///     sensor, estimate and command values): its metrics columns always,
+///     the whole sample when the flight keeps its trace (FlightRecording).
 ///   - CheckContact: the collision box against the exact world (crashed),
 ///     the last step (completed), the flyable region (left_world).
 ///   - Advance: ground effect heights, wind, RK4 over dt.
@@ -40,6 +41,7 @@
 #include "gnc/height_setpoint_generator.h"
 #include "gnc/state_estimator.h"
 #include "gnc/track_controller.h"
+#include "results/flight_metrics.h"
 #include "results/flight_trace.h"
 #include "sim/divergence_monitor.h"
 #include "sim/flight_deadline.h"
@@ -64,6 +66,12 @@ namespace ridgeline::sim {
 enum class LoopFeedback {
   kTruth,     ///< True attitude and position, gyro rates: the paper's ideal flight controller.
   kEstimate,  ///< The estimator's navigation estimate (an estimator that has one: nav_ekf).
+};
+
+/// What the Record stage keeps of each step.
+enum class FlightRecording {
+  kMetrics,  ///< Only the columns the metrics read (results::MetricsSeries): a campaign flight.
+  kTrace,    ///< Those and the full trace sample, Euler angles included (fly --trace, report --worst).
 };
 
 /// The fixed part of a flight: what the scenario, the seed and the world
@@ -140,10 +148,11 @@ struct FlightData {
   double height_setpoint_m = 0.0;
   gnc::HeightCommand height_command;
   bool allocation_saturated = false;
-  results::TraceSample sample;  ///< The step's trace sample (Record).
-  results::FlightTrace trace;   ///< Every recorded sample so far.
-  FlightSummary summary;        ///< Outcome so far; metrics once finished.
-  bool ended = false;           ///< A check ended the flight.
+  results::TraceSample sample;    ///< The step's trace sample (Record).
+  results::MetricsSeries series;  ///< What the metrics read, every step so far.
+  results::FlightTrace trace;     ///< Every trace sample so far (FlightRecording::kTrace only).
+  FlightSummary summary;          ///< Outcome so far; metrics once finished.
+  bool ended = false;             ///< A check ended the flight.
 };
 
 /// One flight of a scenario. Build it, Step() it (or RunUntil a time), read
@@ -152,10 +161,10 @@ struct FlightData {
 class Flight {
  public:
   /// `scenario` (valid) and `world` (built for this scenario and seed) must
-  /// outlive the flight. With `full_trace` the trace keeps every column (the
-  /// Euler angles too, which only the trace CSV reads).
+  /// outlive the flight. `recording` says whether the full trace is kept;
+  /// the metrics are the same either way, bit for bit.
   Flight(const ScenarioSpec& scenario, const FlightSeed& seed, const FlightWorld& world,
-         const FlightOptions& options = {}, bool full_trace = false);
+         const FlightOptions& options = {}, FlightRecording recording = FlightRecording::kMetrics);
   Flight(const Flight&) = delete;
   Flight& operator=(const Flight&) = delete;
 
@@ -168,7 +177,8 @@ class Flight {
   /// false once the flight has ended.
   bool RunUntil(double time_s);
   /// Flies to the end, computes the metrics and returns the summary. When
-  /// `trace` is not null it receives the recorded trace (moved out).
+  /// `trace` is not null it receives the recorded trace (moved out; empty
+  /// unless the flight records FlightRecording::kTrace).
   FlightSummary Finish(results::FlightTrace* trace = nullptr);
 
   bool ended() const { return data_.ended; }
@@ -195,7 +205,7 @@ class Flight {
   FlightModel model_;
   FlightData data_;
   FlightDeadline deadline_;
-  bool full_trace_;
+  FlightRecording recording_;
   LoopFeedback loop_feedback_;
   const gnc::NavigationEstimate* navigation_;  ///< The estimator's, when loop_feedback_ is kEstimate.
 };

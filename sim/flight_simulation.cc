@@ -10,7 +10,7 @@ FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed, re
 
 FlightSummary FlyFlight(const ScenarioSpec& scenario, const FlightSeed& seed, const FlightWorld& world,
                         results::FlightTrace* trace, const FlightOptions& options) {
-  Flight flight(scenario, seed, world, options, /*full_trace=*/trace != nullptr);
+  Flight flight(scenario, seed, world, options, trace != nullptr ? FlightRecording::kTrace : FlightRecording::kMetrics);
   return flight.Finish(trace);
 }
 

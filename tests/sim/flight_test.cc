@@ -43,7 +43,7 @@ TEST(FlightTest, GivenAFlightSteppedToFiveSecondsAndInspectedWhenFlownOnThenItsR
     const ScenarioSpec& scenario = CartonBox().FindVariant(variant)->scenario;
     const FlightSeed seed{CartonBox().seed, 2};
     const FlightWorld world(scenario, seed);
-    Flight flight(scenario, seed, world, {}, /*full_trace=*/true);
+    Flight flight(scenario, seed, world, {}, FlightRecording::kTrace);
     const double dt = flight.model().dt_s;
 
     ASSERT_TRUE(flight.RunUntil(5.0)) << variant;
@@ -72,6 +72,30 @@ TEST(FlightTest, GivenAFlightSteppedToFiveSecondsAndInspectedWhenFlownOnThenItsR
   }
 }
 
+TEST(FlightTest, GivenMetricsOnlyRecordingThenNoTraceIsKeptAndTheSummaryEqualsTheTracedFlights) {
+  const FlightSeed seed{CartonBox().seed, 2};
+  for (const char* variant : {"pid", "cascade_nav_ekf"}) {
+    const ScenarioSpec& scenario = CartonBox().FindVariant(variant)->scenario;
+    const FlightWorld world(scenario, seed);
+    Flight metrics_only(scenario, seed, world, {}, FlightRecording::kMetrics);
+    results::FlightTrace none;
+    const FlightSummary summary = metrics_only.Finish(&none);
+    EXPECT_TRUE(none.empty()) << variant;
+    EXPECT_EQ(metrics_only.data().series.size(), static_cast<std::size_t>(metrics_only.data().step)) << variant;
+
+    results::FlightTrace trace;
+    const FlightSummary traced = FlyFlight(scenario, seed, &trace);
+    EXPECT_EQ(SummaryToJson(summary).dump(), SummaryToJson(traced).dump()) << variant;
+    // The metrics of the trace, from the trace, are the ones the flight reported.
+    const results::FlightMetrics from_trace =
+        results::ComputeFlightMetrics(trace, scenario.mission.set_clearance_m, scenario.metrics,
+                                      traced.crash ? results::TraceEnd::kContact : results::TraceEnd::kFlown);
+    EXPECT_EQ(from_trace.min_clearance_m, summary.metrics.min_clearance_m) << variant;
+    EXPECT_EQ(from_trace.p95_tracking_error_m, summary.metrics.p95_tracking_error_m) << variant;
+    EXPECT_EQ(from_trace.events.size(), summary.metrics.events.size()) << variant;
+  }
+}
+
 TEST(FlightTest, GivenTheEstimatorWhenBuiltThenTheLoopsFlyOnItsNavigationEstimateOnlyWhenItHasOne) {
   const FlightSeed seed{CartonBox().seed, 0};
   for (const auto& [variant, feedback] :
@@ -97,7 +121,7 @@ TEST(FlightTest, GivenAStopTokenSetMidFlightWhenSteppedOnThenItStopsAtTheNextChe
   EXPECT_THROW(flight.RunUntil(2.0), FlightStopped);
   // Checked every kCheckEverySteps steps: the first check after 0.5 s is at step 1024.
   EXPECT_EQ(flight.data().step, FlightDeadline::kCheckEverySteps);
-  EXPECT_EQ(flight.data().trace.size(), static_cast<std::size_t>(FlightDeadline::kCheckEverySteps));
+  EXPECT_EQ(flight.data().series.size(), static_cast<std::size_t>(FlightDeadline::kCheckEverySteps));
 }
 
 TEST(FlightTest, GivenAWallTimeLimitAlreadyPassedWhenSteppedThenTheFirstStepThrows) {
