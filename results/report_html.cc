@@ -80,7 +80,6 @@ th { background: #f3f3f3; } td.name, th.name { text-align: left; }
 </style>
 )HTML";
 
-
 }  // namespace
 
 ReportAssets LoadReportAssets(const std::string& node_modules_directory) {

@@ -8,6 +8,7 @@
 #include <functional>
 
 #include "campaigns/campaign_spec.h"
+#include "campaigns/dispersion.h"
 #include "campaigns/spec_json.h"
 #include "test_support/campaign_test_support.h"
 
@@ -117,7 +118,10 @@ TEST(CampaignSchemaTest, EveryScenarioFieldTheSchemaNamesIsOneTheReaderKnows) {
   ExpectSchemaFieldsKnown(schema["$defs"]["scenario"], spec.scenario_json, "/scenario");
   ExpectSchemaFieldsKnown(schema["$defs"]["scenario"]["properties"]["world"]["properties"]["boxes"]["items"],
                           spec.scenario_json["world"]["boxes"][0], "/scenario/world/boxes/0");
-  // And the dispersion kinds are the reader's.
+  // And the dispersion kinds are the reader's: the same names as DispersionKind's table.
+  std::vector<std::string> table;
+  for (const auto& [kind, name] : EnumNames(campaigns::DispersionKind{})) table.emplace_back(name);
+  EXPECT_EQ(schema["$defs"]["dispersion"]["properties"]["kind"]["enum"].get<std::vector<std::string>>(), table);
   for (const nlohmann::json& kind : schema["$defs"]["dispersion"]["properties"]["kind"]["enum"]) {
     nlohmann::json document = nlohmann::json::parse(test::ReadFile(test::SmallCampaign()));
     document["dispersions"] = {{"mission.speed_m_s", {{"kind", kind}}}};
