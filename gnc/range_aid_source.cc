@@ -119,8 +119,7 @@ void RangeAidSource::Control(const vehicle::RangeSample& range, double cos_tilt,
   }
 }
 
-ScalarObservation RangeAidSource::Update(double height_m, double cos_tilt, double r,
-                                         const NavigationFilterCore& core) const {
+ScalarObservation RangeAidSource::Update(double height_m, double cos_tilt, double r, const NavigationFilterCore& core) {
   // h = range cos(tilt) = z - t over flat ground; a tilt error dtheta moves
   // cos(tilt) by dtheta . (b x e_z) (b = body z in the world), so
   // H = dp_z - dt - (h / cos_tilt) (b_y, -b_x, 0) . dtheta, with the

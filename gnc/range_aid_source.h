@@ -66,7 +66,7 @@ class RangeAidSource {
   /// `range_kinematic_test_ratio`.
   void Control(const vehicle::RangeSample& range, double cos_tilt, NavigationFilterCore* core, EstimatorStatus* status);
   /// Observation of clearance `height_m` [m] at `cos_tilt`, with measurement variance `r` [m^2].
-  ScalarObservation Update(double height_m, double cos_tilt, double r, const NavigationFilterCore& core) const;
+  static ScalarObservation Update(double height_m, double cos_tilt, double r, const NavigationFilterCore& core);
   /// Gated scalar fusion of `observation`; true when fused.
   bool Fuse(const ScalarObservation& observation, NavigationFilterCore* core, AidSourceStatus* status) const;
   /// Terrain reset t = z - height with the covariance of that relation
