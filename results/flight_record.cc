@@ -16,26 +16,6 @@ constexpr const char* kErrorKey = "error";
 constexpr const char* kAttemptsKey = "attempts";
 constexpr std::string_view kRecordExtension = ".json";
 
-const nlohmann::json& Field(const nlohmann::json& node, const std::string& key, const std::string& source,
-                            const std::string& path) {
-  if (!node.is_object() || !node.contains(key)) {
-    throw InputError(source + ": " + path + "/" + key + ": missing (expected in a flight record)");
-  }
-  return node.at(key);
-}
-
-/// `value` as an integer of type T. nlohmann's get<T>() casts a floating-point
-/// number straight to T, undefined behaviour when it is out of T's range
-/// (found by tests/fuzz/manifest_fuzzer.cc: "seed": 4.3e35).
-template <class T>
-T Integer(const nlohmann::json& value, const std::string& source, const std::string& path) {
-  const bool fits = value.is_number_unsigned()  ? std::in_range<T>(value.get<std::uint64_t>())
-                    : value.is_number_integer() ? std::in_range<T>(value.get<std::int64_t>())
-                                                : false;
-  if (!fits) throw InputError(source + ": " + path + ": expected an integer in range, found " + EchoJson(value));
-  return value.get<T>();
-}
-
 std::string String(const nlohmann::json& value, const std::string& source, const std::string& path) {
   if (!value.is_string()) throw InputError(source + ": " + path + ": expected a string, found " + EchoJson(value));
   return value.get<std::string>();
@@ -51,6 +31,14 @@ std::string OutcomeNames() {
 }
 
 }  // namespace
+
+const nlohmann::json& RequiredField(const nlohmann::json& node, const std::string& key, const std::string& source,
+                                    const std::string& path) {
+  if (!node.is_object() || !node.contains(key)) {
+    throw InputError(source + ": " + path + "/" + key + ": missing (expected in a flight record)");
+  }
+  return node.at(key);
+}
 
 nlohmann::json FlightRecord::ResultJson() const {
   nlohmann::json result = summary;
@@ -92,12 +80,12 @@ const nlohmann::json& FlightRecord::Events() const {
 
 FlightRecord FlightRecord::FromJson(const nlohmann::json& record, const std::string& source) {
   FlightRecord typed;
-  typed.variant = String(Field(record, "variant", source, ""), source, "/variant");
-  typed.flight = Integer<int>(Field(record, "flight", source, ""), source, "/flight");
+  typed.variant = String(RequiredField(record, "variant", source, ""), source, "/variant");
+  typed.flight = RequiredInteger<int>(RequiredField(record, "flight", source, ""), source, "/flight");
   if (typed.flight < 0) {
     throw InputError(source + ": /flight: expected a flight index >= 0, found " + std::to_string(typed.flight));
   }
-  typed.seed = Integer<std::uint64_t>(Field(record, "seed", source, ""), source, "/seed");
+  typed.seed = RequiredInteger<std::uint64_t>(RequiredField(record, "seed", source, ""), source, "/seed");
   if (record.contains("campaign")) typed.campaign = String(record["campaign"], source, "/campaign");
   if (record.contains("parameters")) {
     const nlohmann::json& parameters = record["parameters"];
@@ -109,9 +97,9 @@ FlightRecord FlightRecord::FromJson(const nlohmann::json& record, const std::str
   if (record.contains("world_hash") && !record["world_hash"].is_null()) {
     typed.world_hash = String(record["world_hash"], source, "/world_hash");
   }
-  const nlohmann::json& result = Field(record, "result", source, "");
+  const nlohmann::json& result = RequiredField(record, "result", source, "");
   if (!result.is_object()) throw InputError(source + ": /result: expected an object, found " + EchoJson(result));
-  const nlohmann::json& outcome = Field(result, kOutcomeKey, source, "/result");
+  const nlohmann::json& outcome = RequiredField(result, kOutcomeKey, source, "/result");
   const std::optional<FlightOutcome> parsed =
       outcome.is_string() ? ParseFlightOutcome(outcome.get<std::string>()) : std::nullopt;
   if (!parsed) {
@@ -125,7 +113,7 @@ FlightRecord FlightRecord::FromJson(const nlohmann::json& record, const std::str
     typed.summary.erase(found);
   }
   if (const auto found = typed.summary.find(kAttemptsKey); found != typed.summary.end()) {
-    typed.attempts = Integer<int>(found->second, source, "/result/attempts");
+    typed.attempts = RequiredInteger<int>(found->second, source, "/result/attempts");
     if (*typed.attempts < 1) {
       throw InputError(source + ": /result/attempts: expected an integer >= 1, found " +
                        std::to_string(*typed.attempts));

@@ -19,8 +19,11 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "results/flight_outcome.h"
+#include "results/flight_table.h"
+#include "results/json_input.h"
 
 namespace ridgeline::results {
 
@@ -80,5 +83,24 @@ std::filesystem::path RecordPath(const std::filesystem::path& campaign_directory
 /// The flight index of a record file name, or nullopt when `file_name` is
 /// not one RecordFileName writes ("12.json", "abc.json", "000001.json.tmp").
 std::optional<int> ParseRecordFileName(std::string_view file_name);
+
+/// `node[key]` of a record or manifest read from `source`, where `node` is
+/// the object at JSON path `path`.
+/// @throws InputError "<source>: <path>/<key>: missing (expected in a flight record)".
+const nlohmann::json& RequiredField(const nlohmann::json& node, const std::string& key, const std::string& source,
+                                    const std::string& path);
+
+/// `value` (at JSON path `path` of `source`) as an integer of type T.
+/// nlohmann's get<T>() casts a floating-point number straight to T, undefined
+/// behaviour when it is out of T's range, so only integers that fit pass.
+/// @throws InputError "<source>: <path>: expected an integer in range, found ...".
+template <class T>
+T RequiredInteger(const nlohmann::json& value, const std::string& source, const std::string& path) {
+  const bool fits = value.is_number_unsigned()  ? std::in_range<T>(value.get<std::uint64_t>())
+                    : value.is_number_integer() ? std::in_range<T>(value.get<std::int64_t>())
+                                                : false;
+  if (!fits) throw InputError(source + ": " + path + ": expected an integer in range, found " + EchoJson(value));
+  return value.get<T>();
+}
 
 }  // namespace ridgeline::results

@@ -45,26 +45,6 @@ nlohmann::json ReadManifest(const std::filesystem::path& directory) {
   return ReadSealedJson(manifest_path, kManifestChecksumKey, "manifest");
 }
 
-const nlohmann::json& Field(const nlohmann::json& node, const std::string& key, const std::string& source,
-                            const std::string& path) {
-  if (!node.is_object() || !node.contains(key)) {
-    throw InputError(source + ": " + path + "/" + key + ": missing (expected in a flight record)");
-  }
-  return node.at(key);
-}
-
-/// `value` as an integer of type T. nlohmann's get<T>() casts a floating-point
-/// number straight to T, undefined behaviour when it is out of T's range
-/// (found by tests/fuzz/manifest_fuzzer.cc: "seed": 4.3e35).
-template <class T>
-T Integer(const nlohmann::json& value, const std::string& source, const std::string& path) {
-  const bool fits = value.is_number_unsigned()  ? std::in_range<T>(value.get<std::uint64_t>())
-                    : value.is_number_integer() ? std::in_range<T>(value.get<std::int64_t>())
-                                                : false;
-  if (!fits) throw InputError(source + ": " + path + ": expected an integer in range, found " + EchoJson(value));
-  return value.get<T>();
-}
-
 double NumberOrNaN(const nlohmann::json& value) { return value.is_number() ? value.get<double>() : kNaN; }
 
 }  // namespace
@@ -181,31 +161,31 @@ FlightTable LoadFlightTable(const std::string& directory, const FlightTableOptio
   const nlohmann::json manifest = ReadManifest(root);
   FlightTable table;
   try {
-    table.campaign = Field(manifest, "campaign", manifest_path.string(), "").get<std::string>();
-    table.seed =
-        Integer<std::uint64_t>(Field(manifest, "seed", manifest_path.string(), ""), manifest_path.string(), "/seed");
-    nlohmann::json spec = Field(manifest, "spec", manifest_path.string(), "");
+    table.campaign = RequiredField(manifest, "campaign", manifest_path.string(), "").get<std::string>();
+    table.seed = RequiredInteger<std::uint64_t>(RequiredField(manifest, "seed", manifest_path.string(), ""),
+                                                manifest_path.string(), "/seed");
+    nlohmann::json spec = RequiredField(manifest, "spec", manifest_path.string(), "");
     if (spec.is_object()) spec.erase("gates");  // gates may differ between runs of one spec
     table.spec_json = spec.dump();
     nlohmann::json inputs = nlohmann::json::object();
     if (manifest.contains("inputs") && manifest["inputs"].is_array()) {
       for (const nlohmann::json& input : manifest["inputs"]) {
-        inputs[Field(input, "path", manifest_path.string(), "/inputs").get<std::string>()] =
-            Field(input, "content_hash", manifest_path.string(), "/inputs");
+        inputs[RequiredField(input, "path", manifest_path.string(), "/inputs").get<std::string>()] =
+            RequiredField(input, "content_hash", manifest_path.string(), "/inputs");
       }
     }
     table.inputs_json = inputs.dump();
-    table.variants = Field(manifest, "variants", manifest_path.string(), "").get<std::vector<std::string>>();
+    table.variants = RequiredField(manifest, "variants", manifest_path.string(), "").get<std::vector<std::string>>();
     if (manifest.contains("flights_per_variant")) {
       const long flights =
-          Integer<long>(manifest["flights_per_variant"], manifest_path.string(), "/flights_per_variant");
+          RequiredInteger<long>(manifest["flights_per_variant"], manifest_path.string(), "/flights_per_variant");
       long shard_index = 0;
       long shard_count = 1;
       if (manifest.contains("shard")) {
-        shard_index = Integer<long>(Field(manifest["shard"], "index", manifest_path.string(), "/shard"),
-                                    manifest_path.string(), "/shard/index");
-        shard_count = Integer<long>(Field(manifest["shard"], "count", manifest_path.string(), "/shard"),
-                                    manifest_path.string(), "/shard/count");
+        shard_index = RequiredInteger<long>(RequiredField(manifest["shard"], "index", manifest_path.string(), "/shard"),
+                                            manifest_path.string(), "/shard/index");
+        shard_count = RequiredInteger<long>(RequiredField(manifest["shard"], "count", manifest_path.string(), "/shard"),
+                                            manifest_path.string(), "/shard/count");
         if (shard_count < 1 || shard_index < 0 || shard_index >= shard_count) {
           throw InputError(manifest_path.string() + ": /shard: expected 0 <= index < count");
         }
