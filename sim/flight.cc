@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 #include "core/random_stream.h"
 
@@ -10,10 +11,16 @@ namespace {
 
 std::array<double, 3> ToArray(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
-gnc::ThrustLimits MakeThrustLimits(const ScenarioSpec& scenario) {
+gnc::ThrustLimits MakeThrustLimits(const ScenarioSpec& scenario, FlightMode mode) {
   const vehicle::VehicleModel& model = scenario.vehicle;
   gnc::ThrustLimits limits;
   limits.hover_thrust_n = model.mass_kg * model.gravity_m_s2;
+  // A rig starts trimmed: level, every rotor's thrust is scaled by the same
+  // ground-effect factor at the start height, so the commanded thrust that
+  // carries the weight there is m g over that factor.
+  if (mode == FlightMode::kRig) {
+    limits.hover_thrust_n /= vehicle::GroundEffectFactor(model, scenario.mission.set_clearance_m);
+  }
   limits.min_thrust_n = 4.0 * model.thrust_coefficient * model.motor_speed_min_rad_s * model.motor_speed_min_rad_s;
   limits.max_thrust_n = 4.0 * model.thrust_coefficient * model.motor_speed_max_rad_s * model.motor_speed_max_rad_s;
   limits.thrust_gain_n = scenario.gnc.height.thrust_gain_n;
@@ -41,13 +48,15 @@ vehicle::SampleDelay<Sample> DelayLine(double rate_hz, double latency_s) {
 
 }  // namespace
 
-FlightModel::FlightModel(const ScenarioSpec& scenario_in, const FlightSeed& seed_in, const FlightWorld& world_in)
+FlightModel::FlightModel(const ScenarioSpec& scenario_in, const FlightSeed& seed_in, const FlightWorld& world_in,
+                         FlightMode mode_in)
     : scenario(scenario_in),
       world(world_in),
       seed(seed_in),
+      mode(mode_in),
       dt_s(scenario_in.vehicle.TimeStep()),
       steps(static_cast<long>(std::llround(scenario_in.mission.duration_s / dt_s))),
-      thrust_limits(MakeThrustLimits(scenario_in)),
+      thrust_limits(MakeThrustLimits(scenario_in, mode_in)),
       track(MakeTrack(scenario_in.mission, world_in.collision)),
       collision_half_extents_m(scenario_in.vehicle.collision_half_extents_m[0],
                                scenario_in.vehicle.collision_half_extents_m[1],
@@ -69,12 +78,14 @@ SensorSuite::SensorSuite(const ScenarioSpec& scenario, const FlightSeed& seed)
                                                                 scenario.sensors.magnetometer.latency_s)),
       gnss_delay(DelayLine<vehicle::GnssSample>(scenario.sensors.gnss.rate_hz, scenario.sensors.gnss.latency_s)) {}
 
-FlightData::FlightData(const FlightModel& model)
+FlightData::FlightData(const FlightModel& model, const FlightRig* rig)
     : sensors(model.scenario, model.seed),
       wind(model.scenario.wind, model.dt_s, Stream(model.seed, "wind")),
       estimator(gnc::MakeStateEstimator(model.scenario.gnc.estimator, model.scenario.vehicle.gravity_m_s2)),
-      height_controller(gnc::MakeHeightController(model.scenario.gnc.height, model.thrust_limits,
-                                                  model.scenario.vehicle.gravity_m_s2)),
+      height_controller(rig != nullptr && rig->make_height_controller
+                            ? rig->make_height_controller(model.thrust_limits)
+                            : gnc::MakeHeightController(model.scenario.gnc.height, model.thrust_limits,
+                                                        model.scenario.vehicle.gravity_m_s2)),
       setpoint_generator(model.scenario.gnc.height.setpoint, model.scenario.mission.set_clearance_m),
       attitude_controller(model.scenario.gnc.attitude),
       track_controller(model.scenario.gnc.track, model.scenario.vehicle.gravity_m_s2),
@@ -89,6 +100,11 @@ FlightData::FlightData(const FlightModel& model)
   state.velocity_m_s = Eigen::Vector3d(std::cos(track.heading_rad), std::sin(track.heading_rad), 0.0) * track.speed_m_s;
   state.attitude = Eigen::Quaterniond(Eigen::AngleAxisd(track.heading_rad, Eigen::Vector3d::UnitZ()));
   state.motor_speed_rad_s.fill(model.scenario.vehicle.HoverMotorSpeed());
+  if (model.mode == FlightMode::kRig) {
+    state.velocity_m_s.setZero();
+    state.motor_speed_rad_s.fill(
+        std::sqrt(model.thrust_limits.hover_thrust_n / (4.0 * model.scenario.vehicle.thrust_coefficient)));
+  }
   inputs.motor_speed_command_rad_s = state.motor_speed_rad_s;
   // An estimator with navigation states (nav_ekf) gets the launch state from
   // the mission (track start, speed, heading) and from then on only sensors.
@@ -98,12 +114,26 @@ FlightData::FlightData(const FlightModel& model)
 
 Flight::Flight(const ScenarioSpec& scenario, const FlightSeed& seed, const FlightWorld& world,
                const FlightOptions& options, FlightRecording recording)
-    : model_(scenario, seed, world),
-      data_(model_),
+    : Flight(scenario, seed, world, nullptr, options, recording) {}
+
+Flight::Flight(const ScenarioSpec& scenario, const FlightSeed& seed, const FlightWorld& world, const FlightRig& rig,
+               const FlightOptions& options, FlightRecording recording)
+    : Flight(scenario, seed, world, &rig, options, recording) {}
+
+Flight::Flight(const ScenarioSpec& scenario, const FlightSeed& seed, const FlightWorld& world, const FlightRig* rig,
+               const FlightOptions& options, FlightRecording recording)
+    : model_(scenario, seed, world, rig != nullptr ? FlightMode::kRig : FlightMode::kMission),
+      data_(model_, rig),
       deadline_(options),
       recording_(recording),
-      loop_feedback_(data_.estimator->navigation() != nullptr ? LoopFeedback::kEstimate : LoopFeedback::kTruth),
-      navigation_(data_.estimator->navigation()) {
+      loop_feedback_(rig != nullptr                             ? LoopFeedback::kExact
+                     : data_.estimator->navigation() != nullptr ? LoopFeedback::kEstimate
+                                                                : LoopFeedback::kTruth),
+      navigation_(rig != nullptr ? nullptr : data_.estimator->navigation()) {
+  if (rig != nullptr) {
+    if (!data_.height_controller) throw std::invalid_argument("FlightRig: no height controller");
+    rig_setpoint_ = rig->setpoint;
+  }
   if (recording_ == FlightRecording::kTrace) data_.trace.reserve(static_cast<std::size_t>(model_.steps) + 1);
 }
 
@@ -200,14 +230,29 @@ void Flight::SampleSensors() {
 void Flight::Estimate() {
   const double time = data_.state.time_s;
   data_.imu_dt_s = data_.have_imu ? time - data_.last_imu_time_s : data_.sensors.imu.period_s();
-  if (loop_feedback_ == LoopFeedback::kTruth) data_.estimator->SetExternalAttitude(data_.flown_rotation);
-  data_.estimator->Predict(data_.sensors.imu_sample, data_.imu_dt_s);
-  FuseAids();
+  if (model_.mode == FlightMode::kRig) {
+    const vehicle::VehicleState& state = data_.state;
+    gnc::HeightEstimate& exact = data_.exact_height;
+    exact.height_above_ground_m = data_.truth.Clearance(state.position_m);
+    exact.height_valid = true;
+    exact.vertical_velocity_m_s = state.velocity_m_s.z();
+    // The acceleration of this step's state and held commands, ground effect at this step's rotor heights.
+    const vehicle::VehicleModel& vehicle = model_.scenario.vehicle;
+    vehicle::VehicleInputs inputs = data_.inputs;
+    if (vehicle.ground_effect) inputs.rotor_height_above_surface_m = data_.truth.RotorHeights(vehicle, state);
+    exact.vertical_acceleration_m_s2 = vehicle::ComputeAcceleration(vehicle, inputs, state).z();
+    exact.cos_tilt = data_.rotation(2, 2);
+  } else {
+    if (loop_feedback_ == LoopFeedback::kTruth) data_.estimator->SetExternalAttitude(data_.flown_rotation);
+    data_.estimator->Predict(data_.sensors.imu_sample, data_.imu_dt_s);
+    FuseAids();
+  }
   data_.last_imu_time_s = time;
   data_.have_imu = true;
 }
 
 void Flight::FuseAids() {
+  if (model_.mode == FlightMode::kRig) return;
   const SensorSuite& s = data_.sensors;
   gnc::StateEstimator& estimator = *data_.estimator;
   if (s.barometer_delivered) estimator.FuseBarometer(s.barometer_sample);
@@ -218,6 +263,10 @@ void Flight::FuseAids() {
 
 void Flight::Guidance() {
   const vehicle::VehicleState& state = data_.state;
+  if (model_.mode == FlightMode::kRig) {
+    data_.attitude_setpoint = Eigen::Quaterniond::Identity();
+    return;
+  }
   data_.attitude_setpoint =
       loop_feedback_ == LoopFeedback::kEstimate
           ? data_.track_controller.Update(model_.track, navigation_->position_m, navigation_->velocity_m_s)
@@ -225,15 +274,29 @@ void Flight::Guidance() {
 }
 
 void Flight::Attitude() {
-  data_.torque_n_m =
-      loop_feedback_ == LoopFeedback::kEstimate
-          ? data_.attitude_controller.Update(data_.attitude_setpoint, navigation_->attitude,
-                                             navigation_->angular_velocity_rad_s, data_.imu_dt_s)
-          : data_.attitude_controller.Update(data_.attitude_setpoint, data_.state.attitude,
-                                             data_.sensors.imu_sample.angular_velocity_rad_s, data_.imu_dt_s);
+  switch (loop_feedback_) {
+    case LoopFeedback::kEstimate:
+      data_.torque_n_m = data_.attitude_controller.Update(data_.attitude_setpoint, navigation_->attitude,
+                                                          navigation_->angular_velocity_rad_s, data_.imu_dt_s);
+      break;
+    case LoopFeedback::kTruth:
+      data_.torque_n_m =
+          data_.attitude_controller.Update(data_.attitude_setpoint, data_.state.attitude,
+                                           data_.sensors.imu_sample.angular_velocity_rad_s, data_.imu_dt_s);
+      break;
+    case LoopFeedback::kExact:
+      data_.torque_n_m = data_.attitude_controller.Update(data_.attitude_setpoint, data_.state.attitude,
+                                                          data_.state.angular_velocity_rad_s, data_.imu_dt_s);
+      break;
+  }
 }
 
 void Flight::Height() {
+  if (model_.mode == FlightMode::kRig) {
+    data_.height_setpoint_m = rig_setpoint_;
+    data_.height_command = data_.height_controller->Update(rig_setpoint_, data_.exact_height, data_.imu_dt_s);
+    return;
+  }
   gnc::HeightEstimate controller_estimate = data_.estimator->estimate();
   controller_estimate.cos_tilt = data_.flown_rotation(2, 2);
   // Altitude for the setpoint modes: the estimator's (nav_ekf), else the true altitude.

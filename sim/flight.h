@@ -28,10 +28,20 @@
 ///
 /// The attitude and track loops fly on the estimator's navigation estimate or
 /// on the truth (Flight::loop_feedback(), decided when the flight is built);
-/// the height loop always flies on the estimator's HeightEstimate.
+/// the height loop flies on the estimator's HeightEstimate.
+///
+/// A rig flight (FlightRig, FlightMode::kRig) takes the same steps with the
+/// loops closed as a test rig closes them: Estimate hands the height loop the
+/// true height, vertical velocity and vertical acceleration instead of
+/// running the estimator, Guidance holds level attitude, Attitude flies on
+/// the true attitude and body rates, and Height runs the rig's controller on
+/// the rig's constant setpoint. The rig starts in level hover at rest,
+/// trimmed: the hover thrust and the rotor speeds carry m g including ground
+/// effect at the start height.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <functional>
 #include <memory>
 
 #include "gnc/attitude_controller.h"
@@ -66,6 +76,26 @@ namespace ridgeline::sim {
 enum class LoopFeedback {
   kTruth,     ///< True attitude and position, gyro rates: the paper's ideal flight controller.
   kEstimate,  ///< The estimator's navigation estimate (an estimator that has one: nav_ekf).
+  kExact,     ///< True attitude, position and body rates, no sensor in any loop (a rig flight).
+};
+
+/// How a flight's loops are closed.
+enum class FlightMode {
+  kMission,  ///< The scenario's mission: its GNC on its sensors, along its track.
+  kRig,      ///< A test rig (FlightRig): one height controller on the truth, level attitude hold.
+};
+
+/// A flight flown as a test rig instead of the scenario's mission (gain
+/// tuning on the vehicle): the scenario gives the vehicle, the world, the
+/// sensors (sampled, not fed back), the attitude gains, the mixer and the
+/// start (mission start point at set_clearance_m above the surface).
+struct FlightRig {
+  /// Builds the controller under test from the flight's thrust limits
+  /// (hover thrust trimmed for ground effect at the start height).
+  std::function<std::unique_ptr<gnc::HeightController>(const gnc::ThrustLimits&)> make_height_controller;
+  /// The constant setpoint the controller holds, in the controller's own
+  /// unit (height above ground [m]; vertical velocity [m/s] for a velocity loop).
+  double setpoint = 0.0;
 };
 
 /// What the Record stage keeps of each step.
@@ -79,14 +109,17 @@ enum class FlightRecording {
 /// must outlive it.
 struct FlightModel {
   /// @param scenario a valid scenario (CampaignSpec validated it).
-  FlightModel(const ScenarioSpec& scenario, const FlightSeed& seed, const FlightWorld& world);
+  FlightModel(const ScenarioSpec& scenario, const FlightSeed& seed, const FlightWorld& world,
+              FlightMode mode = FlightMode::kMission);
 
   const ScenarioSpec& scenario;
   const FlightWorld& world;
   FlightSeed seed;
+  FlightMode mode;
   double dt_s;                               ///< Physics step [s].
   long steps;                                ///< Last step index: round(duration / dt) [-].
-  gnc::ThrustLimits thrust_limits;           ///< Hover, minimum and maximum collective thrust [N].
+  gnc::ThrustLimits thrust_limits;           ///< Hover (a rig: trimmed for ground effect), minimum and maximum
+                                             ///< collective thrust [N].
   gnc::Track track;                          ///< The mission's straight track from its start [m, rad, m/s].
   Eigen::Vector3d collision_half_extents_m;  ///< The vehicle's collision box [m].
   FlyableRegion flyable;                     ///< Where the truth and the rangefinder's map agree.
@@ -122,7 +155,8 @@ struct SensorSuite {
 
 /// The changing part of a flight.
 struct FlightData {
-  explicit FlightData(const FlightModel& model);
+  /// `rig` is the rig of a FlightMode::kRig model, else null.
+  FlightData(const FlightModel& model, const FlightRig* rig);
 
   long step = 0;                  ///< Index of the next step to take [-].
   vehicle::VehicleState state;    ///< True vehicle state at the current step.
@@ -146,6 +180,7 @@ struct FlightData {
   Eigen::Quaterniond attitude_setpoint = Eigen::Quaterniond::Identity();
   Eigen::Vector3d torque_n_m = Eigen::Vector3d::Zero();
   double height_setpoint_m = 0.0;
+  gnc::HeightEstimate exact_height;  ///< The truth the height loop of a rig flight flies on (Estimate).
   gnc::HeightCommand height_command;
   bool allocation_saturated = false;
   results::TraceSample sample;    ///< The step's trace sample (Record).
@@ -164,6 +199,10 @@ class Flight {
   /// outlive the flight. `recording` says whether the full trace is kept;
   /// the metrics are the same either way, bit for bit.
   Flight(const ScenarioSpec& scenario, const FlightSeed& seed, const FlightWorld& world,
+         const FlightOptions& options = {}, FlightRecording recording = FlightRecording::kMetrics);
+  /// A rig flight (FlightMode::kRig) of the scenario's vehicle in `world`.
+  /// @throws std::invalid_argument when the rig has no controller factory or its factory returns null.
+  Flight(const ScenarioSpec& scenario, const FlightSeed& seed, const FlightWorld& world, const FlightRig& rig,
          const FlightOptions& options = {}, FlightRecording recording = FlightRecording::kMetrics);
   Flight(const Flight&) = delete;
   Flight& operator=(const Flight&) = delete;
@@ -190,6 +229,8 @@ class Flight {
   LoopFeedback loop_feedback() const { return loop_feedback_; }
 
  private:
+  Flight(const ScenarioSpec& scenario, const FlightSeed& seed, const FlightWorld& world, const FlightRig* rig,
+         const FlightOptions& options, FlightRecording recording);
   void SampleSensors();
   void Estimate();
   void Guidance();
@@ -208,6 +249,7 @@ class Flight {
   FlightRecording recording_;
   LoopFeedback loop_feedback_;
   const gnc::NavigationEstimate* navigation_;  ///< The estimator's, when loop_feedback_ is kEstimate.
+  double rig_setpoint_ = 0.0;                  ///< FlightRig::setpoint of a rig flight.
 };
 
 }  // namespace ridgeline::sim

@@ -9,6 +9,7 @@
 #include "gnc/height_controller.h"
 #include "gnc/pid_controller.h"
 #include "gnc/single_loop_height_controller.h"
+#include "sim/flight.h"
 #include "vehicle/quadrotor_dynamics.h"
 #include "vehicle/vehicle_state.h"
 
@@ -70,6 +71,60 @@ void MeasureCycles(const std::vector<double>& y, double dt, double* ratio, doubl
   *ratio = std::exp(2.0 * slope);  // two half cycles per cycle
 }
 
+/// The inner loop under tuning, P-only on the vertical velocity:
+/// u = K (w_set - w), thrust = m g + K_thrust u. Its setpoint is w_set [m/s].
+class VelocityProportionalLoop final : public gnc::HeightController {
+ public:
+  VelocityProportionalLoop(double gain, const gnc::ThrustLimits& limits)
+      : limits_(limits), p_(gnc::PidGains{gain, 0.0, 0.0}, limits.min_increment(), limits.max_increment()) {}
+  gnc::HeightCommand Update(double velocity_setpoint_m_s, const gnc::HeightEstimate& estimate, double dt_s) override {
+    const double u =
+        p_.Update(velocity_setpoint_m_s - estimate.vertical_velocity_m_s, estimate.vertical_acceleration_m_s2, dt_s);
+    return gnc::MakeHeightCommand(limits_, u, p_.saturated(), velocity_setpoint_m_s);
+  }
+  std::string name() const override { return "velocity_p"; }
+
+ private:
+  gnc::ThrustLimits limits_;
+  gnc::PidController p_;
+};
+
+/// The scenario of the rig: the plant's vehicle, attitude gains, mixer and
+/// thrust gain over flat ground, hovering at rest at hover_clearance_m; the
+/// IMU at the physics rate without latency (the loops run every step); no
+/// rotor-pinned divergence check (a tuning step may hold a rotor at its limit).
+ScenarioSpec RigScenario(const NonlinearTuningPlant& plant, const NonlinearTuningConfig& config) {
+  ScenarioSpec scenario;
+  scenario.vehicle = plant.vehicle;
+  scenario.gnc.attitude = plant.attitude;
+  switch (plant.mixer) {
+    case gnc::SaturationPriority::kClip:
+      scenario.gnc.mixer.saturation_priority = "clip";
+      break;
+    case gnc::SaturationPriority::kThrust:
+      scenario.gnc.mixer.saturation_priority = "thrust";
+      break;
+    case gnc::SaturationPriority::kAttitude:
+      scenario.gnc.mixer.saturation_priority = "attitude";
+      break;
+  }
+  scenario.gnc.height.thrust_gain_n = plant.thrust_gain_n;
+  scenario.sensors.imu.rate_hz = plant.vehicle.integration_rate_hz;
+  scenario.sensors.imu.latency_s = 0.0;
+  world::WorldSpec& world = scenario.world;
+  world.x_range_m = Eigen::Vector2d(-10.0, 10.0);
+  world.y_range_m = Eigen::Vector2d(-10.0, 10.0);
+  world.ceiling_m = config.hover_clearance_m + 20.0;
+  world.octomap_resolution_m = 0.5;
+  world.terrain.resolution_m = 1.0;
+  scenario.mission.start_xy_m = Eigen::Vector2d::Zero();
+  scenario.mission.heading_deg = 0.0;
+  scenario.mission.speed_m_s = 0.0;
+  scenario.mission.set_clearance_m = config.hover_clearance_m;
+  scenario.divergence.max_motor_pinned_s = 0.0;
+  return scenario;
+}
+
 bool Stable(const ProportionalExperiment& e) { return !e.diverged && e.cycle_amplitude_ratio < 1.0; }
 
 double StartGain(double linear_gain, const NonlinearTuningConfig& config) {
@@ -108,100 +163,77 @@ gnc::TransferFunction NonlinearTuningPlant::LinearTuningPlant() const {
   return gnc::TuningPlant(Linearised(), loop, cascade.inner, gnc::DerivativeForm::kOnMeasurement);
 }
 
-ProportionalExperiment RunProportionalExperiment(const NonlinearTuningPlant& plant, const NonlinearTuningConfig& config,
-                                                 double gain) {
-  const vehicle::VehicleModel& model = plant.vehicle;
+VehicleTuningRig::VehicleTuningRig(const NonlinearTuningPlant& plant, const NonlinearTuningConfig& config)
+    : plant_(plant), config_(config), scenario_(RigScenario(plant, config)), world_(scenario_, FlightSeed{}) {}
+
+ProportionalExperiment VehicleTuningRig::Fly(double gain) const {
+  const NonlinearTuningPlant& plant = plant_;
+  const NonlinearTuningConfig& config = config_;
   ProportionalExperiment experiment;
   experiment.gain = gain;
   const double linear_period = LinearOscillationPeriod(plant.LinearTuningPlant(), gain);
   experiment.duration_s = std::clamp(config.periods * linear_period, config.min_duration_s, config.max_duration_s);
-
-  // Trimmed at the hover height: the commanded thrust that carries the weight
-  // there (ground effect scales every rotor's thrust by the same factor when level).
-  const double ground_factor = vehicle::GroundEffectFactor(model, config.hover_clearance_m);
-  gnc::ThrustLimits limits;
-  limits.hover_thrust_n = model.mass_kg * model.gravity_m_s2 / ground_factor;
-  limits.min_thrust_n = 4.0 * model.thrust_coefficient * model.motor_speed_min_rad_s * model.motor_speed_min_rad_s;
-  limits.max_thrust_n = 4.0 * model.thrust_coefficient * model.motor_speed_max_rad_s * model.motor_speed_max_rad_s;
-  limits.thrust_gain_n = plant.thrust_gain_n;
-  // The controller under tuning, P-only.
-  gnc::PidController velocity_p(gnc::PidGains{gain, 0.0, 0.0}, limits.min_increment(), limits.max_increment());
-  gnc::CascadeHeightConfig cascade_config = plant.cascade;
-  cascade_config.outer = gnc::PidGains{gain, 0.0, 0.0};
-  cascade_config.max_thrust_rate_n_s = 0.0;
-  gnc::CascadeHeightController cascade(cascade_config, limits);
-  gnc::SingleLoopHeightConfig single_config;
-  single_config.gains = gnc::PidGains{gain, 0.0, 0.0};
-  gnc::SingleLoopHeightController single(single_config, limits);
-  gnc::AttitudeController attitude(plant.attitude);
-  const gnc::ControlAllocator allocator(model, plant.mixer);
-  const std::array<Eigen::Vector3d, 4> rotors = vehicle::RotorPositionsBody(model);
-
-  vehicle::VehicleState state;
-  state.position_m = Eigen::Vector3d(0.0, 0.0, config.hover_clearance_m);
-  state.motor_speed_rad_s.fill(std::sqrt(limits.hover_thrust_n / (4.0 * model.thrust_coefficient)));
-  vehicle::VehicleInputs inputs;
-  inputs.motor_speed_command_rad_s = state.motor_speed_rad_s;
-  const Eigen::Quaterniond level = Eigen::Quaterniond::Identity();
-  const double dt = model.TimeStep();
+  ScenarioSpec scenario = scenario_;
+  scenario.mission.duration_s = experiment.duration_s;
+  const double dt = scenario.vehicle.TimeStep();
   const auto steps = static_cast<long>(std::llround(experiment.duration_s / dt));
+
   const bool velocity_loop = plant.loop == gnc::TuningLoop::kInner;
+  // The rig's hover thrust, trimmed for ground effect at the hover height (FlightModel).
+  const double hover_thrust_n = scenario.vehicle.mass_kg * scenario.vehicle.gravity_m_s2 /
+                                vehicle::GroundEffectFactor(scenario.vehicle, config.hover_clearance_m);
   // u(0+) per unit step: K (inner, single) or Kp1 K (outer, through the inner P).
   const double kick_per_step = plant.loop == gnc::TuningLoop::kOuter ? plant.cascade.inner.kp * gain : gain;
   experiment.step = config.step_size > 0.0
                         ? config.step_size
-                        : config.thrust_step_fraction * limits.hover_thrust_n / (plant.thrust_gain_n * kick_per_step);
+                        : config.thrust_step_fraction * hover_thrust_n / (plant.thrust_gain_n * kick_per_step);
   const double step = experiment.step;
-  const double setpoint = velocity_loop ? step : config.hover_clearance_m + step;
+  FlightRig rig;
+  rig.setpoint = velocity_loop ? step : config.hover_clearance_m + step;
+  rig.make_height_controller = [&plant,
+                                gain](const gnc::ThrustLimits& limits) -> std::unique_ptr<gnc::HeightController> {
+    switch (plant.loop) {
+      case gnc::TuningLoop::kInner:
+        return std::make_unique<VelocityProportionalLoop>(gain, limits);
+      case gnc::TuningLoop::kOuter: {
+        gnc::CascadeHeightConfig cascade = plant.cascade;
+        cascade.outer = gnc::PidGains{gain, 0.0, 0.0};
+        cascade.max_thrust_rate_n_s = 0.0;
+        return std::make_unique<gnc::CascadeHeightController>(cascade, limits);
+      }
+      case gnc::TuningLoop::kSingle: {
+        gnc::SingleLoopHeightConfig single;
+        single.gains = gnc::PidGains{gain, 0.0, 0.0};
+        return std::make_unique<gnc::SingleLoopHeightController>(single, limits);
+      }
+    }
+    return nullptr;
+  };
+  Flight flight(scenario, FlightSeed{}, world_, rig);
 
   experiment.response.time_step_s = dt;
   experiment.response.final_value = 1.0;
   experiment.response.stable = true;
   experiment.response.output.reserve(static_cast<std::size_t>(steps) + 1);
   for (long k = 0; k <= steps; ++k) {
-    state.time_s = static_cast<double>(k) * dt;
-    const Eigen::Matrix3d rotation = state.attitude.toRotationMatrix();
-    if (model.ground_effect) {
-      for (int i = 0; i < 4; ++i)
-        inputs.rotor_height_above_surface_m[i] = (state.position_m + rotation * rotors[i]).z();
-    }
-    const Eigen::Vector3d acceleration = vehicle::ComputeAcceleration(model, inputs, state);
-    gnc::HeightEstimate truth;
-    truth.height_above_ground_m = state.position_m.z();
-    truth.height_valid = true;
-    truth.vertical_velocity_m_s = state.velocity_m_s.z();
-    truth.vertical_acceleration_m_s2 = acceleration.z();
-    truth.cos_tilt = rotation(2, 2);
-    const double output =
-        velocity_loop ? truth.vertical_velocity_m_s : truth.height_above_ground_m - config.hover_clearance_m;
+    const vehicle::VehicleState& state = flight.data().state;  // at t_k, before step k
+    const double output = velocity_loop
+                              ? state.velocity_m_s.z()
+                              : state.position_m.z() - scenario.world.ground_height_m - config.hover_clearance_m;
     const double y = output / step;
     experiment.response.output.push_back(y);
-    if (!std::isfinite(y) || std::abs(y) > 50.0 || state.position_m.z() < 0.5) {
+    if (!std::isfinite(y) || std::abs(y) > 50.0 || state.position_m.z() - scenario.world.ground_height_m < 0.5) {
       experiment.diverged = true;
       break;
     }
     if (k == steps) break;
-
-    gnc::HeightCommand command;
-    switch (plant.loop) {
-      case gnc::TuningLoop::kInner: {
-        const double u =
-            velocity_p.Update(setpoint - truth.vertical_velocity_m_s, truth.vertical_acceleration_m_s2, dt);
-        command = gnc::MakeHeightCommand(limits, u, velocity_p.saturated(), setpoint);
-        break;
-      }
-      case gnc::TuningLoop::kOuter:
-        command = cascade.Update(setpoint, truth, dt);
-        break;
-      case gnc::TuningLoop::kSingle:
-        command = single.Update(setpoint, truth, dt);
-        break;
+    const bool flying = flight.Step();
+    experiment.motor_saturated =
+        experiment.motor_saturated || flight.data().allocation_saturated || flight.data().height_command.saturated;
+    if (!flying) {  // contact, left the rig's world or diverged before the experiment's end
+      experiment.diverged = true;
+      break;
     }
-    const Eigen::Vector3d torque = attitude.Update(level, state.attitude, state.angular_velocity_rad_s, dt);
-    const gnc::AllocationResult allocation = allocator.Allocate(command.collective_thrust_n, torque);
-    inputs.motor_speed_command_rad_s = allocation.motor_speed_command_rad_s;
-    experiment.motor_saturated = experiment.motor_saturated || allocation.saturated || command.saturated;
-    vehicle::Step(model, inputs, &state);
   }
   experiment.metrics = gnc::ComputeStepMetrics(experiment.response);
   MeasureCycles(experiment.response.output, dt, &experiment.cycle_amplitude_ratio, &experiment.cycle_period_s);
@@ -212,15 +244,21 @@ ProportionalExperiment RunProportionalExperiment(const NonlinearTuningPlant& pla
   return experiment;
 }
 
+ProportionalExperiment RunProportionalExperiment(const NonlinearTuningPlant& plant, const NonlinearTuningConfig& config,
+                                                 double gain) {
+  return VehicleTuningRig(plant, config).Fly(gain);
+}
+
 NonlinearAttenuationResult TuneByAttenuationOnVehicle(const NonlinearTuningPlant& plant,
                                                       const NonlinearTuningConfig& config, double target_decay_ratio) {
   NonlinearAttenuationResult result;
+  const VehicleTuningRig rig(plant, config);
   result.linear = gnc::TuneByAttenuation(plant.LinearTuningPlant(), target_decay_ratio);
   gnc::AttenuationTuning& tuning = result.tuning;
   tuning.target_decay_ratio = target_decay_ratio;
   const auto fly = [&](double gain) {
     ++result.experiments;
-    return RunProportionalExperiment(plant, config, gain);
+    return rig.Fly(gain);
   };
   const auto reaches = [&](const ProportionalExperiment& e) {
     return !Stable(e) || e.metrics.decay_ratio >= target_decay_ratio;
@@ -289,11 +327,12 @@ NonlinearAttenuationResult TuneByAttenuationOnVehicle(const NonlinearTuningPlant
 NonlinearZieglerNicholsResult TuneByZieglerNicholsOnVehicle(const NonlinearTuningPlant& plant,
                                                             const NonlinearTuningConfig& config) {
   NonlinearZieglerNicholsResult result;
+  const VehicleTuningRig rig(plant, config);
   result.linear = gnc::TuneByZieglerNichols(plant.LinearTuningPlant());
   gnc::ZieglerNicholsTuning& tuning = result.tuning;
   const auto fly = [&](double gain) {
     ++result.experiments;
-    return RunProportionalExperiment(plant, config, gain);
+    return rig.Fly(gain);
   };
   double stable_gain = 0.0, unstable_gain = 0.0;
   const double start = StartGain(result.linear.found ? result.linear.ultimate_gain : 0.0, config);

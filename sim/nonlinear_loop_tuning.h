@@ -4,21 +4,22 @@
 /// as closed-loop experiments on the nonlinear 6-DOF vehicle instead of the
 /// linear G_v(s), G_h(s) of gnc/height_loop_analysis.h.
 ///
-/// One experiment: the vehicle hovers level over flat ground (z = 0) at
-/// `hover_clearance_m`, trimmed (gravity compensation and rotor speeds carry
-/// m g including ground effect at that height, so no constant force biases
-/// the final value); at t = 0 the
-/// setpoint of the loop under tuning steps (by `step_size`, or by the step
-/// whose first thrust kick is `thrust_step_fraction` of the hover thrust, so
-/// that every gain is flown in the same small-signal range); every physics
-/// step (1 kHz by default) the attitude loop holds level attitude, the
-/// controller under tuning forms the collective thrust, the allocator turns
-/// thrust and torques into rotor commands and vehicle::Step advances the
-/// state (motor lag, rotor speed limits, thrust = cT Omega^2, ground effect
-/// when the model has it). The loop is fed the TRUE height above ground,
-/// vertical velocity and vertical acceleration (no sensor noise, no
-/// estimator), so the experiment measures the plant and the controller, not
-/// the sensors. The loops:
+/// One experiment is a rig flight (sim::Flight with a FlightRig, so the same
+/// staged step as a mission): the vehicle hovers level at rest over flat
+/// ground at `hover_clearance_m`, trimmed (the hover thrust and the rotor
+/// speeds carry m g including ground effect at that height, so no constant
+/// force biases the final value); at t = 0 the setpoint of the loop under
+/// tuning steps (by `step_size`, or by the step whose first thrust kick is
+/// `thrust_step_fraction` of the hover thrust, so that every gain is flown in
+/// the same small-signal range); every physics step (1 kHz by default; the
+/// rig's IMU runs at the physics rate) the attitude loop holds level attitude
+/// on the true attitude and body rates, the controller under tuning forms the
+/// collective thrust, the allocator turns thrust and torques into rotor
+/// commands and vehicle::Step advances the state (motor lag, rotor speed
+/// limits, thrust = cT Omega^2, ground effect when the model has it). The
+/// loop is fed the TRUE height above ground, vertical velocity and vertical
+/// acceleration (no sensor noise, no estimator), so the experiment measures
+/// the plant and the controller, not the sensors. The loops:
 ///  - inner: u = K (w_set - w), thrust = m g + K_thrust u (P-only velocity loop);
 ///  - outer: gnc::CascadeHeightController with outer gains {K, 0, 0} around
 ///    the given inner gains (derivative on the measured acceleration);
@@ -33,6 +34,8 @@
 #include "gnc/control_allocator.h"
 #include "gnc/height_loop_analysis.h"
 #include "gnc/transfer_function.h"
+#include "sim/flight_world.h"
+#include "sim/scenario_spec.h"
 #include "vehicle/vehicle_model.h"
 
 namespace ridgeline::sim {
@@ -108,8 +111,24 @@ struct ProportionalExperiment {
   bool diverged = false;  ///< |y| exceeded 50 or the vehicle fell below 0.5 m: stopped early.
 };
 
-/// Flies one P-only experiment at gain `gain` (duration from the linear
-/// model's least-damped oscillation, see NonlinearTuningConfig::periods).
+/// The rig the experiments of one plant and config fly in: its scenario and
+/// flat world, built once.
+class VehicleTuningRig {
+ public:
+  /// `plant` and `config` valid (NonlinearTuningConfig::Validate, a validated spec's vehicle).
+  VehicleTuningRig(const NonlinearTuningPlant& plant, const NonlinearTuningConfig& config);
+  /// Flies one P-only experiment at gain `gain` (duration from the linear
+  /// model's least-damped oscillation, see NonlinearTuningConfig::periods).
+  ProportionalExperiment Fly(double gain) const;
+
+ private:
+  NonlinearTuningPlant plant_;
+  NonlinearTuningConfig config_;
+  ScenarioSpec scenario_;
+  FlightWorld world_;
+};
+
+/// VehicleTuningRig(plant, config).Fly(gain).
 ProportionalExperiment RunProportionalExperiment(const NonlinearTuningPlant& plant, const NonlinearTuningConfig& config,
                                                  double gain);
 
