@@ -36,8 +36,8 @@ std::vector<const results::FlightRow*> WorstFlights(const results::FlightTable& 
     return found == row->metrics.end() || !std::isfinite(found->second) ? -1e300 : found->second;
   };
   std::stable_sort(rows.begin(), rows.end(), [&](const results::FlightRow* a, const results::FlightRow* b) {
-    const bool a_failed = a->outcome != "completed";
-    const bool b_failed = b->outcome != "completed";
+    const bool a_failed = a->outcome != results::FlightOutcome::kCompleted;
+    const bool b_failed = b->outcome != results::FlightOutcome::kCompleted;
     if (a_failed != b_failed) return a_failed;
     return clearance(a) < clearance(b);
   });
@@ -117,7 +117,7 @@ int ReportCommand(const std::vector<std::string>& arguments) {
           results::FlightTrace trace;
           sim::FlyFlight(setup.scenario, {table.seed, static_cast<std::uint64_t>(row->flight)}, &trace);
           const auto clearance = row->metrics.find("min_clearance_m");
-          std::string reason = row->outcome;
+          std::string reason = results::OutcomeName(row->outcome);
           if (clearance != row->metrics.end() && std::isfinite(clearance->second)) {
             reason += ", minimum clearance " + std::to_string(clearance->second) + " m";
           }
@@ -132,7 +132,11 @@ int ReportCommand(const std::vector<std::string>& arguments) {
     nlohmann::json summary = results::ToJson(statistics);
     summary["gates"] = gate_results;
     summary["comparisons"] = comparisons;
-    const nlohmann::json data = results::ReportData(table, statistics, gate_results, comparisons, traces);
+    nlohmann::json data = results::ReportData(table, statistics, gate_results, comparisons, traces);
+    // The sensitivity analysis of the directory, when `ridgeline sensitivity` wrote one.
+    if (const std::string sensitivity = directory + "/sensitivity.json"; std::filesystem::exists(sensitivity)) {
+      data["sensitivity"] = results::CheckSensitivityForReport(results::ReadJsonFile(sensitivity), sensitivity);
+    }
     try {
       std::filesystem::create_directories(out);
       const campaigns::DirectoryLock lock(out);

@@ -22,8 +22,8 @@ CampaignStatistics ComputeCampaignStatistics(const FlightTable& table, double co
     VariantStatistics variant_statistics;
     variant_statistics.variant = variant;
     variant_statistics.flights = static_cast<long>(rows.size());
-    variant_statistics.left_world = static_cast<long>(
-        std::count_if(rows.begin(), rows.end(), [](const FlightRow* row) { return row->outcome == "left_world"; }));
+    variant_statistics.left_world = static_cast<long>(std::count_if(
+        rows.begin(), rows.end(), [](const FlightRow* row) { return row->outcome == FlightOutcome::kLeftWorld; }));
     const long trials = variant_statistics.flights - MissingEvidence(rows);
     for (const std::string& metric : metric_names) {
       variant_statistics.metrics.push_back(SummariseMetric(metric, table.Values(variant, metric), confidence));

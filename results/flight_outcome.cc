@@ -43,9 +43,4 @@ bool IsEvidence(FlightOutcome outcome) {
   return false;
 }
 
-bool IsEvidence(std::string_view name) {
-  const std::optional<FlightOutcome> outcome = ParseFlightOutcome(name);
-  return outcome.has_value() && IsEvidence(*outcome);
-}
-
 }  // namespace ridgeline::results

@@ -31,7 +31,4 @@ std::optional<FlightOutcome> ParseFlightOutcome(std::string_view name);
 /// can pass.
 bool IsEvidence(FlightOutcome outcome);
 
-/// IsEvidence of the outcome named `name`; false for an unknown name.
-bool IsEvidence(std::string_view name);
-
 }  // namespace ridgeline::results

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "results/flight_outcome.h"
+
 namespace ridgeline::results {
 
 /// Bad or missing campaign data (maps to exit code 65).
@@ -20,15 +22,15 @@ class InputError : public std::runtime_error {
 
 /// One flight of one variant.
 struct FlightRow {
-  std::string variant;                       ///< Variant name.
-  long flight = 0;                           ///< Flight index k (streams of (seed, k)).
-  std::uint64_t seed = 0;                    ///< Campaign seed.
-  std::map<std::string, double> parameters;  ///< Drawn dispersion values by dotted path (may be empty).
-  std::string world_hash;                    ///< Hash of the flown world (empty when not recorded).
-  std::string outcome;                       ///< Outcome name (results/flight_outcome.h).
-  std::string divergence;                    ///< Reason of a "diverged" outcome (tilt, angular_rate, ...); else "".
-  std::map<std::string, double> metrics;     ///< Metric name -> value; NaN when undefined for the flight.
-  std::map<std::string, bool> failures;      ///< Failure mode -> occurred ("crash", "floor_breach", ...).
+  std::string variant;                                ///< Variant name.
+  long flight = 0;                                    ///< Flight index k (streams of (seed, k)).
+  std::uint64_t seed = 0;                             ///< Campaign seed.
+  std::map<std::string, double> parameters;           ///< Drawn dispersion values by dotted path (may be empty).
+  std::string world_hash;                             ///< Hash of the flown world (empty when not recorded).
+  FlightOutcome outcome = FlightOutcome::kCompleted;  ///< How the flight ended (results/flight_outcome.h).
+  std::string divergence;                 ///< Reason of a "diverged" outcome (tilt, angular_rate, ...); else "".
+  std::map<std::string, double> metrics;  ///< Metric name -> value; NaN when undefined for the flight.
+  std::map<std::string, bool> failures;   ///< Failure mode -> occurred ("crash", "floor_breach", ...).
 };
 
 /// Rows of `rows` whose outcome is no evidence (results/flight_outcome.h IsEvidence).

@@ -67,7 +67,7 @@ FlightRow FlightRowFromRecord(const FlightRecord& record, const std::string& sou
     row.variant = record.variant;
     row.flight = record.flight;
     row.seed = record.seed;
-    row.outcome = OutcomeName(record.outcome);
+    row.outcome = record.outcome;
     if (record.world_hash) row.world_hash = *record.world_hash;
     for (const auto& [path, value] : record.parameters) {
       if (value.is_number()) row.parameters[path] = value.get<double>();

@@ -154,9 +154,8 @@ void EvaluateMean(const std::vector<double>& values, std::uint64_t seed, GateRes
 }
 
 long LeftWorld(const std::vector<const FlightRow*>& rows) {
-  return static_cast<long>(std::count_if(rows.begin(), rows.end(), [](const FlightRow* row) {
-    return row->outcome == OutcomeName(FlightOutcome::kLeftWorld);
-  }));
+  return static_cast<long>(std::count_if(
+      rows.begin(), rows.end(), [](const FlightRow* row) { return row->outcome == FlightOutcome::kLeftWorld; }));
 }
 
 /// A pass needs every declared flight to be evidence. `not_evidence` counts

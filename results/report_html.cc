@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "results/json_input.h"
 #include "results/report_script.h"
 
 namespace ridgeline::results {
@@ -77,6 +78,8 @@ th { background: #f3f3f3; } td.name, th.name { text-align: left; }
 .chart { min-width: 200px; }
 .PASS { background: #d8f5d8; } .FAIL { background: #f8d0d0; } .INCONCLUSIVE { background: #fdf1c8; }
 .note { color: #666; font-size: 0.9em; }
+ul.verdict { list-style: none; padding: 0; } ul.verdict li { padding: 0.3em 0.6em; margin: 0.2em 0; }
+.NO_GATES { background: #eee; }
 </style>
 )HTML";
 
@@ -102,7 +105,7 @@ std::string FlightsCsv(const FlightTable& table) {
   for (const std::string& variant : table.variants) {
     for (const FlightRow* row : table.RowsOf(variant)) {
       out << CsvField(row->variant) << "," << row->flight << "," << row->seed << "," << CsvField(row->world_hash) << ","
-          << CsvField(row->outcome);
+          << CsvField(OutcomeName(row->outcome));
       for (const std::string& name : parameters) {
         const auto found = row->parameters.find(name);
         out << "," << (found == row->parameters.end() ? "" : CsvNumber(found->second));
@@ -165,7 +168,7 @@ nlohmann::json ReportData(const FlightTable& table, const CampaignStatistics& st
     }
     flights.push_back({{"variant", row.variant},
                        {"flight", row.flight},
-                       {"outcome", row.outcome},
+                       {"outcome", OutcomeName(row.outcome)},
                        {"world_hash", row.world_hash},
                        {"parameters", row.parameters},
                        {"metrics", metrics}});
@@ -195,6 +198,77 @@ nlohmann::json ReportData(const FlightTable& table, const CampaignStatistics& st
   return data;
 }
 
+nlohmann::json CheckSensitivityForReport(const nlohmann::json& sensitivity, const std::string& source) {
+  const auto fail = [&](const std::string& path, const std::string& expected, const nlohmann::json& found) {
+    throw InputError(source + ": " + (path.empty() ? "/" : path) + ": expected " + expected + ", found " +
+                     EchoJson(found));
+  };
+  const auto member = [&](const nlohmann::json& node, const std::string& path,
+                          const char* key) -> const nlohmann::json& {
+    if (!node.is_object()) fail(path, "an object", node);
+    const auto found = node.find(key);
+    if (found == node.end()) fail(path + "/" + key, "a value (missing)", nullptr);
+    return *found;
+  };
+  const auto string_at = [&](const nlohmann::json& node, const std::string& path, const char* key) {
+    const nlohmann::json& value = member(node, path, key);
+    if (!value.is_string()) fail(path + "/" + key, "a string", value);
+    return value.get<std::string>();
+  };
+  const auto number_at = [&](const nlohmann::json& node, const std::string& path, const char* key, bool nullable) {
+    const nlohmann::json& value = member(node, path, key);
+    if (!value.is_number() && !(nullable && value.is_null())) fail(path + "/" + key, "a number", value);
+  };
+  const auto array_at = [&](const nlohmann::json& node, const std::string& path,
+                            const char* key) -> const nlohmann::json& {
+    const nlohmann::json& value = member(node, path, key);
+    if (!value.is_array()) fail(path + "/" + key, "an array", value);
+    return value;
+  };
+  const auto interval_at = [&](const nlohmann::json& node, const std::string& path, const char* key) {
+    const nlohmann::json& value = member(node, path, key);
+    for (const char* bound : {"value", "low", "high"}) number_at(value, path + "/" + key, bound, true);
+  };
+  const std::string design = string_at(sensitivity, "", "design");
+  if (design != "saltelli" && design != "morris") fail("/design", "\"saltelli\" or \"morris\"", design);
+  const nlohmann::json& factors = array_at(sensitivity, "", "factors");
+  for (std::size_t i = 0; i < factors.size(); ++i) {
+    if (!factors[i].is_string()) fail("/factors/" + std::to_string(i), "a string", factors[i]);
+  }
+  number_at(sensitivity, "", "bootstrap", false);
+  number_at(sensitivity, "", "confidence", false);
+  const nlohmann::json& variants = array_at(sensitivity, "", "variants");
+  for (std::size_t v = 0; v < variants.size(); ++v) {
+    const std::string path = "/variants/" + std::to_string(v);
+    string_at(variants[v], path, "name");
+    number_at(variants[v], path, "flights", false);
+    number_at(variants[v], path, "not_flown", false);
+    const nlohmann::json& outputs = array_at(variants[v], path, "outputs");
+    for (std::size_t o = 0; o < outputs.size(); ++o) {
+      const std::string output_path = path + "/outputs/" + std::to_string(o);
+      string_at(outputs[o], output_path, "name");
+      string_at(outputs[o], output_path, "kind");
+      if (string_at(outputs[o], output_path, "status") != "ok") continue;
+      const nlohmann::json& indices = array_at(outputs[o], output_path, "indices");
+      if (indices.size() != factors.size()) {
+        fail(output_path + "/indices", "one index per factor (" + std::to_string(factors.size()) + ")", indices.size());
+      }
+      for (std::size_t i = 0; i < indices.size(); ++i) {
+        const std::string index_path = output_path + "/indices/" + std::to_string(i);
+        string_at(indices[i], index_path, "factor");
+        if (design == "saltelli") {
+          interval_at(indices[i], index_path, "first_order");
+          interval_at(indices[i], index_path, "total");
+        } else {
+          interval_at(indices[i], index_path, "mu_star");
+          number_at(indices[i], index_path, "sigma", true);
+        }
+      }
+    }
+  }
+  return sensitivity;
+}
+
 std::string BuildReportHtml(const nlohmann::json& data, const ReportAssets& assets) {
   std::ostringstream page;
   page << kPageHead;
@@ -202,15 +276,28 @@ std::string BuildReportHtml(const nlohmann::json& data, const ReportAssets& asse
   page << "<script>" << LibrarySafe(assets.vega_lite, "vega-lite.min.js") << "</script>\n";
   page << "<script>" << LibrarySafe(assets.vega_embed, "vega-embed.min.js") << "</script>\n";
   page << "</head>\n<body>\n<h1 id=\"title\"></h1>\n<p id=\"subtitle\" class=\"note\"></p>\n"
-       << "<h2>Gates</h2>\n<div id=\"gates\"></div>\n"
-       << "<h2>Statistics</h2>\n<p class=\"note\">Quantiles with distribution-free (order-statistic) confidence "
+       << "<nav id=\"contents\"><strong>Contents</strong>: <a href=\"#verdict-heading\">Verdict</a>  &middot; "
+          "<a href=\"#gate-charts-heading\">Gated metrics</a>  &middot; <a "
+          "href=\"#sensitivity-heading\">Sensitivity</a>  &middot; <a href=\"#gates-heading\">Gates</a>  &middot; "
+          "<a href=\"#statistics-heading\">Statistics</a>  &middot; <a href=\"#comparisons-heading\">Paired "
+          "comparisons</a>  &middot; <a href=\"#distributions-heading\">Distributions</a>  &middot; "
+          "<a href=\"#scatter-heading\">Metrics against dispersed parameters</a>  &middot; "
+          "<a href=\"#traces-heading\">Worst flights</a></nav>\n"
+       << "<h2 id=\"verdict-heading\">Verdict</h2>\n<div id=\"verdict\"></div>\n"
+       << "<h2 id=\"gate-charts-heading\">Gated metrics by variant</h2>\n<p class=\"note\">Each gate's estimate "
+          "(point, coloured by verdict) and its confidence bound (bar) per variant; the dashed line is the "
+          "threshold.</p>\n<div id=\"gate-charts\"></div>\n"
+       << "<h2 id=\"sensitivity-heading\">Sensitivity</h2>\n<div id=\"sensitivity\"></div>\n"
+       << "<h2 id=\"gates-heading\">Gates</h2>\n<div id=\"gates\"></div>\n"
+       << "<h2 id=\"statistics-heading\">Statistics</h2>\n<p class=\"note\">Quantiles with distribution-free "
+          "(order-statistic) confidence "
           "intervals; "
           "failure rates with one-sided Clopper-Pearson bounds (docs/statistics.md).</p>\n<div "
           "id=\"statistics\"></div>\n"
-       << "<h2>Paired comparisons</h2>\n<div id=\"comparisons\"></div>\n"
-       << "<h2>Distributions</h2>\n<div id=\"distributions\"></div>\n"
-       << "<h2>Metrics against dispersed parameters</h2>\n<div id=\"scatter\"></div>\n"
-       << "<h2>Worst flights</h2>\n<div id=\"traces\"></div>\n";
+       << "<h2 id=\"comparisons-heading\">Paired comparisons</h2>\n<div id=\"comparisons\"></div>\n"
+       << "<h2 id=\"distributions-heading\">Distributions</h2>\n<div id=\"distributions\"></div>\n"
+       << "<h2 id=\"scatter-heading\">Metrics against dispersed parameters</h2>\n<div id=\"scatter\"></div>\n"
+       << "<h2 id=\"traces-heading\">Worst flights</h2>\n<div id=\"traces\"></div>\n";
   page << "<script type=\"application/json\" id=\"report-data\">" << JsonScriptSafe(data.dump()) << "</script>\n";
   page << "<script>" << kReportScript << "</script>\n</body>\n</html>\n";
   return page.str();

@@ -41,6 +41,16 @@ nlohmann::json ReportData(const FlightTable& table, const CampaignStatistics& st
                           const nlohmann::json& comparisons, const nlohmann::json& traces);
 
 /// The report page with `data` and `assets` inlined.
+/// Checks the shape the report reads of a sensitivity analysis
+/// (`ridgeline sensitivity`, DIR/sensitivity.json, docs/statistics.md) and
+/// returns it: design "saltelli" or "morris", factors (strings), bootstrap,
+/// confidence, and per variant its name, flights, not_flown and outputs; an
+/// output with status "ok" has one index per factor ({factor, first_order,
+/// total} or {factor, mu_star, sigma}, intervals {value, low, high}, numbers
+/// or null).
+/// @throws InputError naming `source`, the JSON path and what was expected.
+nlohmann::json CheckSensitivityForReport(const nlohmann::json& sensitivity, const std::string& source);
+
 std::string BuildReportHtml(const nlohmann::json& data, const ReportAssets& assets);
 
 }  // namespace ridgeline::results

@@ -33,6 +33,58 @@
   document.getElementById('subtitle').textContent = 'seed ' + data.seed + ' \u00b7 ' + data.variants.length +
       ' variants \u00b7 ' + data.flights.length + ' flights \u00b7 confidence ' + data.statistics.confidence;
 
+  // Verdict: one line per variant, worst verdict first (FAIL, INCONCLUSIVE,
+  // PASS); a variant without gates says so. A flight that did not fly
+  // (infrastructure_error, left_world) is counted in the line.
+  const verdict = document.getElementById('verdict');
+  const gateList = data.gates || [];
+  const overallOf = (mine) => !mine.length ? 'NO GATES'
+      : mine.some((g) => g.verdict === 'FAIL') ? 'FAIL'
+      : mine.some((g) => g.verdict === 'INCONCLUSIVE') ? 'INCONCLUSIVE' : 'PASS';
+  const stopText = data.stop ? data.stop : 'a fixed number of flights';
+  const verdictList = el('ul', {class: 'verdict'});
+  data.variants.forEach((variant) => {
+    const mine = gateList.filter((g) => g.variant === variant);
+    const count = (v) => mine.filter((g) => g.verdict === v).length;
+    const flights = data.flights.filter((f) => f.variant === variant);
+    const notFlown = flights.filter((f) => f.outcome === 'infrastructure_error' || f.outcome === 'left_world').length;
+    const overall = overallOf(mine);
+    const li = el('li', {class: overall.replace(' ', '_'), 'data-variant': variant, 'data-verdict': overall});
+    li.appendChild(el('strong', {}, variant + ': ' + overall));
+    li.appendChild(document.createTextNode(' \u2014 gates ' + count('PASS') + ' passed, ' + count('FAIL') + ' failed, ' +
+        count('INCONCLUSIVE') + ' inconclusive; ' + flights.length + ' flights' +
+        (notFlown ? ' (' + notFlown + ' did not fly: no evidence)' : '') + '; stopped after ' + stopText + '.'));
+    verdictList.appendChild(li);
+  });
+  verdict.appendChild(verdictList);
+
+  // Gated metrics compared across the variants: per gate, each variant's
+  // estimate and its confidence bound against the threshold.
+  const gateCharts = document.getElementById('gate-charts');
+  const gateNames = [...new Set(gateList.map((g) => g.name))];
+  if (!gateNames.length) gateCharts.appendChild(el('p', {class: 'note'}, 'No gates: nothing to compare.'));
+  const row = el('div', {class: 'row'});
+  gateCharts.appendChild(row);
+  gateNames.forEach((name) => {
+    const values = gateList.filter((g) => g.name === name && isFinite(g.estimate))
+                           .map((g) => ({variant: g.variant, estimate: g.estimate, verdict: g.verdict,
+                                         bound: isFinite(g.bound) ? g.bound : g.estimate, threshold: g.threshold}));
+    if (!values.length) return;
+    const first = gateList.find((g) => g.name === name);
+    const title = name + ': ' + first.statistic + '(' + first.metric + ') ' + first.comparison + ' ' + first.threshold;
+    embed(row, 'gate-' + safe(name), {
+      title: title, width: 240, height: 200, data: {values: values},
+      layer: [
+        {mark: {type: 'rule', strokeWidth: 2}, encoding: {x: {field: 'variant', type: 'nominal'},
+                                                         y: {field: 'estimate', type: 'quantitative', title: first.statistic + '(' + first.metric + ')', scale: {zero: false}},
+                                                         y2: {field: 'bound'}}},
+        {mark: {type: 'point', filled: true, size: 80},
+         encoding: {x: {field: 'variant', type: 'nominal'}, y: {field: 'estimate', type: 'quantitative'},
+                    color: {field: 'verdict', type: 'nominal', scale: {domain: ['PASS', 'INCONCLUSIVE', 'FAIL'], range: ['#2a8a2a', '#c8a000', '#c02020']}},
+                    tooltip: [{field: 'variant'}, {field: 'estimate'}, {field: 'bound'}, {field: 'verdict'}]}},
+        {mark: {type: 'rule', strokeDash: [4, 4], color: '#444'}, encoding: {y: {datum: first.threshold}}}]});
+  });
+
   // Gates.
   const gates = document.getElementById('gates');
   if (data.gates && data.gates.length) {
@@ -126,16 +178,61 @@
                  color: {field: 'variant', type: 'nominal', legend: null}}});
   });
 
-  // Metric against parameter.
+  // Sensitivity (DIR/sensitivity.json, `ridgeline sensitivity`): per
+  // variant and output, the dispersions ranked by their total Sobol index
+  // (saltelli) or by mu* (morris), flights that did not fly first.
+  const sensitivity = document.getElementById('sensitivity');
+  const sens = data.sensitivity;
+  const rankValue = (index) => sens.design === 'morris' ? index.mu_star.value : index.total.value;
+  const ranked = (output) => (output.indices || []).slice().sort((a, b) => rankValue(b) - rankValue(a));
+  const interval = (v) => v ? fmt(v.value) + ' [' + fmt(v.low) + ', ' + fmt(v.high) + ']' : '\u2013';
+  const influential = {};  // metric -> dispersions of the first variant, most influential first
+  if (!sens) {
+    sensitivity.appendChild(el('p', {class: 'note'}, 'No sensitivity analysis (run `ridgeline sensitivity DIR` on a ' +
+        'saltelli or morris design).'));
+  } else {
+    sensitivity.appendChild(el('p', {class: 'note'}, 'Design ' + sens.design + ', ' + sens.factors.length +
+        ' dispersions, ' + Math.round(100 * sens.confidence) + ' % bootstrap intervals (' + sens.bootstrap + ' resamples).'));
+    sens.variants.forEach((variant, v) => {
+      sensitivity.appendChild(el('h3', {}, variant.name + ' (' + variant.flights + ' flights)'));
+      if (variant.not_flown) {
+        sensitivity.appendChild(el('p', {class: 'note', 'data-not-flown': String(variant.not_flown)}, variant.not_flown +
+            ' flights did not fly: every output they touch has no indices.'));
+      }
+      const rows = [];
+      variant.outputs.forEach((output) => {
+        if (output.status !== 'ok') {
+          rows.push([output.name, output.kind, output.status + (output.reason ? ': ' + output.reason : ''), '', '']);
+          return;
+        }
+        const order = ranked(output);
+        if (v === 0 && output.kind === 'metric') influential[output.name] = order.map((i) => i.factor);
+        order.forEach((index, rank) => rows.push([rank === 0 ? output.name : '', index.factor, String(rank + 1),
+            sens.design === 'morris' ? interval(index.mu_star) : interval(index.first_order),
+            sens.design === 'morris' ? fmt(index.sigma) : interval(index.total)]));
+      });
+      table(sensitivity, ['output', 'dispersion', 'rank', sens.design === 'morris' ? 'mu* [CI]' : 'S1 [CI]',
+                          sens.design === 'morris' ? 'sigma' : 'ST [CI]'], rows);
+    });
+  }
+
+  // Metric against parameter: each parameter's scatters, or, with a
+  // sensitivity analysis, each metric against its two most influential
+  // dispersions.
   const scatter = document.getElementById('scatter');
   if (!data.parameters.length) {
     scatter.appendChild(el('p', {class: 'note'}, 'No dispersed parameters recorded in the flight records.'));
   }
-  data.parameters.forEach((parameter) => {
+  const scatterPairs = [];
+  data.parameters.forEach((parameter) => data.scatter_metrics.forEach((metric) => {
+    const order = influential[metric];
+    if (!order || order.slice(0, 2).includes(parameter)) scatterPairs.push([parameter, metric]);
+  }));
+  data.parameters.filter((parameter) => scatterPairs.some(([p]) => p === parameter)).forEach((parameter) => {
     const row = el('div', {class: 'row'});
     scatter.appendChild(el('h3', {}, parameter));
     scatter.appendChild(row);
-    data.scatter_metrics.forEach((metric) => {
+    scatterPairs.filter(([p]) => p === parameter).forEach(([, metric]) => {
       const values = data.flights.filter((f) => f.parameters[parameter] !== undefined && hasValue(f.metrics[metric]))
                                  .map((f) => Object.assign({variant: f.variant, flight: f.flight, parameter: f.parameters[parameter]},
                                                            plotted(metric, f.metrics[metric])));

@@ -18,7 +18,7 @@ TEST(CampaignStatisticsTest, GivenADispersedParameterThenMetricsAreBinnedAgainst
     FlightRow row;
     row.variant = "v";
     row.flight = k;
-    row.outcome = "completed";
+    row.outcome = FlightOutcome::kCompleted;
     row.parameters["box_height_m"] = 0.1 * k;
     row.metrics["adjustment_time_s"] = 0.2 * k;
     row.failures["crash"] = k == 9;
@@ -55,7 +55,7 @@ TEST(CampaignStatisticsTest, FlightsThatLeftTheirWorldAreCountedApartAndInNoRate
     FlightRow row;
     row.variant = "v";
     row.flight = k;
-    row.outcome = k < 3 ? "left_world" : "completed";
+    row.outcome = k < 3 ? FlightOutcome::kLeftWorld : FlightOutcome::kCompleted;
     row.metrics["min_clearance_m"] = k < 3 ? std::nan("") : 1.0 + 0.1 * k;
     row.failures["crash"] = k == 9;
     table.rows.push_back(row);

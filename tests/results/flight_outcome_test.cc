@@ -19,14 +19,13 @@ TEST(FlightOutcomeTest, EveryOutcomeRoundTripsByNameAndOnlyFlownOnesAreEvidence)
     EXPECT_STREQ(OutcomeName(expected.outcome), expected.name);
     ASSERT_EQ(ParseFlightOutcome(expected.name), expected.outcome) << expected.name;
     EXPECT_EQ(IsEvidence(expected.outcome), expected.evidence) << expected.name;
-    EXPECT_EQ(IsEvidence(std::string_view(expected.name)), expected.evidence) << expected.name;
   }
 }
 
-TEST(FlightOutcomeTest, AnUnknownOutcomeNameIsNoEvidence) {
+TEST(FlightOutcomeTest, AnUnknownOutcomeNameIsNotParsed) {
   EXPECT_FALSE(ParseFlightOutcome("Completed").has_value());
-  EXPECT_FALSE(IsEvidence(std::string_view("")));
-  EXPECT_FALSE(IsEvidence(std::string_view("passed")));
+  EXPECT_FALSE(ParseFlightOutcome("").has_value());
+  EXPECT_FALSE(ParseFlightOutcome("passed").has_value());
 }
 
 }  // namespace

@@ -74,10 +74,10 @@ TEST(FlightTableLoaderTest, GivenDivergedAndErroredRecordsThenTheirMetricsAreUnd
   const auto rows = table.RowsOf("a");
   ASSERT_EQ(rows.size(), 4u);
   EXPECT_DOUBLE_EQ(rows[0]->metrics.at("min_clearance_m"), 1.5);
-  EXPECT_EQ(rows[1]->outcome, "diverged");
+  EXPECT_EQ(rows[1]->outcome, FlightOutcome::kDiverged);
   EXPECT_EQ(rows[1]->divergence, "tilt");
   EXPECT_EQ(rows[2]->divergence, "non_finite");
-  EXPECT_EQ(rows[3]->outcome, "infrastructure_error");
+  EXPECT_EQ(rows[3]->outcome, FlightOutcome::kInfrastructureError);
   EXPECT_EQ(rows[3]->divergence, "");
   for (std::size_t k = 1; k < rows.size(); ++k) {
     for (const auto& [name, value] : rows[k]->metrics) EXPECT_TRUE(std::isnan(value)) << "flight " << k << " " << name;
@@ -224,13 +224,15 @@ TEST(FlightTableLoaderTest, AFlightThatLeftItsWorldIsNoEvidence) {
   result["left_world"] = {{"t_s", 7.7}, {"position_m", {11.5, 0.0, 1.9}}};
   const nlohmann::json record = {{"variant", "a"}, {"flight", 0}, {"seed", 1}, {"result", result}};
   const FlightRow row = FlightRowFromRecord(record, "r.json", {});
-  EXPECT_EQ(row.outcome, "left_world");
+  EXPECT_EQ(row.outcome, FlightOutcome::kLeftWorld);
   EXPECT_FALSE(IsEvidence(row.outcome));
   EXPECT_TRUE(std::isnan(row.metrics.at("min_clearance_m")));
   EXPECT_TRUE(std::isnan(row.metrics.at("time_below_floor_s")));
   for (const auto& [name, failed] : row.failures) EXPECT_FALSE(failed) << name;
   EXPECT_TRUE(row.failures.contains("floor_breach"));
-  for (const char* outcome : {"completed", "crashed", "diverged"}) EXPECT_TRUE(IsEvidence(outcome)) << outcome;
+  for (const FlightOutcome outcome : {FlightOutcome::kCompleted, FlightOutcome::kCrashed, FlightOutcome::kDiverged}) {
+    EXPECT_TRUE(IsEvidence(outcome)) << OutcomeName(outcome);
+  }
 }
 
 }  // namespace

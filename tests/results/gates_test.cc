@@ -20,7 +20,7 @@ FlightTable Table(long n, long crashes, double scale = 1.0) {
     row.flight = k;
     row.metrics["error_m"] = (static_cast<double>(k) + 0.5) / static_cast<double>(n) * scale;
     row.failures["crash"] = k < crashes;
-    row.outcome = k < crashes ? "crashed" : "completed";
+    row.outcome = k < crashes ? FlightOutcome::kCrashed : FlightOutcome::kCompleted;
     table.rows.push_back(row);
   }
   return table;
@@ -128,7 +128,7 @@ TEST(GatesTest, GivenTooFewCleanFlightsAndAnErroredOneThenTheErroredFlightIsNotC
   FlightRow errored;
   errored.variant = "v";
   errored.flight = 58;
-  errored.outcome = "infrastructure_error";
+  errored.outcome = FlightOutcome::kInfrastructureError;
   errored.metrics["error_m"] = std::nan("");
   table.rows.push_back(errored);
   const auto results = EvaluateGates(table, Gates(R"([
@@ -171,7 +171,7 @@ FlightTable WithLeftWorld(FlightTable table, long count) {
     FlightRow row;
     row.variant = "v";
     row.flight = static_cast<long>(table.rows.size());
-    row.outcome = "left_world";
+    row.outcome = FlightOutcome::kLeftWorld;
     row.metrics["error_m"] = std::nan("");
     row.failures["crash"] = true;  // even if marked, no evidence is nobody's failure
     table.rows.push_back(row);
@@ -214,7 +214,7 @@ TEST(GatesTest, GivenADeclaredFlightThatIsNoEvidenceThenAPassIsInconclusiveAndAF
   FlightRow errored;
   errored.variant = "v";
   errored.flight = 59;
-  errored.outcome = "infrastructure_error";
+  errored.outcome = FlightOutcome::kInfrastructureError;
   errored.failures["crash"] = false;
   errored.metrics["error_m"] = std::nan("");
   table.rows.push_back(errored);
@@ -245,7 +245,7 @@ TEST(GatesTest, GivenTooFewCleanFlightsPlusAnErroredAndALeftWorldFlightThenTheyA
   FlightRow errored;
   errored.variant = "v";
   errored.flight = 21;
-  errored.outcome = "infrastructure_error";
+  errored.outcome = FlightOutcome::kInfrastructureError;
   errored.failures["crash"] = false;
   errored.metrics["error_m"] = std::nan("");
   table.rows.push_back(errored);
@@ -274,7 +274,7 @@ TEST(GatesTest, GivenNoFlownFlightThenTheRateGateIsInconclusive) {
   FlightTable table = Table(0, 0);
   FlightRow errored;
   errored.variant = "v";
-  errored.outcome = "infrastructure_error";
+  errored.outcome = FlightOutcome::kInfrastructureError;
   errored.failures["crash"] = false;
   table.rows.push_back(errored);
   const auto results = EvaluateGates(

@@ -48,7 +48,7 @@ std::vector<FlightRow> Rows(const std::string& variant, const std::vector<double
     FlightRow row;
     row.variant = variant;
     row.flight = static_cast<long>(i);
-    row.outcome = "completed";
+    row.outcome = FlightOutcome::kCompleted;
     row.metrics["x"] = values[i];
     row.failures["crash"] = crashed[i];
     rows.push_back(row);
@@ -117,8 +117,8 @@ TEST(PairedComparisonTest, APairWithAFlightThatLeftItsWorldComparesNothing) {
   // and the candidate's marked crash on flight 3 is nobody's failure.
   auto rows_a = Rows("a", {1.0, 2.0, 3.0, 4.0, 5.0}, std::vector<bool>(5, false));
   auto rows_b = Rows("b", {1.5, 2.5, 3.5, 4.5, 5.5}, {false, false, false, true, false});
-  rows_b[1].outcome = "left_world";
-  rows_b[3].outcome = "left_world";
+  rows_b[1].outcome = FlightOutcome::kLeftWorld;
+  rows_b[3].outcome = FlightOutcome::kLeftWorld;
   const ComparisonReport report = ComparePaired(Pointers(rows_a), Pointers(rows_b), "a", "b", 1);
   ASSERT_EQ(report.metrics.size(), 1u);
   EXPECT_EQ(report.metrics[0].pairs, 3);

@@ -41,6 +41,18 @@ const gatesPath = path.join(workDir, 'gates.json');
 fs.writeFileSync(gatesPath, JSON.stringify({gates: [
   {name: 'crash rate', metric: 'crash', statistic: 'rate', comparison: '<=', threshold: 0.5},
   {name: 'clearance p50', metric: 'min_clearance_m', statistic: 'p50', comparison: '>=', threshold: 1.0}]}));
+// A sensitivity analysis as `ridgeline sensitivity` writes it (a saltelli
+// design is needed to compute one; this one is written by hand with known
+// ranks): for min_clearance_m a second dispersion outranks the box height.
+const indexOf = (factor, first, total) => ({factor: factor, first_order: {value: first, low: first - 0.1, high: first + 0.1},
+                                           total: {value: total, low: total - 0.1, high: total + 0.1}});
+fs.writeFileSync(path.join(campaign, 'sensitivity.json'), JSON.stringify({
+  campaign: 'carton_box', seed: 1, design: 'saltelli', factors: ['world.boxes.0.size_m.2', 'mission.speed_m_s'],
+  bootstrap: 100, confidence: 0.95,
+  variants: [{name: 'pid', flights: 3, blocks: 1, not_flown: 0, not_flown_flights: [], outputs: [
+    {name: 'min_clearance_m', kind: 'metric', status: 'ok', not_computable: 0, variance: 0.01,
+     indices: [indexOf('world.boxes.0.size_m.2', 0.2, 0.25), indexOf('mission.speed_m_s', 0.7, 0.75)]},
+    {name: 'adjustment_time_max_s', kind: 'metric', status: 'unavailable', reason: '1 flight without a finite value'}]}]}));
 execFileSync(ridgeline, ['report', campaign, '--gates', gatesPath, '--out', reportDir, '--worst', '1'], {stdio: 'inherit'});
 
 // Expected charts, from flights.csv (not from the page's own data).
@@ -105,6 +117,8 @@ metrics.forEach((m) => expected.push({id: 'cdf-' + safe(m), mark: '.mark-line pa
     .filter((m) => metrics.includes(m))
     .forEach((m) => expected.push({id: 'scatter-world_boxes_0_size_m_2-' + safe(m), mark: '.mark-symbol.role-mark path', count: rows.filter((r) => r[header.indexOf(m)] !== '').length}));
 for (const variant of ['cascade', 'pid']) expected.push({id: 'trace-' + variant + '-', mark: '.mark-line path', prefix: true});
+// The gated-metric comparison: one chart per gate, one estimate point per variant.
+for (const gate of ['crash rate', 'clearance p50']) expected.push({id: 'gate-' + safe(gate), mark: '.mark-symbol.role-mark path', count: 2});
 check(metrics.includes('min_clearance_m'), 'min_clearance_m not charted');
 
 const userDataDir = fs.mkdtempSync(path.join(workDir, 'chromium-profile-'));
@@ -158,6 +172,32 @@ try {
     const expectedVerdict = expectedVerdicts[variant + '/' + gate];
     check(verdict === expectedVerdict, `gate ${gate} / ${variant}: ${verdict}, expected ${expectedVerdict} from flights.csv`);
   }
+  // The verdict opens the report: one line per variant, its overall verdict
+  // the worst of its gates' verdicts recomputed from flights.csv above, with
+  // its flight count; the contents list links every section.
+  const firstSection = await page.$eval('h2', (h) => h.id);
+  check(firstSection === 'verdict-heading', 'the first section is ' + firstSection + ', expected the verdict');
+  const verdictLines = await page.$$eval('#verdict li', (lis) => lis.map((li) => [li.getAttribute('data-variant'), li.getAttribute('data-verdict'), li.textContent]));
+  check(verdictLines.length === 2, 'verdict has ' + verdictLines.length + ' lines, expected 2 (one per variant)');
+  for (const [variant, overall, text] of verdictLines) {
+    const mine = ['crash rate', 'clearance p50'].map((g) => expectedVerdicts[variant + '/' + g]);
+    const worst = mine.includes('FAIL') ? 'FAIL' : mine.includes('INCONCLUSIVE') ? 'INCONCLUSIVE' : 'PASS';
+    check(overall === worst, `verdict of ${variant}: ${overall}, expected ${worst} from its gates`);
+    const flights = rows.filter((r) => cell(r, 'variant') === variant).length;
+    check(text.includes(flights + ' flights'), `verdict line of ${variant} does not count its ${flights} flights: ${text}`);
+  }
+  // The sensitivity ranking, read from sensitivity.json: the higher total
+  // index first, and the output without indices says why.
+  const sensitivityRows = await page.$$eval('#sensitivity tr', (trs) => trs.slice(1).map((tr) => [...tr.cells].map((c) => c.textContent)));
+  check(sensitivityRows.length === 3, 'sensitivity table has ' + sensitivityRows.length + ' rows, expected 3');
+  check(sensitivityRows[0] && sensitivityRows[0][1] === 'mission.speed_m_s' && sensitivityRows[0][2] === '1',
+        'rank 1 of min_clearance_m is not mission.speed_m_s: ' + JSON.stringify(sensitivityRows[0]));
+  check(sensitivityRows[1] && sensitivityRows[1][1] === 'world.boxes.0.size_m.2' && sensitivityRows[1][2] === '2',
+        'rank 2 of min_clearance_m is not the box height: ' + JSON.stringify(sensitivityRows[1]));
+  check(sensitivityRows[2] && sensitivityRows[2][2].startsWith('unavailable'), 'the unavailable output does not say so');
+  const links = await page.$$eval('#contents a', (as) => as.map((a) => a.getAttribute('href').slice(1)));
+  for (const id of links) check(await page.$('#' + id) !== null, 'contents link #' + id + ' leads nowhere');
+  check(links.length === (await page.$$('h2')).length, 'contents lists ' + links.length + ' of the sections');
   // Plotted points against flights.csv: each symbol of a chart decoded through
   // the chart's x and y scales must be the flights.csv value of its flight.
   // Scatter: (parameter, metric); CDF of the adjustment time: (value, the

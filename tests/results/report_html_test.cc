@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 namespace ridgeline::results {
 namespace {
@@ -20,7 +21,7 @@ FlightTable TwoFlights() {
     row.flight = k;
     row.seed = 7;
     row.world_hash = k == 0 ? "h,0" : "h1";
-    row.outcome = "completed";
+    row.outcome = FlightOutcome::kCompleted;
     row.parameters["wind.speed_m_s"] = 1.5 * k;
     row.metrics["min_clearance_m"] = 1.25 + k;
     row.metrics["adjustment_time_max_s"] = k == 0 ? 0.5 : std::numeric_limits<double>::infinity();
@@ -89,6 +90,58 @@ TEST(ReportHtmlTest, PageInlinesLibrariesAndKeepsDataInsideItsScript) {
   EXPECT_EQ(page.find("http"), page.find("https://vega.github.io/schema"));  // no URL but the schema id
   EXPECT_THROW(BuildReportHtml(data, {"x='</script>'", "", ""}), InputError);
   EXPECT_THROW(LoadReportAssets("/nonexistent"), InputError);
+}
+
+nlohmann::json SaltelliSensitivity() {
+  const nlohmann::json interval = {{"value", 0.5}, {"low", 0.4}, {"high", nullptr}};
+  return {{"design", "saltelli"},
+          {"factors", {"a"}},
+          {"bootstrap", 10},
+          {"confidence", 0.95},
+          {"variants",
+           {{{"name", "pid"},
+             {"flights", 6},
+             {"not_flown", 0},
+             {"outputs",
+              {{{"name", "min_clearance_m"},
+                {"kind", "metric"},
+                {"status", "ok"},
+                {"indices", {{{"factor", "a"}, {"first_order", interval}, {"total", interval}}}}},
+               {{"name", "crash"}, {"kind", "failure"}, {"status", "constant"}}}}}}}};
+}
+
+TEST(ReportHtmlTest, SensitivityForTheReportIsCheckedAndEveryBrokenCopyNamesItsPath) {
+  EXPECT_EQ(CheckSensitivityForReport(SaltelliSensitivity(), "s.json"), SaltelliSensitivity());
+  const struct {
+    const char* pointer;
+    nlohmann::json value;
+    const char* message;
+  } kBroken[] = {
+      {"/design", "sobol", "s.json: /design: expected \"saltelli\" or \"morris\", found \"sobol\""},
+      {"/factors/0", 3, "s.json: /factors/0: expected a string, found 3"},
+      {"/variants/0/flights", "6", "s.json: /variants/0/flights: expected a number, found \"6\""},
+      {"/variants/0/outputs/0/indices/0/total/low", "x",
+       "s.json: /variants/0/outputs/0/indices/0/total/low: expected a number, found \"x\""},
+      {"/variants/0/outputs/0/indices", nlohmann::json::array(),
+       "s.json: /variants/0/outputs/0/indices: expected one index per factor (1), found 0"},
+      {"/variants", nlohmann::json::object(), "s.json: /variants: expected an array, found {}"},
+  };
+  for (const auto& broken : kBroken) {
+    nlohmann::json copy = SaltelliSensitivity();
+    copy[nlohmann::json::json_pointer(broken.pointer)] = broken.value;
+    try {
+      CheckSensitivityForReport(copy, "s.json");
+      ADD_FAILURE() << broken.pointer << " accepted";
+    } catch (const InputError& error) {
+      EXPECT_EQ(std::string(error.what()), broken.message);
+    }
+  }
+  nlohmann::json missing = SaltelliSensitivity();
+  missing["variants"][0]["outputs"][0]["indices"][0].erase("total");
+  EXPECT_THROW(CheckSensitivityForReport(missing, "s.json"), InputError);
+  nlohmann::json morris = SaltelliSensitivity();
+  morris["design"] = "morris";  // its indices have no mu_star
+  EXPECT_THROW(CheckSensitivityForReport(morris, "s.json"), InputError);
 }
 
 }  // namespace
