@@ -97,7 +97,8 @@ nlohmann::json MakeManifest(const CampaignSpec& spec, int flights, const std::ve
 }
 
 results::FlightRecord FlyRecord(const CampaignSpec& spec, const VariantSpec& variant, int index, int max_attempts,
-                                double wall_time_limit_s, results::FlightTrace* trace) {
+                                double wall_time_limit_s, results::FlightTrace* trace,
+                                sim::FlightStepSink* step_sink) {
   results::FlightRecord record;
   record.campaign = spec.name;
   record.variant = variant.name;
@@ -127,6 +128,7 @@ results::FlightRecord FlyRecord(const CampaignSpec& spec, const VariantSpec& var
     try {
       sim::FlightOptions options;
       options.wall_time_limit_s = wall_time_limit_s;
+      options.step_sink = step_sink;
       SetResult(record, sim::FlyFlight(setup.scenario, sim::FlightSeed{spec.seed, static_cast<std::uint64_t>(index)},
                                        trace, options));
       return record;

@@ -22,6 +22,7 @@
 #include "campaigns/campaign_spec.h"
 #include "results/flight_record.h"
 #include "results/flight_trace.h"
+#include "sim/flight_step_sink.h"
 
 namespace ridgeline::campaigns {
 
@@ -82,9 +83,11 @@ nlohmann::json MakeManifest(const CampaignSpec& spec, int flights, const std::ve
 /// its error and attempts;
 /// any other exception, and an invalid drawn scenario, is recorded the same
 /// way at once (it would recur). `trace` (optional) receives the
-/// full-rate trace of the last attempt.
+/// full-rate trace of the last attempt; `step_sink` (optional) every step of
+/// every attempt as it flies (FlightOptions::step_sink).
 results::FlightRecord FlyRecord(const CampaignSpec& spec, const VariantSpec& variant, int index, int max_attempts = 3,
-                                double wall_time_limit_s = 0.0, results::FlightTrace* trace = nullptr);
+                                double wall_time_limit_s = 0.0, results::FlightTrace* trace = nullptr,
+                                sim::FlightStepSink* step_sink = nullptr);
 
 /// Streaming aggregate of one variant's records for summary.json: outcome
 /// counts over every flight (diverged ones also by reason); clearance and

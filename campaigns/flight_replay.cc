@@ -12,7 +12,7 @@
 namespace ridgeline::campaigns {
 
 ReplayResult ReplayFlight(const std::string& directory, const std::string& variant_name, int flight,
-                          results::FlightTrace* trace) {
+                          sim::FlightStepSink* step_sink) {
   const RecordStore store(directory);
   const std::string source = (std::filesystem::path(directory) / "manifest.json").string();
   const CampaignSpec spec = ParseCampaignSpec(store.manifest().at("spec"), source);
@@ -27,7 +27,7 @@ ReplayResult ReplayFlight(const std::string& directory, const std::string& varia
   if (!store.Read(variant_name, flight)) throw RecordError(path.string() + ": no such record");
   ReplayResult result;
   result.recorded = ParseRecord(ReadWholeFile(path), path.string());
-  result.replayed = SealRecord(FlyRecord(spec, *variant, flight, 1, 0.0, trace).ToJson());
+  result.replayed = SealRecord(FlyRecord(spec, *variant, flight, 1, 0.0, nullptr, step_sink).ToJson());
   result.identical = RecordFileText(result.replayed) == RecordFileText(result.recorded);
   for (const nlohmann::json& operation : nlohmann::json::diff(result.recorded, result.replayed)) {
     result.differences.push_back(operation["path"].get<std::string>());

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "results/flight_trace.h"
+#include "sim/flight_step_sink.h"
 
 namespace ridgeline::campaigns {
 
@@ -20,11 +20,12 @@ struct ReplayResult {
 
 /// Re-flies flight `flight` of `variant` from `directory`'s manifest (the
 /// resolved spec: scenario, dispersions, variant overrides) with the same
-/// streams, and compares. `trace` (optional) receives the full-rate trace.
+/// streams, and compares. `step_sink` (optional) receives every step as it
+/// flies (sim::FlightOptions::step_sink).
 /// @throws RecordError (record_store.h) if the manifest or record is missing
 ///         or corrupt; SpecError if the stored spec no longer parses;
 ///         std::invalid_argument for an unknown variant or flight.
 ReplayResult ReplayFlight(const std::string& directory, const std::string& variant, int flight,
-                          results::FlightTrace* trace = nullptr);
+                          sim::FlightStepSink* step_sink = nullptr);
 
 }  // namespace ridgeline::campaigns

@@ -2,6 +2,7 @@ add_executable(ridgeline
   bench_command.cc
   command_line.cc
   compare_command.cc
+  flight_outputs.cc
   fly_command.cc
   gate_command.cc
   merge_command.cc

@@ -3,10 +3,11 @@
 
 #include <fstream>
 #include <iostream>
-#include <sstream>
+#include <memory>
 
 #include "campaigns/campaign_spec.h"
 #include "cli/command_line.h"
+#include "cli/flight_outputs.h"
 #include "cli/output_guard.h"
 #include "results/number_format.h"
 #include "sim/flight_simulation.h"
@@ -46,8 +47,9 @@ constexpr OptionSpec kFlyOptions[] = {
     {"seed", "S", "campaign seed [-] in [0, 2^62] (default: the spec's seed)"},
     {"flight", "K", "flight index [-] (default 0): its drawn dispersions and noise streams, as in run"},
     {"trace", "FILE.csv", "write the full trace, one row per physics step, as CSV"},
+    {"ulog", "FILE.ulg", "write the flight as a PX4 ULog (topics: docs/metrics.md)"},
     {"json", nullptr, "print the summary as JSON"},
-    {"force", nullptr, "overwrite an existing --trace file"},
+    {"force", nullptr, "overwrite an existing --trace or --ulog file"},
 };
 
 }  // namespace
@@ -68,30 +70,38 @@ int FlyCommand(const std::vector<std::string>& arguments) {
   seed.flight_index =
       static_cast<std::uint64_t>(line.Integer("flight", 0, 0, campaigns::CampaignSpec::kMaxFlights - 1));
 
-  results::FlightTrace trace;
   const auto trace_path = line.Value("trace");
-  if (trace_path) {
-    const std::string problem = ExistingFileProblem(*trace_path, line.Has("force"));
-    if (!problem.empty()) {
-      std::cerr << "ridgeline: " << problem << "\n";
-      return kExitCannotCreate;
-    }
+  const auto ulog_path = line.Value("ulog");
+  if (const std::string problem = FlightOutputs::Problem(trace_path, ulog_path, line.Has("force")); !problem.empty()) {
+    std::cerr << "ridgeline: " << problem << "\n";
+    return kExitCannotCreate;
   }
   // Flight K flies its drawn dispersions (of the spec's seed), as in `run`.
   const campaigns::FlightSetup setup =
       campaigns::PrepareFlight(spec, variant, static_cast<int>(seed.flight_index),
                                campaigns::DrawParameters(spec, static_cast<int>(seed.flight_index)));
   if (!setup.problems.empty()) throw campaigns::SpecError(setup.problems);
-  const sim::FlightSummary summary = sim::FlyFlight(setup.scenario, seed, trace_path ? &trace : nullptr);
+  std::unique_ptr<FlightOutputs> outputs;
+  try {
+    outputs = std::make_unique<FlightOutputs>(trace_path, ulog_path,
+                                              FlightUlogInfo(variant.name));
+  } catch (const std::runtime_error& error) {
+    std::cerr << "ridgeline: " << error.what() << "\n";
+    return kExitCannotCreate;
+  }
+  sim::FlightOptions options;
+  options.step_sink = outputs->sink();
+  const sim::FlightSummary summary = sim::FlyFlight(setup.scenario, seed, nullptr, options);
   nlohmann::json json = sim::SummaryToJson(summary);
   json["variant"] = variant.name;
   json["seed"] = seed.campaign_seed;
   json["flight"] = seed.flight_index;
   if (!setup.parameters.empty()) json["parameters"] = setup.parameters;
-  if (trace_path) {
-    std::ostringstream csv;
-    results::WriteTraceCsv(trace, csv);
-    if (const int status = WriteOutputFile(*trace_path, csv.str(), line.Has("force")); status != 0) return status;
+  try {
+    outputs->Commit();
+  } catch (const std::runtime_error& error) {
+    std::cerr << "ridgeline: " << error.what() << "\n";
+    return kExitCannotCreate;
   }
   if (line.Has("json")) {
     std::cout << json.dump(2) << "\n";

@@ -2,11 +2,12 @@
 
 #include <fstream>
 #include <iostream>
-#include <sstream>
+#include <memory>
 
 #include "campaigns/flight_replay.h"
 #include "campaigns/record_store.h"
 #include "cli/command_line.h"
+#include "cli/flight_outputs.h"
 #include "cli/output_guard.h"
 
 namespace ridgeline::cli {
@@ -17,8 +18,9 @@ constexpr OptionSpec kReplayOptions[] = {
     {"variant", "V", "variant of the recorded flight (required)"},
     {"flight", "K", "flight index [-] (required)"},
     {"trace", "FILE.csv", "write the replayed trace, one row per physics step, as CSV"},
+    {"ulog", "FILE.ulg", "write the replayed flight as a PX4 ULog (topics: docs/metrics.md)"},
     {"json", nullptr, "print the replayed record as JSON"},
-    {"force", nullptr, "overwrite an existing --trace file"},
+    {"force", nullptr, "overwrite an existing --trace or --ulog file"},
 };
 
 }  // namespace
@@ -36,27 +38,33 @@ int ReplayCommand(const std::vector<std::string>& arguments) {
   if (!line.Value("flight")) throw UsageError("replay needs --flight K");
   const int flight = static_cast<int>(line.Integer("flight", 0, 0, 1'000'000'000));
   const auto trace_path = line.Value("trace");
-  if (trace_path) {
-    const std::string problem = ExistingFileProblem(*trace_path, line.Has("force"));
-    if (!problem.empty()) {
-      std::cerr << "ridgeline: " << problem << "\n";
-      return kExitCannotCreate;
-    }
+  const auto ulog_path = line.Value("ulog");
+  if (const std::string problem = FlightOutputs::Problem(trace_path, ulog_path, line.Has("force")); !problem.empty()) {
+    std::cerr << "ridgeline: " << problem << "\n";
+    return kExitCannotCreate;
   }
-  results::FlightTrace trace;
   campaigns::ReplayResult result;
+  std::unique_ptr<FlightOutputs> outputs;
   try {
-    result = campaigns::ReplayFlight(line.positionals()[0], *variant, flight, trace_path ? &trace : nullptr);
+    outputs = std::make_unique<FlightOutputs>(trace_path, ulog_path,
+                                              FlightUlogInfo(*variant));
+  } catch (const std::runtime_error& error) {
+    std::cerr << "ridgeline: " << error.what() << "\n";
+    return kExitCannotCreate;
+  }
+  try {
+    result = campaigns::ReplayFlight(line.positionals()[0], *variant, flight, outputs->sink());
   } catch (const std::invalid_argument& error) {
     throw UsageError(error.what());
   } catch (const campaigns::RecordError& error) {
     std::cerr << "ridgeline: input refused:\n" << error.what() << "\n";
     return kExitInput;
   }
-  if (trace_path) {
-    std::ostringstream csv;
-    results::WriteTraceCsv(trace, csv);
-    if (const int status = WriteOutputFile(*trace_path, csv.str(), line.Has("force")); status != 0) return status;
+  try {
+    outputs->Commit();
+  } catch (const std::runtime_error& error) {
+    std::cerr << "ridgeline: " << error.what() << "\n";
+    return kExitCannotCreate;
   }
   if (line.Has("json")) std::cout << result.replayed.dump(2) << "\n";
   if (result.identical) {

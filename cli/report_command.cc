@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 
 #include "campaigns/atomic_file.h"
 #include "campaigns/campaign_spec.h"
@@ -10,6 +11,7 @@
 #include "campaigns/input_files.h"
 #include "cli/command_line.h"
 #include "cli/commands.h"
+#include "cli/flight_outputs.h"
 #include "cli/output_guard.h"
 #include "cli/table_options.h"
 #include "results/campaign_statistics.h"
@@ -56,6 +58,7 @@ constexpr OptionSpec kReportOptions[] = {
     {"points", "N", "trace points per worst flight [-] in [10, 100000] (default 600)"},
     {"assets", "DIR", "charting libraries to inline (default: the build's results/report assets)"},
     {"floor", "M", "floor clearance [m] that counts as a crash, instead of the records'"},
+    {"ulog", nullptr, "also write each worst flight as a PX4 ULog: OUT/ulog/<variant>-flight-<K>.ulg"},
     {"force", nullptr, "overwrite a non-empty report directory"},
 };
 
@@ -100,6 +103,7 @@ int ReportCommand(const std::vector<std::string>& arguments) {
 
     // Re-fly the worst flights for their traces (streams of (seed, flight)).
     nlohmann::json traces = nlohmann::json::array();
+    std::vector<std::pair<std::string, std::string>> ulogs;  // file name in OUT/ulog, content
     if (worst > 0) {
       const nlohmann::json manifest = results::LoadCampaignManifest(directory);
       const campaigns::CampaignSpec spec =
@@ -114,8 +118,18 @@ int ReportCommand(const std::vector<std::string>& arguments) {
           const campaigns::FlightSetup setup =
               campaigns::PrepareFlight(spec, *variant, index, campaigns::DrawParameters(spec, index));
           if (!setup.problems.empty()) continue;  // recorded as an infrastructure error: nothing to trace
-          results::FlightTrace trace;
-          sim::FlyFlight(setup.scenario, {table.seed, static_cast<std::uint64_t>(row->flight)}, &trace);
+          sim::TraceCollector collector;
+          std::ostringstream ulog;
+          sim::FlightUlogSink ulog_sink(ulog, FlightUlogInfo(variant_name));
+          sim::FlightStepSinks sinks({&collector, line.Has("ulog") ? &ulog_sink : nullptr});
+          sim::FlightOptions flight_options;
+          flight_options.step_sink = &sinks;
+          sim::FlyFlight(setup.scenario, {table.seed, static_cast<std::uint64_t>(row->flight)}, nullptr,
+                         flight_options);
+          const results::FlightTrace& trace = collector.trace;
+          if (line.Has("ulog")) {
+            ulogs.emplace_back(variant_name + "-flight-" + std::to_string(row->flight) + ".ulg", ulog.str());
+          }
           const auto clearance = row->metrics.find("min_clearance_m");
           std::string reason = row->outcome;
           if (clearance != row->metrics.end() && std::isfinite(clearance->second)) {
@@ -139,12 +153,16 @@ int ReportCommand(const std::vector<std::string>& arguments) {
       campaigns::WriteFileAtomically(out + "/summary.json", summary.dump(2) + "\n");
       campaigns::WriteFileAtomically(out + "/flights.csv", results::FlightsCsv(table));
       campaigns::WriteFileAtomically(out + "/report.html", results::BuildReportHtml(data, assets));
+      if (!ulogs.empty()) std::filesystem::create_directories(out + "/ulog");
+      for (const auto& [name, content] : ulogs) campaigns::WriteFileAtomically(out + "/ulog/" + name, content);
     } catch (const std::exception& error) {
       std::cerr << "ridgeline: " << error.what() << "\n";
       return kExitCannotCreate;
     }
     std::cout << "report of " << table.campaign << " (" << table.rows.size() << " flights, " << traces.size()
-              << " traces): " << out << "/report.html, flights.csv, summary.json\n";
+              << " traces): " << out << "/report.html, flights.csv, summary.json";
+    if (!ulogs.empty()) std::cout << ", ulog/ (" << ulogs.size() << " ULog files)";
+    std::cout << "\n";
   } catch (const results::InputError& error) {
     std::cerr << "ridgeline: input refused:\n" << error.what() << "\n";
     return kExitInput;

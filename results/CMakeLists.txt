@@ -25,7 +25,8 @@ add_library(ridgeline_results
   record_checksum.cc
   safe_name.cc
   report_html.cc
-  statistics.cc)
+  statistics.cc
+  ulog_writer.cc)
 add_library(Ridgeline::results ALIAS ridgeline_results)
 ridgeline_configure_target(ridgeline_results)
 target_include_directories(ridgeline_results PRIVATE "${PROJECT_BINARY_DIR}/generated")

@@ -34,7 +34,20 @@ struct TraceSample {
 
 using FlightTrace = std::vector<TraceSample>;
 
-/// Writes `trace` as CSV with a header row (units in column names).
+/// Writes a trace as CSV row by row as the flight steps: the header row
+/// (units in column names) at construction, then one row per Row call.
+/// `out` must outlive the writer.
+class TraceCsvWriter {
+ public:
+  explicit TraceCsvWriter(std::ostream& out);
+  void Row(const TraceSample& sample);
+
+ private:
+  std::ostream& out_;
+};
+
+/// Writes `trace` as CSV with a header row (units in column names): the
+/// bytes a TraceCsvWriter writes for the same samples.
 void WriteTraceCsv(const FlightTrace& trace, std::ostream& out);
 
 }  // namespace ridgeline::results

@@ -38,9 +38,10 @@ else
 fi
 # npm packages pinned by lock files: results/report (vega, vega-lite,
 # vega-embed inlined into report.html; playwright-core drives Debian's
-# chromium) and deploy/kubernetes (the Kubernetes schema validator).
+# chromium), deploy/kubernetes (the Kubernetes schema validator) and tests/ulog
+# (@foxglove/ulog, the independent ULog reader of the ULog round-trip test).
 root_dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-for npm_dir in results/report deploy/kubernetes; do
+for npm_dir in results/report deploy/kubernetes tests/ulog; do
   if [ ! -f "$root_dir/$npm_dir/node_modules/.package-lock.json" ] || \
      [ "$root_dir/$npm_dir/package-lock.json" -nt "$root_dir/$npm_dir/node_modules/.package-lock.json" ]; then
     echo "setup: npm ci in $npm_dir"

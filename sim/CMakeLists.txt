@@ -3,6 +3,8 @@ add_library(ridgeline_sim
   flight.cc
   flight_deadline.cc
   flight_simulation.cc
+  flight_step_sink.cc
+  flight_ulog.cc
   flight_summary.cc
   flight_truth.cc
   flight_world.cc

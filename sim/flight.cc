@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "core/random_stream.h"
+#include "sim/flight_step_sink.h"
 
 namespace ridgeline::sim {
 namespace {
@@ -102,6 +103,7 @@ Flight::Flight(const ScenarioSpec& scenario, const FlightSeed& seed, const Fligh
       data_(model_),
       deadline_(options),
       recording_(recording),
+      step_sink_(options.step_sink),
       loop_feedback_(data_.estimator->navigation() != nullptr ? LoopFeedback::kEstimate : LoopFeedback::kTruth),
       navigation_(data_.estimator->navigation()) {
   if (recording_ == FlightRecording::kTrace) data_.trace.reserve(static_cast<std::size_t>(model_.steps) + 1);
@@ -257,7 +259,9 @@ void Flight::Record() {
   sample = results::TraceSample{};
   sample.time_s = state.time_s;
   sample.position_m = ToArray(state.position_m);
-  if (recording_ == FlightRecording::kTrace) sample.euler_rad = ToArray(vehicle::EulerAngles(state.attitude));
+  if (recording_ == FlightRecording::kTrace || step_sink_ != nullptr) {
+    sample.euler_rad = ToArray(vehicle::EulerAngles(state.attitude));
+  }
   sample.vertical_velocity_m_s = state.velocity_m_s.z();
   sample.clearance_m = data_.truth.Clearance(state.position_m);
   sample.terrain_height_m = state.position_m.z() - sample.clearance_m;
@@ -279,6 +283,7 @@ void Flight::Record() {
   data_.series.Append(sample);
   if (recording_ == FlightRecording::kTrace) data_.trace.push_back(sample);
   data_.summary.flown_s = state.time_s;
+  if (step_sink_ != nullptr) step_sink_->OnStep(model_, data_);
 }
 
 void Flight::CheckContact() {

@@ -20,7 +20,8 @@
 ///     Without an IMU sample the delivered aid sources are fused alone.
 ///   - Record: the trace sample of the step (truth clearance and terrain,
 ///     sensor, estimate and command values): its metrics columns always,
-///     the whole sample when the flight keeps its trace (FlightRecording).
+///     the whole sample when the flight keeps its trace (FlightRecording) or
+///     streams its steps (FlightOptions::step_sink, which then receives it).
 ///   - CheckContact: the collision box against the exact world (crashed),
 ///     the last step (completed), the flyable region (left_world).
 ///   - Advance: ground effect heights, wind, RK4 over dt.
@@ -206,6 +207,7 @@ class Flight {
   FlightData data_;
   FlightDeadline deadline_;
   FlightRecording recording_;
+  FlightStepSink* step_sink_;
   LoopFeedback loop_feedback_;
   const gnc::NavigationEstimate* navigation_;  ///< The estimator's, when loop_feedback_ is kEstimate.
 };

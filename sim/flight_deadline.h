@@ -12,6 +12,8 @@
 
 namespace ridgeline::sim {
 
+class FlightStepSink;
+
 /// Thrown by FlightDeadline::Check once the wall-time limit has passed.
 class FlightDeadlineExceeded : public std::runtime_error {
  public:
@@ -24,13 +26,16 @@ class FlightStopped : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// What a caller limits a flight by.
+/// What a caller limits a flight by, and where it streams the flight's steps.
 struct FlightOptions {
   /// Wall-clock time the flight may take from its construction [s]; <= 0: no limit.
   double wall_time_limit_s = 0.0;
   /// When not null and set, the flight stops at its next check (FlightStopped).
   /// Must outlive the flight.
   const std::atomic<bool>* stop = nullptr;
+  /// When not null, receives every step as it is recorded (sim/flight_step_sink.h),
+  /// the trace sample complete. Must outlive the flight.
+  FlightStepSink* step_sink = nullptr;
 };
 
 /// The wall-time limit and stop token of one flight, started at construction.
