@@ -255,6 +255,27 @@ TEST(CampaignEngineTest, ReplayReproducesARecordedFlightExactlyWithAFullRateTrac
   EXPECT_EQ(rows, 1 + 4001);  // header + 4 s at 1 kHz, both ends
 }
 
+TEST(CampaignEngineTest, ReplayAndReportWriteTheFlightAsAPx4Ulog) {
+  const TempPath out("replay_ulog"), trace("replay_ulog_trace.csv"), ulog("replay_ulog.ulg"),
+      report("replay_ulog_report");
+  ASSERT_EQ(RunSmall(out.str(), "--flights 2"), "");
+  const auto replayed =
+      Ridgeline("replay " + out.str() + " --flight 1 --variant pid --trace " + trace.str() + " --ulog " + ulog.str());
+  ASSERT_EQ(replayed.exit_code, 0) << replayed.output;
+  EXPECT_NE(replayed.output.find("identical to the record"), std::string::npos);
+  const std::string magic("ULog\x01\x12\x35\x01", 8);
+  EXPECT_EQ(test::ReadFile(ulog.path()).rfind(magic, 0), 0u);
+  EXPECT_NE(test::ReadFile(ulog.path()).find("vehicle_local_position:uint64_t timestamp;"), std::string::npos);
+  const auto reported = Ridgeline("report " + out.str() + " --worst 1 --ulog --out " + report.str());
+  ASSERT_EQ(reported.exit_code, 0) << reported.output;
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(report.path() / "ulog")) {
+    EXPECT_EQ(test::ReadFile(entry.path()).rfind(magic, 0), 0u) << entry.path();
+    ++files;
+  }
+  EXPECT_EQ(files, 2);  // the worst flight of each of the two variants
+}
+
 TEST(CampaignEngineTest, DryRunWritesEveryFlightsDrawnParametersAndFliesNothing) {
   const TempPath out("dry"), flown("dry_flown");
   ASSERT_EQ(RunSmall(out.str(), "--dry-run"), "");

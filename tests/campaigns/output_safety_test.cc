@@ -64,6 +64,35 @@ TEST_F(OutputSafetyTest, GivenAnExistingTraceFileThenFlyRefusesWithoutForceAndKe
   EXPECT_EQ(test::ReadFile(trace).rfind("time_s,", 0), 0u);  // the CSV header replaced it
 }
 
+TEST_F(OutputSafetyTest, GivenAnExistingUlogFileThenFlyRefusesWithoutForceAndKeepsIt) {
+  const TempPath directory("safety_ulog");
+  std::filesystem::create_directories(directory.path());
+  const auto ulog = directory.path() / "flight.ulg";
+  const auto trace = directory.path() / "trace.csv";
+  std::ofstream(ulog) << "precious";
+  const auto refused =
+      Ridgeline("fly " + SmallCampaign() + " --variant pid --trace " + trace.string() + " --ulog " + ulog.string());
+  EXPECT_EQ(refused.exit_code, 73) << refused.output;
+  EXPECT_NE(refused.output.find(ulog.string() + ": exists (use --force to overwrite it)"), std::string::npos)
+      << refused.output;
+  EXPECT_EQ(test::ReadFile(ulog), "precious");
+  EXPECT_FALSE(std::filesystem::exists(trace));  // refused before anything was written
+  const auto forced = Ridgeline("fly " + SmallCampaign() + " --variant pid --ulog " + ulog.string() + " --force");
+  EXPECT_EQ(forced.exit_code, 0) << forced.output;
+  EXPECT_EQ(test::ReadFile(ulog).rfind(std::string("ULog\x01\x12\x35\x01", 8), 0), 0u);  // the ULog header
+}
+
+TEST_F(OutputSafetyTest, GivenOnePathForTraceAndUlogThenFlyRefusesAndWritesNothing) {
+  const TempPath directory("safety_same");
+  std::filesystem::create_directories(directory.path());
+  const auto path = directory.path() / "flight.out";
+  const auto refused =
+      Ridgeline("fly " + SmallCampaign() + " --variant pid --trace " + path.string() + " --ulog " + path.string());
+  EXPECT_EQ(refused.exit_code, 73) << refused.output;
+  EXPECT_NE(refused.output.find("given for both --trace and --ulog"), std::string::npos) << refused.output;
+  EXPECT_TRUE(std::filesystem::is_empty(directory.path()));
+}
+
 TEST_F(OutputSafetyTest, GivenExistingGateFilesThenGivenPathsNeedForceAndDefaultsAreRewritten) {
   const TempPath directory("safety_gate");
   CopyCampaign(directory);
