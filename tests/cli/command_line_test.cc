@@ -23,16 +23,16 @@ namespace fs = std::filesystem;
 /// The options each command accepted before it had --help (the sets its
 /// parser was given), written out independently of the option tables.
 const std::map<std::string, std::vector<std::string>> kOptions = {
-    {"fly", {"variant", "seed", "flight", "trace", "json", "force"}},
+    {"fly", {"variant", "seed", "flight", "trace", "ulog", "json", "force"}},
     {"run",
      {"out", "threads", "flights", "variants", "shard", "shard-count", "max-attempts", "flight-time-limit", "force",
       "resume", "dry-run", "no-progress"}},
     {"validate", {}},
-    {"replay", {"flight", "variant", "trace", "json", "force"}},
+    {"replay", {"flight", "variant", "trace", "ulog", "json", "force"}},
     {"merge", {"out", "force"}},
     {"gate", {"gates", "junit", "markdown", "floor", "json", "force"}},
     {"compare", {"baseline", "json", "markdown", "resamples", "confidence", "force"}},
-    {"report", {"out", "gates", "worst", "assets", "floor", "points", "force"}},
+    {"report", {"out", "gates", "worst", "assets", "floor", "points", "ulog", "force"}},
     {"world", {"seed", "flight", "out", "force"}},
     {"tune",
      {"method", "loop", "controller", "decay-ratio", "time-base", "derivative", "inner-kp", "inner-ti-s", "inner-td-s",
