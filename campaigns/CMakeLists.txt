@@ -11,6 +11,8 @@ add_library(ridgeline_campaigns
   input_files.cc
   progress_reporter.cc
   record_store.cc
+  sampling_design.cc
+  sensitivity_analysis.cc
   shard_selection.cc
   spec_json.cc)
 add_library(Ridgeline::campaigns ALIAS ridgeline_campaigns)

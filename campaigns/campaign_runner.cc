@@ -237,6 +237,12 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
     throw std::invalid_argument("--shard I/N needs 0 <= I < N");
   }
   if (options.resume && options.force) throw std::invalid_argument("--resume and --force exclude each other");
+  const bool fixed_design = spec.design != SamplingDesign::kRandom && spec.design != SamplingDesign::kSobol;
+  if (fixed_design && options.flights > 0 && options.flights != spec.flights) {
+    throw std::invalid_argument("--flights " + std::to_string(options.flights) + ": design " +
+                                std::string(EnumName(spec.design)) + " of " + spec.source + " is defined over its " +
+                                std::to_string(spec.flights) + " declared flights; change \"flights\" in the spec");
+  }
   const int flights = options.flights > 0 ? options.flights : spec.flights;
   std::vector<std::string> variant_names;
   variant_names.reserve(variants.size());

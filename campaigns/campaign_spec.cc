@@ -107,6 +107,49 @@ void ReadInputFiles(const nlohmann::json& document, const std::string& base_dire
   ThrowIfAny(*diagnostics);
 }
 
+/// Reads "design" into `spec` and checks it against the dispersions,
+/// correlations and flight count; problems at "/design", "/flights" or
+/// "/correlations".
+void CheckDesign(const nlohmann::json& document, CampaignSpec* spec, SpecDiagnostics* diagnostics) {
+  const nlohmann::json& node = document["design"];
+  const auto design = node.is_string() ? ParseEnum<SamplingDesign>(node.get<std::string>()) : std::nullopt;
+  if (!design) {
+    diagnostics->Add("/design", "expected one of " + EnumNameList<SamplingDesign>() + ", found " + DescribeJson(node));
+    return;
+  }
+  spec->design = *design;
+  if (spec->design == SamplingDesign::kRandom) return;
+  const auto d = static_cast<int>(DesignFactors(spec->dispersions).size());
+  const std::string design_name(EnumName(spec->design));
+  if (d == 0) {
+    diagnostics->Add("/design", "design " + design_name +
+                                    " needs at least one random dispersion (a csv one with pick \"flight\" is none)");
+    return;
+  }
+  const int max_factors = spec->design == SamplingDesign::kSobol      ? kMaxSobolDimensions
+                          : spec->design == SamplingDesign::kSaltelli ? kMaxSobolDimensions / 2
+                                                                      : d;
+  if (d > max_factors) {
+    diagnostics->Add("/design", "design " + design_name + " places at most " + std::to_string(max_factors) +
+                                    " dispersions, found " + std::to_string(d));
+  }
+  const bool sensitivity = spec->design == SamplingDesign::kSaltelli || spec->design == SamplingDesign::kMorris;
+  if (sensitivity && !spec->correlations.empty()) {
+    diagnostics->Add("/correlations", "design " + design_name +
+                                          " needs independent dispersions (Sobol indices and elementary effects "
+                                          "are defined for independent factors); remove the correlation groups");
+  }
+  const int block = spec->design == SamplingDesign::kSaltelli ? SaltelliBlock(d)
+                    : spec->design == SamplingDesign::kMorris ? MorrisBlock(d)
+                                                              : 1;
+  if (spec->flights > 0 && spec->flights % block != 0) {
+    diagnostics->Add("/flights", "design " + design_name + " over " + std::to_string(d) +
+                                     " dispersions flies blocks of " + std::to_string(block) +
+                                     " flights; expected a multiple of " + std::to_string(block) + ", found " +
+                                     std::to_string(spec->flights));
+  }
+}
+
 }  // namespace
 
 const VariantSpec* CampaignSpec::FindVariant(const std::string& variant_name) const {
@@ -134,6 +177,7 @@ nlohmann::json CampaignSpec::ToResolvedJson() const {
     document["correlations"] = groups;
   }
   if (!gates.is_null()) document["gates"] = gates;
+  if (design != SamplingDesign::kRandom) document["design"] = EnumName(design);
   return document;
 }
 
@@ -145,13 +189,13 @@ CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string
     diagnostics.Add("", "expected a JSON object, found " + DescribeJson(document));
     ThrowIfAny(diagnostics);
   }
-  static const std::set<std::string> kKnown = {"name",        "seed",        "flights", "scenario",    "variants",
-                                               "description", "dispersions", "gates",   "correlations"};
+  static const std::set<std::string> kKnown = {"name",        "seed",        "flights", "scenario",     "variants",
+                                               "description", "dispersions", "gates",   "correlations", "design"};
   for (const auto& [key, unused] : document.items()) {
     if (!kKnown.contains(key)) {
       diagnostics.Add("/" + key,
-                      "unknown field (expected one of: correlations, description, dispersions, flights, gates, name, "
-                      "scenario, seed, variants)");
+                      "unknown field (expected one of: correlations, description, design, dispersions, flights, gates, "
+                      "name, scenario, seed, variants)");
     }
   }
   auto required = [&](const char* key) -> const nlohmann::json* {
@@ -204,6 +248,7 @@ CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string
   if (document.contains("correlations")) {
     spec.correlations = ParseCorrelations(document["correlations"], spec.dispersions, &diagnostics);
   }
+  if (document.contains("design")) CheckDesign(document, &spec, &diagnostics);
 
   nlohmann::json variants = nlohmann::json::object();
   if (document.contains("variants")) {
@@ -292,6 +337,12 @@ CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string
 }
 
 nlohmann::json DrawParameters(const CampaignSpec& spec, int index) {
+  if (spec.design != SamplingDesign::kRandom) {
+    const auto flight = static_cast<std::uint64_t>(index);
+    return DispersionsAtCoordinates(
+        spec.dispersions, spec.correlations,
+        DesignCoordinates(spec.design, spec.seed, spec.flights, DesignFactors(spec.dispersions), flight), flight);
+  }
   return DrawAllDispersions(spec.dispersions, spec.correlations, spec.seed, static_cast<std::uint64_t>(index));
 }
 

@@ -19,6 +19,7 @@
 #include "campaigns/campaign_limits.h"
 #include "campaigns/dispersion.h"
 #include "campaigns/input_files.h"
+#include "campaigns/sampling_design.h"
 #include "core/spec_limits.h"
 #include "sim/scenario_spec.h"
 
@@ -41,6 +42,9 @@ struct CampaignSpec {
   std::vector<VariantSpec> variants;           ///< In name order.
   std::vector<DispersionSpec> dispersions;     ///< In path order; drawn per flight.
   std::vector<CorrelationGroup> correlations;  ///< Jointly drawn groups of dispersions (optional).
+  /// How the flights place the dispersions (campaigns/sampling_design.h);
+  /// non-random designs are defined over `flights`, the declared count.
+  SamplingDesign design = SamplingDesign::kRandom;
   nlohmann::json gates;                        ///< "gates" as written (null if absent); read by the results code.
   std::vector<InputFile> inputs;  ///< Every file the spec names, read and hashed (campaigns/input_files.h).
 
@@ -60,7 +64,9 @@ struct FlightSetup {
   std::vector<std::string> problems;                     ///< Why the drawn scenario is invalid (empty = valid).
 };
 
-/// Draws every dispersion of flight `index` (the same for every variant).
+/// Draws every dispersion of flight `index` (the same for every variant):
+/// each from its own stream (design random) or at the design's coordinates
+/// (DesignCoordinates over spec.flights, DispersionsAtCoordinates).
 /// @throws std::runtime_error if a draw fails (see DrawDispersion).
 nlohmann::json DrawParameters(const CampaignSpec& spec, int index);
 

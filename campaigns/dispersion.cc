@@ -597,4 +597,46 @@ nlohmann::json DrawAllDispersions(const std::vector<DispersionSpec>& dispersions
   return parameters;
 }
 
+std::vector<std::string> DesignFactors(const std::vector<DispersionSpec>& dispersions) {
+  std::vector<std::string> factors;
+  for (const DispersionSpec& dispersion : dispersions) {
+    if (dispersion.kind != DispersionKind::kCsv || dispersion.pick == "random") factors.push_back(dispersion.path);
+  }
+  return factors;
+}
+
+nlohmann::json DispersionsAtCoordinates(const std::vector<DispersionSpec>& dispersions,
+                                        const std::vector<CorrelationGroup>& correlations,
+                                        const std::vector<double>& u, std::uint64_t flight_index) {
+  const std::vector<std::string> factors = DesignFactors(dispersions);
+  if (u.size() != factors.size()) throw std::logic_error("DispersionsAtCoordinates: one coordinate per factor");
+  std::map<std::string, double> u_by_path;
+  for (std::size_t i = 0; i < factors.size(); ++i) u_by_path[factors[i]] = u[i];
+  auto find = [&](const std::string& path) {
+    return std::find_if(dispersions.begin(), dispersions.end(),
+                        [&](const DispersionSpec& d) { return d.path == path; });
+  };
+  nlohmann::json parameters = nlohmann::json::object();
+  std::set<std::string> grouped;
+  for (const CorrelationGroup& group : correlations) {
+    const std::size_t n = group.paths.size();
+    std::vector<double> z(n);
+    for (std::size_t i = 0; i < n; ++i) z[i] = InverseNormalCdf(u_by_path.at(group.paths[i]));
+    for (std::size_t i = 0; i < n; ++i) {
+      double x = 0.0;
+      for (std::size_t j = 0; j <= i; ++j) x += group.cholesky[i][j] * z[j];
+      parameters[group.paths[i]] = DispersionQuantile(*find(group.paths[i]), 0.5 * std::erfc(-x / std::sqrt(2.0)), x,
+                                                      flight_index);
+      grouped.insert(group.paths[i]);
+    }
+  }
+  for (const DispersionSpec& dispersion : dispersions) {
+    if (grouped.contains(dispersion.path)) continue;
+    const auto found = u_by_path.find(dispersion.path);
+    const double p = found == u_by_path.end() ? 0.5 : found->second;
+    parameters[dispersion.path] = DispersionQuantile(dispersion, p, InverseNormalCdf(p), flight_index);
+  }
+  return parameters;
+}
+
 }  // namespace ridgeline::campaigns

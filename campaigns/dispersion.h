@@ -97,6 +97,19 @@ nlohmann::json DrawAllDispersions(const std::vector<DispersionSpec>& dispersions
                                   const std::vector<CorrelationGroup>& correlations, std::uint64_t campaign_seed,
                                   std::uint64_t flight_index);
 
+/// Factors of a sampling design (campaigns/sampling_design.h): the paths of
+/// every dispersion but a csv one with pick "flight", in path order.
+std::vector<std::string> DesignFactors(const std::vector<DispersionSpec>& dispersions);
+
+/// Every dispersion of flight `flight_index` at the uniform coordinates `u`
+/// (one per DesignFactors entry, in (0, 1)): a free dispersion takes its
+/// quantile at u; the members of a group take z_i = Phi^-1(u_i), x = L z and
+/// their quantiles at Phi(x_i); a csv dispersion with pick "flight" takes row
+/// flight mod rows.
+nlohmann::json DispersionsAtCoordinates(const std::vector<DispersionSpec>& dispersions,
+                                        const std::vector<CorrelationGroup>& correlations,
+                                        const std::vector<double>& u, std::uint64_t flight_index);
+
 /// Inverse of the standard normal CDF, for p in (0, 1) (Acklam's rational
 /// approximation refined by one Halley step; |error| ~ 1e-15).
 double InverseNormalCdf(double p);

@@ -11,6 +11,7 @@ add_executable(ridgeline
   report_command.cc
   ridgeline_main.cc
   run_command.cc
+  sensitivity_command.cc
   tune_command.cc
   tuning_json.cc
   validate_command.cc

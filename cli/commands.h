@@ -39,6 +39,7 @@ int WorldCommand(const std::vector<std::string>& arguments);
 int TuneCommand(const std::vector<std::string>& arguments);
 int PaperCommand(const std::vector<std::string>& arguments);
 int BenchCommand(const std::vector<std::string>& arguments);
+int SensitivityCommand(const std::vector<std::string>& arguments);
 
 /// Each command's options and help (defined in its <name>_command.cc).
 extern const CommandSpec kFlySpec;
@@ -53,6 +54,7 @@ extern const CommandSpec kWorldSpec;
 extern const CommandSpec kTuneSpec;
 extern const CommandSpec kPaperSpec;
 extern const CommandSpec kBenchSpec;
+extern const CommandSpec kSensitivitySpec;
 
 /// The single SPEC positional of `command`. @throws UsageError otherwise.
 std::string RequireOneSpec(const std::vector<std::string>& positionals, const char* command);

@@ -26,6 +26,7 @@ const CommandEntry kCommands[] = {
     {ReplayCommand, &kReplaySpec},   {MergeCommand, &kMergeSpec},   {GateCommand, &kGateSpec},
     {CompareCommand, &kCompareSpec}, {ReportCommand, &kReportSpec}, {WorldCommand, &kWorldSpec},
     {TuneCommand, &kTuneSpec},       {PaperCommand, &kPaperSpec},   {BenchCommand, &kBenchSpec},
+    {SensitivityCommand, &kSensitivitySpec},
 };
 
 std::string Usage() {

@@ -73,6 +73,7 @@ TEST(CampaignSchemaTest, MalformedSpecsFailTheSchemaAndTheReaderAtTheSamePath) {
       {"negative_sigma", [](nlohmann::json& s) { s["dispersions"]["vehicle.mass_kg"]["standard_deviation"] = -1; },
        "/dispersions/vehicle.mass_kg"},
       {"missing_mission", [](nlohmann::json& s) { s["scenario"].erase("mission"); }, "/scenario"},
+      {"bad_design", [](nlohmann::json& s) { s["design"] = "latin"; }, "/design"},
       {"bad_variant_name", [](nlohmann::json& s) { s["variants"]["no spaces"] = nlohmann::json::object(); },
        "/variants"},
   };
@@ -122,6 +123,9 @@ TEST(CampaignSchemaTest, EveryScenarioFieldTheSchemaNamesIsOneTheReaderKnows) {
   std::vector<std::string> table;
   for (const auto& [kind, name] : EnumNames(campaigns::DispersionKind{})) table.emplace_back(name);
   EXPECT_EQ(schema["$defs"]["dispersion"]["properties"]["kind"]["enum"].get<std::vector<std::string>>(), table);
+  std::vector<std::string> designs;
+  for (const auto& [design, name] : EnumNames(campaigns::SamplingDesign{})) designs.emplace_back(name);
+  EXPECT_EQ(schema["properties"]["design"]["enum"].get<std::vector<std::string>>(), designs);
   for (const nlohmann::json& kind : schema["$defs"]["dispersion"]["properties"]["kind"]["enum"]) {
     nlohmann::json document = nlohmann::json::parse(test::ReadFile(test::SmallCampaign()));
     document["dispersions"] = {{"mission.speed_m_s", {{"kind", kind}}}};
