@@ -29,7 +29,7 @@ SobolSums Estimate(const std::vector<double>& f_a, const std::vector<double>& f_
   for (const std::vector<double>& column : f_ab) {
     double first = 0.0, total = 0.0;
     for (const std::size_t r : rows) {
-      first += f_b[r] * (column[r] - f_a[r]);
+      first += (f_b[r] - mean) * (column[r] - f_a[r]);
       total += (f_a[r] - column[r]) * (f_a[r] - column[r]);
     }
     sums.first_order.push_back(sums.variance > 0.0 ? first / n / sums.variance : std::nan(""));
@@ -50,6 +50,7 @@ IndexEstimate WithInterval(double value, std::vector<double> samples, double con
 }
 
 std::vector<std::size_t> Resample(RandomStream& stream, std::size_t count) {
+  if (count == 0) return {};
   std::vector<std::size_t> rows(count);
   for (std::size_t& row : rows) row = static_cast<std::size_t>(stream.NextU64() % count);
   return rows;

@@ -25,8 +25,11 @@ struct SobolIndices {
 
 /// Sobol indices from N rows of the radial design: f_a[r] = f(A_r),
 /// f_b[r] = f(B_r), f_ab[i][r] = f(A_B^i row r) (A with column i from B).
-///   S_i  = (1/N) sum_r f_B (f_{A_B^i} - f_A) / V        (Saltelli et al. 2010, Comput. Phys. Commun. 181, 259)
+///   S_i  = (1/N) sum_r (f_B - m) (f_{A_B^i} - f_A) / V  (Saltelli et al. 2010, Comput. Phys. Commun. 181, 259)
 ///   S_Ti = (1/(2N)) sum_r (f_A - f_{A_B^i})^2 / V       (Jansen 1999, Comput. Phys. Commun. 117, 35)
+/// with m the mean of the 2N values of A and B: centring leaves the
+/// estimator's expectation unchanged (E f_{A_B^i} = E f_A) and removes the
+/// m^2-sized variance it has for an output far from zero.
 /// Intervals: `bootstrap` resamples of the N rows (with replacement, drawn
 /// from RandomStream(seed, b, "sensitivity.bootstrap") for resample b), the
 /// (1 - confidence)/2 and (1 + confidence)/2 quantiles of the resampled

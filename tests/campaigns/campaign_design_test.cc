@@ -5,6 +5,7 @@
 
 #include "campaigns/campaign_runner.h"
 #include "campaigns/campaign_spec.h"
+#include "test_support/test_paths.h"
 
 namespace ridgeline::campaigns {
 namespace {
@@ -101,6 +102,18 @@ TEST(CampaignDesignTest, FlightsOverrideOfADesignDefinedOverTheDeclaredCountIsRe
         << error.what();
   }
   EXPECT_FALSE(std::filesystem::exists(options.output_directory));
+}
+
+TEST(CampaignDesignTest, TheShippedSensitivityCampaignIsAWholeSaltelliDesign) {
+  const CampaignSpec spec = LoadCampaignSpec(test::SourcePath("campaigns/specs/designs/carton_box_sensitivity.json"));
+  EXPECT_EQ(spec.design, SamplingDesign::kSaltelli);
+  const std::vector<std::string> factors = DesignFactors(spec.dispersions);
+  ASSERT_EQ(factors.size(), 4U);
+  EXPECT_EQ(spec.flights % SaltelliBlock(4), 0);
+  // Flight 2 (A_B^0) differs from flight 0 (A) in the first factor only.
+  const nlohmann::json a = DrawParameters(spec, 0), ab0 = DrawParameters(spec, 2);
+  EXPECT_NE(a[factors[0]], ab0[factors[0]]);
+  for (std::size_t i = 1; i < factors.size(); ++i) EXPECT_EQ(a[factors[i]], ab0[factors[i]]) << factors[i];
 }
 
 }  // namespace

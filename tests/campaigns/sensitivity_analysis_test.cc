@@ -27,6 +27,7 @@ results::FlightTable Table(SamplingDesign design, int d, int flights,
   table.variants = {"baseline"};
   table.declared_flights["baseline"] = flights;
   std::vector<std::string> factors;
+  factors.reserve(static_cast<std::size_t>(d));
   for (int i = 0; i < d; ++i) factors.push_back("x" + std::to_string(i));
   for (int k = 0; k < flights; ++k) {
     results::FlightRow row;
