@@ -67,6 +67,19 @@ TEST(SensitivityIndicesTest, LinearModelIndicesAreTheShareOfEachTermsVariance) {
   }
 }
 
+TEST(SensitivityIndicesTest, AnOutputFarFromZeroHasTheIndicesOfTheSameOutputAboutZero) {
+  // Indices are shift-invariant: Y = 1000 + x1 + 2 x2 + 3 x3 still has S_i = c_i^2 / 14
+  // (an uncentred f_B (f_{A_B^i} - f_A) estimate is off by 1000 mean(f_{A_B^i} - f_A) / V).
+  const SobolIndices indices =
+      Indices([](const std::vector<double>& x) { return 1000.0 + x[0] + 2 * x[1] + 3 * x[2]; }, 3, 10000, 300);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double expected = static_cast<double>((i + 1) * (i + 1)) / 14.0;
+    EXPECT_LE(indices.first_order[i].low, expected) << i;
+    EXPECT_GE(indices.first_order[i].high, expected) << i;
+    EXPECT_LT(indices.first_order[i].high - indices.first_order[i].low, 0.1) << i;
+  }
+}
+
 TEST(SensitivityIndicesTest, BootstrapIsSeededAndAConstantOutputIsRefused) {
   const Model linear = [](const std::vector<double>& x) { return x[0] + x[1]; };
   const SobolIndices once = Indices(linear, 2, 200, 50), again = Indices(linear, 2, 200, 50);
