@@ -34,7 +34,7 @@ results::FlightTable Table(SamplingDesign design, int d, int flights,
     row.variant = "baseline";
     row.flight = k;
     row.seed = kSeed;
-    row.outcome = "completed";
+    row.outcome = results::FlightOutcome::kCompleted;
     const std::vector<double> u = DesignCoordinates(design, kSeed, flights, factors, static_cast<std::uint64_t>(k));
     row.metrics["y"] = model(u);
     row.metrics["flat"] = 1.0;
@@ -113,7 +113,7 @@ TEST(SensitivityAnalysisTest, MorrisEffectsOfALinearModelAreItsCoefficients) {
 
 TEST(SensitivityAnalysisTest, FlightsThatDidNotFlyAreCountedAndTheirColumnsGetNoIndices) {
   results::FlightTable table = Table(SamplingDesign::kSaltelli, 3, 64 * 5, Ishigami);
-  table.rows[7].outcome = "infrastructure_error";
+  table.rows[7].outcome = results::FlightOutcome::kInfrastructureError;
   table.rows.erase(table.rows.begin() + 12);  // declared, no record
   table.rows[20].metrics["y"] = std::nan("");
   const nlohmann::json analysis = AnalyzeSensitivity(table, SpecJson("saltelli", 3), 0);
