@@ -12,7 +12,8 @@ add_library(ridgeline_campaigns
   progress_reporter.cc
   record_store.cc
   shard_selection.cc
-  spec_json.cc)
+  spec_json.cc
+  until_decided.cc)
 add_library(Ridgeline::campaigns ALIAS ridgeline_campaigns)
 ridgeline_configure_target(ridgeline_campaigns)
 target_include_directories(ridgeline_campaigns PUBLIC "${PROJECT_BINARY_DIR}/generated")

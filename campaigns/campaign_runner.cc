@@ -74,7 +74,7 @@ bool HoldsNothingButAManifestTemporary(const fs::path& root) {
 }  // namespace
 
 nlohmann::json MakeManifest(const CampaignSpec& spec, int flights, const std::vector<std::string>& variants,
-                            const ShardSpec& shard, bool dry_run) {
+                            const ShardSpec& shard, bool dry_run, const nlohmann::json& until_decided) {
   nlohmann::json manifest;
   const nlohmann::json resolved = spec.ToResolvedJson();
   manifest["format"] = "ridgeline-campaign-2";
@@ -92,6 +92,7 @@ nlohmann::json MakeManifest(const CampaignSpec& spec, int flights, const std::ve
                         {"dispersions", spec.dispersions.size()}};
   if (shard.count > 1) manifest["shard"] = {{"index", shard.index}, {"count", shard.count}};
   if (dry_run) manifest["dry_run"] = true;
+  if (!until_decided.is_null()) manifest["until_decided"] = until_decided;
   manifest["spec"] = resolved;
   return SealManifest(std::move(manifest));
 }
@@ -241,7 +242,8 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
   std::vector<std::string> variant_names;
   variant_names.reserve(variants.size());
   for (const VariantSpec* variant : variants) variant_names.push_back(variant->name);
-  const nlohmann::json manifest = MakeManifest(spec, flights, variant_names, options.shard, options.dry_run);
+  const nlohmann::json& plan = options.until_decided;
+  const nlohmann::json manifest = MakeManifest(spec, flights, variant_names, options.shard, options.dry_run, plan);
   const std::string manifest_text = manifest.dump(2) + "\n";
 
   const fs::path root(options.output_directory);
@@ -258,18 +260,29 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
   // --resume of an absent or empty directory, or of one holding only the
   // temporary of that manifest's unfinished write, is a fresh start.
   const bool resume = options.resume && !(!has_manifest && HoldsNothingButAManifestTemporary(root));
+  bool extend = false;  // --until-decided: the directory holds this run with fewer flights
   if (options.resume && !resume) RemoveStaleTemporaries(root);
   if (fs::exists(root, error)) {
     if (!fs::is_directory(root, error)) throw std::runtime_error(root.string() + ": exists and is not a directory");
     if (resume) {
       if (!has_manifest) throw std::runtime_error(root.string() + ": nothing to resume (no manifest.json)");
       const std::string existing = ReadWholeFile(root / "manifest.json");
+      nlohmann::json old_manifest;
       if (existing != manifest_text) {
-        nlohmann::json old_manifest;
         try {
           old_manifest = results::ParseJson(existing);
         } catch (const results::JsonInputError&) {
         }
+        if (!plan.is_null() && old_manifest.is_object() && old_manifest.contains("flights_per_variant") &&
+            old_manifest["flights_per_variant"].is_number_integer()) {
+          const int old_flights = old_manifest["flights_per_variant"].get<int>();
+          extend = old_flights >= 1 && old_flights < flights &&
+                   MakeManifest(spec, old_flights, variant_names, options.shard, options.dry_run, plan).dump(2) +
+                           "\n" ==
+                       existing;
+        }
+      }
+      if (existing != manifest_text && !extend) {
         if (old_manifest.is_object() && old_manifest.contains("inputs")) {
           std::vector<std::string> changed = ChangedInputs(old_manifest["inputs"], spec.inputs);
           if (!changed.empty()) {
@@ -316,7 +329,7 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
   }
   fs::create_directories(root, error);
   if (error) throw std::runtime_error(root.string() + ": cannot create: " + error.message());
-  if (!resume) WriteFileAtomically((root / "manifest.json").string(), manifest_text);
+  if (!resume || extend) WriteFileAtomically((root / "manifest.json").string(), manifest_text);
 
   CampaignRunSummary run;
   run.flights_per_variant = flights;

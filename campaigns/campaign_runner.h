@@ -45,6 +45,12 @@ struct RunOptions {
   double flight_wall_time_limit_s = 0.0;  ///< Per-attempt wall-clock limit [s]; 0 = none.
   const std::atomic<bool>* stop = nullptr;  ///< When set true, no new flight starts (Ctrl-C).
   bool progress = false;                    ///< Report progress on stderr (bar on a terminal, lines otherwise).
+  /// --until-decided (campaigns/until_decided.h): the plan the manifest
+  /// records as "until_decided" (batch, max_flights, gates); null = a fixed
+  /// run. When set, --resume also continues a directory holding this run
+  /// with fewer flights per variant (its manifest is rewritten to `flights`;
+  /// its records are kept).
+  nlohmann::json until_decided;
 };
 
 struct CampaignRunSummary {
@@ -73,8 +79,9 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
 
 /// The manifest.json content of a run of `spec` with `flights` flights per
 /// variant of `variants`, for `shard` ("shard" key only when count > 1).
+/// `until_decided` (null for a fixed run) is the manifest's "until_decided" plan.
 nlohmann::json MakeManifest(const CampaignSpec& spec, int flights, const std::vector<std::string>& variants,
-                            const ShardSpec& shard, bool dry_run);
+                            const ShardSpec& shard, bool dry_run, const nlohmann::json& until_decided = nullptr);
 
 /// Flies flight `index` of `variant` and returns its record (unsealed). A
 /// transient fault (sim::FlightDeadlineExceeded, std::bad_alloc) is retried up to

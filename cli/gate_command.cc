@@ -8,6 +8,7 @@
 #include "cli/table_options.h"
 #include "results/flight_table_loader.h"
 #include "results/gates.h"
+#include "results/sequential_gates.h"
 
 namespace ridgeline::cli {
 
@@ -39,7 +40,15 @@ int GateCommand(const std::vector<std::string>& arguments) {
     const results::FlightTable table = results::LoadFlightTable(directory, options);
     nlohmann::json gates_json;
     std::string source;
-    if (const auto file = line.Value("gates")) {
+    const nlohmann::json manifest = results::LoadCampaignManifest(directory);
+    const nlohmann::json* plan = manifest.is_object() && manifest.contains("until_decided") && !line.Value("gates")
+                                     ? &manifest["until_decided"]
+                                     : nullptr;
+    if (plan != nullptr) {
+      // An until-decided campaign (docs/distributed.md#until-decided-batch-by-batch): its plan's gates, sequentially.
+      gates_json = plan->value("gates", nlohmann::json());
+      source = directory + "/manifest.json /until_decided/gates";
+    } else if (const auto file = line.Value("gates")) {
       gates_json = results::ReadJsonFile(*file);
       source = *file;
     } else {
@@ -49,7 +58,26 @@ int GateCommand(const std::vector<std::string>& arguments) {
         throw results::InputError(directory + ": the campaign's spec has no \"gates\"; pass --gates FILE");
       }
     }
-    evaluated = results::EvaluateGates(table, results::ParseGates(gates_json, source));
+    if (plan != nullptr) {
+      if (!plan->contains("batch") || !(*plan)["batch"].is_number_integer() || (*plan)["batch"].get<long>() < 1 ||
+          !plan->contains("max_flights") || !(*plan)["max_flights"].is_number_integer() ||
+          (*plan)["max_flights"].get<long>() < (*plan)["batch"].get<long>()) {
+        throw results::InputError(directory + "/manifest.json: /until_decided: expected batch >= 1 and max_flights >= batch");
+      }
+      const results::SequentialPlan sequential{(*plan)["batch"].get<long>(), (*plan)["max_flights"].get<long>()};
+      const auto decided = results::EvaluateSequentialGates(table, results::ParseGates(gates_json, source), sequential);
+      evaluated = results::GateResults(decided);
+      if (!line.Has("json")) {
+        for (const results::SequentialGateResult& gate : decided) {
+          std::cout << "sequential: " << gate.result.variant << " / " << gate.result.gate.name << ": "
+                    << results::SequentialTestName(gate.test);
+          if (gate.decided_at > 0) std::cout << ", decided at " << gate.decided_at << " flights";
+          std::cout << " (" << gate.looks << " looks)\n";
+        }
+      }
+    } else {
+      evaluated = results::EvaluateGates(table, results::ParseGates(gates_json, source));
+    }
     if (evaluated.empty()) throw results::InputError(source + ": no gates to evaluate");
     // The default files in DIR are gate's own and rewritten on every call; a
     // path given with --junit / --markdown is not overwritten without --force.

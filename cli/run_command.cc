@@ -4,13 +4,19 @@
 
 #include <atomic>
 #include <csignal>
+#include <algorithm>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 
 #include "campaigns/campaign_runner.h"
 #include "campaigns/campaign_spec.h"
 #include "campaigns/shard_selection.h"
+#include "campaigns/until_decided.h"
 #include "cli/command_line.h"
+#include "results/flight_table_loader.h"
+#include "results/gates.h"
+#include "results/json_input.h"
 #include "results/number_format.h"
 
 namespace ridgeline::cli {
@@ -26,6 +32,108 @@ extern "C" void RequestStop(int signal_number) {
 /// A JSON number rounded for reading; "-" when it is null (no value).
 std::string Number(const nlohmann::json& value) {
   return value.is_number() ? results::FormatDecimals(value.get<double>()) : "-";
+}
+
+/// A refused flag combination of --until-decided: exit 65 with `message`.
+int Refuse(const std::string& message) {
+  std::cerr << "ridgeline: run: " << message << "\n";
+  return kExitInput;
+}
+
+/// The until-decided options of `line` (flags checked by the caller).
+struct UntilFlags {
+  bool enabled = false;
+  long long batch = 0;        ///< 0 = not given
+  long long max_flights = 0;  ///< 0 = not given
+};
+
+/// Flies `spec` until decided and prints why it stopped; returns the exit code.
+int RunUntilDecidedCommand(const campaigns::CampaignSpec& spec, const std::string& spec_path,
+                           const campaigns::RunOptions& options, const UntilFlags& flags,
+                           const std::optional<std::string>& gates_file) {
+  campaigns::UntilDecidedOptions until;
+  until.max_flights = static_cast<int>(flags.max_flights > 0 ? flags.max_flights : spec.flights);
+  until.batch = static_cast<int>(flags.batch > 0 ? flags.batch : std::min(10, until.max_flights));
+  if (until.max_flights < until.batch) {
+    return Refuse("--max-flights " + std::to_string(until.max_flights) + " is below --batch " +
+                  std::to_string(until.batch) + " (the cap must allow one batch)");
+  }
+  campaigns::UntilDecidedSummary summary;
+  try {
+    nlohmann::json gates_json = gates_file ? results::ReadJsonFile(*gates_file) : spec.gates;
+    const std::string source = gates_file ? *gates_file : spec.source + " /gates";
+    if (gates_json.is_null()) return Refuse(spec.source + ": /gates: missing (--until-decided needs gates; or pass --gates FILE)");
+    until.gates = results::ParseGates(gates_json, source);
+    until.gates_json = gates_json;
+    if (until.gates.empty()) return Refuse(source + ": no gates to decide");
+    if (options.shard.count > 1) {
+      campaigns::CampaignRunSummary run;
+      try {
+        run = campaigns::RunUntilDecidedShard(spec, options, until);
+      } catch (const std::invalid_argument& error) {
+        return Refuse(error.what());
+      }
+      if (run.interrupted) {
+        std::cout << "interrupted: finished flights are kept; run the same command again to continue\n";
+        return kExitInterrupted;
+      }
+      std::cout << "campaign " << spec.name << ": shard " << options.shard.index << "/" << options.shard.count
+                << " of the until-decided look at " << options.flights << " flights per variant: "
+                << run.flights_flown << " flights flown, " << run.flights_resumed
+                << " kept; merge the shards, then `ridgeline gate MERGED` decides (exit 2: fly the next look)\n";
+      if (run.infrastructure_errors > 0) {
+        std::cerr << "ridgeline: " << run.infrastructure_errors << " flights ended in an infrastructure error\n";
+        return kExitInternal;
+      }
+      return 0;
+    }
+    summary = campaigns::RunUntilDecided(spec, options, until);
+  } catch (const results::InputError& error) {
+    return Refuse(error.what());
+  } catch (const results::JsonInputError& error) {
+    return Refuse(error.what());
+  }
+  std::cout << "campaign " << spec.name << ": until decided, " << summary.flights_flown << " flights flown";
+  if (summary.flights_resumed > 0) std::cout << ", " << summary.flights_resumed << " kept from before";
+  std::cout << " (" << summary.last.variants << " variants x " << summary.flights_per_variant
+            << " flights, batches of " << until.batch << ", cap " << until.max_flights << ")\n";
+  if (summary.reason == campaigns::StopReason::kInterrupted) {
+    std::cout << "interrupted: finished flights are kept; continue with: ridgeline run " << spec_path << " --out "
+              << options.output_directory << " --until-decided --batch " << until.batch << " --max-flights "
+              << until.max_flights << " --resume\n";
+    return kExitInterrupted;
+  }
+  const std::vector<results::GateResult> plain = results::GateResults(summary.gates);
+  std::cout << "stopped: " << campaigns::StopReasonName(summary.reason) << " at " << summary.flights_per_variant
+            << " flights per variant";
+  switch (summary.reason) {
+    case campaigns::StopReason::kDecided:
+      std::cout << " (every gate is PASS or FAIL)";
+      break;
+    case campaigns::StopReason::kCap:
+      std::cout << " (the cap; undecided gates are INCONCLUSIVE with the flights still needed)";
+      break;
+    case campaigns::StopReason::kNoEvidence:
+      std::cout << " (flights that are no evidence: no gate on their variant can pass)";
+      break;
+    case campaigns::StopReason::kInterrupted:
+      break;
+  }
+  std::cout << "\n" << results::GatesTable(plain);
+  for (const results::SequentialGateResult& gate : summary.gates) {
+    std::cout << "  " << gate.result.variant << " / " << gate.result.gate.name << ": "
+              << results::SequentialTestName(gate.test);
+    if (gate.decided_at > 0) std::cout << ", decided at " << gate.decided_at << " flights";
+    std::cout << "; " << gate.result.detail << "\n";
+  }
+  std::cout << "records and summary: " << options.output_directory << "/summary.json\n";
+  if (summary.last.infrastructure_errors > 0) {
+    std::cerr << "ridgeline: " << summary.last.infrastructure_errors << " flights ended in an infrastructure error "
+              << "(their records say why: /result/error)\n";
+    return kExitInternal;
+  }
+  const int code = results::GateExitCode(plain);
+  return code;
 }
 
 }  // namespace
@@ -45,6 +153,12 @@ constexpr OptionSpec kRunOptions[] = {
     {"flight-time-limit", "S", "wall-time limit per flight [s] (default 0: none)"},
     {"no-progress", nullptr, "print no progress lines"},
     {"force", nullptr, "start over in a non-empty DIR (removes only what Ridgeline wrote there)"},
+    {"until-decided", nullptr,
+     "fly batches until every gate is PASS or FAIL under its sequential test, or the cap (exit 0 pass, 1 fail, "
+     "2 undecided)"},
+    {"batch", "B", "--until-decided: flights per variant between looks [-] (default 10, or the cap if smaller)"},
+    {"max-flights", "N", "--until-decided: cap on flights per variant [-] (default: the spec's flights)"},
+    {"gates", "FILE", "--until-decided: gates file (default: the spec's gates)"},
 };
 
 }  // namespace
@@ -78,10 +192,48 @@ int RunCommand(const std::vector<std::string>& arguments) {
   } catch (const std::invalid_argument& error) {
     throw UsageError(error.what());
   }
+  UntilFlags until;
+  until.enabled = line.Has("until-decided");
+  until.batch = line.Integer("batch", 0, 0, campaigns::CampaignSpec::kMaxFlights);
+  until.max_flights = line.Integer("max-flights", 0, 0, campaigns::CampaignSpec::kMaxFlights);
+  if (until.enabled) {
+    const bool sharded = line.Value("shard") || line.Value("shard-count");
+    if (line.Value("flights") && !sharded) {
+      return Refuse("--until-decided excludes --flights (it flies until decided or --max-flights)");
+    }
+    if (sharded && !line.Value("flights")) {
+      return Refuse("--until-decided with --shard flies one look of the plan: give --flights N (a shard cannot "
+                    "decide alone; docs/distributed.md#until-decided-batch-by-batch)");
+    }
+    if (options.dry_run) return Refuse("--until-decided excludes --dry-run");
+    if (line.Value("batch") && until.batch == 0) return Refuse("--batch must be >= 1 (flights per variant between looks)");
+    if (line.Value("max-flights") && until.max_flights == 0) return Refuse("--max-flights must be >= 1");
+    if (until.batch > 0 && until.max_flights > 0 && until.max_flights < until.batch) {
+      return Refuse("--max-flights " + std::to_string(until.max_flights) + " is below --batch " +
+                    std::to_string(until.batch) + " (the cap must allow one batch)");
+    }
+  } else if (line.Value("batch") || line.Value("max-flights") || line.Value("gates")) {
+    return Refuse("--batch, --max-flights and --gates need --until-decided");
+  }
   const campaigns::CampaignSpec spec = campaigns::LoadCampaignSpec(spec_path);
   options.stop = &stop_requested;
   std::signal(SIGINT, RequestStop);
   std::signal(SIGTERM, RequestStop);
+  if (until.enabled) {
+    try {
+      const int code = RunUntilDecidedCommand(spec, spec_path, options, until, line.Value("gates"));
+      std::signal(SIGINT, SIG_DFL);
+      std::signal(SIGTERM, SIG_DFL);
+      return code;
+    } catch (const std::invalid_argument& error) {
+      throw UsageError(error.what());
+    } catch (const campaigns::SpecError&) {
+      throw;
+    } catch (const std::runtime_error& error) {
+      std::cerr << "ridgeline: " << error.what() << "\n";
+      return kExitCannotCreate;
+    }
+  }
   campaigns::CampaignRunSummary run;
   try {
     run = campaigns::RunCampaign(spec, options);

@@ -24,6 +24,8 @@ add_library(ridgeline_results
   paired_comparison.cc
   record_checksum.cc
   safe_name.cc
+  sequential_gates.cc
+  sequential_operating.cc
   report_html.cc
   statistics.cc)
 add_library(Ridgeline::results ALIAS ridgeline_results)

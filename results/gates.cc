@@ -230,8 +230,8 @@ std::vector<GateSpec> ParseGates(const nlohmann::json& document, const std::stri
   }
   if (!list->is_array()) throw InputError(source + ": " + (base.empty() ? "/" : base) + ": expected an array of gates");
   std::vector<GateSpec> gates;
-  static const std::set<std::string> kKnown = {"name",       "variant",   "metric",    "statistic",
-                                               "comparison", "threshold", "confidence"};
+  static const std::set<std::string> kKnown = {"name",      "variant",    "metric",      "statistic", "comparison",
+                                               "threshold", "confidence", "indifference"};
   for (std::size_t i = 0; i < list->size(); ++i) {
     const nlohmann::json& node = (*list)[i];
     const std::string path = base + "/" + std::to_string(i);
@@ -245,7 +245,8 @@ std::vector<GateSpec> ParseGates(const nlohmann::json& document, const std::stri
       if (kKnown.count(key) == 0) {
         errors.push_back(
             path + "/" + key +
-            ": unknown field (expected one of: comparison, confidence, metric, name, statistic, threshold, variant)");
+            ": unknown field (expected one of: comparison, confidence, indifference, metric, name, statistic, "
+            "threshold, variant)");
       }
     }
     auto string_field = [&](const char* key, bool required, std::string* out) {
@@ -288,6 +289,20 @@ std::vector<GateSpec> ParseGates(const nlohmann::json& document, const std::stri
     }
     if (gate.statistic == "rate" && (gate.threshold < 0.0 || gate.threshold > 1.0)) {
       errors.push_back(path + "/threshold: a rate threshold must be in [0, 1]");
+    }
+    if (node.contains("indifference")) {
+      const bool upper = gate.comparison != ">=";
+      const nlohmann::json& value = node["indifference"];
+      if (gate.statistic != "rate") {
+        errors.push_back(path + "/indifference: only a \"rate\" gate has an indifference region");
+      } else if (!value.is_number() ||
+                 (upper ? !(value.get<double>() >= 0.0 && value.get<double>() < gate.threshold)
+                        : !(value.get<double>() > gate.threshold && value.get<double>() <= 1.0))) {
+        errors.push_back(path + "/indifference: expected a rate in " +
+                         (upper ? "[0, threshold)" : "(threshold, 1]") + " (the rate that must pass)");
+      } else {
+        gate.indifference = value.get<double>();
+      }
     }
     if (gate.name.empty()) {
       gate.name = gate.metric + " " + gate.statistic + " " + gate.comparison + " " + Format(gate.threshold);

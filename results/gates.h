@@ -7,6 +7,7 @@
 /// point estimate meets it, with the flights that would decide it if the
 /// observed behaviour held.
 
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -23,6 +24,9 @@ struct GateSpec {
   std::string comparison;    ///< "<=" or ">=": the requirement is statistic <comparison> threshold.
   double threshold = 0.0;    ///< In the metric's unit (a probability for "rate").
   double confidence = 0.95;  ///< Of the one-sided bound, in (0, 1).
+  /// `rate` only: the good end p0 of the sequential test's indifference region
+  /// (a probability; NaN = threshold / 2 for "<=", (1 + threshold) / 2 for ">=").
+  double indifference = std::numeric_limits<double>::quiet_NaN();
   std::string source_path;   ///< JSON pointer of the gate in its file (for messages).
 };
 
