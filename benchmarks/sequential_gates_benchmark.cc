@@ -4,7 +4,7 @@
 // the fixed-size test with the same error rates. Prints the Markdown table of
 // docs/statistics.md#sequential-gates.
 //
-//   sequential_gates_benchmark [RUNS]     (default 2000 campaigns per row)
+//   sequential_gates_benchmark [RUNS]     (default 1000 campaigns per row)
 
 #include <cmath>
 #include <cstdio>
@@ -56,12 +56,12 @@ void Row(const char* gate_text, const char* truth_text, const char* truth, const
 }  // namespace
 
 int main(int argc, char** argv) {
-  const long runs = argc > 1 ? std::strtol(argv[1], nullptr, 10) : 2000;
+  const long runs = argc > 1 ? std::strtol(argv[1], nullptr, 10) : 1000;
   if (runs < 1) {
     std::fprintf(stderr, "usage: sequential_gates_benchmark [RUNS >= 1]\n");
     return 64;
   }
-  const SequentialPlan plan{10, 5000};
+  const SequentialPlan plan{10, 3000};
   std::printf("%ld seeded campaigns per row, batches of %ld, cap %ld, alpha = beta = %.2f\n\n", runs, plan.batch,
               plan.max_flights, kAlpha);
   std::printf(
@@ -74,7 +74,8 @@ int main(int argc, char** argv) {
         std::tuple{"p = 0.075 (inside the region)", 0.075, "indifferent"},
         std::tuple{"p = 0.10 (threshold)", 0.10, "bad"}, std::tuple{"p = 0.20", 0.20, "bad"}}) {
     const double failure = p;
-    Row("rate <= 0.10, indifference 0.05 (SPRT)", rate_text, truth, rate, plan,
+    Row(
+        "rate <= 0.10, indifference 0.05 (SPRT)", rate_text, truth, rate, plan,
         [failure](RandomStream& stream) { return stream.Uniform() < failure ? 1.0 : 0.0; }, rate_fixed, runs);
   }
   // Uniform [0, 1] flights: P(X > T) = 1 - T; the 95th percentile is 0.95.
@@ -84,9 +85,9 @@ int main(int argc, char** argv) {
         std::tuple{0.95, "exceedance 0.05 (at the threshold)", "good"}, std::tuple{0.93, "exceedance 0.07", "bad"},
         std::tuple{0.90, "exceedance 0.10", "bad"}}) {
     const double exceedance = 1.0 - threshold;
-    const long fixed = exceedance == 0.05 ? 0
-                       : exceedance < 0.05 ? FixedBinomialFlights(exceedance, 0.05, kAlpha, kAlpha)
-                                           : FixedBinomialFlights(0.05, exceedance, kAlpha, kAlpha);
+    const long fixed = std::abs(exceedance - 0.05) < 1e-9 ? 0
+                       : exceedance < 0.05                ? FixedBinomialFlights(exceedance, 0.05, kAlpha, kAlpha)
+                                                          : FixedBinomialFlights(0.05, exceedance, kAlpha, kAlpha);
     char gate_text[96];
     std::snprintf(gate_text, sizeof gate_text, "p95 <= %.2f (confidence sequence)", threshold);
     Row(gate_text, truth_text, truth, Gate("p95", threshold), plan, uniform, fixed, runs);
@@ -97,7 +98,8 @@ int main(int argc, char** argv) {
         std::tuple{0.5, "mean +0.5 sd", "bad"}}) {
     const double shift = mean;
     const long fixed = shift == 0.0 ? 0 : FixedMeanFlights(std::abs(shift), kAlpha, kAlpha);
-    Row("mean <= 0 (alpha spending, Student t)", truth_text, truth, Gate("mean", 0.0), plan,
+    Row(
+        "mean <= 0 (alpha spending, Student t)", truth_text, truth, Gate("mean", 0.0), plan,
         [shift](RandomStream& stream) { return stream.Normal(shift, 1.0); }, fixed, runs);
   }
   return 0;

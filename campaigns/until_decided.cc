@@ -69,7 +69,8 @@ nlohmann::json PlanJson(const UntilDecidedOptions& until) {
   return {{"batch", until.batch}, {"max_flights", until.max_flights}, {"gates", until.gates_json}};
 }
 
-CampaignRunSummary RunUntilDecidedShard(const CampaignSpec& spec, RunOptions options, const UntilDecidedOptions& until) {
+CampaignRunSummary RunUntilDecidedShard(const CampaignSpec& spec, RunOptions options,
+                                        const UntilDecidedOptions& until) {
   CheckPlan(until);
   const results::SequentialPlan plan{until.batch, until.max_flights};
   const long look = plan.LooksAt(options.flights);
@@ -112,8 +113,9 @@ UntilDecidedSummary RunUntilDecided(const CampaignSpec& spec, RunOptions options
     }
     const results::FlightTable table = results::LoadFlightTable(root.string());
     summary.gates = results::EvaluateSequentialGates(table, until.gates, plan);
-    const bool no_evidence = std::any_of(summary.gates.begin(), summary.gates.end(),
-                                         [](const results::SequentialGateResult& gate) { return gate.result.not_flown > 0; });
+    const bool no_evidence =
+        std::any_of(summary.gates.begin(), summary.gates.end(),
+                    [](const results::SequentialGateResult& gate) { return gate.result.not_flown > 0; });
     if (Decided(summary.gates)) {
       summary.reason = StopReason::kDecided;
     } else if (no_evidence) {

@@ -93,8 +93,8 @@ std::vector<Sample> Samples(const FlightTable& table, const std::string& variant
 /// Runs the looks of `plan` over `samples`: `decide(first, end, look, flights)`
 /// judges samples [first, end) at look `look` with `flights` per variant.
 template <class DecideAtLook>
-void RunLooks(const std::vector<Sample>& samples, long available, const SequentialPlan& plan,
-              SequentialGateResult* out, DecideAtLook decide) {
+void RunLooks(const std::vector<Sample>& samples, long available, const SequentialPlan& plan, SequentialGateResult* out,
+              DecideAtLook decide) {
   std::size_t end = 0;
   for (long look = 1;; ++look) {
     const long flights = plan.LookFlights(look);
@@ -134,9 +134,10 @@ void EvaluateRate(const std::vector<Sample>& samples, long available, const Sequ
   const long bad = upper ? failures : trials - failures;
   const double llr = bounds.LogLikelihoodRatio(bad, trials);
   result.detail = std::to_string(failures) + " of " + std::to_string(trials) + " flights; SPRT of " +
-                  FormatNumber(gate.threshold) + " against " + FormatNumber(upper ? bounds.good_rate : 1.0 - bounds.good_rate) +
-                  ": log-likelihood ratio " + FormatNumber(llr) + " (pass at " +
-                  FormatNumber(std::log(1.0 / bounds.alpha)) + ", fail at " + FormatNumber(std::log(bounds.beta)) + ")";
+                  FormatNumber(gate.threshold) + " against " +
+                  FormatNumber(upper ? bounds.good_rate : 1.0 - bounds.good_rate) + ": log-likelihood ratio " +
+                  FormatNumber(llr) + " (pass at " + FormatNumber(std::log(1.0 / bounds.alpha)) + ", fail at " +
+                  FormatNumber(std::log(bounds.beta)) + ")";
   if (result.verdict != Verdict::kInconclusive || trials == 0 || !std::isfinite(llr)) return;
   // Wald: the expected log-likelihood ratio per flight at the observed rate carries it to a boundary.
   const double observed = static_cast<double>(bad) / static_cast<double>(trials);
@@ -348,8 +349,9 @@ std::vector<SequentialGateResult> EvaluateSequentialGates(const FlightTable& tab
     out.result.variant = base.variant;
     const GateSpec& gate = base.gate;
     const auto declared = table.declared_flights.find(base.variant);
-    const long available =
-        declared != table.declared_flights.end() ? declared->second : static_cast<long>(table.RowsOf(base.variant).size());
+    const long available = declared != table.declared_flights.end()
+                               ? declared->second
+                               : static_cast<long>(table.RowsOf(base.variant).size());
     const std::vector<Sample> samples = Samples(table, base.variant, gate);
     if (gate.statistic == "rate") {
       out.test = SequentialTest::kSprt;

@@ -209,8 +209,8 @@ TEST(UntilDecidedTest, ShardsFlownLookByLookAndMergedDecideAsTheUnshardedRun) {
 TEST(UntilDecidedTest, ResumingWithAnotherPlanIsRefused) {
   const GatesFile gates("until_plan_gates", kDecidingGate);
   const TempPath until("until_plan");
-  ASSERT_EQ(Ridgeline("run " + SmallCampaign() + " --out " + until.str() + " --until-decided --batch 3 --max-flights 30" +
-                      " --gates " + gates.str() + " --no-progress")
+  ASSERT_EQ(Ridgeline("run " + SmallCampaign() + " --out " + until.str() +
+                      " --until-decided --batch 3 --max-flights 30" + " --gates " + gates.str() + " --no-progress")
                 .exit_code,
             0);
   const auto other = Ridgeline("run " + SmallCampaign() + " --out " + until.str() +
@@ -246,8 +246,8 @@ TEST(UntilDecidedTest, BadFlagCombinationsAreRefusedWithExit65AndNothingWritten)
     EXPECT_NE(result.output.find(bad.message), std::string::npos) << bad.arguments << "\n" << result.output;
     EXPECT_FALSE(fs::exists(out.path())) << bad.arguments;
   }
-  const GatesFile no_region(
-      "until_zero_gates", R"([{"metric": "crash", "statistic": "rate", "comparison": "<=", "threshold": 0}])");
+  const GatesFile no_region("until_zero_gates",
+                            R"([{"metric": "crash", "statistic": "rate", "comparison": "<=", "threshold": 0}])");
   const auto zero = Ridgeline(run + "--until-decided --gates " + no_region.str());
   EXPECT_EQ(zero.exit_code, 65) << zero.output;
   EXPECT_NE(zero.output.find("cannot be decided sequentially"), std::string::npos) << zero.output;

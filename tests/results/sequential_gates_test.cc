@@ -174,8 +174,7 @@ TEST(SequentialGatesTest, UndecidedAtTheCapIsInconclusiveWithTheFlightsStillNeed
   ASSERT_EQ(results.size(), 1u);
   EXPECT_EQ(results[0].result.verdict, Verdict::kInconclusive);
   EXPECT_EQ(results[0].decided_at, 0);
-  EXPECT_EQ(results[0].result.flights_needed,
-            static_cast<long>(std::ceil(std::log(20.0) / std::log(0.975 / 0.95))));
+  EXPECT_EQ(results[0].result.flights_needed, static_cast<long>(std::ceil(std::log(20.0) / std::log(0.975 / 0.95))));
 }
 
 TEST(SequentialGatesTest, AFlightThatIsNoEvidenceKeepsAGateFromPassing) {
