@@ -26,7 +26,7 @@ const std::map<std::string, std::vector<std::string>> kOptions = {
     {"fly", {"variant", "seed", "flight", "trace", "json", "force"}},
     {"run",
      {"out", "threads", "flights", "variants", "shard", "shard-count", "max-attempts", "flight-time-limit", "force",
-      "resume", "dry-run", "no-progress"}},
+      "resume", "dry-run", "no-progress", "until-decided", "batch", "max-flights", "gates"}},
     {"validate", {}},
     {"replay", {"flight", "variant", "trace", "json", "force"}},
     {"merge", {"out", "force"}},
