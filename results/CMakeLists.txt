@@ -25,6 +25,8 @@ add_library(ridgeline_results
   record_checksum.cc
   safe_name.cc
   sensitivity_indices.cc
+  sequential_gates.cc
+  sequential_operating.cc
   report_html.cc
   statistics.cc
   ulog_writer.cc)
