@@ -44,7 +44,7 @@ FlightTable Table(long flights, Fill fill) {
     FlightRow row;
     row.variant = "v";
     row.flight = k;
-    row.outcome = "completed";
+    row.outcome = FlightOutcome::kCompleted;
     row.failures["crash"] = false;
     row.metrics["value"] = 0.0;
     fill(k, &row);
@@ -179,7 +179,7 @@ TEST(SequentialGatesTest, UndecidedAtTheCapIsInconclusiveWithTheFlightsStillNeed
 
 TEST(SequentialGatesTest, AFlightThatIsNoEvidenceKeepsAGateFromPassing) {
   const FlightTable table =
-      Table(100, [](long k, FlightRow* row) { row->outcome = k == 3 ? "infrastructure_error" : "completed"; });
+      Table(100, [](long k, FlightRow* row) { row->outcome = k == 3 ? FlightOutcome::kInfrastructureError : FlightOutcome::kCompleted; });
   const auto results = EvaluateSequentialGates(table, {RateGate(0.10, 0.05)}, SequentialPlan{10, 100});
   ASSERT_EQ(results.size(), 1u);
   EXPECT_EQ(results[0].result.verdict, Verdict::kInconclusive);
