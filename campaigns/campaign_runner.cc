@@ -98,8 +98,7 @@ nlohmann::json MakeManifest(const CampaignSpec& spec, int flights, const std::ve
 }
 
 results::FlightRecord FlyRecord(const CampaignSpec& spec, const VariantSpec& variant, int index, int max_attempts,
-                                double wall_time_limit_s, results::FlightTrace* trace,
-                                sim::FlightStepSink* step_sink) {
+                                double wall_time_limit_s, results::FlightTrace* trace, sim::FlightStepSink* step_sink) {
   results::FlightRecord record;
   record.campaign = spec.name;
   record.variant = variant.name;
@@ -284,10 +283,10 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
         if (!plan.is_null() && old_manifest.is_object() && old_manifest.contains("flights_per_variant") &&
             old_manifest["flights_per_variant"].is_number_integer()) {
           const int old_flights = old_manifest["flights_per_variant"].get<int>();
-          extend = old_flights >= 1 && old_flights < flights &&
-                   MakeManifest(spec, old_flights, variant_names, options.shard, options.dry_run, plan).dump(2) +
-                           "\n" ==
-                       existing;
+          extend =
+              old_flights >= 1 && old_flights < flights &&
+              MakeManifest(spec, old_flights, variant_names, options.shard, options.dry_run, plan).dump(2) + "\n" ==
+                  existing;
         }
       }
       if (existing != manifest_text && !extend) {

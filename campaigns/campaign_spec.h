@@ -45,7 +45,7 @@ struct CampaignSpec {
   /// How the flights place the dispersions (campaigns/sampling_design.h);
   /// non-random designs are defined over `flights`, the declared count.
   SamplingDesign design = SamplingDesign::kRandom;
-  nlohmann::json gates;                        ///< "gates" as written (null if absent); read by the results code.
+  nlohmann::json gates;           ///< "gates" as written (null if absent); read by the results code.
   std::vector<InputFile> inputs;  ///< Every file the spec names, read and hashed (campaigns/input_files.h).
 
   static constexpr int kMaxFlights = limits::kMaxFlights;  ///< campaigns/campaign_limits.h

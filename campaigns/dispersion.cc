@@ -606,8 +606,8 @@ std::vector<std::string> DesignFactors(const std::vector<DispersionSpec>& disper
 }
 
 nlohmann::json DispersionsAtCoordinates(const std::vector<DispersionSpec>& dispersions,
-                                        const std::vector<CorrelationGroup>& correlations,
-                                        const std::vector<double>& u, std::uint64_t flight_index) {
+                                        const std::vector<CorrelationGroup>& correlations, const std::vector<double>& u,
+                                        std::uint64_t flight_index) {
   const std::vector<std::string> factors = DesignFactors(dispersions);
   if (u.size() != factors.size()) throw std::logic_error("DispersionsAtCoordinates: one coordinate per factor");
   std::map<std::string, double> u_by_path;
@@ -625,8 +625,8 @@ nlohmann::json DispersionsAtCoordinates(const std::vector<DispersionSpec>& dispe
     for (std::size_t i = 0; i < n; ++i) {
       double x = 0.0;
       for (std::size_t j = 0; j <= i; ++j) x += group.cholesky[i][j] * z[j];
-      parameters[group.paths[i]] = DispersionQuantile(*find(group.paths[i]), 0.5 * std::erfc(-x / std::sqrt(2.0)), x,
-                                                      flight_index);
+      parameters[group.paths[i]] =
+          DispersionQuantile(*find(group.paths[i]), 0.5 * std::erfc(-x / std::sqrt(2.0)), x, flight_index);
       grouped.insert(group.paths[i]);
     }
   }

@@ -107,8 +107,8 @@ std::vector<std::string> DesignFactors(const std::vector<DispersionSpec>& disper
 /// their quantiles at Phi(x_i); a csv dispersion with pick "flight" takes row
 /// flight mod rows.
 nlohmann::json DispersionsAtCoordinates(const std::vector<DispersionSpec>& dispersions,
-                                        const std::vector<CorrelationGroup>& correlations,
-                                        const std::vector<double>& u, std::uint64_t flight_index);
+                                        const std::vector<CorrelationGroup>& correlations, const std::vector<double>& u,
+                                        std::uint64_t flight_index);
 
 /// Inverse of the standard normal CDF, for p in (0, 1) (Acklam's rational
 /// approximation refined by one Halley step; |error| ~ 1e-15).

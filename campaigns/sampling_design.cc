@@ -80,9 +80,7 @@ const std::array<Directions, kMaxSobolDimensions>& SobolDirections() {
 }
 
 /// Uniform in (0, 1), never 0: (53 random bits + 1/2) 2^-53.
-double OpenUniform(RandomStream& stream) {
-  return (static_cast<double>(stream.NextU64() >> 11) + 0.5) * 0x1.0p-53;
-}
+double OpenUniform(RandomStream& stream) { return (static_cast<double>(stream.NextU64() >> 11) + 0.5) * 0x1.0p-53; }
 
 std::uint64_t MixBits(std::uint64_t z) {
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;

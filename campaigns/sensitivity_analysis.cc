@@ -71,8 +71,8 @@ std::vector<double> ColumnValues(const std::vector<const results::FlightRow*>& f
   return values;
 }
 
-nlohmann::json SaltelliOutput(const std::vector<double>& values, const std::vector<std::string>& factors,
-                              int bootstrap, std::uint64_t seed) {
+nlohmann::json SaltelliOutput(const std::vector<double>& values, const std::vector<std::string>& factors, int bootstrap,
+                              std::uint64_t seed) {
   const std::size_t d = factors.size(), block = d + 2, n = values.size() / block;
   std::vector<double> f_a(n), f_b(n);
   std::vector<std::vector<double>> f_ab(d, std::vector<double>(n));
@@ -92,8 +92,8 @@ nlohmann::json SaltelliOutput(const std::vector<double>& values, const std::vect
   return output;
 }
 
-nlohmann::json MorrisOutput(const std::vector<double>& values, const std::vector<std::string>& factors,
-                            int bootstrap, std::uint64_t seed) {
+nlohmann::json MorrisOutput(const std::vector<double>& values, const std::vector<std::string>& factors, int bootstrap,
+                            std::uint64_t seed) {
   const std::size_t d = factors.size(), block = d + 1, trajectories = values.size() / block;
   const double delta = kMorrisLevels / (2.0 * (kMorrisLevels - 1));
   std::vector<std::vector<double>> effects(d, std::vector<double>(trajectories));
@@ -138,8 +138,9 @@ std::string Ranges(const std::vector<long>& flights) {
 }  // namespace
 
 nlohmann::json AnalyzeSensitivity(const results::FlightTable& table, const nlohmann::json& spec_json, int bootstrap) {
-  const std::string design_name =
-      spec_json.contains("design") && spec_json["design"].is_string() ? spec_json["design"].get<std::string>() : "random";
+  const std::string design_name = spec_json.contains("design") && spec_json["design"].is_string()
+                                      ? spec_json["design"].get<std::string>()
+                                      : "random";
   const auto design = ParseEnum<SamplingDesign>(design_name);
   if (design != SamplingDesign::kSaltelli && design != SamplingDesign::kMorris) {
     throw results::InputError("campaign \"" + table.campaign + "\" was flown with design " + design_name +
@@ -147,21 +148,16 @@ nlohmann::json AnalyzeSensitivity(const results::FlightTable& table, const nlohm
   }
   const std::vector<std::string> factors = FactorsOf(spec_json);
   const std::size_t block = *design == SamplingDesign::kSaltelli ? factors.size() + 2 : factors.size() + 1;
-  nlohmann::json analysis = {{"campaign", table.campaign},
-                             {"seed", table.seed},
-                             {"design", design_name},
-                             {"factors", factors},
-                             {"bootstrap", bootstrap},
-                             {"confidence", kConfidence}};
+  nlohmann::json analysis = {{"campaign", table.campaign}, {"seed", table.seed},     {"design", design_name},
+                             {"factors", factors},         {"bootstrap", bootstrap}, {"confidence", kConfidence}};
   if (*design == SamplingDesign::kMorris) analysis["morris_levels"] = kMorrisLevels;
   nlohmann::json variants = nlohmann::json::array();
   for (const std::string& variant : table.variants) {
     const std::vector<const results::FlightRow*> flights = FlightsByIndex(table, variant);
     if (flights.empty() || flights.size() % block != 0) {
       throw results::InputError("variant \"" + variant + "\" of campaign \"" + table.campaign + "\" declares " +
-                                std::to_string(flights.size()) + " flights, not a whole number of the " +
-                                design_name + " design's blocks of " + std::to_string(block) +
-                                " (a shard? merge the shards first)");
+                                std::to_string(flights.size()) + " flights, not a whole number of the " + design_name +
+                                " design's blocks of " + std::to_string(block) + " (a shard? merge the shards first)");
     }
     std::vector<long> not_flown;
     for (std::size_t k = 0; k < flights.size(); ++k) {
@@ -178,9 +174,8 @@ nlohmann::json AnalyzeSensitivity(const results::FlightTable& table, const nlohm
     for (const std::string& failure : table.FailureNames()) columns.emplace_back(failure, true);
     for (const auto& [name, failure] : columns) {
       const std::vector<double> values = ColumnValues(flights, name, failure);
-      const auto unusable = static_cast<long>(std::count_if(values.begin(), values.end(), [](double v) {
-        return !std::isfinite(v);
-      }));
+      const auto unusable =
+          static_cast<long>(std::count_if(values.begin(), values.end(), [](double v) { return !std::isfinite(v); }));
       nlohmann::json output = {{"name", name},
                                {"kind", failure ? "failure" : "metric"},
                                {"not_computable", unusable - static_cast<long>(not_flown.size())}};

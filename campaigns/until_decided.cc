@@ -105,7 +105,9 @@ UntilDecidedSummary RunUntilDecided(const CampaignSpec& spec, RunOptions options
     options.force = false;
     ++summary.batches;
     summary.flights_flown += summary.last.flights_flown;
-    summary.flights_resumed += summary.last.flights_resumed;
+    // Kept from before this invocation: what the first call resumed (later
+    // calls resume this invocation's own earlier batches).
+    if (summary.batches == 1) summary.flights_resumed = summary.last.flights_resumed;
     summary.flights_per_variant = flights;
     if (summary.last.interrupted) {
       summary.reason = StopReason::kInterrupted;

@@ -1,5 +1,6 @@
 add_executable(ridgeline
   bench_command.cc
+  campaign_gates.cc
   command_line.cc
   compare_command.cc
   flight_outputs.cc

@@ -75,7 +75,8 @@ void FlightOutputs::Commit() {
 }
 
 std::vector<std::pair<std::string, std::string>> FlightUlogInfo(const std::string& variant) {
-  return {{"ver_sw", campaigns::kGitRevision}, {"ridgeline_version", campaigns::kVersion}, {"ridgeline_variant", variant}};
+  return {
+      {"ver_sw", campaigns::kGitRevision}, {"ridgeline_version", campaigns::kVersion}, {"ridgeline_variant", variant}};
 }
 
 }  // namespace ridgeline::cli

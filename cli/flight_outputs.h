@@ -53,8 +53,8 @@ class FlightOutputs {
  public:
   /// "" when the outputs may be written, else the message to print: a path
   /// exists (without `force`) or is a directory, or both name the same file.
-  static std::string Problem(const std::optional<std::string>& trace_path,
-                             const std::optional<std::string>& ulog_path, bool force);
+  static std::string Problem(const std::optional<std::string>& trace_path, const std::optional<std::string>& ulog_path,
+                             bool force);
   /// Opens the files given; `ulog_info` are the ULog's extra 'I' messages.
   /// @throws std::runtime_error if a file cannot be created.
   FlightOutputs(const std::optional<std::string>& trace_path, const std::optional<std::string>& ulog_path,

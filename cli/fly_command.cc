@@ -83,8 +83,7 @@ int FlyCommand(const std::vector<std::string>& arguments) {
   if (!setup.problems.empty()) throw campaigns::SpecError(setup.problems);
   std::unique_ptr<FlightOutputs> outputs;
   try {
-    outputs = std::make_unique<FlightOutputs>(trace_path, ulog_path,
-                                              FlightUlogInfo(variant.name));
+    outputs = std::make_unique<FlightOutputs>(trace_path, ulog_path, FlightUlogInfo(variant.name));
   } catch (const std::runtime_error& error) {
     std::cerr << "ridgeline: " << error.what() << "\n";
     return kExitCannotCreate;

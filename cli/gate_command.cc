@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "campaigns/atomic_file.h"
+#include "cli/campaign_gates.h"
 #include "cli/command_line.h"
 #include "cli/commands.h"
 #include "cli/output_guard.h"
@@ -38,46 +39,18 @@ int GateCommand(const std::vector<std::string>& arguments) {
   try {
     const results::FlightTableOptions options = TableOptions(line);
     const results::FlightTable table = results::LoadFlightTable(directory, options);
-    nlohmann::json gates_json;
-    std::string source;
-    const nlohmann::json manifest = results::LoadCampaignManifest(directory);
-    const nlohmann::json* plan = manifest.is_object() && manifest.contains("until_decided") && !line.Value("gates")
-                                     ? &manifest["until_decided"]
-                                     : nullptr;
-    if (plan != nullptr) {
-      // An until-decided campaign (docs/distributed.md#until-decided-batch-by-batch): its plan's gates, sequentially.
-      gates_json = plan->value("gates", nlohmann::json());
-      source = directory + "/manifest.json /until_decided/gates";
-    } else if (const auto file = line.Value("gates")) {
-      gates_json = results::ReadJsonFile(*file);
-      source = *file;
-    } else {
-      gates_json = results::LoadCampaignGates(directory);
-      source = directory + "/manifest.json /spec/gates";
-      if (gates_json.is_null()) {
-        throw results::InputError(directory + ": the campaign's spec has no \"gates\"; pass --gates FILE");
+    const CampaignGates gates = EvaluateCampaignGates(directory, table, line.Value("gates"));
+    if (!gates.any) throw results::InputError(directory + ": the campaign's spec has no \"gates\"; pass --gates FILE");
+    evaluated = gates.results;
+    if (!line.Has("json")) {
+      for (const results::SequentialGateResult& gate : gates.sequential) {
+        std::cout << "sequential: " << gate.result.variant << " / " << gate.result.gate.name << ": "
+                  << results::SequentialTestName(gate.test);
+        if (gate.decided_at > 0) std::cout << ", decided at " << gate.decided_at << " flights";
+        std::cout << " (" << gate.looks << " looks)\n";
       }
     }
-    if (plan != nullptr) {
-      if (!plan->contains("batch") || !(*plan)["batch"].is_number_integer() || (*plan)["batch"].get<long>() < 1 ||
-          !plan->contains("max_flights") || !(*plan)["max_flights"].is_number_integer() ||
-          (*plan)["max_flights"].get<long>() < (*plan)["batch"].get<long>()) {
-        throw results::InputError(directory + "/manifest.json: /until_decided: expected batch >= 1 and max_flights >= batch");
-      }
-      const results::SequentialPlan sequential{(*plan)["batch"].get<long>(), (*plan)["max_flights"].get<long>()};
-      const auto decided = results::EvaluateSequentialGates(table, results::ParseGates(gates_json, source), sequential);
-      evaluated = results::GateResults(decided);
-      if (!line.Has("json")) {
-        for (const results::SequentialGateResult& gate : decided) {
-          std::cout << "sequential: " << gate.result.variant << " / " << gate.result.gate.name << ": "
-                    << results::SequentialTestName(gate.test);
-          if (gate.decided_at > 0) std::cout << ", decided at " << gate.decided_at << " flights";
-          std::cout << " (" << gate.looks << " looks)\n";
-        }
-      }
-    } else {
-      evaluated = results::EvaluateGates(table, results::ParseGates(gates_json, source));
-    }
+    const std::string& source = gates.source;
     if (evaluated.empty()) throw results::InputError(source + ": no gates to evaluate");
     // The default files in DIR are gate's own and rewritten on every call; a
     // path given with --junit / --markdown is not overwritten without --force.

@@ -46,8 +46,7 @@ int ReplayCommand(const std::vector<std::string>& arguments) {
   campaigns::ReplayResult result;
   std::unique_ptr<FlightOutputs> outputs;
   try {
-    outputs = std::make_unique<FlightOutputs>(trace_path, ulog_path,
-                                              FlightUlogInfo(*variant));
+    outputs = std::make_unique<FlightOutputs>(trace_path, ulog_path, FlightUlogInfo(*variant));
   } catch (const std::runtime_error& error) {
     std::cerr << "ridgeline: " << error.what() << "\n";
     return kExitCannotCreate;

@@ -9,6 +9,7 @@
 #include "campaigns/campaign_spec.h"
 #include "campaigns/directory_lock.h"
 #include "campaigns/input_files.h"
+#include "cli/campaign_gates.h"
 #include "cli/command_line.h"
 #include "cli/commands.h"
 #include "cli/flight_outputs.h"
@@ -89,13 +90,9 @@ int ReportCommand(const std::vector<std::string>& arguments) {
     const results::FlightTable table = results::LoadFlightTable(directory, options);
     const results::CampaignStatistics statistics = results::ComputeCampaignStatistics(table);
 
-    nlohmann::json gates_json =
-        line.Value("gates") ? results::ReadJsonFile(*line.Value("gates")) : results::LoadCampaignGates(directory);
+    const CampaignGates gates = EvaluateCampaignGates(directory, table, line.Value("gates"));
     nlohmann::json gate_results;
-    if (!gates_json.is_null()) {
-      const std::string source = line.Value("gates").value_or(directory + "/manifest.json /spec/gates");
-      gate_results = results::ToJson(results::EvaluateGates(table, results::ParseGates(gates_json, source)));
-    }
+    if (gates.any) gate_results = results::ToJson(gates.results);
     nlohmann::json comparisons;
     if (table.variants.size() > 1) {
       comparisons = results::ToJson(results::CompareVariants(table, table.variants.front()));
@@ -147,6 +144,7 @@ int ReportCommand(const std::vector<std::string>& arguments) {
     summary["gates"] = gate_results;
     summary["comparisons"] = comparisons;
     nlohmann::json data = results::ReportData(table, statistics, gate_results, comparisons, traces);
+    data["stop"] = CampaignStopText(directory);
     // The sensitivity analysis of the directory, when `ridgeline sensitivity` wrote one.
     if (const std::string sensitivity = directory + "/sensitivity.json"; std::filesystem::exists(sensitivity)) {
       data["sensitivity"] = results::CheckSensitivityForReport(results::ReadJsonFile(sensitivity), sensitivity);

@@ -22,10 +22,18 @@ struct CommandEntry {
   const CommandSpec* spec;
 };
 const CommandEntry kCommands[] = {
-    {FlyCommand, &kFlySpec},         {RunCommand, &kRunSpec},       {ValidateCommand, &kValidateSpec},
-    {ReplayCommand, &kReplaySpec},   {MergeCommand, &kMergeSpec},   {GateCommand, &kGateSpec},
-    {CompareCommand, &kCompareSpec}, {ReportCommand, &kReportSpec}, {WorldCommand, &kWorldSpec},
-    {TuneCommand, &kTuneSpec},       {PaperCommand, &kPaperSpec},   {BenchCommand, &kBenchSpec},
+    {FlyCommand, &kFlySpec},
+    {RunCommand, &kRunSpec},
+    {ValidateCommand, &kValidateSpec},
+    {ReplayCommand, &kReplaySpec},
+    {MergeCommand, &kMergeSpec},
+    {GateCommand, &kGateSpec},
+    {CompareCommand, &kCompareSpec},
+    {ReportCommand, &kReportSpec},
+    {WorldCommand, &kWorldSpec},
+    {TuneCommand, &kTuneSpec},
+    {PaperCommand, &kPaperSpec},
+    {BenchCommand, &kBenchSpec},
     {SensitivityCommand, &kSensitivitySpec},
 };
 

@@ -2,9 +2,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
-#include <algorithm>
 #include <iostream>
 #include <optional>
 #include <stdexcept>
@@ -52,6 +52,11 @@ int RunUntilDecidedCommand(const campaigns::CampaignSpec& spec, const std::strin
                            const campaigns::RunOptions& options, const UntilFlags& flags,
                            const std::optional<std::string>& gates_file) {
   campaigns::UntilDecidedOptions until;
+  if (spec.design != campaigns::SamplingDesign::kRandom && spec.design != campaigns::SamplingDesign::kSobol) {
+    return Refuse(spec.source + ": /design: " + std::string(EnumName(spec.design)) + " is defined over the " +
+                  std::to_string(spec.flights) +
+                  " declared flights and cannot grow batch by batch (--until-decided needs design random or sobol)");
+  }
   until.max_flights = static_cast<int>(flags.max_flights > 0 ? flags.max_flights : spec.flights);
   until.batch = static_cast<int>(flags.batch > 0 ? flags.batch : std::min(10, until.max_flights));
   if (until.max_flights < until.batch) {
@@ -62,7 +67,8 @@ int RunUntilDecidedCommand(const campaigns::CampaignSpec& spec, const std::strin
   try {
     nlohmann::json gates_json = gates_file ? results::ReadJsonFile(*gates_file) : spec.gates;
     const std::string source = gates_file ? *gates_file : spec.source + " /gates";
-    if (gates_json.is_null()) return Refuse(spec.source + ": /gates: missing (--until-decided needs gates; or pass --gates FILE)");
+    if (gates_json.is_null())
+      return Refuse(spec.source + ": /gates: missing (--until-decided needs gates; or pass --gates FILE)");
     until.gates = results::ParseGates(gates_json, source);
     until.gates_json = gates_json;
     if (until.gates.empty()) return Refuse(source + ": no gates to decide");
@@ -78,8 +84,8 @@ int RunUntilDecidedCommand(const campaigns::CampaignSpec& spec, const std::strin
         return kExitInterrupted;
       }
       std::cout << "campaign " << spec.name << ": shard " << options.shard.index << "/" << options.shard.count
-                << " of the until-decided look at " << options.flights << " flights per variant: "
-                << run.flights_flown << " flights flown, " << run.flights_resumed
+                << " of the until-decided look at " << options.flights << " flights per variant: " << run.flights_flown
+                << " flights flown, " << run.flights_resumed
                 << " kept; merge the shards, then `ridgeline gate MERGED` decides (exit 2: fly the next look)\n";
       if (run.infrastructure_errors > 0) {
         std::cerr << "ridgeline: " << run.infrastructure_errors << " flights ended in an infrastructure error\n";
@@ -95,8 +101,8 @@ int RunUntilDecidedCommand(const campaigns::CampaignSpec& spec, const std::strin
   }
   std::cout << "campaign " << spec.name << ": until decided, " << summary.flights_flown << " flights flown";
   if (summary.flights_resumed > 0) std::cout << ", " << summary.flights_resumed << " kept from before";
-  std::cout << " (" << summary.last.variants << " variants x " << summary.flights_per_variant
-            << " flights, batches of " << until.batch << ", cap " << until.max_flights << ")\n";
+  std::cout << " (" << summary.last.variants << " variants x " << summary.flights_per_variant << " flights, batches of "
+            << until.batch << ", cap " << until.max_flights << ")\n";
   if (summary.reason == campaigns::StopReason::kInterrupted) {
     std::cout << "interrupted: finished flights are kept; continue with: ridgeline run " << spec_path << " --out "
               << options.output_directory << " --until-decided --batch " << until.batch << " --max-flights "
@@ -202,11 +208,13 @@ int RunCommand(const std::vector<std::string>& arguments) {
       return Refuse("--until-decided excludes --flights (it flies until decided or --max-flights)");
     }
     if (sharded && !line.Value("flights")) {
-      return Refuse("--until-decided with --shard flies one look of the plan: give --flights N (a shard cannot "
-                    "decide alone; docs/distributed.md#until-decided-batch-by-batch)");
+      return Refuse(
+          "--until-decided with --shard flies one look of the plan: give --flights N (a shard cannot "
+          "decide alone; docs/distributed.md#until-decided-batch-by-batch)");
     }
     if (options.dry_run) return Refuse("--until-decided excludes --dry-run");
-    if (line.Value("batch") && until.batch == 0) return Refuse("--batch must be >= 1 (flights per variant between looks)");
+    if (line.Value("batch") && until.batch == 0)
+      return Refuse("--batch must be >= 1 (flights per variant between looks)");
     if (line.Value("max-flights") && until.max_flights == 0) return Refuse("--max-flights must be >= 1");
     if (until.batch > 0 && until.max_flights > 0 && until.max_flights < until.batch) {
       return Refuse("--max-flights " + std::to_string(until.max_flights) + " is below --batch " +

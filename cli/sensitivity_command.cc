@@ -37,8 +37,7 @@ int SensitivityCommand(const std::vector<std::string>& arguments) {
     std::cerr << "ridgeline: input refused:\n" << directory << ": " << error.what() << "\n";
     return kExitInput;
   }
-  if (const int status = WriteOutputFile(directory + "/sensitivity.json", analysis.dump(2) + "\n", true);
-      status != 0) {
+  if (const int status = WriteOutputFile(directory + "/sensitivity.json", analysis.dump(2) + "\n", true); status != 0) {
     return status;
   }
   if (line.Has("json")) {

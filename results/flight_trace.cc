@@ -17,9 +17,9 @@ void TraceCsvWriter::Row(const TraceSample& s) {
   out << s.time_s;
   for (double v : s.position_m) out << ',' << v;
   for (double v : s.euler_rad) out << ',' << v;
-  out << ',' << s.vertical_velocity_m_s << ',' << s.clearance_m << ',' << s.terrain_height_m << ',' << s.range_m
-      << ',' << (s.range_valid ? 1 : 0) << ',' << s.height_estimate_m << ',' << s.vertical_velocity_estimate_m_s
-      << ',' << s.height_setpoint_m << ',' << s.vertical_velocity_setpoint_m_s << ',' << s.thrust_command_n;
+  out << ',' << s.vertical_velocity_m_s << ',' << s.clearance_m << ',' << s.terrain_height_m << ',' << s.range_m << ','
+      << (s.range_valid ? 1 : 0) << ',' << s.height_estimate_m << ',' << s.vertical_velocity_estimate_m_s << ','
+      << s.height_setpoint_m << ',' << s.vertical_velocity_setpoint_m_s << ',' << s.thrust_command_n;
   for (double v : s.motor_speed_rad_s) out << ',' << v;
   out << ',' << (s.motor_saturated ? 1 : 0) << ',' << s.clearance_3d_m << '\n';
 }

@@ -229,8 +229,8 @@ std::vector<GateSpec> ParseGates(const nlohmann::json& document, const std::stri
   }
   if (!list->is_array()) throw InputError(source + ": " + (base.empty() ? "/" : base) + ": expected an array of gates");
   std::vector<GateSpec> gates;
-  static const std::set<std::string> kKnown = {"name",      "variant",    "metric",      "statistic", "comparison",
-                                               "threshold", "confidence", "indifference"};
+  static const std::set<std::string> kKnown = {"name",       "variant",   "metric",     "statistic",
+                                               "comparison", "threshold", "confidence", "indifference"};
   for (std::size_t i = 0; i < list->size(); ++i) {
     const nlohmann::json& node = (*list)[i];
     const std::string path = base + "/" + std::to_string(i);
@@ -297,8 +297,8 @@ std::vector<GateSpec> ParseGates(const nlohmann::json& document, const std::stri
       } else if (!value.is_number() ||
                  (upper ? !(value.get<double>() >= 0.0 && value.get<double>() < gate.threshold)
                         : !(value.get<double>() > gate.threshold && value.get<double>() <= 1.0))) {
-        errors.push_back(path + "/indifference: expected a rate in " +
-                         (upper ? "[0, threshold)" : "(threshold, 1]") + " (the rate that must pass)");
+        errors.push_back(path + "/indifference: expected a rate in " + (upper ? "[0, threshold)" : "(threshold, 1]") +
+                         " (the rate that must pass)");
       } else {
         gate.indifference = value.get<double>();
       }

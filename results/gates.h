@@ -27,7 +27,7 @@ struct GateSpec {
   /// `rate` only: the good end p0 of the sequential test's indifference region
   /// (a probability; NaN = threshold / 2 for "<=", (1 + threshold) / 2 for ">=").
   double indifference = std::numeric_limits<double>::quiet_NaN();
-  std::string source_path;   ///< JSON pointer of the gate in its file (for messages).
+  std::string source_path;  ///< JSON pointer of the gate in its file (for messages).
 };
 
 /// Parses `document`: either {"gates": [...]} or a bare array of gate objects.

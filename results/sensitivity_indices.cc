@@ -89,8 +89,8 @@ SobolIndices EstimateSobolIndices(const std::vector<double>& f_a, const std::vec
   return indices;
 }
 
-std::vector<ElementaryEffectStatistics> MorrisStatistics(const std::vector<std::vector<double>>& effects,
-                                                         int bootstrap, std::uint64_t seed, double confidence) {
+std::vector<ElementaryEffectStatistics> MorrisStatistics(const std::vector<std::vector<double>>& effects, int bootstrap,
+                                                         std::uint64_t seed, double confidence) {
   if (effects.empty() || effects[0].empty()) throw std::invalid_argument("Morris statistics need effects");
   const std::size_t r = effects[0].size();
   for (const std::vector<double>& factor : effects) {

@@ -18,7 +18,7 @@ struct IndexEstimate {
 
 /// First-order and total Sobol indices of every factor.
 struct SobolIndices {
-  double variance = 0.0;                  ///< V(Y) over the A and B rows (2N values, divisor 2N - 1).
+  double variance = 0.0;                   ///< V(Y) over the A and B rows (2N values, divisor 2N - 1).
   std::vector<IndexEstimate> first_order;  ///< S_i, per factor.
   std::vector<IndexEstimate> total;        ///< S_Ti, per factor.
 };
@@ -41,16 +41,16 @@ SobolIndices EstimateSobolIndices(const std::vector<double>& f_a, const std::vec
 
 /// Morris statistics of one factor over r trajectories.
 struct ElementaryEffectStatistics {
-  double mu = 0.0;            ///< Mean of the elementary effects [output unit].
-  IndexEstimate mu_star;      ///< Mean of |EE| (Campolongo et al. 2007) with its bootstrap interval.
-  double sigma = 0.0;         ///< Sample standard deviation of the effects (divisor r - 1; 0 for r = 1).
+  double mu = 0.0;        ///< Mean of the elementary effects [output unit].
+  IndexEstimate mu_star;  ///< Mean of |EE| (Campolongo et al. 2007) with its bootstrap interval.
+  double sigma = 0.0;     ///< Sample standard deviation of the effects (divisor r - 1; 0 for r = 1).
 };
 
 /// Statistics per factor of `effects[i][t]` = elementary effect of factor i in
 /// trajectory t; mu* intervals from `bootstrap` resamples of the trajectories
 /// (stream "sensitivity.morris_bootstrap").
 /// @throws std::invalid_argument for an empty or ragged `effects`.
-std::vector<ElementaryEffectStatistics> MorrisStatistics(const std::vector<std::vector<double>>& effects,
-                                                         int bootstrap, std::uint64_t seed, double confidence = 0.95);
+std::vector<ElementaryEffectStatistics> MorrisStatistics(const std::vector<std::vector<double>>& effects, int bootstrap,
+                                                         std::uint64_t seed, double confidence = 0.95);
 
 }  // namespace ridgeline::results

@@ -81,7 +81,8 @@ UlogWriter::UlogWriter(std::ostream& out, std::uint64_t start_timestamp_us) : ou
 void UlogWriter::AddInfo(const std::string& key, const std::string& value) {
   if (data_section_) throw std::logic_error("ULog info " + key + " after the first subscription");
   const std::string typed_key = "char[" + std::to_string(value.size()) + "] " + key;
-  if (typed_key.size() > std::numeric_limits<std::uint8_t>::max() || 1 + typed_key.size() + value.size() > kMaxMessageBody) {
+  if (typed_key.size() > std::numeric_limits<std::uint8_t>::max() ||
+      1 + typed_key.size() + value.size() > kMaxMessageBody) {
     throw std::logic_error("ULog info " + key + ": key or value too long");
   }
   std::string body(1, static_cast<char>(typed_key.size()));
@@ -129,8 +130,7 @@ std::uint16_t UlogWriter::Subscribe(const std::string& name, std::uint8_t multi_
 }
 
 void UlogWriter::WriteData(std::uint16_t msg_id, const std::string& payload) {
-  if (msg_id >= subscription_sizes_.size() ||
-      static_cast<int>(payload.size()) != subscription_sizes_[msg_id]) {
+  if (msg_id >= subscription_sizes_.size() || static_cast<int>(payload.size()) != subscription_sizes_[msg_id]) {
     throw std::logic_error("ULog data of msg_id " + std::to_string(msg_id) + ": wrong subscription or size");
   }
   std::string body;

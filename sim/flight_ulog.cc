@@ -19,10 +19,12 @@ constexpr std::uint8_t kRotationDownwardFacing = 25;
 constexpr std::uint8_t kDistanceSensorLaser = 0;
 
 std::vector<UlogField> LocalPositionFields() {
-  return {{UlogType::kUint64, "timestamp"},   {UlogType::kBool, "xy_valid"},      {UlogType::kBool, "z_valid"},
-          {UlogType::kBool, "v_xy_valid"},    {UlogType::kBool, "v_z_valid"},     {UlogType::kFloat, "x"},
-          {UlogType::kFloat, "y"},            {UlogType::kFloat, "z"},            {UlogType::kFloat, "vx"},
-          {UlogType::kFloat, "vy"},           {UlogType::kFloat, "vz"},           {UlogType::kFloat, "heading"},
+  return {{UlogType::kUint64, "timestamp"},  {UlogType::kBool, "xy_valid"},
+          {UlogType::kBool, "z_valid"},      {UlogType::kBool, "v_xy_valid"},
+          {UlogType::kBool, "v_z_valid"},    {UlogType::kFloat, "x"},
+          {UlogType::kFloat, "y"},           {UlogType::kFloat, "z"},
+          {UlogType::kFloat, "vx"},          {UlogType::kFloat, "vy"},
+          {UlogType::kFloat, "vz"},          {UlogType::kFloat, "heading"},
           {UlogType::kFloat, "dist_bottom"}, {UlogType::kBool, "dist_bottom_valid"}};
 }
 
@@ -89,50 +91,46 @@ void FlightUlogSink::Begin(const FlightModel& model) {
   writer.AddFormat("vehicle_local_position_groundtruth", LocalPositionFields());
   writer.AddFormat("vehicle_attitude", AttitudeFields());
   writer.AddFormat("vehicle_attitude_groundtruth", AttitudeFields());
-  writer.AddFormat("vehicle_attitude_setpoint",
-         {{UlogType::kUint64, "timestamp"}, {UlogType::kFloat, "q_d", 4}, {UlogType::kFloat, "thrust_body", 3}});
-  writer.AddFormat("vehicle_local_position_setpoint",
-         {{UlogType::kUint64, "timestamp"},
-          {UlogType::kFloat, "x"},
-          {UlogType::kFloat, "y"},
-          {UlogType::kFloat, "z"},
-          {UlogType::kFloat, "vx"},
-          {UlogType::kFloat, "vy"},
-          {UlogType::kFloat, "vz"},
-          {UlogType::kFloat, "acceleration", 3},
-          {UlogType::kFloat, "thrust", 3},
-          {UlogType::kFloat, "yaw"},
-          {UlogType::kFloat, "yawspeed"}});
-  writer.AddFormat("sensor_combined",
-         {{UlogType::kUint64, "timestamp"},
-          {UlogType::kFloat, "gyro_rad", 3},
-          {UlogType::kUint32, "gyro_integral_dt"},
-          {UlogType::kFloat, "accelerometer_m_s2", 3},
-          {UlogType::kUint32, "accelerometer_integral_dt"}});
-  writer.AddFormat("distance_sensor",
-         {{UlogType::kUint64, "timestamp"},
-          {UlogType::kUint32, "device_id"},
-          {UlogType::kFloat, "min_distance"},
-          {UlogType::kFloat, "max_distance"},
-          {UlogType::kFloat, "current_distance"},
-          {UlogType::kInt8, "signal_quality"},
-          {UlogType::kUint8, "type"},
-          {UlogType::kUint8, "orientation"}});
-  writer.AddFormat("actuator_outputs",
-         {{UlogType::kUint64, "timestamp"},
-          {UlogType::kUint32, "noutputs"},
-          {UlogType::kFloat, "output", kActuatorOutputs}});
+  writer.AddFormat(
+      "vehicle_attitude_setpoint",
+      {{UlogType::kUint64, "timestamp"}, {UlogType::kFloat, "q_d", 4}, {UlogType::kFloat, "thrust_body", 3}});
+  writer.AddFormat("vehicle_local_position_setpoint", {{UlogType::kUint64, "timestamp"},
+                                                       {UlogType::kFloat, "x"},
+                                                       {UlogType::kFloat, "y"},
+                                                       {UlogType::kFloat, "z"},
+                                                       {UlogType::kFloat, "vx"},
+                                                       {UlogType::kFloat, "vy"},
+                                                       {UlogType::kFloat, "vz"},
+                                                       {UlogType::kFloat, "acceleration", 3},
+                                                       {UlogType::kFloat, "thrust", 3},
+                                                       {UlogType::kFloat, "yaw"},
+                                                       {UlogType::kFloat, "yawspeed"}});
+  writer.AddFormat("sensor_combined", {{UlogType::kUint64, "timestamp"},
+                                       {UlogType::kFloat, "gyro_rad", 3},
+                                       {UlogType::kUint32, "gyro_integral_dt"},
+                                       {UlogType::kFloat, "accelerometer_m_s2", 3},
+                                       {UlogType::kUint32, "accelerometer_integral_dt"}});
+  writer.AddFormat("distance_sensor", {{UlogType::kUint64, "timestamp"},
+                                       {UlogType::kUint32, "device_id"},
+                                       {UlogType::kFloat, "min_distance"},
+                                       {UlogType::kFloat, "max_distance"},
+                                       {UlogType::kFloat, "current_distance"},
+                                       {UlogType::kInt8, "signal_quality"},
+                                       {UlogType::kUint8, "type"},
+                                       {UlogType::kUint8, "orientation"}});
+  writer.AddFormat("actuator_outputs", {{UlogType::kUint64, "timestamp"},
+                                        {UlogType::kUint32, "noutputs"},
+                                        {UlogType::kFloat, "output", kActuatorOutputs}});
   writer.AddFormat("actuator_motors",
-         {{UlogType::kUint64, "timestamp"}, {UlogType::kFloat, "control", kActuatorMotors}});
-  writer.AddFormat("ridgeline_height_estimate",
-         {{UlogType::kUint64, "timestamp"},
-          {UlogType::kFloat, "height_above_ground_m"},
-          {UlogType::kBool, "height_valid"},
-          {UlogType::kFloat, "vertical_velocity_m_s"},
-          {UlogType::kFloat, "vertical_acceleration_m_s2"},
-          {UlogType::kFloat, "vertical_velocity_variance"},
-          {UlogType::kFloat, "altitude_m"},
-          {UlogType::kBool, "altitude_valid"}});
+                   {{UlogType::kUint64, "timestamp"}, {UlogType::kFloat, "control", kActuatorMotors}});
+  writer.AddFormat("ridgeline_height_estimate", {{UlogType::kUint64, "timestamp"},
+                                                 {UlogType::kFloat, "height_above_ground_m"},
+                                                 {UlogType::kBool, "height_valid"},
+                                                 {UlogType::kFloat, "vertical_velocity_m_s"},
+                                                 {UlogType::kFloat, "vertical_acceleration_m_s2"},
+                                                 {UlogType::kFloat, "vertical_velocity_variance"},
+                                                 {UlogType::kFloat, "altitude_m"},
+                                                 {UlogType::kBool, "altitude_valid"}});
   writer.AddFormat("ridgeline_trace", TraceFields());
   local_position_ = writer.Subscribe("vehicle_local_position");
   local_position_truth_ = writer.Subscribe("vehicle_local_position_groundtruth");

@@ -79,7 +79,8 @@ TEST(CampaignDesignTest, BadDesignsAreRefusedNamingTheFileAndPath) {
   EXPECT_EQ(first(DesignSpec("morris", 10)).rfind("spec.json: /flights: design morris", 0), 0U);
   EXPECT_EQ(first(DesignSpec("saltelli", 12)), "accepted");
   nlohmann::json correlated = DesignSpec("saltelli", 12);
-  correlated["correlations"] = {{{"paths", {"mission.speed_m_s", "vehicle.mass_kg"}}, {"matrix", {{1, 0.5}, {0.5, 1}}}}};
+  correlated["correlations"] = {
+      {{"paths", {"mission.speed_m_s", "vehicle.mass_kg"}}, {"matrix", {{1, 0.5}, {0.5, 1}}}}};
   EXPECT_EQ(first(correlated).rfind("spec.json: /correlations: design saltelli needs independent dispersions", 0), 0U);
   correlated["design"] = "sobol";
   EXPECT_EQ(first(correlated), "accepted");

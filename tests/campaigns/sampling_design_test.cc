@@ -44,7 +44,8 @@ TEST(SamplingDesignTest, TheFirstTwoSobolDimensionsFormAZeroMTwoNet) {
         for (std::uint32_t k = 0; k < (1U << m); ++k) {
           const double x = scrambled ? ScrambledSobol(5, k, 0) : SobolBits(k, 0) * 0x1.0p-32;
           const double y = scrambled ? ScrambledSobol(5, k, 1) : SobolBits(k, 1) * 0x1.0p-32;
-          boxes.insert({static_cast<std::uint64_t>(std::ldexp(x, a)), static_cast<std::uint64_t>(std::ldexp(y, m - a))});
+          boxes.insert(
+              {static_cast<std::uint64_t>(std::ldexp(x, a)), static_cast<std::uint64_t>(std::ldexp(y, m - a))});
         }
         EXPECT_EQ(boxes.size(), 1U << m) << "m " << m << ", a " << a << (scrambled ? ", scrambled" : "");
       }
@@ -91,7 +92,8 @@ TEST(SamplingDesignTest, LatinHypercubePutsOneFlightInEachStratumOfEveryFactor) 
   // Two factors get different permutations.
   int same = 0;
   for (std::uint64_t k = 0; k < 100; ++k) {
-    same += static_cast<int>(LatinHypercube(3, 100, k, "a") * 100) == static_cast<int>(LatinHypercube(3, 100, k, "b") * 100);
+    same += static_cast<int>(LatinHypercube(3, 100, k, "a") * 100) ==
+            static_cast<int>(LatinHypercube(3, 100, k, "b") * 100);
   }
   EXPECT_LT(same, 10);
 }
@@ -104,7 +106,8 @@ TEST(SamplingDesignTest, SaltelliRowsShareAAndBAsLaidOut) {
     for (int i = 0; i < d; ++i) {
       const std::vector<double> ab = SaltelliCoordinates(9, d, r * 5 + 2 + static_cast<std::uint64_t>(i));
       for (int j = 0; j < d; ++j) {
-        EXPECT_EQ(ab[static_cast<std::size_t>(j)], j == i ? b[static_cast<std::size_t>(j)] : a[static_cast<std::size_t>(j)]);
+        EXPECT_EQ(ab[static_cast<std::size_t>(j)],
+                  j == i ? b[static_cast<std::size_t>(j)] : a[static_cast<std::size_t>(j)]);
       }
       EXPECT_NE(a[static_cast<std::size_t>(i)], b[static_cast<std::size_t>(i)]);
     }
@@ -169,7 +172,8 @@ TEST(SamplingDesignTest, CampaignMeanVarianceOfLhsAndSobolBeatsRandomOnAProductI
   // Var of the random-draw mean of prod (1 + (u_i - 1/2)) over n flights: ((13/12)^5 - 1) / n.
   constexpr int kCampaigns = 60;
   const double analytic_random = (std::pow(13.0 / 12.0, 5) - 1.0);
-  std::cout << "| flights N | random: N Var | random: analytic N Var | lhs: N Var | sobol: N Var |\n|---|---|---|---|---|\n";
+  std::cout
+      << "| flights N | random: N Var | random: analytic N Var | lhs: N Var | sobol: N Var |\n|---|---|---|---|---|\n";
   for (const int n : {64, 256, 1024}) {
     const double random = VarianceOfMean(SamplingDesign::kRandom, n, kCampaigns);
     const double lhs = VarianceOfMean(SamplingDesign::kLhs, n, kCampaigns);

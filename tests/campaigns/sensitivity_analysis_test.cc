@@ -14,7 +14,8 @@ constexpr std::uint64_t kSeed = 20261217;
 /// Resolved-spec JSON of a campaign with uniform dispersions x0..x(d-1) on [0, 1].
 nlohmann::json SpecJson(const std::string& design, int d) {
   nlohmann::json spec = {{"name", "synthetic"}, {"seed", kSeed}, {"design", design}};
-  for (int i = 0; i < d; ++i) spec["dispersions"]["x" + std::to_string(i)] = {{"kind", "uniform"}, {"low", 0.0}, {"high", 1.0}};
+  for (int i = 0; i < d; ++i)
+    spec["dispersions"]["x" + std::to_string(i)] = {{"kind", "uniform"}, {"low", 0.0}, {"high", 1.0}};
   return spec;
 }
 
@@ -81,8 +82,8 @@ TEST(SensitivityAnalysisTest, SaltelliDesignRecoversTheIshigamiIndices) {
 
 TEST(SensitivityAnalysisTest, SaltelliDesignRecoversALinearModel) {
   // Y = x0 + 2 x1 + 3 x2 on U(0, 1)^3: S_i = S_Ti = c_i^2 / 14.
-  const results::FlightTable table =
-      Table(SamplingDesign::kSaltelli, 3, 512 * 5, [](const std::vector<double>& u) { return u[0] + 2 * u[1] + 3 * u[2]; });
+  const results::FlightTable table = Table(SamplingDesign::kSaltelli, 3, 512 * 5,
+                                           [](const std::vector<double>& u) { return u[0] + 2 * u[1] + 3 * u[2]; });
   const nlohmann::json y = Output(AnalyzeSensitivity(table, SpecJson("saltelli", 3), 300), "y");
   for (std::size_t i = 0; i < 3; ++i) {
     const double expected = static_cast<double>((i + 1) * (i + 1)) / 14.0;

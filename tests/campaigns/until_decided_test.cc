@@ -103,6 +103,8 @@ TEST(UntilDecidedTest, AtTheCapItIsInconclusiveWithTheFlightsStillNeeded) {
                              " --max-flights 7 --gates " + gates.str() + " --no-progress");
   EXPECT_EQ(run.exit_code, 2) << run.output;
   EXPECT_NE(run.output.find("stopped: cap at 7 flights per variant"), std::string::npos) << run.output;
+  // A fresh directory: 14 flights flown, none kept from before (its own earlier batches are not "before").
+  EXPECT_NE(run.output.find("14 flights flown ("), std::string::npos) << run.output;
   const nlohmann::json summary = ReadJson(until.path() / "summary.json");
   EXPECT_EQ(summary["until_decided"]["stop_reason"], "cap");
   EXPECT_EQ(summary["until_decided"]["looks"], 3);  // 3, 6 and the cap 7
@@ -110,6 +112,22 @@ TEST(UntilDecidedTest, AtTheCapItIsInconclusiveWithTheFlightsStillNeeded) {
     EXPECT_EQ(gate["verdict"], "INCONCLUSIVE");
     EXPECT_EQ(gate["flights_needed"], static_cast<long>(std::ceil(std::log(20.0) / std::log(0.975 / 0.95))));
   }
+  // The report judges the directory as `gate` does, by the plan's sequential
+  // tests (the fixed-size test of a crash-free campaign would need
+  // ceil(ln 0.05 / ln 0.95) = 59 flights, the SPRT 116), and says what
+  // stopped the campaign.
+  const TempPath report("until_cap_report");
+  const auto written = Ridgeline("report " + until.str() + " --out " + report.str() + " --worst 0");
+  ASSERT_EQ(written.exit_code, 0) << written.output;
+  const nlohmann::json report_summary = ReadJson(report.path() / "summary.json");
+  ASSERT_FALSE(report_summary["gates"].empty());
+  for (const nlohmann::json& gate : report_summary["gates"]) {
+    EXPECT_EQ(gate["verdict"], "INCONCLUSIVE") << gate;
+    EXPECT_EQ(gate["flights_needed"], 116) << gate;
+  }
+  std::ifstream page(report.path() / "report.html");
+  const std::string html((std::istreambuf_iterator<char>(page)), std::istreambuf_iterator<char>());
+  EXPECT_NE(html.find("until decided: cap at 7 flights per variant (batches of 3, cap 7)"), std::string::npos);
 }
 
 /// Starts `ridgeline args...` with its output discarded.
@@ -246,6 +264,13 @@ TEST(UntilDecidedTest, BadFlagCombinationsAreRefusedWithExit65AndNothingWritten)
     EXPECT_NE(result.output.find(bad.message), std::string::npos) << bad.arguments << "\n" << result.output;
     EXPECT_FALSE(fs::exists(out.path())) << bad.arguments;
   }
+  // A design laid out over the declared flight count cannot grow batch by batch.
+  const auto fixed_design = Ridgeline("run " + test::SourcePath("campaigns/specs/designs/carton_box_sensitivity.json") +
+                                      " --out " + out.str() + " --until-decided" + with_gates);
+  EXPECT_EQ(fixed_design.exit_code, 65) << fixed_design.output;
+  EXPECT_NE(fixed_design.output.find("/design: saltelli is defined over the 768 declared flights"), std::string::npos)
+      << fixed_design.output;
+  EXPECT_FALSE(fs::exists(out.path()));
   const GatesFile no_region("until_zero_gates",
                             R"([{"metric": "crash", "statistic": "rate", "comparison": "<=", "threshold": 0}])");
   const auto zero = Ridgeline(run + "--until-decided --gates " + no_region.str());

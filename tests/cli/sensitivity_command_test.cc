@@ -35,8 +35,8 @@ TEST(SensitivityCommandTest, WritesSensitivityJsonWithEveryColumnAndRefusesARand
   std::filesystem::create_directories(directory.path());
   const std::string out = (directory.path() / "saltelli_out").string();
   // Two dispersions: blocks of 4 flights (A, B, A_B^1, A_B^2), 4 rows.
-  const auto run = Ridgeline("run " + WriteSpec(directory.path(), "saltelli", 16) + " --out " + out +
-                             " --threads 1 --no-progress");
+  const auto run =
+      Ridgeline("run " + WriteSpec(directory.path(), "saltelli", 16) + " --out " + out + " --threads 1 --no-progress");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const auto sensitivity = Ridgeline("sensitivity " + out + " --bootstrap 50");
   ASSERT_EQ(sensitivity.exit_code, 0) << sensitivity.output;

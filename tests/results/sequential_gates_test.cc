@@ -178,8 +178,9 @@ TEST(SequentialGatesTest, UndecidedAtTheCapIsInconclusiveWithTheFlightsStillNeed
 }
 
 TEST(SequentialGatesTest, AFlightThatIsNoEvidenceKeepsAGateFromPassing) {
-  const FlightTable table =
-      Table(100, [](long k, FlightRow* row) { row->outcome = k == 3 ? FlightOutcome::kInfrastructureError : FlightOutcome::kCompleted; });
+  const FlightTable table = Table(100, [](long k, FlightRow* row) {
+    row->outcome = k == 3 ? FlightOutcome::kInfrastructureError : FlightOutcome::kCompleted;
+  });
   const auto results = EvaluateSequentialGates(table, {RateGate(0.10, 0.05)}, SequentialPlan{10, 100});
   ASSERT_EQ(results.size(), 1u);
   EXPECT_EQ(results[0].result.verdict, Verdict::kInconclusive);

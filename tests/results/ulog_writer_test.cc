@@ -19,9 +19,9 @@ std::string Bytes(std::initializer_list<int> values) {
 TEST(UlogWriter, HeaderAndFlagBitsAreTheSpecifiedBytes) {
   std::ostringstream out;
   const UlogWriter writer(out, 0x0102030405060708ULL);
-  std::string expected = Bytes({0x55, 0x4C, 0x6F, 0x67, 0x01, 0x12, 0x35, 0x01,    // magic, version 1
-                                0x08, 0x07, 0x06, 0x05, 0x04, 0x03, 0x02, 0x01,    // timestamp LE
-                                40, 0x00, 'B'});                                   // 40-byte 'B'
+  std::string expected = Bytes({0x55, 0x4C, 0x6F, 0x67, 0x01, 0x12, 0x35, 0x01,  // magic, version 1
+                                0x08, 0x07, 0x06, 0x05, 0x04, 0x03, 0x02, 0x01,  // timestamp LE
+                                40, 0x00, 'B'});                                 // 40-byte 'B'
   expected += std::string(40, '\0');
   EXPECT_EQ(out.str(), expected);
 }
@@ -47,8 +47,8 @@ TEST(UlogWriter, InfoFormatSubscriptionAndDataAreTheSpecifiedBytes) {
 
 TEST(UlogWriter, PayloadPacksLittleEndianWithoutPadding) {
   const std::string bytes = UlogPayload().Uint8(0xAB).Int8(-1).Uint32(0x01020304).Bool(true).Double(-2.0).bytes();
-  EXPECT_EQ(bytes, Bytes({0xAB, 0xFF, 0x04, 0x03, 0x02, 0x01, 0x01,                   // uint8, int8, uint32, bool
-                          0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0xC0}));         // -2.0 double
+  EXPECT_EQ(bytes, Bytes({0xAB, 0xFF, 0x04, 0x03, 0x02, 0x01, 0x01,           // uint8, int8, uint32, bool
+                          0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0xC0}));  // -2.0 double
 }
 
 TEST(UlogWriter, ArrayFieldsSizeTheFormat) {

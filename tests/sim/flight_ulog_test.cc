@@ -89,9 +89,9 @@ TEST(FlightUlog, FrameMappingMatchesHandDerivedRotations) {
   EXPECT_NEAR(north.w(), 1.0, 1e-15);
   EXPECT_NEAR(north.vec().norm(), 0.0, 1e-15);
   // Nose north, right wing down by 0.3 rad: FLU roll +0.3 about the nose is FRD roll +0.3.
-  const Eigen::Quaterniond rolled = FluEnuToFrdNed(
-      Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ()) *
-                         Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX())));
+  const Eigen::Quaterniond rolled =
+      FluEnuToFrdNed(Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ()) *
+                                        Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX())));
   EXPECT_NEAR(rolled.w(), std::cos(0.15), 1e-15);
   EXPECT_NEAR(rolled.x(), std::sin(0.15), 1e-15);
 }

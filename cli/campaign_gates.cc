@@ -1,0 +1,59 @@
+#include "cli/campaign_gates.h"
+
+#include <filesystem>
+
+#include "results/flight_table_loader.h"
+
+namespace ridgeline::cli {
+
+CampaignGates EvaluateCampaignGates(const std::string& directory, const results::FlightTable& table,
+                                    const std::optional<std::string>& gates_file) {
+  CampaignGates gates;
+  nlohmann::json gates_json;
+  const nlohmann::json manifest = results::LoadCampaignManifest(directory);
+  const nlohmann::json* plan =
+      manifest.is_object() && manifest.contains("until_decided") && !gates_file ? &manifest["until_decided"] : nullptr;
+  if (plan != nullptr) {
+    // An until-decided campaign (docs/distributed.md#until-decided-batch-by-batch): its plan's gates, sequentially.
+    gates_json = plan->value("gates", nlohmann::json());
+    gates.source = directory + "/manifest.json /until_decided/gates";
+    if (!plan->contains("batch") || !(*plan)["batch"].is_number_integer() || (*plan)["batch"].get<long>() < 1 ||
+        !plan->contains("max_flights") || !(*plan)["max_flights"].is_number_integer() ||
+        (*plan)["max_flights"].get<long>() < (*plan)["batch"].get<long>()) {
+      throw results::InputError(directory +
+                                "/manifest.json: /until_decided: expected batch >= 1 and max_flights >= batch");
+    }
+    const results::SequentialPlan sequential{(*plan)["batch"].get<long>(), (*plan)["max_flights"].get<long>()};
+    gates.sequential = results::EvaluateSequentialGates(table, results::ParseGates(gates_json, gates.source), sequential);
+    gates.results = results::GateResults(gates.sequential);
+    gates.any = true;
+    return gates;
+  }
+  if (gates_file) {
+    gates_json = results::ReadJsonFile(*gates_file);
+    gates.source = *gates_file;
+  } else {
+    gates_json = results::LoadCampaignGates(directory);
+    gates.source = directory + "/manifest.json /spec/gates";
+    if (gates_json.is_null()) return gates;
+  }
+  gates.results = results::EvaluateGates(table, results::ParseGates(gates_json, gates.source));
+  gates.any = true;
+  return gates;
+}
+
+std::string CampaignStopText(const std::string& directory) {
+  const std::string path = directory + "/summary.json";
+  if (!std::filesystem::exists(path)) return "a fixed number of flights";
+  const nlohmann::json summary = results::ReadJsonFile(path);
+  const auto until = summary.find("until_decided");
+  if (until == summary.end() || !until->is_object()) return "a fixed number of flights";
+  const auto text = [&](const char* key) {
+    const auto found = until->find(key);
+    return found == until->end() ? std::string("?") : found->is_string() ? found->get<std::string>() : found->dump();
+  };
+  return "until decided: " + text("stop_reason") + " at " + text("flights_per_variant") +
+         " flights per variant (batches of " + text("batch") + ", cap " + text("max_flights") + ")";
+}
+
+}  // namespace ridgeline::cli
