@@ -24,7 +24,8 @@ CampaignGates EvaluateCampaignGates(const std::string& directory, const results:
                                 "/manifest.json: /until_decided: expected batch >= 1 and max_flights >= batch");
     }
     const results::SequentialPlan sequential{(*plan)["batch"].get<long>(), (*plan)["max_flights"].get<long>()};
-    gates.sequential = results::EvaluateSequentialGates(table, results::ParseGates(gates_json, gates.source), sequential);
+    gates.sequential =
+        results::EvaluateSequentialGates(table, results::ParseGates(gates_json, gates.source), sequential);
     gates.results = results::GateResults(gates.sequential);
     gates.any = true;
     return gates;

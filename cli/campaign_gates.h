@@ -21,8 +21,8 @@ namespace ridgeline::cli {
 struct CampaignGates {
   std::vector<results::GateResult> results;               ///< One per gate and variant.
   std::vector<results::SequentialGateResult> sequential;  ///< The same, with their tests (until-decided only).
-  std::string source;                                     ///< Where the gates were read ("FILE" or "DIR/manifest.json /...").
-  bool any = false;  ///< False when no gates were found (no file, no plan, no spec gates).
+  std::string source;  ///< Where the gates were read ("FILE" or "DIR/manifest.json /...").
+  bool any = false;    ///< False when no gates were found (no file, no plan, no spec gates).
 };
 
 /// Evaluates the gates of `directory` on `table` (see the file comment);
