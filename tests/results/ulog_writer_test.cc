@@ -18,6 +18,7 @@ std::string Bytes(std::initializer_list<int> values) {
 // Expected bytes written out by hand from the ULog format specification.
 TEST(UlogWriter, HeaderAndFlagBitsAreTheSpecifiedBytes) {
   std::ostringstream out;
+  // cppcheck-suppress unreadVariable ; the constructor writes the header and flag bits
   const UlogWriter writer(out, 0x0102030405060708ULL);
   std::string expected = Bytes({0x55, 0x4C, 0x6F, 0x67, 0x01, 0x12, 0x35, 0x01,  // magic, version 1
                                 0x08, 0x07, 0x06, 0x05, 0x04, 0x03, 0x02, 0x01,  // timestamp LE
@@ -46,9 +47,10 @@ TEST(UlogWriter, InfoFormatSubscriptionAndDataAreTheSpecifiedBytes) {
 }
 
 TEST(UlogWriter, PayloadPacksLittleEndianWithoutPadding) {
-  const std::string bytes = UlogPayload().Uint8(0xAB).Int8(-1).Uint32(0x01020304).Bool(true).Double(-2.0).bytes();
-  EXPECT_EQ(bytes, Bytes({0xAB, 0xFF, 0x04, 0x03, 0x02, 0x01, 0x01,           // uint8, int8, uint32, bool
-                          0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0xC0}));  // -2.0 double
+  UlogPayload payload;
+  payload.Uint8(0xAB).Int8(-1).Uint32(0x01020304).Bool(true).Double(-2.0);
+  EXPECT_EQ(payload.bytes(), Bytes({0xAB, 0xFF, 0x04, 0x03, 0x02, 0x01, 0x01,           // uint8, int8, uint32, bool
+                                    0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0xC0}));  // -2.0 double
 }
 
 TEST(UlogWriter, ArrayFieldsSizeTheFormat) {
