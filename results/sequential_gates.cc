@@ -12,7 +12,6 @@
 namespace ridgeline::results {
 namespace {
 
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr long kMaxFlightsNeeded = 100'000'000;
 
 /// Quantile level of "pNN[.N]" (validated by ParseGates).
