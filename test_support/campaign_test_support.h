@@ -11,6 +11,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "test_support/test_paths.h"
 
@@ -84,6 +85,24 @@ inline std::string TreeDifference(const std::filesystem::path& a, const std::fil
 inline const std::string& SmallCampaign() {
   static const std::string path = SourcePath("tests/campaigns/data/small_campaign.json");
   return path;
+}
+
+/// Starts `ridgeline args...` as a child process with stdout and stderr to
+/// /dev/null; returns its pid (the caller waits for or kills it).
+inline pid_t Spawn(const std::vector<std::string>& args) {
+  const pid_t child = ::fork();
+  if (child == 0) {
+    if (std::freopen("/dev/null", "w", stdout) == nullptr || std::freopen("/dev/null", "w", stderr) == nullptr)
+      ::_exit(127);
+    std::vector<char*> argv;
+    const std::string binary = RidgelineBinary();
+    argv.push_back(const_cast<char*>(binary.c_str()));
+    for (const std::string& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
+    argv.push_back(nullptr);
+    ::execv(binary.c_str(), argv.data());
+    ::_exit(127);
+  }
+  return child;
 }
 
 }  // namespace ridgeline::test

@@ -17,6 +17,8 @@
 namespace ridgeline {
 namespace {
 
+using test::Spawn;
+
 using test::Ridgeline;
 using test::SmallCampaign;
 using test::TempPath;
@@ -35,23 +37,6 @@ int CountRecords(const std::filesystem::path& root) {
     count += entry.is_regular_file() && results::ParseRecordFileName(entry.path().filename().string()).has_value();
   }
   return count;
-}
-
-/// Starts `ridgeline args...` as a child process with stdout/stderr to /dev/null.
-pid_t Spawn(const std::vector<std::string>& args) {
-  const pid_t child = ::fork();
-  if (child == 0) {
-    if (std::freopen("/dev/null", "w", stdout) == nullptr || std::freopen("/dev/null", "w", stderr) == nullptr)
-      ::_exit(127);
-    std::vector<char*> argv;
-    const std::string binary = test::RidgelineBinary();
-    argv.push_back(const_cast<char*>(binary.c_str()));
-    for (const std::string& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
-    argv.push_back(nullptr);
-    ::execv(binary.c_str(), argv.data());
-    ::_exit(127);
-  }
-  return child;
 }
 
 /// Waits until `root` holds at least `records` records (or the child ended); returns the child's status if it ended.

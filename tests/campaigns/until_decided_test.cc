@@ -22,6 +22,8 @@
 namespace ridgeline {
 namespace {
 
+using test::Spawn;
+
 namespace fs = std::filesystem;
 using test::Ridgeline;
 using test::SmallCampaign;
@@ -128,23 +130,6 @@ TEST(UntilDecidedTest, AtTheCapItIsInconclusiveWithTheFlightsStillNeeded) {
   std::ifstream page(report.path() / "report.html");
   const std::string html((std::istreambuf_iterator<char>(page)), std::istreambuf_iterator<char>());
   EXPECT_NE(html.find("until decided: cap at 7 flights per variant (batches of 3, cap 7)"), std::string::npos);
-}
-
-/// Starts `ridgeline args...` with its output discarded.
-pid_t Spawn(const std::vector<std::string>& args) {
-  const pid_t child = ::fork();
-  if (child == 0) {
-    if (std::freopen("/dev/null", "w", stdout) == nullptr || std::freopen("/dev/null", "w", stderr) == nullptr)
-      ::_exit(127);
-    std::vector<char*> argv;
-    const std::string binary = test::RidgelineBinary();
-    argv.push_back(const_cast<char*>(binary.c_str()));
-    for (const std::string& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
-    argv.push_back(nullptr);
-    ::execv(binary.c_str(), argv.data());
-    ::_exit(127);
-  }
-  return child;
 }
 
 int CountRecords(const fs::path& root) {
