@@ -21,5 +21,6 @@ add_executable(ridgeline
 ridgeline_configure_target(ridgeline)
 target_link_libraries(ridgeline PRIVATE Ridgeline::campaigns)
 target_compile_definitions(ridgeline PRIVATE RIDGELINE_REPORT_ASSETS_DIR="${PROJECT_SOURCE_DIR}/results/report/node_modules"
-  RIDGELINE_BENCH_SPEC="${PROJECT_SOURCE_DIR}/benchmarks/specs/bench_corridor.json")
+  RIDGELINE_BENCH_SPEC="${PROJECT_SOURCE_DIR}/benchmarks/specs/bench_corridor.json"
+  RIDGELINE_BENCH_SCAN="${PROJECT_SOURCE_DIR}/campaigns/specs/data/yard_scan.bt")
 set_target_properties(ridgeline PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")

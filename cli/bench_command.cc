@@ -21,9 +21,15 @@
 #include "campaigns/record_store.h"
 #include "cli/command_line.h"
 #include "cli/commands.h"
+#include "core/random_stream.h"
 #include "results/flight_record.h"
 #include "sim/flight_simulation.h"
 #include "vehicle/quadrotor_dynamics.h"
+#include "world/occupancy_map.h"
+
+#ifndef RIDGELINE_BENCH_SCAN
+#define RIDGELINE_BENCH_SCAN "campaigns/specs/data/yard_scan.bt"
+#endif
 
 #ifndef RIDGELINE_BENCH_SPEC
 #define RIDGELINE_BENCH_SPEC "benchmarks/specs/bench_corridor.json"
@@ -66,6 +72,56 @@ double BareStepSeconds(const vehicle::VehicleModel& model, long steps, double* c
   return watch.wall() / static_cast<double>(steps);
 }
 
+/// Rangefinder rays over the scan `path` (origins in its box up to 5 m above
+/// it, beams up to 30 degrees off nadir), timed through the map's voxel query
+/// and through stock OcTree::castRay, in alternating blocks of the same rays.
+nlohmann::json ScanRayFigures(const std::string& path, int rays) {
+  const std::unique_ptr<world::OccupancyMap> map = world::OccupancyMap::FromFile(path);
+  const std::array<double, 3>& low = map->summary().metric_min_m;
+  const std::array<double, 3>& high = map->summary().metric_max_m;
+  RandomStream stream(1, 0, "bench.scan_rays");
+  std::vector<world::Ray> batch(static_cast<std::size_t>(rays));
+  for (world::Ray& ray : batch) {
+    ray.origin_m = Eigen::Vector3d(stream.Uniform(low[0], high[0]), stream.Uniform(low[1], high[1]),
+                                   stream.Uniform(low[2], high[2] + 5.0));
+    const double tilt = (M_PI / 6.0) * stream.Uniform();
+    const double azimuth = 2.0 * M_PI * stream.Uniform();
+    ray.direction =
+        Eigen::Vector3d(std::sin(tilt) * std::cos(azimuth), std::sin(tilt) * std::sin(azimuth), -std::cos(tilt));
+  }
+  double ours_cpu = 0.0;
+  double stock_cpu = 0.0;
+  long within_voxel = 0;
+  double checksum = 0.0;
+  constexpr std::size_t kBlock = 1000;
+  for (std::size_t first = 0; first < batch.size(); first += kBlock) {
+    const std::size_t last = std::min(batch.size(), first + kBlock);
+    std::vector<world::RayHit> ours(last - first);
+    const Stopwatch ours_watch;
+    for (std::size_t n = first; n < last; ++n) ours[n - first] = map->CastRay(batch[n]);
+    ours_cpu += ours_watch.cpu();
+    const Stopwatch stock_watch;
+    for (std::size_t n = first; n < last; ++n) {
+      const world::RayHit stock = map->CastRayStock(batch[n]);
+      const world::RayHit& mine = ours[n - first];
+      within_voxel += (stock.hit == mine.hit &&
+                       (!stock.hit || std::abs(stock.range_m - mine.range_m) <= map->summary().resolution_m))
+                          ? 1
+                          : 0;
+      checksum += stock.hit ? stock.range_m : 0.0;
+    }
+    stock_cpu += stock_watch.cpu();
+  }
+  return {{"file", path},
+          {"rays", rays},
+          {"voxel_m", map->summary().resolution_m},
+          {"voxel_query_cpu_ns", 1e9 * ours_cpu / rays},
+          {"stock_castray_cpu_ns", 1e9 * stock_cpu / rays},
+          {"stock_to_voxel_query", stock_cpu / ours_cpu},
+          {"rays_within_one_voxel", within_voxel},
+          {"stock_range_sum_m", checksum}};
+}
+
 long PeakResidentKiB() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
@@ -81,15 +137,16 @@ constexpr OptionSpec kBenchOptions[] = {
     {"variant", "V", "variant to time (default: the first)"},
     {"flights", "N", "whole flights timed [-] in [1, 1000] (default 5; 1 with --smoke)"},
     {"campaign-flights", "N", "flights of the 1- and 2-thread campaigns [-] (default 100; 2 with --smoke)"},
+    {"scan", "FILE", "OctoMap .bt scan for the ray-query figures (default: the shipped yard scan)"},
     {"smoke", nullptr, "a quick run that checks the benchmark works (figures not meaningful)"},
     {"json", nullptr, "print JSON"},
 };
 
 }  // namespace
 
-const CommandSpec kBenchSpec{"bench", "[options]",
-                             "Whole-flight and 1- and 2-thread campaign throughput (docs/performance.md).",
-                             kBenchOptions, "ridgeline bench --smoke"};
+const CommandSpec kBenchSpec{
+    "bench", "[options]", "Whole-flight, scan ray query and 1- and 2-thread campaign throughput (docs/performance.md).",
+    kBenchOptions, "ridgeline bench --smoke"};
 
 int BenchCommand(const std::vector<std::string>& arguments) {
   const CommandLine line(arguments, kBenchSpec);
@@ -150,6 +207,8 @@ int BenchCommand(const std::vector<std::string>& arguments) {
                       {"full_stack_to_bare_step", step_cpu / bare_cpu},
                       {"bare_dynamics_steps_per_s", 1.0 / bare_cpu}};
 
+  report["scan_rays"] = ScanRayFigures(line.Value("scan").value_or(RIDGELINE_BENCH_SCAN), smoke ? 1000 : 200000);
+
   // Whole campaigns through `run`'s engine at 1 and 2 threads, side by side.
   const fs::path scratch = fs::temp_directory_path() / ("ridgeline-bench-" + std::to_string(::getpid()));
   nlohmann::json campaign = nlohmann::json::object();
@@ -203,6 +262,11 @@ int BenchCommand(const std::vector<std::string>& arguments) {
       std::cout << "campaign, " << key << ": " << c["flights"].get<int>() << " flights in " << c["wall_s"].get<double>()
                 << " s (" << c["seconds_per_10000_flights"].get<double>() << " s per 10,000 flights)\n";
     }
+    const nlohmann::json& r = report["scan_rays"];
+    std::cout << "scan rays (" << r["rays"].get<int>() << " over " << r["file"].get<std::string>() << "): voxel query "
+              << r["voxel_query_cpu_ns"].get<double>() << " ns, stock castRay "
+              << r["stock_castray_cpu_ns"].get<double>() << " ns (ratio " << r["stock_to_voxel_query"].get<double>()
+              << "); " << r["rays_within_one_voxel"].get<long>() << " rays within one voxel\n";
     std::cout << "2 threads / 1 thread: " << campaign["speedup_2_over_1"].get<double>()
               << "x; records identical: " << (campaign["records_identical"].get<bool>() ? "yes" : "NO")
               << "; peak memory " << campaign["peak_resident_mib"].get<double>() << " MiB\n";

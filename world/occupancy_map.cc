@@ -181,6 +181,8 @@ std::unique_ptr<OccupancyMap> OccupancyMap::FromFile(const std::string& path) {
   std::size_t occupied = 0;
   for (auto it = tree->begin_leafs(); it != tree->end_leafs(); ++it) occupied += tree->isNodeOccupied(*it) ? 1 : 0;
   map->summary_.occupied_voxels = occupied;
+  tree->getMetricMin(map->summary_.metric_min_m[0], map->summary_.metric_min_m[1], map->summary_.metric_min_m[2]);
+  tree->getMetricMax(map->summary_.metric_max_m[0], map->summary_.metric_max_m[1], map->summary_.metric_max_m[2]);
   map->tree_ = std::move(tree);
   std::call_once(map->tree_built_, [] {});
   return map;
@@ -240,7 +242,10 @@ bool OccupancyMap::CastTerrainCell(const Ray& ray, int i, int j, double t_low, d
 
 RayHit OccupancyMap::CastRay(const Ray& ray) const {
   constexpr double kInfinity = std::numeric_limits<double>::infinity();
-  if (!geometry_) return CastRayStock(ray);
+  if (!geometry_) {
+    std::call_once(voxels_built_, [this] { voxels_ = VoxelBrickMap::Build(*tree_); });
+    return voxels_ ? voxels_->CastRay(ray) : CastRayStock(ray);
+  }
   const HeightGrid& grid = geometry_->terrain;
   const Eigen::Vector3d& o = ray.origin_m;
   const Eigen::Vector3d& d = ray.direction;

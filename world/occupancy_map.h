@@ -3,12 +3,14 @@
 /// The voxelised world the rangefinder sees: an OctoMap built from a world,
 /// with a fast, exact ray query.
 
+#include <array>
 #include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
 
 #include "world/ray.h"
+#include "world/voxel_brick_map.h"
 #include "world/world_geometry.h"
 #include "world/world_spec.h"
 
@@ -22,6 +24,10 @@ namespace ridgeline::world {
 struct OccupancyMapSummary {
   std::size_t occupied_voxels = 0;  ///< Leaf voxels marked occupied (0 until the tree is built).
   double resolution_m = 0.0;        ///< Voxel edge [m].
+  /// Box of the tree's nodes, world ENU (OcTree::getMetricMin/Max) [m]; a
+  /// map from a file only, else zero.
+  std::array<double, 3> metric_min_m{0.0, 0.0, 0.0};
+  std::array<double, 3> metric_max_m{0.0, 0.0, 0.0};  ///< See metric_min_m [m].
 };
 
 /// The rangefinder's world: voxels at spec.octomap_resolution_m, queried
@@ -41,7 +47,11 @@ struct OccupancyMapSummary {
 /// range is thus the exact range to the world's geometry (to double
 /// rounding), which satisfies |range - exact| <= one voxel edge for every
 /// ray; a map loaded from a .bt file has no exact geometry and answers with
-/// the stock OcTree::castRay and the entry distance into the hit voxel.
+/// the entry distance into the first occupied voxel of its OcTree's leaves
+/// (VoxelBrickMap: the voxels stock OcTree::castRay visits, found by a
+/// bricked 3-D DDA instead of a tree search per voxel; a tree too large for
+/// VoxelBrickMap's limits is queried with stock castRay). The voxel copy is
+/// made on the first CastRay, so loading a scan as terrain does not pay for it.
 class OccupancyMap {
  public:
   /// Voxelises `spec` with the seed of WorldKey(spec, 0, 0). `spec` must be valid.
@@ -85,6 +95,10 @@ class OccupancyMap {
   std::vector<double> cell_top_m_;                 // top of each cell's highest voxel [m]
   std::vector<double> block_top_m_;                // top of each block's highest voxel, obstacles included [m]
   std::vector<std::vector<int>> block_obstacles_;  // obstacle indices whose footprint box meets the block
+
+  // The leaves of a map loaded from a file, built on the first CastRay; null past its limits.
+  mutable std::once_flag voxels_built_;
+  mutable std::unique_ptr<VoxelBrickMap> voxels_;
 
   mutable std::once_flag tree_built_;
   mutable std::unique_ptr<octomap::OcTree> tree_;

@@ -288,8 +288,8 @@ TEST(OctomapFileTest, GivenExportedMapThenItLoadsAndRaysHitTheSameVoxels) {
   ray.origin_m = Eigen::Vector3d(3.01, 0.02, 2.0);
   const RayHit hit = loaded->CastRay(ray);
   ASSERT_TRUE(hit.hit);
-  EXPECT_NEAR(hit.range_m, 1.5, 1e-6);  // the box top is on the voxel grid
-  EXPECT_NEAR(hit.range_m, map.CastRayStock(ray).range_m, 1e-9);
+  EXPECT_NEAR(hit.range_m, 1.5, 1e-6);                            // the box top is on the voxel grid
+  EXPECT_NEAR(hit.range_m, map.CastRayStock(ray).range_m, 1e-6);  // stock works in float
   EXPECT_THROW(OccupancyMap::FromFile((dir / "missing.bt").string()), std::runtime_error);
   std::ofstream(dir / "junk.bt") << "not an octomap";
   EXPECT_THROW(OccupancyMap::FromFile((dir / "junk.bt").string()), std::runtime_error);
