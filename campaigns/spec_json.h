@@ -101,6 +101,11 @@ class JsonFieldReader {
   void Optional(const char* key, T& value) {
     Field(key, value, false);
   }
+  /// Read as Optional; the writer leaves the key out while it holds `default_value`.
+  template <class T>
+  void OptionalOmittedAtDefault(const char* key, T& value, const T& /*default_value*/) {
+    Field(key, value, false);
+  }
 
   /// Reports every key of the object that no Required/Optional call named.
   void ReportUnknownKeys();
@@ -199,6 +204,13 @@ class JsonFieldWriter {
   template <class T>
   void Optional(const char* key, T& value) {
     (*object_)[key] = ToJson(value);
+  }
+  /// Written only when it differs from `default_value`, so a field added with
+  /// today's behaviour as its default leaves existing resolved specs (records,
+  /// spec hashes) byte-identical.
+  template <class T>
+  void OptionalOmittedAtDefault(const char* key, T& value, const T& default_value) {
+    if (!(value == default_value)) (*object_)[key] = ToJson(value);
   }
 
  private:

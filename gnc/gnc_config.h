@@ -17,6 +17,7 @@
 #include "gnc/height_setpoint_generator.h"
 #include "gnc/navigation_ekf.h"
 #include "gnc/paper_vertical_velocity_ekf.h"
+#include "gnc/range_tilt_correction.h"
 #include "gnc/raw_range_estimator.h"
 #include "gnc/single_loop_height_controller.h"
 #include "gnc/state_estimator.h"
@@ -79,10 +80,13 @@ struct EstimatorConfig {
   PaperEkfConfig paper_ekf;                       ///< Used when name is kPaperEkf.
   RawRangeConfig raw_range;                       ///< Used when name is kRawRange.
   NavigationEkfConfig nav_ekf;                    ///< Used when name is kNavEkf.
+  /// Angle the range is corrected by before any estimator sees it.
+  RangeTiltCorrection range_tilt_correction = RangeTiltCorrection::kBody;
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
     visitor.Optional("name", name);
+    visitor.OptionalOmittedAtDefault("range_tilt_correction", range_tilt_correction, RangeTiltCorrection::kBody);
     visitor.Optional("paper_ekf", paper_ekf);
     visitor.Optional("raw_range", raw_range);
     visitor.Optional("nav_ekf", nav_ekf);

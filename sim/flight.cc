@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "core/random_stream.h"
+#include "gnc/range_tilt_correction.h"
 #include "sim/flight_step_sink.h"
 
 namespace ridgeline::sim {
@@ -260,7 +261,10 @@ void Flight::FuseAids() {
   if (s.barometer_delivered) estimator.FuseBarometer(s.barometer_sample);
   if (s.gnss_delivered && s.gnss_fix.valid) estimator.FuseGnss(s.gnss_fix);
   if (s.magnetometer_delivered) estimator.FuseMagnetometer(s.magnetometer_sample);
-  if (s.range_delivered) estimator.FuseRange(s.range, data_.flown_rotation(2, 2));
+  if (s.range_delivered) {
+    estimator.FuseRange(s.range, gnc::RangeCosTilt(model_.scenario.gnc.estimator.range_tilt_correction,
+                                                   data_.flown_rotation, s.rangefinder.axis_body()));
+  }
 }
 
 void Flight::Guidance() {

@@ -31,9 +31,16 @@ FieldErrors RangefinderConfig::Validate(double physics_rate_hz) const {
   RequireWithinLimit("beam_ring_rays", "rays per sample on the cone:", beam_ring_rays, limits::kMaxRingRays,
                      "kMaxRingRays", &errors);
   RequireInRange("mount_pitch_deg", mount_pitch_deg, -90.0, 90.0, &errors);
-  if (out_of_range_report != "invalid" && out_of_range_report != "zero" && out_of_range_report != "max") {
-    errors.push_back({"out_of_range_report",
-                      "expected one of \"invalid\", \"zero\", \"max\", found \"" + out_of_range_report + "\""});
+  if (out_of_range_report != "invalid" && out_of_range_report != "zero" && out_of_range_report != "max" &&
+      out_of_range_report != "alias") {
+    errors.push_back({"out_of_range_report", "expected one of \"invalid\", \"zero\", \"max\", \"alias\", found \"" +
+                                                 out_of_range_report + "\""});
+  }
+  if (spurious_max_m != 0.0 && (!std::isfinite(spurious_max_m) || spurious_max_m <= min_range_m ||
+                                spurious_max_m > max_range_m)) {
+    errors.push_back({"spurious_max_m", "expected 0 (= max_range_m) or a range in (min_range_m, max_range_m] (" +
+                                            FormatValue(min_range_m) + ", " + FormatValue(max_range_m) + "], found " +
+                                            FormatValue(spurious_max_m)});
   }
   const double rate = rate_hz > 0.0 ? rate_hz : 1.0;
   AppendNested("dropout", dropout.Validate(rate), &errors);
@@ -53,7 +60,8 @@ Rangefinder::Rangefinder(const RangefinderConfig& config, RandomStream noise)
       spurious_(config.spurious, config.rate_hz, DeriveStream(noise, "spurious")),
       stuck_(config.stuck, config.rate_hz, DeriveStream(noise, "stuck")),
       offset_(config.offset, config.rate_hz, DeriveStream(noise, "offset")),
-      spurious_range_(DeriveStream(noise, "spurious_range")) {
+      spurious_range_(DeriveStream(noise, "spurious_range")),
+      spurious_max_m_(config.spurious_max_m > 0.0 ? config.spurious_max_m : config.max_range_m) {
   const double pitch = config.mount_pitch_deg * std::numbers::pi / 180.0;
   const Eigen::Vector3d axis(std::sin(pitch), 0.0, -std::cos(pitch));
   const Eigen::Vector3d across_1(std::cos(pitch), 0.0, std::sin(pitch));
@@ -70,6 +78,7 @@ Rangefinder::Rangefinder(const RangefinderConfig& config, RandomStream noise)
   ray_count_ = 1 + ring;
   if (config.out_of_range_report == "zero") out_of_range_ = OutOfRange::kZero;
   if (config.out_of_range_report == "max") out_of_range_ = OutOfRange::kMax;
+  if (config.out_of_range_report == "alias") out_of_range_ = OutOfRange::kAlias;
 }
 
 world::Ray Rangefinder::BeamRay(const VehicleState& state) const {
@@ -77,13 +86,21 @@ world::Ray Rangefinder::BeamRay(const VehicleState& state) const {
   ray.origin_m = state.position_m + state.attitude * mount_body_;
   ray.direction = state.attitude * directions_body_[0];
   // Search a little past the limit so noise can carry a far return either way.
-  ray.max_range_m = config_.max_range_m + 5.0 * config_.noise_std_m + config_.resolution_m + std::abs(config_.offset_m);
+  const double seen_m = out_of_range_ == OutOfRange::kAlias ? 2.0 * config_.max_range_m : config_.max_range_m;
+  ray.max_range_m = seen_m + 5.0 * config_.noise_std_m + config_.resolution_m + std::abs(config_.offset_m);
   return ray;
 }
 
-RangeSample Rangefinder::Report(RangeSample sample) const {
-  if (sample.valid) return sample;
-  if (out_of_range_ == OutOfRange::kZero) {
+RangeSample Rangefinder::Report(RangeSample sample, double beyond_max_m) {
+  if (sample.valid) {
+    alias_run_ = 0;
+    return sample;
+  }
+  if (out_of_range_ == OutOfRange::kAlias) {
+    sample.valid = true;
+    sample.range_m = beyond_max_m > 0.0 && alias_run_ % 2 == 1 ? beyond_max_m : 0.0;
+    alias_run_ = beyond_max_m > 0.0 ? alias_run_ + 1 : 0;
+  } else if (out_of_range_ == OutOfRange::kZero) {
     sample.valid = true;
     sample.range_m = 0.0;
   } else if (out_of_range_ == OutOfRange::kMax) {
@@ -92,6 +109,13 @@ RangeSample Rangefinder::Report(RangeSample sample) const {
   } else {
     sample.range_m = 0.0;
   }
+  return sample;
+}
+
+RangeSample Rangefinder::NoReturnReport() const {
+  RangeSample sample;
+  sample.valid = out_of_range_ != OutOfRange::kInvalid;
+  sample.range_m = out_of_range_ == OutOfRange::kMax ? config_.max_range_m : 0.0;
   return sample;
 }
 
@@ -112,7 +136,7 @@ RangeSample Rangefinder::Sample(const VehicleState& state, const world::Occupanc
   const bool offset_active = offset_.Active(state.time_s, &onset);
   if (onset) ++counts_.offset_onsets;
   const bool spurious_active = spurious_.Active(state.time_s);
-  const double spurious_draw = spurious_range_.Uniform(config_.min_range_m, config_.max_range_m);
+  const double spurious_draw = spurious_range_.Uniform(config_.min_range_m, spurious_max_m_);
   const bool dropout_active = dropout_.Active(state.time_s);
   const bool stuck_active = stuck_.Active(state.time_s, &onset);
   if (onset) ++counts_.stuck_onsets;
@@ -130,20 +154,24 @@ RangeSample Rangefinder::Sample(const VehicleState& state, const world::Occupanc
     ++counts_.spurious;
   }
   if (config_.resolution_m > 0.0) range = std::round(range / config_.resolution_m) * config_.resolution_m;
+  double beyond_max_m = 0.0;
   if (have_return && range >= config_.min_range_m && range <= config_.max_range_m) {
     sample.valid = true;
     sample.range_m = range;
+  } else if (have_return && range > config_.max_range_m) {
+    beyond_max_m = range;
   }
   if (dropout_active) {
     sample.valid = false;
     sample.range_m = 0.0;
+    beyond_max_m = 0.0;
     ++counts_.dropouts;
   }
-  sample = Report(sample);
+  sample = Report(sample, beyond_max_m);
   if (stuck_active) {
     if (!was_stuck_) {
       stuck_sample_ = last_sample_;
-      if (config_.stuck_at_zero) stuck_sample_ = Report(RangeSample{});
+      if (config_.stuck_at_zero) stuck_sample_ = NoReturnReport();
     }
     stuck_sample_.time_s = state.time_s;
     sample = stuck_sample_;

@@ -24,7 +24,10 @@ namespace ridgeline::vehicle {
 /// resolution; then the faults (spurious return, dropout, stuck) and the
 /// range check. Out-of-range or missing returns are reported per
 /// out_of_range_report: "invalid" (valid = false, range 0), or as a raw unit
-/// does, "zero" (valid = true, range 0) or "max" (valid = true, range max).
+/// does, "zero" (valid = true, range 0), "max" (valid = true, range max) or
+/// "alias" (valid = true; a return beyond max, seen up to 2 max, alternates
+/// per sample 0, r, 0, r, ... from the first sample of each run beyond max;
+/// a missing return or a dropout reads 0).
 /// Faults default off; the cone defaults to the single central ray (the cone
 /// moves a reading by under 1 cm at the paper's 2 m and costs a ray cast per
 /// extra ray; set beam_ring_rays to trace it).
@@ -41,9 +44,11 @@ struct RangefinderConfig {
   double beam_divergence_rad = 0.008;           ///< Full cone angle of the beam [rad].
   int beam_ring_rays = 0;                       ///< Rays on the cone besides the central one (0..16) [-].
   double mount_pitch_deg = 0.0;                 ///< Beam axis tilt from body -z toward body +x [deg].
-  std::string out_of_range_report = "invalid";  ///< "invalid", "zero" or "max".
+  std::string out_of_range_report = "invalid";  ///< "invalid", "zero", "max" or "alias".
   FaultSchedule dropout;                        ///< Missing return (reported as out of range).
-  FaultSchedule spurious;                       ///< Return at a uniformly random range in [min, max].
+  FaultSchedule spurious;                       ///< Return at a uniformly random range in [min, spurious_max_m].
+  /// Top of the spurious band; 0 = max_range_m [m].
+  double spurious_max_m = 0.0;
   FaultSchedule stuck;                          ///< Output frozen (at the last value, or 0 per stuck_at_zero).
   bool stuck_at_zero = false;  ///< Stuck state reports 0 (Lidar-Lite's stuck-zero) instead of the last value.
   FaultSchedule offset;        ///< Constant offset offset_m added to the range.
@@ -65,6 +70,7 @@ struct RangefinderConfig {
     visitor.Optional("out_of_range_report", out_of_range_report);
     visitor.Optional("dropout", dropout);
     visitor.Optional("spurious", spurious);
+    visitor.OptionalOmittedAtDefault("spurious_max_m", spurious_max_m, 0.0);
     visitor.Optional("stuck", stuck);
     visitor.Optional("stuck_at_zero", stuck_at_zero);
     visitor.Optional("offset", offset);
@@ -94,6 +100,8 @@ class Rangefinder {
 
   /// Ray the sensor casts from `state`, world frame (the beam axis).
   world::Ray BeamRay(const VehicleState& state) const;
+  /// Unit beam axis in the body frame FLU (body -z pitched forward by mount_pitch_deg).
+  const Eigen::Vector3d& axis_body() const { return directions_body_[0]; }
 
   /// Counts of fault onsets (random episodes and scheduled samples) so far.
   struct FaultCounts {
@@ -107,8 +115,11 @@ class Rangefinder {
 
  private:
   static constexpr int kMaxRingRays = limits::kMaxRingRays;
-  RangeSample Report(RangeSample sample) const;
-  enum class OutOfRange { kInvalid, kZero, kMax };
+  /// `beyond_max_m`: the return beyond max_range_m that made the sample invalid, else 0.
+  RangeSample Report(RangeSample sample, double beyond_max_m = 0.0);
+  /// What the unit reports with no return at all (stuck at zero).
+  RangeSample NoReturnReport() const;
+  enum class OutOfRange { kInvalid, kZero, kMax, kAlias };
 
   RangefinderConfig config_;
   RandomStream noise_;
@@ -126,6 +137,8 @@ class Rangefinder {
   RangeSample stuck_sample_;
   RangeSample last_sample_;
   FaultCounts counts_;
+  long alias_run_ = 0;  ///< Consecutive samples with a return beyond max (alias report).
+  double spurious_max_m_;
   OutOfRange out_of_range_ = OutOfRange::kInvalid;
 };
 

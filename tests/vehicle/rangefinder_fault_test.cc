@@ -84,6 +84,45 @@ TEST(RangefinderReportTest, GivenNoReturnThenReportFollowsTheConfiguredConventio
   }
 }
 
+TEST(RangefinderReportTest, GivenAliasReportBeyondMaxRangeThenSamplesAlternateZeroAndTheTrueRangeStartingWithZero) {
+  world::WorldSpec spec = FlatWorld();
+  spec.ceiling_m = 100.0;
+  const world::OccupancyMap map(spec);
+  RangefinderConfig config = Noiseless();
+  config.out_of_range_report = "alias";
+  Rangefinder rangefinder(config, RandomStream(1));
+  // Ground 45 m below: beyond the 40 m maximum, within the 80 m the unit still sees.
+  for (int k = 0; k < 8; ++k) {
+    const RangeSample sample = rangefinder.Sample(At(45.0), map);
+    EXPECT_TRUE(sample.valid) << k;
+    EXPECT_NEAR(sample.range_m, k % 2 == 0 ? 0.0 : 45.0, 1e-5) << "sample " << k;
+  }
+  // Back in range: the true range, and the next run beyond max starts again with 0.
+  EXPECT_NEAR(rangefinder.Sample(At(30.0), map).range_m, 30.0, 1e-5);
+  EXPECT_EQ(rangefinder.Sample(At(45.0), map).range_m, 0.0);
+  EXPECT_NEAR(rangefinder.Sample(At(45.0), map).range_m, 45.0, 1e-5);
+  // No return at all (ground beyond twice the maximum and the search margin) and a too-short return read 0.
+  for (const double height : {95.0, 95.0, 95.0, 0.02, 0.02}) {
+    const RangeSample sample = rangefinder.Sample(At(height), map);
+    EXPECT_TRUE(sample.valid) << height;
+    EXPECT_EQ(sample.range_m, 0.0) << height;
+  }
+}
+
+TEST(RangefinderReportTest, GivenAliasReportWithDropoutsThenADropoutReadsZero) {
+  const world::OccupancyMap map(FlatWorld());
+  RangefinderConfig config = Noiseless();
+  config.out_of_range_report = "alias";
+  config.dropout.windows_s = {{0.0, 1.0}};
+  Rangefinder rangefinder(config, RandomStream(1));
+  VehicleState state = At(2.0);
+  const RangeSample sample = rangefinder.Sample(state, map);
+  EXPECT_TRUE(sample.valid);
+  EXPECT_EQ(sample.range_m, 0.0);
+  state.time_s = 2.0;
+  EXPECT_NEAR(rangefinder.Sample(state, map).range_m, 2.0, 1e-5);
+}
+
 /// Flies a long stationary hover at 2 m and counts what each fault did.
 struct FaultRun {
   double seconds = 0.0;
@@ -128,6 +167,49 @@ TEST(RangefinderFaultTest, GivenSpuriousRateThenWildReturnsOccurAtThatRate) {
   EXPECT_NEAR(static_cast<double>(run.counts.spurious), expected, 5.0 * std::sqrt(expected));
   // Uniform over [0.05, 40] m: 2 of 39.95 m lie within 1 m of the truth.
   EXPECT_NEAR(static_cast<double>(run.far_off), expected * (1.0 - 2.0 / 39.95), 5.0 * std::sqrt(expected));
+}
+
+TEST(RangefinderFaultTest, GivenNearZeroSpuriousBandThenDrawsStayInTheBandAtTheStatedRateAndSpreadUniformly) {
+  const world::OccupancyMap map(FlatWorld());
+  RangefinderConfig config = Noiseless();
+  config.spurious.rate_per_s = 4.0;
+  config.spurious_max_m = 0.3;
+  Rangefinder rangefinder(config, RandomStream(12, 0, "sensors.rangefinder"));
+  const long n = 400 * 400;
+  long in_band = 0, lower_half = 0, elsewhere = 0;
+  VehicleState state = At(2.0);
+  for (long k = 0; k < n; ++k) {
+    state.time_s = static_cast<double>(k) / config.rate_hz;
+    const RangeSample sample = rangefinder.Sample(state, map);
+    ASSERT_TRUE(sample.valid);
+    if (std::abs(sample.range_m - 2.0) < 1e-6) continue;
+    if (sample.range_m >= 0.05 && sample.range_m <= 0.3) {
+      ++in_band;
+      if (sample.range_m < 0.175) ++lower_half;
+    } else {
+      ++elsewhere;
+    }
+  }
+  const double expected = 4.0 * 400.0;
+  const long spurious = rangefinder.fault_counts().spurious;
+  EXPECT_NEAR(static_cast<double>(spurious), expected, 5.0 * std::sqrt(expected));
+  EXPECT_EQ(in_band, spurious);
+  EXPECT_EQ(elsewhere, 0);
+  // Uniform over [0.05, 0.3] m: half below the middle, binomial within 5 sigma.
+  const auto count = static_cast<double>(spurious);
+  EXPECT_NEAR(static_cast<double>(lower_half), 0.5 * count, 5.0 * std::sqrt(0.25 * count));
+}
+
+TEST(RangefinderFaultTest, GivenSpuriousBandOutsideTheSensorRangeThenValidateNamesIt) {
+  RangefinderConfig config;
+  for (const double bad : {0.04, 41.0, -1.0}) {
+    config.spurious_max_m = bad;
+    const FieldErrors errors = config.Validate(1000.0);
+    ASSERT_EQ(errors.size(), 1u) << bad;
+    EXPECT_EQ(errors[0].path, "spurious_max_m");
+  }
+  config.spurious_max_m = 0.3;
+  EXPECT_TRUE(config.Validate(1000.0).empty());
 }
 
 TEST(RangefinderFaultTest, GivenOffsetEpisodesThenOnsetsPerFaultFreeSecondMatchTheRateAndEachLastsItsDuration) {
