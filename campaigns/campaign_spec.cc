@@ -236,8 +236,10 @@ CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string
   std::string base_directory = std::filesystem::path(source).parent_path().string();
   if (base_directory.empty()) base_directory = ".";
   ResolveScenarioFiles(&spec.scenario_json, base_directory);
+  nlohmann::json all_fields = ToJsonWithDefaults(base);
+  ResolveScenarioFiles(&all_fields, base_directory);
   if (document.contains("dispersions")) {
-    spec.dispersions = ParseDispersions(document["dispersions"], spec.scenario_json, base_directory, &diagnostics);
+    spec.dispersions = ParseDispersions(document["dispersions"], all_fields, base_directory, &diagnostics);
     for (DispersionSpec& dispersion : spec.dispersions) {
       if (!IsFileField(dispersion.path)) continue;
       for (nlohmann::json& value : dispersion.values) {
@@ -306,12 +308,12 @@ CampaignSpec ParseCampaignSpec(const nlohmann::json& document, const std::string
         applied = false;
         continue;
       }
-      if (dotted.empty() || !ContainsPath(variant.scenario_json, pointer)) {
+      if (dotted.empty() || !ContainsPath(all_fields, pointer)) {
         diagnostics.Add(override_path, "unknown scenario path (no field /scenario" + pointer.to_string() + ")");
         applied = false;
         continue;
       }
-      const nlohmann::json& current = variant.scenario_json[pointer];
+      const nlohmann::json& current = all_fields[pointer];
       if (!SameJsonKind(current, value)) {
         diagnostics.Add(override_path,
                         "expected the type of " + DescribeJson(current) + ", found " + DescribeJson(value));

@@ -193,6 +193,11 @@ nlohmann::json ToJson(const std::vector<T>& value);
 template <Visitable T>
 nlohmann::json ToJson(const T& value);
 
+namespace detail {
+/// Set while ToJsonWithDefaults writes: fields omitted at their default are written too.
+inline thread_local bool write_omitted_defaults = false;
+}  // namespace detail
+
 /// Visitor that writes a struct's fields into a JSON object.
 class JsonFieldWriter {
  public:
@@ -210,7 +215,7 @@ class JsonFieldWriter {
   /// spec hashes) byte-identical.
   template <class T>
   void OptionalOmittedAtDefault(const char* key, T& value, const T& default_value) {
-    if (!(value == default_value)) (*object_)[key] = ToJson(value);
+    if (detail::write_omitted_defaults || !(value == default_value)) (*object_)[key] = ToJson(value);
   }
 
  private:
@@ -231,6 +236,18 @@ nlohmann::json ToJson(const T& value) {
   JsonFieldWriter writer(&object);
   copy.VisitFields(writer);
   return object;
+}
+
+/// ToJson with every field, those omitted at their defaults included: the
+/// tree a dotted scenario path (a variant override, a dispersion) is looked up in.
+template <Visitable T>
+nlohmann::json ToJsonWithDefaults(const T& value) {
+  struct Restore {
+    bool previous = detail::write_omitted_defaults;
+    ~Restore() { detail::write_omitted_defaults = previous; }
+  } restore;
+  detail::write_omitted_defaults = true;
+  return ToJson(value);
 }
 
 }  // namespace ridgeline::campaigns

@@ -136,3 +136,33 @@ TEST(CampaignSpecTest, GivenUnreadableOrMalformedFileThenRefusedWithFileName) {
 
 }  // namespace
 }  // namespace ridgeline::campaigns
+
+namespace ridgeline::campaigns {
+namespace {
+
+TEST(CampaignSpecTest, GivenFieldsOmittedAtTheirDefaultsThenTheResolvedScenarioLeavesThemOutAndVariantsCanSetThem) {
+  nlohmann::json document = MinimalSpec();
+  document["variants"]["beam"] = {{"gnc.estimator.range_tilt_correction", "beam"},
+                                  {"sensors.rangefinder.spurious_max_m", 0.3}};
+  document["dispersions"] = {
+      {"sensors.rangefinder.spurious_max_m", {{"kind", "uniform"}, {"low", 0.2}, {"high", 0.4}}}};
+  document["variants"]["beam"].erase("sensors.rangefinder.spurious_max_m");
+  const CampaignSpec spec = ParseCampaignSpec(document, "spec.json");
+  // At their defaults the new fields are not written (records stay as before they existed).
+  EXPECT_FALSE(spec.scenario_json["gnc"]["estimator"].contains("range_tilt_correction"));
+  EXPECT_FALSE(spec.scenario_json["sensors"]["rangefinder"].contains("spurious_max_m"));
+  for (const VariantSpec& variant : spec.variants) {
+    if (variant.name != "beam") continue;
+    EXPECT_EQ(variant.scenario_json["gnc"]["estimator"]["range_tilt_correction"], "beam");
+    EXPECT_EQ(variant.scenario.gnc.estimator.range_tilt_correction, gnc::RangeTiltCorrection::kBeam);
+  }
+  // A wrong type is still refused against the default's type.
+  document["variants"]["beam"]["gnc.estimator.range_tilt_correction"] = 3;
+  const std::vector<std::string> problems = Problems(document);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("gnc.estimator.range_tilt_correction: expected the type of"), std::string::npos)
+      << problems[0];
+}
+
+}  // namespace
+}  // namespace ridgeline::campaigns
