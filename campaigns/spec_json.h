@@ -101,6 +101,11 @@ class JsonFieldReader {
   void Optional(const char* key, T& value) {
     Field(key, value, false);
   }
+  /// Read as Optional; the writer leaves the key out while it holds `default_value`.
+  template <class T>
+  void OptionalOmittedAtDefault(const char* key, T& value, const T& /*default_value*/) {
+    Field(key, value, false);
+  }
 
   /// Reports every key of the object that no Required/Optional call named.
   void ReportUnknownKeys();
@@ -188,6 +193,11 @@ nlohmann::json ToJson(const std::vector<T>& value);
 template <Visitable T>
 nlohmann::json ToJson(const T& value);
 
+namespace detail {
+/// Set while ToJsonWithDefaults writes: fields omitted at their default are written too.
+inline thread_local bool write_omitted_defaults = false;
+}  // namespace detail
+
 /// Visitor that writes a struct's fields into a JSON object.
 class JsonFieldWriter {
  public:
@@ -199,6 +209,13 @@ class JsonFieldWriter {
   template <class T>
   void Optional(const char* key, T& value) {
     (*object_)[key] = ToJson(value);
+  }
+  /// Written only when it differs from `default_value`, so a field added with
+  /// today's behaviour as its default leaves existing resolved specs (records,
+  /// spec hashes) byte-identical.
+  template <class T>
+  void OptionalOmittedAtDefault(const char* key, T& value, const T& default_value) {
+    if (detail::write_omitted_defaults || !(value == default_value)) (*object_)[key] = ToJson(value);
   }
 
  private:
@@ -219,6 +236,18 @@ nlohmann::json ToJson(const T& value) {
   JsonFieldWriter writer(&object);
   copy.VisitFields(writer);
   return object;
+}
+
+/// ToJson with every field, those omitted at their defaults included: the
+/// tree a dotted scenario path (a variant override, a dispersion) is looked up in.
+template <Visitable T>
+nlohmann::json ToJsonWithDefaults(const T& value) {
+  struct Restore {
+    bool previous = detail::write_omitted_defaults;
+    ~Restore() { detail::write_omitted_defaults = previous; }
+  } restore;
+  detail::write_omitted_defaults = true;
+  return ToJson(value);
 }
 
 }  // namespace ridgeline::campaigns
