@@ -38,7 +38,7 @@ const std::map<std::string, std::vector<std::string>> kOptions = {
      {"method", "loop", "controller", "decay-ratio", "time-base", "derivative", "inner-kp", "inner-ti-s", "inner-td-s",
       "thrust-gain-n", "mass-kg", "motor-time-constant-s", "plant", "spec", "variant", "step", "clearance-m"}},
     {"paper", {"spec", "flights", "json", "no-flights"}},
-    {"bench", {"spec", "flights", "campaign-flights", "variant", "json", "smoke"}},
+    {"bench", {"spec", "flights", "campaign-flights", "variant", "json", "smoke", "scan"}},
 };
 
 /// The option names of a help text: the first word of each line "  --name ...".
