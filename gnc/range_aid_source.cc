@@ -25,6 +25,8 @@ FieldErrors RangeAidConfig::Validate() const {
     errors.push_back({"stuck_samples", "expected >= 2, found " + std::to_string(stuck_samples)});
   }
   RequirePositive("stuck_motion_m", stuck_motion_m, &errors);
+  RequireInRange("kinematic_recovery_time_s", kinematic_recovery_time_s, 0.0, 3600.0, &errors);
+  RequireInRange("kinematic_recovery_min_speed_m_s", kinematic_recovery_min_speed_m_s, 0.0, 100.0, &errors);
   return errors;
 }
 
@@ -82,6 +84,18 @@ void RangeAidSource::CheckKinematics(double time_s, double height_m, double r, c
     const double ratio = std::min(10.0, rate_innovation * rate_innovation /
                                             (config_.kinematic_gate_sigma * config_.kinematic_gate_sigma * variance));
     status->range_kinematic_test_ratio += (1.0 - std::exp(-dt / 1.0)) * (ratio - status->range_kinematic_test_ratio);
+    if (config_.kinematic_consistency_gating) {
+      if (status->range_kinematic_test_ratio >= 1.0) {
+        if (status->range_kinematically_consistent) ++status->range_inconsistent_onsets;
+        status->range_kinematically_consistent = false;
+        last_inconsistent_s_ = time_s;
+      } else if (!status->range_kinematically_consistent && ratio < 1.0 &&
+                 (config_.kinematic_recovery_min_speed_m_s <= 0.0 ||
+                  std::abs(core.velocity_m_s().z()) > config_.kinematic_recovery_min_speed_m_s) &&
+                 time_s - last_inconsistent_s_ > config_.kinematic_recovery_time_s) {
+        status->range_kinematically_consistent = true;
+      }
+    }
   }
   has_previous_range_ = true;
   previous_height_m_ = height_m;
@@ -94,6 +108,13 @@ void RangeAidSource::Control(const vehicle::RangeSample& range, double cos_tilt,
   const double height = range.range_m * cos_tilt;
   const double r = MeasurementVariance(range.range_m);
   CheckKinematics(range.time_s, height, r, *core, status);
+  if (!status->range_kinematically_consistent) {
+    ++status->range_inconsistent_rejections;
+    pending_rejections_ = 0;
+    status->range.rejected = true;
+    ++status->range.rejected_count;
+    return;
+  }
   if (!core->terrain_initialised()) {
     Reset(height, r, core);
     ++status->range.fused_count;

@@ -13,7 +13,13 @@
 /// Reset: `terrain_reset_samples` consecutive gated-out samples that agree
 /// within `terrain_reset_spread_m` are a terrain step (a box edge):
 /// t <- p_z - h, P re-derived, the vehicle states untouched. Kinematic
-/// consistency: range rate against v_z, test ratio low-passed (1 s).
+/// consistency: range rate against v_z, test ratio low-passed (1 s); with
+/// kinematic_consistency_gating the range latches inconsistent when the
+/// low-passed ratio reaches 1 and is not fused until it is consistent again
+/// (PX4 EKF2's RangeFinderConsistencyCheck): the low-passed ratio below 1,
+/// the sample's ratio below 1, |v_z| > kinematic_recovery_min_speed_m_s (0:
+/// no speed condition) and
+/// more than kinematic_recovery_time_s since the last inconsistent sample.
 
 #include "core/field_error.h"
 #include "gnc/navigation_filter_core.h"
@@ -35,6 +41,9 @@ struct RangeAidConfig {
   double kinematic_gate_sigma = 5.0;     ///< Gate of the range-rate consistency test [sigma].
   int stuck_samples = 20;                ///< Unchanged readings before a stuck check (drivers: 20) [-].
   double stuck_motion_m = 0.05;          ///< Altitude change over them that makes them stuck [m].
+  bool kinematic_consistency_gating = false;     ///< Do not fuse the range while it is inconsistent [-].
+  double kinematic_recovery_time_s = 1.0;        ///< Least time since the last inconsistent sample (PX4: 1 s) [s].
+  double kinematic_recovery_min_speed_m_s = 0.5; ///< |v_z| needed to declare consistency (PX4: 0.5 m/s; 0: none) [m/s].
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
@@ -50,6 +59,9 @@ struct RangeAidConfig {
     visitor.Optional("kinematic_gate_sigma", kinematic_gate_sigma);
     visitor.Optional("stuck_samples", stuck_samples);
     visitor.Optional("stuck_motion_m", stuck_motion_m);
+    visitor.Optional("kinematic_consistency_gating", kinematic_consistency_gating);
+    visitor.Optional("kinematic_recovery_time_s", kinematic_recovery_time_s);
+    visitor.Optional("kinematic_recovery_min_speed_m_s", kinematic_recovery_min_speed_m_s);
   }
   /// Errors keyed by the field names above.
   FieldErrors Validate() const;
@@ -97,6 +109,7 @@ class RangeAidSource {
   int unchanged_count_ = 0;            ///< Readings equal to unchanged_range_m_ within the resolution.
   double unchanged_range_m_ = -1.0;    ///< First reading of the current unchanged run [m].
   double unchanged_altitude_m_ = 0.0;  ///< Altitude estimate at its start [m].
+  double last_inconsistent_s_ = 0.0;   ///< Time of the last sample with the low-passed ratio >= 1 [s].
 };
 
 }  // namespace ridgeline::gnc

@@ -1,6 +1,8 @@
 #include "gnc/raw_range_estimator.h"
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <numbers>
 
 namespace ridgeline::gnc {
@@ -9,6 +11,10 @@ FieldErrors RawRangeConfig::Validate() const {
   FieldErrors errors;
   RequirePositive("velocity_filter_cutoff_hz", velocity_filter_cutoff_hz, &errors);
   RequirePositive("acceleration_filter_cutoff_hz", acceleration_filter_cutoff_hz, &errors);
+  RequireInRange("glitch_threshold_m", glitch_threshold_m, 0.0, 1000.0, &errors);
+  if (glitch_samples < 1 || glitch_samples > 1000) {
+    errors.push_back({"glitch_samples", "expected an integer in [1, 1000], found " + std::to_string(glitch_samples)});
+  }
   return errors;
 }
 
@@ -22,7 +28,24 @@ void RawRangeEstimator::FuseRange(const vehicle::RangeSample& range, double cos_
     has_previous_ = false;
     return;
   }
-  const double height = range.range_m * cos_tilt;
+  const double reading = range.range_m * cos_tilt;
+  if (config_.glitch_threshold_m > 0.0) {
+    const double jump = reading - reference_height_m_;
+    if (has_reference_ && std::abs(jump) >= config_.glitch_threshold_m) {
+      glitch_count_ = jump > 0.0 ? std::max(glitch_count_, 0) + 1 : std::min(glitch_count_, 0) - 1;
+      if (std::abs(glitch_count_) < config_.glitch_samples) {
+        ++status_.range.rejected_count;
+        status_.range.rejected = true;
+        return;
+      }
+      surface_offset_m_ = estimate_.height_above_ground_m - reading;
+      ++status_.terrain_resets;
+    }
+    glitch_count_ = 0;
+    has_reference_ = true;
+    reference_height_m_ = reading;
+  }
+  const double height = reading + surface_offset_m_;
   if (has_previous_ && range.time_s > previous_time_s_) {
     const double dt = range.time_s - previous_time_s_;
     const double velocity_alpha = 1.0 - std::exp(-2.0 * std::numbers::pi * config_.velocity_filter_cutoff_hz * dt);

@@ -35,6 +35,11 @@ struct EstimatorStatus {
   /// Kinematic consistency of range rate against the vertical velocity
   /// (low-passed test ratio, 1 s time constant); > 1 flags inconsistency.
   double range_kinematic_test_ratio = 0.0;
+  /// False while the consistency gating (RangeAidConfig::kinematic_consistency_gating)
+  /// holds range aiding off; always true without it.
+  bool range_kinematically_consistent = true;
+  long range_inconsistent_rejections = 0;  ///< Range samples not fused because the range was inconsistent.
+  long range_inconsistent_onsets = 0;      ///< Times the range became inconsistent.
 };
 
 class StateEstimator {

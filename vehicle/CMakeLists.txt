@@ -6,6 +6,7 @@ add_library(ridgeline_vehicle
   quadrotor_dynamics.cc
   rangefinder.cc
   sensor_fault.cc
+  surface_return.cc
   vehicle_model.cc
   vehicle_state.cc
   wind_model.cc)

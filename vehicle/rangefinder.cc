@@ -53,7 +53,8 @@ Rangefinder::Rangefinder(const RangefinderConfig& config, RandomStream noise)
       spurious_(config.spurious, config.rate_hz, DeriveStream(noise, "spurious")),
       stuck_(config.stuck, config.rate_hz, DeriveStream(noise, "stuck")),
       offset_(config.offset, config.rate_hz, DeriveStream(noise, "offset")),
-      spurious_range_(DeriveStream(noise, "spurious_range")) {
+      spurious_range_(DeriveStream(noise, "spurious_range")),
+      surface_(DeriveStream(noise, "surface")) {
   const double pitch = config.mount_pitch_deg * std::numbers::pi / 180.0;
   const Eigen::Vector3d axis(std::sin(pitch), 0.0, -std::cos(pitch));
   const Eigen::Vector3d across_1(std::cos(pitch), 0.0, std::sin(pitch));
@@ -100,10 +101,13 @@ RangeSample Rangefinder::Sample(const VehicleState& state, const world::Occupanc
   sample.time_s = state.time_s;
   ++counts_.samples;
   world::Ray ray = BeamRay(state);
-  world::RayHit nearest = map.CastRay(ray);
+  const world::WorldGeometry* surfaces =
+      map.geometry() != nullptr && !map.geometry()->spec.surfaces.empty() ? map.geometry() : nullptr;
+  const auto cast = [&] { return surfaces ? surface_.Apply(ray, map.CastRay(ray), surfaces) : map.CastRay(ray); };
+  world::RayHit nearest = cast();
   for (int i = 1; i < ray_count_; ++i) {
     ray.direction = state.attitude * directions_body_[static_cast<std::size_t>(i)];
-    const world::RayHit hit = map.CastRay(ray);
+    const world::RayHit hit = cast();
     if (hit.hit && (!nearest.hit || hit.range_m < nearest.range_m)) nearest = hit;
   }
   // Draw every sample, hit or not, so each stream's position depends only on time.

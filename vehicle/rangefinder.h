@@ -9,6 +9,7 @@
 #include "core/random_stream.h"
 #include "vehicle/sample_clock.h"
 #include "vehicle/sensor_fault.h"
+#include "vehicle/surface_return.h"
 #include "vehicle/vehicle_state.h"
 #include "world/occupancy_map.h"
 
@@ -21,7 +22,8 @@ namespace ridgeline::vehicle {
 /// beam_ring_rays rays on a cone of half-angle divergence/2 about the sensor
 /// axis (body -z pitched forward by mount_pitch_deg); r = Q(r_true + offset +
 /// n), n ~ N(0, (noise_std_m + noise_std_per_m r_true)^2), Q rounding to the
-/// resolution; then the faults (spurious return, dropout, stuck) and the
+/// resolution; each ray's hit first passes the world's water and canopy
+/// return model (vehicle/surface_return.h); then the faults (spurious return, dropout, stuck) and the
 /// range check. Out-of-range or missing returns are reported per
 /// out_of_range_report: "invalid" (valid = false, range 0), or as a raw unit
 /// does, "zero" (valid = true, range 0) or "max" (valid = true, range max).
@@ -104,6 +106,8 @@ class Rangefinder {
     long offset_onsets = 0;  ///< Random offset episodes started.
   };
   const FaultCounts& fault_counts() const { return counts_; }
+  /// What the world's water and canopy regions did to the rays so far.
+  const SurfaceReturn::Counts& surface_counts() const { return surface_.counts(); }
 
  private:
   static constexpr int kMaxRingRays = limits::kMaxRingRays;
@@ -122,6 +126,7 @@ class Rangefinder {
   FaultProcess stuck_;
   FaultProcess offset_;
   RandomStream spurious_range_;
+  SurfaceReturn surface_;  ///< Water and canopy returns (world/surface_region.h), stream "surface".
   bool was_stuck_ = false;
   RangeSample stuck_sample_;
   RangeSample last_sample_;

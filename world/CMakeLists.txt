@@ -5,6 +5,7 @@ add_library(ridgeline_world
   occupancy_map.cc
   octomap_binary_file.cc
   octomap_terrain.cc
+  surface_region.cc
   world_export.cc
   world_geometry.cc
   world_spec.cc)

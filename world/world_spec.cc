@@ -254,6 +254,12 @@ FieldErrors WorldSpec::Validate() const {
   ValidateEach("walls", walls, &errors);
   ValidateEach("cylinders", cylinders, &errors);
   ValidateEach("random_obstacles", random_obstacles, &errors);
+  if (surfaces.size() > static_cast<std::size_t>(kMaxSurfaceRegions)) {
+    RequireWithinLimit("surfaces", "gives regions:", static_cast<double>(surfaces.size()), kMaxSurfaceRegions,
+                       "kMaxSurfaceRegions", &errors);
+  } else {
+    ValidateEach("surfaces", surfaces, &errors);
+  }
   double expected_random = 0.0;
   for (const RandomObstacles& set : random_obstacles) {
     const bool whole = set.along_range_m[0] == 0.0 && set.along_range_m[1] == 0.0;

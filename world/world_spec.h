@@ -17,6 +17,7 @@
 
 #include "core/field_error.h"
 #include "core/spec_limits.h"
+#include "world/surface_region.h"
 
 namespace ridgeline::world {
 
@@ -281,6 +282,7 @@ struct WorldSpec {
   std::vector<RandomObstacles> random_obstacles;  ///< Randomly placed obstacle sets.
   Eigen::Vector2d start_pad_xy_m{0.0, 0.0};       ///< Centre of the area kept clear of random obstacles [m].
   double start_pad_radius_m = 2.0;                ///< Radius of that area [m].
+  std::vector<SurfaceRegion> surfaces;            ///< Water and canopy regions (world/surface_region.h); none: bare ground.
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
@@ -298,6 +300,7 @@ struct WorldSpec {
     visitor.Optional("random_obstacles", random_obstacles);
     visitor.Optional("start_pad_xy_m", start_pad_xy_m);
     visitor.Optional("start_pad_radius_m", start_pad_radius_m);
+    visitor.Optional("surfaces", surfaces);
   }
   /// Checks ranges; also refuses what core/spec_limits.h bounds (extent,
   /// voxel columns, heightfield nodes, layers, obstacle counts).
@@ -311,6 +314,8 @@ struct WorldSpec {
   /// OctoMap keys reach +-32768 voxels from the origin; the corridor and
   /// ceiling must stay inside this many voxels.
   static constexpr double kMaxVoxelsFromOrigin = limits::kMaxVoxelsFromOrigin;
+  /// Upper bound on surface regions (each is tested per rangefinder ray).
+  static constexpr int kMaxSurfaceRegions = 64;
 };
 
 }  // namespace ridgeline::world

@@ -154,5 +154,87 @@ TEST(RangeAidSourceTest, GivenSamplesOutsideTheLimitsThenControlRejectsThem) {
   EXPECT_FALSE(core.terrain_initialised());
 }
 
+/// Flies the latch sequence at 400 Hz: 1 s of consistent ranges, 0.5 s of
+/// readings alternating by 1 m (range rate 400 m/s against v_z: every
+/// sample's ratio clipped at 10), then consistent ranges until `end_s`.
+/// The vehicle moves at `climb_m_s` (its position set each sample, v_z in
+/// the state) over flat ground; consistent readings alternate by 1 cm so
+/// none is stuck. Returns the time the range became consistent again (-1:
+/// never) and the time of the last sample whose low-passed ratio was >= 1.
+struct LatchRun {
+  double recovered_s = -1.0;
+  double last_inconsistent_s = -1.0;
+  EstimatorStatus status;
+};
+
+LatchRun FlyLatchSequence(const RangeAidConfig& config, double climb_m_s, double end_s) {
+  Core core(NavigationFilterCoreConfig{}, kG);
+  core.InitialiseNavigation(Eigen::Vector3d(0.0, 0.0, 2.0), Eigen::Vector3d(0.0, 0.0, climb_m_s),
+                            Eigen::Quaterniond::Identity());
+  RangeAidSource source(config);
+  LatchRun run;
+  bool was_consistent = true;
+  for (int k = 1; 0.0025 * k <= end_s; ++k) {
+    const double t = 0.0025 * k;
+    const double z = 2.0 + climb_m_s * t;
+    core.mutable_position_m().z() = z;
+    core.mutable_velocity_m_s().z() = climb_m_s;
+    core.mutable_terrain_m() = 0.0;
+    const bool burst = t > 1.0 && t <= 1.5;
+    const double range = burst ? z + (k % 2 == 0 ? 1.0 : 0.0) : z + (k % 2 == 0 ? 0.01 : 0.0);
+    source.Control(Range(t, range), 1.0, &core, &run.status);
+    if (run.status.range_kinematic_test_ratio >= 1.0) run.last_inconsistent_s = t;
+    if (!was_consistent && run.status.range_kinematically_consistent && run.recovered_s < 0.0) run.recovered_s = t;
+    was_consistent = run.status.range_kinematically_consistent;
+  }
+  return run;
+}
+
+TEST(RangeAidSourceTest, GivenConsistencyGatingWhenHoveringThenAnInconsistentRangeStaysLatchedOff) {
+  // PX4 EKF2: consistency returns only with |v_z| > 0.5 m/s, so a level
+  // flight never clears it.
+  RangeAidConfig config;
+  config.kinematic_consistency_gating = true;
+  const LatchRun run = FlyLatchSequence(config, 0.0, 30.0);
+  EXPECT_GT(run.last_inconsistent_s, 1.0);
+  EXPECT_LT(run.last_inconsistent_s, 5.0);
+  EXPECT_FALSE(run.status.range_kinematically_consistent);
+  EXPECT_LT(run.recovered_s, 0.0);
+  EXPECT_EQ(run.status.range_inconsistent_onsets, 1);
+  // Every sample from the onset on is refused: more than 25 s at 400 Hz.
+  EXPECT_GT(run.status.range_inconsistent_rejections, 25 * 400);
+}
+
+TEST(RangeAidSourceTest, GivenConsistencyGatingWhenClimbingThenTheLatchHoldsForExactlyTheRecoveryTime) {
+  for (const double hold : {1.0, 2.5}) {
+    RangeAidConfig config;
+    config.kinematic_consistency_gating = true;
+    config.kinematic_recovery_time_s = hold;
+    const LatchRun run = FlyLatchSequence(config, 1.0, 12.0);
+    ASSERT_GT(run.last_inconsistent_s, 1.0) << hold;
+    // The first sample more than `hold` after the last inconsistent one.
+    EXPECT_GT(run.recovered_s, run.last_inconsistent_s + hold - 1e-9) << hold;
+    EXPECT_LE(run.recovered_s, run.last_inconsistent_s + hold + 0.0025 + 1e-9) << hold;
+    EXPECT_TRUE(run.status.range_kinematically_consistent) << hold;
+  }
+}
+
+TEST(RangeAidSourceTest, GivenConsistencyGatingWithoutASpeedConditionThenHoveringRecoversAfterTheRecoveryTime) {
+  RangeAidConfig config;
+  config.kinematic_consistency_gating = true;
+  config.kinematic_recovery_min_speed_m_s = 0.0;
+  const LatchRun run = FlyLatchSequence(config, 0.0, 10.0);
+  EXPECT_GT(run.recovered_s, run.last_inconsistent_s + 1.0 - 1e-9);
+  EXPECT_LE(run.recovered_s, run.last_inconsistent_s + 1.0025 + 1e-9);
+}
+
+TEST(RangeAidSourceTest, GivenNoConsistencyGatingThenAnInconsistentRangeIsStillFused) {
+  const LatchRun run = FlyLatchSequence(RangeAidConfig{}, 0.0, 10.0);
+  EXPECT_GT(run.last_inconsistent_s, 1.0);  // flagged ...
+  EXPECT_TRUE(run.status.range_kinematically_consistent);  // ... and not acted on
+  EXPECT_EQ(run.status.range_inconsistent_rejections, 0);
+  EXPECT_GT(run.status.range.fused_count, 3000);
+}
+
 }  // namespace
 }  // namespace ridgeline::gnc
