@@ -6,6 +6,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "campaigns/spec_json.h"
 #include "results/record_checksum.h"
 #include "world/world_geometry.h"
 
@@ -160,7 +161,9 @@ void RefuseChangedInputs(const nlohmann::json& manifest, const std::vector<Input
 }
 
 std::string WorldHash(const nlohmann::json& world_json, const std::vector<InputFile>& inputs) {
-  nlohmann::json hashed = world_json;
+  nlohmann::json scenario = {{"world", world_json}};
+  EraseLaterDefaults(&scenario);
+  nlohmann::json hashed = scenario["world"];
   for (const std::string& field : ScenarioFileFields()) {
     const nlohmann::json::json_pointer pointer(field.substr(std::string("/world").size()));
     if (!hashed.contains(pointer) || !hashed[pointer].is_string() || hashed[pointer].get<std::string>().empty())

@@ -67,6 +67,29 @@ TEST(CampaignSpecTest, DefaultsAreFilledIntoTheResolvedScenario) {
   EXPECT_EQ(spec.variants.size(), 2u);
 }
 
+TEST(CampaignSpecTest, GivenLaterFieldsAtTheirDefaultsThenTheManifestSpecOmitsThemAndKeepsTheRest) {
+  // The resolved scenario has every field (variants override them by path);
+  // the manifest's copy drops the later ones while at their defaults.
+  const CampaignSpec spec = ParseCampaignSpec(MinimalSpec(), "spec.json");
+  ASSERT_TRUE(spec.scenario_json["world"].contains("surfaces"));
+  ASSERT_TRUE(spec.scenario_json["gnc"]["estimator"]["raw_range"].contains("glitch_threshold_m"));
+  const nlohmann::json resolved = spec.ToResolvedJson()["scenario"];
+  EXPECT_FALSE(resolved["world"].contains("surfaces"));
+  EXPECT_FALSE(resolved["gnc"]["estimator"]["nav_ekf"].contains("kinematic_consistency_gating"));
+  EXPECT_FALSE(resolved["gnc"]["estimator"]["nav_ekf"].contains("kinematic_recovery_time_s"));
+  EXPECT_FALSE(resolved["gnc"]["estimator"]["nav_ekf"].contains("kinematic_recovery_min_speed_m_s"));
+  EXPECT_FALSE(resolved["gnc"]["estimator"]["raw_range"].contains("glitch_threshold_m"));
+  EXPECT_FALSE(resolved["gnc"]["estimator"]["raw_range"].contains("glitch_samples"));
+  EXPECT_TRUE(resolved["gnc"]["estimator"]["nav_ekf"].contains("stuck_samples"));
+  nlohmann::json document = MinimalSpec();
+  document["scenario"]["world"]["surfaces"] = nlohmann::json::parse(
+      R"([{"kind": "canopy", "x_range_m": [1, 2], "y_range_m": [-1, 1]}])");
+  document["scenario"]["gnc"] = nlohmann::json::parse(R"({"estimator": {"raw_range": {"glitch_threshold_m": 2.0}}})");
+  const nlohmann::json used = ParseCampaignSpec(document, "spec.json").ToResolvedJson()["scenario"];
+  EXPECT_EQ(used["world"]["surfaces"].size(), 1u);
+  EXPECT_EQ(used["gnc"]["estimator"]["raw_range"]["glitch_threshold_m"].get<double>(), 2.0);
+}
+
 TEST(CampaignSpecTest, GivenMissingFieldThenErrorNamesFileAndPath) {
   nlohmann::json document = MinimalSpec();
   document["scenario"]["mission"].erase("set_clearance_m");
