@@ -161,6 +161,13 @@ TEST(ShippedCampaignsTest, TheFourCampaignsOfIssueSixAreShippedWithPidCascadeAnd
   for (const std::string& spec_path : ShippedCampaignSpecs()) {
     const nlohmann::json spec = ReadJson(spec_path);
     names.insert(spec.at("name").get<std::string>());
+    ASSERT_TRUE(spec.contains("gates")) << spec_path;
+    // A field-failure campaign (docs/field-failures.md) compares the variants
+    // that separate on its failure, not the three controllers.
+    if (spec["name"].get<std::string>().starts_with("field_")) {
+      EXPECT_GE(spec.at("variants").size(), 2u) << spec_path;
+      continue;
+    }
     for (const char* variant : {"pid", "cascade", "autopilot"}) {
       ASSERT_TRUE(spec.at("variants").contains(variant)) << spec_path << " lacks variant " << variant;
       EXPECT_EQ(spec["variants"][variant].at("gnc.height.controller"), variant) << spec_path;

@@ -44,7 +44,8 @@ world::Ray DownRay(double x, double z, double incidence_deg) {
 TEST(SurfaceReturnTest, GivenWaterThenOnlyRaysInsideTheSpecularConeReturn) {
   const world::OccupancyMap map(SurfaceWorld(2.0, 0.5, 0.0));
   SurfaceReturn surface(RandomStream(11));
-  for (double incidence = 0.0; incidence <= 6.0; incidence += 0.25) {
+  for (int step = 0; step <= 24; ++step) {
+    const double incidence = 0.25 * step;
     const world::Ray ray = DownRay(5.0, 3.5, incidence);
     const world::RayHit exact = map.CastRay(ray);
     ASSERT_TRUE(exact.hit);
