@@ -14,3 +14,6 @@ target_compile_definitions(flight_benchmark PRIVATE RIDGELINE_SOURCE_DIR="${PROJ
 add_executable(sequential_gates_benchmark sequential_gates_benchmark.cc)
 ridgeline_configure_target(sequential_gates_benchmark)
 target_link_libraries(sequential_gates_benchmark PRIVATE Ridgeline::results)
+add_executable(rare_event_benchmark rare_event_benchmark.cc)
+ridgeline_configure_target(rare_event_benchmark)
+target_link_libraries(rare_event_benchmark PRIVATE Ridgeline::results)

@@ -19,9 +19,12 @@ add_library(ridgeline_results
   flight_table_loader.cc
   flight_trace.cc
   gates.cc
+  importance_sampling.cc
   number_format.cc
   json_input.cc
   paired_comparison.cc
+  rare_event_estimate.cc
+  rare_event_gate.cc
   record_checksum.cc
   safe_name.cc
   sensitivity_indices.cc
@@ -29,8 +32,9 @@ add_library(ridgeline_results
   sequential_operating.cc
   report_html.cc
   statistics.cc
+  subset_simulation.cc
   ulog_writer.cc)
 add_library(Ridgeline::results ALIAS ridgeline_results)
 ridgeline_configure_target(ridgeline_results)
 target_include_directories(ridgeline_results PRIVATE "${PROJECT_BINARY_DIR}/generated")
-target_link_libraries(ridgeline_results PUBLIC Ridgeline::core nlohmann_json::nlohmann_json PRIVATE Boost::headers)
+target_link_libraries(ridgeline_results PUBLIC Ridgeline::core nlohmann_json::nlohmann_json Eigen3::Eigen PRIVATE Boost::headers)
