@@ -11,7 +11,6 @@
 namespace ridgeline::results {
 namespace {
 
-using test_support::HalfSpacesCase;
 using test_support::LinearCase;
 using test_support::RareEventCase;
 using test_support::SphereCase;

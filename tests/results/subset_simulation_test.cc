@@ -55,8 +55,7 @@ TEST(SubsetSimulation, SeveralRegions) {
   ExpectWithinInterval(HalfSpacesCase(5, 3, 1e-5), Options(5, 15));
 }
 
-// Without the chain-correlation factor gamma_j the CoV is underestimated and
-// this coverage falls below 0.9.
+// With the uncorrelated-levels CoV (sum of delta_j^2) this coverage was 0.86.
 TEST(SubsetSimulation, IntervalCoversTheExactProbability) {
   const RareEventCase limit_state = LinearCase(2, 1e-4);
   const double coverage = Coverage(limit_state, 200, [](std::uint64_t seed) {
