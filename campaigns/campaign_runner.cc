@@ -18,8 +18,11 @@
 #include "campaigns/progress_reporter.h"
 #include "campaigns/record_store.h"
 #include "campaigns/version.h"
+#include "results/flight_margins.h"
 #include "results/flight_outcome.h"
 #include "results/flight_record.h"
+#include "results/flight_table_loader.h"
+#include "results/gates.h"
 #include "results/json_input.h"
 #include "sim/flight_deadline.h"
 #include "sim/flight_simulation.h"
@@ -45,6 +48,20 @@ void SetNotFlown(results::FlightRecord& record, const std::string& message, int 
   record.summary["crashed"] = false;
   record.error = message;
   record.attempts = attempts;
+}
+
+/// `record`'s margins (results/flight_margins.h) from `summary`, the flight
+/// it flew (nullptr when it did not fly: every margin NaN).
+void SetMargins(results::FlightRecord& record, const std::vector<results::GateSpec>& gates, const CampaignSpec& spec,
+                const sim::FlightSummary* summary) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  const double floor = spec.scenario_json.value(nlohmann::json::json_pointer("/metrics/floor_clearance_m"), 1.0);
+  const results::FlightRow row = results::FlightRowFromRecord(record, "", results::FlightTableOptions{floor, true});
+  results::MarginInputs inputs;
+  inputs.crash_margin_m = summary != nullptr ? summary->crash_margin_m : kNaN;
+  inputs.divergence_margin = summary != nullptr ? summary->divergence_margin : kNaN;
+  inputs.floor_clearance_m = floor;
+  record.margins = results::FlightMargins(row, inputs, gates);
 }
 
 /// Removes temporary files a killed run left behind in `directory`.
@@ -77,7 +94,7 @@ nlohmann::json MakeManifest(const CampaignSpec& spec, int flights, const std::ve
                             const ShardSpec& shard, bool dry_run, const nlohmann::json& until_decided) {
   nlohmann::json manifest;
   const nlohmann::json resolved = spec.ToResolvedJson();
-  manifest["format"] = "ridgeline-campaign-2";
+  manifest["format"] = "ridgeline-campaign-3";
   manifest["ridgeline_version"] = kVersion;
   manifest["git_revision"] = kGitRevision;
   manifest["campaign"] = spec.name;
@@ -97,26 +114,61 @@ nlohmann::json MakeManifest(const CampaignSpec& spec, int flights, const std::ve
   return SealManifest(std::move(manifest));
 }
 
+std::vector<results::GateSpec> SpecGates(const CampaignSpec& spec) {
+  if (spec.gates.is_null()) return {};
+  try {
+    return results::ParseGates(spec.gates, spec.source + " /gates");
+  } catch (const results::InputError& error) {
+    throw SpecError({error.what()});
+  }
+}
+
 results::FlightRecord FlyRecord(const CampaignSpec& spec, const VariantSpec& variant, int index, int max_attempts,
                                 double wall_time_limit_s, results::FlightTrace* trace, sim::FlightStepSink* step_sink) {
+  nlohmann::json parameters;
+  try {
+    parameters = DrawParameters(spec, index);
+  } catch (const std::exception& error) {
+    results::FlightRecord record;
+    record.campaign = spec.name;
+    record.variant = variant.name;
+    record.flight = index;
+    record.seed = spec.seed;
+    SetNotFlown(record, std::string("drawing the parameters failed: ") + error.what(), 1);
+    SetMargins(record, SpecGates(spec), spec, nullptr);
+    return record;
+  }
+  return FlyRecordAt(spec, variant, index, parameters, {}, max_attempts, wall_time_limit_s, trace, step_sink);
+}
+
+results::FlightRecord FlyRecordAt(const CampaignSpec& spec, const VariantSpec& variant, int index,
+                                  const nlohmann::json& parameters, const std::vector<std::string>& set_paths,
+                                  int max_attempts, double wall_time_limit_s, results::FlightTrace* trace,
+                                  sim::FlightStepSink* step_sink) {
+  const std::vector<results::GateSpec> gates = SpecGates(spec);
   results::FlightRecord record;
   record.campaign = spec.name;
   record.variant = variant.name;
   record.flight = index;
   record.seed = spec.seed;
+  record.set_paths = set_paths;
   FlightSetup setup;
   try {
-    setup = PrepareFlight(spec, variant, index, DrawParameters(spec, index));
+    setup = PrepareFlight(spec, variant, index, parameters);
   } catch (const std::exception& error) {
     SetNotFlown(record, std::string("drawing the parameters failed: ") + error.what(), 1);
+    SetMargins(record, gates, spec, nullptr);
     return record;
   }
   record.parameters = setup.parameters.get<nlohmann::json::object_t>();
+  record.log_density = DispersionLogDensity(spec.dispersions, spec.correlations, setup.parameters);
+  if (std::isnan(*record.log_density)) record.log_density.reset();
   record.world_hash = WorldHash(setup.scenario_json["world"], spec.inputs);
   if (!setup.problems.empty()) {
     std::string message = "the drawn parameters make the scenario invalid:";
     for (const std::string& problem : setup.problems) message += " " + problem + ";";
     SetNotFlown(record, message, 1);
+    SetMargins(record, gates, spec, nullptr);
     return record;
   }
   // Only a transient fault is tried again: the wall-clock limit (a loaded
@@ -129,8 +181,10 @@ results::FlightRecord FlyRecord(const CampaignSpec& spec, const VariantSpec& var
       sim::FlightOptions options;
       options.wall_time_limit_s = wall_time_limit_s;
       options.step_sink = step_sink;
-      SetResult(record, sim::FlyFlight(setup.scenario, sim::FlightSeed{spec.seed, static_cast<std::uint64_t>(index)},
-                                       trace, options));
+      const sim::FlightSummary summary =
+          sim::FlyFlight(setup.scenario, sim::FlightSeed{spec.seed, static_cast<std::uint64_t>(index)}, trace, options);
+      SetResult(record, summary);
+      SetMargins(record, gates, spec, &summary);
       return record;
     } catch (const sim::FlightDeadlineExceeded& error) {
       last_error = error.what();
@@ -138,11 +192,29 @@ results::FlightRecord FlyRecord(const CampaignSpec& spec, const VariantSpec& var
       last_error = std::string("out of memory: ") + error.what();
     } catch (const std::exception& error) {
       SetNotFlown(record, error.what(), attempt);
+      SetMargins(record, gates, spec, nullptr);
       return record;
     }
   }
   SetNotFlown(record, last_error, attempts);
+  SetMargins(record, gates, spec, nullptr);
   return record;
+}
+
+std::map<std::string, double> FlightMarginsOf(const CampaignSpec& spec, const std::string& variant,
+                                              const sim::FlightSummary& summary) {
+  results::FlightRecord record;
+  record.variant = variant;
+  SetResult(record, summary);
+  SetMargins(record, SpecGates(spec), spec, &summary);
+  return *record.margins;
+}
+
+results::FlightRecord FlyRecordAtCoordinates(const CampaignSpec& spec, const VariantSpec& variant, int index,
+                                             const std::vector<double>& u) {
+  return FlyRecordAt(spec, variant, index,
+                     DispersionsAtCoordinates(spec.dispersions, spec.correlations, u, static_cast<std::uint64_t>(index)),
+                     DesignFactors(spec.dispersions));
 }
 
 void VariantSummaryAccumulator::Range::Add(double value) {
@@ -232,6 +304,7 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
     }
   }
   if (options.threads < 0) throw std::invalid_argument("--threads must be >= 0");
+  SpecGates(spec);  // every record carries its gate margins: a gate that does not parse is refused now
   if (options.flights < 0 || options.flights > CampaignSpec::kMaxFlights) {
     throw std::invalid_argument("--flights must be in [1, " + std::to_string(CampaignSpec::kMaxFlights) + "]");
   }

@@ -22,7 +22,9 @@
 #include "campaigns/campaign_spec.h"
 #include "results/flight_record.h"
 #include "results/flight_trace.h"
+#include "results/gates.h"
 #include "sim/flight_step_sink.h"
+#include "sim/flight_summary.h"
 
 namespace ridgeline::campaigns {
 
@@ -95,6 +97,37 @@ nlohmann::json MakeManifest(const CampaignSpec& spec, int flights, const std::ve
 results::FlightRecord FlyRecord(const CampaignSpec& spec, const VariantSpec& variant, int index, int max_attempts = 3,
                                 double wall_time_limit_s = 0.0, results::FlightTrace* trace = nullptr,
                                 sim::FlightStepSink* step_sink = nullptr);
+
+/// Flies flight `index` of `variant` at the dispersion values `parameters`
+/// (one per dispersion path, e.g. DrawParameters with some values replaced)
+/// with the noise streams of (spec seed, index), as FlyRecord does, and
+/// returns its record (unsealed) with its margins (results/flight_margins.h)
+/// and the log-density of `parameters` under the spec's nominal law
+/// (DispersionLogDensity). `set_paths` (recorded as "set") names the paths
+/// whose values were given rather than drawn: replay takes those from the
+/// record. The values are not checked against their laws here
+/// (DispersionSupportProblem).
+/// @throws SpecError when the spec's gates do not parse.
+results::FlightRecord FlyRecordAt(const CampaignSpec& spec, const VariantSpec& variant, int index,
+                                  const nlohmann::json& parameters, const std::vector<std::string>& set_paths,
+                                  int max_attempts = 3, double wall_time_limit_s = 0.0,
+                                  results::FlightTrace* trace = nullptr, sim::FlightStepSink* step_sink = nullptr);
+
+/// FlyRecordAt at the dispersion values DispersionsAtCoordinates(spec's
+/// dispersions, correlations, `u`, index) (`u`: one coordinate in (0, 1) per
+/// DesignFactors entry); every factor is recorded as set.
+results::FlightRecord FlyRecordAtCoordinates(const CampaignSpec& spec, const VariantSpec& variant, int index,
+                                             const std::vector<double>& u);
+
+/// The margins (results/flight_margins.h) of a flight of `variant` of `spec`
+/// that ended with `summary`.
+/// @throws SpecError when the spec's gates do not parse.
+std::map<std::string, double> FlightMarginsOf(const CampaignSpec& spec, const std::string& variant,
+                                              const sim::FlightSummary& summary);
+
+/// The spec's gates (results/gates.h; none when it has no "gates").
+/// @throws SpecError naming the spec and the JSON path of a gate that does not parse.
+std::vector<results::GateSpec> SpecGates(const CampaignSpec& spec);
 
 /// Streaming aggregate of one variant's records for summary.json: outcome
 /// counts over every flight (diverged ones also by reason); clearance and

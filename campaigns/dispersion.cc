@@ -7,7 +7,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
+#include <numbers>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -16,6 +18,7 @@
 #include "campaigns/spec_json.h"
 #include "core/random_stream.h"
 #include "results/json_input.h"
+#include "results/number_format.h"
 
 namespace ridgeline::campaigns {
 namespace {
@@ -637,6 +640,145 @@ nlohmann::json DispersionsAtCoordinates(const std::vector<DispersionSpec>& dispe
     parameters[dispersion.path] = DispersionQuantile(dispersion, p, InverseNormalCdf(p), flight_index);
   }
   return parameters;
+}
+
+}  // namespace ridgeline::campaigns
+
+namespace ridgeline::campaigns {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kMinusInf = -std::numeric_limits<double>::infinity();
+
+double NormalCdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
+
+double NormalLogPdf(double x, double mean, double sd) {
+  const double t = (x - mean) / sd;
+  return -0.5 * t * t - std::log(sd) - 0.5 * std::log(2.0 * std::numbers::pi);
+}
+
+bool IsDiscrete(const DispersionSpec& dispersion) {
+  return dispersion.kind == DispersionKind::kIntegerUniform || dispersion.kind == DispersionKind::kChoice ||
+         dispersion.kind == DispersionKind::kCsv;
+}
+
+/// Marginal log density (or log pmf) of `value`; -inf outside the support, NaN for a non-number.
+double MarginalLogDensity(const DispersionSpec& d, const nlohmann::json& value) {
+  if (d.kind == DispersionKind::kChoice || d.kind == DispersionKind::kCsv) {
+    if (d.kind == DispersionKind::kCsv && d.pick != "random") {
+      return std::ranges::find(d.values, value) != d.values.end() ? 0.0 : kMinusInf;
+    }
+    double matching = 0.0;
+    double total = 0.0;
+    for (std::size_t i = 0; i < d.values.size(); ++i) {
+      const double weight = d.kind == DispersionKind::kChoice && !d.weights.empty() ? d.weights[i] : 1.0;
+      total += weight;
+      if (d.values[i] == value) matching += weight;
+    }
+    return matching > 0.0 ? std::log(matching / total) : kMinusInf;
+  }
+  if (!value.is_number()) return kNaN;
+  const double x = value.get<double>();
+  if (!std::isfinite(x)) return kMinusInf;
+  switch (d.kind) {
+    case DispersionKind::kUniform:
+      return x >= d.low && x <= d.high ? -std::log(d.high - d.low) : kMinusInf;
+    case DispersionKind::kNormal:
+      return NormalLogPdf(x, d.mean, d.standard_deviation);
+    case DispersionKind::kTruncatedNormal: {
+      if (x < d.low || x > d.high) return kMinusInf;
+      if (d.standard_deviation == 0.0) return x == d.mean ? 0.0 : kMinusInf;
+      const double mass = NormalCdf((d.high - d.mean) / d.standard_deviation) -
+                          NormalCdf((d.low - d.mean) / d.standard_deviation);
+      return NormalLogPdf(x, d.mean, d.standard_deviation) - std::log(mass);
+    }
+    case DispersionKind::kLogUniform:
+      return x >= d.low && x <= d.high ? -std::log(x) - std::log(std::log(d.high / d.low)) : kMinusInf;
+    case DispersionKind::kIntegerUniform:
+      return x >= d.low && x <= d.high && x == std::floor(x) ? -std::log(d.high - d.low + 1.0) : kMinusInf;
+    default:
+      return kNaN;
+  }
+}
+
+/// Normal score z = Phi^-1(F(x)) of a continuous member's value `x` (inside its support).
+double NormalScore(const DispersionSpec& d, double x) {
+  switch (d.kind) {
+    case DispersionKind::kNormal:
+      return (x - d.mean) / d.standard_deviation;
+    case DispersionKind::kUniform:
+      return InverseNormalCdf((x - d.low) / (d.high - d.low));
+    case DispersionKind::kTruncatedNormal: {
+      const double p_low = NormalCdf((d.low - d.mean) / d.standard_deviation);
+      const double p_high = NormalCdf((d.high - d.mean) / d.standard_deviation);
+      return InverseNormalCdf((NormalCdf((x - d.mean) / d.standard_deviation) - p_low) / (p_high - p_low));
+    }
+    case DispersionKind::kLogUniform:
+      return InverseNormalCdf((std::log(x) - std::log(d.low)) / (std::log(d.high) - std::log(d.low)));
+    default:
+      return kNaN;
+  }
+}
+
+}  // namespace
+
+std::string DispersionSupportProblem(const DispersionSpec& d, const nlohmann::json& value) {
+  auto interval = [&](const char* what) {
+    return std::string("expected ") + what + " in [" + results::FormatNumber(d.low, 10) + ", " +
+           results::FormatNumber(d.high, 10) + "] (" + std::string(EnumName(d.kind)) + ")";
+  };
+  switch (d.kind) {
+    case DispersionKind::kChoice:
+    case DispersionKind::kCsv: {
+      if (std::ranges::find(d.values, value) != d.values.end()) return "";
+      std::string list;
+      for (const nlohmann::json& candidate : d.values) list += (list.empty() ? "" : ", ") + candidate.dump();
+      return "expected one of " + list + " (" + std::string(EnumName(d.kind)) + ")";
+    }
+    case DispersionKind::kNormal:
+      return value.is_number() && std::isfinite(value.get<double>()) ? "" : "expected a finite number (normal)";
+    case DispersionKind::kIntegerUniform:
+      return value.is_number() && std::isfinite(value.get<double>()) && value.get<double>() == std::floor(value.get<double>()) &&
+                     value.get<double>() >= d.low && value.get<double>() <= d.high
+                 ? ""
+                 : interval("an integer");
+    default:
+      return value.is_number() && value.get<double>() >= d.low && value.get<double>() <= d.high ? ""
+                                                                                                 : interval("a number");
+  }
+}
+
+double DispersionLogDensity(const std::vector<DispersionSpec>& dispersions,
+                            const std::vector<CorrelationGroup>& correlations, const nlohmann::json& parameters) {
+  double total = 0.0;
+  for (const DispersionSpec& dispersion : dispersions) {
+    if (!parameters.contains(dispersion.path)) return kNaN;
+    total += MarginalLogDensity(dispersion, parameters[dispersion.path]);
+  }
+  if (std::isnan(total) || total == kMinusInf) return total;
+  for (const CorrelationGroup& group : correlations) {
+    const auto n = static_cast<Eigen::Index>(group.paths.size());
+    Eigen::VectorXd z(n);
+    Eigen::MatrixXd correlation(n, n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const auto member = std::ranges::find_if(
+          dispersions, [&](const DispersionSpec& d) { return d.path == group.paths[static_cast<std::size_t>(i)]; });
+      if (member == dispersions.end() || IsDiscrete(*member) ||
+          (member->kind == DispersionKind::kTruncatedNormal && member->standard_deviation == 0.0)) {
+        return kNaN;
+      }
+      z[i] = NormalScore(*member, parameters[member->path].get<double>());
+      for (Eigen::Index j = 0; j < n; ++j) {
+        correlation(i, j) = group.correlation[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+      }
+    }
+    if (!z.allFinite()) return kNaN;  // a value at a bound of its support: u is 0 or 1, where c(u) has no value
+    const Eigen::LLT<Eigen::MatrixXd> llt(correlation);
+    const Eigen::VectorXd w = llt.matrixL().solve(z);
+    const double log_det = 2.0 * llt.matrixL().toDenseMatrix().diagonal().array().log().sum();
+    total += -0.5 * (w.squaredNorm() - z.squaredNorm()) - 0.5 * log_det;
+  }
+  return total;
 }
 
 }  // namespace ridgeline::campaigns

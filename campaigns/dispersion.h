@@ -137,3 +137,36 @@ nlohmann::json DrawDispersion(const DispersionSpec& dispersion, std::uint64_t ca
 nlohmann::json::json_pointer DottedToPointer(const std::string& dotted);
 
 }  // namespace ridgeline::campaigns
+
+namespace ridgeline::campaigns {
+
+/// Why `value` is not in the support of `dispersion`'s law ("" when it is):
+/// "expected a number in [low, high]" (uniform, truncated_normal,
+/// log_uniform), "expected a finite number" (normal), "expected an integer in
+/// [low, high]" (integer_uniform), "expected one of <values>" (choice, csv).
+std::string DispersionSupportProblem(const DispersionSpec& dispersion, const nlohmann::json& value);
+
+/// Natural log of the density of `parameters` (one value per dispersion
+/// path) under the nominal law of `dispersions` and `correlations`, with
+/// respect to Lebesgue measure for the continuous kinds and counting measure
+/// for the discrete ones:
+///   sum over free dispersions of the marginal's log density or log pmf
+///   (uniform -ln(high - low); normal and truncated normal the normal
+///   log-pdf, minus ln(Phi(b) - Phi(a)) when truncated; log_uniform
+///   -ln x - ln ln(high / low); integer_uniform -ln(high - low + 1); choice
+///   ln(weight / total weight), summed over equal candidates; csv pick
+///   "random" ln(rows equal to the value / rows); csv pick "flight" 0: the
+///   row is fixed by the flight index; a degenerate law (truncated normal
+///   with standard deviation 0) 0),
+///   plus, per correlation group, its members' marginal log densities and
+///   the Gaussian copula's log c(u) = -1/2 z^T (R^-1 - I) z - 1/2 ln det R
+///   with z_i = Phi^-1(F_i(x_i)) (exactly (x - mean) / sd for a normal
+///   member).
+/// Returns -inf when a value lies outside its law's support, NaN when a
+/// dispersion's value is missing or not a number where one is needed, or
+/// when a correlation group has a discrete member (no density is defined
+/// for that mixed law here).
+double DispersionLogDensity(const std::vector<DispersionSpec>& dispersions,
+                            const std::vector<CorrelationGroup>& correlations, const nlohmann::json& parameters);
+
+}  // namespace ridgeline::campaigns

@@ -27,7 +27,23 @@ ReplayResult ReplayFlight(const std::string& directory, const std::string& varia
   if (!store.Read(variant_name, flight)) throw RecordError(path.string() + ": no such record");
   ReplayResult result;
   result.recorded = ParseRecord(ReadWholeFile(path), path.string());
-  result.replayed = SealRecord(FlyRecord(spec, *variant, flight, 1, 0.0, nullptr, step_sink).ToJson());
+  // A flight flown at given values (FlyRecordAt, "set") flies them again; every other value is drawn.
+  const results::FlightRecord recorded = results::FlightRecord::FromJson(result.recorded, path.string());
+  results::FlightRecord replayed;
+  if (recorded.set_paths.empty()) {
+    replayed = FlyRecord(spec, *variant, flight, 1, 0.0, nullptr, step_sink);
+  } else {
+    nlohmann::json parameters = DrawParameters(spec, flight);
+    for (const std::string& set_path : recorded.set_paths) {
+      const auto value = recorded.parameters.find(set_path);
+      if (value == recorded.parameters.end() || !parameters.contains(set_path)) {
+        throw RecordError(path.string() + ": /set: \"" + set_path + "\" is no dispersion of the record's parameters");
+      }
+      parameters[set_path] = value->second;
+    }
+    replayed = FlyRecordAt(spec, *variant, flight, parameters, recorded.set_paths, 1, 0.0, nullptr, step_sink);
+  }
+  result.replayed = SealRecord(replayed.ToJson());
   result.identical = RecordFileText(result.replayed) == RecordFileText(result.recorded);
   for (const nlohmann::json& operation : nlohmann::json::diff(result.recorded, result.replayed)) {
     result.differences.push_back(operation["path"].get<std::string>());

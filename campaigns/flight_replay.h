@@ -20,7 +20,8 @@ struct ReplayResult {
 
 /// Re-flies flight `flight` of `variant` from `directory`'s manifest (the
 /// resolved spec: scenario, dispersions, variant overrides) with the same
-/// streams, and compares. `step_sink` (optional) receives every step as it
+/// streams, and compares. A record flown at given dispersion values (its
+/// "set" paths, FlyRecordAt) flies those values again. `step_sink` (optional) receives every step as it
 /// flies (sim::FlightOptions::step_sink).
 /// @throws RecordError (record_store.h) if the manifest or record is missing
 ///         or corrupt; SpecError if the stored spec no longer parses;

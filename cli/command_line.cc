@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <string_view>
 
 namespace ridgeline::cli {
 
@@ -58,7 +59,11 @@ CommandLine::CommandLine(const std::vector<std::string>& arguments, const Comman
     const OptionSpec* option = FindOption(spec, name);
     if (option == nullptr)
       throw UsageError("unknown option --" + name + " (ridgeline " + spec.name + " --help lists them)");
-    if (values_.contains(name) || switches_.contains(name)) throw UsageError("option --" + name + " given twice");
+    const std::string_view placeholder = option->value != nullptr ? option->value : "";
+    const bool repeatable = placeholder.ends_with("...");
+    if (!repeatable && (values_.contains(name) || switches_.contains(name))) {
+      throw UsageError("option --" + name + " given twice");
+    }
     if (option->value == nullptr) {
       if (inline_value)
         throw UsageError("option --" + name + " is a switch and takes no value (found \"" + argument + "\")");
@@ -74,7 +79,13 @@ CommandLine::CommandLine(const std::vector<std::string>& arguments, const Comman
     if (inline_value->empty())
       throw UsageError("option --" + name + " needs a value (--" + name + " " + option->value + ")");
     values_[name] = *inline_value;
+    if (repeatable) repeated_[name].push_back(*inline_value);
   }
+}
+
+std::vector<std::string> CommandLine::Values(const std::string& name) const {
+  const auto found = repeated_.find(name);
+  return found == repeated_.end() ? std::vector<std::string>{} : found->second;
 }
 
 bool CommandLine::Has(const std::string& name) const { return switches_.contains(name) || values_.contains(name); }

@@ -20,7 +20,8 @@ class UsageError : public std::runtime_error {
 };
 
 /// One option of a command: `--name VALUE`, or a switch `--name` when
-/// `value` is null.
+/// `value` is null. An option whose placeholder ends in "..." ("PATH=VALUE...")
+/// may be given more than once (CommandLine::Values).
 struct OptionSpec {
   const char* name;         ///< Without the leading "--".
   const char* value;        ///< Placeholder of the value ("N", "DIR"), or nullptr for a switch.
@@ -59,6 +60,8 @@ class CommandLine {
   const std::vector<std::string>& positionals() const { return positionals_; }
   bool Has(const std::string& name) const;
   std::optional<std::string> Value(const std::string& name) const;
+  /// Every value of a repeatable option `name`, in command-line order (empty if absent).
+  std::vector<std::string> Values(const std::string& name) const;
   /// Integer value of option `name` in [low, high], or `fallback` if absent.
   /// @throws UsageError naming the option for a malformed or out-of-range value.
   long long Integer(const std::string& name, long long fallback, long long low, long long high) const;
@@ -69,6 +72,7 @@ class CommandLine {
  private:
   std::vector<std::string> positionals_;
   std::map<std::string, std::string> values_;
+  std::map<std::string, std::vector<std::string>> repeated_;
   std::set<std::string> switches_;
 };
 

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "results/flight_margins.h"
 #include "results/flight_table.h"
 #include "results/json_input.h"
 
@@ -57,6 +58,11 @@ nlohmann::json FlightRecord::ToJson() const {
   record["parameters"] = parameters;
   record["world_hash"] = world_hash ? nlohmann::json(*world_hash) : nlohmann::json(nullptr);
   record["result"] = ResultJson();
+  if (margins) {
+    record["margins"] = MarginsToJson(*margins);
+    record["log_density"] = log_density ? nlohmann::json(*log_density) : nlohmann::json(nullptr);
+  }
+  if (!set_paths.empty()) record["set"] = set_paths;
   return record;
 }
 
@@ -96,6 +102,20 @@ FlightRecord FlightRecord::FromJson(const nlohmann::json& record, const std::str
   }
   if (record.contains("world_hash") && !record["world_hash"].is_null()) {
     typed.world_hash = String(record["world_hash"], source, "/world_hash");
+  }
+  if (record.contains("margins")) typed.margins = MarginsFromJson(record["margins"], source, "/margins");
+  if (record.contains("log_density") && !record["log_density"].is_null()) {
+    if (!record["log_density"].is_number()) {
+      throw InputError(source + ": /log_density: expected a number or null, found " + EchoJson(record["log_density"]));
+    }
+    typed.log_density = record["log_density"].get<double>();
+  }
+  if (record.contains("set")) {
+    const nlohmann::json& set = record["set"];
+    if (!set.is_array()) throw InputError(source + ": /set: expected an array of dispersion paths, found " + EchoJson(set));
+    for (std::size_t i = 0; i < set.size(); ++i) {
+      typed.set_paths.push_back(String(set[i], source, "/set/" + std::to_string(i)));
+    }
   }
   const nlohmann::json& result = RequiredField(record, "result", source, "");
   if (!result.is_object()) throw InputError(source + ": /result: expected an object, found " + EchoJson(result));

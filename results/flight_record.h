@@ -7,19 +7,25 @@
 /// flight table loader read them through it.
 ///
 /// JSON form (keys sorted, as nlohmann::json writes them):
-///   {"campaign", "flight", "parameters", "result", "seed", "variant", "world_hash"}
+///   {"campaign", "flight", "log_density", "margins", "parameters", "result", "seed",
+///    "set", "variant", "world_hash"}
 /// where "result" is the flight summary (sim/flight_summary.h) with
-/// "outcome" and, for an infrastructure error, "error" and "attempts".
+/// "outcome" and, for an infrastructure error, "error" and "attempts";
+/// "margins" and "log_density" are written from record format
+/// ridgeline-campaign-3 on (absent in older records), "set" only for a
+/// flight flown at given dispersion values.
 /// The checksum that seals a record ("record_checksum", record_checksum.h)
 /// is added over this JSON by the writer and is not a field.
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include "results/flight_outcome.h"
 #include "results/flight_table.h"
@@ -47,6 +53,17 @@ struct FlightRecord {
   /// crash, events, min_clearance_m, estimator, ...) without "outcome",
   /// "error" and "attempts", which are the typed fields above.
   nlohmann::json::object_t summary;
+  /// Signed margin per requirement (results/flight_margins.h; NaN = none);
+  /// nullopt for a record written before margins were recorded.
+  std::optional<std::map<std::string, double>> margins;
+  /// Natural log of the density (pmf for discrete kinds) of `parameters`
+  /// under the spec's nominal dispersion law (campaigns::DispersionLogDensity)
+  /// [log of 1 / the parameters' units]; nullopt when not computed (null in
+  /// JSON; the key is written with `margins`).
+  std::optional<double> log_density;
+  /// Dispersion paths whose values were given (fly --set), not drawn, in
+  /// path order; empty for a drawn flight (the key is then not written).
+  std::vector<std::string> set_paths;
 
   /// The "result" block as written: `summary` with outcome, error and attempts.
   nlohmann::json ResultJson() const;

@@ -60,4 +60,6 @@ std::vector<std::string> FlightTable::MetricNames() const { return KeyUnion(rows
 std::vector<std::string> FlightTable::ParameterNames() const { return KeyUnion(rows, &FlightRow::parameters); }
 std::vector<std::string> FlightTable::FailureNames() const { return KeyUnion(rows, &FlightRow::failures); }
 
+std::vector<std::string> FlightTable::MarginNames() const { return KeyUnion(rows, &FlightRow::margins); }
+
 }  // namespace ridgeline::results

@@ -5,6 +5,7 @@
 /// (flight_table_loader.h) fills it from a campaign directory.
 
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -31,6 +32,10 @@ struct FlightRow {
   std::string divergence;                 ///< Reason of a "diverged" outcome (tilt, angular_rate, ...); else "".
   std::map<std::string, double> metrics;  ///< Metric name -> value; NaN when undefined for the flight.
   std::map<std::string, bool> failures;   ///< Failure mode -> occurred ("crash", "floor_breach", ...).
+  /// Requirement -> signed margin (results/flight_margins.h; NaN = none); empty for a record without margins.
+  std::map<std::string, double> margins;
+  /// Log-density of `parameters` under the nominal law (FlightRecord::log_density); NaN when not recorded.
+  double log_density = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Rows of `rows` whose outcome is no evidence (results/flight_outcome.h IsEvidence).
@@ -64,6 +69,8 @@ struct FlightTable {
   std::vector<std::string> ParameterNames() const;
   /// Union of failure modes over all rows, sorted.
   std::vector<std::string> FailureNames() const;
+  /// Union of requirements with a margin over all rows, sorted.
+  std::vector<std::string> MarginNames() const;
 };
 
 }  // namespace ridgeline::results

@@ -69,6 +69,8 @@ FlightRow FlightRowFromRecord(const FlightRecord& record, const std::string& sou
     row.seed = record.seed;
     row.outcome = record.outcome;
     if (record.world_hash) row.world_hash = *record.world_hash;
+    if (record.margins) row.margins = *record.margins;
+    if (record.log_density) row.log_density = *record.log_density;
     for (const auto& [path, value] : record.parameters) {
       if (value.is_number()) row.parameters[path] = value.get<double>();
     }

@@ -1,6 +1,7 @@
 #include "results/report_html.h"
 
 #include <cctype>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -96,11 +97,15 @@ std::string FlightsCsv(const FlightTable& table) {
   const std::vector<std::string> parameters = table.ParameterNames();
   const std::vector<std::string> metrics = table.MetricNames();
   const std::vector<std::string> failures = table.FailureNames();
+  const std::vector<std::string> margins = table.MarginNames();
+  const bool log_density = std::ranges::any_of(table.rows, [](const FlightRow& row) { return !row.margins.empty(); });
   std::ostringstream out;
   out << "variant,flight,seed,world_hash,outcome";
   for (const std::string& name : parameters) out << "," << CsvField("parameter:" + name);
   for (const std::string& name : metrics) out << "," << CsvField(name);
   for (const std::string& name : failures) out << "," << CsvField("failure:" + name);
+  for (const std::string& name : margins) out << "," << CsvField("margin:" + name);
+  if (log_density) out << ",log_density";
   out << "\n";
   for (const std::string& variant : table.variants) {
     for (const FlightRow* row : table.RowsOf(variant)) {
@@ -118,6 +123,11 @@ std::string FlightsCsv(const FlightTable& table) {
         const auto found = row->failures.find(name);
         out << "," << (found != row->failures.end() && found->second ? "1" : "0");
       }
+      for (const std::string& name : margins) {
+        const auto found = row->margins.find(name);
+        out << "," << (found == row->margins.end() ? "" : CsvNumber(found->second));
+      }
+      if (log_density) out << "," << CsvNumber(row->log_density);
       out << "\n";
     }
   }

@@ -1,5 +1,6 @@
 #include "sim/divergence_monitor.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -34,6 +35,8 @@ FieldErrors DivergenceLimits::Validate() const {
 DivergenceMonitor::DivergenceMonitor(const DivergenceLimits& limits, const vehicle::VehicleModel& model)
     : cos_max_tilt_(std::cos(limits.max_tilt_deg * std::numbers::pi / 180.0)),
       max_rate_squared_(limits.max_angular_rate_rad_s * limits.max_angular_rate_rad_s),
+      max_rate_(limits.max_angular_rate_rad_s),
+      max_tilt_rad_(limits.max_tilt_deg * std::numbers::pi / 180.0),
       // Whole steps (1e-9 absorbs 0.5 / 0.001 landing just below 500).
       max_pinned_steps_(limits.max_motor_pinned_s > 0.0
                             ? static_cast<long>(std::floor(limits.max_motor_pinned_s / model.TimeStep() + 1e-9))
@@ -43,6 +46,28 @@ DivergenceMonitor::DivergenceMonitor(const DivergenceLimits& limits, const vehic
 
 DivergenceReason DivergenceMonitor::Check(const vehicle::VehicleState& state,
                                           const std::array<double, 4>& command_rad_s) {
+  const DivergenceReason reason = Classify(state, command_rad_s);
+  // A non-finite state or a runaway rotor has no distance to its limit: it is at the edge.
+  const double margin = reason == DivergenceReason::kNone ? Margin(state) : std::min(0.0, Margin(state));
+  min_margin_ = std::min(min_margin_, std::isnan(margin) ? 0.0 : margin);
+  return reason;
+}
+
+double DivergenceMonitor::Margin(const vehicle::VehicleState& state) const {
+  double margin = 1.0 - state.angular_velocity_rad_s.norm() / max_rate_;
+  const Eigen::Quaterniond& q = state.attitude;
+  const double cos_tilt = std::clamp(1.0 - 2.0 * (q.x() * q.x() + q.y() * q.y()) / q.squaredNorm(), -1.0, 1.0);
+  margin = std::min(margin, 1.0 - std::acos(cos_tilt) / max_tilt_rad_);
+  if (max_pinned_steps_ >= 0) {
+    for (const long pinned : pinned_steps_) {
+      margin = std::min(margin, 1.0 - static_cast<double>(pinned) / static_cast<double>(max_pinned_steps_ + 1));
+    }
+  }
+  return margin;
+}
+
+DivergenceReason DivergenceMonitor::Classify(const vehicle::VehicleState& state,
+                                             const std::array<double, 4>& command_rad_s) {
   if (!(state.position_m.allFinite() && state.velocity_m_s.allFinite() && state.attitude.coeffs().allFinite() &&
         state.angular_velocity_rad_s.allFinite())) {
     return DivergenceReason::kNonFinite;

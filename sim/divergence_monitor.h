@@ -64,9 +64,23 @@ class DivergenceMonitor {
   /// Call once per physics step (pinned time is counted in steps of the model's time step).
   DivergenceReason Check(const vehicle::VehicleState& state, const std::array<double, 4>& command_rad_s);
 
+  /// Smallest envelope margin [-] of every state checked so far (1 before the
+  /// first): per step the least of 1 - |rate| / max_angular_rate_rad_s,
+  /// 1 - tilt / max_tilt_deg and, with the pinned check on, 1 - pinned steps /
+  /// (allowed pinned steps + 1); at most 0 at a step Check() reports a
+  /// divergence for (a non-finite state and a runaway rotor have no distance
+  /// to a limit and give 0), positive at every other step.
+  double min_margin() const { return min_margin_; }
+
  private:
+  DivergenceReason Classify(const vehicle::VehicleState& state, const std::array<double, 4>& command_rad_s);
+  double Margin(const vehicle::VehicleState& state) const;
+
   double cos_max_tilt_;
   double max_rate_squared_;
+  double max_rate_;
+  double max_tilt_rad_;
+  double min_margin_ = 1.0;
   long max_pinned_steps_;  ///< max_motor_pinned_s in whole physics steps; < 0 = no check.
   double speed_min_rad_s_;
   double speed_max_rad_s_;

@@ -190,6 +190,8 @@ FlightSummary Flight::Finish(results::FlightTrace* trace) {
   summary.barometer_samples_fused = status.barometer.fused_count;
   summary.barometer_samples_rejected = status.barometer.rejected_count;
   summary.terrain_resets = status.terrain_resets;
+  summary.crash_margin_m = std::min(data_.min_signed_distance_m, model_.scenario.metrics.clearance_3d_range_m);
+  summary.divergence_margin = data_.divergence.min_margin();
   if (trace != nullptr) *trace = std::move(data_.trace);
   return summary;
 }
@@ -342,6 +344,7 @@ void Flight::Record() {
   if (sample.clearance_m < range_3d) {
     sample.clearance_3d_m = model_.world.collision.ClosestDistance(state.position_m, data_.rotation,
                                                                    model_.collision_half_extents_m, range_3d);
+    data_.min_signed_distance_m = std::min(data_.min_signed_distance_m, sample.clearance_3d_m);
   }
   data_.series.Append(sample);
   if (recording_ == FlightRecording::kTrace) data_.trace.push_back(sample);
@@ -355,6 +358,10 @@ void Flight::CheckContact() {
   if (data_.truth.Touches(state.position_m, data_.rotation)) {
     summary.outcome = FlightOutcome::kCrashed;
     summary.crash = CrashInfo{state.time_s, state.position_m};
+    data_.min_signed_distance_m =
+        std::min(data_.min_signed_distance_m,
+                 model_.world.collision.SignedDistance(state.position_m, data_.rotation, model_.collision_half_extents_m,
+                                                       model_.scenario.metrics.clearance_3d_range_m));
     data_.ended = true;
   } else if (data_.step == model_.steps) {
     data_.ended = true;

@@ -43,6 +43,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <functional>
+#include <limits>
 #include <memory>
 
 #include "gnc/attitude_controller.h"
@@ -186,6 +187,8 @@ struct FlightData {
   bool allocation_saturated = false;
   results::TraceSample sample;    ///< The step's trace sample (Record).
   results::MetricsSeries series;  ///< What the metrics read, every step so far.
+  /// Least signed 3D distance of the collision box to the world so far [m] (+inf before any was computed).
+  double min_signed_distance_m = std::numeric_limits<double>::infinity();
   results::FlightTrace trace;     ///< Every trace sample so far (FlightRecording::kTrace only).
   FlightSummary summary;          ///< Outcome so far; metrics once finished.
   bool ended = false;             ///< A check ended the flight.

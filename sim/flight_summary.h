@@ -46,6 +46,12 @@ struct FlightSummary {
   long barometer_samples_fused = 0;                       ///< Barometer samples fused by the estimator.
   long barometer_samples_rejected = 0;                    ///< Barometer samples gated out.
   long terrain_resets = 0;                                ///< Terrain-state resets (nav_ekf's accepted terrain steps).
+  /// Crash margin [m]: the least signed 3D distance between the collision box
+  /// and the world over the flight (negative = penetration), capped at
+  /// metrics.clearance_3d_range_m (docs/metrics.md#margins). Not in SummaryToJson.
+  double crash_margin_m = 0.0;
+  /// Divergence margin [-]: DivergenceMonitor::min_margin() over the flight. Not in SummaryToJson.
+  double divergence_margin = 1.0;
 };
 
 /// JSON form of a summary (the per-flight record body and `fly --json`).

@@ -33,6 +33,7 @@ struct DistanceCallback : btTriangleCallback {
   btTransform box_transform;
   btTransform triangle_transform;  // shape-local -> world
   double best = 0.0;
+  bool clamp = true;  ///< Penetration counts as 0 (ClosestDistance); else as minus its depth (SignedDistance).
   void processTriangle(btVector3* triangle, int, int) override {
     btTriangleShape shape(triangle_transform(triangle[0]), triangle_transform(triangle[1]),
                           triangle_transform(triangle[2]));
@@ -46,7 +47,9 @@ struct DistanceCallback : btTriangleCallback {
     input.m_maximumDistanceSquared = best * best * 1.0001 + 1e-12;
     btPointCollector result;
     detector.getClosestPoints(input, result, nullptr);
-    if (result.m_hasResult) best = std::min(best, std::max(0.0, static_cast<double>(result.m_distance)));
+    if (!result.m_hasResult) return;
+    const double distance = static_cast<double>(result.m_distance);
+    best = std::min(best, clamp ? std::max(0.0, distance) : distance);
   }
 };
 
@@ -177,6 +180,16 @@ bool CollisionWorld::Touches(const Eigen::Vector3d& center_m, const Eigen::Matri
 
 double CollisionWorld::ClosestDistance(const Eigen::Vector3d& center_m, const Eigen::Matrix3d& rotation,
                                        const Eigen::Vector3d& half_extents_m, double max_distance_m) const {
+  return BoxDistance(center_m, rotation, half_extents_m, max_distance_m, /*clamp=*/true);
+}
+
+double CollisionWorld::SignedDistance(const Eigen::Vector3d& center_m, const Eigen::Matrix3d& rotation,
+                                      const Eigen::Vector3d& half_extents_m, double max_distance_m) const {
+  return BoxDistance(center_m, rotation, half_extents_m, max_distance_m, /*clamp=*/false);
+}
+
+double CollisionWorld::BoxDistance(const Eigen::Vector3d& center_m, const Eigen::Matrix3d& rotation,
+                                   const Eigen::Vector3d& half_extents_m, double max_distance_m, bool clamp) const {
   btBoxShape box(ToBullet(half_extents_m));
   box.setMargin(0.0);
   const btMatrix3x3 basis(rotation(0, 0), rotation(0, 1), rotation(0, 2), rotation(1, 0), rotation(1, 1),
@@ -185,6 +198,7 @@ double CollisionWorld::ClosestDistance(const Eigen::Vector3d& center_m, const Ei
   callback.box = &box;
   callback.box_transform = btTransform(basis, ToBullet(center_m));
   callback.best = max_distance_m;
+  callback.clamp = clamp;
   btVector3 box_min;
   btVector3 box_max;
   box.getAabb(callback.box_transform, box_min, box_max);
@@ -197,7 +211,8 @@ double CollisionWorld::ClosestDistance(const Eigen::Vector3d& center_m, const Ei
       // Lowest corner of the box above the plane z = ground.
       double lowest = center_m.z();
       for (int k = 0; k < 3; ++k) lowest -= std::abs(rotation(2, k)) * half_extents_m[k];
-      callback.best = std::min(callback.best, std::max(0.0, lowest - geometry_->spec.ground_height_m));
+      const double above = lowest - geometry_->spec.ground_height_m;
+      callback.best = std::min(callback.best, clamp ? std::max(0.0, above) : above);
       continue;
     }
     const btTransform& transform = object->getWorldTransform();

@@ -57,11 +57,22 @@ class CollisionWorld {
   double ClosestDistance(const Eigen::Vector3d& center_m, const Eigen::Matrix3d& rotation,
                          const Eigen::Vector3d& half_extents_m, double max_distance_m = 100.0) const;
 
+  /// Signed distance [m] from the box to the world: ClosestDistance when
+  /// apart, minus the penetration depth (the shortest translation that
+  /// separates the box from the deepest-penetrated surface triangle, Bullet's
+  /// GJK-EPA; exact for the flat ground plane) when it penetrates;
+  /// `max_distance_m` when nothing is closer than that.
+  double SignedDistance(const Eigen::Vector3d& center_m, const Eigen::Matrix3d& rotation,
+                        const Eigen::Vector3d& half_extents_m, double max_distance_m) const;
+
   const WorldSpec& spec() const { return geometry_->spec; }
   const WorldGeometry& geometry() const { return *geometry_; }
   const std::shared_ptr<const WorldGeometry>& shared_geometry() const { return geometry_; }
 
  private:
+  double BoxDistance(const Eigen::Vector3d& center_m, const Eigen::Matrix3d& rotation,
+                     const Eigen::Vector3d& half_extents_m, double max_distance_m, bool clamp) const;
+
   std::shared_ptr<const WorldGeometry> geometry_;
   const btCollisionObject* terrain_object_ = nullptr;
   std::unique_ptr<btCollisionConfiguration> configuration_;
