@@ -55,7 +55,9 @@ void SetNotFlown(results::FlightRecord& record, const std::string& message, int 
 void SetMargins(results::FlightRecord& record, const std::vector<results::GateSpec>& gates, const CampaignSpec& spec,
                 const sim::FlightSummary* summary) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  const double floor = spec.scenario_json.value(nlohmann::json::json_pointer("/metrics/floor_clearance_m"), 1.0);
+  const VariantSpec* variant = spec.FindVariant(record.variant);
+  const nlohmann::json& scenario = variant != nullptr ? variant->scenario_json : spec.scenario_json;
+  const double floor = scenario.value(nlohmann::json::json_pointer("/metrics/floor_clearance_m"), 1.0);
   const results::FlightRow row = results::FlightRowFromRecord(record, "", results::FlightTableOptions{floor, true});
   results::MarginInputs inputs;
   inputs.crash_margin_m = summary != nullptr ? summary->crash_margin_m : kNaN;
