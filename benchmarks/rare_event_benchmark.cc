@@ -58,7 +58,8 @@ void Row(const RareEventCase& limit_state, const char* method, long seeds, const
   const double estimated_cov = seeds > no_estimate ? sum_cov / static_cast<double>(seeds - no_estimate) : std::nan("");
   const double evaluations = sum_evaluations / n;
   const double p = limit_state.exact;
-  const double reduction = observed_cov > 0.0 ? (1.0 - p) / (p * observed_cov * observed_cov) / evaluations : std::nan("");
+  const double reduction =
+      observed_cov > 0.0 ? (1.0 - p) / (p * observed_cov * observed_cov) / evaluations : std::nan("");
   std::printf("| %s | %s | %.3g | %+.3f | %.3f | %.3f | %.2f | %.0f | %.3g | %ld |\n", limit_state.name.c_str(), method,
               p, mean / p - 1.0, observed_cov, estimated_cov, static_cast<double>(covered) / n, evaluations, reduction,
               no_estimate);
@@ -103,11 +104,13 @@ int main(int argc, char** argv) {
     options.budget = 100'000;
     return SubsetSimulation(options);
   };
-  std::printf("%ld seeds per row; CE-IS: N = 1000, rho = 0.1, s = 0.7, alpha = 0.1, target CoV 0.1, budget 1e5; "
-              "SuS: N = 1000, p0 = 0.1, one run\n\n",
-              seeds);
-  std::printf("| case | method | P_F | bias | CoV observed | CoV estimated | 95%% coverage | evaluations | "
-              "variance reduction | no estimate |\n");
+  std::printf(
+      "%ld seeds per row; CE-IS: N = 1000, rho = 0.1, s = 0.7, alpha = 0.1, target CoV 0.1, budget 1e5; "
+      "SuS: N = 1000, p0 = 0.1, one run\n\n",
+      seeds);
+  std::printf(
+      "| case | method | P_F | bias | CoV observed | CoV estimated | 95%% coverage | evaluations | "
+      "variance reduction | no estimate |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (const RareEventCase& limit_state : cases) {
     Row(limit_state, "CE-IS", seeds, cross_entropy);

@@ -214,9 +214,10 @@ std::map<std::string, double> FlightMarginsOf(const CampaignSpec& spec, const st
 
 results::FlightRecord FlyRecordAtCoordinates(const CampaignSpec& spec, const VariantSpec& variant, int index,
                                              const std::vector<double>& u) {
-  return FlyRecordAt(spec, variant, index,
-                     DispersionsAtCoordinates(spec.dispersions, spec.correlations, u, static_cast<std::uint64_t>(index)),
-                     DesignFactors(spec.dispersions));
+  return FlyRecordAt(
+      spec, variant, index,
+      DispersionsAtCoordinates(spec.dispersions, spec.correlations, u, static_cast<std::uint64_t>(index)),
+      DesignFactors(spec.dispersions));
 }
 
 void VariantSummaryAccumulator::Range::Add(double value) {

@@ -688,8 +688,8 @@ double MarginalLogDensity(const DispersionSpec& d, const nlohmann::json& value) 
     case DispersionKind::kTruncatedNormal: {
       if (x < d.low || x > d.high) return kMinusInf;
       if (d.standard_deviation == 0.0) return x == d.mean ? 0.0 : kMinusInf;
-      const double mass = NormalCdf((d.high - d.mean) / d.standard_deviation) -
-                          NormalCdf((d.low - d.mean) / d.standard_deviation);
+      const double mass =
+          NormalCdf((d.high - d.mean) / d.standard_deviation) - NormalCdf((d.low - d.mean) / d.standard_deviation);
       return NormalLogPdf(x, d.mean, d.standard_deviation) - std::log(mass);
     }
     case DispersionKind::kLogUniform:
@@ -738,13 +738,14 @@ std::string DispersionSupportProblem(const DispersionSpec& d, const nlohmann::js
     case DispersionKind::kNormal:
       return value.is_number() && std::isfinite(value.get<double>()) ? "" : "expected a finite number (normal)";
     case DispersionKind::kIntegerUniform:
-      return value.is_number() && std::isfinite(value.get<double>()) && value.get<double>() == std::floor(value.get<double>()) &&
-                     value.get<double>() >= d.low && value.get<double>() <= d.high
+      return value.is_number() && std::isfinite(value.get<double>()) &&
+                     value.get<double>() == std::floor(value.get<double>()) && value.get<double>() >= d.low &&
+                     value.get<double>() <= d.high
                  ? ""
                  : interval("an integer");
     default:
       return value.is_number() && value.get<double>() >= d.low && value.get<double>() <= d.high ? ""
-                                                                                                 : interval("a number");
+                                                                                                : interval("a number");
   }
 }
 

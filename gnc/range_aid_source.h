@@ -29,21 +29,22 @@
 namespace ridgeline::gnc {
 
 struct RangeAidConfig {
-  double range_noise_std_m = 0.025;      ///< sigma_r (Lidar-Lite accuracy) [m].
-  double range_resolution_m = 0.01;      ///< Quantisation [m].
-  double range_scale_error = 0.01;       ///< Scale error (PX4 EKF2_RNG_SFE 0.01) [m/m].
-  double range_gate_sigma = 5.0;         ///< Innovation gate (PX4 EKF2_RNG_GATE 5) [sigma].
-  double min_range_m = 0.05;             ///< Shorter ranges rejected [m].
-  double max_range_m = 40.0;             ///< Ranges at or beyond this rejected (a unit's "max" report) [m].
-  double max_tilt_deg = 45.0;            ///< Samples beyond this tilt rejected (PX4: cos 0.7071) [deg].
-  int terrain_reset_samples = 8;         ///< Consecutive agreeing rejections that reset t [-].
-  double terrain_reset_spread_m = 0.15;  ///< Their max - min must stay within this [m].
-  double kinematic_gate_sigma = 5.0;     ///< Gate of the range-rate consistency test [sigma].
-  int stuck_samples = 20;                ///< Unchanged readings before a stuck check (drivers: 20) [-].
-  double stuck_motion_m = 0.05;          ///< Altitude change over them that makes them stuck [m].
-  bool kinematic_consistency_gating = false;     ///< Do not fuse the range while it is inconsistent [-].
-  double kinematic_recovery_time_s = 1.0;        ///< Least time since the last inconsistent sample (PX4: 1 s) [s].
-  double kinematic_recovery_min_speed_m_s = 0.5; ///< |v_z| needed to declare consistency (PX4: 0.5 m/s; 0: none) [m/s].
+  double range_noise_std_m = 0.025;           ///< sigma_r (Lidar-Lite accuracy) [m].
+  double range_resolution_m = 0.01;           ///< Quantisation [m].
+  double range_scale_error = 0.01;            ///< Scale error (PX4 EKF2_RNG_SFE 0.01) [m/m].
+  double range_gate_sigma = 5.0;              ///< Innovation gate (PX4 EKF2_RNG_GATE 5) [sigma].
+  double min_range_m = 0.05;                  ///< Shorter ranges rejected [m].
+  double max_range_m = 40.0;                  ///< Ranges at or beyond this rejected (a unit's "max" report) [m].
+  double max_tilt_deg = 45.0;                 ///< Samples beyond this tilt rejected (PX4: cos 0.7071) [deg].
+  int terrain_reset_samples = 8;              ///< Consecutive agreeing rejections that reset t [-].
+  double terrain_reset_spread_m = 0.15;       ///< Their max - min must stay within this [m].
+  double kinematic_gate_sigma = 5.0;          ///< Gate of the range-rate consistency test [sigma].
+  int stuck_samples = 20;                     ///< Unchanged readings before a stuck check (drivers: 20) [-].
+  double stuck_motion_m = 0.05;               ///< Altitude change over them that makes them stuck [m].
+  bool kinematic_consistency_gating = false;  ///< Do not fuse the range while it is inconsistent [-].
+  double kinematic_recovery_time_s = 1.0;     ///< Least time since the last inconsistent sample (PX4: 1 s) [s].
+  double kinematic_recovery_min_speed_m_s =
+      0.5;  ///< |v_z| needed to declare consistency (PX4: 0.5 m/s; 0: none) [m/s].
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {

@@ -25,8 +25,8 @@ namespace ridgeline::gnc {
 struct RawRangeConfig {
   double velocity_filter_cutoff_hz = 5.0;      ///< f_w [Hz].
   double acceleration_filter_cutoff_hz = 5.0;  ///< f_a [Hz].
-  double glitch_threshold_m = 0.0;  ///< Jump that is a glitch (0: no glitch handling; ArduPilot: 2 m) [m].
-  int glitch_samples = 3;           ///< Same-sign glitches in a row accepted as a new surface (ArduPilot: 3) [-].
+  double glitch_threshold_m = 0.0;             ///< Jump that is a glitch (0: no glitch handling; ArduPilot: 2 m) [m].
+  int glitch_samples = 3;  ///< Same-sign glitches in a row accepted as a new surface (ArduPilot: 3) [-].
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
@@ -54,10 +54,10 @@ class RawRangeEstimator final : public StateEstimator {
   bool has_previous_ = false;
   double previous_height_m_ = 0.0;
   double previous_time_s_ = 0.0;
-  bool has_reference_ = false;     ///< A reading has been accepted (glitch handling).
+  bool has_reference_ = false;       ///< A reading has been accepted (glitch handling).
   double reference_height_m_ = 0.0;  ///< Last accepted tilt-corrected reading [m].
-  double surface_offset_m_ = 0.0;  ///< Added to the reading after an accepted surface reset [m].
-  int glitch_count_ = 0;           ///< Signed count of same-sign glitches in a row.
+  double surface_offset_m_ = 0.0;    ///< Added to the reading after an accepted surface reset [m].
+  int glitch_count_ = 0;             ///< Signed count of same-sign glitches in a row.
 };
 
 }  // namespace ridgeline::gnc

@@ -59,7 +59,8 @@ nlohmann::json MarginsToJson(const std::map<std::string, double>& margins) {
 
 std::map<std::string, double> MarginsFromJson(const nlohmann::json& node, const std::string& source,
                                               const std::string& path) {
-  if (!node.is_object()) throw InputError(source + ": " + path + ": expected an object of margins, found " + EchoJson(node));
+  if (!node.is_object())
+    throw InputError(source + ": " + path + ": expected an object of margins, found " + EchoJson(node));
   std::map<std::string, double> margins;
   for (const auto& [name, value] : node.items()) {
     if (value.is_number()) {
@@ -67,8 +68,8 @@ std::map<std::string, double> MarginsFromJson(const nlohmann::json& node, const 
     } else if (value.is_null()) {
       margins[name] = kNaN;
     } else if (value == "-inf" || value == "inf") {
-      margins[name] = value == "-inf" ? -std::numeric_limits<double>::infinity()
-                                      : std::numeric_limits<double>::infinity();
+      margins[name] =
+          value == "-inf" ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
     } else {
       throw InputError(source + ": " + path + "/" + name + ": expected a number, null, \"-inf\" or \"inf\", found " +
                        EchoJson(value));

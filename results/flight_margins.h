@@ -25,9 +25,9 @@ inline constexpr const char* kFloorBreachRequirement = "floor_breach";
 
 /// What a flight measured that its margins are computed from.
 struct MarginInputs {
-  double crash_margin_m = 0.0;       ///< Least signed 3D distance to the world [m] (sim::FlightSummary).
-  double divergence_margin = 0.0;    ///< Least envelope margin [-] (sim::DivergenceMonitor::min_margin).
-  double floor_clearance_m = 1.0;    ///< The spec's metrics.floor_clearance_m [m].
+  double crash_margin_m = 0.0;     ///< Least signed 3D distance to the world [m] (sim::FlightSummary).
+  double divergence_margin = 0.0;  ///< Least envelope margin [-] (sim::DivergenceMonitor::min_margin).
+  double floor_clearance_m = 1.0;  ///< The spec's metrics.floor_clearance_m [m].
 };
 
 /// Margins of the flight `row` (its metrics from FlightRowFromRecord):

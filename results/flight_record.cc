@@ -112,7 +112,8 @@ FlightRecord FlightRecord::FromJson(const nlohmann::json& record, const std::str
   }
   if (record.contains("set")) {
     const nlohmann::json& set = record["set"];
-    if (!set.is_array()) throw InputError(source + ": /set: expected an array of dispersion paths, found " + EchoJson(set));
+    if (!set.is_array())
+      throw InputError(source + ": /set: expected an array of dispersion paths, found " + EchoJson(set));
     for (std::size_t i = 0; i < set.size(); ++i) {
       typed.set_paths.push_back(String(set[i], source, "/set/" + std::to_string(i)));
     }

@@ -47,8 +47,7 @@ void ValidateCrossEntropyOptions(const CrossEntropyOptions& options) {
   Require(options.confidence > 0.0 && options.confidence < 1.0, "confidence must be in (0, 1)");
 }
 
-CrossEntropyImportanceSampling::CrossEntropyImportanceSampling(const CrossEntropyOptions& options)
-    : options_(options) {
+CrossEntropyImportanceSampling::CrossEntropyImportanceSampling(const CrossEntropyOptions& options) : options_(options) {
   ValidateCrossEntropyOptions(options_);
   const int d = options_.dimension;
   SetProposal(Eigen::VectorXd::Zero(d), Eigen::MatrixXd::Identity(d, d));

@@ -21,8 +21,8 @@ inline constexpr long kMaxRareEventBatch = 1'000'000;
 
 /// One point an estimator asks to be evaluated.
 struct RareEventSample {
-  long index = 0;          ///< Stable sample index (unique over the whole run; a flight index).
-  std::vector<double> z;   ///< The point in standard normal space [-], size d.
+  long index = 0;         ///< Stable sample index (unique over the whole run; a flight index).
+  std::vector<double> z;  ///< The point in standard normal space [-], size d.
   /// log phi(z) - log q(z) of the density q it was drawn from [-]; 0 for
   /// subset simulation (its points are not weighted).
   double log_likelihood_ratio = 0.0;

@@ -137,8 +137,8 @@ void SubsetSimulation::FinishBatch() {
     }
   }
   const double acceptance = static_cast<double>(accepted) / static_cast<double>(chains_);
-  lambda_ = std::exp(std::log(lambda_) + (acceptance - options_.target_acceptance) /
-                                             std::sqrt(static_cast<double>(chain_step_)));
+  lambda_ = std::exp(std::log(lambda_) +
+                     (acceptance - options_.target_acceptance) / std::sqrt(static_cast<double>(chain_step_)));
   ++chain_step_;
   if (chain_step_ == chain_length_) {
     FinishLevel();
@@ -187,7 +187,9 @@ void SubsetSimulation::FinishLevel() {
   const double delta_squared = (1.0 - p_level) / (nd * p_level) * (1.0 + gamma);
 
   if (last) {
-    runs_.push_back({level_product_ * p_level, (run_delta_sum_ + std::sqrt(delta_squared)) * (run_delta_sum_ + std::sqrt(delta_squared)), run_evaluations_, below});
+    runs_.push_back({level_product_ * p_level,
+                     (run_delta_sum_ + std::sqrt(delta_squared)) * (run_delta_sum_ + std::sqrt(delta_squared)),
+                     run_evaluations_, below});
     double largest = 0.0;
     for (const Run& run : runs_) largest = std::max(largest, static_cast<double>(run.evaluations));
     const RareEventEstimate now = Result();
@@ -216,7 +218,8 @@ void SubsetSimulation::FinishLevel() {
   for (long c = 0; c < chains_; ++c) {
     seeded[static_cast<std::size_t>(c)].reserve(static_cast<std::size_t>(chain_length_));
     seeded[static_cast<std::size_t>(c)].push_back(*states[order[static_cast<std::size_t>(c)]]);
-    for (int k = 0; k < d; ++k) mean[static_cast<std::size_t>(k)] += seeded[static_cast<std::size_t>(c)][0].z[static_cast<std::size_t>(k)];
+    for (int k = 0; k < d; ++k)
+      mean[static_cast<std::size_t>(k)] += seeded[static_cast<std::size_t>(c)][0].z[static_cast<std::size_t>(k)];
   }
   for (double& value : mean) value /= static_cast<double>(chains_);
   sigma_hat_.assign(static_cast<std::size_t>(d), 1.0);

@@ -88,8 +88,8 @@ class SubsetSimulation final : public RareEventEstimator {
   void Stop();
 
   SubsetSimulationOptions options_;
-  long chains_ = 0;         ///< Nc = N p0.
-  long chain_length_ = 0;   ///< Ns = 1 / p0.
+  long chains_ = 0;        ///< Nc = N p0.
+  long chain_length_ = 0;  ///< Ns = 1 / p0.
   bool finished_ = false;
   long next_index_ = 0;
   long evaluations_ = 0;
@@ -102,10 +102,10 @@ class SubsetSimulation final : public RareEventEstimator {
   // The current run.
   long run_evaluations_ = 0;
   std::vector<double> levels_;
-  double level_product_ = 1.0;   ///< p0^j.
-  double run_delta_sum_ = 0.0;   ///< sum of delta_j so far.
+  double level_product_ = 1.0;                     ///< p0^j.
+  double run_delta_sum_ = 0.0;                     ///< sum of delta_j so far.
   std::vector<std::vector<State>> chains_states_;  ///< [chain][state]; level 0: one chain of N.
-  long chain_step_ = 0;          ///< States filled per chain at this level.
+  long chain_step_ = 0;                            ///< States filled per chain at this level.
   double lambda_ = 0.0;
   std::vector<double> sigma_hat_;
   std::vector<Run> runs_;

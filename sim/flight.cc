@@ -362,10 +362,10 @@ void Flight::CheckContact() {
   if (data_.truth.Touches(state.position_m, data_.rotation)) {
     summary.outcome = FlightOutcome::kCrashed;
     summary.crash = CrashInfo{state.time_s, state.position_m};
-    data_.min_signed_distance_m =
-        std::min(data_.min_signed_distance_m,
-                 model_.world.collision.SignedDistance(state.position_m, data_.rotation, model_.collision_half_extents_m,
-                                                       model_.scenario.metrics.clearance_3d_range_m));
+    data_.min_signed_distance_m = std::min(
+        data_.min_signed_distance_m,
+        model_.world.collision.SignedDistance(state.position_m, data_.rotation, model_.collision_half_extents_m,
+                                              model_.scenario.metrics.clearance_3d_range_m));
     data_.ended = true;
   } else if (data_.step == model_.steps) {
     data_.ended = true;

@@ -36,8 +36,8 @@ FieldErrors RangefinderConfig::Validate(double physics_rate_hz) const {
     errors.push_back({"out_of_range_report", "expected one of \"invalid\", \"zero\", \"max\", \"alias\", found \"" +
                                                  out_of_range_report + "\""});
   }
-  if (spurious_max_m != 0.0 && (!std::isfinite(spurious_max_m) || spurious_max_m <= min_range_m ||
-                                spurious_max_m > max_range_m)) {
+  if (spurious_max_m != 0.0 &&
+      (!std::isfinite(spurious_max_m) || spurious_max_m <= min_range_m || spurious_max_m > max_range_m)) {
     errors.push_back({"spurious_max_m", "expected 0 (= max_range_m) or a range in (min_range_m, max_range_m] (" +
                                             FormatValue(min_range_m) + ", " + FormatValue(max_range_m) + "], found " +
                                             FormatValue(spurious_max_m)});

@@ -51,7 +51,7 @@ struct RangefinderConfig {
   FaultSchedule spurious;                       ///< Return at a uniformly random range in [min, spurious_max_m].
   /// Top of the spurious band; 0 = max_range_m [m].
   double spurious_max_m = 0.0;
-  FaultSchedule stuck;                          ///< Output frozen (at the last value, or 0 per stuck_at_zero).
+  FaultSchedule stuck;         ///< Output frozen (at the last value, or 0 per stuck_at_zero).
   bool stuck_at_zero = false;  ///< Stuck state reports 0 (Lidar-Lite's stuck-zero) instead of the last value.
   FaultSchedule offset;        ///< Constant offset offset_m added to the range.
   double offset_m = 9.0;       ///< Offset while the offset fault is active (about 9 m, as reported on real units) [m].

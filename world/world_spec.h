@@ -282,7 +282,7 @@ struct WorldSpec {
   std::vector<RandomObstacles> random_obstacles;  ///< Randomly placed obstacle sets.
   Eigen::Vector2d start_pad_xy_m{0.0, 0.0};       ///< Centre of the area kept clear of random obstacles [m].
   double start_pad_radius_m = 2.0;                ///< Radius of that area [m].
-  std::vector<SurfaceRegion> surfaces;            ///< Water and canopy regions (world/surface_region.h); none: bare ground.
+  std::vector<SurfaceRegion> surfaces;  ///< Water and canopy regions (world/surface_region.h); none: bare ground.
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {

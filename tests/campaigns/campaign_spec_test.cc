@@ -82,8 +82,8 @@ TEST(CampaignSpecTest, GivenLaterFieldsAtTheirDefaultsThenTheManifestSpecOmitsTh
   EXPECT_FALSE(resolved["gnc"]["estimator"]["raw_range"].contains("glitch_samples"));
   EXPECT_TRUE(resolved["gnc"]["estimator"]["nav_ekf"].contains("stuck_samples"));
   nlohmann::json document = MinimalSpec();
-  document["scenario"]["world"]["surfaces"] = nlohmann::json::parse(
-      R"([{"kind": "canopy", "x_range_m": [1, 2], "y_range_m": [-1, 1]}])");
+  document["scenario"]["world"]["surfaces"] =
+      nlohmann::json::parse(R"([{"kind": "canopy", "x_range_m": [1, 2], "y_range_m": [-1, 1]}])");
   document["scenario"]["gnc"] = nlohmann::json::parse(R"({"estimator": {"raw_range": {"glitch_threshold_m": 2.0}}})");
   const nlohmann::json used = ParseCampaignSpec(document, "spec.json").ToResolvedJson()["scenario"];
   EXPECT_EQ(used["world"]["surfaces"].size(), 1u);

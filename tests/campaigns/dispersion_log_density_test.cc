@@ -52,8 +52,7 @@ TEST(DispersionLogDensityTest, GivenEachContinuousLawThenTheLogDensityIsItsClose
 
 TEST(DispersionLogDensityTest, GivenDiscreteLawsThenTheLogPmfIsTheirProbability) {
   EXPECT_NEAR(LogDensity(Law("n", DispersionKind::kIntegerUniform, 2, 5), 3), std::log(0.25), 1e-15);
-  EXPECT_EQ(LogDensity(Law("n", DispersionKind::kIntegerUniform, 2, 5), 3.5),
-            -std::numeric_limits<double>::infinity());
+  EXPECT_EQ(LogDensity(Law("n", DispersionKind::kIntegerUniform, 2, 5), 3.5), -std::numeric_limits<double>::infinity());
   DispersionSpec choice = Law("c", DispersionKind::kChoice, 0, 0);
   choice.values = {0.3, 0.48, 0.3};
   choice.weights = {1.0, 3.0, 1.0};

@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 /// The options each command accepted before it had --help (the sets its
 /// parser was given), written out independently of the option tables.
 const std::map<std::string, std::vector<std::string>> kOptions = {
-    {"fly", {"variant", "seed", "flight", "trace", "ulog", "json", "force"}},
+    {"fly", {"variant", "seed", "flight", "trace", "ulog", "json", "force", "set"}},
     {"run",
      {"out", "threads", "flights", "variants", "shard", "shard-count", "max-attempts", "flight-time-limit", "force",
       "resume", "dry-run", "no-progress", "until-decided", "batch", "max-flights", "gates"}},

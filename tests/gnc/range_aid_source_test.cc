@@ -230,7 +230,7 @@ TEST(RangeAidSourceTest, GivenConsistencyGatingWithoutASpeedConditionThenHoverin
 
 TEST(RangeAidSourceTest, GivenNoConsistencyGatingThenAnInconsistentRangeIsStillFused) {
   const LatchRun run = FlyLatchSequence(RangeAidConfig{}, 0.0, 10.0);
-  EXPECT_GT(run.last_inconsistent_s, 1.0);  // flagged ...
+  EXPECT_GT(run.last_inconsistent_s, 1.0);                 // flagged ...
   EXPECT_TRUE(run.status.range_kinematically_consistent);  // ... and not acted on
   EXPECT_EQ(run.status.range_inconsistent_rejections, 0);
   EXPECT_GT(run.status.range.fused_count, 3000);

@@ -19,8 +19,7 @@ world::WorldSpec FlatWorld() {
 }
 
 /// Clearance the estimators are handed: the sensor's range times the cosine of `correction`.
-double CorrectedHeight(RangeTiltCorrection correction, double mount_pitch_deg, double body_pitch_rad,
-                       double height_m) {
+double CorrectedHeight(RangeTiltCorrection correction, double mount_pitch_deg, double body_pitch_rad, double height_m) {
   const world::OccupancyMap map(FlatWorld());
   vehicle::RangefinderConfig config;
   config.noise_std_m = 0.0;
@@ -32,8 +31,7 @@ double CorrectedHeight(RangeTiltCorrection correction, double mount_pitch_deg, d
   state.attitude = vehicle::FromEulerAngles(Eigen::Vector3d(0.0, body_pitch_rad, 0.3));
   const vehicle::RangeSample sample = rangefinder.Sample(state, map);
   EXPECT_TRUE(sample.valid);
-  return sample.range_m *
-         RangeCosTilt(correction, state.attitude.toRotationMatrix(), rangefinder.axis_body());
+  return sample.range_m * RangeCosTilt(correction, state.attitude.toRotationMatrix(), rangefinder.axis_body());
 }
 
 // A 40 m slant range along a beam 45 degrees off the vertical: the ground is
@@ -63,8 +61,7 @@ TEST(RangeTiltCorrectionTest, GivenMountPitchAgainstBodyPitchThenTheBeamCorrecti
   // off the vertical, and the body correction takes only the body's 20 degrees out.
   const double pitch = -20.0 * std::numbers::pi / 180.0;
   EXPECT_NEAR(CorrectedHeight(RangeTiltCorrection::kBeam, 25.0, pitch, kHeightM) - kHeightM, 0.0, 1e-4);
-  EXPECT_NEAR(CorrectedHeight(RangeTiltCorrection::kBody, 25.0, pitch, kHeightM),
-              kSlantM * std::cos(pitch), 1e-4);
+  EXPECT_NEAR(CorrectedHeight(RangeTiltCorrection::kBody, 25.0, pitch, kHeightM), kSlantM * std::cos(pitch), 1e-4);
 }
 
 }  // namespace

@@ -33,7 +33,8 @@ FlightRow Row(const std::string& variant, FlightOutcome outcome) {
 
 TEST(FlightMarginsTest, GivenAFlownFlightThenEachRequirementHasItsSignedMargin) {
   const MarginInputs inputs{0.42, 0.9, 1.0};
-  const std::map<std::string, double> margins = FlightMargins(Row("cascade", FlightOutcome::kCompleted), inputs, Gates());
+  const std::map<std::string, double> margins =
+      FlightMargins(Row("cascade", FlightOutcome::kCompleted), inputs, Gates());
   EXPECT_DOUBLE_EQ(margins.at("crash"), 0.42);
   EXPECT_DOUBLE_EQ(margins.at("diverged"), 0.9);
   EXPECT_DOUBLE_EQ(margins.at("floor_breach"), 1.3 - 1.0);

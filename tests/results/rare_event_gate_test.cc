@@ -61,9 +61,9 @@ TEST(RareEventGate, InconclusiveWithTheEvaluationsThatWouldDecideIt) {
   const auto cov_at = [&](long m) { return cov * std::sqrt(static_cast<double>(n) / static_cast<double>(m)); };
   EXPECT_LE(Upper(p, cov_at(result.flights_needed)), 1e-5);
   EXPECT_GT(Upper(p, cov_at(result.flights_needed - 1)), 1e-5);
-  EXPECT_EQ(DecideRareRateGate(Estimate(p, cov_at(result.flights_needed), result.flights_needed), RateGate(1e-5))
-                .verdict,
-            Verdict::kPass);
+  EXPECT_EQ(
+      DecideRareRateGate(Estimate(p, cov_at(result.flights_needed), result.flights_needed), RateGate(1e-5)).verdict,
+      Verdict::kPass);
 }
 
 TEST(RareEventGate, NoFailureSeenIsNeverAPass) {

@@ -109,8 +109,10 @@ check(header.includes('parameter:world.boxes.0.size_m.2'), 'flights.csv lacks th
 check(rows.every((r) => r[header.indexOf('world_hash')].startsWith('fnv1a64:')), 'flights.csv lacks world hashes');
 const safe = (name) => name.replace(/[^A-Za-z0-9_-]/g, '_');
 const firstMetric = header.indexOf('outcome') + 2;  // after the one parameter column
+// Margins and the log-density are per-requirement columns of flights.csv, not charted metrics.
+check(header.includes('margin:crash') && header.includes('log_density'), 'flights.csv lacks the margin and log-density columns');
 const metrics = header.slice(firstMetric).filter((h) => !h.startsWith('failure:') && !h.startsWith('estimator.') &&
-    h !== 'events' && rows.some((r) => r[header.indexOf(h)] !== ''));
+    !h.startsWith('margin:') && h !== 'log_density' && h !== 'events' && rows.some((r) => r[header.indexOf(h)] !== ''));
 const expected = [];
 metrics.forEach((m) => expected.push({id: 'cdf-' + safe(m), mark: '.mark-line path'}, {id: 'box-' + safe(m), mark: '.mark-rect path, .mark-rule line'}));
 ['adjustment_time_max_s', 'min_clearance_m', 'rms_tracking_error_m', 'overshoot_max_m']
