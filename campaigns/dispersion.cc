@@ -695,7 +695,7 @@ double MarginalLogDensity(const DispersionSpec& d, const nlohmann::json& value) 
     case DispersionKind::kLogUniform:
       return x >= d.low && x <= d.high ? -std::log(x) - std::log(std::log(d.high / d.low)) : kMinusInf;
     case DispersionKind::kIntegerUniform:
-      return x >= d.low && x <= d.high && x == std::floor(x) ? -std::log(d.high - d.low + 1.0) : kMinusInf;
+      return x >= d.low && x <= d.high && x == std::floor(x) ? -std::log1p(d.high - d.low) : kMinusInf;
     default:
       return kNaN;
   }

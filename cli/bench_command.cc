@@ -97,9 +97,11 @@ nlohmann::json ScanRayFigures(const std::string& path, int rays) {
   for (std::size_t first = 0; first < batch.size(); first += kBlock) {
     const std::size_t last = std::min(batch.size(), first + kBlock);
     std::vector<world::RayHit> ours(last - first);
+    // cppcheck-suppress unassignedVariable ; the constructor reads the clocks
     const Stopwatch ours_watch;
     for (std::size_t n = first; n < last; ++n) ours[n - first] = map->CastRay(batch[n]);
     ours_cpu += ours_watch.cpu();
+    // cppcheck-suppress unassignedVariable ; the constructor reads the clocks
     const Stopwatch stock_watch;
     for (std::size_t n = first; n < last; ++n) {
       const world::RayHit stock = map->CastRayStock(batch[n]);

@@ -29,12 +29,10 @@ std::map<std::string, double> FlightMargins(const FlightRow& row, const MarginIn
     if (!gate.variant.empty() && gate.variant != row.variant) continue;
     if (failure_margins.contains(gate.name)) continue;
     double margin = kNaN;
-    if (!evidence) {
-      margin = kNaN;
-    } else if (gate.statistic == "rate") {
+    if (evidence && gate.statistic == "rate") {
       const auto found = failure_margins.find(gate.metric);
       margin = found == failure_margins.end() ? kNaN : found->second;
-    } else {
+    } else if (evidence) {
       const double value = Metric(row, gate.metric);
       margin = gate.comparison == "<=" ? gate.threshold - value : value - gate.threshold;
     }

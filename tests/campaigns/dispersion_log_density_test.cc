@@ -87,7 +87,7 @@ TEST(DispersionLogDensityTest, GivenACopulaOfNonNormalMarginalsThenItsDensityInt
   const std::vector<CorrelationGroup> groups = {Pair("a", "b", 0.5)};
   const int n = 800;
   const double dx = 2.0 / n;
-  const double dy = (std::exp(1.0) - 1.0) / n;
+  const double dy = std::expm1(1.0) / n;
   double integral = 0.0;
   double independent = 0.0;
   for (int i = 0; i < n; ++i) {

@@ -139,9 +139,11 @@ TEST(CrossEntropyImportanceSampling, NoFailureIsNoEstimate) {
 
 TEST(CrossEntropyImportanceSampling, RefusesBadOptionsAndTells) {
   CrossEntropyOptions options = Options(kMaxRareEventDimension + 1, 1);
+  // cppcheck-suppress unusedScopedObject ; constructed to see it refuse the options
   EXPECT_THROW(CrossEntropyImportanceSampling{options}, std::invalid_argument);
   options = Options(2, 1);
   options.defensive_weight = 0.0;
+  // cppcheck-suppress unusedScopedObject ; constructed to see it refuse the options
   EXPECT_THROW(CrossEntropyImportanceSampling{options}, std::invalid_argument);
   CrossEntropyImportanceSampling estimator(Options(2, 1));
   const long first = estimator.Ask().front().index;

@@ -27,7 +27,7 @@ RareEventEstimate Estimate(double p, double cov, long evaluations) {
 
 TEST(RareEventEstimate, LogNormalIntervalAndPlainMonteCarloEquivalent) {
   const RareEventEstimate estimate = Estimate(1e-5, 0.2, 10'000);
-  const double s = std::sqrt(std::log(1.0 + 0.04));
+  const double s = std::sqrt(std::log1p(0.04));
   EXPECT_NEAR(estimate.lower, 1e-5 * std::exp(-kZ975 * s), 1e-17);
   EXPECT_NEAR(estimate.upper, 1e-5 * std::exp(kZ975 * s), 1e-17);
   EXPECT_NEAR(RareEventBound(estimate, 0.95, true), 1e-5 * std::exp(kZ95 * s), 1e-17);

@@ -121,12 +121,15 @@ TEST(SubsetSimulation, BudgetStopGivesAnUpperBoundOnly) {
 
 TEST(SubsetSimulation, RefusesBadOptionsAndTells) {
   SubsetSimulationOptions options = Options(kMaxRareEventDimension + 1, 1);
+  // cppcheck-suppress unusedScopedObject ; constructed to see it refuse the options
   EXPECT_THROW(SubsetSimulation{options}, std::invalid_argument);
   options = Options(2, 1);
   options.level_probability = 0.3;  // 1 / p0 not whole
+  // cppcheck-suppress unusedScopedObject ; constructed to see it refuse the options
   EXPECT_THROW(SubsetSimulation{options}, std::invalid_argument);
   options = Options(2, 1);
   options.samples_per_level = 1005;  // N p0 not whole
+  // cppcheck-suppress unusedScopedObject ; constructed to see it refuse the options
   EXPECT_THROW(SubsetSimulation{options}, std::invalid_argument);
   SubsetSimulation estimator(Options(2, 1));
   const long first = estimator.Ask().front().index;
