@@ -4,6 +4,7 @@
 
 #include <boost/math/special_functions/gamma.hpp>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "test_support/rare_event_cases.h"
@@ -39,7 +40,7 @@ TEST(RareEventEstimate, LogNormalIntervalAndPlainMonteCarloEquivalent) {
 
 TEST(RareEventEstimate, NothingSeenBoundsNothing) {
   RareEventEstimate estimate;
-  estimate.cov = INFINITY;
+  estimate.cov = std::numeric_limits<double>::infinity();
   estimate.evaluations = 100;
   CompleteRareEventEstimate(&estimate);
   EXPECT_EQ(estimate.lower, 0.0);

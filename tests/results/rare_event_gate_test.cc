@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace ridgeline::results {
@@ -69,7 +70,7 @@ TEST(RareEventGate, InconclusiveWithTheEvaluationsThatWouldDecideIt) {
 TEST(RareEventGate, NoFailureSeenIsNeverAPass) {
   RareEventEstimate nothing;
   nothing.outcome = RareEventOutcome::kNoFailureSeen;
-  nothing.cov = INFINITY;
+  nothing.cov = std::numeric_limits<double>::infinity();
   nothing.evaluations = 1'000'000;
   CompleteRareEventEstimate(&nothing);
   const GateResult result = DecideRareRateGate(nothing, RateGate(1e-5));
