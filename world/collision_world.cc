@@ -34,9 +34,23 @@ struct DistanceCallback : btTriangleCallback {
   btTransform triangle_transform;  // shape-local -> world
   double best = 0.0;
   bool clamp = true;  ///< Penetration counts as 0 (ClosestDistance); else as minus its depth (SignedDistance).
+  btVector3 box_min;  ///< World AABB of the box.
+  btVector3 box_max;
   void processTriangle(btVector3* triangle, int, int) override {
-    btTriangleShape shape(triangle_transform(triangle[0]), triangle_transform(triangle[1]),
-                          triangle_transform(triangle[2]));
+    const btVector3 a = triangle_transform(triangle[0]);
+    const btVector3 b = triangle_transform(triangle[1]);
+    const btVector3 c = triangle_transform(triangle[2]);
+    // The gap between the two AABBs bounds the distance from below: a
+    // triangle farther than the best so far cannot lower it (exact pruning).
+    double gap_squared = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const double low = std::min({a[k], b[k], c[k]});
+      const double high = std::max({a[k], b[k], c[k]});
+      const double gap = std::max({0.0, low - box_max[k], box_min[k] - high});
+      gap_squared += gap * gap;
+    }
+    if (gap_squared > 0.0 && (best <= 0.0 || gap_squared > best * best)) return;
+    btTriangleShape shape(a, b, c);
     shape.setMargin(0.0);
     btVoronoiSimplexSolver simplex;
     btGjkEpaPenetrationDepthSolver penetration;
@@ -199,12 +213,10 @@ double CollisionWorld::BoxDistance(const Eigen::Vector3d& center_m, const Eigen:
   callback.box_transform = btTransform(basis, ToBullet(center_m));
   callback.best = max_distance_m;
   callback.clamp = clamp;
-  btVector3 box_min;
-  btVector3 box_max;
-  box.getAabb(callback.box_transform, box_min, box_max);
+  box.getAabb(callback.box_transform, callback.box_min, callback.box_max);
   const btVector3 pad(max_distance_m, max_distance_m, max_distance_m);
-  const btVector3 query_min = box_min - pad;
-  const btVector3 query_max = box_max + pad;
+  const btVector3 query_min = callback.box_min - pad;
+  const btVector3 query_max = callback.box_max + pad;
   for (const auto& object : objects_) {
     const btCollisionShape* shape = object->getCollisionShape();
     if (shape->getShapeType() == STATIC_PLANE_PROXYTYPE) {
