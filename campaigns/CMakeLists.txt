@@ -10,6 +10,7 @@ add_library(ridgeline_campaigns
   flight_replay.cc
   input_files.cc
   progress_reporter.cc
+  rare_event_run.cc
   record_store.cc
   sampling_design.cc
   sensitivity_analysis.cc

@@ -3,16 +3,19 @@ add_executable(ridgeline
   campaign_gates.cc
   command_line.cc
   compare_command.cc
+  estimate_command.cc
   flight_outputs.cc
   fly_command.cc
   gate_command.cc
   merge_command.cc
   output_guard.cc
   paper_command.cc
+  rare_event_cli.cc
   replay_command.cc
   report_command.cc
   ridgeline_main.cc
   run_command.cc
+  search_command.cc
   sensitivity_command.cc
   tune_command.cc
   tuning_json.cc

@@ -2,9 +2,51 @@
 
 #include <filesystem>
 
+#include "campaigns/rare_event_run.h"
 #include "results/flight_table_loader.h"
+#include "results/rare_event_gate.h"
 
 namespace ridgeline::cli {
+namespace {
+
+/// The gates of a rare-event run (campaigns/rare_event_run.h), decided on its estimate.json.
+CampaignGates EvaluateRareEventGates(const std::string& directory, const nlohmann::json& plan,
+                                     const std::optional<std::string>& gates_file) {
+  CampaignGates gates;
+  nlohmann::json gates_json;
+  if (gates_file) {
+    gates_json = results::ReadJsonFile(*gates_file);
+    gates.source = *gates_file;
+  } else {
+    gates_json = results::LoadCampaignGates(directory);
+    gates.source = directory + "/manifest.json /spec/gates";
+    if (gates_json.is_null()) return gates;
+  }
+  const std::vector<results::GateSpec> specs = results::ParseGates(gates_json, gates.source);
+  if (!plan.is_object() || !plan.contains("variant") || !plan["variant"].is_string() || !plan.contains("requirement") ||
+      !plan["requirement"].is_string() || !plan.contains("kind") || !plan["kind"].is_string()) {
+    throw results::InputError(directory +
+                              "/manifest.json: /rare_event: expected kind, variant and requirement strings");
+  }
+  nlohmann::json result;
+  try {
+    result = campaigns::ReadRareEventResult(directory);
+  } catch (const std::runtime_error& error) {
+    throw results::InputError(std::string(error.what()) +
+                              " (a rare-event run writes it when it finishes; --resume the run to finish it)");
+  }
+  results::RareEventEvidence evidence;
+  evidence.estimate = campaigns::RareEventEstimateFromJson(result["estimate"]);
+  evidence.variant = plan["variant"].get<std::string>();
+  evidence.requirement = plan["requirement"].get<std::string>();
+  evidence.search = plan["kind"] == "search";
+  evidence.not_evidence = result.value("not_evidence", 0L);
+  gates.results = results::DecideRareEventGates(evidence, specs);
+  gates.any = true;
+  return gates;
+}
+
+}  // namespace
 
 CampaignGates EvaluateCampaignGates(const std::string& directory, const results::FlightTable& table,
                                     const std::optional<std::string>& gates_file) {
@@ -30,6 +72,9 @@ CampaignGates EvaluateCampaignGates(const std::string& directory, const results:
     gates.any = true;
     return gates;
   }
+  const nlohmann::json* rare =
+      manifest.is_object() && manifest.contains("rare_event") ? &manifest["rare_event"] : nullptr;
+  if (rare != nullptr) return EvaluateRareEventGates(directory, *rare, gates_file);
   if (gates_file) {
     gates_json = results::ReadJsonFile(*gates_file);
     gates.source = *gates_file;

@@ -40,6 +40,8 @@ int TuneCommand(const std::vector<std::string>& arguments);
 int PaperCommand(const std::vector<std::string>& arguments);
 int BenchCommand(const std::vector<std::string>& arguments);
 int SensitivityCommand(const std::vector<std::string>& arguments);
+int EstimateCommand(const std::vector<std::string>& arguments);
+int SearchCommand(const std::vector<std::string>& arguments);
 
 /// Each command's options and help (defined in its <name>_command.cc).
 extern const CommandSpec kFlySpec;
@@ -55,6 +57,8 @@ extern const CommandSpec kTuneSpec;
 extern const CommandSpec kPaperSpec;
 extern const CommandSpec kBenchSpec;
 extern const CommandSpec kSensitivitySpec;
+extern const CommandSpec kEstimateSpec;
+extern const CommandSpec kSearchSpec;
 
 /// The single SPEC positional of `command`. @throws UsageError otherwise.
 std::string RequireOneSpec(const std::vector<std::string>& positionals, const char* command);

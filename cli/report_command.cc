@@ -165,6 +165,12 @@ int ReportCommand(const std::vector<std::string>& arguments) {
               << " traces): " << out << "/report.html, flights.csv, summary.json";
     if (!ulogs.empty()) std::cout << ", ulog/ (" << ulogs.size() << " ULog files)";
     std::cout << "\n";
+    if (const nlohmann::json manifest = results::LoadCampaignManifest(directory);
+        manifest.is_object() && manifest.contains("rare_event")) {
+      std::cout << "note: a rare-event run's flights are drawn from its proposal, not the spec's law: their "
+                   "statistics are not the spec's; its estimate is "
+                << directory << "/estimate.json\n";
+    }
   } catch (const results::InputError& error) {
     std::cerr << "ridgeline: input refused:\n" << error.what() << "\n";
     return kExitInput;

@@ -35,6 +35,8 @@ const CommandEntry kCommands[] = {
     {PaperCommand, &kPaperSpec},
     {BenchCommand, &kBenchSpec},
     {SensitivityCommand, &kSensitivitySpec},
+    {EstimateCommand, &kEstimateSpec},
+    {SearchCommand, &kSearchSpec},
 };
 
 std::string Usage() {

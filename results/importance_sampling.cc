@@ -45,6 +45,7 @@ void ValidateCrossEntropyOptions(const CrossEntropyOptions& options) {
   Require(options.budget >= options.samples_per_stage, "budget must be >= samples_per_stage");
   Require(options.target_cov >= 0.0 && std::isfinite(options.target_cov), "target_cov must be finite and >= 0");
   Require(options.confidence > 0.0 && options.confidence < 1.0, "confidence must be in (0, 1)");
+  Require(options.level_floor <= 0.0, "level_floor must be <= 0");
 }
 
 CrossEntropyImportanceSampling::CrossEntropyImportanceSampling(const CrossEntropyOptions& options) : options_(options) {
@@ -105,21 +106,15 @@ void CrossEntropyImportanceSampling::DrawBatch() {
 }
 
 bool CrossEntropyImportanceSampling::IsTold(long sample_index) const {
-  if (batch_.empty() || sample_index < batch_.front().index || sample_index > batch_.back().index) return false;
-  return !std::isnan(margins_[static_cast<std::size_t>(sample_index - batch_.front().index)]);
+  return IsBatchSampleTold(batch_, margins_, sample_index);
 }
 
 void CrossEntropyImportanceSampling::Tell(long sample_index, double margin) {
-  Require(!batch_.empty() && sample_index >= batch_.front().index && sample_index <= batch_.back().index,
-          "sample " + std::to_string(sample_index) + " is not in the current batch");
-  Require(!std::isnan(margin), "margin of sample " + std::to_string(sample_index) + " is NaN");
-  const auto slot = static_cast<std::size_t>(sample_index - batch_.front().index);
-  Require(std::isnan(margins_[slot]), "sample " + std::to_string(sample_index) + " was already told");
-  margins_[slot] = margin;
-  ++told_;
+  const bool complete =
+      TellBatchSample(batch_, margins_, &told_, sample_index, margin, "cross-entropy importance sampling");
   ++evaluations_;
   if (margin <= 0.0) ++failures_;
-  if (told_ < static_cast<long>(batch_.size())) return;
+  if (!complete) return;
   ++stages_;
   if (phase_ == Phase::kAdaptive) {
     FinishAdaptiveStage();
@@ -140,7 +135,7 @@ void CrossEntropyImportanceSampling::FinishAdaptiveStage() {
   const auto rank = static_cast<std::size_t>(
       std::max<long>(1, static_cast<long>(std::ceil(options_.rho * static_cast<double>(sorted.size())))) - 1);
   std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(rank), sorted.end());
-  const double level = std::max(0.0, sorted[rank]);
+  const double level = std::max(options_.level_floor, sorted[rank]);
   levels_.push_back(level);
 
   // Weights phi / q_j of the elite, scaled by the largest (the fit is scale-free).
@@ -170,7 +165,7 @@ void CrossEntropyImportanceSampling::FinishAdaptiveStage() {
     const double s = options_.smoothing;
     SetProposal(s * mean + (1.0 - s) * mean_, s * covariance + (1.0 - s) * covariance_);
   }
-  const bool reached = level <= 0.0;
+  const bool reached = level <= options_.level_floor;
   const bool stage_cap = static_cast<long>(levels_.size()) >= options_.max_adaptive_stages;
   const bool budget_cap = evaluations_ + 2 * options_.samples_per_stage > options_.budget;
   if (reached || stage_cap || budget_cap) phase_ = Phase::kFinal;

@@ -4,12 +4,13 @@
 /// Z ~ N(0, I_d) (docs/rare-events.md#cross-entropy-importance-sampling).
 ///
 /// Adaptive stages j = 0, 1, ... draw N points from q_j = N(mu_j, Sigma_j)
-/// (q_0 = phi), set the level gamma_j = max(0, rho-quantile of the margins)
+/// (q_0 = phi), set the level gamma_j = max(f, rho-quantile of the margins)
+/// (f = level_floor, 0 to estimate)
 /// and fit the cross-entropy update on the points with g <= gamma_j,
 /// weighted by W = phi / q_j:
 ///   mu* = sum W z / sum W,  Sigma* = sum W (z - mu*)(z - mu*)^T / sum W,
 /// smoothed: mu_{j+1} = s mu* + (1 - s) mu_j (Sigma likewise). When
-/// gamma_j = 0 (or the stage or budget cap is hit) the final stage draws
+/// gamma_j = f (or the stage or budget cap is hit) the final stage draws
 /// batches of N from the defensive mixture q = alpha phi + (1 - alpha) q_CE
 /// and estimates only from them:
 ///   P = (1/n) sum I(g_i <= 0) W_i,  W_i = phi(z_i) / q(z_i) <= 1 / alpha,
@@ -46,6 +47,11 @@ struct CrossEntropyOptions {
   long budget = 100'000;          ///< Evaluations at most [-], >= samples_per_stage.
   double target_cov = 0.1;        ///< Stop at this CoV [-], >= 0 (0 = spend the budget).
   double confidence = 0.95;       ///< Two-sided confidence of the interval [-], (0, 1).
+  /// f [metric unit], <= 0: the lowest level an adaptive stage sets. 0
+  /// estimates P_F (adaptation stops at the failure domain); -inf keeps
+  /// lowering the level toward the least margin (falsification search: the
+  /// final stage then starts at the stage or budget cap).
+  double level_floor = 0.0;
 };
 
 /// @throws std::invalid_argument naming the first option out of range.

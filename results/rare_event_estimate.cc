@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace ridgeline::results {
 namespace {
@@ -64,6 +65,25 @@ void CompleteRareEventEstimate(RareEventEstimate* estimate) {
       estimate->variance_reduction = estimate->plain_mc_evaluations / static_cast<double>(estimate->evaluations);
     }
   }
+}
+
+bool IsBatchSampleTold(std::span<const RareEventSample> batch, const std::vector<double>& margins, long sample_index) {
+  if (batch.empty() || sample_index < batch.front().index || sample_index > batch.back().index) return false;
+  return !std::isnan(margins[static_cast<std::size_t>(sample_index - batch.front().index)]);
+}
+
+bool TellBatchSample(std::span<const RareEventSample> batch, std::vector<double>& margins, long* told,
+                     long sample_index, double margin, const char* estimator) {
+  const std::string who = std::string(estimator) + ": sample " + std::to_string(sample_index);
+  if (batch.empty() || sample_index < batch.front().index || sample_index > batch.back().index) {
+    throw std::invalid_argument(who + " is not in the current batch");
+  }
+  if (std::isnan(margin)) throw std::invalid_argument(who + ": margin is NaN");
+  double& slot = margins[static_cast<std::size_t>(sample_index - batch.front().index)];
+  if (!std::isnan(slot)) throw std::invalid_argument(who + " was already told");
+  slot = margin;
+  ++*told;
+  return *told == static_cast<long>(batch.size());
 }
 
 RareEventEstimate RunRareEventEstimator(RareEventEstimator& estimator,

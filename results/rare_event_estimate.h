@@ -108,6 +108,17 @@ class RareEventEstimator {
   virtual RareEventEstimate Result() const = 0;
 };
 
+/// Whether sample `sample_index` of `batch` has a margin in `margins`
+/// (margins[i] belongs to batch[i], NaN = not told; false outside the batch).
+bool IsBatchSampleTold(std::span<const RareEventSample> batch, const std::vector<double>& margins, long sample_index);
+
+/// Stores `margin` of sample `sample_index` of `batch` in `margins` and
+/// counts it in `*told`; returns true when every sample of the batch is told.
+/// @throws std::invalid_argument, prefixed with `estimator`, for an index not
+/// in the batch, a NaN margin, or a sample already told.
+bool TellBatchSample(std::span<const RareEventSample> batch, std::vector<double>& margins, long* told,
+                     long sample_index, double margin, const char* estimator);
+
 /// Runs `estimator` to the end, evaluating every sample not yet told, batch by batch, with `margin`.
 RareEventEstimate RunRareEventEstimator(RareEventEstimator& estimator,
                                         const std::function<double(std::span<const double>)>& margin);

@@ -5,6 +5,8 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace ridgeline::results {
 namespace {
@@ -62,6 +64,39 @@ GateResult DecideRareRateGate(const RareEventEstimate& estimate, const GateSpec&
                   "% log-normal bounds [" + Text(lower) + ", " + Text(upper) + "] over " +
                   std::to_string(estimate.evaluations) + " evaluations";
   return result;
+}
+
+std::vector<GateResult> DecideRareEventGates(const RareEventEvidence& evidence, const std::vector<GateSpec>& gates) {
+  std::vector<GateResult> results;
+  for (const GateSpec& gate : gates) {
+    if (!gate.variant.empty() && gate.variant != evidence.variant) continue;
+    const bool rate_of_requirement = gate.statistic == "rate" && gate.comparison == "<=" && gate.threshold > 0.0 &&
+                                     gate.threshold < 1.0 &&
+                                     (gate.metric == evidence.requirement || gate.name == evidence.requirement);
+    GateResult result;
+    if (rate_of_requirement && !evidence.search) {
+      result = DecideRareRateGate(evidence.estimate, gate);
+      result.not_flown = evidence.not_evidence;
+      if (result.verdict == Verdict::kPass && evidence.not_evidence > 0) {
+        result.verdict = Verdict::kInconclusive;
+        result.detail = std::to_string(evidence.not_evidence) +
+                        " flights are no evidence (counted as failures; a gate never passes on them); " + result.detail;
+      }
+    } else {
+      result.gate = gate;
+      result.verdict = Verdict::kInconclusive;
+      result.estimate = std::numeric_limits<double>::quiet_NaN();
+      result.bound = std::numeric_limits<double>::quiet_NaN();
+      result.flights = evidence.estimate.evaluations;
+      result.not_flown = evidence.not_evidence;
+      result.detail = evidence.search ? "a search run estimates no rate; decide it with `ridgeline estimate` or `run`"
+                                      : "not decided by this run, an estimate of P(margin \"" + evidence.requirement +
+                                            "\" <= 0); decide it with `run`";
+    }
+    result.variant = evidence.variant;
+    results.push_back(result);
+  }
+  return results;
 }
 
 }  // namespace ridgeline::results

@@ -97,23 +97,14 @@ void SubsetSimulation::DrawChainStep() {
   told_ = 0;
 }
 
-bool SubsetSimulation::IsTold(long sample_index) const {
-  if (batch_.empty() || sample_index < batch_.front().index || sample_index > batch_.back().index) return false;
-  return !std::isnan(margins_[static_cast<std::size_t>(sample_index - batch_.front().index)]);
-}
+bool SubsetSimulation::IsTold(long sample_index) const { return IsBatchSampleTold(batch_, margins_, sample_index); }
 
 void SubsetSimulation::Tell(long sample_index, double margin) {
-  Require(!batch_.empty() && sample_index >= batch_.front().index && sample_index <= batch_.back().index,
-          "sample " + std::to_string(sample_index) + " is not in the current batch");
-  Require(!std::isnan(margin), "margin of sample " + std::to_string(sample_index) + " is NaN");
-  const auto slot = static_cast<std::size_t>(sample_index - batch_.front().index);
-  Require(std::isnan(margins_[slot]), "sample " + std::to_string(sample_index) + " was already told");
-  margins_[slot] = margin;
-  ++told_;
+  const bool complete = TellBatchSample(batch_, margins_, &told_, sample_index, margin, "subset simulation");
   ++evaluations_;
   ++run_evaluations_;
   if (margin <= 0.0) ++failures_;
-  if (told_ == static_cast<long>(batch_.size())) FinishBatch();
+  if (complete) FinishBatch();
 }
 
 void SubsetSimulation::FinishBatch() {

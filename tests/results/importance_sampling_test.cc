@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <span>
 #include <stdexcept>
+#include <vector>
 
 #include "rare_event_testing.h"
 #include "test_support/rare_event_cases.h"
@@ -135,6 +138,34 @@ TEST(CrossEntropyImportanceSampling, NoFailureIsNoEstimate) {
   EXPECT_EQ(estimate.lower, 0.0);
   EXPECT_EQ(estimate.upper, 1.0);
   EXPECT_EQ(estimate.evaluations, 2000);
+}
+
+TEST(CrossEntropyImportanceSampling, WithoutALevelFloorTheStagesKeepLoweringTheMargin) {
+  // g = 3 - z_1: the failure domain starts at z_1 = 3; the least margin is
+  // unbounded, so the cross-entropy method walks on past the boundary.
+  const auto margin = [](std::span<const double> z) { return 3.0 - z[0]; };
+  CrossEntropyOptions options = Options(2, 43);
+  options.samples_per_stage = 100;
+  options.budget = 1500;
+  options.level_floor = -std::numeric_limits<double>::infinity();
+  options.max_adaptive_stages = 15;
+  CrossEntropyImportanceSampling estimator(options);
+  RunRareEventEstimator(estimator, margin);
+  const std::vector<double>& levels = estimator.Levels();
+  ASSERT_GE(levels.size(), 10U);
+  EXPECT_LT(levels.back(), -1.0);
+  for (std::size_t j = 1; j < levels.size(); ++j) EXPECT_LT(levels[j], levels[j - 1]) << "stage " << j;
+  EXPECT_GT(estimator.ProposalMean()[0], 4.0);
+  EXPECT_NEAR(estimator.ProposalMean()[1], 0.0, 1.0);
+  // With the floor at 0 the same stages stop at the boundary.
+  options.level_floor = 0.0;
+  CrossEntropyImportanceSampling bounded(options);
+  RunRareEventEstimator(bounded, margin);
+  EXPECT_EQ(bounded.Levels().back(), 0.0);
+  EXPECT_LT(bounded.ProposalMean()[0], 4.0);
+  options.level_floor = 0.5;
+  // cppcheck-suppress unusedScopedObject ; constructed to see it refuse the options
+  EXPECT_THROW(CrossEntropyImportanceSampling{options}, std::invalid_argument);
 }
 
 TEST(CrossEntropyImportanceSampling, RefusesBadOptionsAndTells) {

@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "rare_event_testing.h"
 #include "test_support/rare_event_cases.h"
 
 namespace ridgeline::results {
@@ -16,18 +17,8 @@ namespace {
 constexpr double kZ95 = 1.6448536269514722;
 constexpr double kZ975 = 1.959963984540054;
 
-RareEventEstimate Estimate(double p, double cov, long evaluations) {
-  RareEventEstimate estimate;
-  estimate.outcome = RareEventOutcome::kConverged;
-  estimate.probability = p;
-  estimate.cov = cov;
-  estimate.evaluations = evaluations;
-  CompleteRareEventEstimate(&estimate);
-  return estimate;
-}
-
 TEST(RareEventEstimate, LogNormalIntervalAndPlainMonteCarloEquivalent) {
-  const RareEventEstimate estimate = Estimate(1e-5, 0.2, 10'000);
+  const RareEventEstimate estimate = ConvergedEstimate(1e-5, 0.2, 10'000);
   const double s = std::sqrt(std::log1p(0.04));
   EXPECT_NEAR(estimate.lower, 1e-5 * std::exp(-kZ975 * s), 1e-17);
   EXPECT_NEAR(estimate.upper, 1e-5 * std::exp(kZ975 * s), 1e-17);

@@ -1,6 +1,6 @@
 #pragma once
-// Drivers shared by the rare-event estimator tests: telling batches in a
-// shuffled order and resuming from a log of tells.
+// Drivers shared by the rare-event estimator tests: a converged estimate,
+// telling batches in a shuffled order and resuming from a log of tells.
 
 #include <gtest/gtest.h>
 
@@ -15,6 +15,17 @@
 #include "test_support/rare_event_cases.h"
 
 namespace ridgeline::results {
+
+/// A converged estimate p with coefficient of variation `cov` over `evaluations`, its interval filled in.
+inline RareEventEstimate ConvergedEstimate(double p, double cov, long evaluations) {
+  RareEventEstimate estimate;
+  estimate.outcome = RareEventOutcome::kConverged;
+  estimate.probability = p;
+  estimate.cov = cov;
+  estimate.evaluations = evaluations;
+  CompleteRareEventEstimate(&estimate);
+  return estimate;
+}
 
 /// Runs `estimator` on `limit_state`, telling every batch in a shuffled
 /// order (Fisher-Yates from `shuffle_seed`; 0 = reversed), and returns the

@@ -1,0 +1,92 @@
+// `ridgeline estimate`, `ridgeline search` and `gate` on their directories:
+// the estimate's rate gates are decided on its bound (PASS, FAIL) and every
+// other gate stays INCONCLUSIVE, in the table, JUnit and Markdown; a failing
+// flight replays bit for bit; bad requests exit 64 or 65 and write nothing.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "test_support/campaign_test_support.h"
+
+namespace ridgeline {
+namespace {
+
+const std::string& RareFlat() {
+  static const std::string path = test::SourcePath("tests/campaigns/data/rare_flat.json");
+  return path;
+}
+
+TEST(RareEventCliTest, GivenAnEstimateThenGateDecidesItsRateGatesAndLeavesTheOthersInconclusive) {
+  const test::TempPath directory("rare_cli_estimate");
+  const test::CommandResult estimate =
+      test::Ridgeline("estimate " + RareFlat() + " --variant cascade --requirement floor_breach --out " +
+                      directory.str() + " --budget 3000 --batch 200 --target-cov 0.15 --no-progress");
+  ASSERT_EQ(estimate.exit_code, 0) << estimate.output;
+  EXPECT_NE(estimate.output.find("P = "), std::string::npos) << estimate.output;
+  EXPECT_NE(estimate.output.find("plain Monte Carlo for the same CoV"), std::string::npos) << estimate.output;
+  const nlohmann::json result = nlohmann::json::parse(test::ReadFile(directory.path() / "estimate.json"));
+  const double p = result["estimate"]["probability"].get<double>();
+  ASSERT_GT(p, 1e-4);
+  ASSERT_LT(p, 1e-3);
+
+  // rate <= 0.01 passes, rate <= 1e-5 fails, the p5 quantile gate is not decided by this run.
+  const test::CommandResult gate = test::Ridgeline("gate " + directory.str() + " --json");
+  EXPECT_EQ(gate.exit_code, 1) << gate.output;
+  const nlohmann::json verdicts = nlohmann::json::parse(gate.output);
+  ASSERT_EQ(verdicts.size(), 3U) << gate.output;
+  std::map<std::string, std::string> by_name;
+  for (const nlohmann::json& verdict : verdicts) {
+    by_name[verdict["name"].get<std::string>()] = verdict["verdict"].get<std::string>();
+  }
+  EXPECT_EQ(by_name["floor breach rate"], "PASS") << gate.output;
+  EXPECT_EQ(by_name["tight floor breach rate"], "FAIL") << gate.output;
+  EXPECT_EQ(by_name["clearance p5"], "INCONCLUSIVE") << gate.output;
+  const std::string junit = test::ReadFile(directory.path() / "gates.junit.xml");
+  EXPECT_NE(junit.find("tight floor breach rate"), std::string::npos);
+  EXPECT_NE(junit.find("<failure"), std::string::npos);
+  EXPECT_NE(test::ReadFile(directory.path() / "gates.md").find("floor breach rate"), std::string::npos);
+
+  // Its most likely failure replays bit for bit.
+  const long flight = result["most_likely_failure"]["flight"].get<long>();
+  const test::CommandResult replay =
+      test::Ridgeline("replay " + directory.str() + " --flight " + std::to_string(flight) + " --variant cascade");
+  EXPECT_EQ(replay.exit_code, 0) << replay.output;
+}
+
+TEST(RareEventCliTest, GivenASearchThenItPrintsTheFirstFailureAndGateDecidesNothing) {
+  const test::TempPath directory("rare_cli_search");
+  const test::CommandResult search =
+      test::Ridgeline("search " + RareFlat() + " --variant cascade --requirement floor_breach --out " +
+                      directory.str() + " --budget 600 --batch 100 --no-progress");
+  ASSERT_EQ(search.exit_code, 0) << search.output;
+  EXPECT_NE(search.output.find("first failure: flight "), std::string::npos) << search.output;
+  EXPECT_NE(search.output.find("most likely failure"), std::string::npos) << search.output;
+  const test::CommandResult gate = test::Ridgeline("gate " + directory.str());
+  EXPECT_EQ(gate.exit_code, 2) << gate.output;
+}
+
+TEST(RareEventCliTest, GivenBadRequestsThenTheyExitWithUsageOrInputErrorsAndWriteNothing) {
+  const test::TempPath directory("rare_cli_refused");
+  const std::string base = RareFlat() + " --variant cascade --out " + directory.str() + " --no-progress";
+  const test::CommandResult unknown = test::Ridgeline("estimate " + base + " --requirement clearance");
+  EXPECT_EQ(unknown.exit_code, 65) << unknown.output;
+  EXPECT_NE(unknown.output.find("unknown requirement \"clearance\""), std::string::npos) << unknown.output;
+  EXPECT_NE(unknown.output.find("\"floor_breach\""), std::string::npos) << unknown.output;
+  EXPECT_EQ(test::Ridgeline("estimate " + base + " --requirement crash --method mcmc").exit_code, 64);
+  EXPECT_EQ(test::Ridgeline("estimate " + base).exit_code, 64);  // no --requirement
+  EXPECT_EQ(test::Ridgeline("search " + base + " --requirement crash --method anneal").exit_code, 64);
+  EXPECT_EQ(test::Ridgeline("estimate " + base + " --requirement crash --budget 50 --batch 100").exit_code, 65);
+  EXPECT_FALSE(std::filesystem::exists(directory.path()));
+  // A run's directory without its estimate (an unfinished run) is refused by gate.
+  ASSERT_EQ(test::Ridgeline("estimate " + base + " --requirement crash --budget 100 --batch 100").exit_code, 0);
+  std::filesystem::remove(directory.path() / "estimate.json");
+  const test::CommandResult unfinished = test::Ridgeline("gate " + directory.str());
+  EXPECT_EQ(unfinished.exit_code, 65) << unfinished.output;
+  EXPECT_NE(unfinished.output.find("estimate.json"), std::string::npos) << unfinished.output;
+}
+
+}  // namespace
+}  // namespace ridgeline
