@@ -310,6 +310,7 @@ void Flight::Height() {
   // Altitude for the setpoint modes: the estimator's (nav_ekf), else the true altitude.
   const double altitude =
       controller_estimate.altitude_valid ? controller_estimate.altitude_m : data_.state.position_m.z();
+  if (data_.sensors.range_delivered) data_.setpoint_generator.NoteRangeSample(data_.sensors.range.valid);
   data_.height_setpoint_m =
       data_.setpoint_generator.Update(altitude, controller_estimate.height_above_ground_m, data_.imu_dt_s);
   data_.height_command = data_.height_controller->Update(data_.height_setpoint_m, controller_estimate, data_.imu_dt_s);
