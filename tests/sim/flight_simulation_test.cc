@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "campaigns/campaign_spec.h"
 #include "test_support/test_paths.h"
@@ -103,6 +104,46 @@ TEST(FlightSimulationTest,
   double pid_mean = 0.0;
   for (double t : pid.adjustment_times) pid_mean += t / static_cast<double>(pid.adjustment_times.size());
   EXPECT_LT(cascade_mean, pid_mean);
+}
+
+// The terrain hold's range loss in the flight loop: a 3 s rangefinder
+// dropout during which the vehicle crosses a 0.5 m step up; 3-5 s after the
+// return the hold flies the current clearance (relock current) or the lock
+// from the flat ground before the dropout (stale: c - 0.5 m).
+TEST(FlightSimulationTest, GivenADropoutOverAStepWhenTheTerrainHoldRelocksThenStaleFliesTheOldLock) {
+  for (const char* relock : {"current", "stale"}) {
+    SCOPED_TRACE(relock);
+    sim::ScenarioSpec scenario;
+    scenario.world.x_range_m = Eigen::Vector2d(-2.0, 14.0);
+    world::StepLayer step;
+    step.position_m = 3.0;
+    step.rise_m = 0.5;
+    scenario.world.terrain.steps.push_back(step);
+    scenario.mission.speed_m_s = 1.0;
+    scenario.mission.set_clearance_m = 2.0;
+    scenario.mission.duration_s = 10.0;
+    scenario.sensors.rangefinder.dropout.windows_s = {{2.0, 5.0}};
+    scenario.gnc.height.controller = gnc::HeightControllerKind::kAutopilot;
+    scenario.gnc.estimator.name = gnc::EstimatorKind::kNavEkf;
+    scenario.gnc.height.setpoint.mode = "terrain_hold";
+    scenario.gnc.height.setpoint.range_timeout_s = 0.5;
+    scenario.gnc.height.setpoint.relock = relock;
+    results::FlightTrace trace;
+    const sim::FlightSummary summary = sim::FlyFlight(scenario, sim::FlightSeed{1, 0}, &trace);
+    ASSERT_EQ(summary.outcome, sim::FlightOutcome::kCompleted);
+    double setpoint = 0.0, clearance = 0.0;
+    int samples = 0;
+    for (const auto& sample : trace) {
+      if (sample.time_s < 8.0) continue;
+      setpoint += sample.height_setpoint_m;
+      clearance += sample.clearance_m;
+      ++samples;
+    }
+    ASSERT_GT(samples, 0);
+    const double expected = std::string(relock) == "stale" ? 2.0 - 0.5 : 2.0;
+    EXPECT_NEAR(setpoint / samples, expected, 0.1);
+    EXPECT_NEAR(clearance / samples, expected, 0.15);
+  }
 }
 
 }  // namespace
