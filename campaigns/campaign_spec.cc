@@ -165,7 +165,6 @@ nlohmann::json CampaignSpec::ToResolvedJson() const {
   document["seed"] = seed;
   document["flights"] = flights;
   document["scenario"] = scenario_json;
-  EraseLaterDefaults(&document["scenario"]);
   nlohmann::json variant_json = nlohmann::json::object();
   for (const VariantSpec& variant : variants) variant_json[variant.name] = variant.overrides;
   document["variants"] = variant_json;

@@ -34,11 +34,12 @@ struct VariantSpec {
 };
 
 struct CampaignSpec {
-  std::string source;                          ///< File the spec came from (for messages).
-  std::string name;                            ///< Campaign name.
-  std::uint64_t seed = 0;                      ///< Campaign seed: every random stream derives from it.
-  int flights = 0;                             ///< Flights per variant, 1..kMaxFlights.
-  nlohmann::json scenario_json;                ///< Resolved base scenario (all defaults filled in).
+  std::string source;      ///< File the spec came from (for messages).
+  std::string name;        ///< Campaign name.
+  std::uint64_t seed = 0;  ///< Campaign seed: every random stream derives from it.
+  int flights = 0;         ///< Flights per variant, 1..kMaxFlights.
+  nlohmann::json
+      scenario_json;  ///< Resolved base scenario: every default but those OptionalOmittedAtDefault leaves out.
   std::vector<VariantSpec> variants;           ///< In name order.
   std::vector<DispersionSpec> dispersions;     ///< In path order; drawn per flight.
   std::vector<CorrelationGroup> correlations;  ///< Jointly drawn groups of dispersions (optional).

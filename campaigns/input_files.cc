@@ -161,9 +161,7 @@ void RefuseChangedInputs(const nlohmann::json& manifest, const std::vector<Input
 }
 
 std::string WorldHash(const nlohmann::json& world_json, const std::vector<InputFile>& inputs) {
-  nlohmann::json scenario = {{"world", world_json}};
-  EraseLaterDefaults(&scenario);
-  nlohmann::json hashed = scenario["world"];
+  nlohmann::json hashed = world_json;
   for (const std::string& field : ScenarioFileFields()) {
     const nlohmann::json::json_pointer pointer(field.substr(std::string("/world").size()));
     if (!hashed.contains(pointer) || !hashed[pointer].is_string() || hashed[pointer].get<std::string>().empty())

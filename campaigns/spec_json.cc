@@ -134,26 +134,6 @@ void ReadJson(const nlohmann::json& node, const std::string& path, SpecDiagnosti
 }
 
 nlohmann::json ToJson(double value) { return value; }
-void EraseLaterDefaults(nlohmann::json* scenario) {
-  const auto erase_if = [](nlohmann::json* object, const char* key, const nlohmann::json& value) {
-    if (object->is_object() && object->contains(key) && (*object)[key] == value) object->erase(key);
-  };
-  if (scenario->contains("world")) erase_if(&(*scenario)["world"], "surfaces", nlohmann::json::array());
-  const nlohmann::json::json_pointer estimator("/gnc/estimator");
-  if (!scenario->contains(estimator)) return;
-  nlohmann::json& sections = (*scenario)[estimator];
-  if (sections.contains("nav_ekf")) {
-    nlohmann::json& nav = sections["nav_ekf"];
-    erase_if(&nav, "kinematic_consistency_gating", false);
-    erase_if(&nav, "kinematic_recovery_time_s", 1.0);
-    erase_if(&nav, "kinematic_recovery_min_speed_m_s", 0.5);
-  }
-  if (sections.contains("raw_range")) {
-    erase_if(&sections["raw_range"], "glitch_threshold_m", 0.0);
-    erase_if(&sections["raw_range"], "glitch_samples", 3);
-  }
-}
-
 nlohmann::json ToJson(int value) { return value; }
 nlohmann::json ToJson(std::uint64_t value) { return value; }
 nlohmann::json ToJson(bool value) { return value; }

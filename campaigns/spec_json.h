@@ -173,13 +173,6 @@ void ReadJson(const nlohmann::json& node, const std::string& path, SpecDiagnosti
   reader.ReportUnknownKeys();
 }
 
-/// Removes from a resolved scenario JSON the fields added after the campaign
-/// format froze while they hold their defaults (world.surfaces empty; the
-/// range consistency gating and raw_range glitch fields of gnc.estimator), so
-/// the manifest's spec, its hash and the records' world hash of a campaign
-/// that does not use them stay as before they existed.
-void EraseLaterDefaults(nlohmann::json* scenario);
-
 nlohmann::json ToJson(double value);
 nlohmann::json ToJson(int value);
 nlohmann::json ToJson(std::uint64_t value);

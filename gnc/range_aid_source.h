@@ -60,9 +60,9 @@ struct RangeAidConfig {
     visitor.Optional("kinematic_gate_sigma", kinematic_gate_sigma);
     visitor.Optional("stuck_samples", stuck_samples);
     visitor.Optional("stuck_motion_m", stuck_motion_m);
-    visitor.Optional("kinematic_consistency_gating", kinematic_consistency_gating);
-    visitor.Optional("kinematic_recovery_time_s", kinematic_recovery_time_s);
-    visitor.Optional("kinematic_recovery_min_speed_m_s", kinematic_recovery_min_speed_m_s);
+    visitor.OptionalOmittedAtDefault("kinematic_consistency_gating", kinematic_consistency_gating, false);
+    visitor.OptionalOmittedAtDefault("kinematic_recovery_time_s", kinematic_recovery_time_s, 1.0);
+    visitor.OptionalOmittedAtDefault("kinematic_recovery_min_speed_m_s", kinematic_recovery_min_speed_m_s, 0.5);
   }
   /// Errors keyed by the field names above.
   FieldErrors Validate() const;

@@ -32,8 +32,8 @@ struct RawRangeConfig {
   void VisitFields(Visitor& visitor) {
     visitor.Optional("velocity_filter_cutoff_hz", velocity_filter_cutoff_hz);
     visitor.Optional("acceleration_filter_cutoff_hz", acceleration_filter_cutoff_hz);
-    visitor.Optional("glitch_threshold_m", glitch_threshold_m);
-    visitor.Optional("glitch_samples", glitch_samples);
+    visitor.OptionalOmittedAtDefault("glitch_threshold_m", glitch_threshold_m, 0.0);
+    visitor.OptionalOmittedAtDefault("glitch_samples", glitch_samples, 3);
   }
   FieldErrors Validate() const;
 };

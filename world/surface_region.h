@@ -61,6 +61,7 @@ struct SurfaceRegion {
     visitor.Optional("ground_return_probability", ground_return_probability);
   }
   FieldErrors Validate() const;
+  bool operator==(const SurfaceRegion&) const = default;
 
   /// True when (x, y) lies inside or on the rectangle.
   bool Contains(double x_m, double y_m) const {

@@ -300,7 +300,7 @@ struct WorldSpec {
     visitor.Optional("random_obstacles", random_obstacles);
     visitor.Optional("start_pad_xy_m", start_pad_xy_m);
     visitor.Optional("start_pad_radius_m", start_pad_radius_m);
-    visitor.Optional("surfaces", surfaces);
+    visitor.OptionalOmittedAtDefault("surfaces", surfaces, std::vector<SurfaceRegion>{});
   }
   /// Checks ranges; also refuses what core/spec_limits.h bounds (extent,
   /// voxel columns, heightfield nodes, layers, obstacle counts).

@@ -116,9 +116,11 @@ void ExpectSchemaFieldsKnown(const nlohmann::json& schema_node, const nlohmann::
 TEST(CampaignSchemaTest, EveryScenarioFieldTheSchemaNamesIsOneTheReaderKnows) {
   const nlohmann::json schema = nlohmann::json::parse(test::ReadFile(kSchema));
   const campaigns::CampaignSpec spec = campaigns::LoadCampaignSpec(test::SmallCampaign());
-  ExpectSchemaFieldsKnown(schema["$defs"]["scenario"], spec.scenario_json, "/scenario");
+  // Every field the reader knows, those left out at their defaults included.
+  const nlohmann::json known = campaigns::ToJsonWithDefaults(spec.variants.front().scenario);
+  ExpectSchemaFieldsKnown(schema["$defs"]["scenario"], known, "/scenario");
   ExpectSchemaFieldsKnown(schema["$defs"]["scenario"]["properties"]["world"]["properties"]["boxes"]["items"],
-                          spec.scenario_json["world"]["boxes"][0], "/scenario/world/boxes/0");
+                          known["world"]["boxes"][0], "/scenario/world/boxes/0");
   // And the dispersion kinds are the reader's: the same names as DispersionKind's table.
   std::vector<std::string> table;
   for (const auto& [kind, name] : EnumNames(campaigns::DispersionKind{})) table.emplace_back(name);

@@ -68,11 +68,11 @@ TEST(CampaignSpecTest, DefaultsAreFilledIntoTheResolvedScenario) {
 }
 
 TEST(CampaignSpecTest, GivenLaterFieldsAtTheirDefaultsThenTheManifestSpecOmitsThemAndKeepsTheRest) {
-  // The resolved scenario has every field (variants override them by path);
-  // the manifest's copy drops the later ones while at their defaults.
+  // The resolved scenario, and so the manifest's spec, leaves the later
+  // fields out while at their defaults; variants still override them by path.
   const CampaignSpec spec = ParseCampaignSpec(MinimalSpec(), "spec.json");
-  ASSERT_TRUE(spec.scenario_json["world"].contains("surfaces"));
-  ASSERT_TRUE(spec.scenario_json["gnc"]["estimator"]["raw_range"].contains("glitch_threshold_m"));
+  EXPECT_FALSE(spec.scenario_json["world"].contains("surfaces"));
+  EXPECT_FALSE(spec.scenario_json["gnc"]["estimator"]["raw_range"].contains("glitch_threshold_m"));
   const nlohmann::json resolved = spec.ToResolvedJson()["scenario"];
   EXPECT_FALSE(resolved["world"].contains("surfaces"));
   EXPECT_FALSE(resolved["gnc"]["estimator"]["nav_ekf"].contains("kinematic_consistency_gating"));
@@ -88,6 +88,14 @@ TEST(CampaignSpecTest, GivenLaterFieldsAtTheirDefaultsThenTheManifestSpecOmitsTh
   const nlohmann::json used = ParseCampaignSpec(document, "spec.json").ToResolvedJson()["scenario"];
   EXPECT_EQ(used["world"]["surfaces"].size(), 1u);
   EXPECT_EQ(used["gnc"]["estimator"]["raw_range"]["glitch_threshold_m"].get<double>(), 2.0);
+  document = MinimalSpec();
+  document["variants"]["pid"]["gnc.estimator.nav_ekf.kinematic_consistency_gating"] = true;
+  document["variants"]["pid"]["gnc.estimator.raw_range.glitch_samples"] = 5;
+  const CampaignSpec overridden = ParseCampaignSpec(document, "spec.json");
+  const VariantSpec& pid = *overridden.FindVariant("pid");
+  EXPECT_TRUE(pid.scenario.gnc.estimator.nav_ekf.range.kinematic_consistency_gating);
+  EXPECT_EQ(pid.scenario.gnc.estimator.raw_range.glitch_samples, 5);
+  EXPECT_FALSE(overridden.FindVariant("cascade")->scenario.gnc.estimator.nav_ekf.range.kinematic_consistency_gating);
 }
 
 TEST(CampaignSpecTest, GivenMissingFieldThenErrorNamesFileAndPath) {
