@@ -93,7 +93,8 @@ bool OpenDirectory(const fs::path& root, const CampaignSpec& spec, const RareEve
   const bool has_manifest = fs::exists(root / "manifest.json", error);
   if (options.resume) {
     if (!has_manifest) {
-      if (!IsEmptyApartFromLock(root)) throw std::runtime_error(root.string() + ": nothing to resume (no manifest.json)");
+      if (!IsEmptyApartFromLock(root))
+        throw std::runtime_error(root.string() + ": nothing to resume (no manifest.json)");
       return false;
     }
     const std::string existing = ReadWholeFile(root / "manifest.json");
@@ -152,7 +153,7 @@ const char* RareEventMethodName(RareEventMethod method) {
 
 bool IsSearchMethod(RareEventMethod method) { return method == RareEventMethod::kCrossEntropy; }
 
-long RareEventDefaultBatch(RareEventMethod method) { return IsSearchMethod(method) ? 200 : 1000; }
+long RareEventDefaultBatch(RareEventMethod method) { return IsSearchMethod(method) ? 50 : 1000; }
 
 std::vector<std::string> RequirementNames(const CampaignSpec& spec, const std::string& variant) {
   std::vector<std::string> names = {results::kCrashRequirement, results::kDivergedRequirement,
@@ -271,7 +272,8 @@ RareEventRunSummary RunRareEvent(const CampaignSpec& spec, const RareEventRunOpt
   if (options.budget < 1 || options.budget > CampaignSpec::kMaxFlights) {
     throw std::invalid_argument("--budget must be in [1, " + std::to_string(CampaignSpec::kMaxFlights) + "]");
   }
-  const long batch = options.batch > 0 ? options.batch : std::min(RareEventDefaultBatch(options.method), options.budget);
+  const long batch =
+      options.batch > 0 ? options.batch : std::min(RareEventDefaultBatch(options.method), options.budget);
   // The estimator validates its options (budget >= batch, target CoV, ...) before any file is written.
   std::unique_ptr<results::RareEventEstimator> estimator =
       MakeEstimator(options, static_cast<int>(factors.size()), spec.seed, batch);
@@ -338,10 +340,9 @@ RareEventRunSummary RunRareEvent(const CampaignSpec& spec, const RareEventRunOpt
               double squared = 0.0;
               for (const double value : sample.z) squared += value * value;
               flight.reliability_index = std::sqrt(squared);
-              const double margin =
-                  record->margins && record->margins->contains(options.requirement)
-                      ? record->margins->at(options.requirement)
-                      : std::numeric_limits<double>::quiet_NaN();
+              const double margin = record->margins && record->margins->contains(options.requirement)
+                                        ? record->margins->at(options.requirement)
+                                        : std::numeric_limits<double>::quiet_NaN();
               flight.margin = std::isnan(margin) ? -std::numeric_limits<double>::infinity() : margin;
               done[i] = 1;
               progress.FlightDone(flight.margin <= 0.0);
@@ -391,8 +392,6 @@ RareEventRunSummary RunRareEvent(const CampaignSpec& spec, const RareEventRunOpt
   for (const RareEventFlight& flight : run.lowest) result["lowest_margins"].push_back(FlightJson(flight));
   result["most_likely_failure"] =
       run.most_likely_failure ? FlightJson(*run.most_likely_failure) : nlohmann::json(nullptr);
-  result["plain_mc_flights_to_first_failure"] =
-      run.estimate.probability > 0.0 ? nlohmann::json(1.0 / run.estimate.probability) : nlohmann::json(nullptr);
   WriteFileAtomically((root / kResultFile).string(), result.dump(2) + "\n");
   return run;
 }

@@ -42,9 +42,9 @@ struct RareEventRunOptions {
   std::string variant;      ///< The variant flown (one).
   std::string requirement;  ///< Margin name: "crash", "diverged", "floor_breach" or a spec gate's name.
   std::string output_directory;
-  long budget = 10'000;    ///< Flights at most [-], >= batch.
-  double target_cov = 0.2; ///< estimate: stop at this CoV [-], >= 0 (0 = spend the budget); search: unused.
-  long batch = 0;          ///< Flights per stage or level [-]; 0 = the method's default (RareEventDefaultBatch).
+  long budget = 10'000;      ///< Flights at most [-], >= batch.
+  double target_cov = 0.2;   ///< estimate: stop at this CoV [-], >= 0 (0 = spend the budget); search: unused.
+  long batch = 0;            ///< Flights per stage or level [-]; 0 = the method's default (RareEventDefaultBatch).
   double confidence = 0.95;  ///< Two-sided confidence of the interval [-], (0, 1).
   int threads = 0;           ///< 0 = all cores.
   bool resume = false;       ///< Keep the records of a killed run of the same plan.
@@ -53,7 +53,7 @@ struct RareEventRunOptions {
   const std::atomic<bool>* stop = nullptr;  ///< When set, stop after the flights in flight.
 };
 
-/// Default flights per stage: 1000 (importance, subset), 200 (cross-entropy search).
+/// Default flights per stage: 1000 (importance, subset), 50 (cross-entropy search).
 long RareEventDefaultBatch(RareEventMethod method);
 
 /// One flight of a rare-event run.

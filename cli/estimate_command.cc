@@ -34,9 +34,9 @@ int EstimateCommand(const std::vector<std::string>& arguments) {
   if (method != "importance" && method != "subset") {
     throw UsageError("--method: expected importance or subset, got \"" + method + "\"");
   }
-  return RunRareEventCommand(line, "estimate",
-                             method == "subset" ? campaigns::RareEventMethod::kSubset
-                                                : campaigns::RareEventMethod::kImportance);
+  return RunRareEventCommand(
+      line, "estimate",
+      method == "subset" ? campaigns::RareEventMethod::kSubset : campaigns::RareEventMethod::kImportance, std::nullopt);
 }
 
 }  // namespace ridgeline::cli

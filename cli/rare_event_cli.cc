@@ -35,7 +35,8 @@ std::string FlightText(const campaigns::RareEventFlight& flight) {
 
 }  // namespace
 
-int RunRareEventCommand(const CommandLine& line, const char* command, campaigns::RareEventMethod method) {
+int RunRareEventCommand(const CommandLine& line, const char* command, campaigns::RareEventMethod method,
+                        const std::optional<std::string>& reference) {
   const std::string spec_path = RequireOneSpec(line.positionals(), command);
   campaigns::RareEventRunOptions options;
   options.method = method;
@@ -56,6 +57,24 @@ int RunRareEventCommand(const CommandLine& line, const char* command, campaigns:
   if (const auto cov = line.Real("target-cov")) options.target_cov = *cov;
   if (const auto confidence = line.Real("confidence")) options.confidence = *confidence;
   const campaigns::CampaignSpec spec = campaigns::LoadCampaignSpec(spec_path);
+  double reference_probability = 0.0;
+  if (reference) {
+    nlohmann::json result;
+    try {
+      result = campaigns::ReadRareEventResult(*reference);
+    } catch (const std::runtime_error& error) {
+      std::cerr << "ridgeline: " << command << ": --reference: " << error.what() << "\n";
+      return kExitInput;
+    }
+    const nlohmann::json& plan = result["plan"];
+    if (result.value("campaign", "") != spec.name || plan.value("kind", "") != "estimate" ||
+        plan.value("variant", "") != options.variant || plan.value("requirement", "") != options.requirement) {
+      std::cerr << "ridgeline: " << command << ": --reference " << *reference << ": expected an estimate of campaign "
+                << spec.name << ", variant " << options.variant << ", requirement \"" << options.requirement << "\"\n";
+      return kExitInput;
+    }
+    reference_probability = campaigns::RareEventEstimateFromJson(result["estimate"]).probability;
+  }
   options.stop = &stop_requested;
   std::signal(SIGINT, RequestRareEventStop);
   std::signal(SIGTERM, RequestRareEventStop);
@@ -96,10 +115,15 @@ int RunRareEventCommand(const CommandLine& line, const char* command, campaigns:
     } else {
       std::cout << "  no failure found in " << run.flights << " flights\n";
     }
-    if (estimate.probability > 0.0) {
-      std::cout << "  plain sampling needs 1/P = " << Short(1.0 / estimate.probability)
-                << " flights on average to the first failure (P = " << Short(estimate.probability) << ", CoV "
-                << Short(estimate.cov) << ", from the likelihood ratios of the search's last stage)\n";
+    if (reference_probability > 0.0) {
+      std::cout << "  plain sampling needs 1/P = " << Short(1.0 / reference_probability)
+                << " flights on average to the first failure (P = " << Short(reference_probability) << " from "
+                << *reference << ")";
+      if (run.first_failure) {
+        std::cout << ": the search took "
+                  << Short(100.0 * static_cast<double>(*run.first_failure + 1) * reference_probability) << " % of them";
+      }
+      std::cout << "\n";
     }
   } else {
     std::cout << "  P = " << Short(estimate.probability) << ", CoV " << Short(estimate.cov) << ", "

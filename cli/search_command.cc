@@ -10,7 +10,10 @@ constexpr OptionSpec kSearchOptions[] = {
     {"out", "DIR", "directory for the records, manifest.json and estimate.json (required)"},
     {"method", "M", "cross-entropy (the cross-entropy method on the margin, default)"},
     {"budget", "N", "flights [-] in [1, 10000000] (default 10000)"},
-    {"batch", "N", "flights per stage [-] (default 200)"},
+    {"batch", "N", "flights per stage [-] (default 50)"},
+    {"reference", "DIR",
+     "a finished `estimate` of the same spec, variant and requirement: compare the flights to the "
+     "first failure with the 1/P plain sampling needs"},
     {"threads", "N", "worker threads [-] in [1, 1024] (default: every core); results do not depend on it"},
     {"resume", nullptr, "continue the search in DIR: keep its verified records"},
     {"force", nullptr, "start over in a non-empty DIR (removes only what Ridgeline wrote there)"},
@@ -31,7 +34,7 @@ int SearchCommand(const std::vector<std::string>& arguments) {
   const CommandLine line(arguments, kSearchSpec);
   const std::string method = line.Value("method").value_or("cross-entropy");
   if (method != "cross-entropy") throw UsageError("--method: expected cross-entropy, got \"" + method + "\"");
-  return RunRareEventCommand(line, "search", campaigns::RareEventMethod::kCrossEntropy);
+  return RunRareEventCommand(line, "search", campaigns::RareEventMethod::kCrossEntropy, line.Value("reference"));
 }
 
 }  // namespace ridgeline::cli

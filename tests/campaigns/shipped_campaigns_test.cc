@@ -156,7 +156,7 @@ std::string ExpectedVerdict(const nlohmann::json& gate,
   return decide_signed(bound, estimate);
 }
 
-TEST(ShippedCampaignsTest, TheFourCampaignsOfIssueSixAreShippedWithPidCascadeAndAutopilotAndGates) {
+TEST(ShippedCampaignsTest, TheTerrainCampaignsAreShippedWithPidCascadeAndAutopilotAndGates) {
   std::set<std::string> names;
   for (const std::string& spec_path : ShippedCampaignSpecs()) {
     const nlohmann::json spec = ReadJson(spec_path);
@@ -166,6 +166,11 @@ TEST(ShippedCampaignsTest, TheFourCampaignsOfIssueSixAreShippedWithPidCascadeAnd
     // that separate on its failure, not the three controllers.
     if (spec["name"].get<std::string>().starts_with("field_")) {
       EXPECT_GE(spec.at("variants").size(), 2u) << spec_path;
+      continue;
+    }
+    // A rare-event campaign (docs/rare-events.md#on-flights) is estimated on one variant.
+    if (spec["name"].get<std::string>().starts_with("rare_")) {
+      EXPECT_GE(spec.at("variants").size(), 1u) << spec_path;
       continue;
     }
     for (const char* variant : {"pid", "cascade", "autopilot"}) {

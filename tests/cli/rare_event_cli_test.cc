@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "test_support/campaign_test_support.h"
@@ -56,16 +57,43 @@ TEST(RareEventCliTest, GivenAnEstimateThenGateDecidesItsRateGatesAndLeavesTheOth
   EXPECT_EQ(replay.exit_code, 0) << replay.output;
 }
 
-TEST(RareEventCliTest, GivenASearchThenItPrintsTheFirstFailureAndGateDecidesNothing) {
+TEST(RareEventCliTest, GivenASearchThenItPrintsTheFirstFailureAgainstAReferenceEstimateAndGateDecidesNothing) {
+  const test::TempPath reference("rare_cli_reference");
   const test::TempPath directory("rare_cli_search");
+  ASSERT_EQ(test::Ridgeline("estimate " + RareFlat() + " --variant cascade --requirement floor_breach --out " +
+                            reference.str() + " --budget 1200 --batch 200 --target-cov 0.3 --no-progress")
+                .exit_code,
+            0);
+  const nlohmann::json estimate = nlohmann::json::parse(test::ReadFile(reference.path() / "estimate.json"));
+  const double p = estimate["estimate"]["probability"].get<double>();
+  ASSERT_GT(p, 0.0);
   const test::CommandResult search =
       test::Ridgeline("search " + RareFlat() + " --variant cascade --requirement floor_breach --out " +
-                      directory.str() + " --budget 600 --batch 100 --no-progress");
+                      directory.str() + " --budget 600 --no-progress --reference " + reference.str());
   ASSERT_EQ(search.exit_code, 0) << search.output;
   EXPECT_NE(search.output.find("first failure: flight "), std::string::npos) << search.output;
   EXPECT_NE(search.output.find("most likely failure"), std::string::npos) << search.output;
+  const nlohmann::json result = nlohmann::json::parse(test::ReadFile(directory.path() / "estimate.json"));
+  ASSERT_TRUE(result["first_failure"].is_number_integer());
+  const double share = 100.0 * static_cast<double>(result["first_failure"].get<long>() + 1) * p;
+  std::ostringstream expected;
+  expected.precision(3);
+  expected << "the search took " << share << " % of them";
+  EXPECT_NE(search.output.find(expected.str()), std::string::npos) << search.output;
+  EXPECT_LT(share, 25.0);
   const test::CommandResult gate = test::Ridgeline("gate " + directory.str());
   EXPECT_EQ(gate.exit_code, 2) << gate.output;
+  // A reference that is no estimate of this requirement is refused.
+  const test::CommandResult wrong =
+      test::Ridgeline("search " + RareFlat() + " --variant cascade --requirement crash --out " + directory.str() +
+                      "x --budget 100 --no-progress --reference " + reference.str());
+  EXPECT_EQ(wrong.exit_code, 65) << wrong.output;
+  EXPECT_NE(wrong.output.find("--reference"), std::string::npos) << wrong.output;
+  const test::CommandResult missing =
+      test::Ridgeline("search " + RareFlat() + " --variant cascade --requirement crash --out " + directory.str() +
+                      "x --budget 100 --no-progress --reference " + directory.str() + "none");
+  EXPECT_EQ(missing.exit_code, 65) << missing.output;
+  EXPECT_FALSE(std::filesystem::exists(directory.str() + "x"));
 }
 
 TEST(RareEventCliTest, GivenBadRequestsThenTheyExitWithUsageOrInputErrorsAndWriteNothing) {
