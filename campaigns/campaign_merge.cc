@@ -109,11 +109,7 @@ MergeSummary MergeShards(const std::vector<std::string>& shards, const std::stri
   }
   const fs::path root(output);
   std::error_code error;
-  if (fs::exists(root, error) && !fs::is_directory(root, error)) {
-    throw std::runtime_error(root.string() + ": exists and is not a directory");
-  }
-  fs::create_directories(root, error);
-  if (error) throw std::runtime_error(root.string() + ": cannot create: " + error.message());
+  CreateOutputDirectory(root);
   const DirectoryLock lock(root);
   if (!IsEmptyApartFromLock(root) && !force) {
     throw MergeError(root.string() + ": output directory is not empty (use --force to overwrite)");

@@ -332,11 +332,7 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
   const fs::path root(options.output_directory);
   std::error_code error;
   // One writer per directory, from before the first look at its content.
-  if (fs::exists(root, error) && !fs::is_directory(root, error)) {
-    throw std::runtime_error(root.string() + ": exists and is not a directory");
-  }
-  fs::create_directories(root, error);
-  if (error) throw std::runtime_error(root.string() + ": cannot create: " + error.message());
+  CreateOutputDirectory(root);
   const DirectoryLock lock(root);
   const bool has_manifest = fs::exists(root / "manifest.json", error);
   // A run killed before its manifest was written left nothing to keep:

@@ -8,6 +8,8 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <stdexcept>
+#include <system_error>
 #include <thread>
 
 namespace ridgeline::campaigns {
@@ -82,6 +84,15 @@ bool IsEmptyApartFromLock(const std::filesystem::path& directory) {
     if (entry.path().filename() != kLockFileName) return false;
   }
   return true;
+}
+
+void CreateOutputDirectory(const std::filesystem::path& directory) {
+  std::error_code error;
+  if (std::filesystem::exists(directory, error) && !std::filesystem::is_directory(directory, error)) {
+    throw std::runtime_error(directory.string() + ": exists and is not a directory");
+  }
+  std::filesystem::create_directories(directory, error);
+  if (error) throw std::runtime_error(directory.string() + ": cannot create: " + error.message());
 }
 
 }  // namespace ridgeline::campaigns

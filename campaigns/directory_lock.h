@@ -46,6 +46,11 @@ class DirectoryLock {
   int fd_ = -1;
 };
 
+/// Creates `directory` and its parents unless it is a directory already.
+/// @throws std::runtime_error naming it when it exists as something else or
+///         cannot be created.
+void CreateOutputDirectory(const std::filesystem::path& directory);
+
 /// True if `directory` holds nothing, or nothing but a lock file (the one a
 /// killed writer left, or the caller's own).
 bool IsEmptyApartFromLock(const std::filesystem::path& directory);

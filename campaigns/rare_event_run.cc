@@ -283,11 +283,7 @@ RareEventRunSummary RunRareEvent(const CampaignSpec& spec, const RareEventRunOpt
 
   const fs::path root(options.output_directory);
   std::error_code error;
-  if (fs::exists(root, error) && !fs::is_directory(root, error)) {
-    throw std::runtime_error(root.string() + ": exists and is not a directory");
-  }
-  fs::create_directories(root, error);
-  if (error) throw std::runtime_error(root.string() + ": cannot create: " + error.message());
+  CreateOutputDirectory(root);
   const DirectoryLock lock(root);
   const std::string manifest_text = ManifestText(RareManifest(spec, options.budget, options.variant, plan));
   const bool resume = OpenDirectory(root, spec, options, plan, manifest_text);

@@ -16,6 +16,7 @@ add_executable(ridgeline
   ridgeline_main.cc
   run_command.cc
   search_command.cc
+  stop_request.cc
   sensitivity_command.cc
   tune_command.cc
   tuning_json.cc

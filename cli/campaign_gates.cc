@@ -9,19 +9,23 @@
 namespace ridgeline::cli {
 namespace {
 
+/// The gates file, else the spec's gates in the manifest (null when it has none); `*source` says which.
+nlohmann::json FixedGatesJson(const std::string& directory, const std::optional<std::string>& gates_file,
+                              std::string* source) {
+  if (gates_file) {
+    *source = *gates_file;
+    return results::ReadJsonFile(*gates_file);
+  }
+  *source = directory + "/manifest.json /spec/gates";
+  return results::LoadCampaignGates(directory);
+}
+
 /// The gates of a rare-event run (campaigns/rare_event_run.h), decided on its estimate.json.
 CampaignGates EvaluateRareEventGates(const std::string& directory, const nlohmann::json& plan,
                                      const std::optional<std::string>& gates_file) {
   CampaignGates gates;
-  nlohmann::json gates_json;
-  if (gates_file) {
-    gates_json = results::ReadJsonFile(*gates_file);
-    gates.source = *gates_file;
-  } else {
-    gates_json = results::LoadCampaignGates(directory);
-    gates.source = directory + "/manifest.json /spec/gates";
-    if (gates_json.is_null()) return gates;
-  }
+  const nlohmann::json gates_json = FixedGatesJson(directory, gates_file, &gates.source);
+  if (gates_json.is_null() && !gates_file) return gates;
   const std::vector<results::GateSpec> specs = results::ParseGates(gates_json, gates.source);
   if (!plan.is_object() || !plan.contains("variant") || !plan["variant"].is_string() || !plan.contains("requirement") ||
       !plan["requirement"].is_string() || !plan.contains("kind") || !plan["kind"].is_string()) {
@@ -75,14 +79,8 @@ CampaignGates EvaluateCampaignGates(const std::string& directory, const results:
   const nlohmann::json* rare =
       manifest.is_object() && manifest.contains("rare_event") ? &manifest["rare_event"] : nullptr;
   if (rare != nullptr) return EvaluateRareEventGates(directory, *rare, gates_file);
-  if (gates_file) {
-    gates_json = results::ReadJsonFile(*gates_file);
-    gates.source = *gates_file;
-  } else {
-    gates_json = results::LoadCampaignGates(directory);
-    gates.source = directory + "/manifest.json /spec/gates";
-    if (gates_json.is_null()) return gates;
-  }
+  gates_json = FixedGatesJson(directory, gates_file, &gates.source);
+  if (gates_json.is_null() && !gates_file) return gates;
   gates.results = results::EvaluateGates(table, results::ParseGates(gates_json, gates.source));
   gates.any = true;
   return gates;

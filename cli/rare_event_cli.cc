@@ -1,23 +1,16 @@
 #include "cli/rare_event_cli.h"
 
 #include <atomic>
-#include <csignal>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
 
 #include "campaigns/campaign_spec.h"
 #include "cli/commands.h"
+#include "cli/stop_request.h"
 
 namespace ridgeline::cli {
 namespace {
-
-std::atomic<bool> stop_requested{false};
-
-extern "C" void RequestRareEventStop(int signal_number) {
-  stop_requested.store(true);
-  std::signal(signal_number, SIG_DFL);  // a second Ctrl-C kills at once
-}
 
 std::string Short(double value) {
   std::ostringstream out;
@@ -75,9 +68,8 @@ int RunRareEventCommand(const CommandLine& line, const char* command, campaigns:
     }
     reference_probability = campaigns::RareEventEstimateFromJson(result["estimate"]).probability;
   }
-  options.stop = &stop_requested;
-  std::signal(SIGINT, RequestRareEventStop);
-  std::signal(SIGTERM, RequestRareEventStop);
+  const StopRequest stop;
+  options.stop = stop.flag();
   campaigns::RareEventRunSummary run;
   try {
     run = campaigns::RunRareEvent(spec, options);
@@ -90,8 +82,6 @@ int RunRareEventCommand(const CommandLine& line, const char* command, campaigns:
     std::cerr << "ridgeline: " << error.what() << "\n";
     return kExitCannotCreate;
   }
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
   const std::string& out = options.output_directory;
   const results::RareEventEstimate& estimate = run.estimate;
   const bool search = campaigns::IsSearchMethod(method);

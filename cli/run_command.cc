@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <csignal>
 #include <iostream>
 #include <optional>
 #include <stdexcept>
@@ -14,6 +13,7 @@
 #include "campaigns/shard_selection.h"
 #include "campaigns/until_decided.h"
 #include "cli/command_line.h"
+#include "cli/stop_request.h"
 #include "results/flight_table_loader.h"
 #include "results/gates.h"
 #include "results/json_input.h"
@@ -21,13 +21,6 @@
 
 namespace ridgeline::cli {
 namespace {
-
-std::atomic<bool> stop_requested{false};
-
-extern "C" void RequestStop(int signal_number) {
-  stop_requested.store(true);
-  std::signal(signal_number, SIG_DFL);  // a second Ctrl-C kills at once
-}
 
 /// A JSON number rounded for reading; "-" when it is null (no value).
 std::string Number(const nlohmann::json& value) {
@@ -224,14 +217,11 @@ int RunCommand(const std::vector<std::string>& arguments) {
     return Refuse("--batch, --max-flights and --gates need --until-decided");
   }
   const campaigns::CampaignSpec spec = campaigns::LoadCampaignSpec(spec_path);
-  options.stop = &stop_requested;
-  std::signal(SIGINT, RequestStop);
-  std::signal(SIGTERM, RequestStop);
+  const StopRequest stop;
+  options.stop = stop.flag();
   if (until.enabled) {
     try {
       const int code = RunUntilDecidedCommand(spec, spec_path, options, until, line.Value("gates"));
-      std::signal(SIGINT, SIG_DFL);
-      std::signal(SIGTERM, SIG_DFL);
       return code;
     } catch (const std::invalid_argument& error) {
       throw UsageError(error.what());
@@ -253,8 +243,6 @@ int RunCommand(const std::vector<std::string>& arguments) {
     std::cerr << "ridgeline: " << error.what() << "\n";
     return kExitCannotCreate;
   }
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
   if (options.dry_run) {
     std::cout << "campaign " << spec.name << ": dry run, drawn parameters of " << run.flights_per_variant
               << " flights in " << *out << "/parameters.csv (" << run.invalid_parameter_sets
