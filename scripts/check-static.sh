@@ -9,7 +9,9 @@
 #   STATIC_SINCE=COMMIT scripts/check-static.sh      # only the translation units that
 #       depend (ninja's recorded header dependencies of the release build) on a file
 #       changed since COMMIT, committed or not; everything when the analysis set-up
-#       (.clang-tidy, this script, CMake files) changed or COMMIT is not in the history.
+#       (.clang-tidy, this script, the top-level CMake files, cmake/) changed or COMMIT is
+#       not in the history; a changed DIR/CMakeLists.txt selects the translation units
+#       under DIR/ (the flags of its targets).
 #       CI runs clang-tidy this way from .ci/clang-tidy-clean-at, the commit of the
 #       last full clean run (a full run takes about an hour of one core).
 set -uo pipefail
@@ -34,7 +36,8 @@ elif [ -n "${STATIC_SINCE:-}" ] && git cat-file -e "${STATIC_SINCE}^{commit}" 2>
 import json, os, re, sys
 build, root, changed_path, deps_path = sys.argv[1:5]
 changed = {line.strip() for line in open(changed_path) if line.strip()}
-setup = re.compile(r"^(\.clang-tidy|scripts/check-static\.sh|CMakeLists\.txt|CMakePresets\.json|cmake/.*|.*/CMakeLists\.txt)$")
+setup = re.compile(r"^(\.clang-tidy|scripts/check-static\.sh|CMakeLists\.txt|CMakePresets\.json|cmake/.*)$")
+target_dirs = {path[: -len("CMakeLists.txt")] for path in changed if path.endswith("/CMakeLists.txt")}
 entries = [e for e in json.load(open(os.path.join(build, "compile_commands.json")))
            if e["file"].startswith(root + "/") and "/build/" not in e["file"][len(root):]]
 files = sorted({e["file"] for e in entries})
@@ -55,7 +58,8 @@ for e in entries:
     match = re.search(r"\s-o\s+(\S+)", e.get("command", ""))
     output = e.get("output") or (match.group(1) if match else "")
     relative = os.path.relpath(e["file"], root)
-    if relative in changed or deps.get(output, set()) & changed or output not in deps:
+    in_changed_target_dir = any(relative.startswith(directory) for directory in target_dirs)
+    if relative in changed or deps.get(output, set()) & changed or output not in deps or in_changed_target_dir:
         selected.add(e["file"])
 if selected:
     print("\n".join(sorted(selected)))
