@@ -17,6 +17,7 @@
 #include "campaigns/dispersion.h"
 #include "campaigns/progress_reporter.h"
 #include "campaigns/record_store.h"
+#include "results/cma_es_search.h"
 #include "results/flight_margins.h"
 #include "results/flight_record.h"
 #include "results/importance_sampling.h"
@@ -40,6 +41,14 @@ double NormalCoordinate(double z) {
 
 std::unique_ptr<results::RareEventEstimator> MakeEstimator(const RareEventRunOptions& options, int dimension,
                                                            std::uint64_t seed, long batch) {
+  if (options.method == RareEventMethod::kCmaEs) {
+    results::CmaEsOptions cma;
+    cma.dimension = dimension;
+    cma.seed = seed;
+    cma.population = batch;
+    cma.budget = options.budget;
+    return std::make_unique<results::CmaEsSearch>(cma);
+  }
   if (options.method == RareEventMethod::kSubset) {
     results::SubsetSimulationOptions subset;
     subset.dimension = dimension;
@@ -147,13 +156,20 @@ const char* RareEventMethodName(RareEventMethod method) {
       return "subset";
     case RareEventMethod::kCrossEntropy:
       return "cross-entropy";
+    case RareEventMethod::kCmaEs:
+      return "cma-es";
   }
   return "?";
 }
 
-bool IsSearchMethod(RareEventMethod method) { return method == RareEventMethod::kCrossEntropy; }
+bool IsSearchMethod(RareEventMethod method) {
+  return method == RareEventMethod::kCrossEntropy || method == RareEventMethod::kCmaEs;
+}
 
-long RareEventDefaultBatch(RareEventMethod method) { return IsSearchMethod(method) ? 50 : 1000; }
+long RareEventDefaultBatch(RareEventMethod method, int factors) {
+  if (method == RareEventMethod::kCmaEs) return results::CmaEsDefaultPopulation(factors);
+  return IsSearchMethod(method) ? 50 : 1000;
+}
 
 std::vector<std::string> RequirementNames(const CampaignSpec& spec, const std::string& variant) {
   std::vector<std::string> names = {results::kCrashRequirement, results::kDivergedRequirement,
@@ -171,7 +187,7 @@ nlohmann::json RareEventPlanJson(const RareEventRunOptions& options) {
           {"variant", options.variant},
           {"requirement", options.requirement},
           {"budget", options.budget},
-          {"batch", options.batch > 0 ? options.batch : RareEventDefaultBatch(options.method)},
+          {"batch", options.batch},
           {"target_cov", IsSearchMethod(options.method) ? 0.0 : options.target_cov},
           {"confidence", options.confidence}};
 }
@@ -273,7 +289,9 @@ RareEventRunSummary RunRareEvent(const CampaignSpec& spec, const RareEventRunOpt
     throw std::invalid_argument("--budget must be in [1, " + std::to_string(CampaignSpec::kMaxFlights) + "]");
   }
   const long batch =
-      options.batch > 0 ? options.batch : std::min(RareEventDefaultBatch(options.method), options.budget);
+      options.batch > 0
+          ? options.batch
+          : std::min(RareEventDefaultBatch(options.method, static_cast<int>(factors.size())), options.budget);
   // The estimator validates its options (budget >= batch, target CoV, ...) before any file is written.
   std::unique_ptr<results::RareEventEstimator> estimator =
       MakeEstimator(options, static_cast<int>(factors.size()), spec.seed, batch);

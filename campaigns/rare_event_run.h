@@ -32,6 +32,7 @@ enum class RareEventMethod {
   kImportance,    ///< estimate: cross-entropy adaptive importance sampling (results/importance_sampling.h).
   kSubset,        ///< estimate: subset simulation (results/subset_simulation.h).
   kCrossEntropy,  ///< search: the cross-entropy method minimising the margin (level floor -inf).
+  kCmaEs,         ///< search: CMA-ES minimising the margin (results/cma_es_search.h).
 };
 const char* RareEventMethodName(RareEventMethod method);
 /// True for the search methods (`ridgeline search`).
@@ -53,8 +54,9 @@ struct RareEventRunOptions {
   const std::atomic<bool>* stop = nullptr;  ///< When set, stop after the flights in flight.
 };
 
-/// Default flights per stage: 1000 (importance, subset), 50 (cross-entropy search).
-long RareEventDefaultBatch(RareEventMethod method);
+/// Default flights per stage: 1000 (importance, subset), 50 (cross-entropy search), CMA-ES's
+/// lambda = 4 + floor(3 ln d) for d factors.
+long RareEventDefaultBatch(RareEventMethod method, int factors);
 
 /// One flight of a rare-event run.
 struct RareEventFlight {
@@ -85,7 +87,7 @@ struct RareEventRunSummary {
 /// @throws SpecError when the spec's gates do not parse.
 std::vector<std::string> RequirementNames(const CampaignSpec& spec, const std::string& variant);
 
-/// The manifest's "rare_event" plan of `options` (the batch resolved).
+/// The manifest's "rare_event" plan of `options` (options.batch as given: RunRareEvent resolves it first).
 nlohmann::json RareEventPlanJson(const RareEventRunOptions& options);
 
 /// Runs the estimate or search and writes DIR/manifest.json (with the plan

@@ -8,9 +8,9 @@ constexpr OptionSpec kSearchOptions[] = {
     {"variant", "V", "the variant to fly (required)"},
     {"requirement", "R", "margin to minimise: crash, diverged, floor_breach or a gate's name"},
     {"out", "DIR", "directory for the records, manifest.json and estimate.json (required)"},
-    {"method", "M", "cross-entropy (the cross-entropy method on the margin, default)"},
+    {"method", "M", "cross-entropy (the cross-entropy method on the margin, default) or cma-es"},
     {"budget", "N", "flights [-] in [1, 10000000] (default 10000)"},
-    {"batch", "N", "flights per stage [-] (default 50)"},
+    {"batch", "N", "flights per stage [-] (default 50; cma-es: its lambda, 4 + floor(3 ln d))"},
     {"reference", "DIR",
      "a finished `estimate` of the same spec, variant and requirement: compare the flights to the "
      "first failure with the 1/P plain sampling needs"},
@@ -33,8 +33,13 @@ const CommandSpec kSearchSpec{
 int SearchCommand(const std::vector<std::string>& arguments) {
   const CommandLine line(arguments, kSearchSpec);
   const std::string method = line.Value("method").value_or("cross-entropy");
-  if (method != "cross-entropy") throw UsageError("--method: expected cross-entropy, got \"" + method + "\"");
-  return RunRareEventCommand(line, "search", campaigns::RareEventMethod::kCrossEntropy, line.Value("reference"));
+  if (method != "cross-entropy" && method != "cma-es") {
+    throw UsageError("--method: expected cross-entropy or cma-es, got \"" + method + "\"");
+  }
+  return RunRareEventCommand(
+      line, "search",
+      method == "cma-es" ? campaigns::RareEventMethod::kCmaEs : campaigns::RareEventMethod::kCrossEntropy,
+      line.Value("reference"));
 }
 
 }  // namespace ridgeline::cli

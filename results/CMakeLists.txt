@@ -12,6 +12,7 @@ configure_file(report/report_script.h.in "${PROJECT_BINARY_DIR}/generated/result
 
 add_library(ridgeline_results
   campaign_statistics.cc
+  cma_es_search.cc
   flight_margins.cc
   flight_metrics.cc
   flight_outcome.cc

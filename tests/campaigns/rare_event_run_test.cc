@@ -180,6 +180,22 @@ TEST(RareEventRunTest, GivenACrossEntropySearchThenItFindsAFailureFarSoonerThanP
   EXPECT_TRUE(replay.identical);
 }
 
+TEST(RareEventRunTest, GivenACmaEsSearchThenItFindsAFailureAndRecordsItsPlan) {
+  const CampaignSpec spec = LoadCampaignSpec(RareFlat());
+  const double truth = FlatTruth(spec);
+  const test::TempPath directory("rare_cma_es");
+  const RareEventRunSummary run = RunRareEvent(spec, Options(RareEventMethod::kCmaEs, directory.str(), 400, 0));
+  ASSERT_TRUE(run.first_failure);
+  EXPECT_LT(static_cast<double>(*run.first_failure + 1), 0.25 / truth);
+  // d = 2: lambda = 4 + floor(3 ln 2) = 6, whole generations only (66 of them).
+  const nlohmann::json result = ReadRareEventResult(directory.str());
+  EXPECT_EQ(result["plan"]["method"], "cma-es");
+  EXPECT_EQ(result["plan"]["batch"], 6);
+  EXPECT_EQ(run.flights, 396);
+  const ReplayResult replay = ReplayFlight(directory.str(), "cascade", static_cast<int>(*run.first_failure));
+  EXPECT_TRUE(replay.identical);
+}
+
 TEST(RareEventRunTest, GivenBadRequestsThenTheyAreRefusedBeforeAnyFileIsWritten) {
   const CampaignSpec spec = LoadCampaignSpec(RareFlat());
   const test::TempPath directory("rare_refused");
