@@ -12,7 +12,8 @@
 /// where "result" is the flight summary (sim/flight_summary.h) with
 /// "outcome" and, for an infrastructure error, "error" and "attempts";
 /// "margins" and "log_density" are written from record format
-/// ridgeline-campaign-3 on (absent in older records), "set" only for a
+/// ridgeline-campaign-3 on (absent in older records; the crash margin graded
+/// above the 3D range from format 4), "set" only for a
 /// flight flown at given dispersion values.
 /// The checksum that seals a record ("record_checksum", record_checksum.h)
 /// is added over this JSON by the writer and is not a field.

@@ -47,8 +47,10 @@ struct FlightSummary {
   long barometer_samples_rejected = 0;                    ///< Barometer samples gated out.
   long terrain_resets = 0;                                ///< Terrain-state resets (nav_ekf's accepted terrain steps).
   /// Crash margin [m]: the least signed 3D distance between the collision box
-  /// and the world over the flight (negative = penetration), capped at
-  /// metrics.clearance_3d_range_m (docs/metrics.md#margins). Not in SummaryToJson.
+  /// and the world over the flight (negative = penetration), computed while
+  /// the vertical clearance is under metrics.clearance_3d_range_m; elsewhere
+  /// the vertical clearance stands for it (an upper bound), so the margin is
+  /// graded at any height (docs/metrics.md#margins). Not in SummaryToJson.
   double crash_margin_m = 0.0;
   /// Divergence margin [-]: DivergenceMonitor::min_margin() over the flight. Not in SummaryToJson.
   double divergence_margin = 1.0;

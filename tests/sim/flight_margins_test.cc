@@ -42,8 +42,12 @@ TEST(FlightMarginsTest, GivenAHoverAtSetClearanceOverFlatGroundThenTheCrashMargi
   EXPECT_NEAR(summary.crash_margin_m, lowest_z - 0.06, 4e-4);
   EXPECT_NEAR(summary.crash_margin_m, 1.84, 2e-3);
   EXPECT_GT(summary.divergence_margin, 0.9);
-  // With the default 1 m range nothing is that close: the margin is the cap.
-  EXPECT_EQ(FlyFlight(QuietHover(), FlightSeed{1, 0}).crash_margin_m, 1.0);
+  // With the default 1 m range the 3D distance is never computed: the
+  // margin is the least vertical clearance, the height of the vehicle over
+  // the plane, an upper bound of the 3D distance (graded, not a cap).
+  const double above_range = FlyFlight(QuietHover(), FlightSeed{1, 0}).crash_margin_m;
+  EXPECT_DOUBLE_EQ(above_range, lowest_z);
+  EXPECT_GT(above_range, summary.crash_margin_m);
 }
 
 TEST(FlightMarginsTest, GivenAFlightIntoAWallThenItCrashesWithACrashMarginAtMostZero) {
