@@ -111,8 +111,7 @@ void CmaEsSearch::Update() {
   Eigen::VectorXd new_mean = Eigen::VectorXd::Zero(d);
   std::vector<Eigen::VectorXd> steps(static_cast<std::size_t>(mu_));
   for (long i = 0; i < mu_; ++i) {
-    const Eigen::VectorXd x =
-        Eigen::Map<const Eigen::VectorXd>(batch_[order[static_cast<std::size_t>(i)]].z.data(), d);
+    const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(batch_[order[static_cast<std::size_t>(i)]].z.data(), d);
     new_mean += weights_[static_cast<std::size_t>(i)] * x;
     steps[static_cast<std::size_t>(i)] = (x - old_mean) / sigma_;
   }
@@ -131,8 +130,8 @@ void CmaEsSearch::Update() {
     rank_mu.noalias() += weights_[static_cast<std::size_t>(i)] * y * y.transpose();
   }
   const double correction = h_s ? 0.0 : c_c_ * (2.0 - c_c_);
-  covariance_ = (1.0 - c_1_ - c_mu_) * covariance_ +
-                c_1_ * (path_c_ * path_c_.transpose() + correction * covariance_) + c_mu_ * rank_mu;
+  covariance_ = (1.0 - c_1_ - c_mu_) * covariance_ + c_1_ * (path_c_ * path_c_.transpose() + correction * covariance_) +
+                c_mu_ * rank_mu;
   covariance_ = 0.5 * (covariance_ + covariance_.transpose());
   sigma_ *= std::exp((c_s_ / d_s_) * (path_s_norm / chi_n_ - 1.0));
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(covariance_);

@@ -32,7 +32,7 @@ struct CmaEsOptions {
   std::uint64_t seed = 0;  ///< Stream seed (the campaign seed).
   /// lambda [-]: points per generation, 2..kMaxRareEventBatch; 0 = 4 + floor(3 ln d).
   long population = 0;
-  long budget = 10'000;  ///< Evaluations at most [-], >= one generation.
+  long budget = 10'000;       ///< Evaluations at most [-], >= one generation.
   double initial_step = 1.0;  ///< sigma at the start [-], > 0.
 };
 
@@ -78,8 +78,8 @@ class CmaEsSearch final : public RareEventEstimator {
   Eigen::VectorXd mean_;
   double sigma_ = 1.0;
   Eigen::MatrixXd covariance_;
-  Eigen::MatrixXd basis_;      ///< B: eigenvectors of C.
-  Eigen::VectorXd scales_;     ///< D: square roots of C's eigenvalues.
+  Eigen::MatrixXd basis_;   ///< B: eigenvectors of C.
+  Eigen::VectorXd scales_;  ///< D: square roots of C's eigenvalues.
   Eigen::VectorXd path_c_;
   Eigen::VectorXd path_s_;
 
