@@ -68,8 +68,8 @@ int RunRareEventCommand(const CommandLine& line, const char* command, campaigns:
     }
     reference_probability = campaigns::RareEventEstimateFromJson(result["estimate"]).probability;
   }
-  const StopRequest stop;
-  options.stop = stop.flag();
+  const StopRequest stop;  // restores the default handlers when the command returns
+  options.stop = StopRequest::flag();
   campaigns::RareEventRunSummary run;
   try {
     run = campaigns::RunRareEvent(spec, options);

@@ -217,8 +217,8 @@ int RunCommand(const std::vector<std::string>& arguments) {
     return Refuse("--batch, --max-flights and --gates need --until-decided");
   }
   const campaigns::CampaignSpec spec = campaigns::LoadCampaignSpec(spec_path);
-  const StopRequest stop;
-  options.stop = stop.flag();
+  const StopRequest stop;  // restores the default handlers when the command returns
+  options.stop = StopRequest::flag();
   if (until.enabled) {
     try {
       const int code = RunUntilDecidedCommand(spec, spec_path, options, until, line.Value("gates"));

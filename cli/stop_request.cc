@@ -24,6 +24,6 @@ StopRequest::~StopRequest() {
   std::signal(SIGTERM, SIG_DFL);
 }
 
-const std::atomic<bool>* StopRequest::flag() const { return &stop_requested; }
+const std::atomic<bool>* StopRequest::flag() { return &stop_requested; }
 
 }  // namespace ridgeline::cli

@@ -18,7 +18,7 @@ class StopRequest {
   StopRequest& operator=(const StopRequest&) = delete;
 
   /// True once a signal arrived (for RunOptions::stop and its kin).
-  const std::atomic<bool>* flag() const;
+  static const std::atomic<bool>* flag();
 };
 
 }  // namespace ridgeline::cli

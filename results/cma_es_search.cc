@@ -105,7 +105,9 @@ void CmaEsSearch::Update() {
   std::iota(order.begin(), order.end(), 0);
   // Ascending margin; equal margins by index, so the order of tells does not matter.
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return margins_[a] < margins_[b] || (margins_[a] == margins_[b] && a < b);
+    const double margin_a = margins_[a];
+    const double margin_b = margins_[b];
+    return margin_a != margin_b ? margin_a < margin_b : a < b;
   });
   const Eigen::VectorXd old_mean = mean_;
   Eigen::VectorXd new_mean = Eigen::VectorXd::Zero(d);

@@ -91,7 +91,7 @@ TEST(RareEventRunTest, GivenImportanceSamplingThenTheIntervalCoversTheClosedForm
       ReplayFlight(directory.str(), "cascade", static_cast<int>(run.most_likely_failure->flight));
   EXPECT_TRUE(replay.identical) << replay.replayed.dump();
   // The finished manifest declares the flights taken, so the directory has no missing record.
-  const RecordStore store(directory.path());
+  const RecordStore store(directory.str());
   EXPECT_EQ(store.flights_per_variant(), run.flights);
   EXPECT_TRUE(store.Missing().empty());
   const nlohmann::json result = ReadRareEventResult(directory.str());
