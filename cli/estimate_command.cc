@@ -26,7 +26,8 @@ const CommandSpec kEstimateSpec{
     "Estimate a rare failure probability P(margin of R <= 0) over the spec's dispersions with far fewer flights\n"
     "than plain Monte Carlo; every flight is an ordinary record. `gate DIR` decides rate gates on the estimate.",
     kEstimateOptions,
-    "ridgeline estimate campaigns/specs/rare_wall.json --variant cascade --requirement crash --out out/rare"};
+    "ridgeline estimate campaigns/specs/rare_ramp_1e5.json --variant cascade --requirement floor_breach --out "
+    "out/rare"};
 
 int EstimateCommand(const std::vector<std::string>& arguments) {
   const CommandLine line(arguments, kEstimateSpec);

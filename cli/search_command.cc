@@ -27,8 +27,8 @@ const CommandSpec kSearchSpec{
     "Search the spec's dispersions for the flights with the lowest margin of R and the most likely failure;\n"
     "every flight is an ordinary record (replay it with `replay DIR --flight K --variant V`).",
     kSearchOptions,
-    "ridgeline search campaigns/specs/rare_wall.json --variant cascade --requirement crash --out out/search "
-    "--budget 2000"};
+    "ridgeline search campaigns/specs/rare_ramp_1e5.json --variant cascade --requirement floor_breach --out "
+    "out/search --budget 2000"};
 
 int SearchCommand(const std::vector<std::string>& arguments) {
   const CommandLine line(arguments, kSearchSpec);
