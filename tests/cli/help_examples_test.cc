@@ -39,8 +39,8 @@ TEST(HelpExamplesTest, EveryExampleNamesInputFilesThatExist) {
     std::istringstream words(help.output.substr(example + 9));
     std::string word;
     while (words >> word) {
-      const bool input = word.starts_with("campaigns/") || word.starts_with("benchmarks/") ||
-                         word.starts_with("tests/");
+      const bool input =
+          word.starts_with("campaigns/") || word.starts_with("benchmarks/") || word.starts_with("tests/");
       if (!input) continue;
       ++files;
       EXPECT_TRUE(std::filesystem::exists(test::SourcePath(word))) << command << ": its example names " << word;

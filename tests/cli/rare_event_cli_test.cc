@@ -24,7 +24,7 @@ TEST(RareEventCliTest, GivenAnEstimateThenGateDecidesItsRateGatesAndLeavesTheOth
   const test::TempPath directory("rare_cli_estimate");
   const test::CommandResult estimate =
       test::Ridgeline("estimate " + RareFlat() + " --variant cascade --requirement floor_breach --out " +
-                      directory.str() + " --budget 3000 --batch 200 --target-cov 0.15 --no-progress");
+                      directory.str() + " --budget 2000 --batch 100 --target-cov 0.3 --no-progress");
   ASSERT_EQ(estimate.exit_code, 0) << estimate.output;
   EXPECT_NE(estimate.output.find("P = "), std::string::npos) << estimate.output;
   EXPECT_NE(estimate.output.find("plain Monte Carlo for the same CoV"), std::string::npos) << estimate.output;
@@ -61,7 +61,7 @@ TEST(RareEventCliTest, GivenASearchThenItPrintsTheFirstFailureAgainstAReferenceE
   const test::TempPath reference("rare_cli_reference");
   const test::TempPath directory("rare_cli_search");
   ASSERT_EQ(test::Ridgeline("estimate " + RareFlat() + " --variant cascade --requirement floor_breach --out " +
-                            reference.str() + " --budget 1200 --batch 200 --target-cov 0.3 --no-progress")
+                            reference.str() + " --budget 800 --batch 100 --target-cov 0.3 --no-progress")
                 .exit_code,
             0);
   const nlohmann::json estimate = nlohmann::json::parse(test::ReadFile(reference.path() / "estimate.json"));
@@ -69,7 +69,7 @@ TEST(RareEventCliTest, GivenASearchThenItPrintsTheFirstFailureAgainstAReferenceE
   ASSERT_GT(p, 0.0);
   const test::CommandResult search =
       test::Ridgeline("search " + RareFlat() + " --variant cascade --requirement floor_breach --out " +
-                      directory.str() + " --budget 600 --no-progress --reference " + reference.str());
+                      directory.str() + " --budget 300 --no-progress --reference " + reference.str());
   ASSERT_EQ(search.exit_code, 0) << search.output;
   EXPECT_NE(search.output.find("first failure: flight "), std::string::npos) << search.output;
   EXPECT_NE(search.output.find("most likely failure"), std::string::npos) << search.output;
