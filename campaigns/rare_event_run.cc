@@ -313,7 +313,6 @@ RareEventRunSummary RunRareEvent(const CampaignSpec& spec, const RareEventRunOpt
   const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
   ProgressReporter progress(options.budget, 0, options.progress);
-  double best_failure_density = -std::numeric_limits<double>::infinity();
   while (!estimator->Finished()) {
     if (options.stop != nullptr && options.stop->load()) {
       run.interrupted = true;
@@ -378,10 +377,10 @@ RareEventRunSummary RunRareEvent(const CampaignSpec& spec, const RareEventRunOpt
       KeepLowest(&run.lowest, flight);
       if (flight.margin > 0.0) continue;
       if (!run.first_failure || flight.flight < *run.first_failure) run.first_failure = flight.flight;
-      const double density = flight.log_density.value_or(-std::numeric_limits<double>::infinity());
-      if (!run.most_likely_failure || density > best_failure_density) {
+      constexpr double kNoDensity = -std::numeric_limits<double>::infinity();
+      if (!run.most_likely_failure ||
+          flight.log_density.value_or(kNoDensity) > run.most_likely_failure->log_density.value_or(kNoDensity)) {
         run.most_likely_failure = flight;
-        best_failure_density = density;
       }
     }
   }

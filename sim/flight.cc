@@ -191,7 +191,8 @@ FlightSummary Flight::Finish(results::FlightTrace* trace) {
   summary.barometer_samples_fused = status.barometer.fused_count;
   summary.barometer_samples_rejected = status.barometer.rejected_count;
   summary.terrain_resets = status.terrain_resets;
-  summary.crash_margin_m = std::min(data_.min_signed_distance_m, data_.min_vertical_clearance_m);
+  // Above the 3D range the least vertical clearance (an upper bound of the 3D distance) stands for it.
+  summary.crash_margin_m = std::min(data_.min_signed_distance_m, summary.metrics.min_clearance_m);
   summary.divergence_margin = data_.divergence.min_margin();
   if (trace != nullptr) *trace = std::move(data_.trace);
   return summary;
@@ -346,7 +347,6 @@ void Flight::Record() {
   sample.motor_speed_rad_s = state.motor_speed_rad_s;
   sample.motor_saturated = data_.allocation_saturated;
   const double range_3d = model_.scenario.metrics.clearance_3d_range_m;
-  data_.min_vertical_clearance_m = std::min(data_.min_vertical_clearance_m, sample.clearance_m);
   if (sample.clearance_m < range_3d) {
     sample.clearance_3d_m = model_.world.collision.ClosestDistance(state.position_m, data_.rotation,
                                                                    model_.collision_half_extents_m, range_3d);

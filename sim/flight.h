@@ -189,9 +189,6 @@ struct FlightData {
   results::MetricsSeries series;  ///< What the metrics read, every step so far.
   /// Least signed 3D distance of the collision box to the world so far [m] (+inf before any was computed).
   double min_signed_distance_m = std::numeric_limits<double>::infinity();
-  /// Least vertical clearance of the vehicle so far [m] (+inf before the first step): where the 3D
-  /// distance is not computed, an upper bound of it.
-  double min_vertical_clearance_m = std::numeric_limits<double>::infinity();
   results::FlightTrace trace;  ///< Every trace sample so far (FlightRecording::kTrace only).
   FlightSummary summary;       ///< Outcome so far; metrics once finished.
   bool ended = false;          ///< A check ended the flight.

@@ -168,9 +168,10 @@ TEST(ShippedCampaignsTest, TheTerrainCampaignsAreShippedWithPidCascadeAndAutopil
       EXPECT_GE(spec.at("variants").size(), 2u) << spec_path;
       continue;
     }
-    // A rare-event campaign (docs/rare-events.md#on-flights) is estimated on one variant.
+    // A rare-event campaign (docs/rare-events.md#on-flights) is estimated on
+    // one variant; its gates are rates, which `gate` decides on an estimate.
     if (spec["name"].get<std::string>().starts_with("rare_")) {
-      EXPECT_GE(spec.at("variants").size(), 1u) << spec_path;
+      for (const nlohmann::json& gate : spec["gates"]) EXPECT_EQ(gate.at("statistic"), "rate") << spec_path;
       continue;
     }
     for (const char* variant : {"pid", "cascade", "autopilot"}) {
