@@ -3,15 +3,29 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
 
 namespace ridgeline::campaigns {
+namespace {
+
+/// `path`.tmp.<pid>.<host>.<n>: unique among the processes of every host
+/// that shares the directory (the shards of a rare-event run) and among the
+/// threads of one process.
+std::string TemporaryPath(const std::string& path) {
+  static std::atomic<unsigned long> counter{0};
+  char host[256] = {};
+  if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
+  return path + ".tmp." + std::to_string(::getpid()) + "." + host + "." + std::to_string(counter.fetch_add(1));
+}
+
+}  // namespace
 
 void WriteFileAtomically(const std::string& path, const std::string& content) {
-  const std::string temporary = path + ".tmp." + std::to_string(::getpid());
+  const std::string temporary = TemporaryPath(path);
   const int descriptor = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (descriptor < 0) {
     throw std::runtime_error(path + ": cannot create file: " + std::strerror(errno));
@@ -42,8 +56,7 @@ void WriteFileAtomically(const std::string& path, const std::string& content) {
   }
 }
 
-AtomicFileWriter::AtomicFileWriter(std::string path)
-    : path_(std::move(path)), temporary_(path_ + ".tmp." + std::to_string(::getpid())) {
+AtomicFileWriter::AtomicFileWriter(std::string path) : path_(std::move(path)), temporary_(TemporaryPath(path_)) {
   descriptor_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (descriptor_ < 0) throw std::runtime_error(path_ + ": cannot create file: " + std::strerror(errno));
 }

@@ -77,7 +77,7 @@ void RemoveStaleTemporaries(const fs::path& directory) {
 
 // What a run killed before its manifest was written leaves: no directory, an
 // empty one, or one holding only the temporary of its unfinished manifest
-// write (WriteFileAtomically's "manifest.json.tmp.<pid>").
+// write (WriteFileAtomically's "manifest.json.tmp.<pid>.<host>.<n>").
 bool HoldsNothingButAManifestTemporary(const fs::path& root) {
   std::error_code error;
   if (!fs::exists(root, error)) return true;

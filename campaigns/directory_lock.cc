@@ -35,7 +35,8 @@ std::string SystemError(int error) { return std::strerror(error); }
 
 }  // namespace
 
-DirectoryLock::DirectoryLock(const std::filesystem::path& directory) : path_(directory / kLockFileName) {
+DirectoryLock::DirectoryLock(const std::filesystem::path& directory, const std::string& file_name)
+    : path_(directory / file_name) {
   // A holder that ends removes the file after we may have opened it: the lock
   // we then get is on a file nobody else can find, so check that the path
   // still names the locked file, and start again if not.
@@ -81,7 +82,7 @@ DirectoryLock::~DirectoryLock() {
 bool IsEmptyApartFromLock(const std::filesystem::path& directory) {
   std::error_code error;
   for (const std::filesystem::directory_entry& entry : std::filesystem::directory_iterator(directory, error)) {
-    if (entry.path().filename() != kLockFileName) return false;
+    if (!entry.path().filename().string().starts_with(kLockFileName)) return false;
   }
   return true;
 }

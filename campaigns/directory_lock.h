@@ -30,12 +30,14 @@ class DirectoryInUse : public std::runtime_error {
 /// The exclusive lock of one existing directory, held for the object's life.
 class DirectoryLock {
  public:
-  /// Takes the lock of `directory` without waiting and writes this process's
-  /// pid into the lock file.
+  /// Takes the lock `directory`/`file_name` without waiting and writes this
+  /// process's pid into the lock file. Writers that share a directory (the
+  /// shards of a rare-event run) each lock their own `file_name`, which
+  /// begins with kLockFileName.
   /// @throws DirectoryInUse when another process holds it.
   /// @throws std::runtime_error naming the lock file when it cannot be
   ///         created or locked (read-only directory, ...).
-  explicit DirectoryLock(const std::filesystem::path& directory);
+  explicit DirectoryLock(const std::filesystem::path& directory, const std::string& file_name = kLockFileName);
   /// Removes the lock file, then releases the lock.
   ~DirectoryLock();
   DirectoryLock(const DirectoryLock&) = delete;
@@ -51,8 +53,9 @@ class DirectoryLock {
 ///         cannot be created.
 void CreateOutputDirectory(const std::filesystem::path& directory);
 
-/// True if `directory` holds nothing, or nothing but a lock file (the one a
-/// killed writer left, or the caller's own).
+/// True if `directory` holds nothing, or nothing but lock files (names
+/// beginning with kLockFileName: one a killed writer left, or the caller's
+/// own).
 bool IsEmptyApartFromLock(const std::filesystem::path& directory);
 
 }  // namespace ridgeline::campaigns

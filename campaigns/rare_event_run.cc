@@ -5,11 +5,14 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <limits>
 #include <memory>
 #include <stdexcept>
+#include <thread>
 
 #include "campaigns/atomic_file.h"
 #include "campaigns/campaign_runner.h"
@@ -94,16 +97,31 @@ nlohmann::json RareManifest(const CampaignSpec& spec, long flights, const std::s
 
 std::string ManifestText(const nlohmann::json& manifest) { return manifest.dump(2) + "\n"; }
 
+/// True when `root` holds only lock files and a manifest being written (a
+/// shard that started first).
+bool HoldsOnlyLocksAndPendingManifest(const fs::path& root) {
+  std::error_code error;
+  for (const fs::directory_entry& entry : fs::directory_iterator(root, error)) {
+    const std::string name = entry.path().filename().string();
+    if (!name.starts_with(kLockFileName) && !name.starts_with("manifest.json.tmp.")) return false;
+  }
+  return true;
+}
+
 /// Opens the output directory for a run with `manifest_text` (`budget`
 /// flights): returns whether records already there are kept.
 bool OpenDirectory(const fs::path& root, const CampaignSpec& spec, const RareEventRunOptions& options,
                    const nlohmann::json& plan, const std::string& manifest_text) {
   std::error_code error;
   const bool has_manifest = fs::exists(root / "manifest.json", error);
-  if (options.resume) {
+  const bool sharded = options.shard.count > 1;
+  if (options.resume || sharded) {
     if (!has_manifest) {
-      if (!IsEmptyApartFromLock(root))
-        throw std::runtime_error(root.string() + ": nothing to resume (no manifest.json)");
+      if (sharded && HoldsOnlyLocksAndPendingManifest(root)) return false;
+      if (!IsEmptyApartFromLock(root)) {
+        throw std::runtime_error(root.string() + (sharded ? ": not empty and no manifest.json: no run a shard can join"
+                                                          : ": nothing to resume (no manifest.json)"));
+      }
       return false;
     }
     const std::string existing = ReadWholeFile(root / "manifest.json");
@@ -117,8 +135,8 @@ bool OpenDirectory(const fs::path& root, const CampaignSpec& spec, const RareEve
         return true;
       }
     }
-    throw std::runtime_error(root.string() +
-                             ": cannot resume: its manifest.json is another run's (same spec, variant, "
+    throw std::runtime_error(root.string() + (sharded ? ": cannot join as a shard" : ": cannot resume") +
+                             ": its manifest.json is another run's (same spec, variant, "
                              "requirement, method, budget and build are required; use --force to start over)");
   }
   if (IsEmptyApartFromLock(root)) return false;
@@ -135,6 +153,47 @@ bool OpenDirectory(const fs::path& root, const CampaignSpec& spec, const RareEve
     fs::remove_all(root / "report", error);
   }
   return false;
+}
+
+/// Where a batch flight's record came from.
+enum class FlightSource : unsigned char { kNone, kFlown, kKept, kShard };
+
+constexpr std::chrono::milliseconds kShardPollInterval{200};
+
+struct PresentRecord {
+  std::optional<results::FlightRecord> record;
+  bool corrupt = false;  ///< A record file was there and failed its check; it is removed.
+};
+
+/// The record of flight `index` if its file is there and sound.
+PresentRecord ReadPresentRecord(const fs::path& root, const std::string& variant, long index) {
+  PresentRecord present;
+  const fs::path path = results::RecordPath(root, variant, static_cast<int>(index));
+  std::error_code error;
+  if (!fs::exists(path, error)) return present;
+  try {
+    present.record = ReadRecordFile(root, variant, static_cast<int>(index));
+  } catch (const RecordError&) {
+    fs::remove(path, error);
+    present.corrupt = true;
+  }
+  return present;
+}
+
+/// The flight of `sample` as `record` flew it; a margin that could not be computed is -inf.
+RareEventFlight BatchFlight(const results::RareEventSample& sample, const results::FlightRecord& record,
+                            const std::string& requirement) {
+  RareEventFlight flight;
+  flight.flight = sample.index;
+  flight.log_density = record.log_density;
+  double squared = 0.0;
+  for (const double value : sample.z) squared += value * value;
+  flight.reliability_index = std::sqrt(squared);
+  const double margin = record.margins && record.margins->contains(requirement)
+                            ? record.margins->at(requirement)
+                            : std::numeric_limits<double>::quiet_NaN();
+  flight.margin = std::isnan(margin) ? -std::numeric_limits<double>::infinity() : margin;
+  return flight;
 }
 
 /// Keeps the `kLowestKept` lowest margins, ascending (ties by flight).
@@ -285,6 +344,15 @@ RareEventRunSummary RunRareEvent(const CampaignSpec& spec, const RareEventRunOpt
   }
   if (options.threads < 0) throw std::invalid_argument("--threads must be >= 0");
   if (options.resume && options.force) throw std::invalid_argument("--resume and --force exclude each other");
+  const bool sharded = options.shard.count > 1;
+  if (options.shard.count < 1 || options.shard.index < 0 || options.shard.index >= options.shard.count) {
+    throw std::invalid_argument("--shard " + std::to_string(options.shard.index) + "/" +
+                                std::to_string(options.shard.count) + ": expected 0 <= I < N");
+  }
+  if (sharded && options.force) {
+    throw std::invalid_argument("--force excludes --shard: the shards share the directory (start in an empty one)");
+  }
+  if (sharded && !(options.shard_wait_s > 0.0)) throw std::invalid_argument("--shard-wait must be > 0 s");
   if (options.budget < 1 || options.budget > CampaignSpec::kMaxFlights) {
     throw std::invalid_argument("--budget must be in [1, " + std::to_string(CampaignSpec::kMaxFlights) + "]");
   }
@@ -302,10 +370,13 @@ RareEventRunSummary RunRareEvent(const CampaignSpec& spec, const RareEventRunOpt
   const fs::path root(options.output_directory);
   std::error_code error;
   CreateOutputDirectory(root);
-  const DirectoryLock lock(root);
+  const DirectoryLock lock(root, sharded ? std::string(kLockFileName) + ".shard-" + std::to_string(options.shard.index)
+                                         : std::string(kLockFileName));
   const std::string manifest_text = ManifestText(RareManifest(spec, options.budget, options.variant, plan));
-  const bool resume = OpenDirectory(root, spec, options, plan, manifest_text);
-  if (!resume) WriteFileAtomically((root / "manifest.json").string(), manifest_text);
+  // A shard reads the records already there: its own from before and the other shards'.
+  const bool kept = OpenDirectory(root, spec, options, plan, manifest_text);
+  if (!kept) WriteFileAtomically((root / "manifest.json").string(), manifest_text);
+  const bool resume = kept || sharded;
   fs::create_directories(root / "flights" / options.variant, error);
   if (error) throw std::runtime_error((root / "flights" / options.variant).string() + ": cannot create");
 
@@ -313,66 +384,105 @@ RareEventRunSummary RunRareEvent(const CampaignSpec& spec, const RareEventRunOpt
   const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
   ProgressReporter progress(options.budget, 0, options.progress);
+  const auto stopped = [&] { return options.stop != nullptr && options.stop->load(); };
   while (!estimator->Finished()) {
-    if (options.stop != nullptr && options.stop->load()) {
+    if (stopped()) {
       run.interrupted = true;
       break;
     }
-    const std::vector<results::RareEventSample> batch_samples(estimator->Ask().begin(), estimator->Ask().end());
-    std::vector<RareEventFlight> flights(batch_samples.size());
-    std::vector<unsigned char> done(batch_samples.size(), 0);
-    std::vector<unsigned char> kept(batch_samples.size(), 0);
-    arena.execute([&] {
-      tbb::parallel_for(
-          tbb::blocked_range<std::size_t>(0, batch_samples.size(), 1),
-          [&](const tbb::blocked_range<std::size_t>& range) {
-            for (std::size_t i = range.begin(); i != range.end(); ++i) {
-              if (options.stop != nullptr && options.stop->load()) return;
-              const results::RareEventSample& sample = batch_samples[i];
-              const int index = static_cast<int>(sample.index);
-              std::optional<results::FlightRecord> record;
-              const fs::path path = results::RecordPath(root, options.variant, index);
-              std::error_code exists_error;
-              if (resume && fs::exists(path, exists_error)) {
-                try {
-                  record = ReadRecordFile(root, options.variant, index);
-                  kept[i] = 1;
-                } catch (const RecordError&) {
-                  fs::remove(path, exists_error);  // corrupt: fly again
+    const std::vector<results::RareEventSample> samples(estimator->Ask().begin(), estimator->Ask().end());
+    std::vector<RareEventFlight> flights(samples.size());
+    std::vector<FlightSource> sources(samples.size(), FlightSource::kNone);
+    const auto settle = [&](std::size_t i, const results::FlightRecord& record, FlightSource source) {
+      flights[i] = BatchFlight(samples[i], record, options.requirement);
+      sources[i] = source;
+      progress.FlightDone(flights[i].margin <= 0.0);
+    };
+    const auto fly = [&](std::size_t i) {
+      const results::RareEventSample& sample = samples[i];
+      std::vector<double> u(sample.z.size());
+      std::transform(sample.z.begin(), sample.z.end(), u.begin(), NormalCoordinate);
+      const int index = static_cast<int>(sample.index);
+      const results::FlightRecord record = FlyRecordAtCoordinates(spec, *variant, index, u);
+      WriteFileAtomically(results::RecordPath(root, options.variant, index).string(),
+                          RecordFileText(SealRecord(record.ToJson())));
+      settle(i, record, FlightSource::kFlown);
+    };
+    // Flies (or, with read_first, first reads) the flights at `positions` in parallel.
+    const auto fly_all = [&](const std::vector<std::size_t>& positions, bool read_first) {
+      arena.execute([&] {
+        tbb::parallel_for(
+            tbb::blocked_range<std::size_t>(0, positions.size(), 1),
+            [&](const tbb::blocked_range<std::size_t>& range) {
+              for (std::size_t j = range.begin(); j != range.end(); ++j) {
+                if (stopped()) return;
+                const std::size_t i = positions[j];
+                if (read_first) {
+                  const PresentRecord present = ReadPresentRecord(root, options.variant, samples[i].index);
+                  if (present.record) {
+                    settle(i, *present.record, FlightSource::kKept);
+                    continue;
+                  }
                 }
+                fly(i);
               }
-              if (!record) {
-                std::vector<double> u(sample.z.size());
-                std::transform(sample.z.begin(), sample.z.end(), u.begin(), NormalCoordinate);
-                record = FlyRecordAtCoordinates(spec, *variant, index, u);
-                WriteFileAtomically(path.string(), RecordFileText(SealRecord(record->ToJson())));
-              }
-              RareEventFlight& flight = flights[i];
-              flight.flight = sample.index;
-              flight.log_density = record->log_density;
-              double squared = 0.0;
-              for (const double value : sample.z) squared += value * value;
-              flight.reliability_index = std::sqrt(squared);
-              const double margin = record->margins && record->margins->contains(options.requirement)
-                                        ? record->margins->at(options.requirement)
-                                        : std::numeric_limits<double>::quiet_NaN();
-              flight.margin = std::isnan(margin) ? -std::numeric_limits<double>::infinity() : margin;
-              done[i] = 1;
-              progress.FlightDone(flight.margin <= 0.0);
-            }
-          },
-          tbb::simple_partitioner());
-    });
-    if (std::find(done.begin(), done.end(), 0) != done.end()) {
+            },
+            tbb::simple_partitioner());
+      });
+    };
+    std::vector<std::size_t> mine;
+    std::vector<std::size_t> theirs;
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      (options.shard.Contains(static_cast<int>(samples[i].index)) ? mine : theirs).push_back(i);
+    }
+    fly_all(mine, resume);
+    // The other shards' flights of this batch: read as their records appear.
+    auto last_record = std::chrono::steady_clock::now();
+    while (!theirs.empty() && !stopped()) {
+      std::vector<std::size_t> missing;
+      for (const std::size_t i : theirs) {
+        const PresentRecord present = ReadPresentRecord(root, options.variant, samples[i].index);
+        if (present.record) {
+          settle(i, *present.record, FlightSource::kShard);
+        } else if (present.corrupt) {
+          fly(i);
+        } else {
+          missing.push_back(i);
+        }
+      }
+      const auto now = std::chrono::steady_clock::now();
+      if (missing.size() < theirs.size()) last_record = now;
+      theirs.swap(missing);
+      if (theirs.empty()) break;
+      if (std::chrono::duration<double>(now - last_record).count() > options.shard_wait_s) {
+        std::cerr << "ridgeline: shard " << options.shard.index << "/" << options.shard.count << ": no record of the "
+                  << "other shards for " << options.shard_wait_s << " s: flying the batch's " << theirs.size()
+                  << " missing flights here\n";
+        fly_all(theirs, false);
+        break;
+      }
+      std::this_thread::sleep_for(kShardPollInterval);
+    }
+    const auto from = [&](FlightSource source) { return std::count(sources.begin(), sources.end(), source); };
+    if (from(FlightSource::kNone) > 0) {
       run.interrupted = true;
-      run.flights_flown += std::count(done.begin(), done.end(), 1) - std::count(kept.begin(), kept.end(), 1);
+      run.flights_flown += from(FlightSource::kFlown);
       break;
     }
     for (std::size_t i = 0; i < flights.size(); ++i) {
       const RareEventFlight& flight = flights[i];
       estimator->Tell(flight.flight, flight.margin);
       ++run.flights;
-      (kept[i] != 0 ? run.flights_resumed : run.flights_flown) += 1;
+      switch (sources[i]) {
+        case FlightSource::kKept:
+          ++run.flights_resumed;
+          break;
+        case FlightSource::kShard:
+          ++run.flights_from_shards;
+          break;
+        default:
+          ++run.flights_flown;
+      }
       if (flight.margin == -std::numeric_limits<double>::infinity()) ++run.not_evidence;
       KeepLowest(&run.lowest, flight);
       if (flight.margin > 0.0) continue;

@@ -12,8 +12,18 @@
 /// left its world: margin null) is told -inf, a failure. Each batch is flown
 /// in parallel on TBB and written as ordinary records
 /// (DIR/flights/<variant>/<k>.json, replayable with `replay`); the estimate
-/// depends only on (spec, variant, requirement, options), not on threads or
-/// on a resume, which takes the margins of the records present.
+/// depends only on (spec, variant, requirement, options), not on threads, on
+/// a resume, which takes the margins of the records present, or on a shard
+/// split.
+///
+/// Shards (RareEventRunOptions::shard, I of N) share one directory: shard I
+/// flies the flights k = I (mod N) of every batch and reads the others'
+/// records as they appear. Every shard then holds every margin of the batch
+/// and computes the same next batch, so each writes the same records,
+/// manifest and estimate.json. A shard that sees no new record of the others
+/// for shard_wait_s flies the missing flights itself (a flight's record is
+/// the same bytes whoever flies it), so a lost shard delays the run but does
+/// not stop it.
 
 #include <atomic>
 #include <cstdint>
@@ -22,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "campaigns/campaign_runner.h"
 #include "campaigns/campaign_spec.h"
 #include "results/rare_event_estimate.h"
 
@@ -52,6 +63,10 @@ struct RareEventRunOptions {
   bool force = false;        ///< Start over in a directory holding another run.
   bool progress = false;     ///< Progress lines on stderr.
   const std::atomic<bool>* stop = nullptr;  ///< When set, stop after the flights in flight.
+  ShardSpec shard;                          ///< This process's shard of a shared directory (0 of 1: unsharded).
+  /// Sharded: how long a shard waits for another shard's next record before
+  /// flying the missing flights of the batch itself [s], > 0.
+  double shard_wait_s = 600.0;
 };
 
 /// Default flights per stage: 1000 (importance, subset), 50 (cross-entropy search), CMA-ES's
@@ -69,10 +84,11 @@ struct RareEventFlight {
 
 struct RareEventRunSummary {
   results::RareEventEstimate estimate;
-  long flights = 0;          ///< Flights in the run (records in DIR).
-  long flights_flown = 0;    ///< Of them, flown by this process.
-  long flights_resumed = 0;  ///< Of them, kept from before (--resume).
-  long not_evidence = 0;     ///< Flights that are no evidence, counted as failures.
+  long flights = 0;              ///< Flights in the run (records in DIR).
+  long flights_flown = 0;        ///< Of them, flown by this process.
+  long flights_resumed = 0;      ///< Of them, kept from before (--resume).
+  long flights_from_shards = 0;  ///< Of them, flown by other shards.
+  long not_evidence = 0;         ///< Flights that are no evidence, counted as failures.
   /// Index of the first failing flight in flight order; nullopt when none failed.
   std::optional<long> first_failure;
   std::vector<RareEventFlight> lowest;  ///< The lowest margins, ascending (at most 10).
@@ -92,8 +108,12 @@ nlohmann::json RareEventPlanJson(const RareEventRunOptions& options);
 
 /// Runs the estimate or search and writes DIR/manifest.json (with the plan
 /// under "rare_event"), the records and DIR/estimate.json.
+/// A shard (options.shard.count > 1) joins the run in the directory when its
+/// manifest is this plan's, starts it when the directory is empty, and
+/// takes the lock file `.ridgeline.lock.shard-I`.
 /// @throws std::invalid_argument for an unknown variant or requirement, a
-///         spec without dispersions, or options out of range;
+///         spec without dispersions, options out of range, or --force with
+///         a shard;
 ///         std::runtime_error for an unusable output directory, one holding
 ///         another run (without --force) or a record of another run. All but
 ///         the last are raised before any file is written.

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "campaigns/campaign_spec.h"
+#include "campaigns/shard_selection.h"
 #include "cli/commands.h"
 #include "cli/stop_request.h"
 
@@ -49,6 +50,17 @@ int RunRareEventCommand(const CommandLine& line, const char* command, campaigns:
   options.progress = !line.Has("no-progress");
   if (const auto cov = line.Real("target-cov")) options.target_cov = *cov;
   if (const auto confidence = line.Real("confidence")) options.confidence = *confidence;
+  try {
+    options.shard =
+        campaigns::SelectShard(line.Value("shard"), static_cast<int>(line.Integer("shard-count", 0, 1, 1'000'000)),
+                               campaigns::ProcessEnvironment);
+  } catch (const std::invalid_argument& error) {
+    throw UsageError(error.what());
+  }
+  if (const auto wait = line.Real("shard-wait")) {
+    if (options.shard.count < 2) throw UsageError("--shard-wait needs --shard (or a scheduler's shard index)");
+    options.shard_wait_s = *wait;
+  }
   const campaigns::CampaignSpec spec = campaigns::LoadCampaignSpec(spec_path);
   double reference_probability = 0.0;
   if (reference) {
@@ -87,12 +99,22 @@ int RunRareEventCommand(const CommandLine& line, const char* command, campaigns:
   const bool search = campaigns::IsSearchMethod(method);
   std::cout << command << " of margin \"" << options.requirement << "\" <= 0, variant " << options.variant
             << ", campaign " << spec.name << ", " << campaigns::RareEventMethodName(method) << ": " << run.flights
-            << " flights (" << run.flights_flown << " flown, " << run.flights_resumed << " kept from before)\n";
+            << " flights (" << run.flights_flown << " flown, " << run.flights_resumed << " kept from before";
+  if (options.shard.count > 1) {
+    std::cout << ", " << run.flights_from_shards << " by the other shards; this is shard " << options.shard.index << "/"
+              << options.shard.count;
+  }
+  std::cout << ")\n";
   if (run.not_evidence > 0) {
     std::cout << "  " << run.not_evidence
               << " flights are no evidence (did not fly or left their world): counted as failures\n";
   }
   if (run.interrupted) {
+    if (options.shard.count > 1) {
+      std::cout << "interrupted: finished flights are kept; run the same command again to rejoin the shards in " << out
+                << "\n";
+      return kExitInterrupted;
+    }
     std::cout << "interrupted: finished flights are kept; continue with: ridgeline " << command << " " << spec_path
               << " --variant " << options.variant << " --requirement '" << options.requirement << "' --out " << out
               << " --resume (and the same options)\n";

@@ -7,7 +7,9 @@
 #   2. a shard task killed with SIGKILL makes the dependent merge job
 #      never run, `ridgeline merge` refuses the incomplete shards and names
 #      the missing flights, and re-running that one shard (it resumes)
-#      then merging gives the same byte-identical result.
+#      then merging gives the same byte-identical result;
+#   3. a 2-task array of `estimate` shards sharing one directory gives the
+#      records and estimate.json of a local unsharded estimate, byte for byte.
 # Fails (never skips) when Slurm cannot be started, saying why.
 # Usage: deploy/slurm/e2e-test.sh [RIDGELINE_BINARY]
 set -euo pipefail
@@ -153,5 +155,26 @@ if [ "$merge_state" = "COMPLETED " ] && same_as_local "$work/run2/merged"; then
 else
   fail "after re-running shard 1: merge $merge_state, or merged differs"
   tail -n 20 "$work"/run2/logs/*.log || true
+fi
+
+# 3. A rare-event estimate sharded over a 2-task array into one shared directory.
+estimate_args="--variant cascade --requirement floor_breach --budget 300 --batch 100"
+# shellcheck disable=SC2086
+"$ridgeline" estimate "$root/tests/campaigns/data/rare_flat.json" --out "$work/estimate-local" --no-progress \
+  $estimate_args >/dev/null
+export RIDGELINE_SPEC="$root/tests/campaigns/data/rare_flat.json" RIDGELINE_OUT="$work/estimate-shared" \
+  RIDGELINE_ESTIMATE_ARGS="$estimate_args"
+mkdir -p "$work/estimate-logs"
+estimate_job="$(sbatch --parsable --export=ALL --array=0-1 --output="$work/estimate-logs/shard-%a.log" \
+  "$here/estimate-shard.sbatch")"
+estimate_state="$(wait_job "$estimate_job")"
+if [ "$estimate_state" = "COMPLETED " ] && diff -r "$work/estimate-local" "$work/estimate-shared" >"$work/diff.txt" &&
+  grep -q "by the other shards; this is shard 0/2" "$work/estimate-logs/shard-0.log" &&
+  grep -q "by the other shards; this is shard 1/2" "$work/estimate-logs/shard-1.log"; then
+  pass "2-task estimate array sharing one directory equals the unsharded estimate byte for byte"
+else
+  fail "estimate array $estimate_state, or its directory differs from the local estimate"
+  head -n 20 "$work/diff.txt" || true
+  tail -n 20 "$work"/estimate-logs/*.log || true
 fi
 finish

@@ -1,6 +1,7 @@
 // Rare-event runs on flights: the estimate covers a failure probability known
 // in closed form, the run does not depend on threads or a resume, every
-// flight is a record that replays bit for bit, and bad requests are refused
+// flight is a record that replays bit for bit, shards sharing a directory
+// write what one process writes, and bad requests are refused
 // before anything is written.
 #include "campaigns/rare_event_run.h"
 
@@ -12,8 +13,10 @@
 #include <filesystem>
 #include <fstream>
 #include <thread>
+#include <vector>
 
 #include "campaigns/campaign_runner.h"
+#include "campaigns/directory_lock.h"
 #include "campaigns/flight_replay.h"
 #include "campaigns/record_store.h"
 #include "results/flight_margins.h"
@@ -162,6 +165,67 @@ TEST(RareEventRunTest, GivenOneOrTwoThreadsOrAKillAndResumeThenTheRunIsByteIdent
   EXPECT_EQ(again.flights_flown, 0);
   EXPECT_EQ(again.flights_resumed, reference.flights);
   EXPECT_EQ(test::TreeDifference(one.path(), resumed.path()), "");
+}
+
+TEST(RareEventRunTest, GivenTwoShardsSharingADirectoryOrALoneShardThenTheRunIsByteIdenticalToOneProcess) {
+  const CampaignSpec spec = LoadCampaignSpec(RareFlat());
+  const test::TempPath whole("rare_unsharded");
+  const test::TempPath shared("rare_two_shards");
+  const test::TempPath lone("rare_lone_shard");
+  RareEventRunOptions options = Options(RareEventMethod::kImportance, whole.str(), 300, 100);
+  options.target_cov = 0.0;
+  const RareEventRunSummary reference = RunRareEvent(spec, options);
+  ASSERT_EQ(reference.flights, 300);
+
+  // Two shards at once: each flies the flights k = I (mod 2) of every batch and reads the other's.
+  options.output_directory = shared.str();
+  RareEventRunSummary runs[2];
+  {
+    std::vector<std::thread> shards;
+    shards.reserve(2);
+    for (int index = 0; index < 2; ++index) {
+      shards.emplace_back([&, index] {
+        RareEventRunOptions shard = options;
+        shard.shard = ShardSpec{index, 2};
+        runs[index] = RunRareEvent(spec, shard);
+      });
+    }
+    for (std::thread& shard : shards) shard.join();
+  }
+  EXPECT_EQ(test::TreeDifference(whole.path(), shared.path()), "");
+  for (int index = 0; index < 2; ++index) {
+    EXPECT_FALSE(runs[index].interrupted);
+    EXPECT_EQ(runs[index].flights, 300);
+    EXPECT_EQ(runs[index].flights_flown, 150) << "shard " << index;
+    EXPECT_EQ(runs[index].flights_from_shards, 150) << "shard " << index;
+    EXPECT_EQ(runs[index].result, reference.result);
+  }
+
+  // A shard alone: after the wait it flies the missing flights itself.
+  options.output_directory = lone.str();
+  options.shard = ShardSpec{1, 3};
+  options.shard_wait_s = 0.05;
+  const RareEventRunSummary alone = RunRareEvent(spec, options);
+  EXPECT_EQ(alone.flights_flown, 300);
+  EXPECT_EQ(alone.flights_from_shards, 0);
+  EXPECT_EQ(test::TreeDifference(whole.path(), lone.path()), "");
+
+  // The same shard twice is refused by its lock; --force with a shard, and a
+  // shard of another plan, are refused.
+  {
+    const DirectoryLock held(lone.path(), std::string(kLockFileName) + ".shard-1");
+    EXPECT_THROW(RunRareEvent(spec, options), DirectoryInUse);
+  }
+  RareEventRunOptions forced = options;
+  forced.force = true;
+  EXPECT_THROW(RunRareEvent(spec, forced), std::invalid_argument);
+  RareEventRunOptions other = options;
+  other.budget = 400;
+  EXPECT_THROW(RunRareEvent(spec, other), std::runtime_error);
+  // Rejoining the finished run flies nothing.
+  const RareEventRunSummary rejoined = RunRareEvent(spec, options);
+  EXPECT_EQ(rejoined.flights_flown, 0);
+  EXPECT_EQ(test::TreeDifference(whole.path(), lone.path()), "");
 }
 
 TEST(RareEventRunTest, GivenACrossEntropySearchThenItFindsAFailureFarSoonerThanPlainSamplingWould) {

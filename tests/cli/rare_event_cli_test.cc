@@ -1,7 +1,8 @@
 // `ridgeline estimate`, `ridgeline search` and `gate` on their directories:
 // the estimate's rate gates are decided on its bound (PASS, FAIL) and every
 // other gate stays INCONCLUSIVE, in the table, JUnit and Markdown; a failing
-// flight replays bit for bit; bad requests exit 64 or 65 and write nothing.
+// flight replays bit for bit; shard processes sharing a directory write what
+// one process writes; bad requests exit 64 or 65 and write nothing.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -94,6 +95,30 @@ TEST(RareEventCliTest, GivenASearchThenItPrintsTheFirstFailureAgainstAReferenceE
                       "x --budget 100 --no-progress --reference " + directory.str() + "none");
   EXPECT_EQ(missing.exit_code, 65) << missing.output;
   EXPECT_FALSE(std::filesystem::exists(directory.str() + "x"));
+}
+
+TEST(RareEventCliTest, GivenTwoShardProcessesSharingADirectoryThenTheirResultIsOneProcessesResult) {
+  const test::TempPath whole("rare_cli_unsharded");
+  const test::TempPath shared("rare_cli_shards");
+  const std::string arguments =
+      "estimate " + RareFlat() + " --variant cascade --requirement floor_breach --budget 200 --batch 100 --no-progress";
+  ASSERT_EQ(test::Ridgeline(arguments + " --out " + whole.str()).exit_code, 0);
+  // Shard 0 takes its index from a Slurm array's environment, shard 1 from --shard; both run at once.
+  const std::string binary = test::RidgelineBinary();
+  const test::CommandResult shards =
+      test::Run("(SLURM_ARRAY_TASK_ID=0 SLURM_ARRAY_TASK_COUNT=2 " + binary + " " + arguments + " --out " +
+                shared.str() + " > " + shared.str() + ".0.txt 2>&1; echo $? > " + shared.str() + ".0.rc) & " + binary +
+                " " + arguments + " --out " + shared.str() + " --shard 1/2; code=$?; wait; cat " + shared.str() +
+                ".0.txt; exit $((code + $(cat " + shared.str() + ".0.rc)))");
+  std::filesystem::remove(shared.str() + ".0.txt");
+  std::filesystem::remove(shared.str() + ".0.rc");
+  ASSERT_EQ(shards.exit_code, 0) << shards.output;
+  EXPECT_NE(shards.output.find("100 by the other shards; this is shard 0/2"), std::string::npos) << shards.output;
+  EXPECT_NE(shards.output.find("100 by the other shards; this is shard 1/2"), std::string::npos) << shards.output;
+  EXPECT_EQ(test::TreeDifference(whole.path(), shared.path()), "");
+  EXPECT_EQ(test::Ridgeline(arguments + " --out " + shared.str() + " --shard-wait 5").exit_code, 64);
+  EXPECT_EQ(test::Ridgeline(arguments + " --out " + shared.str() + " --shard 2/2").exit_code, 64);
+  EXPECT_EQ(test::Ridgeline(arguments + " --out " + shared.str() + " --shard 0/2 --force").exit_code, 65);
 }
 
 TEST(RareEventCliTest, GivenBadRequestsThenTheyExitWithUsageOrInputErrorsAndWriteNothing) {
