@@ -8,6 +8,9 @@ packages=(cmake ninja-build g++ git
           python3-jsonschema libboost-math-dev chromium
           libgdal-dev libpng-dev
           gdal-bin)  # gdal_translate, for scripts/make-example-terrain.py
+# OpenTURNS 1.20: the reference implementation in the estimator tests
+# (tests/results/openturns_reference_test.cc).
+packages+=(libopenturns-dev)
 # Checks (docs/reliability.md): clang 14 with libFuzzer and the sanitizer
 # runtimes, clang-tidy, clang-format, cppcheck; dpkg-source (dpkg-dev) unpacks Debian's
 # onetbb source package for the TSan-instrumented TBB (scripts/build-tbb-tsan.sh).

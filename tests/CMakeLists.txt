@@ -18,6 +18,7 @@ file(GLOB world_tests CONFIGURE_DEPENDS world/*_test.cc)
 file(GLOB vehicle_tests CONFIGURE_DEPENDS vehicle/*_test.cc)
 file(GLOB gnc_tests CONFIGURE_DEPENDS gnc/*_test.cc)
 file(GLOB results_tests CONFIGURE_DEPENDS results/*_test.cc)
+list(FILTER results_tests EXCLUDE REGEX "/openturns_reference_test\\.cc$")
 file(GLOB sim_tests CONFIGURE_DEPENDS sim/*_test.cc)
 file(GLOB campaigns_tests CONFIGURE_DEPENDS campaigns/*_test.cc)
 file(GLOB cli_tests CONFIGURE_DEPENDS cli/*_test.cc)
@@ -27,6 +28,16 @@ ridgeline_add_test_suite(vehicle_tests SOURCES ${vehicle_tests} LIBRARIES Ridgel
 ridgeline_add_test_suite(gnc_tests SOURCES ${gnc_tests} LIBRARIES Ridgeline::gnc)
 ridgeline_add_test_suite(results_tests SOURCES ${results_tests} LIBRARIES Ridgeline::results)
 add_dependencies(results_tests ridgeline)
+# OpenTURNS 1.20 (Debian libopenturns-dev), the independent reference
+# implementation of the rare-event estimators' tests; linked into this test
+# executable only, its headers -isystem (an imported target's).
+find_package(OpenTURNS 1.20 CONFIG QUIET)
+if(NOT OpenTURNS_FOUND OR NOT TARGET OT)
+  message(FATAL_ERROR "OpenTURNS 1.20 (Debian package libopenturns-dev) not found; the tests "
+                      "(RIDGELINE_BUILD_TESTS) need it: run scripts/setup.sh")
+endif()
+ridgeline_add_test_suite(openturns_reference_tests SOURCES results/openturns_reference_test.cc
+  LIBRARIES Ridgeline::results OT)
 if(RIDGELINE_TSAN_SUITE)
   # tsan preset (docs/reliability.md): of the campaigns and world suites, only
   # the files whose tests run threads (the campaign runner, the determinism
