@@ -24,6 +24,7 @@
 
 #include "campaigns/campaign_runner.h"
 #include "campaigns/campaign_spec.h"
+#include "core/heap_reuse.h"
 #include "results/flight_outcome.h"
 #include "results/flight_record.h"
 #include "sim/flight_simulation.h"
@@ -128,4 +129,11 @@ BENCHMARK(BM_Campaign)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMil
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  ridgeline::KeepFreedHeapForReuse();  // as the ridgeline binary does
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

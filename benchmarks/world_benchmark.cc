@@ -15,6 +15,7 @@
 #include <cstring>
 #include <string>
 
+#include "core/heap_reuse.h"
 #include "test_support/ray_sweep.h"
 #include "world/collision_world.h"
 #include "world/occupancy_map.h"
@@ -90,6 +91,20 @@ void BM_WorldBuild(benchmark::State& state) {
 }
 BENCHMARK(BM_WorldBuild)->Unit(benchmark::kMillisecond);
 
+/// The Bullet world, which CollisionWorld builds on its first exact query
+/// (here one ray): paid only by flights that need Bullet.
+// cppcheck-suppress constParameterCallback ; Google Benchmark calls it through void(*)(State&)
+void BM_CollisionWorldFirstQuery(benchmark::State& state) {
+  const WorldSpec spec = Corridor();
+  const auto geometry = BuildWorldGeometry(spec, WorldKey(spec, 0, 0));
+  const Ray ray{Eigen::Vector3d(10.0, 0.0, 5.0), Eigen::Vector3d(0.0, 0.0, -1.0), 40.0};
+  for ([[maybe_unused]] auto _ : state) {
+    const CollisionWorld exact(geometry);
+    benchmark::DoNotOptimize(exact.CastRay(ray));
+  }
+}
+BENCHMARK(BM_CollisionWorldFirstQuery)->Unit(benchmark::kMillisecond);
+
 void BM_OcTreeBuild(benchmark::State& state) {
   const WorldSpec spec = Corridor();
   const auto geometry = BuildWorldGeometry(spec, WorldKey(spec, 0, 0));
@@ -150,6 +165,7 @@ void AccuracySweep(std::size_t count) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  ridgeline::KeepFreedHeapForReuse();  // as the ridgeline binary does
   std::vector<char*> rest;
   for (int i = 0; i < argc; ++i) {
     if (std::strncmp(argv[i], "--accuracy_rays=", 16) == 0) {

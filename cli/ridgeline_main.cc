@@ -12,6 +12,7 @@
 #include "campaigns/version.h"
 #include "cli/command_line.h"
 #include "cli/commands.h"
+#include "core/heap_reuse.h"
 
 namespace ridgeline::cli {
 namespace {
@@ -103,5 +104,6 @@ int main(int argc, char** argv) {
   // A file-size limit (RLIMIT_FSIZE) must fail the write (EFBIG, exit 73 with
   // the file named), not kill the process half-way.
   std::signal(SIGXFSZ, SIG_IGN);
+  ridgeline::KeepFreedHeapForReuse();
   return ridgeline::cli::Main(argc, argv);
 }

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace ridgeline::world {
 namespace {
@@ -72,31 +73,53 @@ struct DistanceCallback : btTriangleCallback {
 CollisionWorld::CollisionWorld(const WorldSpec& spec)
     : CollisionWorld(BuildWorldGeometry(spec, WorldKey(spec, 0, 0))) {}
 
-CollisionWorld::CollisionWorld(std::shared_ptr<const WorldGeometry> geometry) : geometry_(std::move(geometry)) {
-  const WorldGeometry& world = *geometry_;
-  configuration_ = std::make_unique<btDefaultCollisionConfiguration>();
-  dispatcher_ = std::make_unique<btCollisionDispatcher>(configuration_.get());
-  broadphase_ = std::make_unique<btDbvtBroadphase>();
-  world_ = std::make_unique<btCollisionWorld>(dispatcher_.get(), broadphase_.get(), configuration_.get());
+/// The Bullet objects of a world.
+struct CollisionWorld::Bullet {
+  explicit Bullet(const WorldGeometry& scene);
+  ~Bullet();
+  Bullet(const Bullet&) = delete;
+  Bullet& operator=(const Bullet&) = delete;
+
+  std::unique_ptr<btCollisionConfiguration> configuration;
+  std::unique_ptr<btDispatcher> dispatcher;
+  std::unique_ptr<btBroadphaseInterface> broadphase;
+  std::unique_ptr<btCollisionWorld> world;
+  std::vector<std::unique_ptr<btTriangleMesh>> meshes;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btCollisionObject>> objects;
+};
+
+CollisionWorld::CollisionWorld(std::shared_ptr<const WorldGeometry> geometry) : geometry_(std::move(geometry)) {}
+
+CollisionWorld::~CollisionWorld() = default;
+
+const CollisionWorld::Bullet& CollisionWorld::bullet() const {
+  std::call_once(bullet_built_, [this] { bullet_ = std::make_unique<Bullet>(*geometry_); });
+  return *bullet_;
+}
+
+CollisionWorld::Bullet::Bullet(const WorldGeometry& scene) {
+  configuration = std::make_unique<btDefaultCollisionConfiguration>();
+  dispatcher = std::make_unique<btCollisionDispatcher>(configuration.get());
+  broadphase = std::make_unique<btDbvtBroadphase>();
+  world = std::make_unique<btCollisionWorld>(dispatcher.get(), broadphase.get(), configuration.get());
 
   auto add = [this](std::unique_ptr<btCollisionShape> shape, const btTransform& transform) {
     auto object = std::make_unique<btCollisionObject>();
     object->setCollisionShape(shape.get());
     object->setWorldTransform(transform);
-    world_->addCollisionObject(object.get());
-    shapes_.push_back(std::move(shape));
-    objects_.push_back(std::move(object));
-    return objects_.back().get();
+    world->addCollisionObject(object.get());
+    shapes.push_back(std::move(shape));
+    objects.push_back(std::move(object));
   };
-
-  if (world.flat) {
-    terrain_object_ = add(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), world.spec.ground_height_m),
-                          btTransform::getIdentity());
+  if (scene.flat) {
+    add(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), scene.spec.ground_height_m),
+        btTransform::getIdentity());
   } else {
     // Bullet centres the heightfield on its local origin: x, y on the grid's
     // middle, z halfway between the height bounds. The heights array is owned
     // by the shared geometry, which outlives the shape.
-    const HeightGrid& grid = world.terrain;
+    const HeightGrid& grid = scene.terrain;
     const double low = grid.min_height_m();
     const double high = grid.max_height_m();
     auto shape = std::make_unique<btHeightfieldTerrainShape>(grid.nx(), grid.ny(), grid.heights().data(), low, high,
@@ -106,7 +129,7 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const WorldGeometry> geometry) : 
     const Eigen::Vector2d middle = 0.5 * (grid.origin_xy_m() + grid.max_xy_m());
     btTransform transform = btTransform::getIdentity();
     transform.setOrigin(btVector3(middle.x(), middle.y(), 0.5 * (low + high)));
-    terrain_object_ = add(std::move(shape), transform);
+    add(std::move(shape), transform);
   }
   // Obstacles are triangle meshes: Bullet's ray test against a triangle is
   // analytic, whereas its GJK ray cast against a btBoxShape or
@@ -138,7 +161,7 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const WorldGeometry> geometry) : 
       }
     }
   };
-  for (const Prism& prism : world.obstacles) {
+  for (const Prism& prism : scene.obstacles) {
     auto mesh = std::make_unique<btTriangleMesh>();
     const auto& polygon = prism.polygon_xy_m;
     const std::size_t n = polygon.size();
@@ -157,21 +180,21 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const WorldGeometry> geometry) : 
       }
     }
     auto shape = std::make_unique<btBvhTriangleMeshShape>(mesh.get(), /*useQuantizedAabbCompression=*/true);
-    meshes_.push_back(std::move(mesh));
+    meshes.push_back(std::move(mesh));
     add(std::move(shape), btTransform::getIdentity());
   }
-  world_->updateAabbs();
+  world->updateAabbs();
 }
 
-CollisionWorld::~CollisionWorld() {
-  for (auto& object : objects_) world_->removeCollisionObject(object.get());
+CollisionWorld::Bullet::~Bullet() {
+  for (auto& object : objects) world->removeCollisionObject(object.get());
 }
 
 RayHit CollisionWorld::CastRay(const Ray& ray) const {
   const btVector3 from = ToBullet(ray.origin_m);
   const btVector3 to = ToBullet(ray.origin_m + ray.direction * ray.max_range_m);
   btCollisionWorld::ClosestRayResultCallback callback(from, to);
-  world_->rayTest(from, to, callback);
+  bullet().world->rayTest(from, to, callback);
   if (!callback.hasHit()) return {false, std::numeric_limits<double>::infinity()};
   return {true, callback.m_closestHitFraction * ray.max_range_m};
 }
@@ -188,7 +211,7 @@ bool CollisionWorld::Touches(const Eigen::Vector3d& center_m, const Eigen::Matri
                     rotation(2, 0), rotation(2, 1), rotation(2, 2));
   probe.setWorldTransform(btTransform(basis, ToBullet(center_m)));
   TouchCallback callback;
-  world_->contactTest(&probe, callback);
+  bullet().world->contactTest(&probe, callback);
   return callback.touched;
 }
 
@@ -217,7 +240,7 @@ double CollisionWorld::BoxDistance(const Eigen::Vector3d& center_m, const Eigen:
   const btVector3 pad(max_distance_m, max_distance_m, max_distance_m);
   const btVector3 query_min = callback.box_min - pad;
   const btVector3 query_max = callback.box_max + pad;
-  for (const auto& object : objects_) {
+  for (const auto& object : bullet().objects) {
     const btCollisionShape* shape = object->getCollisionShape();
     if (shape->getShapeType() == STATIC_PLANE_PROXYTYPE) {
       // Lowest corner of the box above the plane z = ground.

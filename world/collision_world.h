@@ -4,33 +4,29 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <mutex>
 
 #include "world/ray.h"
 #include "world/world_geometry.h"
 #include "world/world_spec.h"
 
-class btCollisionWorld;
-class btCollisionShape;
-class btCollisionObject;
-class btCollisionConfiguration;
-class btBroadphaseInterface;
-class btDispatcher;
-class btTriangleMesh;
-
 namespace ridgeline::world {
 
 /// Exact ground truth for clearance, crash detection and rangefinder checks.
 ///
-/// Owns its Bullet objects. Queries are const and thread-safe only if Bullet's
-/// are: each flight owns its own CollisionWorld, so they are never shared.
+/// Owns its Bullet objects, built on the first query that needs them
+/// (CastRay, Touches, ClosestDistance, SignedDistance): a flight whose
+/// clearance and crash checks are decided by the surface heights alone never
+/// pays for them. Queries are const and thread-safe only if Bullet's are:
+/// each flight owns its own CollisionWorld, so they are never shared.
 class CollisionWorld {
  public:
   /// Builds the Bullet world for `spec` with the seed of WorldKey(spec, 0, 0).
   /// `spec` must be valid (Validate() empty).
   explicit CollisionWorld(const WorldSpec& spec);
-  /// Builds the Bullet world for a resolved world: the terrain as a
-  /// btHeightfieldTerrainShape over the corridor (a btStaticPlaneShape when
-  /// flat), each obstacle prism as a triangle mesh.
+  /// The Bullet world of a resolved world, built on first use: the terrain
+  /// as a btHeightfieldTerrainShape over the corridor (a btStaticPlaneShape
+  /// when flat), each obstacle prism as a triangle mesh.
   explicit CollisionWorld(std::shared_ptr<const WorldGeometry> geometry);
   ~CollisionWorld();
   CollisionWorld(const CollisionWorld&) = delete;
@@ -73,15 +69,12 @@ class CollisionWorld {
   double BoxDistance(const Eigen::Vector3d& center_m, const Eigen::Matrix3d& rotation,
                      const Eigen::Vector3d& half_extents_m, double max_distance_m, bool clamp) const;
 
+  struct Bullet;
+  const Bullet& bullet() const;
+
   std::shared_ptr<const WorldGeometry> geometry_;
-  const btCollisionObject* terrain_object_ = nullptr;
-  std::unique_ptr<btCollisionConfiguration> configuration_;
-  std::unique_ptr<btDispatcher> dispatcher_;
-  std::unique_ptr<btBroadphaseInterface> broadphase_;
-  std::unique_ptr<btCollisionWorld> world_;
-  std::vector<std::unique_ptr<btTriangleMesh>> meshes_;
-  std::vector<std::unique_ptr<btCollisionShape>> shapes_;
-  std::vector<std::unique_ptr<btCollisionObject>> objects_;
+  mutable std::once_flag bullet_built_;
+  mutable std::unique_ptr<Bullet> bullet_;
 };
 
 }  // namespace ridgeline::world

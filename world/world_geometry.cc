@@ -6,6 +6,7 @@
 #include <cstring>
 #include <limits>
 #include <numbers>
+#include <span>
 #include <stdexcept>
 #include <utility>
 
@@ -40,6 +41,86 @@ const std::array<Eigen::Vector2d, 16>& Gradients() {
 }
 
 double Fade(double t) { return t * t * t * (t * (t * 6.0 - 15.0) + 10.0); }
+
+/// std::floor(t) for |t| < 2^63, without a library call: the truncation,
+/// less one when it lies above t; an integral t (either zero) is its own floor.
+double LatticeFloor(double t) {
+  const auto truncated = static_cast<double>(static_cast<std::int64_t>(t));
+  if (truncated == t) return t;
+  return truncated > t ? truncated - 1.0 : truncated;
+}
+
+/// The gradient of lattice point (cx, cy) under the seed's `base`: a
+/// multiply-xorshift mix of (cx, cy, seed).
+const Eigen::Vector2d& LatticeGradient(std::uint32_t base, std::uint32_t cx, std::uint32_t cy) {
+  std::uint32_t hash = base ^ (cx * 0x9E3779B1U) ^ (cy * 0x85EBCA77U);
+  hash ^= hash >> 15;
+  hash *= 0x2C1B3C6DU;
+  hash ^= hash >> 12;
+  hash *= 0x297A2D39U;
+  hash ^= hash >> 15;
+  return Gradients()[hash & 15U];
+}
+
+/// Adds one octave of gradient noise n(x_i f, y f) (GradientNoise, the same
+/// operations) to row[i] for the row's nodes x_i = x0 + i h: amplitude n
+/// (fBm) or amplitude (1 - |n|)^2 (ridged). Along a row the y terms are
+/// computed once and each lattice cell's gradients once per cell; the nodes
+/// of one cell form a loop without branches, which the compiler vectorises.
+template <bool kRidged>
+void AddNoiseOctaveToRow(double x0, double h, double y, double frequency, double amplitude, std::uint64_t seed,
+                         std::span<double> row) {
+  const auto base = static_cast<std::uint32_t>(Mix64(seed));
+  const double ty = y * frequency;
+  const double fy = LatticeFloor(ty);
+  const auto iy = static_cast<std::uint32_t>(static_cast<std::int64_t>(fy));
+  const double dy = ty - fy;
+  const double v = Fade(dy);
+  const int nodes = static_cast<int>(row.size());
+  double* const out = row.data();
+  const auto lattice_x = [&](int i) { return (x0 + static_cast<double>(i) * h) * frequency; };
+  for (int first = 0; first < nodes;) {
+    const double fx = LatticeFloor(lattice_x(first));
+    // The cell's last node from the boundary x = (fx + 1) / f, corrected against
+    // LatticeFloor itself (lattice_x is non-decreasing in i, so a cell's nodes
+    // are contiguous).
+    const double boundary = std::ceil(((fx + 1.0) / frequency - x0) / h);
+    int end = boundary >= static_cast<double>(nodes) ? nodes : std::max(first + 1, static_cast<int>(boundary));
+    while (end > first + 1 && LatticeFloor(lattice_x(end - 1)) != fx) --end;
+    while (end < nodes && LatticeFloor(lattice_x(end)) == fx) ++end;
+    const auto ix = static_cast<std::uint32_t>(static_cast<std::int64_t>(fx));
+    const Eigen::Vector2d& g00 = LatticeGradient(base, ix, iy);
+    const Eigen::Vector2d& g10 = LatticeGradient(base, ix + 1U, iy);
+    const Eigen::Vector2d& g01 = LatticeGradient(base, ix, iy + 1U);
+    const Eigen::Vector2d& g11 = LatticeGradient(base, ix + 1U, iy + 1U);
+    const double x00 = g00.x();
+    const double x10 = g10.x();
+    const double x01 = g01.x();
+    const double x11 = g11.x();
+    const double y00 = g00.y() * dy;
+    const double y10 = g10.y() * dy;
+    const double y01 = g01.y() * (dy - 1.0);
+    const double y11 = g11.y() * (dy - 1.0);
+    for (int i = first; i < end; ++i) {
+      const double dx = (x0 + static_cast<double>(i) * h) * frequency - fx;
+      const double n00 = x00 * dx + y00;
+      const double n10 = x10 * (dx - 1.0) + y10;
+      const double n01 = x01 * dx + y01;
+      const double n11 = x11 * (dx - 1.0) + y11;
+      const double u = dx * dx * dx * (dx * (dx * 6.0 - 15.0) + 10.0);
+      const double bottom = n00 + u * (n10 - n00);
+      const double top = n01 + u * (n11 - n01);
+      const double n = std::numbers::sqrt2 * (bottom + v * (top - bottom));
+      if constexpr (kRidged) {
+        const double ridge = 1.0 - std::abs(n);
+        out[i] += amplitude * ridge * ridge;
+      } else {
+        out[i] += amplitude * n;
+      }
+    }
+    first = end;
+  }
+}
 
 Eigen::Vector2d Direction(double degrees) { return {std::cos(degrees * kDegToRad), std::sin(degrees * kDegToRad)}; }
 
@@ -124,15 +205,17 @@ Prism MakePrism(ObstacleKind kind, std::vector<Eigen::Vector2d> polygon, double 
   return prism;
 }
 
-double LayerSum(const TerrainSpec& terrain, const std::vector<std::uint64_t>& fbm_seeds,
-                const std::vector<std::uint64_t>& ridged_seeds, double x, double y) {
-  double height = 0.0;
+/// Adds the noise layers of `terrain` (fBm, then ridged; octaves in order) to
+/// the row of nodes x_i = x0 + i h at y.
+void AddNoiseLayersToRow(const TerrainSpec& terrain, const std::vector<std::uint64_t>& fbm_seeds,
+                         const std::vector<std::uint64_t>& ridged_seeds, double x0, double h, double y,
+                         std::span<double> row) {
   for (std::size_t l = 0; l < terrain.fbm.size(); ++l) {
     const NoiseLayer& layer = terrain.fbm[l];
     double frequency = 1.0 / layer.base_wavelength_m;
     double amplitude = layer.amplitude_m;
     for (int o = 0; o < layer.octaves; ++o) {
-      height += amplitude * GradientNoise(x * frequency, y * frequency, fbm_seeds[l] + static_cast<std::uint64_t>(o));
+      AddNoiseOctaveToRow<false>(x0, h, y, frequency, amplitude, fbm_seeds[l] + static_cast<std::uint64_t>(o), row);
       frequency *= layer.lacunarity;
       amplitude *= layer.persistence;
     }
@@ -142,13 +225,16 @@ double LayerSum(const TerrainSpec& terrain, const std::vector<std::uint64_t>& fb
     double frequency = 1.0 / layer.base_wavelength_m;
     double amplitude = layer.amplitude_m;
     for (int o = 0; o < layer.octaves; ++o) {
-      const double ridge =
-          1.0 - std::abs(GradientNoise(x * frequency, y * frequency, ridged_seeds[l] + static_cast<std::uint64_t>(o)));
-      height += amplitude * ridge * ridge;
+      AddNoiseOctaveToRow<true>(x0, h, y, frequency, amplitude, ridged_seeds[l] + static_cast<std::uint64_t>(o), row);
       frequency *= layer.lacunarity;
       amplitude *= layer.persistence;
     }
   }
+}
+
+/// `height` (the noise layers' sum at (x, y)) plus the shape layers:
+/// sinusoids, slopes, steps, ditches.
+double AddShapeLayers(const TerrainSpec& terrain, double height, double x, double y) {
   for (const SinusoidLayer& layer : terrain.sinusoids) {
     const double s = Eigen::Vector2d(x, y).dot(Direction(layer.direction_deg));
     height +=
@@ -231,15 +317,8 @@ double GradientNoise(double x, double y, std::uint64_t seed) {
   const double dx = x - fx;
   const double dy = y - fy;
   const auto base = static_cast<std::uint32_t>(Mix64(seed));
-  // Lattice hash: a multiply-xorshift mix of (ix, iy, seed) per corner.
   auto corner = [base](std::uint32_t cx, std::uint32_t cy, double ox, double oy) {
-    std::uint32_t hash = base ^ (cx * 0x9E3779B1U) ^ (cy * 0x85EBCA77U);
-    hash ^= hash >> 15;
-    hash *= 0x2C1B3C6DU;
-    hash ^= hash >> 12;
-    hash *= 0x297A2D39U;
-    hash ^= hash >> 15;
-    const Eigen::Vector2d& g = Gradients()[hash & 15U];
+    const Eigen::Vector2d& g = LatticeGradient(base, cx, cy);
     return g.x() * ox + g.y() * oy;
   };
   const double n00 = corner(ix, iy, dx, dy);
@@ -321,10 +400,13 @@ std::shared_ptr<const WorldGeometry> BuildWorldGeometry(const WorldSpec& spec, s
       fbm_seeds.push_back(StreamKey(world_key, l, "world.terrain.fbm"));
     for (std::size_t l = 0; l < spec.terrain.ridged.size(); ++l)
       ridged_seeds.push_back(StreamKey(world_key, l, "world.terrain.ridged"));
+    std::vector<double> row(static_cast<std::size_t>(grid.nx()));
     for (int j = 0; j < grid.ny(); ++j) {
       const double y = origin.y() + j * h;
+      std::fill(row.begin(), row.end(), 0.0);
+      AddNoiseLayersToRow(spec.terrain, fbm_seeds, ridged_seeds, origin.x(), h, y, row);
       for (int i = 0; i < grid.nx(); ++i) {
-        grid.Node(i, j) += LayerSum(spec.terrain, fbm_seeds, ridged_seeds, origin.x() + i * h, y);
+        grid.Node(i, j) += AddShapeLayers(spec.terrain, row[static_cast<std::size_t>(i)], origin.x() + i * h, y);
       }
     }
     if (!spec.terrain.dem_file.empty()) {

@@ -251,6 +251,60 @@ TEST(WorldGeometryTest, GivenBadParametersThenErrorsNameThePathAndTheAcceptedRan
       << too_large[0].message;
 }
 
+/// The terrain's definition (world_spec.h): ground + sum over layers and
+/// octaves of a_o n(x f_o, y f_o) (fBm) and a_o (1 - |n|)^2 (ridged), n =
+/// GradientNoise with one seed per octave, added in that order.
+TEST(WorldGeometryTest, GivenNoiseLayersThenEveryNodeIsTheirSumOfGradientNoiseBitForBit) {
+  WorldSpec spec;
+  spec.x_range_m = Eigen::Vector2d(-37.3, 41.9);  // nodes on both sides of lattice lines and of x = 0
+  spec.y_range_m = Eigen::Vector2d(-6.1, 5.2);
+  spec.ground_height_m = 0.7;
+  spec.terrain.resolution_m = 0.13;
+  spec.terrain.fbm.push_back({1.0, 12.0, 4, 0.5, 2.0});
+  spec.terrain.fbm.push_back({0.3, 0.9, 2, 0.6, 2.7});  // cells shorter than a few nodes
+  spec.terrain.ridged.push_back({0.2, 4.0, 3, 0.5, 1.9});
+  ASSERT_TRUE(spec.Validate().empty());
+  const std::uint64_t key = WorldKey(spec, 5, 0);
+  const auto world = BuildWorldGeometry(spec, key);
+  const HeightGrid& grid = world->terrain;
+  const double h = spec.terrain.resolution_m;
+  long compared = 0;
+  for (int j = 0; j < grid.ny(); j += 3) {
+    for (int i = 0; i < grid.nx(); ++i) {
+      const double x = spec.x_range_m[0] + i * h;
+      const double y = spec.y_range_m[0] + j * h;
+      double sum = 0.0;
+      for (std::size_t l = 0; l < spec.terrain.fbm.size(); ++l) {
+        const NoiseLayer& layer = spec.terrain.fbm[l];
+        const std::uint64_t seed = StreamKey(key, l, "world.terrain.fbm");
+        double frequency = 1.0 / layer.base_wavelength_m;
+        double amplitude = layer.amplitude_m;
+        for (int o = 0; o < layer.octaves; ++o) {
+          sum += amplitude * GradientNoise(x * frequency, y * frequency, seed + static_cast<std::uint64_t>(o));
+          frequency *= layer.lacunarity;
+          amplitude *= layer.persistence;
+        }
+      }
+      for (std::size_t l = 0; l < spec.terrain.ridged.size(); ++l) {
+        const NoiseLayer& layer = spec.terrain.ridged[l];
+        const std::uint64_t seed = StreamKey(key, l, "world.terrain.ridged");
+        double frequency = 1.0 / layer.base_wavelength_m;
+        double amplitude = layer.amplitude_m;
+        for (int o = 0; o < layer.octaves; ++o) {
+          const double ridge =
+              1.0 - std::abs(GradientNoise(x * frequency, y * frequency, seed + static_cast<std::uint64_t>(o)));
+          sum += amplitude * ridge * ridge;
+          frequency *= layer.lacunarity;
+          amplitude *= layer.persistence;
+        }
+      }
+      ASSERT_EQ(grid.Node(i, j), spec.ground_height_m + sum) << "node (" << i << ", " << j << ")";
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 15'000);
+}
+
 TEST(WorldGeometryTest, GradientNoiseIsZeroOnLatticeAndBounded) {
   double largest = 0.0;
   RandomStream random(10, 0, "test");
