@@ -9,8 +9,16 @@
 
 namespace ridgeline::vehicle {
 namespace {
+
 constexpr double kFoot = 0.3048;
+
+/// The height the low-altitude form is evaluated at [ft]: clamped to
+/// [turbulence_min_height_m, 1000 ft].
+double DrydenHeightFt(const WindConfig& config, double height_m) {
+  return std::clamp(height_m, config.turbulence_min_height_m, 1000.0 * kFoot) / kFoot;
 }
+
+}  // namespace
 
 FieldErrors GustSpec::Validate() const {
   FieldErrors errors;
@@ -42,7 +50,7 @@ FieldErrors WindConfig::Validate(double physics_rate_hz) const {
 }
 
 DrydenParameters LowAltitudeDryden(const WindConfig& config, double height_m) {
-  const double h_ft = std::clamp(height_m, config.turbulence_min_height_m, 1000.0 * kFoot) / kFoot;
+  const double h_ft = DrydenHeightFt(config, height_m);
   const double denominator = 0.177 + 0.000823 * h_ft;
   DrydenParameters parameters;
   parameters.sigma_w_m_s = 0.1 * config.turbulence_w20_m_s;
@@ -97,7 +105,14 @@ Eigen::Vector3d WindModel::ScheduledGust(double time_s) const {
 Eigen::Vector3d WindModel::Update(double time_s, double height_m, const Eigen::Vector3d& vehicle_velocity_m_s) {
   Eigen::Vector3d wind = mean_;
   if (config_.turbulence_w20_m_s > 0.0) {
-    const DrydenParameters p = LowAltitudeDryden(config_, height_m);
+    // The parameters depend on the height only through the clamped height,
+    // which stays at its floor while the vehicle flies below it.
+    const double h_ft = DrydenHeightFt(config_, height_m);
+    if (!(h_ft == dryden_height_ft_)) {
+      dryden_ = LowAltitudeDryden(config_, height_m);
+      dryden_height_ft_ = h_ft;
+    }
+    const DrydenParameters& p = dryden_;
     const double airspeed = std::max((vehicle_velocity_m_s - mean_).norm(), config_.turbulence_min_airspeed_m_s);
     // u: exact Gauss-Markov with correlation time L_u / V, unit variance.
     const double a_u = std::exp(-dt_s_ * airspeed / p.length_u_m);

@@ -23,6 +23,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <limits>
 #include <vector>
 
 #include "core/field_error.h"
@@ -115,6 +116,9 @@ class WindModel {
   double u_ = 0.0;
   std::array<double, 2> x1_{}, x2_{};
   Eigen::Vector3d turbulence_ = Eigen::Vector3d::Zero();
+  // LowAltitudeDryden at the clamped height dryden_height_ft_ (NaN: none yet).
+  double dryden_height_ft_ = std::numeric_limits<double>::quiet_NaN();
+  DrydenParameters dryden_;
   // Random gust in progress.
   double random_gust_start_s_ = -1.0;
   Eigen::Vector3d random_gust_amplitude_ = Eigen::Vector3d::Zero();

@@ -145,6 +145,38 @@ TEST(DrydenTest, GivenTurbulenceThenEachChannelsPowerSpectrumMatchesTheDrydenMod
   }
 }
 
+TEST(DrydenTest, GivenAClimbFromBelowTheFloorThenTheIntensityFollowsTheNewHeight) {
+  // sigma_u = sigma_w / (0.177 + 0.000823 h)^0.4 [h in ft]: 1.96 sigma_w at
+  // the 10 ft floor, 1.005 sigma_w at 300 m. The low-altitude parameters are
+  // kept while the clamped height stays put; a climb must change them.
+  WindConfig config;
+  config.turbulence_w20_m_s = 10.0;
+  const double dt = 0.001;
+  WindModel wind(config, dt, RandomStream(22, 0, "wind"));
+  const Eigen::Vector3d vehicle_velocity(10.0, 0.0, 0.0);
+  long k = 0;
+  const auto u_spread = [&](double height_m, long steps) {
+    double sum = 0.0;
+    double squares = 0.0;
+    for (long n = 0; n < steps; ++n, ++k) {
+      wind.Update(static_cast<double>(k) * dt, height_m, vehicle_velocity);
+      const double u = wind.turbulence_uvw_m_s().x();
+      sum += u;
+      squares += u * u;
+    }
+    const double mean = sum / static_cast<double>(steps);
+    return std::sqrt(squares / static_cast<double>(steps) - mean * mean);
+  };
+  const double sigma_w = 0.1 * config.turbulence_w20_m_s;
+  const double low = u_spread(1.0, 400'000);
+  wind.Update(static_cast<double>(k++) * dt, 300.0, vehicle_velocity);
+  u_spread(300.0, 200'000);  // forgets the low-altitude state: L_u / V is about 30 s at 300 m
+  const double high = u_spread(300.0, 1'200'000);
+  EXPECT_NEAR(low / sigma_w, LowAltitudeDryden(config, 1.0).sigma_u_m_s / sigma_w, 0.25);
+  EXPECT_NEAR(high / sigma_w, LowAltitudeDryden(config, 300.0).sigma_u_m_s / sigma_w, 0.3);
+  EXPECT_GT(low / high, 1.4);
+}
+
 TEST(GustTest, GivenScheduledGustThenWindFollowsOneMinusCosineShape) {
   WindConfig config;
   config.gusts.push_back(GustSpec{2.0, 1.0, {3.0, -1.0, 0.5}});
