@@ -22,6 +22,11 @@ namespace {
 #define RIDGELINE_SANITIZED_HEAP 1
 #endif
 
+#ifdef RIDGELINE_SANITIZED_HEAP
+TEST(HeapReuseTest, GivenTheThresholdsRaisedThenAFreedBlockIsReusedWithoutPageFaults) {
+  GTEST_SKIP() << "the sanitizer's allocator replaces glibc's malloc and ignores mallopt";
+}
+#else
 constexpr std::size_t kBlockBytes = std::size_t{8} << 20;
 constexpr std::size_t kPageBytes = 4096;
 
@@ -41,9 +46,6 @@ long FaultsOfOneBlock() {
 }
 
 TEST(HeapReuseTest, GivenTheThresholdsRaisedThenAFreedBlockIsReusedWithoutPageFaults) {
-#ifdef RIDGELINE_SANITIZED_HEAP
-  GTEST_SKIP() << "the sanitizer's allocator replaces glibc's malloc and ignores mallopt";
-#else
   const long pages = static_cast<long>(kBlockBytes / kPageBytes);
   // glibc's defaults: the block is mmap'd and unmapped, so each round faults every page.
   ASSERT_EQ(mallopt(M_MMAP_THRESHOLD, 128 * 1024), 1);
@@ -54,8 +56,8 @@ TEST(HeapReuseTest, GivenTheThresholdsRaisedThenAFreedBlockIsReusedWithoutPageFa
   ASSERT_TRUE(KeepFreedHeapForReuse());
   FaultsOfOneBlock();  // the first round grows the heap
   EXPECT_LT(FaultsOfOneBlock(), pages / 20);
-#endif
 }
+#endif
 
 }  // namespace
 }  // namespace ridgeline
