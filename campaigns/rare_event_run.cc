@@ -113,11 +113,15 @@ bool HoldsOnlyLocksAndPendingManifest(const fs::path& root) {
 bool OpenDirectory(const fs::path& root, const CampaignSpec& spec, const RareEventRunOptions& options,
                    const nlohmann::json& plan, const std::string& manifest_text) {
   std::error_code error;
-  const bool has_manifest = fs::exists(root / "manifest.json", error);
+  bool has_manifest = fs::exists(root / "manifest.json", error);
   const bool sharded = options.shard.count > 1;
+  if (sharded && !has_manifest) {
+    if (HoldsOnlyLocksAndPendingManifest(root)) return false;
+    // Another shard may have put its manifest in place since the first look.
+    has_manifest = fs::exists(root / "manifest.json", error);
+  }
   if (options.resume || sharded) {
     if (!has_manifest) {
-      if (sharded && HoldsOnlyLocksAndPendingManifest(root)) return false;
       if (!IsEmptyApartFromLock(root)) {
         throw std::runtime_error(root.string() + (sharded ? ": not empty and no manifest.json: no run a shard can join"
                                                           : ": nothing to resume (no manifest.json)"));
