@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
+#include <string>
 
 namespace ridgeline::campaigns {
 namespace {
@@ -17,8 +18,11 @@ namespace {
 /// threads of one process.
 std::string TemporaryPath(const std::string& path) {
   static std::atomic<unsigned long> counter{0};
-  char host[256] = {};
-  if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
+  static const std::string host = [] {
+    char name[256] = {};
+    if (::gethostname(name, sizeof name - 1) != 0) name[0] = '\0';
+    return std::string(name);
+  }();
   return path + ".tmp." + std::to_string(::getpid()) + "." + host + "." + std::to_string(counter.fetch_add(1));
 }
 

@@ -75,21 +75,6 @@ void RemoveStaleTemporaries(const fs::path& directory) {
   }
 }
 
-// What a run killed before its manifest was written leaves: no directory, an
-// empty one, or one holding only the temporary of its unfinished manifest
-// write (WriteFileAtomically's "manifest.json.tmp.<pid>.<host>.<n>").
-bool HoldsNothingButAManifestTemporary(const fs::path& root) {
-  std::error_code error;
-  if (!fs::exists(root, error)) return true;
-  for (const fs::directory_entry& entry : fs::directory_iterator(root, error)) {
-    if (entry.path().filename() == kLockFileName) continue;
-    if (!entry.is_regular_file(error) || !entry.path().filename().string().starts_with("manifest.json.tmp.")) {
-      return false;
-    }
-  }
-  return !error;
-}
-
 }  // namespace
 
 nlohmann::json MakeManifest(const CampaignSpec& spec, int flights, const std::vector<std::string>& variants,
@@ -338,7 +323,7 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
   // A run killed before its manifest was written left nothing to keep:
   // --resume of an absent or empty directory, or of one holding only the
   // temporary of that manifest's unfinished write, is a fresh start.
-  const bool resume = options.resume && !(!has_manifest && HoldsNothingButAManifestTemporary(root));
+  const bool resume = options.resume && !(!has_manifest && HoldsNothingButLocksAndAManifestTemporary(root));
   bool extend = false;  // --until-decided: the directory holds this run with fewer flights
   if (options.resume && !resume) RemoveStaleTemporaries(root);
   if (fs::exists(root, error)) {

@@ -87,6 +87,17 @@ bool IsEmptyApartFromLock(const std::filesystem::path& directory) {
   return true;
 }
 
+bool HoldsNothingButLocksAndAManifestTemporary(const std::filesystem::path& directory) {
+  std::error_code error;
+  if (!std::filesystem::exists(directory, error)) return true;
+  for (const std::filesystem::directory_entry& entry : std::filesystem::directory_iterator(directory, error)) {
+    const std::string name = entry.path().filename().string();
+    if (name.starts_with(kLockFileName)) continue;
+    if (!entry.is_regular_file(error) || !name.starts_with("manifest.json.tmp.")) return false;
+  }
+  return !error;
+}
+
 void CreateOutputDirectory(const std::filesystem::path& directory) {
   std::error_code error;
   if (std::filesystem::exists(directory, error) && !std::filesystem::is_directory(directory, error)) {

@@ -58,4 +58,11 @@ void CreateOutputDirectory(const std::filesystem::path& directory);
 /// own).
 bool IsEmptyApartFromLock(const std::filesystem::path& directory);
 
+/// True if `directory` is missing, or holds nothing but lock files and the
+/// temporary of an unfinished manifest write (WriteFileAtomically's
+/// "manifest.json.tmp.<pid>.<host>.<n>"): what a run killed before its
+/// manifest was written leaves, or what a shard sees while another shard
+/// starts the run.
+bool HoldsNothingButLocksAndAManifestTemporary(const std::filesystem::path& directory);
+
 }  // namespace ridgeline::campaigns

@@ -97,17 +97,6 @@ nlohmann::json RareManifest(const CampaignSpec& spec, long flights, const std::s
 
 std::string ManifestText(const nlohmann::json& manifest) { return manifest.dump(2) + "\n"; }
 
-/// True when `root` holds only lock files and a manifest being written (a
-/// shard that started first).
-bool HoldsOnlyLocksAndPendingManifest(const fs::path& root) {
-  std::error_code error;
-  for (const fs::directory_entry& entry : fs::directory_iterator(root, error)) {
-    const std::string name = entry.path().filename().string();
-    if (!name.starts_with(kLockFileName) && !name.starts_with("manifest.json.tmp.")) return false;
-  }
-  return true;
-}
-
 /// Opens the output directory for a run with `manifest_text` (`budget`
 /// flights): returns whether records already there are kept.
 bool OpenDirectory(const fs::path& root, const CampaignSpec& spec, const RareEventRunOptions& options,
@@ -116,7 +105,7 @@ bool OpenDirectory(const fs::path& root, const CampaignSpec& spec, const RareEve
   bool has_manifest = fs::exists(root / "manifest.json", error);
   const bool sharded = options.shard.count > 1;
   if (sharded && !has_manifest) {
-    if (HoldsOnlyLocksAndPendingManifest(root)) return false;
+    if (HoldsNothingButLocksAndAManifestTemporary(root)) return false;
     // Another shard may have put its manifest in place since the first look.
     has_manifest = fs::exists(root / "manifest.json", error);
   }

@@ -1,5 +1,6 @@
 #include "cli/command_line.h"
 
+#include "campaigns/shard_selection.h"
 #include "cli/commands.h"
 
 #include <algorithm>
@@ -117,6 +118,15 @@ std::optional<double> CommandLine::Real(const std::string& name) const {
     throw UsageError("--" + name + " expects a number, found \"" + *text + "\"");
   }
   return value;
+}
+
+campaigns::ShardSpec ShardFromCommandLine(const CommandLine& line) {
+  try {
+    return campaigns::SelectShard(line.Value("shard"), static_cast<int>(line.Integer("shard-count", 0, 1, 1'000'000)),
+                                  campaigns::ProcessEnvironment);
+  } catch (const std::invalid_argument& error) {
+    throw UsageError(error.what());
+  }
 }
 
 std::string RequireOneSpec(const std::vector<std::string>& positionals, const char* command) {

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "campaigns/campaign_runner.h"
 #include "cli/command_line.h"
 
 namespace ridgeline::cli {
@@ -64,5 +65,14 @@ extern const CommandSpec kSearchSpec;
 std::string RequireOneSpec(const std::vector<std::string>& positionals, const char* command);
 /// "a,b,,c" -> {"a", "b", "c"}.
 std::vector<std::string> SplitComma(const std::string& text);
+
+/// `--shard I/N`, else the scheduler's index with `--shard-count N`
+/// (campaigns::SelectShard over the process environment); 0 of 1 when
+/// neither applies. @throws UsageError for malformed or inconsistent values.
+campaigns::ShardSpec ShardFromCommandLine(const CommandLine& line);
+
+/// The `--shard-count` option of the commands that shard.
+inline constexpr OptionSpec kShardCountOption{"shard-count", "N",
+                                              "shards [-]; the index from SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX"};
 
 }  // namespace ridgeline::cli

@@ -6,7 +6,6 @@
 #include <stdexcept>
 
 #include "campaigns/campaign_spec.h"
-#include "campaigns/shard_selection.h"
 #include "cli/commands.h"
 #include "cli/stop_request.h"
 
@@ -50,13 +49,7 @@ int RunRareEventCommand(const CommandLine& line, const char* command, campaigns:
   options.progress = !line.Has("no-progress");
   if (const auto cov = line.Real("target-cov")) options.target_cov = *cov;
   if (const auto confidence = line.Real("confidence")) options.confidence = *confidence;
-  try {
-    options.shard =
-        campaigns::SelectShard(line.Value("shard"), static_cast<int>(line.Integer("shard-count", 0, 1, 1'000'000)),
-                               campaigns::ProcessEnvironment);
-  } catch (const std::invalid_argument& error) {
-    throw UsageError(error.what());
-  }
+  options.shard = ShardFromCommandLine(line);
   if (const auto wait = line.Real("shard-wait")) {
     if (options.shard.count < 2) throw UsageError("--shard-wait needs --shard (or a scheduler's shard index)");
     options.shard_wait_s = *wait;

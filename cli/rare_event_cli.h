@@ -12,6 +12,15 @@
 
 namespace ridgeline::cli {
 
+/// The shard options of `estimate` and `search` (with kShardCountOption).
+inline constexpr OptionSpec kRareEventShardOption{
+    "shard", "I/N",
+    "fly shard I of N [-] (0 <= I < N) of every batch into the DIR the shards share; each writes the same result"};
+inline constexpr OptionSpec kShardWaitOption{
+    "shard-wait", "S",
+    "with --shard: after S s [s] without a new record of the other shards, fly their missing flights here "
+    "(default 600)"};
+
 /// Parses `line` (SPEC, --variant, --requirement, --out, --budget, --batch,
 /// --threads, --resume, --force, --no-progress; --target-cov and
 /// --confidence when the command defines them) for a run of `method`, runs it

@@ -10,7 +10,6 @@
 
 #include "campaigns/campaign_runner.h"
 #include "campaigns/campaign_spec.h"
-#include "campaigns/shard_selection.h"
 #include "campaigns/until_decided.h"
 #include "cli/command_line.h"
 #include "cli/stop_request.h"
@@ -147,7 +146,7 @@ constexpr OptionSpec kRunOptions[] = {
     {"resume", nullptr, "continue the campaign in DIR: keep its verified records, fly the missing ones"},
     {"dry-run", nullptr, "fly nothing; write every flight's drawn parameters to DIR/parameters.csv"},
     {"shard", "I/N", "fly shard I of N [-] (0 <= I < N): flights I, I+N, I+2N, ..."},
-    {"shard-count", "N", "shards [-]; the index from SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX"},
+    kShardCountOption,
     {"max-attempts", "N", "attempts per flight [-] in [1, 100] before an infrastructure error (default 3)"},
     {"flight-time-limit", "S", "wall-time limit per flight [s] (default 0: none)"},
     {"no-progress", nullptr, "print no progress lines"},
@@ -184,13 +183,7 @@ int RunCommand(const std::vector<std::string>& arguments) {
   options.max_attempts = static_cast<int>(line.Integer("max-attempts", 3, 1, 100));
   options.flight_wall_time_limit_s = static_cast<double>(line.Integer("flight-time-limit", 0, 0, 1'000'000));
   options.progress = !line.Has("no-progress");
-  try {
-    options.shard =
-        campaigns::SelectShard(line.Value("shard"), static_cast<int>(line.Integer("shard-count", 0, 1, 1'000'000)),
-                               campaigns::ProcessEnvironment);
-  } catch (const std::invalid_argument& error) {
-    throw UsageError(error.what());
-  }
+  options.shard = ShardFromCommandLine(line);
   UntilFlags until;
   until.enabled = line.Has("until-decided");
   until.batch = line.Integer("batch", 0, 0, campaigns::CampaignSpec::kMaxFlights);

@@ -18,13 +18,9 @@ constexpr OptionSpec kSearchOptions[] = {
     {"resume", nullptr, "continue the search in DIR: keep its verified records"},
     {"force", nullptr, "start over in a non-empty DIR (removes only what Ridgeline wrote there)"},
     {"no-progress", nullptr, "print no progress lines"},
-    {"shard", "I/N",
-     "fly shard I of N [-] (0 <= I < N) of every batch into the DIR the shards share; each writes the same "
-     "result"},
-    {"shard-count", "N", "shards [-]; the index from SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX"},
-    {"shard-wait", "S",
-     "with --shard: after S s [s] without a new record of the other shards, fly their missing flights here "
-     "(default 600)"},
+    kRareEventShardOption,
+    kShardCountOption,
+    kShardWaitOption,
 };
 
 }  // namespace

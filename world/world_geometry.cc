@@ -102,12 +102,12 @@ void AddNoiseOctaveToRow(double x0, double h, double y, double frequency, double
     const double y01 = g01.y() * (dy - 1.0);
     const double y11 = g11.y() * (dy - 1.0);
     for (int i = first; i < end; ++i) {
-      const double dx = (x0 + static_cast<double>(i) * h) * frequency - fx;
+      const double dx = lattice_x(i) - fx;
       const double n00 = x00 * dx + y00;
       const double n10 = x10 * (dx - 1.0) + y10;
       const double n01 = x01 * dx + y01;
       const double n11 = x11 * (dx - 1.0) + y11;
-      const double u = dx * dx * dx * (dx * (dx * 6.0 - 15.0) + 10.0);
+      const double u = Fade(dx);
       const double bottom = n00 + u * (n10 - n00);
       const double top = n01 + u * (n11 - n01);
       const double n = std::numbers::sqrt2 * (bottom + v * (top - bottom));
