@@ -5,8 +5,9 @@
 //
 //   build/release/benchmarks/flight_benchmark [benchmark flags]
 //
-// - BM_BareDynamicsStep: one RK4 step of the rigid body and motors (the
-//   baseline of the full-stack step; Flightmare's anchor is dynamics-only).
+// - BM_BareDynamicsStep: one dynamics step (the motor lag exactly, the rotor
+//   wrench at the stage times, RK4 of the rigid body with drag and ground
+//   effect): the baseline of the full-stack step.
 // - BM_FullStackStep: one whole flight in a world built beforehand, reported
 //   per physics step (sensors at their rates, estimator, controllers, truth,
 //   crash check, trace and metrics).
@@ -52,8 +53,9 @@ void BM_BareDynamicsStep(benchmark::State& state) {
   vehicle_state.motor_speed_rad_s.fill(model.HoverMotorSpeed());
   vehicle::VehicleInputs inputs;
   inputs.motor_speed_command_rad_s = vehicle_state.motor_speed_rad_s;
+  const vehicle::QuadrotorDynamics dynamics(model);
   for ([[maybe_unused]] auto _ : state) {
-    vehicle::Step(model, inputs, &vehicle_state);
+    dynamics.Step(inputs, &vehicle_state);
     benchmark::DoNotOptimize(vehicle_state);
   }
   state.SetItemsProcessed(state.iterations());

@@ -81,7 +81,7 @@ nlohmann::json MakeManifest(const CampaignSpec& spec, int flights, const std::ve
                             const ShardSpec& shard, bool dry_run, const nlohmann::json& until_decided) {
   nlohmann::json manifest;
   const nlohmann::json resolved = spec.ToResolvedJson();
-  manifest["format"] = "ridgeline-campaign-4";
+  manifest["format"] = kRecordFormat;
   manifest["ridgeline_version"] = kVersion;
   manifest["git_revision"] = kGitRevision;
   manifest["campaign"] = spec.name;

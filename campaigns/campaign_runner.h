@@ -80,6 +80,10 @@ struct CampaignRunSummary {
 ///         file is written.
 CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& options);
 
+/// The record format this build writes and resumes (manifest.json "format";
+/// docs/campaigns.md lists what each format changed).
+inline constexpr const char* kRecordFormat = "ridgeline-campaign-5";
+
 /// The manifest.json content of a run of `spec` with `flights` flights per
 /// variant of `variants`, for `shard` ("shard" key only when count > 1).
 /// `until_decided` (null for a fixed run) is the manifest's "until_decided" plan.

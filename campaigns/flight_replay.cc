@@ -26,6 +26,7 @@ ReplayResult ReplayFlight(const std::string& directory, const std::string& varia
   const std::filesystem::path path = results::RecordPath(store.directory(), variant_name, flight);
   if (!store.Read(variant_name, flight)) throw RecordError(path.string() + ": no such record");
   ReplayResult result;
+  result.recorded_format = store.manifest().value("format", "");
   result.recorded = ParseRecord(ReadWholeFile(path), path.string());
   // A flight flown at given values (FlyRecordAt, "set") flies them again; every other value is drawn.
   const results::FlightRecord recorded = results::FlightRecord::FromJson(result.recorded, path.string());

@@ -16,6 +16,10 @@ struct ReplayResult {
   nlohmann::json replayed;               ///< The record of the re-flown flight (sealed).
   bool identical = false;                ///< replayed == recorded, every byte of the file text.
   std::vector<std::string> differences;  ///< JSON pointers where they differ.
+  /// The manifest's record format ("format"); a record of another format
+  /// than kRecordFormat (campaign_runner.h) was flown by other physics or
+  /// metrics and is not expected to replay identically.
+  std::string recorded_format;
 };
 
 /// Re-flies flight `flight` of `variant` from `directory`'s manifest (the

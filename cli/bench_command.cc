@@ -57,7 +57,7 @@ struct Stopwatch {
   double cpu() const { return ProcessCpuSeconds() - cpu0; }
 };
 
-/// Seconds per bare RK4 step (motors, rotor wrench, rigid body) of `model` in hover.
+/// Seconds per bare dynamics step (motor lag, rotor wrench, RK4 rigid body) of `model` in hover.
 double BareStepSeconds(const vehicle::VehicleModel& model, long steps, double* cpu_s) {
   vehicle::VehicleState state;
   state.position_m = Eigen::Vector3d(0.0, 0.0, 2.0);
@@ -65,8 +65,9 @@ double BareStepSeconds(const vehicle::VehicleModel& model, long steps, double* c
   vehicle::VehicleInputs inputs;
   inputs.motor_speed_command_rad_s = state.motor_speed_rad_s;
   inputs.motor_speed_command_rad_s[0] *= 1.001;  // a slow spin-up so the state keeps changing
+  const vehicle::QuadrotorDynamics dynamics(model);
   const Stopwatch watch;
-  for (long k = 0; k < steps; ++k) vehicle::Step(model, inputs, &state);
+  for (long k = 0; k < steps; ++k) dynamics.Step(inputs, &state);
   *cpu_s = watch.cpu() / static_cast<double>(steps);
   if (!state.position_m.allFinite()) throw std::runtime_error("bench: the bare dynamics step diverged");
   return watch.wall() / static_cast<double>(steps);

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 
+#include "campaigns/campaign_runner.h"
 #include "campaigns/flight_replay.h"
 #include "campaigns/record_store.h"
 #include "cli/command_line.h"
@@ -74,6 +75,10 @@ int ReplayCommand(const std::vector<std::string>& arguments) {
   std::cout << "replay of " << *variant << " flight " << flight << ": DIFFERS from the record at:";
   for (const std::string& path : result.differences) std::cout << " " << path;
   std::cout << "\n";
+  if (result.recorded_format != campaigns::kRecordFormat) {
+    std::cout << "the record is of format " << result.recorded_format << "; this build flies "
+              << campaigns::kRecordFormat << ", whose physics or metrics differ (docs/campaigns.md)\n";
+  }
   return kExitGateFailed;
 }
 

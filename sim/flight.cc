@@ -57,6 +57,7 @@ FlightModel::FlightModel(const ScenarioSpec& scenario_in, const FlightSeed& seed
       seed(seed_in),
       mode(mode_in),
       dt_s(scenario_in.vehicle.TimeStep()),
+      dynamics(scenario_in.vehicle, dt_s),
       steps(static_cast<long>(std::llround(scenario_in.mission.duration_s / dt_s))),
       thrust_limits(MakeThrustLimits(scenario_in, mode_in)),
       track(MakeTrack(scenario_in.mission, world_in.collision)),
@@ -227,7 +228,7 @@ void Flight::SampleSensors() {
   while (s.gnss_delay.Pop(time, &s.gnss_fix)) s.gnss_delivered = true;
   if (s.imu.Due(time)) {
     const vehicle::VehicleModel& vehicle = model_.scenario.vehicle;
-    s.imu_delay.Push(s.imu.Sample(vehicle, state, vehicle::ComputeAcceleration(vehicle, data_.inputs, state)),
+    s.imu_delay.Push(s.imu.Sample(vehicle, state, model_.dynamics.Acceleration(data_.inputs, state)),
                      time + spec.imu.latency_s);
   }
   s.imu_delivered = s.imu_delay.Pop(time, &s.imu_sample);
@@ -246,7 +247,7 @@ void Flight::Estimate() {
     const vehicle::VehicleModel& vehicle = model_.scenario.vehicle;
     vehicle::VehicleInputs inputs = data_.inputs;
     if (vehicle.ground_effect) inputs.rotor_height_above_surface_m = data_.truth.RotorHeights(vehicle, state);
-    exact.vertical_acceleration_m_s2 = vehicle::ComputeAcceleration(vehicle, inputs, state).z();
+    exact.vertical_acceleration_m_s2 = model_.dynamics.Acceleration(inputs, state).z();
     exact.cos_tilt = data_.rotation(2, 2);
   } else {
     if (loop_feedback_ == LoopFeedback::kTruth) data_.estimator->SetExternalAttitude(data_.flown_rotation);
@@ -387,7 +388,7 @@ void Flight::Advance() {
     data_.inputs.wind_velocity_m_s =
         data_.wind.Update(state.time_s, state.position_m.z() - data_.sample.terrain_height_m, state.velocity_m_s);
   }
-  vehicle::Step(vehicle, data_.inputs, &state);
+  model_.dynamics.Step(data_.inputs, &state);
 }
 
 void Flight::CheckDivergence() {

@@ -119,6 +119,7 @@ struct FlightModel {
   FlightSeed seed;
   FlightMode mode;
   double dt_s;                               ///< Physics step [s].
+  vehicle::QuadrotorDynamics dynamics;       ///< The vehicle's step at dt_s.
   long steps;                                ///< Last step index: round(duration / dt) [-].
   gnc::ThrustLimits thrust_limits;           ///< Hover (a rig: trimmed for ground effect), minimum and maximum
                                              ///< collective thrust [N].

@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Nonlinear 6-DOF quadrotor dynamics with first-order motor lag, RK4.
+/// Nonlinear 6-DOF quadrotor dynamics with first-order motor lag: the rigid
+/// body by RK4, the motor lag exactly.
 ///
 /// Governing equations (world ENU, body FLU; R = R(q) body -> world):
 ///   p' = v
@@ -63,12 +64,63 @@ VehicleStateDerivative ComputeDerivative(const VehicleModel& model, const Vehicl
 /// v' = (R e_z T + f_ext + R f_drag) / m - g e_z [m/s^2], world frame.
 Eigen::Vector3d ComputeAcceleration(const VehicleModel& model, const VehicleInputs& inputs, const VehicleState& state);
 
-/// Advances `state` by one fixed step dt = model.TimeStep() with classical
-/// RK4 (inputs held over the step), then renormalises the attitude
-/// quaternion. Rotor speeds stay >= 0.
+/// What a step needs of a model beyond its fields, computed once per model
+/// and time step dt.
+struct DynamicsConstants {
+  Eigen::Matrix4d allocation;               ///< AllocationMatrix(model) [N s^2, N m s^2].
+  double inverse_mass_1_kg;                 ///< 1 / m [1/kg].
+  Eigen::Vector3d inverse_inertia_1_kg_m2;  ///< 1 / Ixx, 1 / Iyy, 1 / Izz [1/(kg m^2)].
+  bool has_airframe_drag;                   ///< HasAirframeDrag(model).
+  double spin_up_decay_half;                ///< exp(-dt / (2 Tm)) [-].
+  double spin_up_decay_end;                 ///< exp(-dt / Tm) [-].
+  double spin_down_decay_half;              ///< The same with the spin-down constant (Tm when none is set) [-].
+  double spin_down_decay_end;               ///< The same with the spin-down constant (Tm when none is set) [-].
+};
+
+/// DynamicsConstants of `model` at the time step `dt_s` [s].
+/// @throws std::invalid_argument if dt_s is not > 0.
+DynamicsConstants ComputeDynamicsConstants(const VehicleModel& model, double dt_s);
+
+/// A vehicle model with its step's constants (the fixed model apart from the
+/// changing VehicleState).
+///
+/// Step advances a state by one fixed step dt (inputs held over the step).
+/// The motor lag, linear with the command held, is integrated exactly:
+///   Omega_i(t + s) = c_i + (Omega_i(t) - c_i) exp(-s / Tm),
+/// c_i the command clamped to [Omega_min, Omega_max], Tm the spin-down
+/// constant for a motor that slows when one is set (Omega approaches c_i
+/// without crossing it, so this is decided once per step). The rigid body is
+/// integrated by classical RK4; its four stages at t, t + dt/2, t + dt/2 and
+/// t + dt see the exact rotor speeds (thrust, torques, rotor drag) of their
+/// time. The attitude quaternion is then renormalised; rotor speeds stay >= 0.
+class QuadrotorDynamics {
+ public:
+  /// @param model a valid model (VehicleModel::Validate); referred to, so it
+  ///        must outlive this object.
+  /// @param dt_s the time step [s].
+  /// @throws std::invalid_argument if dt_s is not > 0.
+  QuadrotorDynamics(const VehicleModel& model, double dt_s);
+  /// At dt = model.TimeStep().
+  explicit QuadrotorDynamics(const VehicleModel& model);
+
+  /// Advances `state` by one step.
+  void Step(const VehicleInputs& inputs, VehicleState* state) const;
+  /// ComputeAcceleration(model, inputs, state), bit for bit.
+  Eigen::Vector3d Acceleration(const VehicleInputs& inputs, const VehicleState& state) const;
+
+  const VehicleModel& model() const { return model_; }
+  double time_step_s() const { return dt_s_; }  ///< dt [s].
+
+ private:
+  const VehicleModel& model_;
+  double dt_s_;
+  DynamicsConstants constants_;
+};
+
+/// QuadrotorDynamics(model).Step(inputs, state): one step dt = model.TimeStep().
 void Step(const VehicleModel& model, const VehicleInputs& inputs, VehicleState* state);
 
-/// Same as Step with an explicit step `dt_s` [s] (for convergence studies).
+/// QuadrotorDynamics(model, dt_s).Step(inputs, state), for convergence studies.
 void StepWithTimeStep(const VehicleModel& model, const VehicleInputs& inputs, double dt_s, VehicleState* state);
 
 /// Specific force the accelerometer senses, body FLU [m/s^2]:

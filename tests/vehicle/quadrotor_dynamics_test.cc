@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <stdexcept>
 
 namespace ridgeline::vehicle {
 namespace {
@@ -57,6 +59,62 @@ TEST(QuadrotorDynamicsTest, GivenMotorStepWhenLaggingThenSpeedFollowsFirstOrderR
   inputs.motor_speed_command_rad_s.fill(target);
   for (int k = 0; k < 153; ++k) Step(model, inputs, &state);  // one time constant
   EXPECT_NEAR(state.motor_speed_rad_s[0], target - 300.0 * std::exp(-1.0), 1e-6);
+}
+
+TEST(QuadrotorDynamicsTest, GivenCoarseStepsWhenMotorsSpinUpAndDownThenSpeedsAreTheExactExponentials) {
+  // dt / Tm = 0.5: RK4 on the lag would miss exp(-0.5) by 2.4e-4 relative
+  // (0.05 rad/s on a 200 rad/s step); the exact update holds to rounding.
+  VehicleModel model;
+  model.motor_time_constant_s = 0.02;
+  model.motor_spin_down_time_constant_s = 0.01;
+  VehicleState state = HoverState(model);
+  state.motor_speed_rad_s = {4000.0, 4400.0, 4400.0, 4400.0};
+  VehicleInputs inputs = HoldMotors(state);
+  inputs.motor_speed_command_rad_s = {4200.0, 4200.0, 9000.0, 4400.0};  // up, down, clamped to 6500, held
+  const QuadrotorDynamics dynamics(model, 0.01);
+  for (int k = 0; k < 3; ++k) dynamics.Step(inputs, &state);
+  EXPECT_NEAR(state.motor_speed_rad_s[0], 4200.0 - 200.0 * std::exp(-0.03 / 0.02), 1e-9);
+  EXPECT_NEAR(state.motor_speed_rad_s[1], 4200.0 + 200.0 * std::exp(-0.03 / 0.01), 1e-9);
+  EXPECT_NEAR(state.motor_speed_rad_s[2], 6500.0 - 2100.0 * std::exp(-0.03 / 0.02), 1e-9);
+  EXPECT_EQ(state.motor_speed_rad_s[3], 4400.0);
+}
+
+TEST(QuadrotorDynamicsTest, GivenAMotorTransientWithDragWhenHalvingTheStepThenTheWholeStateErrorShrinksSixteenTimes) {
+  // The rigid body's RK4 stages must see the rotor speeds of their own times
+  // (t, t + dt/2, t + dt): rotor speeds held at a stage's start would leave a
+  // first-order error (ratio 2), not RK4's fourth order (ratio 16).
+  VehicleModel model;
+  model.drag_linear_n_s_m = {0.1, 0.2, 0.3};
+  model.drag_quadratic_n_s2_m2 = {0.03, 0.03, 0.06};
+  model.rotor_drag_coefficient = 1e-4;
+  model.motor_time_constant_s = 0.03;
+  VehicleState start = HoverState(model);
+  start.velocity_m_s = Eigen::Vector3d(2.0, -1.0, 0.5);
+  start.angular_velocity_rad_s = Eigen::Vector3d(0.5, -0.3, 0.2);
+  VehicleInputs inputs = HoldMotors(start);
+  inputs.motor_speed_command_rad_s = {5200.0, 3600.0, 4900.0, 4100.0};  // a sharp wrench change
+  inputs.wind_velocity_m_s = Eigen::Vector3d(-3.0, 1.0, 0.0);
+  auto fly = [&](double dt) {
+    VehicleState state = start;
+    const QuadrotorDynamics dynamics(model, dt);
+    const int steps = static_cast<int>(std::lround(0.2 / dt));
+    for (int k = 0; k < steps; ++k) dynamics.Step(inputs, &state);
+    Eigen::Matrix<double, 13, 1> flat;
+    flat << state.position_m, state.velocity_m_s, state.attitude.coeffs(), state.angular_velocity_rad_s;
+    return flat;
+  };
+  const Eigen::Matrix<double, 13, 1> reference = fly(1.0 / 64000.0);
+  const double coarse = (fly(1.0 / 250.0) - reference).norm();
+  const double fine = (fly(1.0 / 500.0) - reference).norm();
+  EXPECT_GT(coarse, 1e-9);
+  EXPECT_NEAR(coarse / fine, 16.0, 3.0);
+}
+
+TEST(QuadrotorDynamicsTest, RefusesATimeStepThatIsNotPositive) {
+  const VehicleModel model;
+  EXPECT_THROW(QuadrotorDynamics(model, 0.0), std::invalid_argument);
+  EXPECT_THROW(QuadrotorDynamics(model, -1e-3), std::invalid_argument);
+  EXPECT_THROW(QuadrotorDynamics(model, std::numeric_limits<double>::quiet_NaN()), std::invalid_argument);
 }
 
 /// Paper-form 12-state derivative [phi theta psi p q r u v w x y z] under the
