@@ -6,6 +6,15 @@
 
 namespace ridgeline::sim {
 
+namespace {
+
+/// R(2,2) of the normalised attitude, clamped to [-1, 1]: the cosine of the tilt.
+double CosTilt(const Eigen::Quaterniond& q) {
+  return std::clamp(1.0 - 2.0 * (q.x() * q.x() + q.y() * q.y()) / q.squaredNorm(), -1.0, 1.0);
+}
+
+}  // namespace
+
 const char* DivergenceReasonName(DivergenceReason reason) {
   switch (reason) {
     case DivergenceReason::kNone:
@@ -47,17 +56,35 @@ DivergenceMonitor::DivergenceMonitor(const DivergenceLimits& limits, const vehic
 DivergenceReason DivergenceMonitor::Check(const vehicle::VehicleState& state,
                                           const std::array<double, 4>& command_rad_s) {
   const DivergenceReason reason = Classify(state, command_rad_s);
+  if (reason == DivergenceReason::kNone) {
+    any_nominal_ = true;
+    max_rate_squared_seen_ = std::max(max_rate_squared_seen_, state.angular_velocity_rad_s.squaredNorm());
+    min_cos_tilt_seen_ = std::min(min_cos_tilt_seen_, CosTilt(state.attitude));
+    for (const long pinned : pinned_steps_) max_pinned_seen_ = std::max(max_pinned_seen_, pinned);
+    return reason;
+  }
   // A non-finite state or a runaway rotor has no distance to its limit: it is at the edge.
-  const double margin = reason == DivergenceReason::kNone ? Margin(state) : std::min(0.0, Margin(state));
+  const double margin = std::min(0.0, Margin(state));
   min_margin_ = std::min(min_margin_, std::isnan(margin) ? 0.0 : margin);
   return reason;
 }
 
+double DivergenceMonitor::min_margin() const {
+  return any_nominal_ ? std::min(min_margin_, NominalMargin()) : min_margin_;
+}
+
+double DivergenceMonitor::NominalMargin() const {
+  double margin = 1.0 - std::sqrt(max_rate_squared_seen_) / max_rate_;
+  margin = std::min(margin, 1.0 - std::acos(min_cos_tilt_seen_) / max_tilt_rad_);
+  if (max_pinned_steps_ >= 0) {
+    margin = std::min(margin, 1.0 - static_cast<double>(max_pinned_seen_) / static_cast<double>(max_pinned_steps_ + 1));
+  }
+  return margin;
+}
+
 double DivergenceMonitor::Margin(const vehicle::VehicleState& state) const {
   double margin = 1.0 - state.angular_velocity_rad_s.norm() / max_rate_;
-  const Eigen::Quaterniond& q = state.attitude;
-  const double cos_tilt = std::clamp(1.0 - 2.0 * (q.x() * q.x() + q.y() * q.y()) / q.squaredNorm(), -1.0, 1.0);
-  margin = std::min(margin, 1.0 - std::acos(cos_tilt) / max_tilt_rad_);
+  margin = std::min(margin, 1.0 - std::acos(CosTilt(state.attitude)) / max_tilt_rad_);
   if (max_pinned_steps_ >= 0) {
     for (const long pinned : pinned_steps_) {
       margin = std::min(margin, 1.0 - static_cast<double>(pinned) / static_cast<double>(max_pinned_steps_ + 1));

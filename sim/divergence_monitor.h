@@ -70,11 +70,14 @@ class DivergenceMonitor {
   /// (allowed pinned steps + 1); at most 0 at a step Check() reports a
   /// divergence for (a non-finite state and a runaway rotor have no distance
   /// to a limit and give 0), positive at every other step.
-  double min_margin() const { return min_margin_; }
+  double min_margin() const;
 
  private:
   DivergenceReason Classify(const vehicle::VehicleState& state, const std::array<double, 4>& command_rad_s);
   double Margin(const vehicle::VehicleState& state) const;
+  /// The least margin of the nominal steps from their extremes (each term is
+  /// monotone in its extreme, so the least of the per-step margins).
+  double NominalMargin() const;
 
   double cos_max_tilt_;
   double max_rate_squared_;
@@ -85,6 +88,11 @@ class DivergenceMonitor {
   double speed_min_rad_s_;
   double speed_max_rad_s_;
   std::array<long, 4> pinned_steps_{};
+  // Extremes over the steps Check() found nominal.
+  bool any_nominal_ = false;
+  double max_rate_squared_seen_ = 0.0;
+  double min_cos_tilt_seen_ = 1.0;
+  long max_pinned_seen_ = 0;
 };
 
 }  // namespace ridgeline::sim
