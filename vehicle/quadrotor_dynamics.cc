@@ -162,9 +162,11 @@ RotorStage ComputeRotorStage(const VehicleModel& model, const StepConstants& con
 }
 
 /// The rigid body's derivative at the flat state `x` with the rotors of
-/// `rotors`: the equations of ComputeDerivative on the flat vector.
-FlatState FlatDerivative(const VehicleModel& model, const VehicleInputs& inputs, const StepConstants& constants,
-                         const FlatState& x, const RotorStage& rotors) {
+/// `rotors`: the equations of ComputeDerivative on the flat vector. Forced
+/// inline: the compiler then schedules the four stages as one body.
+[[gnu::always_inline]] inline FlatState FlatDerivative(const VehicleModel& model, const VehicleInputs& inputs,
+                                                       const StepConstants& constants, const FlatState& x,
+                                                       const RotorStage& rotors) {
   // RK4 stages see an unnormalised quaternion; R(q) must use the unit one.
   const Eigen::Quaterniond attitude(x[6], x[7], x[8], x[9]);
   const Eigen::Matrix3d rotation = attitude.normalized().toRotationMatrix();
