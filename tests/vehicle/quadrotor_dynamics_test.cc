@@ -112,9 +112,9 @@ TEST(QuadrotorDynamicsTest, GivenAMotorTransientWithDragWhenHalvingTheStepThenTh
 
 TEST(QuadrotorDynamicsTest, RefusesATimeStepThatIsNotPositive) {
   const VehicleModel model;
-  EXPECT_THROW(QuadrotorDynamics(model, 0.0), std::invalid_argument);
-  EXPECT_THROW(QuadrotorDynamics(model, -1e-3), std::invalid_argument);
-  EXPECT_THROW(QuadrotorDynamics(model, std::numeric_limits<double>::quiet_NaN()), std::invalid_argument);
+  for (const double dt_s : {0.0, -1e-3, std::numeric_limits<double>::quiet_NaN()}) {
+    EXPECT_THROW(static_cast<void>(QuadrotorDynamics(model, dt_s).time_step_s()), std::invalid_argument) << dt_s;
+  }
 }
 
 /// Paper-form 12-state derivative [phi theta psi p q r u v w x y z] under the
