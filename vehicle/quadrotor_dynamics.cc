@@ -39,12 +39,16 @@ struct MotorLag {
   std::array<double, 4> end_rad_s;
 };
 
+/// Rotor i's command clamped to [Omega_min, Omega_max] [rad/s].
+double ClampedCommand(const VehicleModel& model, const VehicleInputs& inputs, int i) {
+  return std::clamp(inputs.motor_speed_command_rad_s[i], model.motor_speed_min_rad_s, model.motor_speed_max_rad_s);
+}
+
 MotorLag IntegrateMotorLag(const VehicleModel& model, const DynamicsConstants& constants, const VehicleInputs& inputs,
                            const std::array<double, 4>& start_rad_s) {
   MotorLag lag;
   for (int i = 0; i < 4; ++i) {
-    const double command =
-        std::clamp(inputs.motor_speed_command_rad_s[i], model.motor_speed_min_rad_s, model.motor_speed_max_rad_s);
+    const double command = ClampedCommand(model, inputs, i);
     const double offset = start_rad_s[i] - command;
     const bool slowing = offset > 0.0;
     lag.half_rad_s[i] = command + offset * (slowing ? constants.spin_down_decay_half : constants.spin_up_decay_half);
@@ -102,51 +106,8 @@ Eigen::Vector4d RotorWrenchAt(const VehicleModel& model, const StepConstants& co
   return wrench;
 }
 
-Eigen::Vector4d RotorWrenchWithEffects(const VehicleModel& model, const StepConstants& constants,
-                                       const VehicleState& state) {
-  return RotorWrenchAt(model, constants, state.motor_speed_rad_s, state.time_s);
-}
-
-/// World acceleration v' [m/s^2] under the collective thrust `thrust_n` [N]
-/// along the body z axis of `rotation` (R(q) of the unit quaternion).
-Eigen::Vector3d Acceleration(const VehicleModel& model, const VehicleInputs& inputs, const StepConstants& constants,
-                             const VehicleState& state, const Eigen::Matrix3d& rotation, double thrust_n) {
-  Eigen::Vector3d force = rotation.col(2) * thrust_n + inputs.external_force_n;
-  if (constants.model->has_airframe_drag) force += rotation * AirframeDragBody(model, inputs, state, rotation);
-  return force / model.mass_kg - Eigen::Vector3d(0.0, 0.0, model.gravity_m_s2);
-}
-
-VehicleStateDerivative ComputeDerivative(const VehicleModel& model, const VehicleInputs& inputs,
-                                         const StepConstants& constants, const VehicleState& state) {
-  VehicleStateDerivative derivative;
-  const Eigen::Quaterniond unit = state.attitude.normalized();
-  const Eigen::Matrix3d rotation = unit.toRotationMatrix();
-  const Eigen::Vector4d wrench = RotorWrenchWithEffects(model, constants, state);
-
-  derivative.velocity_m_s = state.velocity_m_s;
-  derivative.acceleration_m_s2 = Acceleration(model, inputs, constants, state, rotation, wrench[0]);
-
-  const Eigen::Vector3d& omega = state.angular_velocity_rad_s;
-  const Eigen::Quaterniond omega_quaternion(0.0, omega.x(), omega.y(), omega.z());
-  const Eigen::Quaterniond q_dot = state.attitude * omega_quaternion;
-  derivative.attitude_rate << 0.5 * q_dot.w(), 0.5 * q_dot.x(), 0.5 * q_dot.y(), 0.5 * q_dot.z();
-
-  const Eigen::Vector3d inertia(model.inertia_xx_kg_m2, model.inertia_yy_kg_m2, model.inertia_zz_kg_m2);
-  const Eigen::Vector3d momentum = inertia.cwiseProduct(omega);
-  const Eigen::Vector3d torque = wrench.tail<3>() + inputs.external_torque_n_m - omega.cross(momentum);
-  derivative.angular_acceleration_rad_s2 = torque.cwiseQuotient(inertia);
-  for (int i = 0; i < 4; ++i) {
-    const double command =
-        std::clamp(inputs.motor_speed_command_rad_s[i], model.motor_speed_min_rad_s, model.motor_speed_max_rad_s);
-    const bool slowing = command < state.motor_speed_rad_s[i] && model.motor_spin_down_time_constant_s > 0.0;
-    const double time_constant = slowing ? model.motor_spin_down_time_constant_s : model.motor_time_constant_s;
-    derivative.motor_acceleration_rad_s2[i] = (command - state.motor_speed_rad_s[i]) / time_constant;
-  }
-  return derivative;
-}
-
-/// What the rotors give at one stage time: the wrench with its effects and
-/// the rotor-speed sum for rotor drag (stages 2 and 3 share theirs).
+/// What the rotors give at one time: the wrench with its effects and the
+/// rotor-speed sum for rotor drag (RK4 stages 2 and 3 share theirs).
 struct RotorStage {
   Eigen::Vector4d wrench;
   double speed_sum_rad_s;
@@ -161,9 +122,23 @@ RotorStage ComputeRotorStage(const VehicleModel& model, const StepConstants& con
   return stage;
 }
 
+/// World acceleration v' [m/s^2] at `velocity` [m/s] with the body z axis of
+/// `rotation` (R(q) of the unit quaternion) under the rotors of `rotors`.
+Eigen::Vector3d Acceleration(const VehicleModel& model, const VehicleInputs& inputs, const StepConstants& constants,
+                             const Eigen::Matrix3d& rotation, const Eigen::Vector3d& velocity,
+                             const RotorStage& rotors) {
+  Eigen::Vector3d force = rotation.col(2) * rotors.wrench[0] + inputs.external_force_n;
+  if (constants.model->has_airframe_drag) {
+    const Eigen::Vector3d air_body = rotation.transpose() * (velocity - inputs.wind_velocity_m_s);
+    force += rotation * DragOfAirVelocity(model, air_body, rotors.speed_sum_rad_s);
+  }
+  return force * constants.model->inverse_mass_1_kg - Eigen::Vector3d(0.0, 0.0, model.gravity_m_s2);
+}
+
 /// The rigid body's derivative at the flat state `x` with the rotors of
-/// `rotors`: the equations of ComputeDerivative on the flat vector. Forced
-/// inline: the compiler then schedules the four stages as one body.
+/// `rotors`: p' = v, v' (Acceleration), q' = 1/2 q (x) [0, omega],
+/// omega' = I^-1 (tau - omega x I omega). Forced inline: the compiler then
+/// schedules the four RK4 stages as one body.
 [[gnu::always_inline]] inline FlatState FlatDerivative(const VehicleModel& model, const VehicleInputs& inputs,
                                                        const StepConstants& constants, const FlatState& x,
                                                        const RotorStage& rotors) {
@@ -173,15 +148,9 @@ RotorStage ComputeRotorStage(const VehicleModel& model, const StepConstants& con
   const Eigen::Vector3d velocity = x.segment<3>(3);
   const Eigen::Vector3d omega = x.segment<3>(10);
 
-  Eigen::Vector3d force = rotation.col(2) * rotors.wrench[0] + inputs.external_force_n;
-  if (constants.model->has_airframe_drag) {
-    const Eigen::Vector3d air_body = rotation.transpose() * (velocity - inputs.wind_velocity_m_s);
-    force += rotation * DragOfAirVelocity(model, air_body, rotors.speed_sum_rad_s);
-  }
-
   FlatState derivative;
   derivative.segment<3>(0) = velocity;
-  derivative.segment<3>(3) = force * constants.model->inverse_mass_1_kg - Eigen::Vector3d(0.0, 0.0, model.gravity_m_s2);
+  derivative.segment<3>(3) = Acceleration(model, inputs, constants, rotation, velocity, rotors);
   const Eigen::Quaterniond q_dot = attitude * Eigen::Quaterniond(0.0, omega.x(), omega.y(), omega.z());
   derivative.segment<4>(6) << 0.5 * q_dot.w(), 0.5 * q_dot.x(), 0.5 * q_dot.y(), 0.5 * q_dot.z();
   const Eigen::Vector3d inertia(model.inertia_xx_kg_m2, model.inertia_yy_kg_m2, model.inertia_zz_kg_m2);
@@ -233,7 +202,7 @@ Eigen::Vector3d AirframeDragBody(const VehicleModel& model, const VehicleInputs&
 Eigen::Vector4d RotorWrenchWithEffects(const VehicleModel& model, const VehicleInputs& inputs,
                                        const VehicleState& state) {
   const DynamicsConstants dynamics = ComputeDynamicsConstants(model, model.TimeStep());
-  return RotorWrenchWithEffects(model, ComputeStepConstants(model, dynamics, inputs), state);
+  return RotorWrenchAt(model, ComputeStepConstants(model, dynamics, inputs), state.motor_speed_rad_s, state.time_s);
 }
 
 std::array<Eigen::Vector3d, 4> RotorPositionsBody(const VehicleModel& model) {
@@ -267,8 +236,8 @@ QuadrotorDynamics::QuadrotorDynamics(const VehicleModel& model) : QuadrotorDynam
 Eigen::Vector3d QuadrotorDynamics::Acceleration(const VehicleInputs& inputs, const VehicleState& state) const {
   const StepConstants constants = ComputeStepConstants(model_, constants_, inputs);
   const Eigen::Matrix3d rotation = state.attitude.normalized().toRotationMatrix();
-  const Eigen::Vector4d wrench = RotorWrenchWithEffects(model_, constants, state);
-  return vehicle::Acceleration(model_, inputs, constants, state, rotation, wrench[0]);
+  const RotorStage rotors = ComputeRotorStage(model_, constants, state.motor_speed_rad_s, state.time_s);
+  return vehicle::Acceleration(model_, inputs, constants, rotation, state.velocity_m_s, rotors);
 }
 
 void QuadrotorDynamics::Step(const VehicleInputs& inputs, VehicleState* state) const {
@@ -295,7 +264,21 @@ void QuadrotorDynamics::Step(const VehicleInputs& inputs, VehicleState* state) c
 VehicleStateDerivative ComputeDerivative(const VehicleModel& model, const VehicleInputs& inputs,
                                          const VehicleState& state) {
   const DynamicsConstants dynamics = ComputeDynamicsConstants(model, model.TimeStep());
-  return ComputeDerivative(model, inputs, ComputeStepConstants(model, dynamics, inputs), state);
+  const StepConstants constants = ComputeStepConstants(model, dynamics, inputs);
+  const RotorStage rotors = ComputeRotorStage(model, constants, state.motor_speed_rad_s, state.time_s);
+  const FlatState flat = FlatDerivative(model, inputs, constants, Flatten(state), rotors);
+  VehicleStateDerivative derivative;
+  derivative.velocity_m_s = flat.segment<3>(0);
+  derivative.acceleration_m_s2 = flat.segment<3>(3);
+  derivative.attitude_rate = flat.segment<4>(6);
+  derivative.angular_acceleration_rad_s2 = flat.segment<3>(10);
+  for (int i = 0; i < 4; ++i) {
+    const double command = ClampedCommand(model, inputs, i);
+    const bool slowing = command < state.motor_speed_rad_s[i] && model.motor_spin_down_time_constant_s > 0.0;
+    const double time_constant = slowing ? model.motor_spin_down_time_constant_s : model.motor_time_constant_s;
+    derivative.motor_acceleration_rad_s2[i] = (command - state.motor_speed_rad_s[i]) / time_constant;
+  }
+  return derivative;
 }
 
 Eigen::Vector3d ComputeAcceleration(const VehicleModel& model, const VehicleInputs& inputs, const VehicleState& state) {

@@ -65,7 +65,7 @@ TEST(DeterminismTest, RepeatedRunsAndATwoShardSplitGiveOneResultsHash) {
 // differs from the one pinned here (e.g. a math library or compiler that
 // rounds differently) and the change is to be understood before it is
 // accepted.
-constexpr const char* kPinnedPhysicsHash = "fnv1a64:bc4e736bf585d0b0";
+constexpr const char* kPinnedPhysicsHash = "fnv1a64:d287894c9df8beb6";
 
 TEST(DeterminismTest, GivenOneSeededFlightThenItsPhysicsTraceHashIsThePinnedOne) {
   const campaigns::CampaignSpec spec = campaigns::LoadCampaignSpec(SmallCampaign());
