@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include "campaigns/spec_json.h"
 #include "results/json_input.h"
 #include "results/safe_name.h"
+#include "sim/world_extent.h"
 
 namespace ridgeline::campaigns {
 namespace {
@@ -99,10 +101,11 @@ void ReadInputFiles(const nlohmann::json& document, const std::string& base_dire
   std::set<std::string> checked;
   for (const VariantSpec& variant : spec->variants) {
     const nlohmann::json& world_json = variant.scenario_json["world"];
-    if (!checked.insert(world_json.dump()).second) continue;
+    const std::optional<world::BuildRegion> region = sim::MissionBuildRegion(variant.scenario);
+    if (!checked.insert(world_json.dump() + (region ? variant.scenario_json["mission"].dump() : "")).second) continue;
     const bool base = world_json == spec->scenario_json["world"];
     CheckWorldFiles(variant.scenario.world, base ? "/scenario/world" : "/variants/" + variant.name + " /scenario/world",
-                    diagnostics);
+                    diagnostics, region ? &*region : nullptr);
   }
   ThrowIfAny(*diagnostics);
 }

@@ -60,7 +60,8 @@ InputFile ReadInputFile(const std::string& path, const std::string& json_path, S
   return input;
 }
 
-void CheckWorldFiles(const world::WorldSpec& world, const std::string& json_prefix, SpecDiagnostics* diagnostics) {
+void CheckWorldFiles(const world::WorldSpec& world, const std::string& json_prefix, SpecDiagnostics* diagnostics,
+                     const world::BuildRegion* region) {
   const std::pair<const std::string world::TerrainSpec::*, const char*> kFiles[] = {
       {&world::TerrainSpec::dem_file, "/terrain/dem_file"},
       {&world::TerrainSpec::octomap_file, "/terrain/octomap_file"}};
@@ -86,7 +87,7 @@ void CheckWorldFiles(const world::WorldSpec& world, const std::string& json_pref
       alone.terrain.octomap_max_hole_fraction = world.terrain.octomap_max_hole_fraction;
     }
     try {
-      world::BuildWorldGeometry(alone, world::WorldKey(alone, 0, 0));
+      world::BuildWorldGeometry(alone, world::WorldKey(alone, 0, 0), region);
     } catch (const std::exception& error) {
       diagnostics->Add(json_prefix + field, error.what());
     }

@@ -39,11 +39,13 @@ void ResolveScenarioFiles(nlohmann::json* scenario_json, const std::string& base
 /// returned entry has an empty content_hash.
 InputFile ReadInputFile(const std::string& path, const std::string& json_path, SpecDiagnostics* diagnostics);
 
-/// Decodes the DEM and the OctoMap of `world` on its own corridor (each
+/// Decodes the DEM and the OctoMap of `world` on its own corridor, or on
+/// `region` when given (the part a flight builds; world_geometry.h), each
 /// alone, so a problem names its field under `json_prefix`, e.g.
-/// "/scenario/world"): a truncated or corrupt file, a DEM in a geographic
-/// CRS or one that does not cover the corridor is recorded in `diagnostics`.
-void CheckWorldFiles(const world::WorldSpec& world, const std::string& json_prefix, SpecDiagnostics* diagnostics);
+/// "/scenario/world": a truncated or corrupt file, a DEM that cannot be
+/// reprojected or one that does not cover the corridor is recorded in `diagnostics`.
+void CheckWorldFiles(const world::WorldSpec& world, const std::string& json_prefix, SpecDiagnostics* diagnostics,
+                     const world::BuildRegion* region = nullptr);
 
 /// The manifest's "inputs": one {"path", "file", "content_hash", "bytes"} per entry.
 nlohmann::json InputsToJson(const std::vector<InputFile>& inputs);

@@ -8,8 +8,11 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <optional>
@@ -24,6 +27,7 @@
 #include "core/random_stream.h"
 #include "results/flight_record.h"
 #include "sim/flight_simulation.h"
+#include "sim/flight_world.h"
 #include "vehicle/quadrotor_dynamics.h"
 #include "world/occupancy_map.h"
 
@@ -131,6 +135,98 @@ long PeakResidentKiB() {
   return usage.ru_maxrss;
 }
 
+/// A real-size projected DEM, written to `directory`: side x side cells of
+/// 1 m in UTM zone 32N (EPSG:32632, the size of a 1 m national-survey tile),
+/// float32, as a raw file with a GDAL VRT header. Heights are a sum of
+/// hills and ridges along x and y (200-320 m).
+std::string WriteDemTile(const fs::path& directory, int side) {
+  fs::create_directories(directory);
+  const fs::path raw = directory / "dem.f32";
+  std::vector<float> across(static_cast<std::size_t>(side));
+  for (int c = 0; c < side; ++c) {
+    across[static_cast<std::size_t>(c)] = static_cast<float>(30.0 * std::sin(c / 310.0) + 4.0 * std::sin(c / 23.0));
+  }
+  std::FILE* file = std::fopen(raw.c_str(), "wb");
+  if (file == nullptr) throw std::runtime_error("bench: cannot write " + raw.string());
+  std::vector<float> row(static_cast<std::size_t>(side));
+  for (int r = 0; r < side; ++r) {
+    const double base = 260.0 + 25.0 * std::cos(r / 170.0) + 3.0 * std::sin(r / 17.0);
+    for (int c = 0; c < side; ++c) {
+      row[static_cast<std::size_t>(c)] = static_cast<float>(base) + across[static_cast<std::size_t>(c)];
+    }
+    if (std::fwrite(row.data(), sizeof(float), row.size(), file) != row.size()) {
+      std::fclose(file);
+      throw std::runtime_error("bench: cannot write " + raw.string());
+    }
+  }
+  if (std::fclose(file) != 0) throw std::runtime_error("bench: cannot write " + raw.string());
+  const fs::path vrt = directory / "dem.vrt";
+  std::ofstream header(vrt);
+  header << "<VRTDataset rasterXSize=\"" << side << "\" rasterYSize=\"" << side << "\">\n"
+         << "  <SRS>EPSG:32632</SRS>\n  <GeoTransform>300000, 1, 0, " << 5150000 + side << ", 0, -1</GeoTransform>\n"
+         << "  <VRTRasterBand dataType=\"Float32\" band=\"1\" subClass=\"VRTRawRasterBand\">\n"
+         << "    <SourceFilename relativetoVRT=\"1\">dem.f32</SourceFilename>\n"
+         << "    <ImageOffset>0</ImageOffset><PixelOffset>4</PixelOffset><LineOffset>" << 4 * side
+         << "</LineOffset>\n    <ByteOrder>LSB</ByteOrder>\n  </VRTRasterBand>\n</VRTDataset>\n";
+  if (!header) throw std::runtime_error("bench: cannot write " + vrt.string());
+  return vrt.string();
+}
+
+/// A flight along x across a real-size DEM with its world built over the
+/// mission's reach (terrain 0.1 m, voxels 5 cm, reach 5 m): the world build's
+/// wall and CPU time and the process's peak memory growth over it, then the
+/// flight itself. Run first, so the peak is this build's.
+nlohmann::json DemCorridorFigures(const fs::path& scratch, bool smoke) {
+  const int side = smoke ? 1100 : 10100;  // cells of 1 m
+  const double length = side - 100.0;     // 10 km (1 km with --smoke)
+  const std::string dem = WriteDemTile(scratch / "dem", side);
+  sim::ScenarioSpec scenario;
+  world::WorldSpec& world = scenario.world;
+  world.x_range_m = Eigen::Vector2d(-0.5 * side, 0.5 * side);
+  world.y_range_m = Eigen::Vector2d(-0.5 * side, 0.5 * side);
+  world.ceiling_m = 400.0;
+  world.octomap_resolution_m = 0.05;
+  world.terrain.resolution_m = 0.1;
+  world.terrain.dem_file = dem;
+  world.terrain.dem_origin_xy = Eigen::Vector2d(300000.0 + 0.5 * side, 5150000.0 + 0.5 * side);
+  world.build = world::WorldBuild::kMissionReach;
+  world.reach_m = 5.0;
+  scenario.mission.start_xy_m = Eigen::Vector2d(-0.5 * length, 0.0);
+  scenario.mission.heading_deg = 0.0;
+  scenario.mission.speed_m_s = 5.0;
+  scenario.mission.duration_s = length / 5.0;
+  const FieldErrors errors = scenario.Validate();
+  if (!errors.empty())
+    throw std::runtime_error("bench: DEM corridor: " + errors.front().path + ": " + errors.front().message);
+  const long rss_before = PeakResidentKiB();
+  const sim::FlightSeed seed{1, 0};
+  // cppcheck-suppress unassignedVariable ; the constructor reads the clocks
+  const Stopwatch build_watch;
+  const sim::FlightWorld flight_world(scenario, seed);
+  const double build_wall = build_watch.wall();
+  const double build_cpu = build_watch.cpu();
+  const long rss_after = PeakResidentKiB();
+  // cppcheck-suppress unassignedVariable ; the constructor reads the clocks
+  const Stopwatch fly_watch;
+  const sim::FlightSummary summary = sim::FlyFlight(scenario, seed, flight_world);
+  const double fly_wall = fly_watch.wall();
+  const world::HeightGrid& grid = flight_world.geometry->terrain;
+  std::error_code ignored;
+  fs::remove_all(scratch / "dem", ignored);
+  return {{"dem", "1 m UTM raster, " + std::to_string(side) + " x " + std::to_string(side) + " cells"},
+          {"track_m", length},
+          {"built_nodes", grid.heights().size()},
+          {"built_x_m", grid.max_xy_m().x() - grid.origin_xy_m().x()},
+          {"built_y_m", grid.max_xy_m().y() - grid.origin_xy_m().y()},
+          {"world_build_s", build_wall},
+          {"world_build_cpu_s", build_cpu},
+          {"world_build_peak_growth_mib", static_cast<double>(rss_after - rss_before) / 1024.0},
+          {"peak_resident_mib", static_cast<double>(rss_after) / 1024.0},
+          {"flight_outcome", std::string(results::OutcomeName(summary.outcome))},
+          {"flown_s", summary.flown_s},
+          {"flight_s", fly_wall}};
+}
+
 }  // namespace
 
 namespace {
@@ -167,6 +263,8 @@ int BenchCommand(const std::vector<std::string>& arguments) {
   report["spec"] = spec_path;
   report["variant"] = variant->name;
   report["smoke"] = smoke;
+  const fs::path scratch = fs::temp_directory_path() / ("ridgeline-bench-" + std::to_string(::getpid()));
+  report["dem_corridor"] = DemCorridorFigures(scratch, smoke);
 
   // Whole flights: world build and flight timed apart, flights 0..N-1.
   double build_wall = 0.0, build_cpu = 0.0, fly_wall = 0.0, fly_cpu = 0.0, flown = 0.0;
@@ -213,7 +311,6 @@ int BenchCommand(const std::vector<std::string>& arguments) {
   report["scan_rays"] = ScanRayFigures(line.Value("scan").value_or(RIDGELINE_BENCH_SCAN), smoke ? 1000 : 200000);
 
   // Whole campaigns through `run`'s engine at 1 and 2 threads, side by side.
-  const fs::path scratch = fs::temp_directory_path() / ("ridgeline-bench-" + std::to_string(::getpid()));
   nlohmann::json campaign = nlohmann::json::object();
   std::vector<std::string> records[2];
   double wall[2] = {0.0, 0.0};
@@ -270,6 +367,13 @@ int BenchCommand(const std::vector<std::string>& arguments) {
               << r["voxel_query_cpu_ns"].get<double>() << " ns, stock castRay "
               << r["stock_castray_cpu_ns"].get<double>() << " ns (ratio " << r["stock_to_voxel_query"].get<double>()
               << "); " << r["rays_within_one_voxel"].get<long>() << " rays within one voxel\n";
+    const nlohmann::json& d = report["dem_corridor"];
+    std::cout << "DEM corridor (" << d["dem"].get<std::string>() << ", " << d["track_m"].get<double>()
+              << " m track): world of " << d["built_x_m"].get<double>() << " x " << d["built_y_m"].get<double>()
+              << " m built in " << d["world_build_s"].get<double>() << " s, peak memory +"
+              << d["world_build_peak_growth_mib"].get<double>() << " MiB (" << d["peak_resident_mib"].get<double>()
+              << " MiB); flight " << d["flight_outcome"].get<std::string>() << " in " << d["flight_s"].get<double>()
+              << " s\n";
     std::cout << "2 threads / 1 thread: " << campaign["speedup_2_over_1"].get<double>()
               << "x; records identical: " << (campaign["records_identical"].get<bool>() ? "yes" : "NO")
               << "; peak memory " << campaign["peak_resident_mib"].get<double>() << " MiB\n";

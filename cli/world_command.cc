@@ -2,6 +2,7 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "campaigns/atomic_file.h"
 #include "campaigns/campaign_spec.h"
@@ -11,6 +12,7 @@
 #include "cli/command_line.h"
 #include "cli/commands.h"
 #include "results/json_input.h"
+#include "sim/world_extent.h"
 #include "world/collision_world.h"
 #include "world/occupancy_map.h"
 #include "world/world_export.h"
@@ -19,9 +21,22 @@
 namespace ridgeline::cli {
 namespace {
 
+/// Refuses a build of `region` of `world` beyond the limits of a world and
+/// its OcTree (world::BuildLimitErrors), naming the file and JSON path.
+void ThrowIfBeyondLimits(const std::string& path, const std::string& world_path, const world::WorldSpec& world,
+                         const world::BuildRegion& region) {
+  campaigns::SpecDiagnostics diagnostics(path);
+  diagnostics.AddAll(world_path, world::BuildLimitErrors(world, region, true));
+  if (!diagnostics.empty()) throw campaigns::SpecError(diagnostics.messages());
+}
+
 /// The world of SPEC: a campaign spec's scenario.world, or a bare world spec.
-/// `world_path` receives the world's JSON path in the file ("/scenario/world" or "").
-world::WorldSpec LoadWorld(const std::string& path, std::uint64_t* campaign_seed, std::string* world_path) {
+/// `world_path` receives the world's JSON path in the file ("/scenario/world" or "");
+/// `region` what is built: with build "mission_reach", the base scenario's
+/// reach for a campaign spec and the whole extent for a bare world spec
+/// (which has no mission). Either must also fit the OcTree written as map.bt.
+world::WorldSpec LoadWorld(const std::string& path, std::uint64_t* campaign_seed, std::string* world_path,
+                           std::optional<world::BuildRegion>* region) {
   std::ifstream in(path);
   if (!in) throw campaigns::SpecError({path + ": cannot open file"});
   std::error_code size_error;
@@ -41,7 +56,10 @@ world::WorldSpec LoadWorld(const std::string& path, std::uint64_t* campaign_seed
     const campaigns::CampaignSpec spec = campaigns::ParseCampaignSpec(document, path);
     *campaign_seed = spec.seed;
     *world_path = "/scenario/world";
-    return spec.variants.front().scenario.world;
+    const sim::ScenarioSpec& scenario = spec.variants.front().scenario;
+    *region = sim::MissionBuildRegion(scenario);
+    if (*region) ThrowIfBeyondLimits(path, *world_path, scenario.world, **region);
+    return scenario.world;
   }
   world::WorldSpec world;
   campaigns::SpecDiagnostics diagnostics(path);
@@ -57,6 +75,9 @@ world::WorldSpec LoadWorld(const std::string& path, std::uint64_t* campaign_seed
     campaigns::ReadInputFile(world.terrain.dem_file, "/terrain/dem_file", &diagnostics);
   if (!world.terrain.octomap_file.empty()) {
     campaigns::ReadInputFile(world.terrain.octomap_file, "/terrain/octomap_file", &diagnostics);
+  }
+  if (diagnostics.empty() && world.build == world::WorldBuild::kMissionReach) {
+    ThrowIfBeyondLimits(path, "", world, world.Extent());
   }
   if (diagnostics.empty()) campaigns::CheckWorldFiles(world, "", &diagnostics);
   if (!diagnostics.empty()) throw campaigns::SpecError(diagnostics.messages());
@@ -89,7 +110,8 @@ int WorldCommand(const std::vector<std::string>& arguments) {
   if (!out) throw UsageError("world: --out DIR is required");
   std::uint64_t campaign_seed = 0;
   std::string world_path;
-  world::WorldSpec spec = LoadWorld(spec_path, &campaign_seed, &world_path);
+  std::optional<world::BuildRegion> region;
+  world::WorldSpec spec = LoadWorld(spec_path, &campaign_seed, &world_path, &region);
   if (line.Has("seed")) {
     spec.seed = static_cast<std::uint64_t>(line.Integer("seed", 0, 0, std::numeric_limits<long long>::max()));
     spec.seed_per_flight = false;
@@ -103,7 +125,8 @@ int WorldCommand(const std::vector<std::string>& arguments) {
   // The world first: a refused input leaves no directory behind.
   std::shared_ptr<const world::WorldGeometry> geometry;
   try {
-    geometry = world::BuildWorldGeometry(spec, world::WorldKey(spec, campaign_seed, flight));
+    geometry =
+        world::BuildWorldGeometry(spec, world::WorldKey(spec, campaign_seed, flight), region ? &*region : nullptr);
   } catch (const std::runtime_error& failure) {
     throw campaigns::SpecError({spec_path + ": " + world_path + "/terrain: " + failure.what()});
   }
@@ -124,7 +147,7 @@ int WorldCommand(const std::vector<std::string>& arguments) {
     world::WriteOctomapBt(map, (directory / "map.bt").string());
 
     nlohmann::json record;
-    record["content_hash"] = FormatContentHash(geometry->summary.content_hash);
+    record["content_hash"] = FormatContentHash(world::WorldContentHash(*geometry));
     record["world_key"] = geometry->world_key;
     record["spec"] = campaigns::ToJson(spec);
     record["heightfield"] = {

@@ -21,7 +21,9 @@ struct FlightSeed {
 
 /// The world of one flight: its resolved geometry, the exact (Bullet) view
 /// and the rangefinder's map, built from the scenario's world spec with the
-/// key WorldKey(spec, campaign seed, flight index).
+/// key WorldKey(spec, campaign seed, flight index), over the region
+/// MissionBuildRegion(scenario) (sim/world_extent.h): the whole extent, or
+/// with world.build "mission_reach" the part the mission can reach.
 struct FlightWorld {
   FlightWorld(const ScenarioSpec& scenario, const FlightSeed& seed);
   std::shared_ptr<const world::WorldGeometry> geometry;  ///< Shared by both views.

@@ -1,5 +1,8 @@
 #include "sim/scenario_spec.h"
 
+#include <optional>
+
+#include "sim/world_extent.h"
 #include "vehicle/quadrotor_dynamics.h"
 
 namespace ridgeline::sim {
@@ -40,6 +43,9 @@ FieldErrors ScenarioSpec::Validate() const {
     if (start.x() < world.x_range_m[0] || start.x() > world.x_range_m[1] || start.y() < world.y_range_m[0] ||
         start.y() > world.y_range_m[1]) {
       errors.push_back({"mission/start_xy_m", "expected a point inside the world's x_range_m and y_range_m"});
+    }
+    if (const std::optional<world::BuildRegion> region = MissionBuildRegion(*this)) {
+      AppendNested("world", world::BuildLimitErrors(world, *region, false), &errors);
     }
     if (!wind.Calm() && !vehicle::HasAirframeDrag(vehicle)) {
       errors.push_back({"wind",

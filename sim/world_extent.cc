@@ -5,8 +5,20 @@
 #include <limits>
 #include <numbers>
 #include <sstream>
+#include <utility>
 
 namespace ridgeline::sim {
+namespace {
+
+/// Bounding box of the mission's planned track, world x/y [m].
+std::pair<Eigen::Vector2d, Eigen::Vector2d> TrackBox(const MissionSpec& mission) {
+  const double heading_rad = mission.heading_deg * std::numbers::pi / 180.0;
+  const Eigen::Vector2d end = mission.start_xy_m + Eigen::Vector2d(std::cos(heading_rad), std::sin(heading_rad)) *
+                                                       (mission.speed_m_s * mission.duration_s);
+  return {mission.start_xy_m.cwiseMin(end), mission.start_xy_m.cwiseMax(end)};
+}
+
+}  // namespace
 
 FlyableRegion MakeFlyableRegion(const ScenarioSpec& scenario) {
   const vehicle::RangefinderConfig& rangefinder = scenario.sensors.rangefinder;
@@ -20,6 +32,25 @@ FlyableRegion MakeFlyableRegion(const ScenarioSpec& scenario) {
   const world::WorldSpec& world = scenario.world;
   region.low_m = Eigen::Vector2d(world.x_range_m[0], world.y_range_m[0]).array() + region.margin_m;
   region.high_m = Eigen::Vector2d(world.x_range_m[1], world.y_range_m[1]).array() - region.margin_m;
+  if (world.build == world::WorldBuild::kMissionReach) {
+    const auto [track_low, track_high] = TrackBox(scenario.mission);
+    region.low_m = region.low_m.cwiseMax((track_low.array() - world.reach_m).matrix());
+    region.high_m = region.high_m.cwiseMin((track_high.array() + world.reach_m).matrix());
+  }
+  return region;
+}
+
+std::optional<world::BuildRegion> MissionBuildRegion(const ScenarioSpec& scenario) {
+  const world::WorldSpec& world = scenario.world;
+  if (world.build != world::WorldBuild::kMissionReach) return std::nullopt;
+  const FlyableRegion flyable = MakeFlyableRegion(scenario);
+  const auto [track_low, track_high] = TrackBox(scenario.mission);
+  const double grow = world.reach_m + flyable.margin_m;
+  const world::BuildRegion extent = world.Extent();
+  world::BuildRegion region;
+  region.low_m = extent.low_m.cwiseMax((track_low.array() - grow).matrix());
+  region.high_m = extent.high_m.cwiseMin((track_high.array() + grow).matrix());
+  region.high_m = region.high_m.cwiseMax(region.low_m);  // a track wholly outside the extent: an empty region
   return region;
 }
 

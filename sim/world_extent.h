@@ -36,8 +36,19 @@ struct FlyableRegion {
   }
 };
 
-/// The flyable region of `scenario` (see FlyableRegion).
+/// The flyable region of `scenario` (see FlyableRegion). With world.build
+/// "mission_reach" it is further limited to the planned track's bounding box
+/// grown by world.reach_m on every side.
 FlyableRegion MakeFlyableRegion(const ScenarioSpec& scenario);
+
+/// What a flight of `scenario` builds of its world: nullopt (the whole
+/// extent) with world.build "extent"; with "mission_reach", the planned
+/// track's bounding box (start to start + speed * duration * (cos heading,
+/// sin heading)) grown on every side by world.reach_m plus the flyable margin,
+/// within the extent. The flyable region then lies inside it by the margin,
+/// so the vehicle, its rotors and the rangefinder's footprint reach only
+/// built ground.
+std::optional<world::BuildRegion> MissionBuildRegion(const ScenarioSpec& scenario);
 
 /// Where a planned track first leaves its flyable region.
 struct TrackExit {

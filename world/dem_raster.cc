@@ -174,12 +174,14 @@ std::vector<double> ReadWindow(const Raster& raster, int column, int row, int co
   return values;
 }
 
+[[noreturn]] void NoData(const Raster& raster, int column, int row) {
+  Fail(raster.path, "has a no-data cell at column " + std::to_string(column) + ", row " + std::to_string(row) +
+                        " inside the corridor");
+}
+
 /// Refuses the no-data or non-finite value `v` of cell (column, row).
-void RequireData(const Raster& raster, double v, int column, int row) {
-  if ((raster.has_nodata != 0 && v == raster.nodata) || !std::isfinite(v)) {
-    Fail(raster.path, "has a no-data cell at column " + std::to_string(column) + ", row " + std::to_string(row) +
-                          " inside the corridor");
-  }
+inline void RequireData(const Raster& raster, double v, int column, int row) {
+  if ((raster.has_nodata != 0 && v == raster.nodata) || !std::isfinite(v)) NoData(raster, column, row);
 }
 
 /// Bilinear cell of a pixel coordinate (relative to cell centres): the lower
@@ -231,21 +233,34 @@ std::vector<double> SampleProjected(const Raster& raster, const HeightGrid& grid
     RequireData(raster, v, c, r);
     return v;
   };
-  std::vector<double> sampled(grid.heights().size());
+  // Each node column's cell pair and weight, computed once.
+  std::vector<int> cell_left(static_cast<std::size_t>(grid.nx()));
+  std::vector<int> cell_right(cell_left.size());
+  std::vector<double> column_weight(cell_left.size());
+  for (std::size_t i = 0; i < cell_left.size(); ++i) {
+    const double pc = pixel_column[i];
+    cell_left[i] = LowerCentre(pc, raster.columns);
+    cell_right[i] = std::min(cell_left[i] + 1, raster.columns - 1);
+    column_weight[i] = std::clamp(pc - cell_left[i], 0.0, 1.0);
+  }
+  std::vector<double> sampled;
+  sampled.reserve(grid.heights().size());
   for (int j = 0; j < grid.ny(); ++j) {
-    for (int i = 0; i < grid.nx(); ++i) {
-      const double pc = pixel_column[static_cast<std::size_t>(i)];
-      const double pr = pixel_row[static_cast<std::size_t>(j)];
-      const int c0 = LowerCentre(pc, raster.columns);
-      const int r0 = LowerCentre(pr, raster.rows);
-      const int c1 = std::min(c0 + 1, raster.columns - 1);
-      const int r1 = std::min(r0 + 1, raster.rows - 1);
-      const double fc = std::clamp(pc - c0, 0.0, 1.0);
-      const double fr = std::clamp(pr - r0, 0.0, 1.0);
-      const double top = value(c0, r0) + fc * (value(c1, r0) - value(c0, r0));
-      const double bottom = value(c0, r1) + fc * (value(c1, r1) - value(c0, r1));
-      sampled[static_cast<std::size_t>(j) * static_cast<std::size_t>(grid.nx()) + static_cast<std::size_t>(i)] =
-          top + fr * (bottom - top);
+    const double pr = pixel_row[static_cast<std::size_t>(j)];
+    const int r0 = LowerCentre(pr, raster.rows);
+    const int r1 = std::min(r0 + 1, raster.rows - 1);
+    const double fr = std::clamp(pr - r0, 0.0, 1.0);
+    for (std::size_t i = 0; i < cell_left.size(); ++i) {
+      const int c0 = cell_left[i];
+      const int c1 = cell_right[i];
+      const double fc = column_weight[i];
+      const double v00 = value(c0, r0);
+      const double v10 = value(c1, r0);
+      const double v01 = value(c0, r1);
+      const double v11 = value(c1, r1);
+      const double top = v00 + fc * (v10 - v00);
+      const double bottom = v01 + fc * (v11 - v01);
+      sampled.push_back(top + fr * (bottom - top));  // node (i, j), row-major
     }
   }
   return sampled;
@@ -451,14 +466,14 @@ DemSampling AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid) {
   if (grid->nx() < 1 || grid->ny() < 1) return sampling;
   sampling.reprojected = geographic;
   sampling.origin_in_raster_crs = origin;
-  const std::vector<double> sampled =
-      geographic ? SampleGeographic(raster, raster_srs, *grid, origin, &sampling.local_crs, gdal)
-                 : SampleProjected(raster, *grid, origin, horizontal_to_m, gdal);
-  std::vector<double> metres(sampled.size());
+  // The sampled DEM values, converted to metres in place.
+  std::vector<double> metres = geographic
+                                   ? SampleGeographic(raster, raster_srs, *grid, origin, &sampling.local_crs, gdal)
+                                   : SampleProjected(raster, *grid, origin, horizontal_to_m, gdal);
   double lowest = std::numeric_limits<double>::infinity();
   const double h = grid->resolution_m();
-  for (std::size_t k = 0; k < sampled.size(); ++k) {
-    metres[k] = sampled[k] * vertical_to_m * terrain.dem_vertical_scale + terrain.dem_vertical_offset_m;
+  for (std::size_t k = 0; k < metres.size(); ++k) {
+    metres[k] = metres[k] * vertical_to_m * terrain.dem_vertical_scale + terrain.dem_vertical_offset_m;
     if (!std::isfinite(metres[k])) {
       const auto nx = static_cast<std::size_t>(grid->nx());
       const std::size_t column = k % nx;

@@ -340,10 +340,23 @@ void OccupancyMap::BuildTree() const {
   constexpr double kSnap = 1e-6;
   auto first_index = [&](double low) { return static_cast<long>(std::floor(low / resolution + kSnap)); };
   auto last_index = [&](double high) { return static_cast<long>(std::ceil(high / resolution - kSnap)) - 1; };
-  const long kx0 = first_index(world.spec.x_range_m[0]);
-  const long kx1 = last_index(world.spec.x_range_m[1]);
-  const long ky0 = first_index(world.spec.y_range_m[0]);
-  const long ky1 = last_index(world.spec.y_range_m[1]);
+  // The built rectangle: the extent, or the part of it a region build holds.
+  const double built_x_low = std::max(world.spec.x_range_m[0], grid.origin_xy_m().x());
+  const double built_x_high = std::min(world.spec.x_range_m[1], grid.max_xy_m().x());
+  const double built_y_low = std::max(world.spec.y_range_m[0], grid.origin_xy_m().y());
+  const double built_y_high = std::min(world.spec.y_range_m[1], grid.max_xy_m().y());
+  const FieldErrors keys =
+      BuildLimitErrors(world.spec, {{built_x_low, built_y_low}, {built_x_high, built_y_high}}, true);
+  for (const FieldError& error : keys) {
+    if (error.path == "x_range_m" || error.path == "y_range_m") {
+      throw std::runtime_error("the built world reaches beyond the OctoMap's key range, so it has no OcTree: " +
+                               error.path + ": " + error.message);
+    }
+  }
+  const long kx0 = first_index(built_x_low);
+  const long kx1 = last_index(built_x_high);
+  const long ky0 = first_index(built_y_low);
+  const long ky1 = last_index(built_y_high);
   const long columns_x = kx1 - kx0 + 1;
   const long columns_y = ky1 - ky0 + 1;
   // Top voxel of each column: the highest cell top and obstacle top over its footprint.

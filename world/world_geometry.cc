@@ -63,13 +63,13 @@ const Eigen::Vector2d& LatticeGradient(std::uint32_t base, std::uint32_t cx, std
 }
 
 /// Adds one octave of gradient noise n(x_i f, y f) (GradientNoise, the same
-/// operations) to row[i] for the row's nodes x_i = x0 + i h: amplitude n
+/// operations) to row[i] for the row's nodes x_i = x0 + (first + i) h: amplitude n
 /// (fBm) or amplitude (1 - |n|)^2 (ridged). Along a row the y terms are
 /// computed once and each lattice cell's gradients once per cell; the nodes
 /// of one cell form a loop without branches, which the compiler vectorises.
 template <bool kRidged>
-void AddNoiseOctaveToRow(double x0, double h, double y, double frequency, double amplitude, std::uint64_t seed,
-                         std::span<double> row) {
+void AddNoiseOctaveToRow(double x0, int first_node, double h, double y, double frequency, double amplitude,
+                         std::uint64_t seed, std::span<double> row) {
   const auto base = static_cast<std::uint32_t>(Mix64(seed));
   const double ty = y * frequency;
   const double fy = LatticeFloor(ty);
@@ -78,13 +78,13 @@ void AddNoiseOctaveToRow(double x0, double h, double y, double frequency, double
   const double v = Fade(dy);
   const int nodes = static_cast<int>(row.size());
   double* const out = row.data();
-  const auto lattice_x = [&](int i) { return (x0 + static_cast<double>(i) * h) * frequency; };
+  const auto lattice_x = [&](int i) { return (x0 + static_cast<double>(first_node + i) * h) * frequency; };
   for (int first = 0; first < nodes;) {
     const double fx = LatticeFloor(lattice_x(first));
     // The cell's last node from the boundary x = (fx + 1) / f, corrected against
     // LatticeFloor itself (lattice_x is non-decreasing in i, so a cell's nodes
     // are contiguous).
-    const double boundary = std::ceil(((fx + 1.0) / frequency - x0) / h);
+    const double boundary = std::ceil(((fx + 1.0) / frequency - x0) / h) - first_node;
     int end = boundary >= static_cast<double>(nodes) ? nodes : std::max(first + 1, static_cast<int>(boundary));
     while (end > first + 1 && LatticeFloor(lattice_x(end - 1)) != fx) --end;
     while (end < nodes && LatticeFloor(lattice_x(end)) == fx) ++end;
@@ -206,16 +206,17 @@ Prism MakePrism(ObstacleKind kind, std::vector<Eigen::Vector2d> polygon, double 
 }
 
 /// Adds the noise layers of `terrain` (fBm, then ridged; octaves in order) to
-/// the row of nodes x_i = x0 + i h at y.
+/// the row of nodes x_i = x0 + (first + i) h at y.
 void AddNoiseLayersToRow(const TerrainSpec& terrain, const std::vector<std::uint64_t>& fbm_seeds,
-                         const std::vector<std::uint64_t>& ridged_seeds, double x0, double h, double y,
+                         const std::vector<std::uint64_t>& ridged_seeds, double x0, int first_node, double h, double y,
                          std::span<double> row) {
   for (std::size_t l = 0; l < terrain.fbm.size(); ++l) {
     const NoiseLayer& layer = terrain.fbm[l];
     double frequency = 1.0 / layer.base_wavelength_m;
     double amplitude = layer.amplitude_m;
     for (int o = 0; o < layer.octaves; ++o) {
-      AddNoiseOctaveToRow<false>(x0, h, y, frequency, amplitude, fbm_seeds[l] + static_cast<std::uint64_t>(o), row);
+      AddNoiseOctaveToRow<false>(x0, first_node, h, y, frequency, amplitude,
+                                 fbm_seeds[l] + static_cast<std::uint64_t>(o), row);
       frequency *= layer.lacunarity;
       amplitude *= layer.persistence;
     }
@@ -225,7 +226,8 @@ void AddNoiseLayersToRow(const TerrainSpec& terrain, const std::vector<std::uint
     double frequency = 1.0 / layer.base_wavelength_m;
     double amplitude = layer.amplitude_m;
     for (int o = 0; o < layer.octaves; ++o) {
-      AddNoiseOctaveToRow<true>(x0, h, y, frequency, amplitude, ridged_seeds[l] + static_cast<std::uint64_t>(o), row);
+      AddNoiseOctaveToRow<true>(x0, first_node, h, y, frequency, amplitude,
+                                ridged_seeds[l] + static_cast<std::uint64_t>(o), row);
       frequency *= layer.lacunarity;
       amplitude *= layer.persistence;
     }
@@ -382,16 +384,57 @@ std::uint64_t WorldKey(const WorldSpec& spec, std::uint64_t campaign_seed, std::
   return spec.seed_per_flight ? StreamKey(campaign_seed, flight_index, "world") : StreamKey(spec.seed, 0, "world");
 }
 
-std::shared_ptr<const WorldGeometry> BuildWorldGeometry(const WorldSpec& spec, std::uint64_t world_key) {
+std::uint64_t WorldContentHash(const WorldGeometry& world) {
+  Fnv1a64 fnv;
+  const std::int64_t dims[2] = {world.terrain.nx(), world.terrain.ny()};
+  fnv.Bytes(dims, sizeof dims);
+  fnv.Double(world.terrain.resolution_m());
+  fnv.Double(world.terrain.origin_xy_m().x());
+  fnv.Double(world.terrain.origin_xy_m().y());
+  fnv.Double(world.spec.octomap_resolution_m);
+  fnv.Double(world.spec.ceiling_m);
+  fnv.Bytes(world.terrain.heights().data(), world.terrain.heights().size() * sizeof(double));
+  for (const Prism& prism : world.obstacles) {
+    for (const auto& p : prism.polygon_xy_m) {
+      fnv.Double(p.x());
+      fnv.Double(p.y());
+    }
+    fnv.Double(prism.base_z_m);
+    fnv.Double(prism.top_z_m);
+  }
+  return fnv.value();
+}
+
+std::shared_ptr<const WorldGeometry> BuildWorldGeometry(const WorldSpec& spec, std::uint64_t world_key,
+                                                        const BuildRegion* region) {
   auto geometry = std::make_shared<WorldGeometry>();
   geometry->spec = spec;
   geometry->world_key = world_key;
   geometry->flat = spec.terrain.IsFlat();
   const double h = spec.terrain.resolution_m;
-  const Eigen::Vector2d origin(spec.x_range_m[0], spec.y_range_m[0]);
-  const int nx = static_cast<int>(std::ceil((spec.x_range_m[1] - spec.x_range_m[0]) / h - 1e-9)) + 1;
-  const int ny = static_cast<int>(std::ceil((spec.y_range_m[1] - spec.y_range_m[0]) / h - 1e-9)) + 1;
-  geometry->terrain = HeightGrid(origin, h, std::max(nx, 2), std::max(ny, 2), spec.ground_height_m);
+  // The extent's grid, and the window of it that is built.
+  const Eigen::Vector2d extent_origin(spec.x_range_m[0], spec.y_range_m[0]);
+  const int extent_nx =
+      std::max(2, static_cast<int>(std::ceil((spec.x_range_m[1] - spec.x_range_m[0]) / h - 1e-9)) + 1);
+  const int extent_ny =
+      std::max(2, static_cast<int>(std::ceil((spec.y_range_m[1] - spec.y_range_m[0]) / h - 1e-9)) + 1);
+  int i0 = 0;
+  int j0 = 0;
+  int nx = extent_nx;
+  int ny = extent_ny;
+  if (region != nullptr) {
+    const auto window = [h](double low, double high, double origin, int count, int* first, int* nodes) {
+      const double a = std::floor((low - origin) / h + 1e-9);
+      const double b = std::ceil((high - origin) / h - 1e-9);
+      const int last = static_cast<int>(std::clamp(b, 1.0, static_cast<double>(count - 1)));
+      *first = std::min(static_cast<int>(std::clamp(a, 0.0, static_cast<double>(count - 1))), last - 1);
+      *nodes = last - *first + 1;
+    };
+    window(region->low_m.x(), region->high_m.x(), extent_origin.x(), extent_nx, &i0, &nx);
+    window(region->low_m.y(), region->high_m.y(), extent_origin.y(), extent_ny, &j0, &ny);
+  }
+  const Eigen::Vector2d origin = i0 == 0 && j0 == 0 ? extent_origin : extent_origin + h * Eigen::Vector2d(i0, j0);
+  geometry->terrain = HeightGrid(origin, h, nx, ny, spec.ground_height_m);
   HeightGrid& grid = geometry->terrain;
   if (!geometry->flat) {
     std::vector<std::uint64_t> fbm_seeds;
@@ -400,13 +443,17 @@ std::shared_ptr<const WorldGeometry> BuildWorldGeometry(const WorldSpec& spec, s
       fbm_seeds.push_back(StreamKey(world_key, l, "world.terrain.fbm"));
     for (std::size_t l = 0; l < spec.terrain.ridged.size(); ++l)
       ridged_seeds.push_back(StreamKey(world_key, l, "world.terrain.ridged"));
-    std::vector<double> row(static_cast<std::size_t>(grid.nx()));
-    for (int j = 0; j < grid.ny(); ++j) {
-      const double y = origin.y() + j * h;
+    const TerrainSpec& t = spec.terrain;
+    const bool procedural = !(t.fbm.empty() && t.ridged.empty() && t.sinusoids.empty() && t.slopes.empty() &&
+                              t.steps.empty() && t.ditches.empty());
+    std::vector<double> row(procedural ? static_cast<std::size_t>(grid.nx()) : 0);
+    for (int j = 0; procedural && j < grid.ny(); ++j) {
+      const double y = extent_origin.y() + (j0 + j) * h;
       std::fill(row.begin(), row.end(), 0.0);
-      AddNoiseLayersToRow(spec.terrain, fbm_seeds, ridged_seeds, origin.x(), h, y, row);
+      AddNoiseLayersToRow(spec.terrain, fbm_seeds, ridged_seeds, extent_origin.x(), i0, h, y, row);
       for (int i = 0; i < grid.nx(); ++i) {
-        grid.Node(i, j) += AddShapeLayers(spec.terrain, row[static_cast<std::size_t>(i)], origin.x() + i * h, y);
+        grid.Node(i, j) +=
+            AddShapeLayers(spec.terrain, row[static_cast<std::size_t>(i)], extent_origin.x() + (i0 + i) * h, y);
       }
     }
     if (!spec.terrain.dem_file.empty()) {
@@ -436,25 +483,23 @@ std::shared_ptr<const WorldGeometry> BuildWorldGeometry(const WorldSpec& spec, s
                                             cylinder.height_m, grid));
   }
   PlaceRandom(spec, world_key, grid, &geometry->obstacles, &geometry->summary);
-
-  Fnv1a64 fnv;
-  const std::int64_t dims[2] = {grid.nx(), grid.ny()};
-  fnv.Bytes(dims, sizeof dims);
-  fnv.Double(grid.resolution_m());
-  fnv.Double(origin.x());
-  fnv.Double(origin.y());
-  fnv.Double(spec.octomap_resolution_m);
-  fnv.Double(spec.ceiling_m);
-  fnv.Bytes(grid.heights().data(), grid.heights().size() * sizeof(double));
-  for (const Prism& prism : geometry->obstacles) {
-    for (const auto& p : prism.polygon_xy_m) {
-      fnv.Double(p.x());
-      fnv.Double(p.y());
-    }
-    fnv.Double(prism.base_z_m);
-    fnv.Double(prism.top_z_m);
+  if (region != nullptr) {
+    const Eigen::Vector2d low = grid.origin_xy_m();
+    const Eigen::Vector2d high = grid.max_xy_m();
+    const auto outside = [&low, &high](const Prism& prism) {
+      Eigen::Vector2d box_low = prism.polygon_xy_m.front();
+      Eigen::Vector2d box_high = box_low;
+      for (const auto& p : prism.polygon_xy_m) {
+        box_low = box_low.cwiseMin(p);
+        box_high = box_high.cwiseMax(p);
+      }
+      return (box_high.array() < low.array()).any() || (box_low.array() > high.array()).any();
+    };
+    const auto kept = std::remove_if(geometry->obstacles.begin(), geometry->obstacles.end(), outside);
+    geometry->summary.obstacles_outside_build = static_cast<std::size_t>(geometry->obstacles.end() - kept);
+    geometry->obstacles.erase(kept, geometry->obstacles.end());
   }
-  geometry->summary.content_hash = fnv.value();
+
   return geometry;
 }
 

@@ -68,9 +68,10 @@ struct Prism {
 struct WorldGeometrySummary {
   std::size_t random_obstacles_requested = 0;  ///< Sum of the random sets' counts.
   std::size_t random_obstacles_placed = 0;     ///< Placed without overlap (<= requested).
-  std::uint64_t content_hash = 0;              ///< FNV-1a over grid, heights and obstacles.
   std::size_t scan_nodes_filled =
       0;  ///< Heightfield nodes under no occupied voxel of terrain.octomap_file, filled from the nearest covered node.
+  std::size_t obstacles_outside_build =
+      0;  ///< Obstacles of the spec whose footprint lies outside the built region (not built) [-].
   bool dem_reprojected = false;  ///< terrain.dem_file was geographic and warped to dem_local_crs.
   std::string dem_local_crs;     ///< PROJ string of that local transverse Mercator; empty when not reprojected.
 };
@@ -93,9 +94,27 @@ struct WorldGeometry {
 std::uint64_t WorldKey(const WorldSpec& spec, std::uint64_t campaign_seed, std::uint64_t flight_index);
 
 /// Builds the world of `spec` (which must be valid) with the random draws of `world_key`.
+///
+/// With `region`, only the part of the extent it covers is built: the
+/// heightfield holds the nodes of the extent's own grid (origin x_range_m[0],
+/// y_range_m[0], step terrain.resolution_m) from the last node at or below
+/// region.low_m to the first at or above region.high_m, within the extent;
+/// procedural layers give those nodes the values the whole-extent build gives
+/// them, bit for bit. Obstacles are placed (random draws included) as for the
+/// whole extent; those whose footprint's bounding box misses the built
+/// rectangle are dropped (summary.obstacles_outside_build), and the base of
+/// one that straddles its edge is the lowest built terrain under it. A DEM's
+/// dem_subtract_minimum takes the minimum over the built nodes.
 /// @throws std::runtime_error when terrain.dem_file or terrain.octomap_file cannot be read,
-/// cannot be reprojected or does not cover the corridor (world/dem_raster.h, world/octomap_terrain.h).
-std::shared_ptr<const WorldGeometry> BuildWorldGeometry(const WorldSpec& spec, std::uint64_t world_key);
+/// cannot be reprojected or does not cover the built region (world/dem_raster.h, world/octomap_terrain.h).
+std::shared_ptr<const WorldGeometry> BuildWorldGeometry(const WorldSpec& spec, std::uint64_t world_key,
+                                                        const BuildRegion* region = nullptr);
+
+/// FNV-1a over the world's grid (node counts, resolution, origin), voxel
+/// edge, ceiling, heights and obstacle footprints and heights: equal for
+/// equal worlds. Computed on each call (a pass over every node), not when the
+/// world is built.
+std::uint64_t WorldContentHash(const WorldGeometry& world);
 
 /// 2-D gradient (Perlin) noise in about [-1, 1], 0 on integer lattice points,
 /// seeded by `seed`.

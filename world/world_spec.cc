@@ -1,5 +1,6 @@
 #include "world/world_spec.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -211,30 +212,22 @@ FieldErrors WorldSpec::Validate() const {
     RequireWithinLimit("y_range_m",
                        "[" + FormatValue(y_range_m[0]) + ", " + FormatValue(y_range_m[1]) + "] gives an extent [m]:",
                        y_range_m[1] - y_range_m[0], limits::kMaxWorldExtentM, "kMaxWorldExtentM", &errors);
-    const double columns =
-        (x_range_m[1] - x_range_m[0]) * (y_range_m[1] - y_range_m[0]) / (octomap_resolution_m * octomap_resolution_m);
-    RequireWithinLimit("octomap_resolution_m",
-                       FormatValue(octomap_resolution_m) +
-                           " over the corridor gives voxel columns (coarsen the map "
-                           "or shrink the extent):",
-                       columns, kMaxVoxelColumns, "kMaxVoxelColumns", &errors);
-    const double nodes = ((x_range_m[1] - x_range_m[0]) / terrain.resolution_m + 2.0) *
-                         ((y_range_m[1] - y_range_m[0]) / terrain.resolution_m + 2.0);
-    RequireWithinLimit("terrain/resolution_m",
-                       FormatValue(terrain.resolution_m) +
-                           " over the corridor gives heightfield nodes (coarsen or "
-                           "shrink):",
-                       nodes, kMaxTerrainNodes, "kMaxTerrainNodes", &errors);
-    const double reach = kMaxVoxelsFromOrigin * octomap_resolution_m;
-    for (const auto& [name, value] :
-         {std::pair{"x_range_m", x_range_m.cwiseAbs().maxCoeff()},
-          std::pair{"y_range_m", y_range_m.cwiseAbs().maxCoeff()}, std::pair{"ceiling_m", std::abs(ceiling_m)},
-          std::pair{"ground_height_m", std::abs(ground_height_m)}}) {
-      if (value > reach) {
-        errors.push_back({name, "expected |value| <= " + FormatValue(reach) +
-                                    " m (the OctoMap's key range at this resolution), found " + FormatValue(value)});
+    if (build == WorldBuild::kExtent) {
+      const FieldErrors limit = BuildLimitErrors(*this, Extent(), true);
+      errors.insert(errors.end(), limit.begin(), limit.end());
+    } else {
+      for (const auto& [name, value] : {std::pair{"x_range_m", x_range_m.cwiseAbs().maxCoeff()},
+                                        std::pair{"y_range_m", y_range_m.cwiseAbs().maxCoeff()}}) {
+        if (value > limits::kMaxWorldExtentM) {
+          errors.push_back({name, "expected |value| <= " + FormatValue(limits::kMaxWorldExtentM) +
+                                      " m (kMaxWorldExtentM) from the world origin, found " + FormatValue(value)});
+        }
       }
     }
+  }
+  if (!(std::isfinite(reach_m) && reach_m > 0.0 && reach_m <= limits::kMaxWorldExtentM)) {
+    errors.push_back({"reach_m", "expected a distance in (0, " + FormatValue(limits::kMaxWorldExtentM) + "] m, found " +
+                                     FormatValue(reach_m)});
   }
   RequireNonNegative("start_pad_radius_m", start_pad_radius_m, &errors);
   RequireFinite("start_pad_xy_m/0", start_pad_xy_m.x(), &errors);
@@ -268,6 +261,40 @@ FieldErrors WorldSpec::Validate() const {
   }
   RequireWithinLimit("random_obstacles", "per_100m over the along ranges gives expected obstacles:", expected_random,
                      limits::kMaxRandomObstacles, "kMaxRandomObstacles", &errors);
+  return errors;
+}
+
+FieldErrors BuildLimitErrors(const WorldSpec& spec, const BuildRegion& region, bool octree) {
+  FieldErrors errors;
+  const Eigen::Vector2d size = region.high_m - region.low_m;
+  const bool whole = region.low_m == spec.Extent().low_m && region.high_m == spec.Extent().high_m;
+  const std::string over =
+      whole ? "over the corridor"
+            : "over the region the mission reaches (" + FormatValue(size.x()) + " m x " + FormatValue(size.y()) + " m)";
+  const double resolution = spec.octomap_resolution_m;
+  if (octree) {
+    RequireWithinLimit("octomap_resolution_m",
+                       FormatValue(resolution) + " " + over + " gives voxel columns (coarsen the map or shrink the " +
+                           (whole ? "extent" : "mission or reach_m") + "):",
+                       size.x() * size.y() / (resolution * resolution), WorldSpec::kMaxVoxelColumns, "kMaxVoxelColumns",
+                       &errors);
+  }
+  const double h = spec.terrain.resolution_m;
+  RequireWithinLimit(
+      "terrain/resolution_m", FormatValue(h) + " " + over + " gives heightfield nodes (coarsen or shrink):",
+      (size.x() / h + 2.0) * (size.y() / h + 2.0), WorldSpec::kMaxTerrainNodes, "kMaxTerrainNodes", &errors);
+  if (!octree) return errors;
+  const double reach = WorldSpec::kMaxVoxelsFromOrigin * resolution;
+  const double x_extreme = std::max(std::abs(region.low_m.x()), std::abs(region.high_m.x()));
+  const double y_extreme = std::max(std::abs(region.low_m.y()), std::abs(region.high_m.y()));
+  for (const auto& [name, value] : {std::pair{"x_range_m", x_extreme}, std::pair{"y_range_m", y_extreme},
+                                    std::pair{"ceiling_m", std::abs(spec.ceiling_m)},
+                                    std::pair{"ground_height_m", std::abs(spec.ground_height_m)}}) {
+    if (value > reach) {
+      errors.push_back({name, "expected |value| <= " + FormatValue(reach) +
+                                  " m (the OctoMap's key range at this resolution), found " + FormatValue(value)});
+    }
+  }
   return errors;
 }
 

@@ -261,6 +261,24 @@ struct TerrainSpec {
   FieldErrors Validate() const;
 };
 
+/// How much of a world's extent is built for a flight.
+enum class WorldBuild {
+  kExtent,        ///< "extent": all of x_range_m x y_range_m.
+  kMissionReach,  ///< "mission_reach": the part of the extent the flight's mission can reach (sim/world_extent.h).
+};
+
+/// Spec names of WorldBuild (core/enum_names.h).
+constexpr std::array<std::pair<WorldBuild, std::string_view>, 2> EnumNames(WorldBuild /*unused*/) {
+  return {{{WorldBuild::kExtent, "extent"}, {WorldBuild::kMissionReach, "mission_reach"}}};
+}
+
+/// The x/y rectangle of a world that is built: its heightfield's nodes, the
+/// rangefinder's voxel columns and Bullet's terrain cover it and nothing else.
+struct BuildRegion {
+  Eigen::Vector2d low_m = Eigen::Vector2d::Zero();   ///< Lower corner, world x/y [m].
+  Eigen::Vector2d high_m = Eigen::Vector2d::Zero();  ///< Upper corner, world x/y [m].
+};
+
 /// A world: terrain plus obstacles inside a bounded corridor.
 ///
 /// Seed: the world's random layers and placements draw from
@@ -283,6 +301,14 @@ struct WorldSpec {
   Eigen::Vector2d start_pad_xy_m{0.0, 0.0};       ///< Centre of the area kept clear of random obstacles [m].
   double start_pad_radius_m = 2.0;                ///< Radius of that area [m].
   std::vector<SurfaceRegion> surfaces;  ///< Water and canopy regions (world/surface_region.h); none: bare ground.
+  /// What a flight builds: the whole extent, or only the rectangle its
+  /// mission can reach (the planned track's bounding box grown by reach_m and
+  /// the flyable margin, within the extent; sim/world_extent.h).
+  WorldBuild build = WorldBuild::kExtent;
+  /// With build "mission_reach": how far the vehicle's centre may stray from
+  /// its planned track, across it and beyond its ends, before the flight ends
+  /// as left_world [m], > 0.
+  double reach_m = 5.0;
 
   template <class Visitor>
   void VisitFields(Visitor& visitor) {
@@ -301,10 +327,17 @@ struct WorldSpec {
     visitor.Optional("start_pad_xy_m", start_pad_xy_m);
     visitor.Optional("start_pad_radius_m", start_pad_radius_m);
     visitor.OptionalOmittedAtDefault("surfaces", surfaces, std::vector<SurfaceRegion>{});
+    visitor.OptionalOmittedAtDefault("build", build, WorldBuild::kExtent);
+    visitor.OptionalOmittedAtDefault("reach_m", reach_m, 5.0);
   }
   /// Checks ranges; also refuses what core/spec_limits.h bounds (extent,
-  /// voxel columns, heightfield nodes, layers, obstacle counts).
+  /// layers, obstacle counts) and, with build "extent", what the whole extent
+  /// would build (BuildLimitErrors). With build "mission_reach" the scenario
+  /// applies BuildLimitErrors to the region its mission reaches.
   FieldErrors Validate() const;
+
+  /// The whole extent as a region.
+  BuildRegion Extent() const { return {{x_range_m[0], y_range_m[0]}, {x_range_m[1], y_range_m[1]}}; }
 
   /// Upper bound on (extent / resolution)^2 accepted, to bound memory and build time.
   static constexpr double kMaxVoxelColumns = limits::kMaxVoxelColumns;
@@ -317,5 +350,15 @@ struct WorldSpec {
   /// Upper bound on surface regions (each is tested per rangefinder ray).
   static constexpr int kMaxSurfaceRegions = 64;
 };
+
+/// What building `region` of `spec` (valid but for these limits) would
+/// exceed: heightfield nodes at terrain.resolution_m (kMaxTerrainNodes)
+/// and, when `octree` (the region's OcTree is built: a whole-extent world,
+/// whose spec promises map.bt, or an export), voxel columns at
+/// octomap_resolution_m (kMaxVoxelColumns) and OctoMap's key range
+/// (kMaxVoxelsFromOrigin voxels from the origin: the region, ceiling and
+/// ground). Errors name the spec's own fields (octomap_resolution_m,
+/// terrain/resolution_m, x_range_m, ...) and say what the region is.
+FieldErrors BuildLimitErrors(const WorldSpec& spec, const BuildRegion& region, bool octree);
 
 }  // namespace ridgeline::world

@@ -7,6 +7,7 @@
 
 #include "campaigns/campaign_spec.h"
 #include "sim/flight_simulation.h"
+#include "sim/flight_world.h"
 #include "test_support/test_paths.h"
 
 namespace ridgeline::campaigns {
@@ -124,6 +125,115 @@ TEST(WorldExtentTest, AFlightThatStaysInItsWorldHasNoExitKey) {
   EXPECT_EQ(summary.outcome, results::FlightOutcome::kCompleted);
   EXPECT_FALSE(summary.world_exit.has_value());
   EXPECT_FALSE(sim::SummaryToJson(summary).contains("left_world"));
+}
+
+/// The undulating campaign's pid flight, its world built over the mission's reach.
+sim::ScenarioSpec UndulatingInItsReach(double reach_m) {
+  sim::ScenarioSpec scenario =
+      LoadCampaignSpec(test::SourcePath("campaigns/specs/undulating.json")).variants.front().scenario;
+  scenario.world.build = world::WorldBuild::kMissionReach;
+  scenario.world.reach_m = reach_m;
+  return scenario;
+}
+
+TEST(WorldExtentTest, AMissionReachIsTheTracksBoxGrownByReachAndMarginWithinTheExtent) {
+  sim::ScenarioSpec scenario = CartonScenario(0.5, 18.0);  // x from 0 to 9 m in [-2, 12] x [-3, 3]
+  EXPECT_FALSE(sim::MissionBuildRegion(scenario).has_value());
+  scenario.world.build = world::WorldBuild::kMissionReach;
+  scenario.world.reach_m = 1.0;
+  const std::optional<world::BuildRegion> region = sim::MissionBuildRegion(scenario);
+  ASSERT_TRUE(region.has_value());
+  const double grow = 1.0 + kDefaultMargin_m;
+  EXPECT_NEAR(region->low_m.x(), -grow, 1e-12);
+  EXPECT_NEAR(region->high_m.x(), 9.0 + grow, 1e-12);
+  EXPECT_NEAR(region->low_m.y(), -grow, 1e-12);
+  EXPECT_NEAR(region->high_m.y(), grow, 1e-12);
+  // The flyable region is the track's box grown by reach_m alone, so the
+  // vehicle stays the margin inside what is built.
+  const sim::FlyableRegion flyable = sim::MakeFlyableRegion(scenario);
+  EXPECT_NEAR(flyable.low_m.x(), -1.0, 1e-12);
+  EXPECT_NEAR(flyable.high_m.x(), 10.0, 1e-12);
+  EXPECT_NEAR(flyable.high_m.y(), 1.0, 1e-12);
+  EXPECT_FALSE(sim::PlannedTrackExit(scenario).has_value());
+  // Heading 30 deg for 8 m: the box of (0, 0) -> (6.93, 4), cut by the extent
+  // (y <= 3 m, less the margin for the flyable region).
+  scenario.mission.heading_deg = 30.0;
+  scenario.mission.speed_m_s = 1.0;
+  scenario.mission.duration_s = 8.0;
+  const world::BuildRegion slanted = *sim::MissionBuildRegion(scenario);
+  EXPECT_NEAR(slanted.high_m.x(), 8.0 * std::cos(std::numbers::pi / 6.0) + grow, 1e-12);
+  EXPECT_NEAR(slanted.high_m.y(), 3.0, 1e-12);
+  EXPECT_NEAR(sim::MakeFlyableRegion(scenario).high_m.y(), 3.0 - kDefaultMargin_m, 1e-12);
+}
+
+TEST(WorldExtentTest, AFlightOverItsMissionReachFliesAsOverTheWholeExtent) {
+  // Given the undulating flight (rough terrain, steps, obstacles) with its
+  // world built over its reach only. Then the world holds fewer nodes and
+  // the flight ends the same way with the same metrics: the terrain nodes
+  // are the whole extent's, so only the rounding of the grid origin differs.
+  sim::ScenarioSpec whole =
+      LoadCampaignSpec(test::SourcePath("campaigns/specs/undulating.json")).variants.front().scenario;
+  const sim::ScenarioSpec part = UndulatingInItsReach(1.0);
+  const sim::FlightWorld whole_world(whole, sim::FlightSeed{5, 2});
+  const sim::FlightWorld part_world(part, sim::FlightSeed{5, 2});
+  EXPECT_LT(part_world.geometry->terrain.heights().size(), whole_world.geometry->terrain.heights().size());
+  const sim::FlightSummary expected = sim::FlyFlight(whole, sim::FlightSeed{5, 2});
+  const sim::FlightSummary got = sim::FlyFlight(part, sim::FlightSeed{5, 2});
+  EXPECT_EQ(got.outcome, expected.outcome);
+  EXPECT_EQ(got.outcome, results::FlightOutcome::kCompleted);
+  const nlohmann::json a = sim::SummaryToJson(expected);
+  const nlohmann::json b = sim::SummaryToJson(got);
+  EXPECT_EQ(b["events"].size(), a["events"].size());
+  int compared = 0;
+  for (const auto& [key, value] : a.items()) {
+    if (!value.is_number_float()) continue;
+    EXPECT_NEAR(b[key].get<double>(), value.get<double>(), 1e-6 * (1.0 + std::abs(value.get<double>()))) << key;
+    ++compared;
+  }
+  EXPECT_GT(compared, 5);
+}
+
+TEST(WorldExtentTest, AFlightBlownFurtherFromItsTrackThanItsReachEndsLeftWorld) {
+  // A steady crosswind on a vehicle with drag holds it off its track (the
+  // track loop has no integrator). With reach_m = 0.02 m it ends left_world
+  // on the downwind side; with 1 m it completes.
+  sim::ScenarioSpec scenario = UndulatingInItsReach(0.02);
+  scenario.vehicle.drag_quadratic_n_s2_m2 = {0.03, 0.03, 0.06};
+  scenario.wind.mean_speed_m_s = 4.0;
+  scenario.wind.mean_direction_deg = 90.0;
+  const sim::FlightSummary blown = sim::FlyFlight(scenario, sim::FlightSeed{5, 0});
+  EXPECT_EQ(blown.outcome, results::FlightOutcome::kLeftWorld);
+  ASSERT_TRUE(blown.world_exit.has_value());
+  EXPECT_GT(blown.world_exit->position_m.y(), 0.02);
+  scenario.world.reach_m = 1.0;
+  EXPECT_EQ(sim::FlyFlight(scenario, sim::FlightSeed{5, 0}).outcome, results::FlightOutcome::kCompleted);
+}
+
+TEST(WorldExtentTest, ATenKilometreTrackOverAWideExtentIsValidOnlyAsAMissionReach) {
+  // Given a 20 x 20 km extent at 5 cm voxels, 0.1 m terrain (1.6e11 voxel columns).
+  sim::ScenarioSpec scenario = CartonScenario(5.0, 2000.0);
+  scenario.world.x_range_m = Eigen::Vector2d(-10000.0, 10000.0);
+  scenario.world.y_range_m = Eigen::Vector2d(-10000.0, 10000.0);
+  scenario.world.terrain.resolution_m = 0.1;
+  scenario.world.terrain.sinusoids.push_back({0.5, 40.0, 0.0, 0.0});
+  const auto has = [](const FieldErrors& errors, const std::string& path, const std::string& text) {
+    for (const FieldError& error : errors) {
+      if (error.path == path && error.message.find(text) != std::string::npos) return true;
+    }
+    return false;
+  };
+  FieldErrors errors = scenario.Validate();
+  EXPECT_TRUE(has(errors, "world/octomap_resolution_m", "over the corridor gives voxel columns")) << errors.size();
+  // A 10 km track along x, built over its reach: 10.01 km x 11 m, 1.1e7 nodes.
+  scenario.world.build = world::WorldBuild::kMissionReach;
+  errors = scenario.Validate();
+  EXPECT_TRUE(errors.empty()) << (errors.empty() ? "" : errors.front().path + ": " + errors.front().message);
+  // The same track at 45 deg has a 7 x 7 km box: refused, naming the region
+  // (its voxel columns are not limited: no OcTree is built for a flight).
+  scenario.mission.heading_deg = 45.0;
+  errors = scenario.Validate();
+  EXPECT_TRUE(has(errors, "world/terrain/resolution_m", "over the region the mission reaches (")) << errors.size();
+  EXPECT_FALSE(has(errors, "world/octomap_resolution_m", "")) << errors.size();
 }
 
 }  // namespace

@@ -274,6 +274,34 @@ TEST(DemRasterTest, GivenARasterMuchLargerThanTheCorridorThenOnlyItsWindowIsRead
   std::filesystem::remove_all(dir);
 }
 
+TEST(DemRasterTest, GivenABuildRegionThenTheDemNeedCoverOnlyTheRegionAndItsHeightsAreExact) {
+  // Given the 19 x 9 m plane grid under an extent 40 m wide: the whole extent
+  // is refused (the raster does not cover it), its region over the grid is
+  // built, and every point there is z = 0.5 x + 0.25 y, the plane by hand.
+  const auto dir = TempDir("region");
+  WorldSpec spec = DemWorld(WritePlaneGrid(dir).string());
+  spec.x_range_m = Eigen::Vector2d(-20.0, 20.0);
+  spec.y_range_m = Eigen::Vector2d(-20.0, 20.0);
+  ASSERT_TRUE(spec.Validate().empty());
+  EXPECT_THROW(BuildWorldGeometry(spec, WorldKey(spec, 0, 0)), std::runtime_error);
+  const BuildRegion region{{2.1, 1.3}, {15.9, 7.6}};
+  const auto world = BuildWorldGeometry(spec, WorldKey(spec, 0, 0), &region);
+  EXPECT_NEAR(world->terrain.origin_xy_m().x(), 2.0, 1e-12);
+  EXPECT_NEAR(world->terrain.max_xy_m().y(), 7.75, 1e-12);
+  for (const auto& [x, y] : {std::pair{2.1, 1.3}, std::pair{15.9, 7.6}, std::pair{7.25, 3.5}, std::pair{12.6, 5.1}}) {
+    EXPECT_NEAR(world->SurfaceHeightAt(x, y), 0.5 * x + 0.25 * y, 1e-9) << x << ", " << y;
+  }
+  // A region reaching past the raster is refused as the extent is, naming the point.
+  const BuildRegion beyond{{2.1, 1.3}, {15.9, 15.0}};
+  try {
+    BuildWorldGeometry(spec, WorldKey(spec, 0, 0), &beyond);
+    ADD_FAILURE() << "accepted";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("does not cover the corridor"), std::string::npos) << error.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(OctomapFileTest, GivenExportedMapThenItLoadsAndRaysHitTheSameVoxels) {
   const auto dir = TempDir("bt");
   WorldSpec spec;

@@ -135,5 +135,30 @@ TEST(OccupancyMapTest, GivenRayPointingUpThenNoHit) {
   EXPECT_FALSE(map.CastRay(ray).hit);
 }
 
+TEST(OccupancyMapTest, GivenARegionBuildBeyondOctomapsKeyRangeThenRaysWorkAndTheOcTreeIsRefused) {
+  // A 2 km long region at 5 cm voxels reaches 40,000 voxels from the origin:
+  // no OcTree can hold it, but the map's own query needs none.
+  WorldSpec spec;
+  spec.x_range_m = Eigen::Vector2d(-100.0, 2100.0);
+  spec.y_range_m = Eigen::Vector2d(-5.0, 5.0);
+  spec.build = WorldBuild::kMissionReach;
+  spec.terrain.resolution_m = 0.5;
+  spec.terrain.slopes.push_back({0.1, 0.0, Eigen::Vector2d::Zero(), Eigen::Vector2d(-1e9, 1e9)});
+  ASSERT_TRUE(spec.Validate().empty());
+  const BuildRegion region{{1900.0, -2.0}, {2050.0, 2.0}};
+  const OccupancyMap map(BuildWorldGeometry(spec, WorldKey(spec, 0, 0), &region));
+  Ray ray;
+  ray.origin_m = Eigen::Vector3d(2000.0, 0.0, 205.0);
+  const RayHit hit = map.CastRay(ray);
+  ASSERT_TRUE(hit.hit);
+  EXPECT_NEAR(hit.range_m, 5.0, 1e-9);  // ground z = 0.1 x = 200 m
+  try {
+    map.tree();
+    ADD_FAILURE() << "built";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("beyond the OctoMap's key range"), std::string::npos) << error.what();
+  }
+}
+
 }  // namespace
 }  // namespace ridgeline::world

@@ -9,6 +9,7 @@
 #include "core/content_hash.h"
 #include "core/random_stream.h"
 #include "world/collision_world.h"
+#include "world/occupancy_map.h"
 
 namespace ridgeline::world {
 namespace {
@@ -154,20 +155,19 @@ TEST(WorldGeometryTest, GivenBoxAboveGroundThenClosestDistanceIsTheGap) {
 }
 
 TEST(WorldGeometryTest, GivenSameSpecAndSeedThenSameHashOnEveryThreadAndRun) {
-  const std::uint64_t reference =
-      BuildWorldGeometry(RoughWorld(11), WorldKey(RoughWorld(11), 0, 0))->summary.content_hash;
+  const std::uint64_t reference = WorldContentHash(*BuildWorldGeometry(RoughWorld(11), WorldKey(RoughWorld(11), 0, 0)));
   std::vector<std::uint64_t> hashes(4);
   std::vector<std::thread> threads;
   for (std::size_t t = 0; t < hashes.size(); ++t) {
     threads.emplace_back([&hashes, t] {
       const WorldSpec spec = RoughWorld(11);
-      hashes[t] = BuildWorldGeometry(spec, WorldKey(spec, 0, 0))->summary.content_hash;
+      hashes[t] = WorldContentHash(*BuildWorldGeometry(spec, WorldKey(spec, 0, 0)));
     });
   }
   for (auto& thread : threads) thread.join();
   for (const std::uint64_t hash : hashes) EXPECT_EQ(hash, reference);
   const WorldSpec other = RoughWorld(12);
-  EXPECT_NE(BuildWorldGeometry(other, WorldKey(other, 0, 0))->summary.content_hash, reference);
+  EXPECT_NE(WorldContentHash(*BuildWorldGeometry(other, WorldKey(other, 0, 0))), reference);
 }
 
 // One pinned world content hash, so that a change of the terrain layers,
@@ -186,7 +186,7 @@ TEST(WorldGeometryTest, GivenTheRoughWorldOfSeedElevenThenItsContentHashIsThePin
   constexpr std::uint64_t kPinnedRoughWorldHash = 0xB1ECDE7106C9F1E6ULL;
 #endif
   const WorldSpec spec = RoughWorld(11);
-  const std::uint64_t hash = BuildWorldGeometry(spec, WorldKey(spec, 0, 0))->summary.content_hash;
+  const std::uint64_t hash = WorldContentHash(*BuildWorldGeometry(spec, WorldKey(spec, 0, 0)));
   EXPECT_EQ(FormatContentHash(hash), FormatContentHash(kPinnedRoughWorldHash));
 }
 
@@ -314,6 +314,83 @@ TEST(WorldGeometryTest, GradientNoiseIsZeroOnLatticeAndBounded) {
   EXPECT_LE(largest, 1.0);
   EXPECT_GT(largest, 0.5);
   EXPECT_EQ(GradientNoise(3.0, -7.0, 3), 0.0);
+}
+
+TEST(WorldGeometryTest, GivenABuildRegionThenItsNodesAreTheWholeExtentsBitForBitAndNothingElseIsBuilt) {
+  // Given the rough world and a region not aligned with its 0.1 m grid. When
+  // only the region is built, then the grid is the extent's own lattice
+  // clipped to the smallest window of nodes holding the region, and every
+  // node equals the whole-extent build's node bit for bit.
+  const WorldSpec spec = RoughWorld(11);
+  const auto whole = BuildWorldGeometry(spec, WorldKey(spec, 0, 0));
+  const BuildRegion region{{5.03, -1.27}, {17.41, 2.2}};
+  const auto part = BuildWorldGeometry(spec, WorldKey(spec, 0, 0), &region);
+  const HeightGrid& a = whole->terrain;
+  const HeightGrid& b = part->terrain;
+  const int i0 = 70;  // x = -2 + 7.0 is the last node at or below 5.03
+  const int j0 = 27;  // y = -4 + 2.7 = -1.3
+  EXPECT_NEAR(b.origin_xy_m().x(), 5.0, 1e-12);
+  EXPECT_NEAR(b.origin_xy_m().y(), -1.3, 1e-12);
+  EXPECT_EQ(b.nx(), 126);  // through x = 17.5, the first node at or above 17.41
+  EXPECT_EQ(b.ny(), 36);   // through y = 2.2 exactly
+  for (int j = 0; j < b.ny(); ++j) {
+    for (int i = 0; i < b.nx(); ++i) ASSERT_EQ(b.Node(i, j), a.Node(i0 + i, j0 + j)) << i << ", " << j;
+  }
+  // Surface heights agree inside the region (to the rounding of the grid's origin).
+  RandomStream random(12, 0, "test");
+  for (int n = 0; n < 2000; ++n) {
+    const double x = random.Uniform(region.low_m.x(), region.high_m.x());
+    const double y = random.Uniform(region.low_m.y(), region.high_m.y());
+    ASSERT_NEAR(part->SurfaceHeightAt(x, y), whole->SurfaceHeightAt(x, y), 1e-12) << x << ", " << y;
+  }
+  // Obstacles: those meeting the built rectangle are kept with the same
+  // footprint; the others are counted, not built.
+  std::size_t meeting = 0;
+  for (const Prism& prism : whole->obstacles) {
+    bool meets = false;
+    for (const Prism& kept : part->obstacles) meets = meets || kept.polygon_xy_m == prism.polygon_xy_m;
+    const bool inside = prism.center_xy_m.x() > 6.0 && prism.center_xy_m.x() < 16.0 && prism.center_xy_m.y() > -0.3 &&
+                        prism.center_xy_m.y() < 1.2;
+    if (inside) {
+      EXPECT_TRUE(meets) << prism.center_xy_m.transpose();
+    }
+    meeting += meets ? 1 : 0;
+  }
+  EXPECT_EQ(meeting, part->obstacles.size());
+  EXPECT_GT(part->summary.obstacles_outside_build, 0U);
+  EXPECT_EQ(part->obstacles.size() + part->summary.obstacles_outside_build, whole->obstacles.size());
+  // And the rangefinder's map of the part sees what the whole one sees there:
+  // rays from 3 m tilted up to 0.3 rad reach at most (3 + 1.2) tan 0.3 = 1.3 m
+  // sideways (terrain at most 1.2 m deep below z = 0), inside the region.
+  const OccupancyMap whole_map(whole);
+  const OccupancyMap part_map(part);
+  for (int n = 0; n < 2000; ++n) {
+    Ray ray;
+    ray.origin_m = Eigen::Vector3d(random.Uniform(7.0, 15.0), random.Uniform(0.0, 0.8), 3.0);
+    const double tilt = random.Uniform(0.0, 0.3);
+    const double azimuth = random.Uniform(0.0, 2.0 * kPi);
+    ray.direction =
+        Eigen::Vector3d(std::sin(tilt) * std::cos(azimuth), std::sin(tilt) * std::sin(azimuth), -std::cos(tilt));
+    ray.max_range_m = 10.0;
+    const RayHit expected = whole_map.CastRay(ray);
+    const RayHit got = part_map.CastRay(ray);
+    ASSERT_EQ(got.hit, expected.hit);
+    if (expected.hit) {
+      ASSERT_NEAR(got.range_m, expected.range_m, 1e-9);
+    }
+  }
+}
+
+TEST(WorldGeometryTest, GivenARegionBeyondTheExtentThenOnlyTheExtentIsBuilt) {
+  const WorldSpec spec = RoughWorld(3);
+  const auto whole = BuildWorldGeometry(spec, WorldKey(spec, 0, 0));
+  const BuildRegion wider{{-50.0, -50.0}, {50.0, 50.0}};
+  const auto part = BuildWorldGeometry(spec, WorldKey(spec, 0, 0), &wider);
+  EXPECT_EQ(part->terrain.nx(), whole->terrain.nx());
+  EXPECT_EQ(part->terrain.ny(), whole->terrain.ny());
+  EXPECT_EQ(part->terrain.heights(), whole->terrain.heights());
+  EXPECT_EQ(WorldContentHash(*part), WorldContentHash(*whole));
+  EXPECT_EQ(part->summary.obstacles_outside_build, 0U);
 }
 
 }  // namespace
