@@ -104,5 +104,39 @@ TEST(WorldCommandTest, GivenBadWorldThenRefusedWithPathAndRange) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(WorldCommandTest, GivenAMissionReachThenACampaignSpecBuildsItsRegionAndAWorldSpecItsExtentWithinTheOcTreesLimits) {
+  // The carton campaign (x in [-2, 12] m, track from 0 to 9 m) with reach 1 m:
+  // the exported heightfield covers the track's box grown by 1 m and the
+  // margin, not the extent.
+  const auto dir = TempDir("reach");
+  std::filesystem::create_directories(dir);
+  nlohmann::json campaign = ReadJsonFile(test::SourcePath("campaigns/specs/carton_box.json"));
+  campaign["scenario"]["world"]["build"] = "mission_reach";
+  campaign["scenario"]["world"]["reach_m"] = 1.0;
+  std::ofstream(dir / "reach.json") << campaign.dump();
+  const test::CommandResult built =
+      RunRidgeline("world " + (dir / "reach.json").string() + " --out " + (dir / "out").string());
+  ASSERT_EQ(built.exit_code, 0) << built.output;
+  const nlohmann::json heightfield = ReadJsonFile(dir / "out" / "world.json")["heightfield"];
+  const double x0 = heightfield["origin_xy_m"][0].get<double>();
+  const double resolution = heightfield["resolution_m"].get<double>();
+  const double x1 = x0 + resolution * (heightfield["nx"].get<int>() - 1);
+  EXPECT_GT(x0, -2.0 + 1e-9);
+  EXPECT_LT(x0, -1.0);
+  EXPECT_GT(x1, 10.0);
+  EXPECT_LT(x1, 12.0 - 1e-9);
+  // A bare world spec has no mission: its whole extent is built, and one
+  // beyond the OcTree's key range (2 km at 5 cm voxels) is refused up front.
+  std::ofstream(dir / "long.json") << R"({"build": "mission_reach", "x_range_m": [0, 2000], "y_range_m": [-2, 2]})";
+  const test::CommandResult refused =
+      RunRidgeline("world " + (dir / "long.json").string() + " --out " + (dir / "out2").string());
+  EXPECT_EQ(refused.exit_code, 65);
+  EXPECT_NE(refused.output.find("long.json: /x_range_m: expected |value| <= 1600 m (the OctoMap's key range"),
+            std::string::npos)
+      << refused.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out2"));
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace ridgeline
