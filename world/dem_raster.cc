@@ -12,6 +12,7 @@
 #include <array>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -299,10 +300,18 @@ std::vector<double> SampleGeographic(const Raster& raster, OGRSpatialReferenceH 
   GDALDriverH memory = GDALGetDriverByName("MEM");
   if (memory == nullptr) Fail(raster.path, "GDAL's MEM driver is not available");
   const double h = grid.resolution_m();
+  // The target's band is `heights` itself (MEM's DATAPOINTER), rows north first.
+  std::vector<double> heights(grid.heights().size());
   const std::unique_ptr<void, DatasetCloser> target(
-      GDALCreate(memory, "", grid.nx(), grid.ny(), 1, GDT_Float64, nullptr));
+      GDALCreate(memory, "", grid.nx(), grid.ny(), 0, GDT_Float64, nullptr));
   if (!target) Fail(raster.path, "cannot create the warp target" + gdal.Suffix());
   auto* target_dataset = static_cast<GDALDatasetH>(target.get());
+  char pointer[64];
+  std::snprintf(pointer, sizeof pointer, "DATAPOINTER=%p", static_cast<void*>(heights.data()));
+  char* band_options[] = {pointer, nullptr};
+  if (GDALAddBand(target_dataset, GDT_Float64, band_options) != CE_None) {
+    Fail(raster.path, "cannot create the warp target" + gdal.Suffix());
+  }
   double target_transform[6] = {grid.origin_xy_m().x() - 0.5 * h, h, 0.0, grid.max_xy_m().y() + 0.5 * h, 0.0, -h};
   GDALSetGeoTransform(target_dataset, target_transform);
   GDALSetProjection(target_dataset, local_wkt.c_str());
@@ -372,23 +381,21 @@ std::vector<double> SampleGeographic(const Raster& raster, OGRSpatialReferenceH 
                                            local_wkt.c_str(), GRA_Bilinear, 0.0, 0.0, nullptr, nullptr, options);
   GDALDestroyWarpOptions(options);
   if (warped != CE_None) Fail(raster.path, "reprojection to the local transverse Mercator failed" + gdal.Suffix());
-  std::vector<double> rows_north_first(grid.heights().size());
-  if (GDALRasterIO(target_band, GF_Read, 0, 0, grid.nx(), grid.ny(), rows_north_first.data(), grid.nx(), grid.ny(),
-                   GDT_Float64, 0, 0) != CE_None) {
-    Fail(raster.path, "could not read the reprojected heights" + gdal.Suffix());
-  }
-  std::vector<double> sampled(grid.heights().size());
+  GDALFlushCache(target_dataset);
+  // North-first rows to the grid's south-first order, in place.
   const auto nx = static_cast<std::size_t>(grid.nx());
+  for (std::size_t low = 0, high = static_cast<std::size_t>(grid.ny()) - 1; low < high; ++low, --high) {
+    std::swap_ranges(heights.begin() + static_cast<std::ptrdiff_t>(low * nx),
+                     heights.begin() + static_cast<std::ptrdiff_t>((low + 1) * nx),
+                     heights.begin() + static_cast<std::ptrdiff_t>(high * nx));
+  }
   for (int j = 0; j < grid.ny(); ++j) {
-    const auto source_row = static_cast<std::size_t>(grid.ny() - 1 - j);
     for (std::size_t i = 0; i < nx; ++i) {
-      const double v = rows_north_first[source_row * nx + i];
-      if (!std::isfinite(v))
+      if (!std::isfinite(heights[static_cast<std::size_t>(j) * nx + i]))
         Outside(raster.path, grid.origin_xy_m().x() + static_cast<double>(i) * h, grid.origin_xy_m().y() + j * h);
-      sampled[static_cast<std::size_t>(j) * nx + i] = v;
     }
   }
-  return sampled;
+  return heights;
 }
 
 }  // namespace
