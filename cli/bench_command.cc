@@ -5,6 +5,7 @@
 /// docs/performance.md quotes its figures.
 
 #include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -135,11 +136,14 @@ long PeakResidentKiB() {
   return usage.ru_maxrss;
 }
 
-/// A real-size projected DEM, written to `directory`: side x side cells of
-/// 1 m in UTM zone 32N (EPSG:32632, the size of a 1 m national-survey tile),
-/// float32, as a raw file with a GDAL VRT header. Heights are a sum of
-/// hills and ridges along x and y (200-320 m).
-std::string WriteDemTile(const fs::path& directory, int side) {
+/// A real-size DEM, written to `directory` as float32 raw cells with a GDAL
+/// VRT header, side x side cells: projected, cells of 1 m in UTM zone 32N
+/// (EPSG:32632, the size of a 1 m national-survey tile) with its lower-left
+/// corner at (300000, 5150000); geographic, cells of 1 arc-second in
+/// EPSG:4326 (an SRTM 1 arc-second tile) with its north-west cell centred
+/// on 47 N, 6 E. Heights are a sum of hills and ridges along the columns
+/// and rows (200-320 m).
+std::string WriteDemTile(const fs::path& directory, int side, bool geographic) {
   fs::create_directories(directory);
   const fs::path raw = directory / "dem.f32";
   std::vector<float> across(static_cast<std::size_t>(side));
@@ -162,9 +166,15 @@ std::string WriteDemTile(const fs::path& directory, int side) {
   if (std::fclose(file) != 0) throw std::runtime_error("bench: cannot write " + raw.string());
   const fs::path vrt = directory / "dem.vrt";
   std::ofstream header(vrt);
-  header << "<VRTDataset rasterXSize=\"" << side << "\" rasterYSize=\"" << side << "\">\n"
-         << "  <SRS>EPSG:32632</SRS>\n  <GeoTransform>300000, 1, 0, " << 5150000 + side << ", 0, -1</GeoTransform>\n"
-         << "  <VRTRasterBand dataType=\"Float32\" band=\"1\" subClass=\"VRTRawRasterBand\">\n"
+  header << "<VRTDataset rasterXSize=\"" << side << "\" rasterYSize=\"" << side << "\">\n" << std::setprecision(17);
+  if (geographic) {
+    constexpr double kCell = 1.0 / 3600.0;
+    header << "  <SRS>EPSG:4326</SRS>\n  <GeoTransform>" << 6.0 - 0.5 * kCell << ", " << kCell << ", 0, "
+           << 47.0 + 0.5 * kCell << ", 0, " << -kCell << "</GeoTransform>\n";
+  } else {
+    header << "  <SRS>EPSG:32632</SRS>\n  <GeoTransform>300000, 1, 0, " << 5150000 + side << ", 0, -1</GeoTransform>\n";
+  }
+  header << "  <VRTRasterBand dataType=\"Float32\" band=\"1\" subClass=\"VRTRawRasterBand\">\n"
          << "    <SourceFilename relativetoVRT=\"1\">dem.f32</SourceFilename>\n"
          << "    <ImageOffset>0</ImageOffset><PixelOffset>4</PixelOffset><LineOffset>" << 4 * side
          << "</LineOffset>\n    <ByteOrder>LSB</ByteOrder>\n  </VRTRasterBand>\n</VRTDataset>\n";
@@ -174,21 +184,29 @@ std::string WriteDemTile(const fs::path& directory, int side) {
 
 /// A flight along x across a real-size DEM with its world built over the
 /// mission's reach (terrain 0.1 m, voxels 5 cm, reach 5 m): the world build's
-/// wall and CPU time and the process's peak memory growth over it, then the
-/// flight itself. Run first, so the peak is this build's.
-nlohmann::json DemCorridorFigures(const fs::path& scratch, bool smoke) {
-  const int side = smoke ? 1100 : 10100;  // cells of 1 m
-  const double length = side - 100.0;     // 10 km (1 km with --smoke)
-  const std::string dem = WriteDemTile(scratch / "dem", side);
+/// wall and CPU time and the peak memory of the process that built it, then
+/// the flight itself. Each case runs in a child process of its own, so its
+/// peak is its own.
+nlohmann::json DemCorridorFigures(const fs::path& scratch, bool smoke, bool geographic) {
+  const int side = geographic ? (smoke ? 601 : 3601) : (smoke ? 1100 : 10100);
+  const double length = smoke ? 1000.0 : 10000.0;
+  const fs::path directory = scratch / (geographic ? "dem-geographic" : "dem-projected");
+  const std::string dem = WriteDemTile(directory, side, geographic);
   sim::ScenarioSpec scenario;
   world::WorldSpec& world = scenario.world;
-  world.x_range_m = Eigen::Vector2d(-0.5 * side, 0.5 * side);
-  world.y_range_m = Eigen::Vector2d(-0.5 * side, 0.5 * side);
+  const double half = 0.5 * length + 100.0;
+  world.x_range_m = Eigen::Vector2d(-half, half);
+  world.y_range_m = Eigen::Vector2d(-half, half);
   world.ceiling_m = 400.0;
   world.octomap_resolution_m = 0.05;
   world.terrain.resolution_m = 0.1;
   world.terrain.dem_file = dem;
-  world.terrain.dem_origin_xy = Eigen::Vector2d(300000.0 + 0.5 * side, 5150000.0 + 0.5 * side);
+  if (geographic) {
+    const double centre = (0.5 * side - 0.5) / 3600.0;  // degrees from the first cell's centre
+    world.terrain.dem_origin_lat_lon_deg = {47.0 - centre, 6.0 + centre};
+  } else {
+    world.terrain.dem_origin_xy = Eigen::Vector2d(300000.0 + 0.5 * side, 5150000.0 + 0.5 * side);
+  }
   world.build = world::WorldBuild::kMissionReach;
   world.reach_m = 5.0;
   scenario.mission.start_xy_m = Eigen::Vector2d(-0.5 * length, 0.0);
@@ -198,33 +216,67 @@ nlohmann::json DemCorridorFigures(const fs::path& scratch, bool smoke) {
   const FieldErrors errors = scenario.Validate();
   if (!errors.empty())
     throw std::runtime_error("bench: DEM corridor: " + errors.front().path + ": " + errors.front().message);
-  const long rss_before = PeakResidentKiB();
-  const sim::FlightSeed seed{1, 0};
-  // cppcheck-suppress unassignedVariable ; the constructor reads the clocks
-  const Stopwatch build_watch;
-  const sim::FlightWorld flight_world(scenario, seed);
-  const double build_wall = build_watch.wall();
-  const double build_cpu = build_watch.cpu();
-  const long rss_after = PeakResidentKiB();
-  // cppcheck-suppress unassignedVariable ; the constructor reads the clocks
-  const Stopwatch fly_watch;
-  const sim::FlightSummary summary = sim::FlyFlight(scenario, seed, flight_world);
-  const double fly_wall = fly_watch.wall();
-  const world::HeightGrid& grid = flight_world.geometry->terrain;
+  int pipe_ends[2];
+  if (::pipe(pipe_ends) != 0) throw std::runtime_error("bench: DEM corridor: cannot create a pipe");
+  const pid_t child = ::fork();
+  if (child < 0) throw std::runtime_error("bench: DEM corridor: cannot fork");
+  if (child == 0) {
+    ::close(pipe_ends[0]);
+    nlohmann::json figures;
+    try {
+      const sim::FlightSeed seed{1, 0};
+      // cppcheck-suppress unassignedVariable ; the constructor reads the clocks
+      const Stopwatch build_watch;
+      const sim::FlightWorld flight_world(scenario, seed);
+      const double build_wall = build_watch.wall();
+      const double build_cpu = build_watch.cpu();
+      const long build_peak = PeakResidentKiB();
+      // cppcheck-suppress unassignedVariable ; the constructor reads the clocks
+      const Stopwatch fly_watch;
+      const sim::FlightSummary summary = sim::FlyFlight(scenario, seed, flight_world);
+      const world::HeightGrid& grid = flight_world.geometry->terrain;
+      figures = {{"built_nodes", grid.heights().size()},
+                 {"built_x_m", grid.max_xy_m().x() - grid.origin_xy_m().x()},
+                 {"built_y_m", grid.max_xy_m().y() - grid.origin_xy_m().y()},
+                 {"world_build_s", build_wall},
+                 {"world_build_cpu_s", build_cpu},
+                 {"world_build_peak_resident_mib", static_cast<double>(build_peak) / 1024.0},
+                 {"flight_outcome", std::string(results::OutcomeName(summary.outcome))},
+                 {"flown_s", summary.flown_s},
+                 {"flight_s", fly_watch.wall()}};
+    } catch (const std::exception& error) {
+      figures = {{"error", error.what()}};
+    }
+    const std::string text = figures.dump();
+    std::size_t written = 0;
+    while (written < text.size()) {
+      const ssize_t n = ::write(pipe_ends[1], text.data() + written, text.size() - written);
+      if (n <= 0) break;
+      written += static_cast<std::size_t>(n);
+    }
+    ::_exit(written == text.size() ? 0 : 1);
+  }
+  ::close(pipe_ends[1]);
+  std::string text;
+  char buffer[4096];
+  for (ssize_t n = 0; (n = ::read(pipe_ends[0], buffer, sizeof buffer)) > 0;)
+    text.append(buffer, static_cast<std::size_t>(n));
+  ::close(pipe_ends[0]);
+  int status = 0;
+  ::waitpid(child, &status, 0);
   std::error_code ignored;
-  fs::remove_all(scratch / "dem", ignored);
-  return {{"dem", "1 m UTM raster, " + std::to_string(side) + " x " + std::to_string(side) + " cells"},
-          {"track_m", length},
-          {"built_nodes", grid.heights().size()},
-          {"built_x_m", grid.max_xy_m().x() - grid.origin_xy_m().x()},
-          {"built_y_m", grid.max_xy_m().y() - grid.origin_xy_m().y()},
-          {"world_build_s", build_wall},
-          {"world_build_cpu_s", build_cpu},
-          {"world_build_peak_growth_mib", static_cast<double>(rss_after - rss_before) / 1024.0},
-          {"peak_resident_mib", static_cast<double>(rss_after) / 1024.0},
-          {"flight_outcome", std::string(results::OutcomeName(summary.outcome))},
-          {"flown_s", summary.flown_s},
-          {"flight_s", fly_wall}};
+  fs::remove_all(directory, ignored);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || text.empty()) {
+    throw std::runtime_error("bench: DEM corridor: the measuring process failed");
+  }
+  nlohmann::json figures = nlohmann::json::parse(text);
+  if (figures.contains("error"))
+    throw std::runtime_error("bench: DEM corridor: " + figures["error"].get<std::string>());
+  figures["dem"] =
+      geographic ? "1 arc-second EPSG:4326 raster, " + std::to_string(side) + " x " + std::to_string(side) + " cells"
+                 : "1 m UTM raster, " + std::to_string(side) + " x " + std::to_string(side) + " cells";
+  figures["track_m"] = length;
+  return figures;
 }
 
 }  // namespace
@@ -264,7 +316,8 @@ int BenchCommand(const std::vector<std::string>& arguments) {
   report["variant"] = variant->name;
   report["smoke"] = smoke;
   const fs::path scratch = fs::temp_directory_path() / ("ridgeline-bench-" + std::to_string(::getpid()));
-  report["dem_corridor"] = DemCorridorFigures(scratch, smoke);
+  report["dem_corridor"] = DemCorridorFigures(scratch, smoke, false);
+  report["dem_corridor_geographic"] = DemCorridorFigures(scratch, smoke, true);
 
   // Whole flights: world build and flight timed apart, flights 0..N-1.
   double build_wall = 0.0, build_cpu = 0.0, fly_wall = 0.0, fly_cpu = 0.0, flown = 0.0;
@@ -367,13 +420,14 @@ int BenchCommand(const std::vector<std::string>& arguments) {
               << r["voxel_query_cpu_ns"].get<double>() << " ns, stock castRay "
               << r["stock_castray_cpu_ns"].get<double>() << " ns (ratio " << r["stock_to_voxel_query"].get<double>()
               << "); " << r["rays_within_one_voxel"].get<long>() << " rays within one voxel\n";
-    const nlohmann::json& d = report["dem_corridor"];
-    std::cout << "DEM corridor (" << d["dem"].get<std::string>() << ", " << d["track_m"].get<double>()
-              << " m track): world of " << d["built_x_m"].get<double>() << " x " << d["built_y_m"].get<double>()
-              << " m built in " << d["world_build_s"].get<double>() << " s, peak memory +"
-              << d["world_build_peak_growth_mib"].get<double>() << " MiB (" << d["peak_resident_mib"].get<double>()
-              << " MiB); flight " << d["flight_outcome"].get<std::string>() << " in " << d["flight_s"].get<double>()
-              << " s\n";
+    for (const char* key : {"dem_corridor", "dem_corridor_geographic"}) {
+      const nlohmann::json& d = report[key];
+      std::cout << "DEM corridor (" << d["dem"].get<std::string>() << ", " << d["track_m"].get<double>()
+                << " m track): world of " << d["built_x_m"].get<double>() << " x " << d["built_y_m"].get<double>()
+                << " m built in " << d["world_build_s"].get<double>() << " s, peak memory "
+                << d["world_build_peak_resident_mib"].get<double>() << " MiB; flight "
+                << d["flight_outcome"].get<std::string>() << " in " << d["flight_s"].get<double>() << " s\n";
+    }
     std::cout << "2 threads / 1 thread: " << campaign["speedup_2_over_1"].get<double>()
               << "x; records identical: " << (campaign["records_identical"].get<bool>() ? "yes" : "NO")
               << "; peak memory " << campaign["peak_resident_mib"].get<double>() << " MiB\n";
