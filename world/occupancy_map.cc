@@ -345,13 +345,10 @@ void OccupancyMap::BuildTree() const {
   const double built_x_high = std::min(world.spec.x_range_m[1], grid.max_xy_m().x());
   const double built_y_low = std::max(world.spec.y_range_m[0], grid.origin_xy_m().y());
   const double built_y_high = std::min(world.spec.y_range_m[1], grid.max_xy_m().y());
-  const FieldErrors keys =
-      BuildLimitErrors(world.spec, {{built_x_low, built_y_low}, {built_x_high, built_y_high}}, true);
-  for (const FieldError& error : keys) {
-    if (error.path == "x_range_m" || error.path == "y_range_m") {
-      throw std::runtime_error("the built world reaches beyond the OctoMap's key range, so it has no OcTree: " +
-                               error.path + ": " + error.message);
-    }
+  const FieldErrors keys = OctreeKeyRangeErrors(world.spec, {{built_x_low, built_y_low}, {built_x_high, built_y_high}});
+  if (!keys.empty()) {
+    throw std::runtime_error("the built world reaches beyond the OctoMap's key range, so it has no OcTree: " +
+                             keys.front().path + ": " + keys.front().message);
   }
   const long kx0 = first_index(built_x_low);
   const long kx1 = last_index(built_x_high);

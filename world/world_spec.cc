@@ -284,7 +284,14 @@ FieldErrors BuildLimitErrors(const WorldSpec& spec, const BuildRegion& region, b
       "terrain/resolution_m", FormatValue(h) + " " + over + " gives heightfield nodes (coarsen or shrink):",
       (size.x() / h + 2.0) * (size.y() / h + 2.0), WorldSpec::kMaxTerrainNodes, "kMaxTerrainNodes", &errors);
   if (!octree) return errors;
-  const double reach = WorldSpec::kMaxVoxelsFromOrigin * resolution;
+  const FieldErrors keys = OctreeKeyRangeErrors(spec, region);
+  errors.insert(errors.end(), keys.begin(), keys.end());
+  return errors;
+}
+
+FieldErrors OctreeKeyRangeErrors(const WorldSpec& spec, const BuildRegion& region) {
+  FieldErrors errors;
+  const double reach = WorldSpec::kMaxVoxelsFromOrigin * spec.octomap_resolution_m;
   const double x_extreme = std::max(std::abs(region.low_m.x()), std::abs(region.high_m.x()));
   const double y_extreme = std::max(std::abs(region.low_m.y()), std::abs(region.high_m.y()));
   for (const auto& [name, value] : {std::pair{"x_range_m", x_extreme}, std::pair{"y_range_m", y_extreme},

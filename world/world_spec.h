@@ -361,4 +361,9 @@ struct WorldSpec {
 /// terrain/resolution_m, x_range_m, ...) and say what the region is.
 FieldErrors BuildLimitErrors(const WorldSpec& spec, const BuildRegion& region, bool octree);
 
+/// What of `region` of `spec`, its ceiling and its ground lies beyond
+/// OctoMap's key range (kMaxVoxelsFromOrigin voxels of octomap_resolution_m
+/// from the origin), so that no OcTree can hold it; part of BuildLimitErrors.
+FieldErrors OctreeKeyRangeErrors(const WorldSpec& spec, const BuildRegion& region);
+
 }  // namespace ridgeline::world
