@@ -51,7 +51,7 @@ if(RIDGELINE_TSAN_SUITE)
   add_subdirectory(sanitizers)
 else()
   ridgeline_add_test_suite(world_tests SOURCES ${world_tests}
-    LIBRARIES Ridgeline::world Ridgeline::test_support Ridgeline::Bullet Ridgeline::OctoMap GDAL::GDAL)
+    LIBRARIES Ridgeline::world Ridgeline::test_support Ridgeline::Bullet Ridgeline::OctoMap GDAL::GDAL TBB::tbb)
   ridgeline_add_test_suite(sim_tests SOURCES ${sim_tests} LIBRARIES Ridgeline::campaigns Ridgeline::test_support)
   ridgeline_add_test_suite(campaigns_tests SOURCES ${campaigns_tests} LIBRARIES Ridgeline::campaigns)
   ridgeline_add_test_suite(cli_tests SOURCES ${cli_tests} LIBRARIES Ridgeline::campaigns)

@@ -14,4 +14,4 @@ add_library(Ridgeline::world ALIAS ridgeline_world)
 ridgeline_configure_target(ridgeline_world)
 target_link_libraries(ridgeline_world
   PUBLIC Ridgeline::core Eigen3::Eigen
-  PRIVATE Ridgeline::Bullet Ridgeline::OctoMap GDAL::GDAL PNG::PNG)
+  PRIVATE Ridgeline::Bullet Ridgeline::OctoMap GDAL::GDAL PNG::PNG TBB::tbb)

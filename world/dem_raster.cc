@@ -7,6 +7,9 @@
 #include <gdal_alg.h>
 #include <gdalwarper.h>
 #include <ogr_srs_api.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <array>
@@ -185,6 +188,30 @@ inline void RequireData(const Raster& raster, double v, int column, int row) {
   if ((raster.has_nodata != 0 && v == raster.nodata) || !std::isfinite(v)) NoData(raster, column, row);
 }
 
+/// Refuses the first no-data or non-finite cell, in row-major order, of the
+/// window read at (column, row) with `columns` cells a row.
+void RequireWindowData(const Raster& raster, const std::vector<double>& window, int column, int row, int columns) {
+  for (std::size_t k = 0; k < window.size(); ++k) {
+    RequireData(raster, window[k], column + static_cast<int>(k % static_cast<std::size_t>(columns)),
+                row + static_cast<int>(k / static_cast<std::size_t>(columns)));
+  }
+}
+
+/// Threads a world build may use: those of the task arena it runs in (every
+/// core outside a campaign; the campaign's --threads inside one).
+int BuildThreads() { return std::max(1, tbb::this_task_arena::max_concurrency()); }
+
+/// Calls row(j) for j in [0, rows), spread over the arena's threads; the
+/// calling thread takes no unrelated task while it waits.
+template <class Row>
+void ForEachRow(int rows, const Row& row) {
+  tbb::this_task_arena::isolate([&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, rows, 16), [&](const tbb::blocked_range<int>& range) {
+      for (int j = range.begin(); j != range.end(); ++j) row(j);
+    });
+  });
+}
+
 /// Bilinear cell of a pixel coordinate (relative to cell centres): the lower
 /// of the two centres it lies between.
 int LowerCentre(double p, int count) { return std::clamp(static_cast<int>(std::floor(p)), 0, std::max(0, count - 2)); }
@@ -228,11 +255,10 @@ std::vector<double> SampleProjected(const Raster& raster, const HeightGrid& grid
       std::min(LowerCentre(*column_high, raster.columns) + 1, raster.columns - 1) - window_column + 1;
   const int window_rows = std::min(LowerCentre(*row_high, raster.rows) + 1, raster.rows - 1) - window_row + 1;
   const std::vector<double> values = ReadWindow(raster, window_column, window_row, window_columns, window_rows, gdal);
+  RequireWindowData(raster, values, window_column, window_row, window_columns);
   auto value = [&](int c, int r) {
-    const double v = values[static_cast<std::size_t>(r - window_row) * static_cast<std::size_t>(window_columns) +
-                            static_cast<std::size_t>(c - window_column)];
-    RequireData(raster, v, c, r);
-    return v;
+    return values[static_cast<std::size_t>(r - window_row) * static_cast<std::size_t>(window_columns) +
+                  static_cast<std::size_t>(c - window_column)];
   };
   // Each node column's cell pair and weight, computed once.
   std::vector<int> cell_left(static_cast<std::size_t>(grid.nx()));
@@ -244,14 +270,16 @@ std::vector<double> SampleProjected(const Raster& raster, const HeightGrid& grid
     cell_right[i] = std::min(cell_left[i] + 1, raster.columns - 1);
     column_weight[i] = std::clamp(pc - cell_left[i], 0.0, 1.0);
   }
-  std::vector<double> sampled;
-  sampled.reserve(grid.heights().size());
-  for (int j = 0; j < grid.ny(); ++j) {
+  std::vector<double> sampled(grid.heights().size());
+  const std::size_t nx = cell_left.size();
+  // Rows are independent: the same values on any number of threads.
+  ForEachRow(grid.ny(), [&](int j) {
     const double pr = pixel_row[static_cast<std::size_t>(j)];
     const int r0 = LowerCentre(pr, raster.rows);
     const int r1 = std::min(r0 + 1, raster.rows - 1);
     const double fr = std::clamp(pr - r0, 0.0, 1.0);
-    for (std::size_t i = 0; i < cell_left.size(); ++i) {
+    double* row = sampled.data() + static_cast<std::size_t>(j) * nx;  // node (i, j), row-major
+    for (std::size_t i = 0; i < nx; ++i) {
       const int c0 = cell_left[i];
       const int c1 = cell_right[i];
       const double fc = column_weight[i];
@@ -261,9 +289,9 @@ std::vector<double> SampleProjected(const Raster& raster, const HeightGrid& grid
       const double v11 = value(c1, r1);
       const double top = v00 + fc * (v10 - v00);
       const double bottom = v01 + fc * (v11 - v01);
-      sampled.push_back(top + fr * (bottom - top));  // node (i, j), row-major
+      row[i] = top + fr * (bottom - top);
     }
-  }
+  });
   return sampled;
 }
 
@@ -366,10 +394,7 @@ std::vector<double> SampleGeographic(const Raster& raster, OGRSpatialReferenceH 
   const std::vector<double> window =
       ReadWindow(raster, window_column, window_row, window_columns,
                  std::min(LowerCentre(row_high, raster.rows) + 1, raster.rows - 1) - window_row + 1, gdal);
-  for (std::size_t k = 0; k < window.size(); ++k) {
-    RequireData(raster, window[k], window_column + static_cast<int>(k % static_cast<std::size_t>(window_columns)),
-                window_row + static_cast<int>(k / static_cast<std::size_t>(window_columns)));
-  }
+  RequireWindowData(raster, window, window_column, window_row, window_columns);
 
   // XSCALE = YSCALE = 1: plain bilinear between the four nearest cell
   // centres, as for a projected raster; by default GDAL widens the kernel to
@@ -377,6 +402,10 @@ std::vector<double> SampleGeographic(const Raster& raster, OGRSpatialReferenceH 
   GDALWarpOptions* options = GDALCreateWarpOptions();
   options->papszWarpOptions = CSLSetNameValue(options->papszWarpOptions, "XSCALE", "1");
   options->papszWarpOptions = CSLSetNameValue(options->papszWarpOptions, "YSCALE", "1");
+  // Each target pixel is transformed and interpolated on its own: the same
+  // values on any number of threads.
+  options->papszWarpOptions =
+      CSLSetNameValue(options->papszWarpOptions, "NUM_THREADS", std::to_string(BuildThreads()).c_str());
   const CPLErr warped = GDALReprojectImage(raster.dataset, GDALGetProjectionRef(raster.dataset), target_dataset,
                                            local_wkt.c_str(), GRA_Bilinear, 0.0, 0.0, nullptr, nullptr, options);
   GDALDestroyWarpOptions(options);
@@ -477,28 +506,34 @@ DemSampling AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid) {
   std::vector<double> metres = geographic
                                    ? SampleGeographic(raster, raster_srs, *grid, origin, &sampling.local_crs, gdal)
                                    : SampleProjected(raster, *grid, origin, horizontal_to_m, gdal);
-  double lowest = std::numeric_limits<double>::infinity();
+  // Per row: scaled to metres in place, its first non-finite node, its lowest.
+  const auto nx = static_cast<std::size_t>(grid->nx());
+  const auto ny = static_cast<std::size_t>(grid->ny());
+  std::vector<std::size_t> first_bad(ny, nx);
+  std::vector<double> row_lowest(ny, std::numeric_limits<double>::infinity());
+  ForEachRow(grid->ny(), [&](int j) {
+    double* row = metres.data() + static_cast<std::size_t>(j) * nx;
+    double lowest = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < nx; ++i) {
+      row[i] = row[i] * vertical_to_m * terrain.dem_vertical_scale + terrain.dem_vertical_offset_m;
+      if (!std::isfinite(row[i]) && first_bad[static_cast<std::size_t>(j)] == nx)
+        first_bad[static_cast<std::size_t>(j)] = i;
+      lowest = std::min(lowest, row[i]);
+    }
+    row_lowest[static_cast<std::size_t>(j)] = lowest;
+  });
   const double h = grid->resolution_m();
-  for (std::size_t k = 0; k < metres.size(); ++k) {
-    metres[k] = metres[k] * vertical_to_m * terrain.dem_vertical_scale + terrain.dem_vertical_offset_m;
-    if (!std::isfinite(metres[k])) {
-      const auto nx = static_cast<std::size_t>(grid->nx());
-      const std::size_t column = k % nx;
-      const std::size_t row = k / nx;
-      Fail(path, "height at world point (" + FormatValue(grid->origin_xy_m().x() + static_cast<double>(column) * h) +
-                     ", " + FormatValue(grid->origin_xy_m().y() + static_cast<double>(row) * h) +
-                     ") is not finite after scaling");
-    }
-    lowest = std::min(lowest, metres[k]);
+  for (std::size_t j = 0; j < ny; ++j) {
+    if (first_bad[j] == nx) continue;
+    Fail(path, "height at world point (" +
+                   FormatValue(grid->origin_xy_m().x() + static_cast<double>(first_bad[j]) * h) + ", " +
+                   FormatValue(grid->origin_xy_m().y() + static_cast<double>(j) * h) + ") is not finite after scaling");
   }
-  const double shift = terrain.dem_subtract_minimum ? lowest : 0.0;
-  for (int j = 0; j < grid->ny(); ++j) {
-    for (int i = 0; i < grid->nx(); ++i) {
-      grid->Node(i, j) +=
-          metres[static_cast<std::size_t>(j) * static_cast<std::size_t>(grid->nx()) + static_cast<std::size_t>(i)] -
-          shift;
-    }
-  }
+  const double shift = terrain.dem_subtract_minimum ? *std::min_element(row_lowest.begin(), row_lowest.end()) : 0.0;
+  ForEachRow(grid->ny(), [&](int j) {
+    const double* row = metres.data() + static_cast<std::size_t>(j) * nx;
+    for (std::size_t i = 0; i < nx; ++i) grid->Node(static_cast<int>(i), j) += row[i] - shift;
+  });
   return sampling;
 }
 

@@ -6,6 +6,7 @@
 #include <gdal.h>
 #include <gtest/gtest.h>
 #include <ogr_srs_api.h>
+#include <tbb/task_arena.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -170,6 +171,55 @@ TEST(DemRasterGeographicTest, GivenRoughTerrainThenEveryNodeIsTheSourceSampledAt
       double lat = grid.origin_xy_m().y() + j * grid.resolution_m();
       ASSERT_TRUE(OCTTransform(inverse, 1, &lon, &lat, nullptr));
       worst = std::max(worst, std::abs(grid.Node(i, j) - raster.Sample(lon, lat)));
+    }
+  }
+  EXPECT_LT(worst, 1e-6) << "largest difference [m]";
+  OCTDestroyCoordinateTransformation(inverse);
+  OSRDestroySpatialReference(local);
+  OSRDestroySpatialReference(geographic);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(DemRasterGeographicTest, GivenOneOrFourThreadsThenTheWarpedHeightsAreTheSameBitForBit) {
+  // Given rough terrain in degrees warped onto a 240 x 180 node grid, when the
+  // world is built in a task arena of 1 and of 4 threads (GDAL's warper then
+  // splits the rows among 1 and 4 threads), then every node is equal (==),
+  // and equal to the test's own sample at the node's inverse projection.
+  const auto dir = TempDir("threads");
+  const auto height = [](double lon, double lat) {
+    return 300.0 + 20.0 * std::sin(lon * 5000.0) * std::cos(lat * 2500.0) + 3.0 * std::cos(lon * 19000.0);
+  };
+  const GeoRaster raster = WriteGeoTiff(dir / "rough.tif", 6.627, 46.5235, 2e-5, 2e-5, 300, 240, height);
+  TerrainSpec terrain;
+  terrain.dem_file = (dir / "rough.tif").string();
+  terrain.dem_origin_lat_lon_deg = {46.5211, 6.6300};
+  terrain.dem_subtract_minimum = false;
+  const auto build = [&terrain](int threads) {
+    HeightGrid grid(Eigen::Vector2d(-120.0, -90.0), 1.0, 240, 180, 0.0);
+    tbb::task_arena(threads).execute([&] { AddDemLayer(terrain, &grid); });
+    return grid;
+  };
+  const HeightGrid one = build(1);
+  const HeightGrid four = build(4);
+  ASSERT_EQ(one.heights().size(), four.heights().size());
+  std::size_t different = 0;
+  for (std::size_t k = 0; k < one.heights().size(); ++k) different += one.heights()[k] != four.heights()[k] ? 1 : 0;
+  EXPECT_EQ(different, 0u) << "nodes differing between 1 and 4 threads";
+  const std::string proj = "+proj=tmerc +lat_0=46.5211 +lon_0=6.63 +k=1 +x_0=0 +y_0=0 +datum=WGS84 +units=m +no_defs";
+  OGRSpatialReferenceH local = OSRNewSpatialReference(nullptr);
+  ASSERT_EQ(OSRImportFromProj4(local, proj.c_str()), OGRERR_NONE);
+  OGRSpatialReferenceH geographic = OSRNewSpatialReference(nullptr);
+  OSRImportFromEPSG(geographic, 4326);
+  OSRSetAxisMappingStrategy(geographic, OAMS_TRADITIONAL_GIS_ORDER);
+  OGRCoordinateTransformationH inverse = OCTNewCoordinateTransformation(local, geographic);
+  ASSERT_NE(inverse, nullptr);
+  double worst = 0.0;
+  for (int j = 0; j < four.ny(); j += 7) {
+    for (int i = 0; i < four.nx(); i += 5) {
+      double lon = four.origin_xy_m().x() + i * four.resolution_m();
+      double lat = four.origin_xy_m().y() + j * four.resolution_m();
+      ASSERT_TRUE(OCTTransform(inverse, 1, &lon, &lat, nullptr));
+      worst = std::max(worst, std::abs(four.Node(i, j) - raster.Sample(lon, lat)));
     }
   }
   EXPECT_LT(worst, 1e-6) << "largest difference [m]";

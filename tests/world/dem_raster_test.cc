@@ -1,6 +1,7 @@
 #include "world/dem_raster.h"
 
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -299,6 +300,69 @@ TEST(DemRasterTest, GivenABuildRegionThenTheDemNeedCoverOnlyTheRegionAndItsHeigh
   } catch (const std::runtime_error& error) {
     EXPECT_NE(std::string(error.what()).find("does not cover the corridor"), std::string::npos) << error.what();
   }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(DemRasterTest, GivenOneOrFourThreadsThenTheSampledHeightsAreTheSameBitForBit) {
+  // Given the plane grid scaled from feet and shifted, sampled on a 0.07 m
+  // grid (not aligned with the cells), when built in a task arena of 1 and of
+  // 4 threads, then every node is equal (==) and is the plane by hand.
+  const auto dir = TempDir("threads");
+  TerrainSpec terrain;
+  terrain.dem_file = WritePlaneGrid(dir).string();
+  terrain.dem_origin_xy = Eigen::Vector2d(1000.5, 5000.5);
+  terrain.dem_vertical_scale = 0.3048;
+  terrain.dem_vertical_offset_m = 2.5;
+  const auto build = [&terrain](int threads) {
+    HeightGrid grid(Eigen::Vector2d(0.3, 0.2), 0.07, 250, 110, 1.0);
+    tbb::task_arena(threads).execute([&] { AddDemLayer(terrain, &grid); });
+    return grid;
+  };
+  const HeightGrid one = build(1);
+  const HeightGrid four = build(4);
+  ASSERT_EQ(one.heights(), four.heights());
+  // Minimum subtracted: node (0, 0) is the lowest; +1 is the grid's own base.
+  const auto plane = [](double x, double y) { return 0.3048 * (0.5 * x + 0.25 * y); };
+  for (int j = 0; j < four.ny(); j += 9) {
+    for (int i = 0; i < four.nx(); i += 11) {
+      const double x = 0.3 + 0.07 * i;
+      const double y = 0.2 + 0.07 * j;
+      EXPECT_NEAR(four.Node(i, j), 1.0 + plane(x, y) - plane(0.3, 0.2), 1e-9) << i << "," << j;
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(DemRasterTest, GivenANoDataCellUnderTheCorridorThenRefusedNamingTheCell) {
+  // Given the plane grid with cell (6, 3 from the top) no-data, a corridor
+  // whose bilinear support holds it is refused naming it; one beside it is
+  // built.
+  const auto dir = TempDir("nodata");
+  const auto path = dir / "holes.asc";
+  {
+    std::ofstream out(path);
+    out << "ncols 21\nnrows 11\nxllcorner 1000\nyllcorner 5000\ncellsize 1\nNODATA_value -9999\n";
+    for (int row_from_top = 0; row_from_top < 11; ++row_from_top) {
+      for (int c = 0; c < 21; ++c) {
+        out << (c == 6 && row_from_top == 3 ? -9999.0 : 100.0 + 0.5 * c) << (c + 1 < 21 ? " " : "\n");
+      }
+    }
+  }
+  TerrainSpec terrain;
+  terrain.dem_file = path.string();
+  terrain.dem_origin_xy = Eigen::Vector2d(1000.5, 5000.5);  // world (0, 0) on the centre of cell (0, 10 from the top)
+  HeightGrid over(Eigen::Vector2d(4.0, 5.0), 0.5, 7, 5, 0.0);  // x 4..7, y 5..7: holds cell (6, 7 from the bottom)
+  try {
+    AddDemLayer(terrain, &over);
+    ADD_FAILURE() << "accepted";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(
+        std::string(error.what()).find(path.string() + ": has a no-data cell at column 6, row 3 inside the corridor"),
+        std::string::npos)
+        << error.what();
+  }
+  HeightGrid beside(Eigen::Vector2d(10.0, 5.0), 0.5, 7, 5, 0.0);
+  EXPECT_NO_THROW(AddDemLayer(terrain, &beside));
   std::filesystem::remove_all(dir);
 }
 
