@@ -10,6 +10,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <array>
@@ -201,14 +202,20 @@ void RequireWindowData(const Raster& raster, const std::vector<double>& window, 
 /// core outside a campaign; the campaign's --threads inside one).
 int BuildThreads() { return std::max(1, tbb::this_task_arena::max_concurrency()); }
 
-/// Calls row(j) for j in [0, rows), spread over the arena's threads; the
-/// calling thread takes no unrelated task while it waits.
+/// Calls row(j) for j in [0, rows), spread over the arena's threads. The
+/// calling thread takes no unrelated task while it waits, and the loop has
+/// a context of its own: a campaign cancelling its flights (one of them
+/// threw) cannot stop it part-way and leave a flight a part-built world.
 template <class Row>
 void ForEachRow(int rows, const Row& row) {
   tbb::this_task_arena::isolate([&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, rows, 16), [&](const tbb::blocked_range<int>& range) {
-      for (int j = range.begin(); j != range.end(); ++j) row(j);
-    });
+    tbb::task_group_context own(tbb::task_group_context::isolated);
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, rows, 16),
+        [&](const tbb::blocked_range<int>& range) {
+          for (int j = range.begin(); j != range.end(); ++j) row(j);
+        },
+        own);
   });
 }
 

@@ -1,7 +1,10 @@
 #include "world/dem_raster.h"
 
 #include <gtest/gtest.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -330,6 +333,34 @@ TEST(DemRasterTest, GivenOneOrFourThreadsThenTheSampledHeightsAreTheSameBitForBi
       EXPECT_NEAR(four.Node(i, j), 1.0 + plane(x, y) - plane(0.3, 0.2), 1e-9) << i << "," << j;
     }
   }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(DemRasterTest, GivenAnEnclosingLoopAlreadyCancelledThenTheDemIsStillSampledWhole) {
+  // Given a campaign-like parallel loop whose group is cancelled (another
+  // flight threw) before a flight in it builds its DEM world, when the world
+  // is built, then every node is sampled: equal (==) to a build outside any
+  // loop, not left part-built.
+  const auto dir = TempDir("cancelled");
+  TerrainSpec terrain;
+  terrain.dem_file = WritePlaneGrid(dir).string();
+  terrain.dem_origin_xy = Eigen::Vector2d(1000.5, 5000.5);
+  const HeightGrid empty(Eigen::Vector2d(0.3, 0.2), 0.07, 250, 110, 0.0);
+  HeightGrid reference = empty;
+  AddDemLayer(terrain, &reference);
+  HeightGrid inside = empty;
+  tbb::task_group_context campaign;
+  tbb::task_arena(2).execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, 1),
+        [&](const tbb::blocked_range<int>&) {
+          campaign.cancel_group_execution();
+          AddDemLayer(terrain, &inside);
+        },
+        campaign);
+  });
+  EXPECT_TRUE(campaign.is_group_execution_cancelled());
+  EXPECT_EQ(inside.heights(), reference.heights());
   std::filesystem::remove_all(dir);
 }
 
