@@ -81,6 +81,7 @@ void CheckWorldFiles(const world::WorldSpec& world, const std::string& json_pref
       alone.terrain.dem_subtract_minimum = world.terrain.dem_subtract_minimum;
       alone.terrain.dem_origin_xy = world.terrain.dem_origin_xy;
       alone.terrain.dem_origin_lat_lon_deg = world.terrain.dem_origin_lat_lon_deg;
+      alone.terrain.dem_rotation_deg = world.terrain.dem_rotation_deg;
     } else {
       alone.terrain.octomap_file = world.terrain.octomap_file;
       alone.terrain.octomap_fill_radius_m = world.terrain.octomap_fill_radius_m;

@@ -185,9 +185,10 @@ std::string WriteDemTile(const fs::path& directory, int side, bool geographic) {
 /// A flight along x across a real-size DEM with its world built over the
 /// mission's reach (terrain 0.1 m, voxels 5 cm, reach 5 m): the world build's
 /// wall and CPU time and the peak memory of the process that built it, then
-/// the flight itself. Each case runs in a child process of its own, so its
-/// peak is its own.
-nlohmann::json DemCorridorFigures(const fs::path& scratch, bool smoke, bool geographic) {
+/// the flight itself. `turned_deg` turns the world frame over the DEM
+/// (terrain.dem_rotation_deg), so the track runs across it at that angle.
+/// Each case runs in a child process of its own, so its peak is its own.
+nlohmann::json DemCorridorFigures(const fs::path& scratch, bool smoke, bool geographic, double turned_deg = 0.0) {
   const int side = geographic ? (smoke ? 601 : 3601) : (smoke ? 1100 : 10100);
   const double length = smoke ? 1000.0 : 10000.0;
   const fs::path directory = scratch / (geographic ? "dem-geographic" : "dem-projected");
@@ -207,6 +208,7 @@ nlohmann::json DemCorridorFigures(const fs::path& scratch, bool smoke, bool geog
   } else {
     world.terrain.dem_origin_xy = Eigen::Vector2d(300000.0 + 0.5 * side, 5150000.0 + 0.5 * side);
   }
+  world.terrain.dem_rotation_deg = turned_deg;
   world.build = world::WorldBuild::kMissionReach;
   world.reach_m = 5.0;
   scenario.mission.start_xy_m = Eigen::Vector2d(-0.5 * length, 0.0);
@@ -276,6 +278,7 @@ nlohmann::json DemCorridorFigures(const fs::path& scratch, bool smoke, bool geog
       geographic ? "1 arc-second EPSG:4326 raster, " + std::to_string(side) + " x " + std::to_string(side) + " cells"
                  : "1 m UTM raster, " + std::to_string(side) + " x " + std::to_string(side) + " cells";
   figures["track_m"] = length;
+  figures["track_over_dem_deg"] = turned_deg;
   return figures;
 }
 
@@ -318,6 +321,7 @@ int BenchCommand(const std::vector<std::string>& arguments) {
   const fs::path scratch = fs::temp_directory_path() / ("ridgeline-bench-" + std::to_string(::getpid()));
   report["dem_corridor"] = DemCorridorFigures(scratch, smoke, false);
   report["dem_corridor_geographic"] = DemCorridorFigures(scratch, smoke, true);
+  report["dem_corridor_diagonal"] = DemCorridorFigures(scratch, smoke, false, 45.0);
 
   // Whole flights: world build and flight timed apart, flights 0..N-1.
   double build_wall = 0.0, build_cpu = 0.0, fly_wall = 0.0, fly_cpu = 0.0, flown = 0.0;
@@ -420,11 +424,12 @@ int BenchCommand(const std::vector<std::string>& arguments) {
               << r["voxel_query_cpu_ns"].get<double>() << " ns, stock castRay "
               << r["stock_castray_cpu_ns"].get<double>() << " ns (ratio " << r["stock_to_voxel_query"].get<double>()
               << "); " << r["rays_within_one_voxel"].get<long>() << " rays within one voxel\n";
-    for (const char* key : {"dem_corridor", "dem_corridor_geographic"}) {
+    for (const char* key : {"dem_corridor", "dem_corridor_geographic", "dem_corridor_diagonal"}) {
       const nlohmann::json& d = report[key];
       std::cout << "DEM corridor (" << d["dem"].get<std::string>() << ", " << d["track_m"].get<double>()
-                << " m track): world of " << d["built_x_m"].get<double>() << " x " << d["built_y_m"].get<double>()
-                << " m built in " << d["world_build_s"].get<double>() << " s, peak memory "
+                << " m track at " << d["track_over_dem_deg"].get<double>() << " deg): world of "
+                << d["built_x_m"].get<double>() << " x " << d["built_y_m"].get<double>() << " m built in "
+                << d["world_build_s"].get<double>() << " s, peak memory "
                 << d["world_build_peak_resident_mib"].get<double>() << " MiB; flight "
                 << d["flight_outcome"].get<std::string>() << " in " << d["flight_s"].get<double>() << " s\n";
     }

@@ -302,13 +302,124 @@ std::vector<double> SampleProjected(const Raster& raster, const HeightGrid& grid
   return sampled;
 }
 
+/// World +x over the raster: cos and sin of terrain.dem_rotation_deg.
+struct Rotation {
+  double cos = 1.0;
+  double sin = 0.0;
+  bool turned() const { return sin != 0.0 || cos != 1.0; }
+};
+
+/// A projected raster under a turned world frame: node (x, y) reads the
+/// raster at origin + R (x, y). The grid's image is a parallelogram in the
+/// raster, so it is read in column blocks whose windows stay small (a
+/// diagonal corridor's bounding box in the raster may be far larger).
+std::vector<double> SampleProjectedTurned(const Raster& raster, const HeightGrid& grid, const Eigen::Vector2d& origin,
+                                          double horizontal_to_m, const Rotation& rotation,
+                                          const GdalErrorCapture& gdal) {
+  const double h = grid.resolution_m();
+  const double* transform = raster.transform;
+  // Continuous pixel coordinates of node (i, j), relative to cell centres.
+  const auto pixel = [&](int i, int j) {
+    const double x = grid.origin_xy_m().x() + i * h;
+    const double y = grid.origin_xy_m().y() + j * h;
+    const double cx = origin.x() + (rotation.cos * x - rotation.sin * y) / horizontal_to_m;
+    const double cy = origin.y() + (rotation.sin * x + rotation.cos * y) / horizontal_to_m;
+    return Eigen::Vector2d((cx - transform[0]) / transform[1] - 0.5, (cy - transform[3]) / transform[5] - 0.5);
+  };
+  constexpr double kSlack = 1e-9;
+  const int last_i = grid.nx() - 1;
+  const int last_j = grid.ny() - 1;
+  for (const auto& [i, j] : {std::pair{0, 0}, std::pair{last_i, 0}, std::pair{0, last_j}, std::pair{last_i, last_j}}) {
+    const Eigen::Vector2d p = pixel(i, j);
+    if (!(p.x() >= -kSlack && p.x() <= raster.columns - 1 + kSlack && p.y() >= -kSlack &&
+          p.y() <= raster.rows - 1 + kSlack)) {
+      Outside(raster.path, grid.origin_xy_m().x() + i * h, grid.origin_xy_m().y() + j * h);
+    }
+  }
+  struct Window {
+    int column = 0, row = 0, columns = 0, rows = 0;
+  };
+  // The cells under node columns [i0, i1]: the bilinear support of the
+  // block's four corner nodes' bounding box.
+  const auto window_of = [&](int i0, int i1) {
+    Eigen::Vector2d low = pixel(i0, 0);
+    Eigen::Vector2d high = low;
+    for (const Eigen::Vector2d& p : {pixel(i1, 0), pixel(i0, last_j), pixel(i1, last_j)}) {
+      low = low.cwiseMin(p);
+      high = high.cwiseMax(p);
+    }
+    Window w;
+    w.column = LowerCentre(low.x(), raster.columns);
+    w.row = LowerCentre(low.y(), raster.rows);
+    w.columns = std::min(LowerCentre(high.x(), raster.columns) + 1, raster.columns - 1) - w.column + 1;
+    w.rows = std::min(LowerCentre(high.y(), raster.rows) + 1, raster.rows - 1) - w.row + 1;
+    return w;
+  };
+  // Block width: halved until a block's window holds at most a sixteenth of
+  // kMaxDemWindowCells (a single node column past that is refused by ReadWindow).
+  int block = grid.nx();
+  while (block > 1) {
+    const Window w = window_of(0, block - 1);
+    if (static_cast<std::size_t>(w.columns) * static_cast<std::size_t>(w.rows) <= kMaxDemWindowCells / 16) break;
+    block = (block + 1) / 2;
+  }
+  std::vector<double> sampled(grid.heights().size());
+  const auto nx = static_cast<std::size_t>(grid.nx());
+  for (int i0 = 0; i0 < grid.nx(); i0 += block) {
+    const int i1 = std::min(i0 + block, grid.nx()) - 1;
+    const Window w = window_of(i0, i1);
+    // GDAL caches every raster block a read touches until the dataset is
+    // closed (whole rows of a striped file: a diagonal corridor would keep
+    // most of the raster), so each of several blocks reads through a handle
+    // of its own.
+    std::unique_ptr<void, DatasetCloser> own;
+    Raster source = raster;
+    if (block < grid.nx()) {
+      own.reset(GDALOpen(raster.path.c_str(), GA_ReadOnly));
+      if (!own) Fail(raster.path, "could not be opened again" + gdal.Suffix());
+      source.dataset = static_cast<GDALDatasetH>(own.get());
+      source.band = GDALGetRasterBand(source.dataset, 1);
+    }
+    const std::vector<double> values = ReadWindow(source, w.column, w.row, w.columns, w.rows, gdal);
+    own.reset();
+    RequireWindowData(raster, values, w.column, w.row, w.columns);
+    // A node's cells, kept inside the window against the last bit of rounding.
+    const auto value = [&](int c, int r) {
+      c = std::clamp(c, w.column, w.column + w.columns - 1);
+      r = std::clamp(r, w.row, w.row + w.rows - 1);
+      return values[static_cast<std::size_t>(r - w.row) * static_cast<std::size_t>(w.columns) +
+                    static_cast<std::size_t>(c - w.column)];
+    };
+    ForEachRow(grid.ny(), [&](int j) {
+      double* row = sampled.data() + static_cast<std::size_t>(j) * nx;
+      for (int i = i0; i <= i1; ++i) {
+        const Eigen::Vector2d p = pixel(i, j);
+        const int c0 = LowerCentre(p.x(), raster.columns);
+        const int c1 = std::min(c0 + 1, raster.columns - 1);
+        const double fc = std::clamp(p.x() - c0, 0.0, 1.0);
+        const int r0 = LowerCentre(p.y(), raster.rows);
+        const int r1 = std::min(r0 + 1, raster.rows - 1);
+        const double fr = std::clamp(p.y() - r0, 0.0, 1.0);
+        const double v00 = value(c0, r0);
+        const double v10 = value(c1, r0);
+        const double v01 = value(c0, r1);
+        const double v11 = value(c1, r1);
+        const double top = v00 + fc * (v10 - v00);
+        const double bottom = v01 + fc * (v11 - v01);
+        row[i] = top + fr * (bottom - top);
+      }
+    });
+  }
+  return sampled;
+}
+
 /// A geographic raster: warped (GDALReprojectImage, bilinear, exact
 /// per-pixel transformation) onto the world grid in the local transverse
 /// Mercator centred on the corridor origin (longitude, latitude in the
 /// raster's own geographic CRS).
 std::vector<double> SampleGeographic(const Raster& raster, OGRSpatialReferenceH raster_srs, const HeightGrid& grid,
-                                     const Eigen::Vector2d& origin_lon_lat, std::string* local_crs,
-                                     const GdalErrorCapture& gdal) {
+                                     const Eigen::Vector2d& origin_lon_lat, const Rotation& rotation,
+                                     std::string* local_crs, const GdalErrorCapture& gdal) {
   const double degrees_per_unit = OSRGetAngularUnits(raster_srs, nullptr) * 180.0 / std::numbers::pi;
   const double lon0 = origin_lon_lat.x() * degrees_per_unit;
   const double lat0 = origin_lon_lat.y() * degrees_per_unit;
@@ -348,6 +459,16 @@ std::vector<double> SampleGeographic(const Raster& raster, OGRSpatialReferenceH 
     Fail(raster.path, "cannot create the warp target" + gdal.Suffix());
   }
   double target_transform[6] = {grid.origin_xy_m().x() - 0.5 * h, h, 0.0, grid.max_xy_m().y() + 0.5 * h, 0.0, -h};
+  if (rotation.turned()) {
+    // Pixel (P, L) is world (x0 + P h, y1 - L h) (corner-based), at R (x, y)
+    // in the local transverse Mercator.
+    const double x0 = target_transform[0];
+    const double y1 = target_transform[3];
+    const double c = rotation.cos;
+    const double s = rotation.sin;
+    const double turned[6] = {c * x0 - s * y1, c * h, s * h, s * x0 + c * y1, s * h, -c * h};
+    std::copy(std::begin(turned), std::end(turned), std::begin(target_transform));
+  }
   GDALSetGeoTransform(target_dataset, target_transform);
   GDALSetProjection(target_dataset, local_wkt.c_str());
   GDALRasterBandH target_band = GDALGetRasterBand(target_dataset, 1);
@@ -510,9 +631,15 @@ DemSampling AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid) {
   sampling.reprojected = geographic;
   sampling.origin_in_raster_crs = origin;
   // The sampled DEM values, converted to metres in place.
-  std::vector<double> metres = geographic
-                                   ? SampleGeographic(raster, raster_srs, *grid, origin, &sampling.local_crs, gdal)
-                                   : SampleProjected(raster, *grid, origin, horizontal_to_m, gdal);
+  Rotation rotation;
+  if (terrain.dem_rotation_deg != 0.0) {
+    const double angle = terrain.dem_rotation_deg * std::numbers::pi / 180.0;
+    rotation = Rotation{std::cos(angle), std::sin(angle)};
+  }
+  std::vector<double> metres =
+      geographic          ? SampleGeographic(raster, raster_srs, *grid, origin, rotation, &sampling.local_crs, gdal)
+      : rotation.turned() ? SampleProjectedTurned(raster, *grid, origin, horizontal_to_m, rotation, gdal)
+                          : SampleProjected(raster, *grid, origin, horizontal_to_m, gdal);
   // Per row: scaled to metres in place, its first non-finite node, its lowest.
   const auto nx = static_cast<std::size_t>(grid->nx());
   const auto ny = static_cast<std::size_t>(grid->ny());

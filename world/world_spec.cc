@@ -185,6 +185,7 @@ FieldErrors TerrainSpec::Validate() const {
                         "give the corridor origin once: dem_origin_xy or dem_origin_lat_lon_deg, not both"});
     }
   }
+  RequireInRange("dem_rotation_deg", dem_rotation_deg, -360.0, 360.0, &errors);
   RequireInRange("octomap_fill_radius_m", octomap_fill_radius_m, 0.0, 100.0, &errors);
   RequireInRange("octomap_max_hole_fraction", octomap_max_hole_fraction, 0.0, 1.0, &errors);
   return errors;

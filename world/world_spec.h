@@ -231,7 +231,9 @@ struct TerrainSpec {
       0.0, 0.0};  ///< DEM coordinate placed at world x/y = 0 (DEM CRS units; longitude, latitude for a geographic DEM).
   std::vector<double>
       dem_origin_lat_lon_deg;  ///< WGS 84 latitude, longitude placed at world x/y = 0 [deg]; empty: dem_origin_xy.
-  std::string octomap_file;    ///< A scanned OctoMap (.bt) whose top surface is added as a layer; empty: none.
+  double dem_rotation_deg =
+      0.0;                   ///< World +x from the DEM's x axis (east) toward its y axis (north) [deg], [-360, 360].
+  std::string octomap_file;  ///< A scanned OctoMap (.bt) whose top surface is added as a layer; empty: none.
   double octomap_fill_radius_m =
       1.0;  ///< A node under no occupied voxel takes the nearest covered node's height within this distance [m].
   double octomap_max_hole_fraction =
@@ -252,6 +254,7 @@ struct TerrainSpec {
     visitor.Optional("dem_subtract_minimum", dem_subtract_minimum);
     visitor.Optional("dem_origin_xy", dem_origin_xy);
     visitor.Optional("dem_origin_lat_lon_deg", dem_origin_lat_lon_deg);
+    visitor.OptionalOmittedAtDefault("dem_rotation_deg", dem_rotation_deg, 0.0);
     visitor.Optional("octomap_file", octomap_file);
     visitor.Optional("octomap_fill_radius_m", octomap_fill_radius_m);
     visitor.Optional("octomap_max_hole_fraction", octomap_max_hole_fraction);
