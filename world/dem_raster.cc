@@ -337,7 +337,10 @@ std::vector<double> SampleProjectedTurned(const Raster& raster, const HeightGrid
     }
   }
   struct Window {
-    int column = 0, row = 0, columns = 0, rows = 0;
+    int column = 0;
+    int row = 0;
+    int columns = 0;
+    int rows = 0;
   };
   // The cells under node columns [i0, i1]: the bilinear support of the
   // block's four corner nodes' bounding box.
