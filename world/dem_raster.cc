@@ -223,6 +223,14 @@ void ForEachRow(int rows, const Row& row) {
 /// of the two centres it lies between.
 int LowerCentre(double p, int count) { return std::clamp(static_cast<int>(std::floor(p)), 0, std::max(0, count - 2)); }
 
+/// Bilinear value between cells v00, v10 (row r0) and v01, v11 (row r1) at
+/// weights fc along the row and fr across rows, in [0, 1].
+inline double Bilinear(double v00, double v10, double v01, double v11, double fc, double fr) {
+  const double top = v00 + fc * (v10 - v00);
+  const double bottom = v01 + fc * (v11 - v01);
+  return top + fr * (bottom - top);
+}
+
 [[noreturn]] void Outside(const std::string& path, double x, double y) {
   Fail(path, "does not cover the corridor: world point (" + FormatValue(x) + ", " + FormatValue(y) +
                  ") is outside the raster's cell centres");
@@ -290,13 +298,7 @@ std::vector<double> SampleProjected(const Raster& raster, const HeightGrid& grid
       const int c0 = cell_left[i];
       const int c1 = cell_right[i];
       const double fc = column_weight[i];
-      const double v00 = value(c0, r0);
-      const double v10 = value(c1, r0);
-      const double v01 = value(c0, r1);
-      const double v11 = value(c1, r1);
-      const double top = v00 + fc * (v10 - v00);
-      const double bottom = v01 + fc * (v11 - v01);
-      row[i] = top + fr * (bottom - top);
+      row[i] = Bilinear(value(c0, r0), value(c1, r0), value(c0, r1), value(c1, r1), fc, fr);
     }
   });
   return sampled;
@@ -403,13 +405,7 @@ std::vector<double> SampleProjectedTurned(const Raster& raster, const HeightGrid
         const int r0 = LowerCentre(p.y(), raster.rows);
         const int r1 = std::min(r0 + 1, raster.rows - 1);
         const double fr = std::clamp(p.y() - r0, 0.0, 1.0);
-        const double v00 = value(c0, r0);
-        const double v10 = value(c1, r0);
-        const double v01 = value(c0, r1);
-        const double v11 = value(c1, r1);
-        const double top = v00 + fc * (v10 - v00);
-        const double bottom = v01 + fc * (v11 - v01);
-        row[i] = top + fr * (bottom - top);
+        row[i] = Bilinear(value(c0, r0), value(c1, r0), value(c0, r1), value(c1, r1), fc, fr);
       }
     });
   }

@@ -2,10 +2,8 @@
 // against truths that do not go through AddDemLayer: published lengths of a
 // degree on the WGS 84 ellipsoid, and the test's own transverse Mercator
 // (a PROJ string written here) plus its own bilinear sampling of the raster.
-#include <cpl_conv.h>
 #include <gdal.h>
 #include <gtest/gtest.h>
-#include <ogr_srs_api.h>
 #include <tbb/task_arena.h>
 #include <unistd.h>
 
@@ -17,75 +15,24 @@
 #include <string>
 #include <vector>
 
+#include "tests/world/dem_test_raster.h"
 #include "world/dem_raster.h"
 #include "world/world_geometry.h"
 
 namespace ridgeline::world {
 namespace {
 
-std::filesystem::path TempDir(const std::string& name) {
-  auto path =
-      std::filesystem::temp_directory_path() / ("ridgeline_dem_geo_test_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(path);
-  std::filesystem::create_directories(path);
-  return path;
-}
+using testing::InverseLocalMercator;
+using testing::TestRaster;
 
-/// A raster in EPSG:4326 with its north-west corner at (west, north) [deg],
-/// cells of (dlon, dlat) [deg]; cell (c, r) (r from the north) holds
-/// height(longitude, latitude) of its centre.
-struct GeoRaster {
-  double west = 0.0;
-  double north = 0.0;
-  double dlon = 0.0;
-  double dlat = 0.0;
-  int columns = 0;
-  int rows = 0;
-  std::vector<double> values;  // row-major, north first
+std::filesystem::path TempDir(const std::string& name) { return testing::DemTestDir("dem_geo_test", name); }
 
-  /// Bilinear value at (longitude, latitude) between cell centres, by hand.
-  double Sample(double lon, double lat) const {
-    const double pc = (lon - west) / dlon - 0.5;
-    const double pr = (north - lat) / dlat - 0.5;
-    const int c0 = static_cast<int>(std::floor(pc));
-    const int r0 = static_cast<int>(std::floor(pr));
-    const double fc = pc - c0;
-    const double fr = pr - r0;
-    auto v = [&](int c, int r) {
-      return values[static_cast<std::size_t>(r) * static_cast<std::size_t>(columns) + static_cast<std::size_t>(c)];
-    };
-    const double top = v(c0, r0) + fc * (v(c0 + 1, r0) - v(c0, r0));
-    const double bottom = v(c0, r0 + 1) + fc * (v(c0 + 1, r0 + 1) - v(c0, r0 + 1));
-    return top + fr * (bottom - top);
-  }
-};
-
-GeoRaster WriteGeoTiff(const std::filesystem::path& path, double west, double north, double dlon, double dlat,
-                       int columns, int rows, const std::function<double(double, double)>& height,
-                       bool with_crs = true) {
-  GDALAllRegister();
-  GeoRaster raster{west, north, dlon, dlat, columns, rows, {}};
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < columns; ++c)
-      raster.values.push_back(height(west + (c + 0.5) * dlon, north - (r + 0.5) * dlat));
-  }
-  GDALDatasetH dataset = GDALCreate(GDALGetDriverByName("GTiff"), path.c_str(), columns, rows, 1, GDT_Float64, nullptr);
-  double transform[6] = {west, dlon, 0.0, north, 0.0, -dlat};
-  GDALSetGeoTransform(dataset, transform);
-  if (with_crs) {
-    OGRSpatialReferenceH srs = OSRNewSpatialReference(nullptr);
-    OSRImportFromEPSG(srs, 4326);
-    char* wkt = nullptr;
-    OSRExportToWkt(srs, &wkt);
-    GDALSetProjection(dataset, wkt);
-    CPLFree(wkt);
-    OSRDestroySpatialReference(srs);
-  }
-  EXPECT_EQ(GDALRasterIO(GDALGetRasterBand(dataset, 1), GF_Write, 0, 0, columns, rows, raster.values.data(), columns,
-                         rows, GDT_Float64, 0, 0),
-            CE_None);
-  GDALClose(dataset);
-  return raster;
+/// A raster in EPSG:4326 (or none) with its north-west corner at (west,
+/// north) [deg], cells of (dlon, dlat) [deg].
+TestRaster WriteGeoTiff(const std::filesystem::path& path, double west, double north, double dlon, double dlat,
+                        int columns, int rows, const std::function<double(double, double)>& height,
+                        bool with_crs = true) {
+  return testing::WriteTestGeoTiff(path, with_crs ? 4326 : 0, west, north, dlon, dlat, columns, rows, height);
 }
 
 /// Metres per degree of latitude and of longitude at latitude phi on WGS 84
@@ -147,7 +94,7 @@ TEST(DemRasterGeographicTest, GivenRoughTerrainThenEveryNodeIsTheSourceSampledAt
   };
   const double lat0 = 46.5201;
   const double lon0 = 6.6302;
-  const GeoRaster raster = WriteGeoTiff(dir / "rough.tif", 6.6285, 46.5215, 3e-5, 2e-5, 110, 140, height);
+  const TestRaster raster = WriteGeoTiff(dir / "rough.tif", 6.6285, 46.5215, 3e-5, 2e-5, 110, 140, height);
   TerrainSpec terrain;
   terrain.dem_file = (dir / "rough.tif").string();
   terrain.dem_origin_lat_lon_deg = {lat0, lon0};
@@ -155,28 +102,17 @@ TEST(DemRasterGeographicTest, GivenRoughTerrainThenEveryNodeIsTheSourceSampledAt
   HeightGrid grid(Eigen::Vector2d(-60.3, -45.1), 1.3, 90, 70, 0.0);
   AddDemLayer(terrain, &grid);
 
-  OGRSpatialReferenceH local = OSRNewSpatialReference(nullptr);
-  const std::string proj = "+proj=tmerc +lat_0=" + std::to_string(lat0) + " +lon_0=" + std::to_string(lon0) +
-                           " +k=1 +x_0=0 +y_0=0 +datum=WGS84 +units=m +no_defs";
-  ASSERT_EQ(OSRImportFromProj4(local, proj.c_str()), OGRERR_NONE);
-  OGRSpatialReferenceH geographic = OSRNewSpatialReference(nullptr);
-  OSRImportFromEPSG(geographic, 4326);
-  OSRSetAxisMappingStrategy(geographic, OAMS_TRADITIONAL_GIS_ORDER);
-  OGRCoordinateTransformationH inverse = OCTNewCoordinateTransformation(local, geographic);
-  ASSERT_NE(inverse, nullptr);
+  const InverseLocalMercator inverse(lat0, lon0);
   double worst = 0.0;
   for (int j = 0; j < grid.ny(); ++j) {
     for (int i = 0; i < grid.nx(); ++i) {
       double lon = grid.origin_xy_m().x() + i * grid.resolution_m();
       double lat = grid.origin_xy_m().y() + j * grid.resolution_m();
-      ASSERT_TRUE(OCTTransform(inverse, 1, &lon, &lat, nullptr));
+      ASSERT_TRUE(inverse(lon, lat, &lon, &lat));
       worst = std::max(worst, std::abs(grid.Node(i, j) - raster.Sample(lon, lat)));
     }
   }
   EXPECT_LT(worst, 1e-6) << "largest difference [m]";
-  OCTDestroyCoordinateTransformation(inverse);
-  OSRDestroySpatialReference(local);
-  OSRDestroySpatialReference(geographic);
   std::filesystem::remove_all(dir);
 }
 
@@ -189,7 +125,7 @@ TEST(DemRasterGeographicTest, GivenOneOrFourThreadsThenTheWarpedHeightsAreTheSam
   const auto height = [](double lon, double lat) {
     return 300.0 + 20.0 * std::sin(lon * 5000.0) * std::cos(lat * 2500.0) + 3.0 * std::cos(lon * 19000.0);
   };
-  const GeoRaster raster = WriteGeoTiff(dir / "rough.tif", 6.627, 46.5235, 2e-5, 2e-5, 300, 240, height);
+  const TestRaster raster = WriteGeoTiff(dir / "rough.tif", 6.627, 46.5235, 2e-5, 2e-5, 300, 240, height);
   TerrainSpec terrain;
   terrain.dem_file = (dir / "rough.tif").string();
   terrain.dem_origin_lat_lon_deg = {46.5211, 6.6300};
@@ -205,27 +141,17 @@ TEST(DemRasterGeographicTest, GivenOneOrFourThreadsThenTheWarpedHeightsAreTheSam
   std::size_t different = 0;
   for (std::size_t k = 0; k < one.heights().size(); ++k) different += one.heights()[k] != four.heights()[k] ? 1 : 0;
   EXPECT_EQ(different, 0u) << "nodes differing between 1 and 4 threads";
-  const std::string proj = "+proj=tmerc +lat_0=46.5211 +lon_0=6.63 +k=1 +x_0=0 +y_0=0 +datum=WGS84 +units=m +no_defs";
-  OGRSpatialReferenceH local = OSRNewSpatialReference(nullptr);
-  ASSERT_EQ(OSRImportFromProj4(local, proj.c_str()), OGRERR_NONE);
-  OGRSpatialReferenceH geographic = OSRNewSpatialReference(nullptr);
-  OSRImportFromEPSG(geographic, 4326);
-  OSRSetAxisMappingStrategy(geographic, OAMS_TRADITIONAL_GIS_ORDER);
-  OGRCoordinateTransformationH inverse = OCTNewCoordinateTransformation(local, geographic);
-  ASSERT_NE(inverse, nullptr);
+  const InverseLocalMercator inverse(46.5211, 6.63);
   double worst = 0.0;
   for (int j = 0; j < four.ny(); j += 7) {
     for (int i = 0; i < four.nx(); i += 5) {
       double lon = four.origin_xy_m().x() + i * four.resolution_m();
       double lat = four.origin_xy_m().y() + j * four.resolution_m();
-      ASSERT_TRUE(OCTTransform(inverse, 1, &lon, &lat, nullptr));
+      ASSERT_TRUE(inverse(lon, lat, &lon, &lat));
       worst = std::max(worst, std::abs(four.Node(i, j) - raster.Sample(lon, lat)));
     }
   }
   EXPECT_LT(worst, 1e-6) << "largest difference [m]";
-  OCTDestroyCoordinateTransformation(inverse);
-  OSRDestroySpatialReference(local);
-  OSRDestroySpatialReference(geographic);
   std::filesystem::remove_all(dir);
 }
 

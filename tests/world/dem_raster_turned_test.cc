@@ -1,11 +1,7 @@
 // A DEM under a world frame turned by terrain.dem_rotation_deg, checked
 // against the test's own rotation and bilinear sampling of the raster it
 // writes (and, for a geographic raster, the test's own transverse Mercator).
-#include <cpl_conv.h>
-#include <gdal.h>
 #include <gtest/gtest.h>
-#include <ogr_srs_api.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -15,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/world/dem_test_raster.h"
 #include "world/dem_raster.h"
 #include "world/world_geometry.h"
 #include "world/world_spec.h"
@@ -22,66 +19,14 @@
 namespace ridgeline::world {
 namespace {
 
-std::filesystem::path TempDir(const std::string& name) {
-  auto path =
-      std::filesystem::temp_directory_path() / ("ridgeline_dem_turned_test_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(path);
-  std::filesystem::create_directories(path);
-  return path;
-}
+using testing::InverseLocalMercator;
+using testing::TestRaster;
 
-/// A north-up raster with its north-west corner at (west, north), square
-/// cells of `cell`; cell (c, r) (r from the north) holds height(x, y) of its
-/// centre, stored as float32 and kept here as stored.
-struct TestRaster {
-  double west = 0.0;
-  double north = 0.0;
-  double cell = 0.0;
-  int columns = 0;
-  int rows = 0;
-  std::vector<float> values;  // row-major, north first
-
-  /// Bilinear value at (x, y) between cell centres, by hand.
-  double Sample(double x, double y) const {
-    const double pc = (x - west) / cell - 0.5;
-    const double pr = (north - y) / cell - 0.5;
-    const int c0 = static_cast<int>(std::floor(pc));
-    const int r0 = static_cast<int>(std::floor(pr));
-    const double fc = pc - c0;
-    const double fr = pr - r0;
-    auto v = [&](int c, int r) {
-      return static_cast<double>(
-          values[static_cast<std::size_t>(r) * static_cast<std::size_t>(columns) + static_cast<std::size_t>(c)]);
-    };
-    return (1.0 - fr) * ((1.0 - fc) * v(c0, r0) + fc * v(c0 + 1, r0)) +
-           fr * ((1.0 - fc) * v(c0, r0 + 1) + fc * v(c0 + 1, r0 + 1));
-  }
-};
+std::filesystem::path TempDir(const std::string& name) { return testing::DemTestDir("dem_turned_test", name); }
 
 TestRaster WriteGeoTiff(const std::filesystem::path& path, int epsg, double west, double north, double cell,
                         int columns, int rows, const std::function<double(double, double)>& height) {
-  GDALAllRegister();
-  TestRaster raster{west, north, cell, columns, rows, {}};
-  raster.values.reserve(static_cast<std::size_t>(columns) * static_cast<std::size_t>(rows));
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < columns; ++c)
-      raster.values.push_back(static_cast<float>(height(west + (c + 0.5) * cell, north - (r + 0.5) * cell)));
-  }
-  GDALDatasetH dataset = GDALCreate(GDALGetDriverByName("GTiff"), path.c_str(), columns, rows, 1, GDT_Float32, nullptr);
-  double transform[6] = {west, cell, 0.0, north, 0.0, -cell};
-  GDALSetGeoTransform(dataset, transform);
-  OGRSpatialReferenceH srs = OSRNewSpatialReference(nullptr);
-  OSRImportFromEPSG(srs, epsg);
-  char* wkt = nullptr;
-  OSRExportToWkt(srs, &wkt);
-  GDALSetProjection(dataset, wkt);
-  CPLFree(wkt);
-  OSRDestroySpatialReference(srs);
-  EXPECT_EQ(GDALRasterIO(GDALGetRasterBand(dataset, 1), GF_Write, 0, 0, columns, rows, raster.values.data(), columns,
-                         rows, GDT_Float32, 0, 0),
-            CE_None);
-  GDALClose(dataset);
-  return raster;
+  return testing::WriteTestGeoTiff(path, epsg, west, north, cell, cell, columns, rows, height);
 }
 
 double Rough(double x, double y) {
@@ -176,30 +121,19 @@ TEST(DemRasterTurnedTest, GivenAGeographicRasterThenEveryNodeIsTheRasterAtItsTur
   terrain.dem_rotation_deg = 57.0;
   HeightGrid grid(Eigen::Vector2d(-40.0, -25.0), 0.9, 90, 55, 0.0);
   AddDemLayer(terrain, &grid);
-  OGRSpatialReferenceH local = OSRNewSpatialReference(nullptr);
-  const std::string proj = "+proj=tmerc +lat_0=" + std::to_string(lat0) + " +lon_0=" + std::to_string(lon0) +
-                           " +k=1 +x_0=0 +y_0=0 +datum=WGS84 +units=m +no_defs";
-  ASSERT_EQ(OSRImportFromProj4(local, proj.c_str()), OGRERR_NONE);
-  OGRSpatialReferenceH geographic = OSRNewSpatialReference(nullptr);
-  OSRImportFromEPSG(geographic, 4326);
-  OSRSetAxisMappingStrategy(geographic, OAMS_TRADITIONAL_GIS_ORDER);
-  OGRCoordinateTransformationH inverse = OCTNewCoordinateTransformation(local, geographic);
-  ASSERT_NE(inverse, nullptr);
+  const InverseLocalMercator inverse(lat0, lon0);
   double worst = 0.0;
   for (int j = 0; j < grid.ny(); ++j) {
     for (int i = 0; i < grid.nx(); ++i) {
       const Eigen::Vector2d p = Turned(57.0, grid.origin_xy_m().x() + i * grid.resolution_m(),
                                        grid.origin_xy_m().y() + j * grid.resolution_m());
-      double lon = p.x();
-      double lat = p.y();
-      ASSERT_TRUE(OCTTransform(inverse, 1, &lon, &lat, nullptr));
+      double lon = 0.0;
+      double lat = 0.0;
+      ASSERT_TRUE(inverse(p.x(), p.y(), &lon, &lat));
       worst = std::max(worst, std::abs(grid.Node(i, j) - raster.Sample(lon, lat)));
     }
   }
   EXPECT_LT(worst, 1e-6) << "largest difference [m]";
-  OCTDestroyCoordinateTransformation(inverse);
-  OSRDestroySpatialReference(local);
-  OSRDestroySpatialReference(geographic);
   std::filesystem::remove_all(dir);
 }
 
