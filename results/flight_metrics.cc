@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/huge_pages.h"
+
 namespace ridgeline::results {
 
 FieldErrors FlightMetricsConfig::Validate() const {
@@ -117,13 +119,13 @@ void MetricsSeries::Append(const TraceSample& sample) {
 }
 
 void MetricsSeries::Reserve(std::size_t steps) {
-  time_s.reserve(steps);
-  x_m.reserve(steps);
-  y_m.reserve(steps);
-  terrain_height_m.reserve(steps);
-  clearance_m.reserve(steps);
-  clearance_3d_m.reserve(steps);
-  height_estimate_m.reserve(steps);
+  ReserveOnHugePages(&time_s, steps);
+  ReserveOnHugePages(&x_m, steps);
+  ReserveOnHugePages(&y_m, steps);
+  ReserveOnHugePages(&terrain_height_m, steps);
+  ReserveOnHugePages(&clearance_m, steps);
+  ReserveOnHugePages(&clearance_3d_m, steps);
+  ReserveOnHugePages(&height_estimate_m, steps);
   range_valid.reserve(steps);
   motor_saturated.reserve(steps);
 }

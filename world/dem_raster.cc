@@ -31,6 +31,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/huge_pages.h"
 #include "world/gdal_error_capture.h"
 
 namespace ridgeline::world {
@@ -171,7 +172,7 @@ std::vector<double> ReadWindow(const Raster& raster, int column, int row, int co
                           " raster cells, more than " + std::to_string(kMaxDemWindowCells) +
                           "; resample the DEM coarser");
   }
-  std::vector<double> values(cells);
+  std::vector<double> values = HugePageVector<double>(cells);
   if (GDALRasterIO(raster.band, GF_Read, column, row, columns, rows, values.data(), columns, rows, GDT_Float64, 0, 0) !=
       CE_None) {
     Fail(raster.path, "could not read band 1" + gdal.Suffix());
@@ -285,7 +286,7 @@ std::vector<double> SampleProjected(const Raster& raster, const HeightGrid& grid
     cell_right[i] = std::min(cell_left[i] + 1, raster.columns - 1);
     column_weight[i] = std::clamp(pc - cell_left[i], 0.0, 1.0);
   }
-  std::vector<double> sampled(grid.heights().size());
+  std::vector<double> sampled = HugePageVector<double>(grid.heights().size());
   const std::size_t nx = cell_left.size();
   // Rows are independent: the same values on any number of threads.
   ForEachRow(grid.ny(), [&](int j) {
@@ -368,7 +369,7 @@ std::vector<double> SampleProjectedTurned(const Raster& raster, const HeightGrid
     if (static_cast<std::size_t>(w.columns) * static_cast<std::size_t>(w.rows) <= kMaxDemWindowCells / 16) break;
     block = (block + 1) / 2;
   }
-  std::vector<double> sampled(grid.heights().size());
+  std::vector<double> sampled = HugePageVector<double>(grid.heights().size());
   const auto nx = static_cast<std::size_t>(grid.nx());
   for (int i0 = 0; i0 < grid.nx(); i0 += block) {
     const int i1 = std::min(i0 + block, grid.nx()) - 1;
@@ -446,7 +447,7 @@ std::vector<double> SampleGeographic(const Raster& raster, OGRSpatialReferenceH 
   if (memory == nullptr) Fail(raster.path, "GDAL's MEM driver is not available");
   const double h = grid.resolution_m();
   // The target's band is `heights` itself (MEM's DATAPOINTER), rows north first.
-  std::vector<double> heights(grid.heights().size());
+  std::vector<double> heights = HugePageVector(grid.heights().size(), std::numeric_limits<double>::quiet_NaN());
   const std::unique_ptr<void, DatasetCloser> target(
       GDALCreate(memory, "", grid.nx(), grid.ny(), 0, GDT_Float64, nullptr));
   if (!target) Fail(raster.path, "cannot create the warp target" + gdal.Suffix());
@@ -471,9 +472,7 @@ std::vector<double> SampleGeographic(const Raster& raster, OGRSpatialReferenceH 
   GDALSetGeoTransform(target_dataset, target_transform);
   GDALSetProjection(target_dataset, local_wkt.c_str());
   GDALRasterBandH target_band = GDALGetRasterBand(target_dataset, 1);
-  const double unset = std::numeric_limits<double>::quiet_NaN();
-  GDALSetRasterNoDataValue(target_band, unset);
-  GDALFillRaster(target_band, unset, 0.0);
+  GDALSetRasterNoDataValue(target_band, std::numeric_limits<double>::quiet_NaN());
 
   // Coverage and no-data, before warping: the grid's boundary nodes in raster
   // pixel coordinates must lie within the cell centres, and the cells under
@@ -529,6 +528,9 @@ std::vector<double> SampleGeographic(const Raster& raster, OGRSpatialReferenceH 
   GDALWarpOptions* options = GDALCreateWarpOptions();
   options->papszWarpOptions = CSLSetNameValue(options->papszWarpOptions, "XSCALE", "1");
   options->papszWarpOptions = CSLSetNameValue(options->papszWarpOptions, "YSCALE", "1");
+  // A node the warp cannot compute is no-data (NaN); the target is not
+  // read back first.
+  options->papszWarpOptions = CSLSetNameValue(options->papszWarpOptions, "INIT_DEST", "NO_DATA");
   // Each target pixel is transformed and interpolated on its own: the same
   // values on any number of threads.
   options->papszWarpOptions =

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "core/huge_pages.h"
 #include "world/octomap_binary_file.h"
 
 namespace ridgeline::world {
@@ -116,7 +117,9 @@ OccupancyMap::OccupancyMap(std::shared_ptr<const WorldGeometry> geometry) : geom
   cells_y_ = grid.ny() - 1;
   blocks_x_ = (cells_x_ + kBlockCells - 1) / kBlockCells;
   blocks_y_ = (cells_y_ + kBlockCells - 1) / kBlockCells;
-  cell_top_m_.resize(static_cast<std::size_t>(cells_x_) * static_cast<std::size_t>(cells_y_));
+  const std::size_t cells = static_cast<std::size_t>(cells_x_) * static_cast<std::size_t>(cells_y_);
+  ReserveOnHugePages(&cell_top_m_, cells);
+  cell_top_m_.resize(cells);
   block_top_m_.assign(static_cast<std::size_t>(blocks_x_) * static_cast<std::size_t>(blocks_y_),
                       -std::numeric_limits<double>::infinity());
   block_obstacles_.resize(block_top_m_.size());

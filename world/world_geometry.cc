@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "core/content_hash.h"
+#include "core/huge_pages.h"
 #include "core/random_stream.h"
 #include "world/dem_raster.h"
 #include "world/octomap_terrain.h"
@@ -339,7 +340,7 @@ HeightGrid::HeightGrid(const Eigen::Vector2d& origin_xy_m, double resolution_m, 
       resolution_m_(resolution_m),
       nx_(nx),
       ny_(ny),
-      heights_(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny), height_m) {}
+      heights_(HugePageVector(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny), height_m)) {}
 
 double HeightGrid::HeightAt(double x_m, double y_m) const {
   const double u = (x_m - origin_xy_m_.x()) / resolution_m_;
