@@ -236,6 +236,12 @@ nlohmann::json DemCorridorFigures(const fs::path& scratch, bool smoke, bool geog
       // cppcheck-suppress unassignedVariable ; the constructor reads the clocks
       const Stopwatch fly_watch;
       const sim::FlightSummary summary = sim::FlyFlight(scenario, seed, flight_world);
+      const double flight_wall = fly_watch.wall();
+      // The same world again in this process: its DEM layer is the kept one.
+      // cppcheck-suppress unassignedVariable ; the constructor reads the clocks
+      const Stopwatch again_watch;
+      const sim::FlightWorld again(scenario, seed);
+      const double again_wall = again_watch.wall();
       const world::HeightGrid& grid = flight_world.geometry->terrain;
       figures = {{"built_nodes", grid.heights().size()},
                  {"built_x_m", grid.max_xy_m().x() - grid.origin_xy_m().x()},
@@ -245,7 +251,9 @@ nlohmann::json DemCorridorFigures(const fs::path& scratch, bool smoke, bool geog
                  {"world_build_peak_resident_mib", static_cast<double>(build_peak) / 1024.0},
                  {"flight_outcome", std::string(results::OutcomeName(summary.outcome))},
                  {"flown_s", summary.flown_s},
-                 {"flight_s", fly_watch.wall()}};
+                 {"flight_s", flight_wall},
+                 {"world_build_again_s", again_wall}};
+      if (again.geometry->terrain.heights() != grid.heights()) figures = {{"error", "the world built again differs"}};
     } catch (const std::exception& error) {
       figures = {{"error", error.what()}};
     }
@@ -429,7 +437,8 @@ int BenchCommand(const std::vector<std::string>& arguments) {
       std::cout << "DEM corridor (" << d["dem"].get<std::string>() << ", " << d["track_m"].get<double>()
                 << " m track at " << d["track_over_dem_deg"].get<double>() << " deg): world of "
                 << d["built_x_m"].get<double>() << " x " << d["built_y_m"].get<double>() << " m built in "
-                << d["world_build_s"].get<double>() << " s, peak memory "
+                << d["world_build_s"].get<double>() << " s (again in the same process "
+                << d["world_build_again_s"].get<double>() << " s), peak memory "
                 << d["world_build_peak_resident_mib"].get<double>() << " MiB; flight "
                 << d["flight_outcome"].get<std::string>() << " in " << d["flight_s"].get<double>() << " s\n";
     }

@@ -7,6 +7,7 @@
 #include <gdal_alg.h>
 #include <gdalwarper.h>
 #include <ogr_srs_api.h>
+#include <sys/stat.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -556,6 +557,80 @@ std::vector<double> SampleGeographic(const Raster& raster, OGRSpatialReferenceH 
   return heights;
 }
 
+/// What a file's identity is made of: device, inode, size and modification
+/// time [ns]; "" when it cannot be read.
+std::string FileIdentity(const char* path) {
+  struct stat status {};
+  if (::stat(path, &status) != 0) return "";
+  return std::to_string(status.st_dev) + ":" + std::to_string(status.st_ino) + ":" + std::to_string(status.st_size) +
+         ":" + std::to_string(status.st_mtim.tv_sec) + "." + std::to_string(status.st_mtim.tv_nsec);
+}
+
+/// Everything a DEM layer's heights depend on: the identity of every file
+/// of the dataset (GDALGetFileList: the raster, its sidecars, a VRT's
+/// sources), the terrain's DEM fields and the grid's nodes; "" when a file's
+/// identity cannot be read (then the layer is not kept).
+std::string DemLayerKey(GDALDatasetH dataset, const TerrainSpec& terrain, const HeightGrid& grid) {
+  std::string key;
+  char** files = GDALGetFileList(dataset);
+  for (char** file = files; file != nullptr && *file != nullptr; ++file) {
+    const std::string identity = FileIdentity(*file);
+    if (identity.empty()) {
+      CSLDestroy(files);
+      return "";
+    }
+    key += std::string(*file) + "\n" + identity + "\n";
+  }
+  CSLDestroy(files);
+  if (key.empty()) return "";
+  char number[32];
+  const auto add = [&key, &number](double value) {
+    std::snprintf(number, sizeof number, "%a ", value);
+    key += number;
+  };
+  for (const double v :
+       {terrain.dem_origin_xy.x(), terrain.dem_origin_xy.y(), terrain.dem_rotation_deg, terrain.dem_vertical_scale,
+        terrain.dem_vertical_offset_m, terrain.dem_subtract_minimum ? 1.0 : 0.0, grid.origin_xy_m().x(),
+        grid.origin_xy_m().y(), grid.resolution_m(), static_cast<double>(grid.nx()), static_cast<double>(grid.ny())}) {
+    add(v);
+  }
+  key += "|";
+  for (const double v : terrain.dem_origin_lat_lon_deg) add(v);
+  return key;
+}
+
+/// The geographic DEM layer last sampled in this process: what it added to
+/// each node of its grid, for the next build of the same key.
+struct KeptLayer {
+  std::string key;
+  std::shared_ptr<const std::vector<double>> added;
+  DemSampling sampling;
+};
+
+std::mutex& KeptLayerMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+KeptLayer& Kept() {
+  static KeptLayer kept;
+  return kept;
+}
+
+DemLayerCounts& Counts() {
+  static DemLayerCounts counts;
+  return counts;
+}
+
+/// Adds `added` (one value a node, row-major) to `grid`.
+void AddToGrid(const std::vector<double>& added, HeightGrid* grid) {
+  const auto nx = static_cast<std::size_t>(grid->nx());
+  ForEachRow(grid->ny(), [&](int j) {
+    const double* row = added.data() + static_cast<std::size_t>(j) * nx;
+    for (std::size_t i = 0; i < nx; ++i) grid->Node(static_cast<int>(i), j) += row[i];
+  });
+}
+
 }  // namespace
 
 DemSampling AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid) {
@@ -572,6 +647,23 @@ DemSampling AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid) {
     Fail(path, "not a raster GDAL can read (GeoTIFF, ESRI ASCII grid, DTED, SRTM HGT, ...)" + gdal.Suffix());
   }
   const std::unique_ptr<void, DatasetCloser> dataset(raster.dataset);
+  const std::string key = DemLayerKey(raster.dataset, terrain, *grid);
+  if (!key.empty()) {
+    std::shared_ptr<const std::vector<double>> added;
+    DemSampling sampling;
+    {
+      const std::lock_guard<std::mutex> lock(KeptLayerMutex());
+      if (Kept().key == key) {
+        added = Kept().added;
+        sampling = Kept().sampling;
+        ++Counts().reused;
+      }
+    }
+    if (added) {
+      AddToGrid(*added, grid);
+      return sampling;
+    }
+  }
   if (GDALGetRasterCount(raster.dataset) < 1) Fail(path, "has no raster band");
   double* transform = raster.transform;
   if (GDALGetGeoTransform(raster.dataset, transform) != CE_None) Fail(path, "has no georeferencing (geotransform)");
@@ -666,10 +758,21 @@ DemSampling AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid) {
   }
   const double shift = terrain.dem_subtract_minimum ? *std::min_element(row_lowest.begin(), row_lowest.end()) : 0.0;
   ForEachRow(grid->ny(), [&](int j) {
-    const double* row = metres.data() + static_cast<std::size_t>(j) * nx;
-    for (std::size_t i = 0; i < nx; ++i) grid->Node(static_cast<int>(i), j) += row[i] - shift;
+    double* row = metres.data() + static_cast<std::size_t>(j) * nx;
+    for (std::size_t i = 0; i < nx; ++i) row[i] -= shift;
   });
+  AddToGrid(metres, grid);
+  const std::lock_guard<std::mutex> lock(KeptLayerMutex());
+  ++Counts().sampled;
+  if (!key.empty() && sampling.reprojected && metres.size() * sizeof(double) <= kMaxKeptDemLayerBytes) {
+    Kept() = KeptLayer{key, std::make_shared<const std::vector<double>>(std::move(metres)), sampling};
+  }
   return sampling;
+}
+
+DemLayerCounts CountDemLayers() {
+  const std::lock_guard<std::mutex> lock(KeptLayerMutex());
+  return Counts();
 }
 
 }  // namespace ridgeline::world

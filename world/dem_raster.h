@@ -14,6 +14,10 @@ namespace ridgeline::world {
 /// DEM is refused with a request to resample it.
 inline constexpr std::size_t kMaxDemWindowCells = 16'000'000;
 
+/// Largest geographic DEM layer kept for the next build of the same
+/// corridor: 256 MiB of heights (33.5 M nodes).
+inline constexpr std::size_t kMaxKeptDemLayerBytes = std::size_t{256} << 20;
+
 /// How AddDemLayer placed the DEM on the world grid.
 struct DemSampling {
   bool reprojected = false;  ///< True for a geographic raster, warped to local_crs.
@@ -36,11 +40,30 @@ struct DemSampling {
 /// DEM value d (band unit feet converted to metres) becomes
 /// d * dem_vertical_scale + dem_vertical_offset_m, then the minimum over the
 /// grid is subtracted when dem_subtract_minimum.
+///
+/// The geographic layer last sampled in the process (up to
+/// kMaxKeptDemLayerBytes; its warp costs a PROJ transformation a node) is
+/// kept: a later call with the same files (the dataset's files, sidecars and
+/// a VRT's sources, each the same device, inode, size and modification
+/// time), the same DEM fields of `terrain` and a grid of the same nodes adds
+/// the kept heights, the same values, without warping the raster again
+/// (the check of a campaign's world files, then its flights). A projected
+/// layer is sampled every time: that costs about what keeping it saves.
 /// @throws std::runtime_error naming the file (with GDAL's own messages)
 /// when it is missing, not a raster GDAL can read, has no band, a degenerate
 /// geotransform, does not cover the corridor, has no-data or non-finite
 /// heights under it, needs more than kMaxDemWindowCells cells read, or
 /// cannot be reprojected.
 DemSampling AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid);
+
+/// DEM layers of this process so far: sampled from their rasters, and added
+/// from the kept geographic layer.
+struct DemLayerCounts {
+  std::size_t sampled = 0;  ///< Read and resampled.
+  std::size_t reused = 0;   ///< Added from the kept layer.
+};
+
+/// The counts of AddDemLayer's layers in this process.
+DemLayerCounts CountDemLayers();
 
 }  // namespace ridgeline::world
