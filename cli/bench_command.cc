@@ -179,6 +179,12 @@ std::string WriteDemTile(const fs::path& directory, int side, bool geographic) {
          << "    <ImageOffset>0</ImageOffset><PixelOffset>4</PixelOffset><LineOffset>" << 4 * side
          << "</LineOffset>\n    <ByteOrder>LSB</ByteOrder>\n  </VRTRasterBand>\n</VRTDataset>\n";
   if (!header) throw std::runtime_error("bench: cannot write " + vrt.string());
+  header.close();
+  // Dated a minute back, as a DEM on disk is (a layer read from a file
+  // modified just now is not kept: world/dem_raster.h).
+  for (const fs::path& written : {raw, vrt}) {
+    fs::last_write_time(written, fs::file_time_type::clock::now() - std::chrono::minutes(1));
+  }
   return vrt.string();
 }
 

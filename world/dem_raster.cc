@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -557,32 +558,44 @@ std::vector<double> SampleGeographic(const Raster& raster, OGRSpatialReferenceH 
   return heights;
 }
 
-/// What a file's identity is made of: device, inode, size and modification
-/// time [ns]; "" when it cannot be read.
-std::string FileIdentity(const char* path) {
-  struct stat status {};
-  if (::stat(path, &status) != 0) return "";
-  return std::to_string(status.st_dev) + ":" + std::to_string(status.st_ino) + ":" + std::to_string(status.st_size) +
-         ":" + std::to_string(status.st_mtim.tv_sec) + "." + std::to_string(status.st_mtim.tv_nsec);
-}
+/// A file modified less than this long before it is read may be modified
+/// again within the file system's timestamp granularity without its
+/// identity changing (the same size, the same modification time): its
+/// layer is not kept [s].
+constexpr double kSettledAfterS = 2.0;
+
+/// The identity of the files a DEM layer is read from.
+struct LayerFiles {
+  std::string key;       ///< Every file's path, device, inode, size, modification time; "" if one cannot be read.
+  bool settled = false;  ///< Every file last modified at least kSettledAfterS ago.
+};
 
 /// Everything a DEM layer's heights depend on: the identity of every file
 /// of the dataset (GDALGetFileList: the raster, its sidecars, a VRT's
-/// sources), the terrain's DEM fields and the grid's nodes; "" when a file's
-/// identity cannot be read (then the layer is not kept).
-std::string DemLayerKey(GDALDatasetH dataset, const TerrainSpec& terrain, const HeightGrid& grid) {
-  std::string key;
+/// sources), the terrain's DEM fields and the grid's nodes. The key is ""
+/// when a file's identity cannot be read (then the layer is not kept).
+LayerFiles DemLayerKey(GDALDatasetH dataset, const TerrainSpec& terrain, const HeightGrid& grid) {
+  LayerFiles layer;
+  layer.settled = true;
+  timespec now{};
+  ::clock_gettime(CLOCK_REALTIME, &now);
+  std::string& key = layer.key;
   char** files = GDALGetFileList(dataset);
   for (char** file = files; file != nullptr && *file != nullptr; ++file) {
-    const std::string identity = FileIdentity(*file);
-    if (identity.empty()) {
+    struct stat status {};
+    if (::stat(*file, &status) != 0) {
       CSLDestroy(files);
-      return "";
+      return {};
     }
-    key += std::string(*file) + "\n" + identity + "\n";
+    const double age_s = static_cast<double>(now.tv_sec - status.st_mtim.tv_sec) +
+                         1e-9 * static_cast<double>(now.tv_nsec - status.st_mtim.tv_nsec);
+    if (!(age_s >= kSettledAfterS)) layer.settled = false;
+    key += std::string(*file) + "\n" + std::to_string(status.st_dev) + ":" + std::to_string(status.st_ino) + ":" +
+           std::to_string(status.st_size) + ":" + std::to_string(status.st_mtim.tv_sec) + "." +
+           std::to_string(status.st_mtim.tv_nsec) + "\n";
   }
   CSLDestroy(files);
-  if (key.empty()) return "";
+  if (key.empty()) return {};
   char number[32];
   const auto add = [&key, &number](double value) {
     std::snprintf(number, sizeof number, "%a ", value);
@@ -596,7 +609,7 @@ std::string DemLayerKey(GDALDatasetH dataset, const TerrainSpec& terrain, const 
   }
   key += "|";
   for (const double v : terrain.dem_origin_lat_lon_deg) add(v);
-  return key;
+  return layer;
 }
 
 /// The geographic DEM layer last sampled in this process: what it added to
@@ -647,7 +660,8 @@ DemSampling AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid) {
     Fail(path, "not a raster GDAL can read (GeoTIFF, ESRI ASCII grid, DTED, SRTM HGT, ...)" + gdal.Suffix());
   }
   const std::unique_ptr<void, DatasetCloser> dataset(raster.dataset);
-  const std::string key = DemLayerKey(raster.dataset, terrain, *grid);
+  const LayerFiles layer = DemLayerKey(raster.dataset, terrain, *grid);
+  const std::string& key = layer.key;
   if (!key.empty()) {
     std::shared_ptr<const std::vector<double>> added;
     DemSampling sampling;
@@ -764,7 +778,8 @@ DemSampling AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid) {
   AddToGrid(metres, grid);
   const std::lock_guard<std::mutex> lock(KeptLayerMutex());
   ++Counts().sampled;
-  if (!key.empty() && sampling.reprojected && metres.size() * sizeof(double) <= kMaxKeptDemLayerBytes) {
+  if (!key.empty() && layer.settled && sampling.reprojected &&
+      metres.size() * sizeof(double) <= kMaxKeptDemLayerBytes) {
     Kept() = KeptLayer{key, std::make_shared<const std::vector<double>>(std::move(metres)), sampling};
   }
   return sampling;

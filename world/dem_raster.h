@@ -47,8 +47,11 @@ struct DemSampling {
 /// a VRT's sources, each the same device, inode, size and modification
 /// time), the same DEM fields of `terrain` and a grid of the same nodes adds
 /// the kept heights, the same values, without warping the raster again
-/// (the check of a campaign's world files, then its flights). A projected
-/// layer is sampled every time: that costs about what keeping it saves.
+/// (the check of a campaign's world files, then its flights). A layer read
+/// from a file modified less than 2 s before is not kept (modified again
+/// within the file system's timestamp granularity, the file could keep its
+/// size and modification time). A projected layer is sampled every time:
+/// that costs about what keeping it saves.
 /// @throws std::runtime_error naming the file (with GDAL's own messages)
 /// when it is missing, not a raster GDAL can read, has no band, a degenerate
 /// geotransform, does not cover the corridor, has no-data or non-finite

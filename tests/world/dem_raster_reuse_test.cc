@@ -37,6 +37,11 @@ void WritePlane(const std::filesystem::path& path, double slope) {
                    [slope](double lon, double /*lat*/) { return slope * (lon - 7.0); });
 }
 
+/// Dates `path` a minute back, as a DEM on disk is: its layer may be kept.
+void Age(const std::filesystem::path& path) {
+  std::filesystem::last_write_time(path, std::filesystem::file_time_type::clock::now() - std::chrono::minutes(1));
+}
+
 TerrainSpec Terrain(const std::filesystem::path& path) {
   TerrainSpec terrain;
   terrain.dem_file = path.string();
@@ -59,6 +64,7 @@ void ExpectPlane(const HeightGrid& grid, double slope) {
 TEST(DemRasterReuseTest, GivenTheSameGeographicCorridorTwiceThenTheSecondAddsTheKeptHeights) {
   const auto dir = DemTestDir("dem_reuse", "same");
   WritePlane(dir / "plane.tif", 1000.0);
+  Age(dir / "plane.tif");
   const TerrainSpec terrain = Terrain(dir / "plane.tif");
   const DemLayerCounts before = CountDemLayers();
   HeightGrid first = Grid();
@@ -79,6 +85,7 @@ TEST(DemRasterReuseTest, GivenTheRasterRewrittenThenItIsSampledAgain) {
   const auto dir = DemTestDir("dem_reuse", "rewritten");
   const auto path = dir / "plane.tif";
   WritePlane(path, 1000.0);
+  Age(path);
   const TerrainSpec terrain = Terrain(path);
   HeightGrid first = Grid();
   AddDemLayer(terrain, &first);
@@ -97,6 +104,7 @@ TEST(DemRasterReuseTest, GivenTheRasterRewrittenThenItIsSampledAgain) {
 TEST(DemRasterReuseTest, GivenAnotherGridOrVerticalScaleThenItIsSampledAgain) {
   const auto dir = DemTestDir("dem_reuse", "other");
   WritePlane(dir / "plane.tif", 1000.0);
+  Age(dir / "plane.tif");
   TerrainSpec terrain = Terrain(dir / "plane.tif");
   HeightGrid first = Grid();
   AddDemLayer(terrain, &first);
@@ -131,6 +139,8 @@ TEST(DemRasterReuseTest, GivenAVrtWhoseRawSourceChangedThenItIsSampledAgain) {
                                  << "    <SourceFilename relativetoVRT=\"1\">dem.f32</SourceFilename>\n"
                                  << "    <ImageOffset>0</ImageOffset><PixelOffset>4</PixelOffset><LineOffset>"
                                  << 4 * kSide << "</LineOffset>\n  </VRTRasterBand>\n</VRTDataset>\n";
+  Age(dir / "dem.f32");
+  Age(dir / "dem.vrt");
   const TerrainSpec terrain = Terrain(dir / "dem.vrt");
   HeightGrid first = Grid();
   AddDemLayer(terrain, &first);
@@ -144,6 +154,24 @@ TEST(DemRasterReuseTest, GivenAVrtWhoseRawSourceChangedThenItIsSampledAgain) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(DemRasterReuseTest, GivenARasterWrittenJustNowThenItsLayerIsNotKept) {
+  // Modified again within the file system's timestamp granularity, it could
+  // keep its size and modification time: it is warped every time until it
+  // has settled.
+  const auto dir = DemTestDir("dem_reuse", "fresh");
+  WritePlane(dir / "plane.tif", 1000.0);
+  const TerrainSpec terrain = Terrain(dir / "plane.tif");
+  const DemLayerCounts before = CountDemLayers();
+  for (int k = 0; k < 2; ++k) {
+    HeightGrid grid = Grid();
+    AddDemLayer(terrain, &grid);
+    ExpectPlane(grid, 1000.0);
+  }
+  EXPECT_EQ(CountDemLayers().sampled - before.sampled, 2U);
+  EXPECT_EQ(CountDemLayers().reused, before.reused);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(DemRasterReuseTest, GivenAProjectedRasterThenItsLayerIsSampledEveryTime) {
   const auto dir = DemTestDir("dem_reuse", "projected");
   WriteTestGeoTiff(dir / "utm.tif", 32632, 500000.0, 5200000.0, 1.0, 1.0, 40, 30,
@@ -152,6 +180,7 @@ TEST(DemRasterReuseTest, GivenAProjectedRasterThenItsLayerIsSampledEveryTime) {
   terrain.dem_file = (dir / "utm.tif").string();
   terrain.dem_origin_xy = Eigen::Vector2d(500005.0, 5199975.0);
   terrain.dem_subtract_minimum = false;
+  Age(dir / "utm.tif");
   const DemLayerCounts before = CountDemLayers();
   for (int k = 0; k < 2; ++k) {
     HeightGrid grid(Eigen::Vector2d::Zero(), 0.5, 41, 31, 0.0);
