@@ -50,8 +50,14 @@ TerrainSpec Terrain(const std::filesystem::path& path) {
   return terrain;
 }
 
-/// 21 x 21 nodes of 10 m, centred on the corridor origin (x0 = y0 = -100 m).
-HeightGrid Grid(double x0 = -100.0) { return HeightGrid(Eigen::Vector2d(x0, -100.0), 10.0, 21, 21, 0.0); }
+/// `terrain`'s DEM layer on 21 x 21 nodes of 10 m, centred on the corridor
+/// origin (x0 = y0 = -100 m), and how it was placed.
+HeightGrid Sampled(const TerrainSpec& terrain, double x0 = -100.0, DemSampling* sampling = nullptr) {
+  HeightGrid grid(Eigen::Vector2d(x0, -100.0), 10.0, 21, 21, 0.0);
+  const DemSampling placed = AddDemLayer(terrain, &grid);
+  if (sampling != nullptr) *sampling = placed;
+  return grid;
+}
 
 /// Every node on y = 0 against slope x / (m per degree of longitude).
 void ExpectPlane(const HeightGrid& grid, double slope) {
@@ -61,16 +67,23 @@ void ExpectPlane(const HeightGrid& grid, double slope) {
   }
 }
 
+/// Since `before`: `sampled` layers sampled, none added from the kept one.
+void ExpectSampledOnly(const DemLayerCounts& before, std::size_t sampled) {
+  const DemLayerCounts now = CountDemLayers();
+  EXPECT_EQ(now.sampled - before.sampled, sampled);
+  EXPECT_EQ(now.reused, before.reused);
+}
+
 TEST(DemRasterReuseTest, GivenTheSameGeographicCorridorTwiceThenTheSecondAddsTheKeptHeights) {
   const auto dir = DemTestDir("dem_reuse", "same");
   WritePlane(dir / "plane.tif", 1000.0);
   Age(dir / "plane.tif");
   const TerrainSpec terrain = Terrain(dir / "plane.tif");
   const DemLayerCounts before = CountDemLayers();
-  HeightGrid first = Grid();
-  const DemSampling sampled = AddDemLayer(terrain, &first);
-  HeightGrid second = Grid();
-  const DemSampling kept = AddDemLayer(terrain, &second);
+  DemSampling sampled;
+  const HeightGrid first = Sampled(terrain, -100.0, &sampled);
+  DemSampling kept;
+  const HeightGrid second = Sampled(terrain, -100.0, &kept);
   const DemLayerCounts after = CountDemLayers();
   EXPECT_EQ(after.sampled - before.sampled, 1U);
   EXPECT_EQ(after.reused - before.reused, 1U);
@@ -87,16 +100,13 @@ TEST(DemRasterReuseTest, GivenTheRasterRewrittenThenItIsSampledAgain) {
   WritePlane(path, 1000.0);
   Age(path);
   const TerrainSpec terrain = Terrain(path);
-  HeightGrid first = Grid();
-  AddDemLayer(terrain, &first);
+  ExpectPlane(Sampled(terrain), 1000.0);
   const auto written = std::filesystem::last_write_time(path);
   WritePlane(path, -3000.0);  // the same size
   std::filesystem::last_write_time(path, written + std::chrono::seconds(2));
   const DemLayerCounts before = CountDemLayers();
-  HeightGrid second = Grid();
-  AddDemLayer(terrain, &second);
-  EXPECT_EQ(CountDemLayers().sampled - before.sampled, 1U);
-  EXPECT_EQ(CountDemLayers().reused, before.reused);
+  const HeightGrid second = Sampled(terrain);
+  ExpectSampledOnly(before, 1U);
   ExpectPlane(second, -3000.0);
   std::filesystem::remove_all(dir);
 }
@@ -106,18 +116,14 @@ TEST(DemRasterReuseTest, GivenAnotherGridOrVerticalScaleThenItIsSampledAgain) {
   WritePlane(dir / "plane.tif", 1000.0);
   Age(dir / "plane.tif");
   TerrainSpec terrain = Terrain(dir / "plane.tif");
-  HeightGrid first = Grid();
-  AddDemLayer(terrain, &first);
+  ExpectPlane(Sampled(terrain), 1000.0);
   const DemLayerCounts before = CountDemLayers();
-  HeightGrid shifted = Grid(-95.0);
-  AddDemLayer(terrain, &shifted);
+  const HeightGrid shifted = Sampled(terrain, -95.0);
   ExpectPlane(shifted, 1000.0);
   terrain.dem_vertical_scale = 2.0;
-  HeightGrid scaled = Grid();
-  AddDemLayer(terrain, &scaled);
+  const HeightGrid scaled = Sampled(terrain);
   ExpectPlane(scaled, 2000.0);
-  EXPECT_EQ(CountDemLayers().sampled - before.sampled, 2U);
-  EXPECT_EQ(CountDemLayers().reused, before.reused);
+  ExpectSampledOnly(before, 2U);
   std::filesystem::remove_all(dir);
 }
 
@@ -142,14 +148,12 @@ TEST(DemRasterReuseTest, GivenAVrtWhoseRawSourceChangedThenItIsSampledAgain) {
   Age(dir / "dem.f32");
   Age(dir / "dem.vrt");
   const TerrainSpec terrain = Terrain(dir / "dem.vrt");
-  HeightGrid first = Grid();
-  AddDemLayer(terrain, &first);
+  const HeightGrid first = Sampled(terrain);
   EXPECT_EQ(first.Node(3, 4), 100.0);
   const auto written = std::filesystem::last_write_time(dir / "dem.f32");
   write_raw(250.0F);  // the VRT itself unchanged
   std::filesystem::last_write_time(dir / "dem.f32", written + std::chrono::seconds(2));
-  HeightGrid second = Grid();
-  AddDemLayer(terrain, &second);
+  const HeightGrid second = Sampled(terrain);
   EXPECT_EQ(second.Node(3, 4), 250.0);
   std::filesystem::remove_all(dir);
 }
@@ -163,12 +167,10 @@ TEST(DemRasterReuseTest, GivenARasterWrittenJustNowThenItsLayerIsNotKept) {
   const TerrainSpec terrain = Terrain(dir / "plane.tif");
   const DemLayerCounts before = CountDemLayers();
   for (int k = 0; k < 2; ++k) {
-    HeightGrid grid = Grid();
-    AddDemLayer(terrain, &grid);
+    const HeightGrid grid = Sampled(terrain);
     ExpectPlane(grid, 1000.0);
   }
-  EXPECT_EQ(CountDemLayers().sampled - before.sampled, 2U);
-  EXPECT_EQ(CountDemLayers().reused, before.reused);
+  ExpectSampledOnly(before, 2U);
   std::filesystem::remove_all(dir);
 }
 
@@ -187,8 +189,7 @@ TEST(DemRasterReuseTest, GivenAProjectedRasterThenItsLayerIsSampledEveryTime) {
     AddDemLayer(terrain, &grid);
     EXPECT_DOUBLE_EQ(grid.Node(4, 0), 0.5 * 7.0);  // world x = 2 m is raster x = 7 m from its west edge
   }
-  EXPECT_EQ(CountDemLayers().sampled - before.sampled, 2U);
-  EXPECT_EQ(CountDemLayers().reused, before.reused);
+  ExpectSampledOnly(before, 2U);
   std::filesystem::remove_all(dir);
 }
 
