@@ -612,27 +612,20 @@ LayerFiles DemLayerKey(GDALDatasetH dataset, const TerrainSpec& terrain, const H
   return layer;
 }
 
-/// The geographic DEM layer last sampled in this process: what it added to
-/// each node of its grid, for the next build of the same key.
+/// The geographic DEM layer last sampled in this process (what it added to
+/// each node of its grid, for the next build of the same key) and the
+/// process's counts, under one mutex.
 struct KeptLayer {
+  std::mutex mutex;
   std::string key;
   std::shared_ptr<const std::vector<double>> added;
   DemSampling sampling;
+  DemLayerCounts counts;
 };
-
-std::mutex& KeptLayerMutex() {
-  static std::mutex mutex;
-  return mutex;
-}
 
 KeptLayer& Kept() {
   static KeptLayer kept;
   return kept;
-}
-
-DemLayerCounts& Counts() {
-  static DemLayerCounts counts;
-  return counts;
 }
 
 /// Adds `added` (one value a node, row-major) to `grid`.
@@ -666,11 +659,12 @@ DemSampling AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid) {
     std::shared_ptr<const std::vector<double>> added;
     DemSampling sampling;
     {
-      const std::lock_guard<std::mutex> lock(KeptLayerMutex());
-      if (Kept().key == key) {
-        added = Kept().added;
-        sampling = Kept().sampling;
-        ++Counts().reused;
+      KeptLayer& kept = Kept();
+      const std::lock_guard<std::mutex> lock(kept.mutex);
+      if (kept.key == key) {
+        added = kept.added;
+        sampling = kept.sampling;
+        ++kept.counts.reused;
       }
     }
     if (added) {
@@ -776,18 +770,22 @@ DemSampling AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid) {
     for (std::size_t i = 0; i < nx; ++i) row[i] -= shift;
   });
   AddToGrid(metres, grid);
-  const std::lock_guard<std::mutex> lock(KeptLayerMutex());
-  ++Counts().sampled;
+  KeptLayer& kept = Kept();
+  const std::lock_guard<std::mutex> lock(kept.mutex);
+  ++kept.counts.sampled;
   if (!key.empty() && layer.settled && sampling.reprojected &&
       metres.size() * sizeof(double) <= kMaxKeptDemLayerBytes) {
-    Kept() = KeptLayer{key, std::make_shared<const std::vector<double>>(std::move(metres)), sampling};
+    kept.key = key;
+    kept.added = std::make_shared<const std::vector<double>>(std::move(metres));
+    kept.sampling = sampling;
   }
   return sampling;
 }
 
 DemLayerCounts CountDemLayers() {
-  const std::lock_guard<std::mutex> lock(KeptLayerMutex());
-  return Counts();
+  KeptLayer& kept = Kept();
+  const std::lock_guard<std::mutex> lock(kept.mutex);
+  return kept.counts;
 }
 
 }  // namespace ridgeline::world
