@@ -82,7 +82,7 @@ CampaignRunSummary RunCampaign(const CampaignSpec& spec, const RunOptions& optio
 
 /// The record format this build writes and resumes (manifest.json "format";
 /// docs/campaigns.md lists what each format changed).
-inline constexpr const char* kRecordFormat = "ridgeline-campaign-5";
+inline constexpr const char* kRecordFormat = "ridgeline-campaign-6";
 
 /// The manifest.json content of a run of `spec` with `flights` flights per
 /// variant of `variants`, for `shard` ("shard" key only when count > 1).

@@ -7,6 +7,8 @@
 # `--trace` CSV must be equal; and the
 # second binary must replay every record the first one wrote.
 #   scripts/record-equality.sh OLD_BINARY NEW_BINARY [FLIGHTS]   # FLIGHTS per variant, default 6
+# ACROSS_FORMATS=1 leaves the manifests' record format out of the comparison,
+# for a new format that moves some campaigns and must leave the others equal.
 # Exits 0 when everything is equal, 1 on the first difference (named).
 set -euo pipefail
 if [ $# -lt 2 ]; then
@@ -25,10 +27,10 @@ for spec in campaigns/specs/*.json; do
   "$old" run "$spec" --out "$work/old/$name" --flights "$flights" --threads 2 > /dev/null
   "$new" run "$spec" --out "$work/new/$name" --flights "$flights" --threads 2 > /dev/null
   for side in old new; do
-    python3 - "$work/$side/$name/manifest.json" "$work/$side/$name.manifest" <<'PY'
+    python3 - "$work/$side/$name/manifest.json" "$work/$side/$name.manifest" "${ACROSS_FORMATS:-0}" <<'PY'
 import json, sys
 manifest = json.load(open(sys.argv[1]))
-for key in ("git_revision", "manifest_checksum"):
+for key in ("git_revision", "manifest_checksum") + (("format",) if sys.argv[3] == "1" else ()):
     manifest.pop(key, None)
 json.dump(manifest, open(sys.argv[2], "w"), indent=2, sort_keys=True)
 PY

@@ -415,8 +415,8 @@ std::vector<double> SampleProjectedTurned(const Raster& raster, const HeightGrid
   return sampled;
 }
 
-/// A geographic raster: warped (GDALReprojectImage, bilinear, exact
-/// per-pixel transformation) onto the world grid in the local transverse
+/// A geographic raster: warped (GDALReprojectImage, bilinear, the
+/// transformation approximated within kDemWarpMaxErrorCells) onto the world grid in the local transverse
 /// Mercator centred on the corridor origin (longitude, latitude in the
 /// raster's own geographic CRS).
 std::vector<double> SampleGeographic(const Raster& raster, OGRSpatialReferenceH raster_srs, const HeightGrid& grid,
@@ -533,12 +533,15 @@ std::vector<double> SampleGeographic(const Raster& raster, OGRSpatialReferenceH 
   // A node the warp cannot compute is no-data (NaN); the target is not
   // read back first.
   options->papszWarpOptions = CSLSetNameValue(options->papszWarpOptions, "INIT_DEST", "NO_DATA");
-  // Each target pixel is transformed and interpolated on its own: the same
-  // values on any number of threads.
+  // Each target row is transformed and interpolated on its own: the same
+  // values on any number of threads. Along a row the approximate
+  // transformer interpolates linearly between exactly transformed nodes,
+  // halving each run until its midpoint is within the error.
   options->papszWarpOptions =
       CSLSetNameValue(options->papszWarpOptions, "NUM_THREADS", std::to_string(BuildThreads()).c_str());
-  const CPLErr warped = GDALReprojectImage(raster.dataset, GDALGetProjectionRef(raster.dataset), target_dataset,
-                                           local_wkt.c_str(), GRA_Bilinear, 0.0, 0.0, nullptr, nullptr, options);
+  const CPLErr warped =
+      GDALReprojectImage(raster.dataset, GDALGetProjectionRef(raster.dataset), target_dataset, local_wkt.c_str(),
+                         GRA_Bilinear, 0.0, kDemWarpMaxErrorCells, nullptr, nullptr, options);
   GDALDestroyWarpOptions(options);
   if (warped != CE_None) Fail(raster.path, "reprojection to the local transverse Mercator failed" + gdal.Suffix());
   GDALFlushCache(target_dataset);

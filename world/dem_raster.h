@@ -18,6 +18,15 @@ inline constexpr std::size_t kMaxDemWindowCells = 16'000'000;
 /// corridor: 256 MiB of heights (33.5 M nodes).
 inline constexpr std::size_t kMaxKeptDemLayerBytes = std::size_t{256} << 20;
 
+/// Largest error of the geographic warp's approximated transformation, in
+/// raster cells (the sum of the column and row errors at the midpoint of
+/// each interpolated run of nodes; GDAL's approximate transformer): 3 um
+/// on a 1 arc-second cell. A node's height then differs from that of its
+/// exact transformation by about this times the largest height difference
+/// between neighbouring cells under it (bilinear sampling changes by at
+/// most that per cell moved).
+inline constexpr double kDemWarpMaxErrorCells = 1e-7;
+
 /// How AddDemLayer placed the DEM on the world grid.
 struct DemSampling {
   bool reprojected = false;  ///< True for a geographic raster, warped to local_crs.
@@ -33,8 +42,8 @@ struct DemSampling {
 ///
 /// Projected raster: node (x, y) samples the raster at origin + (x, y)
 /// (metres converted to the CRS's linear unit). Geographic raster: the raster
-/// is warped (GDALReprojectImage, bilinear, every pixel transformed exactly)
-/// onto the world grid in the transverse Mercator with scale 1 on the
+/// is warped (GDALReprojectImage, bilinear, each node's transformation
+/// within kDemWarpMaxErrorCells of the exact one) onto the world grid in the transverse Mercator with scale 1 on the
 /// meridian of the origin and the origin at (0, 0) on the raster's own datum,
 /// so world x is east and y north at the origin.
 /// DEM value d (band unit feet converted to metres) becomes

@@ -7,6 +7,7 @@
 #include <tbb/task_arena.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -48,6 +49,26 @@ double MetresPerDegreeLongitude(double phi_deg) {
   return 111412.84 * std::cos(phi) - 93.5 * std::cos(3 * phi) + 0.118 * std::cos(5 * phi);
 }
 
+/// The warp's stated error for `raster` [m]: twice kDemWarpMaxErrorCells
+/// (the approximate transformer bounds the error at the midpoint of each
+/// interpolated run) times the largest height difference between
+/// neighbouring cells (bilinear sampling changes by at most that per cell
+/// moved), plus the 1e-6 m to which an exactly transformed node matches.
+double StatedWarpError(const TestRaster& raster) {
+  const auto at = [&raster](int c, int r) {
+    return raster
+        .values[static_cast<std::size_t>(r) * static_cast<std::size_t>(raster.columns) + static_cast<std::size_t>(c)];
+  };
+  double largest_step = 0.0;
+  for (int r = 0; r < raster.rows; ++r) {
+    for (int c = 0; c < raster.columns; ++c) {
+      if (c + 1 < raster.columns) largest_step = std::max(largest_step, std::abs(at(c + 1, r) - at(c, r)));
+      if (r + 1 < raster.rows) largest_step = std::max(largest_step, std::abs(at(c, r + 1) - at(c, r)));
+    }
+  }
+  return 2.0 * kDemWarpMaxErrorCells * largest_step + 1e-6;
+}
+
 TEST(DemRasterGeographicTest, GivenAPlaneInLongitudeAndLatitudeThenHeightsFollowThePublishedDegreeLengths) {
   // Given h = 1000 (lon - 7) + 2000 (lat - 45) on 1e-4 degree cells (bilinear
   // is exact on it) and the corridor origin at 45 N, 7 E. When the world is
@@ -86,7 +107,7 @@ TEST(DemRasterGeographicTest, GivenRoughTerrainThenEveryNodeIsTheSourceSampledAt
   // When built on a 1.3 m grid (not aligned with anything), then each node
   // equals the raster sampled bilinearly by this test at the longitude and
   // latitude that the test's own transverse Mercator (k = 1, origin at the
-  // corridor origin) gives for the node.
+  // corridor origin) gives for the node, within the warp's stated error.
   const auto dir = TempDir("rough");
   const auto height = [](double lon, double lat) {
     return 400.0 + 30.0 * std::sin(lon * 4000.0) * std::cos(lat * 3000.0) +
@@ -112,6 +133,46 @@ TEST(DemRasterGeographicTest, GivenRoughTerrainThenEveryNodeIsTheSourceSampledAt
       worst = std::max(worst, std::abs(grid.Node(i, j) - raster.Sample(lon, lat)));
     }
   }
+  EXPECT_LT(worst, StatedWarpError(raster)) << "largest difference [m]";
+  std::filesystem::remove_all(dir);
+}
+
+TEST(DemRasterGeographicTest, GivenATenKilometreCorridorThenTheApproximatedWarpIsWithinItsStatedError) {
+  // Given rough terrain on 1 arc-second cells around 47 N and a corridor
+  // 10 km long east-west (the rows of the warp, where a straight line
+  // through the nodes' longitudes and latitudes is off by metres). When the
+  // world is built, then every node equals the test's own bilinear sample
+  // at the node's own inverse projection within the warp's stated error.
+  const auto dir = TempDir("corridor");
+  const auto height = [](double lon, double lat) {
+    return 500.0 + 40.0 * std::sin(lon * 300.0) * std::cos(lat * 250.0) + 8.0 * std::sin(lon * 2100.0 + lat * 1700.0);
+  };
+  constexpr double kCell = 1.0 / 3600.0;
+  const double lat0 = 47.0;
+  const double lon0 = 6.0;
+  const TestRaster raster =
+      WriteGeoTiff(dir / "corridor.tif", lon0 - 300 * kCell, lat0 + 30 * kCell, kCell, kCell, 600, 60, height);
+  TerrainSpec terrain;
+  terrain.dem_file = (dir / "corridor.tif").string();
+  terrain.dem_origin_lat_lon_deg = {lat0, lon0};
+  terrain.dem_subtract_minimum = false;
+  HeightGrid grid(Eigen::Vector2d(-5000.0, -300.0), 2.5, 4001, 241, 0.0);
+  AddDemLayer(terrain, &grid);
+
+  const InverseLocalMercator inverse(lat0, lon0);
+  double worst = 0.0;
+  for (int j = 0; j < grid.ny(); j += 3) {
+    for (int i = 0; i < grid.nx(); ++i) {
+      double lon = grid.origin_xy_m().x() + i * grid.resolution_m();
+      double lat = grid.origin_xy_m().y() + j * grid.resolution_m();
+      ASSERT_TRUE(inverse(lon, lat, &lon, &lat));
+      worst = std::max(worst, std::abs(grid.Node(i, j) - raster.Sample(lon, lat)));
+    }
+  }
+  EXPECT_LT(worst, StatedWarpError(raster)) << "largest difference [m]";
+  // And the stated error is small on a real DEM's cells: within the 1e-6 m
+  // of an exact transformation here, where the terrain climbs up to 7.9 m
+  // from one cell to the next.
   EXPECT_LT(worst, 1e-6) << "largest difference [m]";
   std::filesystem::remove_all(dir);
 }
@@ -120,7 +181,8 @@ TEST(DemRasterGeographicTest, GivenOneOrFourThreadsThenTheWarpedHeightsAreTheSam
   // Given rough terrain in degrees warped onto a 240 x 180 node grid, when the
   // world is built in a task arena of 1 and of 4 threads (GDAL's warper then
   // splits the rows among 1 and 4 threads), then every node is equal (==),
-  // and equal to the test's own sample at the node's inverse projection.
+  // and equal to the test's own sample at the node's inverse projection
+  // within the warp's stated error.
   const auto dir = TempDir("threads");
   const auto height = [](double lon, double lat) {
     return 300.0 + 20.0 * std::sin(lon * 5000.0) * std::cos(lat * 2500.0) + 3.0 * std::cos(lon * 19000.0);
@@ -151,7 +213,7 @@ TEST(DemRasterGeographicTest, GivenOneOrFourThreadsThenTheWarpedHeightsAreTheSam
       worst = std::max(worst, std::abs(four.Node(i, j) - raster.Sample(lon, lat)));
     }
   }
-  EXPECT_LT(worst, 1e-6) << "largest difference [m]";
+  EXPECT_LT(worst, StatedWarpError(raster)) << "largest difference [m]";
   std::filesystem::remove_all(dir);
 }
 
