@@ -11,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -69,6 +70,27 @@ double StatedWarpError(const TestRaster& raster) {
   return 2.0 * kDemWarpMaxErrorCells * largest_step + 1e-6;
 }
 
+/// Largest |node - the test's own bilinear sample at the node's inverse
+/// projection| [m] over every `column_step`-th node of every `row_step`-th
+/// row of `grid`, the local transverse Mercator at (lat0, lon0).
+double LargestDifference(const HeightGrid& grid, const TestRaster& raster, double lat0, double lon0, int row_step = 1,
+                         int column_step = 1) {
+  const InverseLocalMercator inverse(lat0, lon0);
+  double worst = 0.0;
+  for (int j = 0; j < grid.ny(); j += row_step) {
+    for (int i = 0; i < grid.nx(); i += column_step) {
+      double lon = grid.origin_xy_m().x() + i * grid.resolution_m();
+      double lat = grid.origin_xy_m().y() + j * grid.resolution_m();
+      if (!inverse(lon, lat, &lon, &lat)) {
+        ADD_FAILURE() << "the test's inverse projection failed at node " << i << ", " << j;
+        return std::numeric_limits<double>::infinity();
+      }
+      worst = std::max(worst, std::abs(grid.Node(i, j) - raster.Sample(lon, lat)));
+    }
+  }
+  return worst;
+}
+
 TEST(DemRasterGeographicTest, GivenAPlaneInLongitudeAndLatitudeThenHeightsFollowThePublishedDegreeLengths) {
   // Given h = 1000 (lon - 7) + 2000 (lat - 45) on 1e-4 degree cells (bilinear
   // is exact on it) and the corridor origin at 45 N, 7 E. When the world is
@@ -122,18 +144,7 @@ TEST(DemRasterGeographicTest, GivenRoughTerrainThenEveryNodeIsTheSourceSampledAt
   terrain.dem_subtract_minimum = false;
   HeightGrid grid(Eigen::Vector2d(-60.3, -45.1), 1.3, 90, 70, 0.0);
   AddDemLayer(terrain, &grid);
-
-  const InverseLocalMercator inverse(lat0, lon0);
-  double worst = 0.0;
-  for (int j = 0; j < grid.ny(); ++j) {
-    for (int i = 0; i < grid.nx(); ++i) {
-      double lon = grid.origin_xy_m().x() + i * grid.resolution_m();
-      double lat = grid.origin_xy_m().y() + j * grid.resolution_m();
-      ASSERT_TRUE(inverse(lon, lat, &lon, &lat));
-      worst = std::max(worst, std::abs(grid.Node(i, j) - raster.Sample(lon, lat)));
-    }
-  }
-  EXPECT_LT(worst, StatedWarpError(raster)) << "largest difference [m]";
+  EXPECT_LT(LargestDifference(grid, raster, lat0, lon0), StatedWarpError(raster)) << "largest difference [m]";
   std::filesystem::remove_all(dir);
 }
 
@@ -158,17 +169,7 @@ TEST(DemRasterGeographicTest, GivenATenKilometreCorridorThenTheApproximatedWarpI
   terrain.dem_subtract_minimum = false;
   HeightGrid grid(Eigen::Vector2d(-5000.0, -300.0), 2.5, 4001, 241, 0.0);
   AddDemLayer(terrain, &grid);
-
-  const InverseLocalMercator inverse(lat0, lon0);
-  double worst = 0.0;
-  for (int j = 0; j < grid.ny(); j += 3) {
-    for (int i = 0; i < grid.nx(); ++i) {
-      double lon = grid.origin_xy_m().x() + i * grid.resolution_m();
-      double lat = grid.origin_xy_m().y() + j * grid.resolution_m();
-      ASSERT_TRUE(inverse(lon, lat, &lon, &lat));
-      worst = std::max(worst, std::abs(grid.Node(i, j) - raster.Sample(lon, lat)));
-    }
-  }
+  const double worst = LargestDifference(grid, raster, lat0, lon0, 3);
   EXPECT_LT(worst, StatedWarpError(raster)) << "largest difference [m]";
   // And the stated error is small on a real DEM's cells: within the 1e-6 m
   // of an exact transformation here, where the terrain climbs up to 7.9 m
@@ -203,17 +204,7 @@ TEST(DemRasterGeographicTest, GivenOneOrFourThreadsThenTheWarpedHeightsAreTheSam
   std::size_t different = 0;
   for (std::size_t k = 0; k < one.heights().size(); ++k) different += one.heights()[k] != four.heights()[k] ? 1 : 0;
   EXPECT_EQ(different, 0u) << "nodes differing between 1 and 4 threads";
-  const InverseLocalMercator inverse(46.5211, 6.63);
-  double worst = 0.0;
-  for (int j = 0; j < four.ny(); j += 7) {
-    for (int i = 0; i < four.nx(); i += 5) {
-      double lon = four.origin_xy_m().x() + i * four.resolution_m();
-      double lat = four.origin_xy_m().y() + j * four.resolution_m();
-      ASSERT_TRUE(inverse(lon, lat, &lon, &lat));
-      worst = std::max(worst, std::abs(four.Node(i, j) - raster.Sample(lon, lat)));
-    }
-  }
-  EXPECT_LT(worst, StatedWarpError(raster)) << "largest difference [m]";
+  EXPECT_LT(LargestDifference(four, raster, 46.5211, 6.63, 7, 5), StatedWarpError(raster)) << "largest difference [m]";
   std::filesystem::remove_all(dir);
 }
 
