@@ -416,9 +416,9 @@ std::vector<double> SampleProjectedTurned(const Raster& raster, const HeightGrid
 }
 
 /// A geographic raster: warped (GDALReprojectImage, bilinear, the
-/// transformation approximated within kDemWarpMaxErrorCells) onto the world grid in the local transverse
-/// Mercator centred on the corridor origin (longitude, latitude in the
-/// raster's own geographic CRS).
+/// transformation approximated within kDemWarpMaxErrorCells) onto the world
+/// grid in the local transverse Mercator centred on the corridor origin
+/// (longitude, latitude in the raster's own geographic CRS).
 std::vector<double> SampleGeographic(const Raster& raster, OGRSpatialReferenceH raster_srs, const HeightGrid& grid,
                                      const Eigen::Vector2d& origin_lon_lat, const Rotation& rotation,
                                      std::string* local_crs, const GdalErrorCapture& gdal) {

@@ -43,9 +43,10 @@ struct DemSampling {
 /// Projected raster: node (x, y) samples the raster at origin + (x, y)
 /// (metres converted to the CRS's linear unit). Geographic raster: the raster
 /// is warped (GDALReprojectImage, bilinear, each node's transformation
-/// within kDemWarpMaxErrorCells of the exact one) onto the world grid in the transverse Mercator with scale 1 on the
-/// meridian of the origin and the origin at (0, 0) on the raster's own datum,
-/// so world x is east and y north at the origin.
+/// within kDemWarpMaxErrorCells of the exact one) onto the world grid in
+/// the transverse Mercator with scale 1 on the meridian of the origin and
+/// the origin at (0, 0) on the raster's own datum, so world x is east and
+/// y north at the origin.
 /// DEM value d (band unit feet converted to metres) becomes
 /// d * dem_vertical_scale + dem_vertical_offset_m, then the minimum over the
 /// grid is subtracted when dem_subtract_minimum.
