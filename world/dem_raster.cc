@@ -615,13 +615,14 @@ LayerFiles DemLayerKey(GDALDatasetH dataset, const TerrainSpec& terrain, const H
   return layer;
 }
 
-/// The geographic DEM layer last sampled in this process (what it added to
-/// each node of its grid, for the next build of the same key) and the
-/// process's counts, under one mutex.
+/// The geographic DEM layer last sampled in this process (its heights in
+/// metres and the minimum subtracted from them, for the next build of the
+/// same key) and the process's counts, under one mutex.
 struct KeptLayer {
   std::mutex mutex;
   std::string key;
-  std::shared_ptr<const std::vector<double>> added;
+  std::shared_ptr<const std::vector<double>> metres;
+  double shift = 0.0;
   DemSampling sampling;
   DemLayerCounts counts;
 };
@@ -631,12 +632,12 @@ KeptLayer& Kept() {
   return kept;
 }
 
-/// Adds `added` (one value a node, row-major) to `grid`.
-void AddToGrid(const std::vector<double>& added, HeightGrid* grid) {
+/// Adds `metres - shift` (one value a node, row-major) to `grid`.
+void AddToGrid(const std::vector<double>& metres, double shift, HeightGrid* grid) {
   const auto nx = static_cast<std::size_t>(grid->nx());
   ForEachRow(grid->ny(), [&](int j) {
-    const double* row = added.data() + static_cast<std::size_t>(j) * nx;
-    for (std::size_t i = 0; i < nx; ++i) grid->Node(static_cast<int>(i), j) += row[i];
+    const double* row = metres.data() + static_cast<std::size_t>(j) * nx;
+    for (std::size_t i = 0; i < nx; ++i) grid->Node(static_cast<int>(i), j) += row[i] - shift;
   });
 }
 
@@ -659,19 +660,21 @@ DemSampling AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid) {
   const LayerFiles layer = DemLayerKey(raster.dataset, terrain, *grid);
   const std::string& key = layer.key;
   if (!key.empty()) {
-    std::shared_ptr<const std::vector<double>> added;
+    std::shared_ptr<const std::vector<double>> metres;
+    double shift = 0.0;
     DemSampling sampling;
     {
       KeptLayer& kept = Kept();
       const std::lock_guard<std::mutex> lock(kept.mutex);
       if (kept.key == key) {
-        added = kept.added;
+        metres = kept.metres;
+        shift = kept.shift;
         sampling = kept.sampling;
         ++kept.counts.reused;
       }
     }
-    if (added) {
-      AddToGrid(*added, grid);
+    if (metres) {
+      AddToGrid(*metres, shift, grid);
       return sampling;
     }
   }
@@ -768,18 +771,15 @@ DemSampling AddDemLayer(const TerrainSpec& terrain, HeightGrid* grid) {
                    FormatValue(grid->origin_xy_m().y() + static_cast<double>(j) * h) + ") is not finite after scaling");
   }
   const double shift = terrain.dem_subtract_minimum ? *std::min_element(row_lowest.begin(), row_lowest.end()) : 0.0;
-  ForEachRow(grid->ny(), [&](int j) {
-    double* row = metres.data() + static_cast<std::size_t>(j) * nx;
-    for (std::size_t i = 0; i < nx; ++i) row[i] -= shift;
-  });
-  AddToGrid(metres, grid);
+  AddToGrid(metres, shift, grid);
   KeptLayer& kept = Kept();
   const std::lock_guard<std::mutex> lock(kept.mutex);
   ++kept.counts.sampled;
   if (!key.empty() && layer.settled && sampling.reprojected &&
       metres.size() * sizeof(double) <= kMaxKeptDemLayerBytes) {
     kept.key = key;
-    kept.added = std::make_shared<const std::vector<double>>(std::move(metres));
+    kept.metres = std::make_shared<const std::vector<double>>(std::move(metres));
+    kept.shift = shift;
     kept.sampling = sampling;
   }
   return sampling;

@@ -52,8 +52,8 @@ struct DemSampling {
 /// grid is subtracted when dem_subtract_minimum.
 ///
 /// The geographic layer last sampled in the process (up to
-/// kMaxKeptDemLayerBytes; its warp costs a PROJ transformation a node) is
-/// kept: a later call with the same files (the dataset's files, sidecars and
+/// kMaxKeptDemLayerBytes; its warp costs several times a projected layer's
+/// sampling) is kept: a later call with the same files (the dataset's files, sidecars and
 /// a VRT's sources, each the same device, inode, size and modification
 /// time), the same DEM fields of `terrain` and a grid of the same nodes adds
 /// the kept heights, the same values, without warping the raster again

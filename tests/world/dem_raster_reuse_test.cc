@@ -94,6 +94,31 @@ TEST(DemRasterReuseTest, GivenTheSameGeographicCorridorTwiceThenTheSecondAddsThe
   std::filesystem::remove_all(dir);
 }
 
+TEST(DemRasterReuseTest, GivenTheMinimumSubtractedThenTheKeptLayerIsShiftedAsTheSampledOne) {
+  // Given the plane with dem_subtract_minimum, sampled and then added from
+  // the kept layer; then both equal (==) the plane sampled without it less
+  // its lowest node.
+  const auto dir = DemTestDir("dem_reuse", "minimum");
+  WritePlane(dir / "plane.tif", 1000.0);
+  Age(dir / "plane.tif");
+  const HeightGrid plain = Sampled(Terrain(dir / "plane.tif"));
+  TerrainSpec terrain = Terrain(dir / "plane.tif");
+  terrain.dem_subtract_minimum = true;
+  const DemLayerCounts before = CountDemLayers();
+  const HeightGrid first = Sampled(terrain);
+  const HeightGrid second = Sampled(terrain);
+  const DemLayerCounts after = CountDemLayers();
+  EXPECT_EQ(after.sampled - before.sampled, 1U);
+  EXPECT_EQ(after.reused - before.reused, 1U);
+  const double lowest = plain.min_height_m();
+  EXPECT_LT(lowest, -1.0);
+  for (std::size_t k = 0; k < plain.heights().size(); ++k) {
+    EXPECT_EQ(first.heights()[k], plain.heights()[k] - lowest) << "node " << k;
+    EXPECT_EQ(second.heights()[k], plain.heights()[k] - lowest) << "node " << k;
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(DemRasterReuseTest, GivenTheRasterRewrittenThenItIsSampledAgain) {
   const auto dir = DemTestDir("dem_reuse", "rewritten");
   const auto path = dir / "plane.tif";
