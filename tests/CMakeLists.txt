@@ -10,6 +10,9 @@ function(ridgeline_add_test_suite name)
   target_compile_definitions(${name} PRIVATE
     RIDGELINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     RIDGELINE_BINARY="$<TARGET_FILE:ridgeline>")
+  if(RIDGELINE_PRECOMPILE_TEST_HEADERS)
+    target_precompile_headers(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/precompiled_test_headers.h")
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
