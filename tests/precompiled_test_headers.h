@@ -1,5 +1,5 @@
 // The headers most test files include, precompiled once per test executable
-// when RIDGELINE_PRECOMPILE_TEST_HEADERS is on (the sanitizer presets). The
+// when RIDGELINE_PRECOMPILE_HEADERS is on (the sanitizer presets). The
 // release build compiles every test file without it, so a test file that
 // relies on this header for an include it lacks still fails there.
 #pragma once
