@@ -2,9 +2,9 @@
 # them only through the imported targets defined or found here.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # The sanitizer presets: clang leaves Eigen's fixed-size kernels (a 4x4 times
-# 4x1 product, a quaternion rotation) out of line under ASan and TSan, where
-# the calls then cost most of a flight's time; always_inline gives the inlining
-# -O3 does unasked.
+# 4x1 product, a quaternion rotation) out of line under ASan and TSan; the
+# product's calls alone took 8.5 % of a rare-event test. always_inline gives
+# the inlining -O3 does unasked (docs/reliability.md, Sanitizers).
 option(RIDGELINE_EIGEN_ALWAYS_INLINE "Inline Eigen's EIGEN_STRONG_INLINE functions always (the sanitizer presets)" OFF)
 if(RIDGELINE_EIGEN_ALWAYS_INLINE)
   target_compile_definitions(Eigen3::Eigen INTERFACE "EIGEN_STRONG_INLINE=__attribute__((always_inline)) inline")

@@ -24,10 +24,9 @@
 #include <utility>
 #include <vector>
 
-// Only the targets that link them have these on their include path.
-#if __has_include(<nlohmann/json.hpp>)
 #include <nlohmann/json.hpp>
-#endif
+
+// Only the targets that link Eigen (every one but core's) have it on their include path.
 #if __has_include(<Eigen/Core>)
 #include <Eigen/Core>
 #include <Eigen/Geometry>
